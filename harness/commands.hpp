@@ -1,0 +1,11 @@
+#pragma once
+// The subcommands of pta-harness; each adds itself to the CLI11 app and runs when chosen.
+
+#include <CLI/CLI.hpp>
+
+namespace pta::harness {
+
+void add_simulate_command(CLI::App& app);
+void add_map_commands(CLI::App& app); // sample-map and fit-maps
+
+} // namespace pta::harness

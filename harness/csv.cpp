@@ -1,0 +1,78 @@
+#include "harness/csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace pta::harness {
+namespace {
+
+std::string trim(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(" \t\r") - first + 1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(trim(cell));
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+} // namespace
+
+size_t CsvTable::column(const std::string& name) const {
+  for (size_t k = 0; k < header.size(); ++k)
+    if (header[k] == name) return k;
+  throw std::runtime_error(source + ": no column '" + name + "' in the header");
+}
+
+std::vector<double> CsvTable::values(const std::string& name) const {
+  const size_t k = column(name);
+  std::vector<double> out;
+  out.reserve(rows.size());
+  for (const auto& row : rows) out.push_back(row[k]);
+  return out;
+}
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot be opened");
+  CsvTable table{path, {}, {}};
+  std::string line;
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string content = trim(line);
+    if (content.empty() || content.front() == '#') continue;
+    const std::vector<std::string> cells = split(content);
+    const std::string where = path + ":" + std::to_string(line_number) + ": ";
+    if (table.header.empty()) {
+      table.header = cells;
+      continue;
+    }
+    if (cells.size() != table.header.size())
+      throw std::runtime_error(where + std::to_string(cells.size()) + " cells where the header has " +
+                               std::to_string(table.header.size()));
+    std::vector<double> row;
+    for (size_t k = 0; k < cells.size(); ++k) {
+      double value = 0.0;
+      const char* begin = cells[k].data();
+      const char* end = begin + cells[k].size();
+      const auto [stop, error] = std::from_chars(begin, end, value);
+      if (error != std::errc() || stop != end || !std::isfinite(value))
+        throw std::runtime_error(where + "column '" + table.header[k] + "': '" + cells[k] + "' is not a finite number");
+      row.push_back(value);
+    }
+    table.rows.push_back(std::move(row));
+  }
+  if (table.header.empty()) throw std::runtime_error(path + ": empty, a header row is needed");
+  return table;
+}
+
+} // namespace pta::harness

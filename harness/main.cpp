@@ -1,0 +1,23 @@
+// pta-harness: the PTA test harness's command line.
+
+#include "harness/commands.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App app{"pta-harness: test harness for pneumatic textile actuator controllers"};
+  app.require_subcommand(1);
+  pta::harness::add_simulate_command(app);
+  pta::harness::add_map_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,42 @@
+#pragma once
+// Open-loop simulation of a plant driven by a valve profile: the `simulate` job.
+
+#include "model/integrate.hpp"
+#include "model/plant.hpp"
+
+#include <vector>
+
+namespace pta::harness {
+
+/// Spool position over time, held from each point to the next (zero-order hold, as the valve driver does).
+class ValveProfile {
+public:
+  /// time in s, strictly increasing; position in [-1, 1]. Throws std::invalid_argument naming the point.
+  ValveProfile(std::vector<double> time, std::vector<double> position);
+  [[nodiscard]] double at(double t) const;
+  [[nodiscard]] double end_time() const { return time_.back(); }
+
+private:
+  std::vector<double> time_;
+  std::vector<double> position_;
+};
+
+struct OpenLoopSample {
+  double t = 0.0;  ///< s
+  double valve = 0.0;
+  model::PlantState state;
+  model::PlantOutputs outputs;
+};
+
+struct OpenLoopSettings {
+  double period = 1e-3;        ///< s between samples (and valve updates)
+  double duration = 0.0;       ///< s
+  int substeps = 1;            ///< RK4 sub-steps per period; 0 selects Dormand-Prince
+};
+
+/// Samples at t = 0, period, ..., duration; the valve is read at the start of each period.
+[[nodiscard]] std::vector<OpenLoopSample> simulate_open_loop(const model::Plant& plant, const ValveProfile& valve,
+                                                            const model::PlantState& initial,
+                                                            const OpenLoopSettings& settings);
+
+} // namespace pta::harness

@@ -1,0 +1,94 @@
+// pta-harness simulate PLANT --valve CSV: open-loop response to a valve profile.
+
+#include "harness/commands.hpp"
+#include "harness/csv.hpp"
+#include "harness/open_loop.hpp"
+#include "model/file/plant_file.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+namespace pta::harness {
+namespace {
+
+struct SimulateOptions {
+  std::string plant;
+  std::string valve;
+  std::string out;
+  double period = 1e-3;
+  double duration = 0.0;
+  double initial_pressure = 0.0;
+  int substeps = 1;
+};
+
+void write_samples(std::ostream& out, const std::vector<OpenLoopSample>& samples) {
+  out << "t,v,z,z_dot,p_rel,mdot,F,V\n";
+  for (const OpenLoopSample& s : samples)
+    out << fmt::format("{:.6f},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.t, s.valve, s.state.z,
+                       s.state.z_dot, s.state.p_rel, s.outputs.mass_flow, s.outputs.force, s.outputs.volume);
+}
+
+void print_summary(std::FILE* out, const std::vector<OpenLoopSample>& samples) {
+  std::fprintf(out, "%8s %6s %10s %10s %12s %12s %9s\n", "t [s]", "v", "z [mm]", "p_rel [bar]", "mdot [g/s]",
+               "F [N]", "V [ml]");
+  const size_t stride = std::max<size_t>(1, (samples.size() - 1) / 10);
+  for (size_t k = 0; k < samples.size(); k += stride) {
+    const OpenLoopSample& s = samples[k];
+    std::fprintf(out, "%8.3f %6.2f %10.3f %10.4f %12.4f %12.1f %9.2f\n", s.t, s.valve, s.state.z * 1e3,
+                 s.state.p_rel * 1e-5, s.outputs.mass_flow * 1e3, s.outputs.force, s.outputs.volume * 1e6);
+  }
+  size_t outside = 0;
+  for (const OpenLoopSample& s : samples) outside += s.outputs.maps_in_range ? 0 : 1;
+  std::fprintf(out, "%zu of %zu samples lie outside the maps' data range\n", outside, samples.size());
+}
+
+void run(const SimulateOptions& options) {
+  const model::Plant plant = file::load_plant(options.plant);
+  const CsvTable table = read_csv(options.valve);
+  const std::vector<double> t = table.values("t"), v = table.values("v");
+  std::unique_ptr<ValveProfile> profile;
+  try {
+    profile = std::make_unique<ValveProfile>(t, v);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(options.valve + ": " + e.what());
+  }
+  const OpenLoopSettings settings{options.period, options.duration > 0.0 ? options.duration : profile->end_time(),
+                                  options.substeps};
+  const model::PlantState initial = plant.rest_state(options.initial_pressure);
+  const std::vector<OpenLoopSample> samples = simulate_open_loop(plant, *profile, initial, settings);
+  if (options.out.empty() || options.out == "-") {
+    write_samples(std::cout, samples);
+    print_summary(stderr, samples);
+    return;
+  }
+  std::ofstream out(options.out);
+  if (!out) throw std::runtime_error(options.out + ": cannot be written");
+  write_samples(out, samples);
+  print_summary(stdout, samples);
+  std::printf("samples written to %s\n", options.out.c_str());
+}
+
+} // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* command = app.add_subcommand("simulate", "open-loop simulation of a plant driven by a valve profile");
+  command->add_option("plant", options->plant, "plant file (YAML)")->required()->check(CLI::ExistingFile);
+  command->add_option("--valve", options->valve, "valve profile CSV with columns t (s) and v (-1..1), held "
+                                                 "from each row to the next")->required()->check(CLI::ExistingFile);
+  command->add_option("--out", options->out, "CSV of t, v, z, z_dot, p_rel, mdot, F, V (SI); '-' or none: stdout");
+  command->add_option("--period", options->period, "sample and valve period in s")->check(CLI::PositiveNumber);
+  command->add_option("--duration", options->duration, "simulated time in s (default: the profile's last time)");
+  command->add_option("--initial-pressure", options->initial_pressure,
+                      "relative pressure in Pa at the start; the mass starts at rest there");
+  command->add_option("--substeps", options->substeps, "RK4 sub-steps per period; 0: adaptive Dormand-Prince")
+      ->check(CLI::NonNegativeNumber);
+  command->callback([options] { run(*options); });
+}
+
+} // namespace pta::harness

@@ -1,0 +1,9 @@
+# The physics, pure: no I/O, no clocks, no logging.
+add_library(pta_model
+  geometry_map.cpp polynomial_map.cpp valve.cpp plant.cpp integrate.cpp map_fit.cpp)
+target_include_directories(pta_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pta_model PUBLIC Eigen3::Eigen Boost::headers)
+
+# The plant file (YAML) around the model: the one part of model/ that reads files.
+add_library(pta_plant_file file/strict_yaml.cpp file/plant_file.cpp)
+target_link_libraries(pta_plant_file PUBLIC pta_model yaml-cpp)

@@ -1,0 +1,173 @@
+#include "model/file/plant_file.hpp"
+
+#include "model/geometry_map.hpp"
+#include "model/polynomial_map.hpp"
+
+#include <sstream>
+
+namespace pta::file {
+namespace {
+
+std::string show(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+double positive(YamlMap& map, const std::string& key) {
+  const double value = map.number(key);
+  if (!(value > 0.0)) map.fail(key, "must be positive (got " + show(value) + ")");
+  return value;
+}
+
+double not_negative(YamlMap& map, const std::string& key) {
+  const double value = map.number(key);
+  if (value < 0.0) map.fail(key, "must not be negative (got " + show(value) + ")");
+  return value;
+}
+
+/// [min, max] with min < max.
+std::pair<double, double> interval(YamlMap& map, const std::string& key) {
+  const std::vector<double> bounds = map.numbers(key);
+  if (bounds.size() != 2 || !(bounds[0] < bounds[1])) map.fail(key, "must be [min, max] with min < max");
+  return {bounds[0], bounds[1]};
+}
+
+model::PolynomialSurface read_surface(YamlMap& map) {
+  model::PolynomialSurface surface;
+  const std::vector<std::vector<double>> rows = map.matrix("coefficients");
+  if (rows.empty() || rows.front().empty()) map.fail("coefficients", "must have at least one row and column");
+  for (const auto& row : rows)
+    if (row.size() != rows.front().size()) map.fail("coefficients", "every row (power of z) needs the same length");
+  surface.degree_z = static_cast<int>(rows.size()) - 1;
+  surface.degree_p = static_cast<int>(rows.front().size()) - 1;
+  if (surface.degree_z > model::max_polynomial_degree || surface.degree_p > model::max_polynomial_degree)
+    map.fail("coefficients", "degrees above " + std::to_string(model::max_polynomial_degree) + " are not accepted");
+  for (const auto& row : rows) surface.coefficients.insert(surface.coefficients.end(), row.begin(), row.end());
+  std::tie(surface.range.z_min, surface.range.z_max) = interval(map, "z_range");
+  std::tie(surface.range.p_min, surface.range.p_max) = interval(map, "p_rel_range");
+  map.finish();
+  return surface;
+}
+
+/// Checks a polynomial surface on a fine grid of its range: the value must keep its sign rule there.
+void require_on_range(YamlMap& maps, const std::string& key, const model::PolynomialSurface& surface,
+                      bool strictly_positive) {
+  constexpr int steps = 64;
+  const model::MapRange& r = surface.range;
+  for (int i = 0; i <= steps; ++i)
+    for (int j = 0; j <= steps; ++j) {
+      const double z = r.z_min + (r.z_max - r.z_min) * i / steps;
+      const double p = r.p_min + (r.p_max - r.p_min) * j / steps;
+      const double value = surface.evaluate(z, p).value;
+      if (strictly_positive ? !(value > 0.0) : value < 0.0)
+        maps.fail(key, std::string(strictly_positive ? "volume must be positive" : "force must not be negative") +
+                           " inside its range (" + show(value) + " at z = " + show(z) + " m, p_rel = " + show(p) +
+                           " Pa)");
+    }
+}
+
+std::shared_ptr<const model::ChamberMaps> read_maps(YamlMap& maps) {
+  const std::string kind = maps.text("kind");
+  if (kind == "polynomial") {
+    YamlMap force_map = maps.map("force");
+    model::PolynomialSurface force = read_surface(force_map);
+    YamlMap volume_map = maps.map("volume");
+    model::PolynomialSurface volume = read_surface(volume_map);
+    require_on_range(maps, "force", force, false);
+    require_on_range(maps, "volume", volume, true);
+    maps.finish();
+    return std::make_shared<model::PolynomialMaps>(std::move(force), std::move(volume));
+  }
+  if (kind == "geometry") {
+    model::ChamberGeometry geometry;
+    geometry.width = positive(maps, "width");
+    geometry.length = positive(maps, "length");
+    geometry.chambers = maps.integer("chambers", 1);
+    if (geometry.chambers < 1) maps.fail("chambers", "must be at least 1");
+    geometry.strain = not_negative(maps, "strain");
+    geometry.dead_volume = positive(maps, "dead_volume");
+    geometry.max_pressure = positive(maps, "max_pressure");
+    maps.finish();
+    return std::make_shared<model::GeometryMap>(geometry);
+  }
+  maps.fail("kind", "must be polynomial or geometry (got '" + kind + "')");
+}
+
+model::Load read_load(YamlMap& map) {
+  model::Load load;
+  load.mass = positive(map, "mass");
+  load.stiffness = not_negative(map, "stiffness");
+  load.damping = not_negative(map, "damping");
+  map.finish();
+  return load;
+}
+
+model::Gas read_gas(YamlMap& map) {
+  model::Gas gas;
+  gas.polytropic_exponent = map.number("polytropic_exponent");
+  if (!(gas.polytropic_exponent >= 1.0 && gas.polytropic_exponent <= 1.4))
+    map.fail("polytropic_exponent", "must lie in [1, 1.4] (isothermal to adiabatic)");
+  gas.temperature = positive(map, "temperature");
+  gas.ambient_pressure = positive(map, "ambient_pressure");
+  gas.ambient_density = positive(map, "ambient_density");
+  gas.gas_constant = map.number("gas_constant", model::air_gas_constant);
+  if (!(gas.gas_constant > 0.0)) map.fail("gas_constant", "must be positive");
+  map.finish();
+  return gas;
+}
+
+model::Valve read_valve(YamlMap& map, const model::Gas& gas) {
+  model::FlowFunction psi;
+  psi.critical_ratio = map.number("critical_ratio");
+  if (!(psi.critical_ratio > 0.0 && psi.critical_ratio < 1.0)) map.fail("critical_ratio", "must lie in (0, 1)");
+  psi.subsonic_index = map.number("subsonic_index", 0.5);
+  if (!(psi.subsonic_index > 0.0)) map.fail("subsonic_index", "must be positive");
+  psi.laminar_ratio = map.number("laminar_ratio", 0.999);
+  if (!(psi.laminar_ratio > psi.critical_ratio && psi.laminar_ratio <= 1.0))
+    map.fail("laminar_ratio", "must lie in (critical_ratio, 1]");
+  const double supply = map.number("supply_pressure");
+  if (!(supply > gas.ambient_pressure))
+    map.fail("supply_pressure", "must be above gas.ambient_pressure (" + show(gas.ambient_pressure) +
+                                    " Pa): it is absolute");
+  YamlMap table = map.map("conductance");
+  std::vector<double> position = table.numbers("position");
+  std::vector<double> value = table.numbers("value");
+  table.finish();
+  map.finish();
+  try {
+    return {model::ConductanceTable(std::move(position), std::move(value)), psi, supply};
+  } catch (const std::invalid_argument& e) {
+    map.fail("conductance", e.what());
+  }
+}
+
+} // namespace
+
+model::Plant read_plant(YamlMap& root) {
+  YamlMap maps_map = root.map("maps");
+  auto maps = read_maps(maps_map);
+  YamlMap load_map = root.map("load");
+  const model::Load load = read_load(load_map);
+  YamlMap gas_map = root.map("gas");
+  const model::Gas gas = read_gas(gas_map);
+  YamlMap valve_map = root.map("valve");
+  model::Valve valve = read_valve(valve_map, gas);
+  return model::Plant(std::move(maps), load, gas, std::move(valve));
+}
+
+model::Plant parse_plant(const std::string& text, const std::string& name) {
+  YamlMap root = YamlMap::load_text(text, name);
+  model::Plant plant = read_plant(root);
+  root.finish();
+  return plant;
+}
+
+model::Plant load_plant(const std::string& path) {
+  YamlMap root = YamlMap::load_file(path);
+  model::Plant plant = read_plant(root);
+  root.finish();
+  return plant;
+}
+
+} // namespace pta::file

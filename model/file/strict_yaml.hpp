@@ -1,0 +1,56 @@
+#pragma once
+// Strict reading of YAML set-up files (plant, controller, scenario): every field is required unless a default is
+// given, unknown fields are errors, and every error names the file, the field and the rule.
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pta::file {
+
+/// "FILE: FIELD: RULE".
+class FileError : public std::runtime_error {
+public:
+  FileError(const std::string& file, const std::string& field, const std::string& rule);
+};
+
+/// A YAML mapping being read; tracks which keys were used so that finish() can refuse the others.
+class YamlMap {
+public:
+  /// Parses a whole file; throws FileError when it cannot be read or parsed, or is not a mapping.
+  static YamlMap load_file(const std::string& path);
+  /// Parses text given in memory; `name` stands for the file in messages.
+  static YamlMap load_text(const std::string& text, const std::string& name);
+
+  [[nodiscard]] bool has(const std::string& key) const;
+  double number(const std::string& key);
+  double number(const std::string& key, double fallback);
+  int integer(const std::string& key);
+  int integer(const std::string& key, int fallback);
+  std::string text(const std::string& key);
+  std::string text(const std::string& key, const std::string& fallback);
+  std::vector<double> numbers(const std::string& key);
+  std::vector<std::vector<double>> matrix(const std::string& key);
+  YamlMap map(const std::string& key);
+
+  /// Throws on the first key that no accessor asked for.
+  void finish() const;
+  [[noreturn]] void fail(const std::string& key, const std::string& rule) const;
+  [[nodiscard]] std::string path_of(const std::string& key) const;
+  [[nodiscard]] const std::string& file() const { return file_; }
+
+private:
+  YamlMap(YAML::Node node, std::string file, std::string path);
+  YAML::Node required(const std::string& key);
+  double to_number(const YAML::Node& node, const std::string& field) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+} // namespace pta::file

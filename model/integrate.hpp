@@ -1,0 +1,32 @@
+#pragma once
+// Integrators see only "state, derivative": the plant does not know how it is integrated.
+
+#include "model/plant.hpp"
+
+namespace pta::model {
+
+/// One classical Runge-Kutta step of size h (s) of dx/dt = rate(x).
+template <class Rate>
+PlantState rk4_step(const PlantState& x, double h, const Rate& rate) {
+  const PlantState k1 = rate(x);
+  const PlantState k2 = rate(x + (0.5 * h) * k1);
+  const PlantState k3 = rate(x + (0.5 * h) * k2);
+  const PlantState k4 = rate(x + h * k3);
+  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+/// Fixed-step RK4 with sub-steps: for real time, where every period must cost the same.
+struct Rk4 {
+  int substeps = 1;
+  /// x after dt (s) with the valve held at v over the period (zero-order hold, as the valve driver does).
+  [[nodiscard]] PlantState advance(const Plant& plant, const PlantState& x, double valve, double dt) const;
+};
+
+/// Adaptive Dormand-Prince 5(4) from Boost.Odeint: the accuracy reference.
+struct DormandPrince {
+  double absolute_tolerance = 1e-10;
+  double relative_tolerance = 1e-10;
+  [[nodiscard]] PlantState advance(const Plant& plant, const PlantState& x, double valve, double dt) const;
+};
+
+} // namespace pta::model

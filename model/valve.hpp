@@ -1,0 +1,65 @@
+#pragma once
+// Valve flow of the paper's eqs (8)-(9) (ratio erratum of NOTES.md section 1) with ISO 6358 options (section 2).
+
+#include <vector>
+
+namespace pta::model {
+
+/// psi of eq (8) as a function of the pressure ratio r = p2/p1 in [0, 1]:
+/// 1 when choked (r <= b), [1 - ((r - b)/(1 - b))^2]^m when subsonic, and a laminar line
+/// psi = k (1 - r) for r > laminar_ratio, with k chosen so the branches meet (ISO 6358, Simscape).
+struct FlowFunction {
+  double critical_ratio = 0.528; ///< b, in (0, 1)
+  double subsonic_index = 0.5;   ///< m; 0.5 is the classical ellipse
+  double laminar_ratio = 0.999;  ///< beta_lam in (b, 1); 1 switches the laminar branch off
+
+  [[nodiscard]] double operator()(double pressure_ratio) const;
+  /// psi(p1, p2) for upstream p1 >= downstream p2, both absolute in Pa.
+  [[nodiscard]] double operator()(double upstream, double downstream) const {
+    return (*this)(downstream / upstream);
+  }
+
+private:
+  [[nodiscard]] double subsonic(double pressure_ratio) const;
+};
+
+/// Flow conductance C(v) in m^3/(s Pa) over the normalised spool position v in [-1, 1], piecewise linear
+/// between table points; non-decreasing, negative for deflation. Flat stretches (a dead band) are allowed.
+class ConductanceTable {
+public:
+  /// position: strictly increasing from -1 to 1; conductance: non-decreasing, C(v) v >= 0.
+  /// Throws std::invalid_argument naming the broken rule.
+  ConductanceTable(std::vector<double> position, std::vector<double> conductance);
+
+  [[nodiscard]] double operator()(double position) const; ///< C(v); v clamped to [-1, 1]
+  /// C^-1(c): the spool position giving conductance c, at the edge of a dead band for c -> 0, 0 for c = 0;
+  /// clamped to [-1, 1] beyond C(-1) and C(1).
+  [[nodiscard]] double inverse(double conductance) const;
+  [[nodiscard]] double max() const { return conductance_.back(); }  ///< C(1)
+  [[nodiscard]] double min() const { return conductance_.front(); } ///< C(-1)
+  [[nodiscard]] const std::vector<double>& positions() const { return position_; }
+  [[nodiscard]] const std::vector<double>& conductances() const { return conductance_; }
+
+private:
+  std::vector<double> position_;
+  std::vector<double> conductance_;
+};
+
+/// The proportional valve: supply port for v > 0, exhaust to ambient for v <= 0 (eq 9).
+struct Valve {
+  ConductanceTable conductance;
+  FlowFunction flow_function;
+  double supply_pressure; ///< p_s in Pa absolute
+
+  /// Mass flow into the chamber in kg/s at spool v and absolute chamber pressure p (Pa); ambient p_a in Pa,
+  /// air density at ambient conditions rho_a in kg/m^3. Flow goes from the higher to the lower pressure.
+  [[nodiscard]] double mass_flow(double v, double chamber_pressure, double ambient_pressure,
+                                 double ambient_density) const;
+};
+
+/// Mass flow in kg/s through an orifice of conductance c >= 0 (m^3/(s Pa)) from pressure p_from to p_to
+/// (absolute, Pa); negative when p_to is the higher.
+[[nodiscard]] double orifice_mass_flow(const FlowFunction& psi, double conductance, double p_from, double p_to,
+                                       double ambient_density);
+
+} // namespace pta::model
