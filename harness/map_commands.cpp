@@ -89,7 +89,7 @@ std::string format_coefficients(const model::PolynomialSurface& s) {
   std::string text;
   for (int i = 0; i <= s.degree_z; ++i) {
     text += "      - [";
-    for (int j = 0; j <= s.degree_p; ++j) text += fmt::format("{}{:.17g}", j ? ", " : "", s.coefficient(i, j));
+    for (int j = 0; j <= s.degree_p; ++j) text += fmt::format("{}{}", j ? ", " : "", s.coefficient(i, j));
     text += "]\n";
   }
   return text;
@@ -135,8 +135,8 @@ void fit(const FitOptions& options) {
                             e.max_abs * scale, shown, e.max_percent_of_full_scale, e.points);
     const model::MapRange& r = result.surface.range;
     body += fmt::format("  {}:\n    # row i holds the coefficients of z^i; column j those of p_rel^j; {} / (m^i Pa^j)\n"
-                        "    coefficients:\n{}    z_range: [{:.17g}, {:.17g}]  # m\n"
-                        "    p_rel_range: [{:.17g}, {:.17g}]  # Pa\n",
+                        "    coefficients:\n{}    z_range: [{}, {}]  # m\n"
+                        "    p_rel_range: [{}, {}]  # Pa\n",
                         name, unit, format_coefficients(result.surface), r.z_min, r.z_max, r.p_min, r.p_max);
   }
   std::cerr << header;

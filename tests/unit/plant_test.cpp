@@ -1,0 +1,165 @@
+// The plant of eqs (2), (7), (12): conservation laws, equilibrium, integrator order, flat coordinates.
+
+#include "model/integrate.hpp"
+#include "test_support.hpp"
+
+#include <boost/numeric/odeint.hpp>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+namespace pta::model {
+namespace {
+
+/// RK4 on the chamber pressure alone, with the motion z(t), z_dot(t) prescribed and the mass flow zero.
+double closed_chamber_pressure(const Plant& plant, double p0, double duration, double h,
+                               const std::function<std::array<double, 2>(double)>& motion,
+                               const std::function<void(double t, double p)>& observe) {
+  const auto rate = [&](double t, double p) {
+    const auto [z, z_dot] = motion(t);
+    return plant.derivative({z, z_dot, p}, 0.0).p_rel;
+  };
+  double p = p0;
+  const auto steps = static_cast<long>(std::llround(duration / h));
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * h;
+    const double k1 = rate(t, p), k2 = rate(t + h / 2, p + h / 2 * k1), k3 = rate(t + h / 2, p + h / 2 * k2),
+                 k4 = rate(t + h, p + h * k3);
+    p += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    observe(t + h, p);
+  }
+  return p;
+}
+
+TEST(Plant, RigidClosedChamberKeepsPressure) {
+  const Plant plant = test::pta200_geometry();
+  const double p0 = 4.2e4;
+  const double p = closed_chamber_pressure(plant, p0, 2.0, 1e-3, [](double) { return std::array{0.02, 0.0}; },
+                                           [](double, double) {});
+  EXPECT_NEAR(p, p0, 1e-12 * p0);
+}
+
+TEST(Plant, CompressedClosedChamberKeepsPressureTimesVolumeToTheChi) {
+  // The geometry map's volume depends on pressure (fabric strain), so this also checks the chi p V_p term of eq (7).
+  const Plant plant = test::pta200_geometry();
+  const double chi = plant.gas().polytropic_exponent, pa = plant.gas().ambient_pressure;
+  const auto motion = [](double t) {
+    const double w = 2.0 * std::numbers::pi * 1.5;
+    return std::array{0.025 + 0.012 * std::sin(w * t), 0.012 * w * std::cos(w * t)};
+  };
+  const auto invariant = [&](double t, double p_rel) {
+    const double volume = plant.maps().evaluate(motion(t)[0], p_rel).volume.value;
+    return (p_rel + pa) * std::pow(volume, chi);
+  };
+  const double p0 = 4e4;
+  const double start = invariant(0.0, p0);
+  double worst = 0.0, p_min = p0, p_max = p0;
+  closed_chamber_pressure(plant, p0, 1.0, 1e-5, motion, [&](double t, double p) {
+    worst = std::max(worst, std::abs(invariant(t, p) / start - 1.0));
+    p_min = std::min(p_min, p), p_max = std::max(p_max, p);
+  });
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(p_max - p_min, 1e3) << "the motion should compress the gas noticeably";
+}
+
+TEST(Plant, IsothermalFillingAddsTheIntegratedMassFlow) {
+  const Plant reference = test::pta200();
+  Gas isothermal = reference.gas();
+  isothermal.polytropic_exponent = 1.0;
+  const Plant plant(std::shared_ptr<const ChamberMaps>(&reference.maps(), [](const ChamberMaps*) {}),
+                    reference.load(), isothermal, reference.valve());
+  const auto gas_mass = [&](const std::array<double, 4>& s) {
+    const double volume = plant.maps().evaluate(s[0], s[2]).volume.value;
+    return (s[2] + isothermal.ambient_pressure) * volume / (isothermal.gas_constant * isothermal.temperature);
+  };
+  const PlantState rest = plant.rest_state(2e4);
+  std::array<double, 4> state{rest.z, rest.z_dot, rest.p_rel, 0.0};
+  const double start_mass = gas_mass(state);
+  double valve = 0.4;
+  const auto system = [&](const std::array<double, 4>& s, std::array<double, 4>& ds, double) {
+    const PlantState x{s[0], s[1], s[2]};
+    const double mdot = plant.valve_mass_flow(x, valve);
+    const PlantState d = plant.derivative(x, mdot);
+    ds = {d.z, d.z_dot, d.p_rel, mdot};
+  };
+  namespace odeint = boost::numeric::odeint;
+  auto stepper = odeint::make_controlled<odeint::runge_kutta_dopri5<std::array<double, 4>>>(1e-13, 1e-13);
+  odeint::integrate_adaptive(stepper, system, state, 0.0, 0.3, 1e-5);
+  valve = -0.2;
+  odeint::integrate_adaptive(stepper, system, state, 0.3, 0.5, 1e-5);
+  const double added = gas_mass(state) - start_mass;
+  EXPECT_GT(std::abs(state[3]), 1e-4) << "some gas should have moved";
+  EXPECT_NEAR(added, state[3], 1e-6 * std::abs(state[3]));
+}
+
+TEST(Plant, MassSettlesWhereForceBalancesSpringAndGravity) {
+  const Plant plant = test::pta200();
+  const double p = 4e4;
+  // u = -f3/g3 holds the pressure, so only the mechanics move.
+  const auto rate = [&](const PlantState& x) {
+    const ControlAffine fg = plant.control_affine(x);
+    return plant.derivative(x, -fg.f[2] / fg.g[2]);
+  };
+  PlantState x{0.02, 0.0, p};
+  for (int k = 0; k < 20000; ++k) x = rk4_step(x, 2e-4, rate);
+  const Load& load = plant.load();
+  const double force = plant.maps().evaluate(x.z, p).force.value;
+  EXPECT_NEAR(x.p_rel, p, 1e-6 * p);
+  EXPECT_NEAR(force, load.stiffness * x.z - load.mass * standard_gravity, 1e-6 * force);
+  EXPECT_NEAR(plant.rest_state(p).z, x.z, 1e-9);
+  EXPECT_GT(std::abs(x.z - 0.02), 1e-3) << "the mass should have moved to settle";
+}
+
+TEST(Plant, Rk4ConvergesAtFourthOrderAgainstDormandPrince) {
+  // Valve open then venting over 8 ms periods; RK4 with 2, 4, 8 sub-steps; error = max |z - z_ref| over all periods.
+  const Plant plant = test::pta200();
+  const PlantState start = plant.rest_state(2.5e4);
+  const double period = 8e-3;
+  const int periods = 50;
+  const auto run = [&](const auto& integrator) {
+    std::vector<PlantState> trajectory{start};
+    for (int k = 0; k < periods; ++k)
+      trajectory.push_back(integrator.advance(plant, trajectory.back(), k < periods / 2 ? 0.3 : -0.3, period));
+    return trajectory;
+  };
+  const std::vector<PlantState> exact = run(DormandPrince{1e-14, 1e-14});
+  double errors[3] = {0, 0, 0};
+  for (int level = 0; level < 3; ++level) {
+    const std::vector<PlantState> trajectory = run(Rk4{2 << level});
+    for (size_t k = 0; k < exact.size(); ++k) errors[level] = std::max(errors[level], std::abs(trajectory[k].z - exact[k].z));
+  }
+  const std::string shown = std::to_string(errors[0]) + " " + std::to_string(errors[1]) + " " + std::to_string(errors[2]);
+  EXPECT_NEAR(errors[0] / errors[1], 16.0, 3.0) << shown;
+  EXPECT_NEAR(errors[1] / errors[2], 16.0, 3.0) << shown;
+  EXPECT_GT(errors[2], 1e-12) << "the finest error must stay well above the reference's own";
+}
+
+TEST(Plant, FlatCoordinatesEqualOutputAndItsDerivatives) {
+  // phi(x) of eq (15) is [y, y', y'']; with eq (12a)'s printed -g the last entry would be off by 2 g.
+  const Plant plant = test::pta200();
+  const double h = 1e-4;
+  std::vector<PlantState> states{plant.rest_state(2e4)};
+  const DormandPrince integrator{1e-13, 1e-13};
+  for (int k = 0; k < 3000; ++k)
+    states.push_back(integrator.advance(plant, states.back(), k < 1500 ? 0.5 : -0.5, h));
+  double worst_velocity = 0.0, worst_acceleration = 0.0, largest_acceleration = 0.0;
+  for (size_t k = 1; k + 1 < states.size(); ++k) {
+    if (k == 1500) continue; // the valve switches here: y'' jumps
+    const std::array<double, 3> phi = plant.flat_coordinates(states[k]);
+    const double velocity = (states[k + 1].z - states[k - 1].z) / (2 * h);
+    const double acceleration = (states[k + 1].z_dot - states[k - 1].z_dot) / (2 * h);
+    EXPECT_EQ(phi[0], states[k].z);
+    worst_velocity = std::max(worst_velocity, std::abs(phi[1] - velocity));
+    worst_acceleration = std::max(worst_acceleration, std::abs(phi[2] - acceleration));
+    largest_acceleration = std::max(largest_acceleration, std::abs(acceleration));
+  }
+  EXPECT_LT(worst_velocity, 1e-6);
+  EXPECT_LT(worst_acceleration, 1e-3 * largest_acceleration + 1e-6);
+  EXPECT_GT(largest_acceleration, 0.1) << "the run should accelerate the mass";
+}
+
+} // namespace
+} // namespace pta::model
