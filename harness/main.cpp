@@ -2,11 +2,13 @@
 
 #include "harness/commands.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <exception>
 
 int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("pta-harness")); // stdout carries data (CSV, YAML)
   CLI::App app{"pta-harness: test harness for pneumatic textile actuator controllers"};
   app.require_subcommand(1);
   pta::harness::add_simulate_command(app);

@@ -1,24 +1,47 @@
 #include "model/polynomial_map.hpp"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <stdexcept>
 
 namespace pta::model {
 
-MapSample PolynomialSurface::evaluate(double z, double p_rel) const {
-  // Horner in z for each power of p gives a_j(z) and a_j'(z); then Horner in p.
-  double value = 0.0, d_dz = 0.0, d_dp = 0.0;
+namespace {
+
+/// Horner in z for each power of p, giving a_j(z) and a_j'(z), then Horner in p. Degrees are template arguments so
+/// that the loops unroll: the plant's step spends most of its time here.
+template <int degree_z, int degree_p>
+MapSample horner(const double* c, double z, double p) {
+  MapSample out;
   for (int j = degree_p; j >= 0; --j) {
     double a = 0.0, a_z = 0.0;
     for (int i = degree_z; i >= 0; --i) {
       a_z = a_z * z + a;
-      a = a * z + coefficient(i, j);
+      a = a * z + c[i * (degree_p + 1) + j];
     }
-    d_dp = d_dp * p_rel + value;
-    value = value * p_rel + a;
-    d_dz = d_dz * p_rel + a_z;
+    out.d_dp = out.d_dp * p + out.value;
+    out.value = out.value * p + a;
+    out.d_dz = out.d_dz * p + a_z;
   }
-  return {value, d_dz, d_dp, range.contains(z, p_rel)};
+  return out;
+}
+
+using Kernel = MapSample (*)(const double*, double, double);
+constexpr int degrees = max_polynomial_degree + 1;
+
+template <size_t... index>
+constexpr std::array<Kernel, sizeof...(index)> make_kernels(std::index_sequence<index...>) {
+  return {&horner<static_cast<int>(index) / degrees, static_cast<int>(index) % degrees>...};
+}
+constexpr std::array<Kernel, degrees * degrees> kernels = make_kernels(std::make_index_sequence<degrees * degrees>{});
+
+} // namespace
+
+MapSample PolynomialSurface::evaluate(double z, double p_rel) const {
+  MapSample out = kernels[degree_z * degrees + degree_p](coefficients.data(), z, p_rel);
+  out.in_range = range.contains(z, p_rel);
+  return out;
 }
 
 PolynomialMaps::PolynomialMaps(PolynomialSurface force, PolynomialSurface volume)

@@ -1,1 +1,26 @@
 add_subdirectory(unit)
+
+# Every executable also runs as a smoke test, and refuses bad input with a clear message and a non-zero exit.
+set(PTA_HARNESS $<TARGET_FILE:pta-harness>)
+set(EXPECT_FAILURE ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure)
+set(PLANT ${PROJECT_SOURCE_DIR}/scenarios/plants/pta200.yaml)
+add_test(NAME cli.simulate_step COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_step ${PTA_HARNESS} ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.fit_maps_reports_regions
+         COMMAND sh -c "$0 fit-maps $1 --region 0.02,0.03,20000,50000 | grep -q 'z \\[0.0200, 0.0300\\] m x p_rel \\[20000, 50000\\] Pa'"
+                 ${PTA_HARNESS} ${PROJECT_SOURCE_DIR}/scenarios/grids/pta200-operating.csv)
+add_test(NAME cli.simulate_refuses_bad_valve_csv
+         COMMAND ${EXPECT_FAILURE} "bad-valve.csv:3: column 'v': 'x' is not a finite number"
+                 ${PTA_HARNESS} simulate ${PLANT} --valve ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad-valve.csv)
+add_test(NAME cli.simulate_refuses_valve_outside_range
+         COMMAND ${EXPECT_FAILURE} "valve-out-of-range.csv: valve profile: v must lie in \\[-1, 1\\] \\(row 2\\)"
+                 ${PTA_HARNESS} simulate ${PLANT} --valve ${CMAKE_CURRENT_SOURCE_DIR}/cli/valve-out-of-range.csv)
+add_test(NAME cli.simulate_refuses_bad_plant
+         COMMAND ${EXPECT_FAILURE} "bad-plant.yaml: load.mass: must be positive"
+                 ${PTA_HARNESS} simulate ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad-plant.yaml
+                 --valve ${PROJECT_SOURCE_DIR}/scenarios/valve/step.csv)
+add_test(NAME cli.fit_maps_refuses_ragged_grid
+         COMMAND ${EXPECT_FAILURE} "ragged-grid.csv:3: 3 cells where the header has 4"
+                 ${PTA_HARNESS} fit-maps ${CMAKE_CURRENT_SOURCE_DIR}/cli/ragged-grid.csv)
+set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate_refuses_bad_valve_csv
+                     cli.simulate_refuses_valve_outside_range cli.simulate_refuses_bad_plant
+                     cli.fit_maps_refuses_ragged_grid PROPERTIES LABELS "unit;cli")

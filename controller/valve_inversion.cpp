@@ -1,0 +1,28 @@
+#include "controller/valve_inversion.hpp"
+
+namespace pta::controller {
+
+ValveCommand invert_valve(const model::Plant& model, const model::PlantState& x, double u) {
+  ValveCommand out;
+  out.u_max = model.valve_mass_flow(x, 1.0);
+  out.u_min = model.valve_mass_flow(x, -1.0);
+  if (u >= out.u_max && u > 0.0) {
+    out.v = 1.0;
+    out.saturated = u > out.u_max;
+    out.cut = u - out.u_max;
+    return out;
+  }
+  if (u <= out.u_min && u < 0.0) {
+    out.v = -1.0;
+    out.saturated = u < out.u_min;
+    out.cut = u - out.u_min;
+    return out;
+  }
+  if (u == 0.0) return out;
+  // Inside the limits the flow is C(v) times the flow at unit conductance through the port that u's sign selects.
+  const double port = u > 0.0 ? out.u_max / model.valve().conductance.max() : out.u_min / model.valve().conductance.min();
+  out.v = model.valve().conductance.inverse(u / port);
+  return out;
+}
+
+} // namespace pta::controller

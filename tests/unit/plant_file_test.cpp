@@ -1,0 +1,104 @@
+// The plant file: the reference rig loads; every broken rule stops with the file, the field and the rule.
+
+#include "model/file/plant_file.hpp"
+#include "model/geometry_map.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace pta::file {
+namespace {
+
+std::string reference_text() {
+  std::ifstream in(test::source_path("scenarios/plants/pta200.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The reference file with one line replaced (regex on the whole text); asserts the edit took.
+std::string edited(const std::string& pattern, const std::string& replacement) {
+  const std::string original = reference_text();
+  std::string text = std::regex_replace(original, std::regex(pattern), replacement,
+                                        std::regex_constants::format_first_only);
+  EXPECT_NE(text, original) << "pattern " << pattern << " did not match";
+  return text;
+}
+
+void expect_refused(const std::string& text, const std::string& field, const std::string& rule) {
+  try {
+    (void)parse_plant(text, "edited.yaml");
+    ADD_FAILURE() << "accepted a file that breaks: " << field << ": " << rule;
+  } catch (const FileError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("edited.yaml: ", 0), 0u) << message;
+    EXPECT_NE(message.find(field + ": "), std::string::npos) << message;
+    EXPECT_NE(message.find(rule), std::string::npos) << message;
+  }
+}
+
+TEST(PlantFile, ReferenceRigLoadsWithItsFigures) {
+  const model::Plant plant = test::pta200();
+  EXPECT_EQ(plant.load().mass, 10.0);
+  EXPECT_EQ(plant.load().stiffness, 40000.0);
+  EXPECT_EQ(plant.valve().supply_pressure, 250000.0);
+  EXPECT_EQ(plant.valve().conductance.max(), 1.5e-8);
+  EXPECT_EQ(plant.maps().range().z_min, 0.012);
+  const model::Plant geometry = test::pta200_geometry();
+  EXPECT_NE(dynamic_cast<const model::GeometryMap*>(&geometry.maps()), nullptr);
+}
+
+TEST(PlantFile, MissingFieldIsRefused) { expect_refused(edited(R"(  damping: 400[^\n]*\n)", ""), "load.damping", "missing"); }
+
+TEST(PlantFile, UnknownFieldIsRefused) {
+  expect_refused(edited(R"(  mass: 10)", "  mass: 10\n  masss: 11"), "load.masss", "unknown field");
+  expect_refused(reference_text() + "extra: 1\n", "extra", "unknown field");
+}
+
+TEST(PlantFile, WrongTypeIsRefused) {
+  expect_refused(edited(R"(stiffness: 40000)", "stiffness: stiff"), "load.stiffness", "must be a number");
+  expect_refused(edited(R"(load:\n)", "load: 3\nunused:\n"), "load", "must be a mapping");
+}
+
+TEST(PlantFile, NegativeMassIsRefused) { expect_refused(edited(R"(mass: 10)", "mass: -10"), "load.mass", "must be positive"); }
+
+TEST(PlantFile, NonMonotoneConductanceTableIsRefused) {
+  expect_refused(edited(R"(value: \[-1.5e-8, 0, 1.5e-8\])", "value: [-1.5e-8, 2e-8, 1.5e-8]"), "valve.conductance",
+                 "non-decreasing");
+}
+
+TEST(PlantFile, CriticalRatioOutsideZeroToOneIsRefused) {
+  expect_refused(edited(R"(critical_ratio: 0.528)", "critical_ratio: 1.2"), "valve.critical_ratio", "(0, 1)");
+  expect_refused(edited(R"(critical_ratio: 0.528)", "critical_ratio: 0"), "valve.critical_ratio", "(0, 1)");
+}
+
+TEST(PlantFile, SupplyNotAboveAmbientIsRefused) {
+  expect_refused(edited(R"(supply_pressure: 250000)", "supply_pressure: 90000"), "valve.supply_pressure",
+                 "must be above gas.ambient_pressure");
+}
+
+TEST(PlantFile, ForceNegativeInsideItsRangeIsRefused) {
+  // Lower the constant coefficient c_00 until the force dips below zero inside the fitted range.
+  expect_refused(edited(R"(- \[436\.[0-9]+)", "- [-2000.0"), "maps.force", "force must not be negative inside its range");
+}
+
+TEST(PlantFile, PolytropicExponentOutsideIsothermalToAdiabaticIsRefused) {
+  expect_refused(edited(R"(polytropic_exponent: 1.2)", "polytropic_exponent: 1.6"), "gas.polytropic_exponent",
+                 "[1, 1.4]");
+}
+
+TEST(PlantFile, UnknownMapKindIsRefused) {
+  expect_refused(edited(R"(kind: polynomial)", "kind: spline"), "maps.kind", "must be polynomial or geometry");
+}
+
+TEST(PlantFile, UnreadableOrMalformedFileIsRefused) {
+  EXPECT_THROW((void)load_plant("/nonexistent/plant.yaml"), FileError);
+  expect_refused("load: [1, 2\n", "", "not valid YAML");
+}
+
+} // namespace
+} // namespace pta::file
