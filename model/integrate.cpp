@@ -8,7 +8,8 @@ namespace pta::model {
 
 PlantState Rk4::advance(const Plant& plant, const PlantState& x, double valve, double dt) const {
   const double h = dt / substeps;
-  const auto rate = [&](const PlantState& s) { return plant.derivative_at_valve(s, valve); };
+  const double conductance = plant.valve().conductance(valve);
+  const auto rate = [&](const PlantState& s) { return plant.derivative_at_conductance(s, conductance); };
   PlantState state = x;
   for (int k = 0; k < substeps; ++k) state = rk4_step(state, h, rate);
   return state;

@@ -23,11 +23,11 @@ ControlAffine Plant::control_affine(const PlantState& x) const {
   const MapSample& volume = out.chamber.volume;
   const double p = x.p_rel + gas_.ambient_pressure;
   const double chi = gas_.polytropic_exponent;
-  const double capacity = volume.value + chi * p * volume.d_dp; // V + chi p V_p of eq (7)
+  const double chi_over_capacity = chi / (volume.value + chi * p * volume.d_dp); // V + chi p V_p of eq (7)
   out.f[0] = x.z_dot;
   out.f[1] = (force.value - load_.stiffness * x.z - load_.damping * x.z_dot) / load_.mass + standard_gravity;
-  out.f[2] = -chi * x.z_dot * p * volume.d_dz / capacity;
-  out.g[2] = chi * gas_.gas_constant * gas_.temperature / capacity;
+  out.f[2] = -x.z_dot * p * volume.d_dz * chi_over_capacity;
+  out.g[2] = gas_.gas_constant * gas_.temperature * chi_over_capacity;
   return out;
 }
 
@@ -41,7 +41,12 @@ double Plant::valve_mass_flow(const PlantState& x, double valve) const {
 }
 
 PlantState Plant::derivative_at_valve(const PlantState& x, double valve) const {
-  return derivative(x, valve_mass_flow(x, valve));
+  return derivative_at_conductance(x, valve_.conductance(valve));
+}
+
+PlantState Plant::derivative_at_conductance(const PlantState& x, double conductance) const {
+  return derivative(x, valve_.mass_flow_at_conductance(conductance, x.p_rel + gas_.ambient_pressure,
+                                                       gas_.ambient_pressure, gas_.ambient_density));
 }
 
 PlantOutputs Plant::outputs(const PlantState& x, double valve) const {

@@ -63,6 +63,8 @@ public:
   [[nodiscard]] PlantState derivative(const PlantState& x, double mass_flow) const;
   /// dx/dt with the valve at spool position v (eq 9 feeding eq 12).
   [[nodiscard]] PlantState derivative_at_valve(const PlantState& x, double valve) const;
+  /// dx/dt at a valve conductance c = C(v) in m^3/(s Pa) already looked up (it is constant over a held period).
+  [[nodiscard]] PlantState derivative_at_conductance(const PlantState& x, double conductance) const;
   /// Mass flow of eq (9) in kg/s at spool position v and state x.
   [[nodiscard]] double valve_mass_flow(const PlantState& x, double valve) const;
   [[nodiscard]] PlantOutputs outputs(const PlantState& x, double valve) const;

@@ -10,9 +10,10 @@ namespace pta::model {
 namespace {
 
 /// Horner in z for each power of p, giving a_j(z) and a_j'(z), then Horner in p. Degrees are template arguments so
-/// that the loops unroll: the plant's step spends most of its time here.
+/// that the loops unroll, and a clone with fused multiply-add is picked at load time where the CPU has it: the
+/// plant's step spends most of its time here.
 template <int degree_z, int degree_p>
-MapSample horner(const double* c, double z, double p) {
+__attribute__((target_clones("arch=x86-64-v3", "default"))) MapSample horner(const double* c, double z, double p) {
   MapSample out;
   for (int j = degree_p; j >= 0; --j) {
     double a = 0.0, a_z = 0.0;

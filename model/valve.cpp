@@ -73,8 +73,12 @@ double orifice_mass_flow(const FlowFunction& psi, double conductance, double p_f
 }
 
 double Valve::mass_flow(double v, double chamber_pressure, double ambient_pressure, double ambient_density) const {
-  const double c = conductance(v);
-  if (v > 0.0) return orifice_mass_flow(flow_function, c, supply_pressure, chamber_pressure, ambient_density);
+  return mass_flow_at_conductance(conductance(v), chamber_pressure, ambient_pressure, ambient_density);
+}
+
+double Valve::mass_flow_at_conductance(double c, double chamber_pressure, double ambient_pressure,
+                                       double ambient_density) const {
+  if (c > 0.0) return orifice_mass_flow(flow_function, c, supply_pressure, chamber_pressure, ambient_density);
   return -orifice_mass_flow(flow_function, -c, chamber_pressure, ambient_pressure, ambient_density);
 }
 

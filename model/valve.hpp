@@ -55,6 +55,9 @@ struct Valve {
   /// air density at ambient conditions rho_a in kg/m^3. Flow goes from the higher to the lower pressure.
   [[nodiscard]] double mass_flow(double v, double chamber_pressure, double ambient_pressure,
                                  double ambient_density) const;
+  /// The same for a conductance c = C(v) already looked up: c > 0 opens the supply path, c < 0 the exhaust.
+  [[nodiscard]] double mass_flow_at_conductance(double conductance, double chamber_pressure, double ambient_pressure,
+                                                double ambient_density) const;
 };
 
 /// Mass flow in kg/s through an orifice of conductance c >= 0 (m^3/(s Pa)) from pressure p_from to p_to
