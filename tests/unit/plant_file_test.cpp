@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace pta::file {
@@ -20,12 +19,12 @@ std::string reference_text() {
   return text.str();
 }
 
-/// The reference file with one line replaced (regex on the whole text); asserts the edit took.
-std::string edited(const std::string& pattern, const std::string& replacement) {
-  const std::string original = reference_text();
-  std::string text = std::regex_replace(original, std::regex(pattern), replacement,
-                                        std::regex_constants::format_first_only);
-  EXPECT_NE(text, original) << "pattern " << pattern << " did not match";
+/// The reference file with the first occurrence of `from` replaced by `to`; asserts the edit took.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = reference_text();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in the reference file";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
   return text;
 }
 
@@ -52,47 +51,47 @@ TEST(PlantFile, ReferenceRigLoadsWithItsFigures) {
   EXPECT_NE(dynamic_cast<const model::GeometryMap*>(&geometry.maps()), nullptr);
 }
 
-TEST(PlantFile, MissingFieldIsRefused) { expect_refused(edited(R"(  damping: 400[^\n]*\n)", ""), "load.damping", "missing"); }
+TEST(PlantFile, MissingFieldIsRefused) { expect_refused(edited("  damping: 400", "  # no damping"), "load.damping", "missing"); }
 
 TEST(PlantFile, UnknownFieldIsRefused) {
-  expect_refused(edited(R"(  mass: 10)", "  mass: 10\n  masss: 11"), "load.masss", "unknown field");
+  expect_refused(edited("  mass: 10", "  mass: 10\n  masss: 11"), "load.masss", "unknown field");
   expect_refused(reference_text() + "extra: 1\n", "extra", "unknown field");
 }
 
 TEST(PlantFile, WrongTypeIsRefused) {
-  expect_refused(edited(R"(stiffness: 40000)", "stiffness: stiff"), "load.stiffness", "must be a number");
-  expect_refused(edited(R"(load:\n)", "load: 3\nunused:\n"), "load", "must be a mapping");
+  expect_refused(edited("stiffness: 40000", "stiffness: stiff"), "load.stiffness", "must be a number");
+  expect_refused(edited("load:\n", "load: 3\nunused:\n"), "load", "must be a mapping");
 }
 
-TEST(PlantFile, NegativeMassIsRefused) { expect_refused(edited(R"(mass: 10)", "mass: -10"), "load.mass", "must be positive"); }
+TEST(PlantFile, NegativeMassIsRefused) { expect_refused(edited("mass: 10", "mass: -10"), "load.mass", "must be positive"); }
 
 TEST(PlantFile, NonMonotoneConductanceTableIsRefused) {
-  expect_refused(edited(R"(value: \[-1.5e-8, 0, 1.5e-8\])", "value: [-1.5e-8, 2e-8, 1.5e-8]"), "valve.conductance",
+  expect_refused(edited("value: [-1.5e-8, 0, 1.5e-8]", "value: [-1.5e-8, 2e-8, 1.5e-8]"), "valve.conductance",
                  "non-decreasing");
 }
 
 TEST(PlantFile, CriticalRatioOutsideZeroToOneIsRefused) {
-  expect_refused(edited(R"(critical_ratio: 0.528)", "critical_ratio: 1.2"), "valve.critical_ratio", "(0, 1)");
-  expect_refused(edited(R"(critical_ratio: 0.528)", "critical_ratio: 0"), "valve.critical_ratio", "(0, 1)");
+  expect_refused(edited("critical_ratio: 0.528", "critical_ratio: 1.2"), "valve.critical_ratio", "(0, 1)");
+  expect_refused(edited("critical_ratio: 0.528", "critical_ratio: 0"), "valve.critical_ratio", "(0, 1)");
 }
 
 TEST(PlantFile, SupplyNotAboveAmbientIsRefused) {
-  expect_refused(edited(R"(supply_pressure: 250000)", "supply_pressure: 90000"), "valve.supply_pressure",
+  expect_refused(edited("supply_pressure: 250000", "supply_pressure: 90000"), "valve.supply_pressure",
                  "must be above gas.ambient_pressure");
 }
 
 TEST(PlantFile, ForceNegativeInsideItsRangeIsRefused) {
-  // Lower the constant coefficient c_00 until the force dips below zero inside the fitted range.
-  expect_refused(edited(R"(- \[436\.[0-9]+)", "- [-2000.0"), "maps.force", "force must not be negative inside its range");
+  // Lower the constant coefficient c_00 (436 N) by 2872 N: the force dips below zero inside the fitted range.
+  expect_refused(edited("- [436.", "- [-2436."), "maps.force", "force must not be negative inside its range");
 }
 
 TEST(PlantFile, PolytropicExponentOutsideIsothermalToAdiabaticIsRefused) {
-  expect_refused(edited(R"(polytropic_exponent: 1.2)", "polytropic_exponent: 1.6"), "gas.polytropic_exponent",
+  expect_refused(edited("polytropic_exponent: 1.2", "polytropic_exponent: 1.6"), "gas.polytropic_exponent",
                  "[1, 1.4]");
 }
 
 TEST(PlantFile, UnknownMapKindIsRefused) {
-  expect_refused(edited(R"(kind: polynomial)", "kind: spline"), "maps.kind", "must be polynomial or geometry");
+  expect_refused(edited("kind: polynomial", "kind: spline"), "maps.kind", "must be polynomial or geometry");
 }
 
 TEST(PlantFile, UnreadableOrMalformedFileIsRefused) {
