@@ -1,0 +1,97 @@
+#include "controller/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pta::controller {
+
+Controller::Controller(const model::Plant& model, const ControllerSettings& settings)
+    : model_(model), settings_(settings) {
+  if (!(settings_.control_period > 0.0)) throw std::invalid_argument("control period must be positive");
+}
+
+bool Controller::plausible(const SensorSample& sample) const {
+  const SafetyLimits& l = settings_.limits;
+  return sample.valid && std::isfinite(sample.z) && std::isfinite(sample.p_rel) && sample.z >= l.sensor_z_min &&
+         sample.z <= l.sensor_z_max && sample.p_rel >= l.sensor_p_rel_min && sample.p_rel <= l.sensor_p_rel_max;
+}
+
+double Controller::integral_rate(double position_error, const ValveCommand& valve) const {
+  switch (settings_.anti_windup.mode) {
+  case AntiWindupMode::none:
+    return position_error;
+  case AntiWindupMode::conditional:
+    // cut > 0: the valve cannot fill as fast as asked; a positive error would ask for still more.
+    return valve.saturated && valve.cut * position_error > 0.0 ? 0.0 : position_error;
+  case AntiWindupMode::back_calculation: {
+    // The pressure reference the valve can realise differs from the one asked for by cut / k_p (Pa); fed back
+    // through k_I with time constant Tt it unwinds the integrator to it.
+    const FeedbackGains& g = settings_.gains;
+    return position_error - valve.cut / (g.pressure * g.integral * settings_.anti_windup.tracking_time);
+  }
+  }
+  return position_error;
+}
+
+ControllerOutput Controller::step(ControllerState& state, double t, const Reference& reference,
+                                  const SensorSample& sample, bool emergency_stop) const {
+  const SafetyLimits& limits = settings_.limits;
+  const FeedbackGains& gains = settings_.gains;
+  ControllerOutput out;
+  out.reference = reference;
+
+  if (plausible(sample)) {
+    state.measured = {sample.z, 0.0, sample.p_rel};
+    state.last_sample_time = t;
+    state.has_sample = true;
+  } else {
+    ++state.rejected_samples;
+    out.safety = out.safety | SafetyAction::sample_rejected;
+  }
+  // A step that goes back in time or follows a long gap integrates nothing more than one period.
+  const double dt = state.has_stepped ? std::clamp(t - state.last_step_time, 0.0, 2.0 * settings_.control_period) : 0.0;
+  state.last_step_time = t;
+  state.has_stepped = true;
+
+  const FeedforwardPoint ff = feedforward(model_, reference);
+  out.x3_d = ff.x_d.p_rel;
+  out.inverse = ff.status;
+  // A reference the maps cannot reach has no meaningful feedforward: feedback alone then acts.
+  out.u_ff = ff.status == InverseStatus::ok && std::isfinite(ff.u_ff) ? ff.u_ff : 0.0;
+
+  const bool silent = !state.has_sample || t - state.last_sample_time > limits.sensor_timeout;
+  if (emergency_stop || silent) {
+    out.safety = out.safety | (emergency_stop ? SafetyAction::emergency_stop : SafetyAction::sensor_timeout);
+    out.valve.v = emergency_stop ? limits.emergency_valve : limits.timeout_valve;
+    out.integral = state.integral;
+    out.pressure_reference = out.x3_d + gains.integral * state.integral;
+    return out;
+  }
+
+  const model::PlantState& x = state.measured;
+  const double position_error = reference.y - x.z;
+  out.pressure_reference = out.x3_d + gains.integral * state.integral;
+  out.u_fb = gains.pressure * (out.pressure_reference - x.p_rel);
+  out.u = out.u_ff + out.u_fb;
+  out.valve = invert_valve(model_, x, out.u);
+  if (!std::isfinite(out.valve.v)) out.valve.v = 0.0;
+
+  const double integral_bound = gains.integral > 0.0 ? limits.integrator_pressure_limit / gains.integral : 0.0;
+  state.integral = std::clamp(state.integral + dt * integral_rate(position_error, out.valve), -integral_bound,
+                              integral_bound);
+  out.integral = state.integral;
+
+  if (x.p_rel > limits.p_rel_max && out.valve.v > 0.0) {
+    out.valve.v = 0.0;
+    out.safety = out.safety | SafetyAction::pressure_limit;
+  }
+  if ((x.z > limits.z_max && out.valve.v > 0.0) || (x.z < limits.z_min && out.valve.v < 0.0)) {
+    out.valve.v = 0.0;
+    out.safety = out.safety | SafetyAction::travel_limit;
+  }
+  out.valve.v = std::clamp(out.valve.v, -1.0, 1.0);
+  return out;
+}
+
+} // namespace pta::controller

@@ -1,0 +1,81 @@
+#pragma once
+// The paper's controller, section 5: flatness-based feedforward (eqs 14-19), cascade feedback (eq 20) and valve
+// inversion (eqs 21-23), with anti-windup and safety. Pure: time and samples come in, a valve command goes out; the
+// state lives in ControllerState; the step neither allocates nor throws.
+
+#include "controller/feedforward.hpp"
+#include "controller/settings.hpp"
+#include "controller/trajectory.hpp"
+#include "controller/valve_inversion.hpp"
+
+#include <cstdint>
+
+namespace pta::controller {
+
+/// One sensor reading as the controller receives it.
+struct SensorSample {
+  double z = 0.0;     ///< travel in m
+  double p_rel = 0.0; ///< chamber pressure above ambient in Pa
+  bool valid = true;  ///< false when the sensor node flagged it bad
+};
+
+/// Everything that persists between steps.
+struct ControllerState {
+  double integral = 0.0;        ///< m s: integral of (x1_d - x1), eq (20)
+  double last_step_time = 0.0;  ///< s
+  double last_sample_time = 0.0; ///< s: time of the last accepted sample
+  model::PlantState measured;   ///< last accepted sample (z, p_rel; z_dot unused)
+  bool has_sample = false;
+  bool has_stepped = false;
+  std::uint64_t rejected_samples = 0;
+};
+
+/// Safety events of one step: why the valve command was overridden, and whether the sample was rejected.
+enum class SafetyAction : std::uint8_t {
+  none = 0,
+  emergency_stop = 1 << 0,
+  sensor_timeout = 1 << 1,
+  pressure_limit = 1 << 2,
+  travel_limit = 1 << 3,
+  sample_rejected = 1 << 4,
+};
+[[nodiscard]] constexpr SafetyAction operator|(SafetyAction a, SafetyAction b) {
+  return static_cast<SafetyAction>(static_cast<std::uint8_t>(a) | static_cast<std::uint8_t>(b));
+}
+[[nodiscard]] constexpr bool has(SafetyAction set, SafetyAction flag) {
+  return (static_cast<std::uint8_t>(set) & static_cast<std::uint8_t>(flag)) != 0;
+}
+
+/// What one step computed: the valve command and everything the status frame and the reports show.
+struct ControllerOutput {
+  Reference reference;              ///< y_d and derivatives
+  double x3_d = 0.0;                ///< Pa: pressure reference of eq (18)
+  double pressure_reference = 0.0;  ///< Pa: x3_d + k_I integral, what the pressure loop tracks
+  double u_ff = 0.0, u_fb = 0.0, u = 0.0; ///< kg/s
+  ValveCommand valve;               ///< v, u_min, u_max, saturation, cut
+  double integral = 0.0;            ///< m s, after the step
+  InverseStatus inverse = InverseStatus::ok;
+  SafetyAction safety = SafetyAction::none;
+};
+
+class Controller {
+public:
+  /// `model` is the controller's model of the plant (it may differ from the real one); it must outlive this.
+  Controller(const model::Plant& model, const ControllerSettings& settings);
+
+  /// One control step at time t (s) with the latest sensor sample; `emergency_stop` forces the emergency valve.
+  [[nodiscard]] ControllerOutput step(ControllerState& state, double t, const Reference& reference,
+                                      const SensorSample& sample, bool emergency_stop) const;
+
+  [[nodiscard]] const ControllerSettings& settings() const { return settings_; }
+  [[nodiscard]] const model::Plant& model() const { return model_; }
+
+private:
+  [[nodiscard]] bool plausible(const SensorSample& sample) const;
+  [[nodiscard]] double integral_rate(double position_error, const ValveCommand& valve) const;
+
+  const model::Plant& model_;
+  ControllerSettings settings_;
+};
+
+} // namespace pta::controller

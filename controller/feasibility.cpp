@@ -1,0 +1,56 @@
+#include "controller/feasibility.hpp"
+
+#include "controller/feedforward.hpp"
+#include "controller/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pta::controller {
+namespace {
+
+constexpr int samples_per_move = 400;
+
+Feasibility peak_fractions(const model::Plant& model, double from, double to, double duration) {
+  Feasibility out;
+  for (int k = 0; k <= samples_per_move; ++k) {
+    const FeedforwardPoint ff = feedforward(model, move_reference(from, to, duration, duration * k / samples_per_move));
+    if (ff.status != InverseStatus::ok) out.reference_in_range = false;
+    if (ff.u_ff > 0.0) out.peak_inflow_fraction = std::max(out.peak_inflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0));
+    if (ff.u_ff < 0.0) out.peak_outflow_fraction = std::max(out.peak_outflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
+  }
+  return out;
+}
+
+bool fits(const Feasibility& f, double threshold) {
+  return f.reference_in_range && f.peak_inflow_fraction <= threshold && f.peak_outflow_fraction <= threshold;
+}
+
+} // namespace
+
+Feasibility assess_move(const model::Plant& model, double from, double to, double duration, double threshold) {
+  Feasibility out = peak_fractions(model, from, to, duration);
+  out.warning = !fits(out, threshold);
+  const auto fits_at = [&](double t) { return fits(peak_fractions(model, from, to, t), threshold); };
+  // Shorter moves need more flow: find a feasible T above an infeasible one, then bisect between them.
+  double lo = 0.0, hi = duration;
+  if (out.warning) {
+    lo = duration;
+    while (!fits_at(hi)) {
+      if (hi >= max_feasible_duration) {
+        out.shortest_duration = NAN;
+        return out;
+      }
+      lo = hi;
+      hi = std::min(2.0 * hi, max_feasible_duration);
+    }
+  }
+  while (hi - lo > 1e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (fits_at(mid) ? hi : lo) = mid;
+  }
+  out.shortest_duration = hi;
+  return out;
+}
+
+} // namespace pta::controller
