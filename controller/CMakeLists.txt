@@ -1,3 +1,7 @@
 # The paper's controller as a pure library: no I/O, clocks or allocation in the step.
 add_library(pta_controller trajectory.cpp feedforward.cpp valve_inversion.cpp feasibility.cpp controller.cpp)
 target_link_libraries(pta_controller PUBLIC pta_model)
+
+# The controller file (YAML) around the library.
+add_library(pta_controller_file file/controller_file.cpp)
+target_link_libraries(pta_controller_file PUBLIC pta_controller pta_plant_file)

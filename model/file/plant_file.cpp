@@ -3,35 +3,8 @@
 #include "model/geometry_map.hpp"
 #include "model/polynomial_map.hpp"
 
-#include <sstream>
-
 namespace pta::file {
 namespace {
-
-std::string show(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-double positive(YamlMap& map, const std::string& key) {
-  const double value = map.number(key);
-  if (!(value > 0.0)) map.fail(key, "must be positive (got " + show(value) + ")");
-  return value;
-}
-
-double not_negative(YamlMap& map, const std::string& key) {
-  const double value = map.number(key);
-  if (value < 0.0) map.fail(key, "must not be negative (got " + show(value) + ")");
-  return value;
-}
-
-/// [min, max] with min < max.
-std::pair<double, double> interval(YamlMap& map, const std::string& key) {
-  const std::vector<double> bounds = map.numbers(key);
-  if (bounds.size() != 2 || !(bounds[0] < bounds[1])) map.fail(key, "must be [min, max] with min < max");
-  return {bounds[0], bounds[1]};
-}
 
 model::PolynomialSurface read_surface(YamlMap& map) {
   model::PolynomialSurface surface;
@@ -44,8 +17,8 @@ model::PolynomialSurface read_surface(YamlMap& map) {
   if (surface.degree_z > model::max_polynomial_degree || surface.degree_p > model::max_polynomial_degree)
     map.fail("coefficients", "degrees above " + std::to_string(model::max_polynomial_degree) + " are not accepted");
   for (const auto& row : rows) surface.coefficients.insert(surface.coefficients.end(), row.begin(), row.end());
-  std::tie(surface.range.z_min, surface.range.z_max) = interval(map, "z_range");
-  std::tie(surface.range.p_min, surface.range.p_max) = interval(map, "p_rel_range");
+  std::tie(surface.range.z_min, surface.range.z_max) = map.interval("z_range");
+  std::tie(surface.range.p_min, surface.range.p_max) = map.interval("p_rel_range");
   map.finish();
   return surface;
 }
@@ -62,7 +35,7 @@ void require_on_range(YamlMap& maps, const std::string& key, const model::Polyno
       const double value = surface.evaluate(z, p).value;
       if (strictly_positive ? !(value > 0.0) : value < 0.0)
         maps.fail(key, std::string(strictly_positive ? "volume must be positive" : "force must not be negative") +
-                           " inside its range (" + show(value) + " at z = " + show(z) + " m, p_rel = " + show(p) +
+                           " inside its range (" + show_number(value) + " at z = " + show_number(z) + " m, p_rel = " + show_number(p) +
                            " Pa)");
     }
 }
@@ -81,13 +54,13 @@ std::shared_ptr<const model::ChamberMaps> read_maps(YamlMap& maps) {
   }
   if (kind == "geometry") {
     model::ChamberGeometry geometry;
-    geometry.width = positive(maps, "width");
-    geometry.length = positive(maps, "length");
+    geometry.width = maps.positive("width");
+    geometry.length = maps.positive("length");
     geometry.chambers = maps.integer("chambers", 1);
     if (geometry.chambers < 1) maps.fail("chambers", "must be at least 1");
-    geometry.strain = not_negative(maps, "strain");
-    geometry.dead_volume = positive(maps, "dead_volume");
-    geometry.max_pressure = positive(maps, "max_pressure");
+    geometry.strain = maps.not_negative("strain");
+    geometry.dead_volume = maps.positive("dead_volume");
+    geometry.max_pressure = maps.positive("max_pressure");
     maps.finish();
     return std::make_shared<model::GeometryMap>(geometry);
   }
@@ -96,21 +69,19 @@ std::shared_ptr<const model::ChamberMaps> read_maps(YamlMap& maps) {
 
 model::Load read_load(YamlMap& map) {
   model::Load load;
-  load.mass = positive(map, "mass");
-  load.stiffness = not_negative(map, "stiffness");
-  load.damping = not_negative(map, "damping");
+  load.mass = map.positive("mass");
+  load.stiffness = map.not_negative("stiffness");
+  load.damping = map.not_negative("damping");
   map.finish();
   return load;
 }
 
 model::Gas read_gas(YamlMap& map) {
   model::Gas gas;
-  gas.polytropic_exponent = map.number("polytropic_exponent");
-  if (!(gas.polytropic_exponent >= 1.0 && gas.polytropic_exponent <= 1.4))
-    map.fail("polytropic_exponent", "must lie in [1, 1.4] (isothermal to adiabatic)");
-  gas.temperature = positive(map, "temperature");
-  gas.ambient_pressure = positive(map, "ambient_pressure");
-  gas.ambient_density = positive(map, "ambient_density");
+  gas.polytropic_exponent = map.within("polytropic_exponent", 1.0, 1.4); // isothermal to adiabatic
+  gas.temperature = map.positive("temperature");
+  gas.ambient_pressure = map.positive("ambient_pressure");
+  gas.ambient_density = map.positive("ambient_density");
   gas.gas_constant = map.number("gas_constant", model::air_gas_constant);
   if (!(gas.gas_constant > 0.0)) map.fail("gas_constant", "must be positive");
   map.finish();
@@ -128,7 +99,7 @@ model::Valve read_valve(YamlMap& map, const model::Gas& gas) {
     map.fail("laminar_ratio", "must lie in (critical_ratio, 1]");
   const double supply = map.number("supply_pressure");
   if (!(supply > gas.ambient_pressure))
-    map.fail("supply_pressure", "must be above gas.ambient_pressure (" + show(gas.ambient_pressure) +
+    map.fail("supply_pressure", "must be above gas.ambient_pressure (" + show_number(gas.ambient_pressure) +
                                     " Pa): it is absolute");
   YamlMap table = map.map("conductance");
   std::vector<double> position = table.numbers("position");

@@ -109,6 +109,44 @@ YamlMap YamlMap::map(const std::string& key) {
   return YamlMap(node, file_, path_of(key));
 }
 
+std::string show_number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+double YamlMap::positive(const std::string& key) {
+  const double value = number(key);
+  if (!(value > 0.0)) fail(key, "must be positive (got " + show_number(value) + ")");
+  return value;
+}
+
+double YamlMap::not_negative(const std::string& key) {
+  const double value = number(key);
+  if (value < 0.0) fail(key, "must not be negative (got " + show_number(value) + ")");
+  return value;
+}
+
+double YamlMap::within(const std::string& key, double lo, double hi) {
+  const double value = number(key);
+  if (!(value >= lo && value <= hi)) fail(key, "must lie in [" + show_number(lo) + ", " + show_number(hi) + "] (got " + show_number(value) + ")");
+  return value;
+}
+
+double YamlMap::within(const std::string& key, double lo, double hi, double fallback) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  return within(key, lo, hi);
+}
+
+std::pair<double, double> YamlMap::interval(const std::string& key) {
+  const std::vector<double> bounds = numbers(key);
+  if (bounds.size() != 2 || !(bounds[0] < bounds[1])) fail(key, "must be [min, max] with min < max");
+  return {bounds[0], bounds[1]};
+}
+
 void YamlMap::finish() const {
   for (const auto& entry : node_) {
     const std::string key = entry.first.as<std::string>();

@@ -7,9 +7,13 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pta::file {
+
+/// A number as messages show it (shortest form, as `<<` writes it).
+[[nodiscard]] std::string show_number(double value);
 
 /// "FILE: FIELD: RULE".
 class FileError : public std::runtime_error {
@@ -35,6 +39,15 @@ public:
   std::vector<double> numbers(const std::string& key);
   std::vector<std::vector<double>> matrix(const std::string& key);
   YamlMap map(const std::string& key);
+
+  /// Numbers with a rule; each failure names the field and the rule, with the value found.
+  double positive(const std::string& key);
+  double not_negative(const std::string& key);
+  /// A number in [lo, hi].
+  double within(const std::string& key, double lo, double hi);
+  double within(const std::string& key, double lo, double hi, double fallback);
+  /// [min, max] with min < max.
+  std::pair<double, double> interval(const std::string& key);
 
   /// Throws on the first key that no accessor asked for.
   void finish() const;

@@ -1,0 +1,73 @@
+#include "controller/file/controller_file.hpp"
+
+#include <filesystem>
+
+namespace pta::file {
+namespace {
+
+controller::AntiWindup read_anti_windup(YamlMap& map) {
+  controller::AntiWindup out;
+  const std::string mode = map.text("mode");
+  if (mode == "none") out.mode = controller::AntiWindupMode::none;
+  else if (mode == "conditional") out.mode = controller::AntiWindupMode::conditional;
+  else if (mode == "back_calculation") out.mode = controller::AntiWindupMode::back_calculation;
+  else map.fail("mode", "must be none, conditional or back_calculation (got '" + mode + "')");
+  if (out.mode == controller::AntiWindupMode::back_calculation) out.tracking_time = map.positive("tracking_time");
+  map.finish();
+  return out;
+}
+
+controller::SafetyLimits read_limits(YamlMap& map, double control_period) {
+  controller::SafetyLimits out;
+  out.p_rel_max = map.positive("p_rel_max");
+  std::tie(out.z_min, out.z_max) = map.interval("travel");
+  out.sensor_timeout = map.number("sensor_timeout");
+  if (!(out.sensor_timeout >= control_period))
+    map.fail("sensor_timeout", "must be at least control_period (" + show_number(control_period) + " s)");
+  out.timeout_valve = map.within("timeout_valve", -1.0, 1.0);
+  out.emergency_valve = map.within("emergency_valve", -1.0, 1.0);
+  if (map.has("sensor_z_range")) std::tie(out.sensor_z_min, out.sensor_z_max) = map.interval("sensor_z_range");
+  if (map.has("sensor_p_rel_range"))
+    std::tie(out.sensor_p_rel_min, out.sensor_p_rel_max) = map.interval("sensor_p_rel_range");
+  if (map.has("integrator_pressure_limit")) out.integrator_pressure_limit = map.positive("integrator_pressure_limit");
+  map.finish();
+  return out;
+}
+
+ControllerFile read_controller(YamlMap& root, const std::string& folder) {
+  ControllerFile out;
+  const std::filesystem::path model = root.text("model");
+  out.model_path = (model.is_absolute() ? model : std::filesystem::path(folder) / model).lexically_normal().string();
+  if (!std::filesystem::is_regular_file(out.model_path))
+    root.fail("model", "no plant file at " + out.model_path);
+  controller::ControllerSettings& s = out.settings;
+  s.control_period = root.within("control_period", 1e-5, 0.1);
+  YamlMap gains = root.map("gains");
+  s.gains.pressure = gains.not_negative("pressure");
+  s.gains.integral = gains.not_negative("integral");
+  gains.finish();
+  YamlMap anti_windup = root.map("anti_windup");
+  s.anti_windup = read_anti_windup(anti_windup);
+  if (s.anti_windup.mode == controller::AntiWindupMode::back_calculation &&
+      !(s.gains.pressure > 0.0 && s.gains.integral > 0.0))
+    anti_windup.fail("mode", "back_calculation needs positive gains.pressure and gains.integral");
+  s.feasibility_threshold = root.within("feasibility_threshold", 0.01, 1.0, 0.8);
+  YamlMap limits = root.map("limits");
+  s.limits = read_limits(limits, s.control_period);
+  root.finish();
+  return out;
+}
+
+} // namespace
+
+ControllerFile load_controller(const std::string& path) {
+  YamlMap root = YamlMap::load_file(path);
+  return read_controller(root, std::filesystem::path(path).parent_path().string());
+}
+
+ControllerFile parse_controller(const std::string& text, const std::string& name, const std::string& folder) {
+  YamlMap root = YamlMap::load_text(text, name);
+  return read_controller(root, folder);
+}
+
+} // namespace pta::file

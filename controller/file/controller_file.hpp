@@ -1,0 +1,23 @@
+#pragma once
+// The controller file (YAML, SI units): the controller's plant model, gains, anti-windup, limits, control period.
+// Fields are documented in docs/controller-file.md.
+
+#include "controller/settings.hpp"
+#include "model/file/strict_yaml.hpp"
+
+#include <string>
+
+namespace pta::file {
+
+struct ControllerFile {
+  controller::ControllerSettings settings;
+  std::string model_path; ///< plant file of the controller's model, resolved against the controller file's folder
+};
+
+/// Reads and checks a controller file; throws FileError naming the file, the field and the rule.
+[[nodiscard]] ControllerFile load_controller(const std::string& path);
+/// The same from text; `name` stands for the file in messages, relative model paths resolve against `folder`.
+[[nodiscard]] ControllerFile parse_controller(const std::string& text, const std::string& name,
+                                              const std::string& folder);
+
+} // namespace pta::file

@@ -1,0 +1,112 @@
+// The controller file: the reference files load, and every rule refuses a bad value naming the field.
+
+#include "controller/file/controller_file.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace pta {
+namespace {
+
+using file::FileError;
+
+std::string paper_text() {
+  std::ifstream in(test::source_path("scenarios/controllers/paper.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+file::ControllerFile parse(const std::string& text) {
+  return file::parse_controller(text, "edited.yaml", test::source_path("scenarios/controllers"));
+}
+
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = paper_text();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in paper.yaml";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+void expect_refused(const std::string& text, const std::string& field, const std::string& rule) {
+  try {
+    (void)parse(text);
+    ADD_FAILURE() << "accepted a file that breaks " << field << ": " << rule;
+  } catch (const FileError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("edited.yaml: " + field + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(rule), std::string::npos) << message;
+  }
+}
+
+TEST(ControllerFile, ReferenceFilesLoadWithTheirValues) {
+  const file::ControllerFile paper = file::load_controller(test::source_path("scenarios/controllers/paper.yaml"));
+  EXPECT_EQ(paper.settings.gains.pressure, 1e-6);
+  EXPECT_EQ(paper.settings.gains.integral, 1e7);
+  EXPECT_EQ(paper.settings.anti_windup.mode, controller::AntiWindupMode::none);
+  EXPECT_EQ(paper.settings.limits.z_max, 0.065);
+  EXPECT_EQ(paper.settings.limits.emergency_valve, -1.0);
+  EXPECT_EQ(paper.model_path, test::source_path("scenarios/plants/pta200.yaml"));
+  const file::ControllerFile fixed =
+      file::load_controller(test::source_path("scenarios/controllers/paper-antiwindup.yaml"));
+  EXPECT_EQ(fixed.settings.anti_windup.mode, controller::AntiWindupMode::back_calculation);
+  EXPECT_EQ(fixed.settings.anti_windup.tracking_time, 0.05);
+}
+
+TEST(ControllerFile, MissingAndUnknownFieldsAreRefused) {
+  expect_refused(edited("  integral: 1.0e7", "  # none"), "gains.integral", "missing");
+  expect_refused(edited("  integral: 1.0e7", "  integral: 1.0e7\n  derivative: 1"), "gains.derivative",
+                 "unknown field");
+}
+
+TEST(ControllerFile, NegativeGainIsRefused) {
+  expect_refused(edited("pressure: 1.0e-6", "pressure: -1.0e-6"), "gains.pressure", "must not be negative");
+}
+
+TEST(ControllerFile, UnknownAntiWindupModeIsRefused) {
+  expect_refused(edited("mode: none", "mode: clamp"), "anti_windup.mode", "none, conditional or back_calculation");
+}
+
+TEST(ControllerFile, BackCalculationNeedsATrackingTimeAndGains) {
+  expect_refused(edited("mode: none", "mode: back_calculation"), "anti_windup.tracking_time", "missing");
+  expect_refused(edited("mode: none", "mode: back_calculation\n  tracking_time: 0"), "anti_windup.tracking_time",
+                 "must be positive");
+  std::string no_integral = edited("mode: none", "mode: back_calculation\n  tracking_time: 0.05");
+  no_integral.replace(no_integral.find("integral: 1.0e7"), 15, "integral: 0");
+  expect_refused(no_integral, "anti_windup.mode", "needs positive gains");
+}
+
+TEST(ControllerFile, ControlPeriodOutsideItsRangeIsRefused) {
+  expect_refused(edited("control_period: 0.001", "control_period: 0"), "control_period", "must lie in");
+  expect_refused(edited("control_period: 0.001", "control_period: 1"), "control_period", "must lie in");
+}
+
+TEST(ControllerFile, TravelLimitsMustBeOrdered) {
+  expect_refused(edited("travel: [0.005, 0.065]", "travel: [0.065, 0.005]"), "limits.travel", "min < max");
+}
+
+TEST(ControllerFile, SafeValvePositionsMustBeSpoolPositions) {
+  expect_refused(edited("emergency_valve: -1", "emergency_valve: -2"), "limits.emergency_valve", "[-1, 1]");
+  expect_refused(edited("timeout_valve: 0", "timeout_valve: 1.5"), "limits.timeout_valve", "[-1, 1]");
+}
+
+TEST(ControllerFile, SensorTimeoutShorterThanThePeriodIsRefused) {
+  expect_refused(edited("sensor_timeout: 0.02", "sensor_timeout: 0.0005"), "limits.sensor_timeout",
+                 "at least control_period");
+}
+
+TEST(ControllerFile, FeasibilityThresholdOutsideItsRangeIsRefused) {
+  expect_refused(edited("feasibility_threshold: 0.8", "feasibility_threshold: 1.5"), "feasibility_threshold",
+                 "must lie in");
+}
+
+TEST(ControllerFile, MissingModelFileIsRefused) {
+  expect_refused(edited("model: ../plants/pta200.yaml", "model: ../plants/nope.yaml"), "model", "no plant file");
+}
+
+} // namespace
+} // namespace pta
