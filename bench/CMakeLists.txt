@@ -9,3 +9,4 @@ function(pta_benchmark name)
 endfunction()
 
 pta_benchmark(plant_bench plant_bench.cpp)
+pta_benchmark(controller_bench controller_bench.cpp)
