@@ -29,6 +29,7 @@ find_package(benchmark REQUIRED)
 enable_testing()
 
 add_subdirectory(model)
+add_subdirectory(protocol)
 add_subdirectory(controller)
 add_subdirectory(harness)
 add_subdirectory(tests)

@@ -1,0 +1,18 @@
+# The wire: pta.dbc is the one definition of the frames; the build generates pta_frames.hpp from it.
+add_library(pta_dbc dbc.cpp)
+target_include_directories(pta_dbc PUBLIC ${PROJECT_SOURCE_DIR})
+
+add_executable(pta-dbc-header dbc_header.cpp)
+target_link_libraries(pta-dbc-header PRIVATE pta_dbc)
+
+set(PTA_GENERATED ${PROJECT_BINARY_DIR}/generated)
+add_custom_command(
+  OUTPUT ${PTA_GENERATED}/protocol/pta_frames.hpp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PTA_GENERATED}/protocol
+  COMMAND pta-dbc-header ${CMAKE_CURRENT_SOURCE_DIR}/pta.dbc > ${PTA_GENERATED}/protocol/pta_frames.hpp
+  DEPENDS pta-dbc-header ${CMAKE_CURRENT_SOURCE_DIR}/pta.dbc
+  COMMENT "Generating pta_frames.hpp from pta.dbc")
+add_custom_target(pta_frames DEPENDS ${PTA_GENERATED}/protocol/pta_frames.hpp)
+
+add_library(pta_protocol codec.cpp candump_log.cpp ${PTA_GENERATED}/protocol/pta_frames.hpp)
+target_include_directories(pta_protocol PUBLIC ${PROJECT_SOURCE_DIR} ${PTA_GENERATED})

@@ -1,0 +1,46 @@
+#pragma once
+// The candump log format (candump -l / -L, canplayer, python-can CanutilsLogReader), one frame per line:
+//
+//   (1436509053.249713) vcan0 123#DEADBEEF      standard id: 3 hex digits, data: 2 hex digits per byte
+//   (0.001000) vcan0 00000123#                  extended id: 8 hex digits; no data
+//   (0.002000) vcan0 123#R                      remote request
+//
+// The timestamp has exactly 6 decimals. One writer and one reader, shared by recording and replay.
+
+#include "protocol/codec.hpp"
+
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace pta::protocol {
+
+struct LogEntry {
+  double time = 0.0; ///< s (epoch or emulated time)
+  std::string interface;
+  CanFrame frame;
+  bool remote = false;
+};
+
+/// One log line without the newline.
+[[nodiscard]] std::string format_log_line(double time, std::string_view interface, const CanFrame& frame);
+
+/// Parses one line; nullopt with `error` set when it is not a candump log line.
+[[nodiscard]] std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error = nullptr);
+
+/// Appends lines to a file, flushing each so that everything written survives a crash of the writer.
+class LogWriter {
+public:
+  /// Throws std::runtime_error naming the path when it cannot be opened.
+  explicit LogWriter(const std::string& path);
+  ~LogWriter();
+  LogWriter(const LogWriter&) = delete;
+  LogWriter& operator=(const LogWriter&) = delete;
+  void write(double time, std::string_view interface, const CanFrame& frame);
+
+private:
+  std::FILE* file_;
+};
+
+} // namespace pta::protocol

@@ -1,0 +1,169 @@
+// The wire: DBC reader, codec with range and counter checks, candump log lines.
+
+#include "protocol/candump_log.hpp"
+#include "protocol/codec.hpp"
+#include "protocol/dbc.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace pta::protocol {
+namespace {
+
+TEST(Dbc, GeneratedHeaderMatchesTheDbcFile) {
+  const auto messages = dbc::load(test::source_path("protocol/pta.dbc"));
+  ASSERT_EQ(messages.size(), std::size(all_messages));
+  for (size_t k = 0; k < messages.size(); ++k) {
+    const MessageSpec& spec = *all_messages[k];
+    EXPECT_EQ(spec.id, messages[k].id);
+    EXPECT_EQ(spec.dlc, messages[k].dlc);
+    ASSERT_EQ(spec.signals.size(), messages[k].signals.size());
+    for (size_t s = 0; s < spec.signals.size(); ++s) {
+      EXPECT_EQ(spec.signals[s].start_bit, messages[k].signals[s].start_bit);
+      EXPECT_EQ(spec.signals[s].factor, messages[k].signals[s].factor);
+    }
+  }
+}
+
+TEST(Dbc, ScalingsResolveOneMicronAndOnePascal) {
+  EXPECT_LE(Message<Sensor>::spec.signals[0].factor, 1e-6);
+  EXPECT_LE(Message<Sensor>::spec.signals[1].factor, 1.0);
+  EXPECT_LE(Message<MotionCommand>::spec.signals[0].factor, 1e-6);
+  EXPECT_LE(Message<ControllerStatusA>::spec.signals[1].factor, 1.0);
+}
+
+TEST(Dbc, TestFramesUseIdsARigNeverUses) {
+  for (const MessageSpec* spec : all_messages) {
+    const bool test_frame = std::string(spec->name).rfind("Test", 0) == 0;
+    EXPECT_EQ(test_frame, spec->id >= 0x7E0 && spec->id <= 0x7EF) << spec->name;
+    EXPECT_LE(spec->id, 0x7FFu) << "11-bit ids only";
+  }
+}
+
+void expect_refused_dbc(const std::string& text, const std::string& why) {
+  try {
+    (void)dbc::parse(text, "bad.dbc");
+    ADD_FAILURE() << "accepted: " << why;
+  } catch (const dbc::DbcError& e) {
+    EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("bad.dbc:", 0), 0u) << e.what();
+  }
+}
+
+TEST(Dbc, BrokenDefinitionsAreRefusedWithTheLine) {
+  expect_refused_dbc("BO_ 1 A: 8 X\n SG_ S : 0|8@0+ (1,0) [0|1] \"\" Y\n", "big-endian");
+  expect_refused_dbc("BO_ 1 A: 8 X\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" Y\n SG_ T : 4|8@1+ (1,0) [0|1] \"\" Y\n", "overlaps");
+  expect_refused_dbc("BO_ 1 A: 2 X\n SG_ S : 8|16@1+ (1,0) [0|1] \"\" Y\n", "does not fit");
+  expect_refused_dbc("BO_ 1 A: 8 X\nBO_ 1 B: 8 X\n", "duplicate message id");
+  expect_refused_dbc("BO_ 1 A: 8 X\n SG_ S : 0|8@1+ (x,0) [0|1] \"\" Y\n", "malformed number");
+}
+
+TEST(Codec, EveryMessageRoundTripsWithinHalfAStep) {
+  std::mt19937 random(3);
+  for (const MessageSpec* spec : all_messages) {
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<double> values;
+      for (const SignalSpec& s : spec->signals) {
+        const double lo = std::max(s.minimum, -1e30), hi = std::min(s.maximum, 1e30);
+        values.push_back(std::uniform_real_distribution<double>(lo, hi)(random));
+      }
+      CanFrame frame;
+      ASSERT_TRUE(pack(*spec, values.data(), frame)) << spec->name;
+      EXPECT_EQ(frame.id, spec->id);
+      std::vector<double> decoded(values.size());
+      ASSERT_EQ(unpack(*spec, frame, decoded.data()), DecodeStatus::ok) << spec->name;
+      for (size_t k = 0; k < values.size(); ++k) {
+        const SignalSpec& s = spec->signals[k];
+        const double tolerance = s.is_float ? 1e-6 * std::abs(values[k]) : 0.5 * s.factor * (1 + 1e-9);
+        EXPECT_NEAR(decoded[k], values[k], tolerance) << spec->name << "." << s.name;
+      }
+    }
+  }
+}
+
+TEST(Codec, TypedMessagesKeepTheirFields) {
+  Sensor sensor;
+  sensor.position = 0.0261234;
+  sensor.pressure = -45678.0;
+  sensor.sensor_counter = 254;
+  sensor.valve_watchdog = 1;
+  CanFrame frame;
+  ASSERT_TRUE(encode(sensor, frame));
+  Sensor back;
+  ASSERT_EQ(decode(frame, back), DecodeStatus::ok);
+  EXPECT_NEAR(back.position, 0.026123, 0.5e-6);
+  EXPECT_EQ(back.pressure, -45678.0);
+  EXPECT_EQ(back.sensor_counter, 254.0);
+  EXPECT_EQ(back.valve_watchdog, 1.0);
+  EXPECT_EQ(back.sensor_fault, 0.0);
+}
+
+TEST(Codec, OutOfRangeOrNonFiniteValuesAreNotEncoded) {
+  CanFrame frame;
+  frame.id = 0x123;
+  ValveCommand command;
+  command.spool_position = 1.5;
+  EXPECT_FALSE(encode(command, frame));
+  command.spool_position = std::nan("");
+  EXPECT_FALSE(encode(command, frame));
+  EXPECT_EQ(frame.id, 0x123u) << "frame untouched";
+  command.spool_position = -1.0;
+  EXPECT_TRUE(encode(command, frame));
+}
+
+TEST(Codec, WrongIdLengthOrRangeIsReported) {
+  ValveCommand command;
+  CanFrame frame;
+  ASSERT_TRUE(encode(command, frame));
+  Sensor sensor;
+  EXPECT_EQ(decode(frame, sensor), DecodeStatus::wrong_id);
+  frame.dlc = 4;
+  EXPECT_EQ(decode(frame, command), DecodeStatus::wrong_length);
+  frame.dlc = 8;
+  frame.data[0] = 0x00;
+  frame.data[1] = 0x80; // raw -32768: below -1
+  EXPECT_EQ(decode(frame, command), DecodeStatus::out_of_range);
+  EXPECT_EQ(find_message(0x7FF), nullptr);
+  EXPECT_EQ(find_message(0x100), &Message<Sensor>::spec);
+}
+
+TEST(Codec, CounterCheckTellsSequenceRepeatAndJump) {
+  CounterCheck check;
+  EXPECT_EQ(check.check(254), CounterStatus::first);
+  EXPECT_EQ(check.check(255), CounterStatus::in_sequence);
+  EXPECT_EQ(check.check(0), CounterStatus::in_sequence);
+  EXPECT_EQ(check.check(0), CounterStatus::repeated);
+  EXPECT_EQ(check.check(4), CounterStatus::jumped);
+  EXPECT_EQ(check.missed, 3);
+}
+
+TEST(CandumpLog, LinesRoundTripInTheCandumpFormat) {
+  CanFrame frame{0x123, 4, false, {0xDE, 0xAD, 0xBE, 0xEF}};
+  const std::string line = format_log_line(1436509053.249713, "vcan0", frame);
+  EXPECT_EQ(line, "(1436509053.249713) vcan0 123#DEADBEEF");
+  const auto entry = parse_log_line(line);
+  ASSERT_TRUE(entry);
+  EXPECT_EQ(entry->frame, frame);
+  EXPECT_EQ(entry->interface, "vcan0");
+  EXPECT_NEAR(entry->time, 1436509053.249713, 1e-6);
+  const CanFrame extended{0x1234567, 0, true, {}};
+  EXPECT_EQ(format_log_line(0.0015, "can0", extended), "(0.001500) can0 01234567#");
+  EXPECT_EQ(parse_log_line("(0.001500) can0 01234567#")->frame, extended);
+  EXPECT_TRUE(parse_log_line("(0.002000) vcan0 123#R")->remote);
+}
+
+TEST(CandumpLog, MalformedLinesAreRefusedWithAReason) {
+  for (const char* bad : {"", "garbage", "(1.5) vcan0 123#00", "(1.000000) vcan0 12#00", "(1.000000) vcan0 123#0",
+                          "(1.000000) vcan0 123#GG", "(1.000000) vcan0 800#", "(1.000000) vcan0 123#001122334455667788",
+                          "(1.000000)vcan0 123#00", "(x.000000) vcan0 123#00"}) {
+    std::string why;
+    EXPECT_FALSE(parse_log_line(bad, &why)) << bad;
+    EXPECT_FALSE(why.empty()) << bad;
+  }
+}
+
+} // namespace
+} // namespace pta::protocol
