@@ -21,8 +21,7 @@ std::optional<LogEntry> refuse(std::string* error, const char* why) {
 
 } // namespace
 
-std::string format_log_line(double time, std::string_view interface, const CanFrame& frame) {
-  char head[64];
+std::string format_timestamp(double time) {
   const double seconds = std::floor(time);
   auto micros = static_cast<long long>(std::llround((time - seconds) * 1e6));
   auto whole = static_cast<long long>(seconds);
@@ -30,8 +29,13 @@ std::string format_log_line(double time, std::string_view interface, const CanFr
     ++whole;
     micros = 0;
   }
-  std::snprintf(head, sizeof head, "(%lld.%06lld) ", whole, micros);
-  std::string line = head;
+  char text[40];
+  std::snprintf(text, sizeof text, "%lld.%06lld", whole, micros);
+  return text;
+}
+
+std::string format_log_line(double time, std::string_view interface, const CanFrame& frame) {
+  std::string line = "(" + format_timestamp(time) + ") ";
   line += interface;
   char id[16];
   std::snprintf(id, sizeof id, frame.extended ? " %08X#" : " %03X#", frame.id);

@@ -23,6 +23,9 @@ struct LogEntry {
   bool remote = false;
 };
 
+/// SECONDS.MICROSECONDS with exactly 6 decimals, as candump and socketcand write times.
+[[nodiscard]] std::string format_timestamp(double time);
+
 /// One log line without the newline.
 [[nodiscard]] std::string format_log_line(double time, std::string_view interface, const CanFrame& frame);
 

@@ -1,0 +1,62 @@
+// pta-bus: a virtual CAN bus on TCP that speaks the socketcand protocol, for the emulator, controllers and CAN tools.
+
+#include "protocol/bus_server.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("pta-bus"));
+  CLI::App app{"pta-bus: virtual CAN bus speaking the socketcand protocol (every frame reaches every other client)"};
+  std::string address = "127.0.0.1";
+  std::uint16_t port = pta::protocol::socketcand::default_port;
+  std::vector<std::string> channels{"vcan0"};
+  std::string port_file;
+  app.add_option("--bind", address, "address to listen on (default 127.0.0.1: this host only)");
+  app.add_option("--port", port, "TCP port; 0 picks a free one")->capture_default_str();
+  app.add_option("--channel", channels, "bus names clients may open")->capture_default_str();
+  app.add_option("--port-file", port_file, "write the port listened on to this file once listening");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    boost::asio::io_context io;
+    pta::protocol::BusServer server(io, address, port, channels);
+    if (!port_file.empty()) {
+      const std::string temporary = port_file + ".tmp";
+      std::FILE* file = std::fopen(temporary.c_str(), "w");
+      if (file == nullptr) throw std::runtime_error(port_file + ": cannot be written");
+      std::fprintf(file, "%u\n", server.port());
+      std::fclose(file);
+      std::rename(temporary.c_str(), port_file.c_str());
+    }
+    spdlog::info("listening on {}:{}", address, server.port());
+    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+    signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
+    boost::asio::steady_timer report(io);
+    std::uint64_t reported_bad = 0;
+    std::function<void()> schedule = [&] {
+      report.expires_after(std::chrono::seconds(1));
+      report.async_wait([&](const boost::system::error_code& error) {
+        if (error) return;
+        const auto& c = server.counters();
+        const std::uint64_t bad = c.malformed + c.garbage_bytes + c.dropped;
+        if (bad != reported_bad) // at most one line a second, only when something went wrong
+          spdlog::warn("malformed messages {}, garbage bytes {}, frames dropped for slow clients {}",
+                       c.malformed.load(), c.garbage_bytes.load(), c.dropped.load());
+        reported_bad = bad;
+        schedule();
+      });
+    };
+    schedule();
+    io.run();
+    const auto& c = server.counters();
+    spdlog::info("frames {}, malformed {}, garbage bytes {}, dropped {}", c.frames.load(), c.malformed.load(),
+                 c.garbage_bytes.load(), c.dropped.load());
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

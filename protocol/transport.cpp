@@ -1,0 +1,258 @@
+#include "protocol/transport.hpp"
+
+#include "protocol/frame_queue.hpp"
+#include "protocol/socketcand.hpp"
+
+#include "protocol/asio.hpp"
+
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+
+#include <atomic>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace pta::protocol {
+namespace {
+
+namespace asio = boost::asio;
+
+/// An I/O thread running the transport's io_context; writes are queued and issued one at a time on that thread.
+class ThreadedTransport : public Transport {
+public:
+  ~ThreadedTransport() override { stop(); }
+  std::optional<CanFrame> receive(std::chrono::nanoseconds timeout) override { return received_.pop(timeout); }
+  [[nodiscard]] std::string error() const override { return received_.error(); }
+  [[nodiscard]] std::uint64_t malformed_input() const override { return malformed_.load(); }
+
+protected:
+  void start() {
+    thread_ = std::thread([this] { io_.run(); });
+  }
+  void stop() {
+    work_.reset();
+    io_.stop();
+    if (thread_.joinable()) thread_.join();
+  }
+  /// Queues bytes for writing in order; `write_bytes` issues the actual async write.
+  bool queue_write(std::string bytes) {
+    if (received_.closed()) return false;
+    asio::post(io_, [this, bytes = std::move(bytes)]() mutable {
+      pending_.push_back(std::move(bytes));
+      if (pending_.size() == 1) write_next();
+    });
+    return true;
+  }
+  void write_done(const boost::system::error_code& error) {
+    if (error) {
+      received_.close("write failed: " + error.message());
+      return;
+    }
+    pending_.pop_front();
+    if (!pending_.empty()) write_next();
+  }
+  virtual void write_next() = 0;
+
+  asio::io_context io_;
+  asio::executor_work_guard<asio::io_context::executor_type> work_ = asio::make_work_guard(io_);
+  FrameQueue received_;
+  std::deque<std::string> pending_; ///< touched on the I/O thread only
+  std::atomic<std::uint64_t> malformed_{0};
+
+private:
+  std::thread thread_;
+};
+
+class SocketcandClient final : public ThreadedTransport {
+public:
+  SocketcandClient(const std::string& host, const std::string& port, const std::string& channel)
+      : socket_(io_), description_("socketcand://" + host + ":" + port + "/" + channel) {
+    asio::ip::tcp::resolver resolver(io_);
+    boost::system::error_code error;
+    asio::connect(socket_, resolver.resolve(host, port, error), error);
+    if (error) throw std::runtime_error(description_ + ": cannot connect: " + error.message());
+    socket_.set_option(asio::ip::tcp::no_delay(true));
+    expect("hi");
+    write_now("< open " + channel + " >");
+    expect("ok");
+    write_now("< rawmode >");
+    expect("ok");
+    read_next();
+    start();
+  }
+  ~SocketcandClient() override { stop(); }
+
+  bool send(const CanFrame& frame) override { return queue_write(socketcand::format_send(frame)); }
+  [[nodiscard]] std::string describe() const override { return description_; }
+
+private:
+  void write_now(const std::string& message) { asio::write(socket_, asio::buffer(message)); }
+  /// Blocking read during the handshake until one message arrives; it must be `word`.
+  void expect(const std::string& word) {
+    std::string got;
+    bool done = false;
+    while (!done) {
+      char bytes[512];
+      boost::system::error_code error;
+      const size_t n = socket_.read_some(asio::buffer(bytes), error);
+      if (error) throw std::runtime_error(description_ + ": closed during the handshake: " + error.message());
+      splitter_.feed(std::string_view(bytes, n), [&](std::string_view body) {
+        if (!done) got = body;
+        done = true;
+      });
+    }
+    if (got != word) throw std::runtime_error(description_ + ": expected '< " + word + " >', got '< " + got + " >'");
+  }
+  void read_next() {
+    socket_.async_read_some(asio::buffer(buffer_), [this](const boost::system::error_code& error, size_t n) {
+      if (error) {
+        received_.close(description_ + ": " + error.message());
+        return;
+      }
+      splitter_.feed(std::string_view(buffer_.data(), n), [this](std::string_view body) {
+        if (const auto frame = socketcand::parse_frame(body)) received_.push(*frame);
+        else if (body != "ok" && body != "echo") ++malformed_;
+      });
+      read_next();
+    });
+  }
+  void write_next() override {
+    asio::async_write(socket_, asio::buffer(pending_.front()),
+                      [this](const boost::system::error_code& error, size_t) { write_done(error); });
+  }
+
+  asio::ip::tcp::socket socket_;
+  std::string description_;
+  socketcand::MessageSplitter splitter_;
+  std::array<char, 4096> buffer_{};
+};
+
+class SocketCanTransport final : public ThreadedTransport {
+public:
+  explicit SocketCanTransport(const std::string& interface) : socket_(io_), description_("socketcan:" + interface) {
+    boost::system::error_code error;
+    socket_.open(asio::generic::raw_protocol(PF_CAN, CAN_RAW), error);
+    if (error) throw std::runtime_error(description_ + ": cannot open a CAN_RAW socket: " + error.message());
+    const unsigned index = if_nametoindex(interface.c_str());
+    if (index == 0) throw std::runtime_error(description_ + ": no such interface");
+    sockaddr_can address{};
+    address.can_family = AF_CAN;
+    address.can_ifindex = static_cast<int>(index);
+    socket_.bind(asio::generic::raw_protocol::endpoint(&address, sizeof address), error);
+    if (error) throw std::runtime_error(description_ + ": cannot bind: " + error.message());
+    read_next();
+    start();
+  }
+  ~SocketCanTransport() override { stop(); }
+
+  bool send(const CanFrame& frame) override {
+    can_frame raw{};
+    raw.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0U);
+    raw.can_dlc = frame.dlc;
+    std::memcpy(raw.data, frame.data.data(), 8);
+    return queue_write(std::string(reinterpret_cast<const char*>(&raw), sizeof raw));
+  }
+  [[nodiscard]] std::string describe() const override { return description_; }
+
+private:
+  void read_next() {
+    socket_.async_receive(asio::buffer(&incoming_, sizeof incoming_),
+                          [this](const boost::system::error_code& error, size_t n) {
+                            if (error) {
+                              received_.close(description_ + ": " + error.message());
+                              return;
+                            }
+                            if (n != sizeof incoming_ || (incoming_.can_id & (CAN_RTR_FLAG | CAN_ERR_FLAG)) ||
+                                incoming_.can_dlc > 8) {
+                              ++malformed_;
+                            } else {
+                              CanFrame frame;
+                              frame.extended = (incoming_.can_id & CAN_EFF_FLAG) != 0;
+                              frame.id = incoming_.can_id & (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+                              frame.dlc = incoming_.can_dlc;
+                              std::memcpy(frame.data.data(), incoming_.data, 8);
+                              received_.push(frame);
+                            }
+                            read_next();
+                          });
+  }
+  void write_next() override {
+    socket_.async_send(asio::buffer(pending_.front()),
+                       [this](const boost::system::error_code& error, size_t) { write_done(error); });
+  }
+
+  asio::generic::raw_protocol::socket socket_;
+  std::string description_;
+  can_frame incoming_{};
+};
+
+/// Named in-process buses: every endpoint's frames reach every other endpoint of the same name.
+class InprocTransport;
+struct InprocBus {
+  std::mutex mutex;
+  std::vector<InprocTransport*> endpoints;
+};
+std::mutex registry_mutex;
+std::map<std::string, std::shared_ptr<InprocBus>> registry;
+
+class InprocTransport final : public Transport {
+public:
+  explicit InprocTransport(const std::string& name) : name_(name) {
+    {
+      const std::lock_guard lock(registry_mutex);
+      auto& bus = registry[name];
+      if (!bus) bus = std::make_shared<InprocBus>();
+      bus_ = bus;
+    }
+    const std::lock_guard lock(bus_->mutex);
+    bus_->endpoints.push_back(this);
+  }
+  ~InprocTransport() override {
+    const std::lock_guard lock(bus_->mutex);
+    std::erase(bus_->endpoints, this);
+  }
+  bool send(const CanFrame& frame) override {
+    const std::lock_guard lock(bus_->mutex);
+    for (InprocTransport* other : bus_->endpoints)
+      if (other != this) other->received_.push(frame);
+    return true;
+  }
+  std::optional<CanFrame> receive(std::chrono::nanoseconds timeout) override { return received_.pop(timeout); }
+  [[nodiscard]] std::string error() const override { return {}; }
+  [[nodiscard]] std::uint64_t malformed_input() const override { return 0; }
+  [[nodiscard]] std::string describe() const override { return "inproc:" + name_; }
+
+private:
+  std::string name_;
+  std::shared_ptr<InprocBus> bus_;
+  FrameQueue received_;
+};
+
+} // namespace
+
+std::unique_ptr<Transport> open_transport(const std::string& spec) {
+  if (spec.rfind("socketcan:", 0) == 0 && spec.size() > 10) return std::make_unique<SocketCanTransport>(spec.substr(10));
+  if (spec.rfind("inproc:", 0) == 0) return std::make_unique<InprocTransport>(spec.substr(7));
+  const std::string scheme = "socketcand://";
+  if (spec.rfind(scheme, 0) == 0) {
+    const std::string rest = spec.substr(scheme.size());
+    const size_t slash = rest.find('/');
+    const size_t colon = rest.rfind(':', slash);
+    if (slash == std::string::npos || slash + 1 == rest.size())
+      throw std::invalid_argument("transport '" + spec + "': needs a channel: socketcand://HOST:PORT/CHANNEL");
+    const std::string host = rest.substr(0, colon == std::string::npos ? slash : colon);
+    const std::string port = colon == std::string::npos ? std::to_string(socketcand::default_port)
+                                                        : rest.substr(colon + 1, slash - colon - 1);
+    return std::make_unique<SocketcandClient>(host, port, rest.substr(slash + 1));
+  }
+  throw std::invalid_argument("transport '" + spec +
+                              "': expected socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME");
+}
+
+} // namespace pta::protocol

@@ -1,0 +1,37 @@
+#pragma once
+// One interface for every way onto the bus, chosen by a string:
+//
+//   socketcan:IFACE                 CAN_RAW socket (the rig, vcan)
+//   socketcand://HOST:PORT/CHANNEL  client of a socketcand server (a rig's CAN on another host, or pta-bus)
+//   inproc:NAME                     in-process bus, for tests and lockstep runs
+//
+// Like a CAN controller, a node does not receive its own frames; every other node on the bus does.
+
+#include "protocol/codec.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace pta::protocol {
+
+class Transport {
+public:
+  virtual ~Transport() = default;
+  /// Hands a frame to the bus; false once the transport has failed or closed (see error()).
+  virtual bool send(const CanFrame& frame) = 0;
+  /// The next frame from another node, waiting up to `timeout`; nullopt on timeout or when closed.
+  virtual std::optional<CanFrame> receive(std::chrono::nanoseconds timeout) = 0;
+  /// Why the transport closed, empty while it works.
+  [[nodiscard]] virtual std::string error() const = 0;
+  /// Input the transport could not read as a frame (garbage, malformed messages), counted.
+  [[nodiscard]] virtual std::uint64_t malformed_input() const = 0;
+  [[nodiscard]] virtual std::string describe() const = 0;
+};
+
+/// Opens a transport; throws std::invalid_argument for a bad spec and std::runtime_error when it cannot connect.
+[[nodiscard]] std::unique_ptr<Transport> open_transport(const std::string& spec);
+
+} // namespace pta::protocol
