@@ -5,13 +5,13 @@
 
 namespace pta::model {
 
-/// One classical Runge-Kutta step of size h (s) of dx/dt = rate(x).
-template <class Rate>
-PlantState rk4_step(const PlantState& x, double h, const Rate& rate) {
-  const PlantState k1 = rate(x);
-  const PlantState k2 = rate(x + (0.5 * h) * k1);
-  const PlantState k3 = rate(x + (0.5 * h) * k2);
-  const PlantState k4 = rate(x + h * k3);
+/// One classical Runge-Kutta step of size h (s) of dx/dt = rate(x), for any state with + and scalar *.
+template <class State, class Rate>
+State rk4_step(const State& x, double h, const Rate& rate) {
+  const State k1 = rate(x);
+  const State k2 = rate(x + (0.5 * h) * k1);
+  const State k3 = rate(x + (0.5 * h) * k2);
+  const State k4 = rate(x + h * k3);
   return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 

@@ -1,0 +1,39 @@
+#pragma once
+// Wake-up latency of a periodic loop: a histogram in 1 us bins (no allocation while recording), p50/p99/max.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace pta::emulator {
+
+class LatencyHistogram {
+public:
+  static constexpr int bins = 20000; ///< 1 us each; later wake-ups land in the last bin
+  void record(double seconds) {
+    const auto us = static_cast<long>(seconds * 1e6);
+    ++counts_[static_cast<std::size_t>(us < 0 ? 0 : (us >= bins ? bins - 1 : us))];
+    ++total_;
+    if (seconds > max_) max_ = seconds;
+  }
+  /// The q-quantile in s, to the bin's upper edge.
+  [[nodiscard]] double quantile(double q) const {
+    if (total_ == 0) return 0.0;
+    const auto rank = static_cast<std::uint64_t>(q * static_cast<double>(total_ - 1));
+    std::uint64_t seen = 0;
+    for (int k = 0; k < bins; ++k) {
+      seen += counts_[static_cast<std::size_t>(k)];
+      if (seen > rank) return (k + 1) * 1e-6;
+    }
+    return max_;
+  }
+  [[nodiscard]] double max() const { return max_; }
+  [[nodiscard]] std::uint64_t total() const { return total_; }
+
+private:
+  std::array<std::uint32_t, bins> counts_{};
+  std::uint64_t total_ = 0;
+  double max_ = 0.0;
+};
+
+} // namespace pta::emulator

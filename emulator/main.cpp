@@ -1,0 +1,259 @@
+// pta-emulator: the rig's nodes (valve driver, sensor node, plant) on a bus, in real time or in lockstep.
+
+#include "emulator/latency.hpp"
+#include "emulator/rig.hpp"
+#include "model/file/plant_file.hpp"
+#include "protocol/transport.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <csignal>
+#include <cstdio>
+#include <map>
+
+namespace {
+
+using namespace pta;
+
+std::atomic<bool> stop_requested{false};
+void request_stop(int) { stop_requested = true; }
+
+constexpr const char* bad_frame_names[] = {"unknown id", "wrong length", "value out of range", "counter jump",
+                                           "test frame outside test mode"};
+
+/// Logs the bad-frame counts at most once a second, and only when they changed.
+struct BadFrameLog {
+  std::array<std::uint64_t, static_cast<size_t>(emulator::BadFrame::count)> reported{};
+  double last_time = -1.0;
+  void update(const emulator::RigState& state, double now) {
+    if (now - last_time < 1.0 || state.bad_frames == reported) return;
+    last_time = now;
+    for (size_t k = 0; k < reported.size(); ++k)
+      if (state.bad_frames[k] != reported[k])
+        spdlog::warn("bad frames: {} {} (total {})", state.bad_frames[k] - reported[k], bad_frame_names[k],
+                     state.bad_frames[k]);
+    reported = state.bad_frames;
+  }
+};
+
+std::uint64_t total_bad(const emulator::RigState& state) {
+  std::uint64_t sum = 0;
+  for (const auto n : state.bad_frames) sum += n;
+  return sum;
+}
+
+double monotonic_now() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<double>(now.tv_sec) + static_cast<double>(now.tv_nsec) * 1e-9;
+}
+
+timespec to_timespec(double seconds) {
+  timespec out{};
+  out.tv_sec = static_cast<time_t>(seconds);
+  out.tv_nsec = static_cast<long>((seconds - static_cast<double>(out.tv_sec)) * 1e9);
+  return out;
+}
+
+void send_all(protocol::Transport& bus, const emulator::SensorOutput& out) {
+  for (int k = 0; k < out.count; ++k) (void)bus.send(out.frames[static_cast<size_t>(k)]);
+}
+
+void send_status(protocol::Transport& bus, const emulator::RigState& state, const emulator::LatencyHistogram& latency,
+                 std::uint64_t overruns) {
+  protocol::EmulatorStatus status;
+  status.wake_latency_p99 = std::min(latency.quantile(0.99), 0.065535);
+  status.wake_latency_max = std::min(latency.max(), 0.065535);
+  status.overruns = static_cast<double>(std::min<std::uint64_t>(overruns, 65535));
+  status.bad_frames = static_cast<double>(std::min<std::uint64_t>(total_bad(state), 65535));
+  protocol::CanFrame frame;
+  if (protocol::encode(status, frame)) (void)bus.send(frame);
+  protocol::HeartbeatRig beat;
+  beat.rig_state = state.watchdog_tripped ? 1 : 0;
+  beat.rig_heartbeat_counter = static_cast<double>(static_cast<std::uint8_t>(state.time * 10));
+  if (protocol::encode(beat, frame)) (void)bus.send(frame);
+}
+
+void drain(protocol::Transport& bus, const emulator::Rig& rig, emulator::RigState& state) {
+  while (const auto frame = bus.receive(std::chrono::nanoseconds(0))) (void)rig.receive(state, *frame);
+}
+
+/// Absolute-deadline loop; returns the number of overruns.
+std::uint64_t run_real_time(protocol::Transport& bus, const emulator::Rig& rig, emulator::RigState& state,
+                            double duration, emulator::LatencyHistogram& latency) {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    spdlog::warn("mlockall not permitted ({}): pages may fault in the loop", std::strerror(errno));
+  sched_param priority{};
+  priority.sched_priority = 80;
+  if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0)
+    spdlog::warn("SCHED_FIFO not permitted ({}): running best effort at normal priority", std::strerror(errno));
+  const double period = rig.settings().period;
+  const double start = monotonic_now();
+  double deadline = start;
+  std::uint64_t overruns = 0;
+  BadFrameLog log;
+  for (std::uint64_t k = 1; !stop_requested && (duration <= 0.0 || state.time < duration - 0.5 * period); ++k) {
+    deadline += period;
+    const timespec wake = to_timespec(deadline);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR && !stop_requested) {
+    }
+    const double now = monotonic_now();
+    latency.record(now - deadline);
+    if (now - deadline > period) {
+      // Missed whole periods: count them and start again from now rather than bursting to catch up.
+      overruns += static_cast<std::uint64_t>((now - deadline) / period);
+      deadline = now;
+    }
+    drain(bus, rig, state);
+    send_all(bus, rig.step(state));
+    if (k % 100 == 0) send_status(bus, state, latency, overruns);
+    log.update(state, now - start);
+    if (!bus.error().empty()) throw std::runtime_error(bus.error());
+  }
+  return overruns;
+}
+
+/// Lockstep: a step happens only when the controller (and the harness, if it takes part) answered the last sensor
+/// frame; as fast as they allow.
+void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::RigState& state, double duration,
+                  bool with_harness, double silence_limit) {
+  const double period = rig.settings().period;
+  BadFrameLog log;
+  const double start = monotonic_now();
+  while (!stop_requested && (duration <= 0.0 || state.time < duration - 0.5 * period)) {
+    const emulator::SensorOutput out = rig.step(state);
+    send_all(bus, out);
+    const auto counter = static_cast<std::uint8_t>(state.sensor_counter);
+    const std::uint64_t commands_before = state.valve_commands;
+    const double asked = monotonic_now();
+    const auto answered = [&] {
+      const bool controller = state.valve_commands > commands_before && state.last_answered_sensor == counter;
+      return (controller || out.count == 0) && (!with_harness || state.harness_answer == counter);
+    };
+    while (!answered()) {
+      if (const auto frame = bus.receive(std::chrono::milliseconds(10))) (void)rig.receive(state, *frame);
+      if (stop_requested) return;
+      if (monotonic_now() - asked > silence_limit)
+        throw std::runtime_error("lockstep: no answer to sensor frame " + std::to_string(counter) + " at t = " +
+                                 std::to_string(state.time) + " s within " + std::to_string(silence_limit) + " s");
+    }
+    log.update(state, monotonic_now() - start);
+    if (!bus.error().empty()) throw std::runtime_error(bus.error());
+  }
+}
+
+/// NAME=VALUE pairs for effects and faults (test mode only).
+void apply_settings(const std::map<std::string, double>& values, emulator::RigConditions& c) {
+  model::Effects& e = c.effects;
+  const std::map<std::string, double*> known = {
+      {"coulomb_friction", &e.friction.coulomb},
+      {"stribeck_friction", &e.friction.stribeck},
+      {"stribeck_velocity", &e.friction.stribeck_velocity},
+      {"leak_conductance", &e.leak_conductance},
+      {"valve_dead_band", &e.valve_dead_band},
+      {"stiffness_error", &e.stiffness_error},
+      {"force_gain", &e.force_gain},
+      {"polytropic_exponent", &e.polytropic_exponent},
+      {"exhaust_conductance_error", &e.exhaust_conductance_error},
+      {"supply_droop", &e.supply_droop},
+      {"supply_loss", &e.supply_loss},
+      {"heat_time_constant", &e.heat_time_constant},
+      {"valve_delay", &c.valve_delay},
+      {"position_offset", &c.sensor.position_offset},
+      {"pressure_offset", &c.sensor.pressure_offset},
+      {"drop_probability", &c.faults.drop_probability},
+      {"duplicate_probability", &c.faults.duplicate_probability},
+      {"corrupt_probability", &c.faults.corrupt_probability},
+  };
+  for (const auto& [name, value] : values) {
+    const auto it = known.find(name);
+    if (it == known.end()) {
+      std::string names;
+      for (const auto& [known_name, _] : known) names += " " + known_name;
+      throw std::invalid_argument("--effect " + name + ": unknown; known:" + names);
+    }
+    *it->second = value;
+  }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("pta-emulator"));
+  CLI::App app{"pta-emulator: the PTA rig (valve driver, sensor node, plant) on a CAN bus"};
+  std::string plant_path, transport = "socketcand://127.0.0.1:29536/vcan0", stats_path;
+  double duration = 0.0, initial_pressure = 1.8e4, silence_limit = 5.0;
+  bool lockstep = false, lockstep_harness = false;
+  emulator::RigSettings settings;
+  std::map<std::string, double> effects;
+  app.add_option("plant", plant_path, "plant file (YAML)")->required()->check(CLI::ExistingFile);
+  app.add_option("--transport", transport, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
+      ->capture_default_str();
+  app.add_option("--duration", duration, "emulated seconds to run; 0: until SIGINT/SIGTERM");
+  app.add_option("--initial-pressure", initial_pressure, "Pa relative: the plant starts at rest there")
+      ->capture_default_str();
+  app.add_option("--substeps", settings.substeps, "RK4 steps per 1 ms period")->check(CLI::PositiveNumber);
+  app.add_option("--watchdog", settings.watchdog_timeout, "s without a valve command before the valve closes")
+      ->capture_default_str();
+  app.add_option("--relief-pressure", settings.relief.pressure, "Pa relative where the relief valve opens; 0: none")
+      ->capture_default_str();
+  app.add_option("--position-noise", settings.conditions.sensor.position_noise, "m, standard deviation");
+  app.add_option("--pressure-noise", settings.conditions.sensor.pressure_noise, "Pa, standard deviation");
+  app.add_option("--sensor-delay", settings.conditions.sensor.delay_periods, "periods the sensor lags")
+      ->check(CLI::Range(0, 63));
+  app.add_option("--seed", settings.seed, "noise and fault random seed");
+  app.add_flag("--test-mode", settings.test_mode, "accept test frames (reset, faults, effects, lockstep)");
+  app.add_flag("--lockstep", lockstep, "step only when the controller answered each sensor frame (test mode)");
+  app.add_flag("--lockstep-harness", lockstep_harness, "in lockstep, also wait for the harness's answer");
+  app.add_option("--lockstep-silence", silence_limit, "s a lockstep participant may stay silent before the run fails")
+      ->capture_default_str();
+  app.add_option("--effect", effects, "hidden effect or fault NAME=VALUE (test mode only), repeatable");
+  app.add_option("--stats", stats_path, "write wake-up latency and frame counts as JSON at exit");
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  try {
+    if ((lockstep || !effects.empty()) && !settings.test_mode)
+      throw std::invalid_argument("--lockstep and --effect need --test-mode: a rig has neither");
+    apply_settings(effects, settings.conditions);
+    const model::Plant plant = file::load_plant(plant_path);
+    const emulator::Rig rig(plant, settings);
+    emulator::RigState state = rig.start(initial_pressure);
+    const auto bus = protocol::open_transport(transport);
+    spdlog::info("{} on {}{}{}", plant_path, bus->describe(), lockstep ? ", lockstep" : ", real time",
+                 settings.test_mode ? ", test mode" : "");
+    emulator::LatencyHistogram latency;
+    std::uint64_t overruns = 0;
+    if (lockstep) run_lockstep(*bus, rig, state, duration, lockstep_harness, silence_limit);
+    else overruns = run_real_time(*bus, rig, state, duration, latency);
+    spdlog::info("ran {:.3f} s emulated; valve commands {}; bad frames {}; malformed transport input {}", state.time,
+                 state.valve_commands, total_bad(state), bus->malformed_input());
+    if (!lockstep)
+      spdlog::info("wake-up latency p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us; overruns {}",
+                   latency.quantile(0.5) * 1e6, latency.quantile(0.99) * 1e6, latency.max() * 1e6, overruns);
+    if (!stats_path.empty()) {
+      std::FILE* file = std::fopen(stats_path.c_str(), "w");
+      if (file == nullptr) throw std::runtime_error(stats_path + ": cannot be written");
+      std::fprintf(file,
+                   "{\"emulated_s\": %.6f, \"valve_commands\": %llu, \"bad_frames\": %llu, \"latency_p50_s\": %.9f, "
+                   "\"latency_p99_s\": %.9f, \"latency_max_s\": %.9f, \"overruns\": %llu, \"watchdog_tripped\": %s}\n",
+                   state.time, static_cast<unsigned long long>(state.valve_commands),
+                   static_cast<unsigned long long>(total_bad(state)), latency.quantile(0.5), latency.quantile(0.99),
+                   latency.max(), static_cast<unsigned long long>(overruns), state.watchdog_tripped ? "true" : "false");
+      std::fclose(file);
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

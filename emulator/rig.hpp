@@ -1,0 +1,117 @@
+#pragma once
+// The rig's nodes as the emulator runs them, without I/O or clocks: the valve driver (holds the last command,
+// watchdog), the sensor node (noise, quantisation, offset, delay), the plant with its hidden effects, a relief valve,
+// and the test-mode faults. The process shell (emulator/main.cpp) moves frames and keeps time.
+
+#include "model/effects.hpp"
+#include "protocol/codec.hpp"
+
+#include <array>
+#include <cstdint>
+#include <random>
+
+namespace pta::emulator {
+
+struct SensorSettings {
+  double position_noise = 0.0;   ///< m, standard deviation
+  double pressure_noise = 0.0;   ///< Pa, standard deviation
+  double position_offset = 0.0;  ///< m
+  double pressure_offset = 0.0;  ///< Pa
+  int delay_periods = 0;         ///< samples the reading lags behind the plant (< 64)
+};
+
+/// Faults, test mode only. A supply pressure drop and a leak act on the physics (model::Effects).
+struct Faults {
+  double drop_probability = 0.0;      ///< of each sensor frame
+  double duplicate_probability = 0.0; ///< of each sensor frame
+  double corrupt_probability = 0.0;   ///< of each sensor frame: one data byte flipped
+  bool sensor_stuck = false;          ///< the sensor repeats its last reading
+  double dropout_start = -1.0;        ///< s: no sensor frames from then ...
+  double dropout_duration = 0.0;      ///< s: ... for this long
+};
+
+/// What test frames may change while the emulator runs; starts from RigSettings, lives in RigState.
+struct RigConditions {
+  SensorSettings sensor;
+  model::Effects effects;
+  double valve_delay = 0.0; ///< s from command to spool (valve and tube); hidden effect; below 255 periods
+  Faults faults;
+};
+
+struct RigSettings {
+  double period = 1e-3;          ///< s between sensor frames, and the plant's step
+  int substeps = 1;              ///< RK4 steps per period
+  double watchdog_timeout = 0.05; ///< s without a valve command before the valve closes
+  model::Relief relief{1.2e5, 2e-8};
+  RigConditions conditions;      ///< at start and after a reset
+  bool test_mode = false;        ///< accept test frames (reset, inject) and apply faults
+  std::uint64_t seed = 1;
+};
+
+/// Why a received frame was refused; each is counted.
+enum class BadFrame : std::uint8_t { unknown_id, wrong_length, out_of_range, counter_jump, test_frame_refused, count };
+
+struct RigState {
+  RigConditions conditions;
+  model::RigPhysicsState physics;
+  double time = 0.0;              ///< s, emulated
+  double commanded_valve = 0.0;   ///< last valve command
+  double applied_valve = 0.0;     ///< what the spool does now (watchdog, delay)
+  double last_command_time = 0.0; ///< s
+  bool watchdog_tripped = false;
+  bool emergency_stop = false;
+  std::uint8_t sensor_counter = 0;
+  std::uint8_t last_answered_sensor = 0; ///< SensorCounterEcho of the last valve command
+  int harness_answer = -1;               ///< sensor counter the harness last answered in lockstep
+  std::uint64_t valve_commands = 0;
+  protocol::CounterCheck valve_counter;
+  std::array<std::uint64_t, static_cast<size_t>(BadFrame::count)> bad_frames{};
+  std::array<double, 256> valve_history{};           ///< commands of the last periods, for the valve delay
+  std::array<model::PlantState, 64> state_history{}; ///< plant states of the last periods, for the sensor delay
+  std::uint32_t history_index = 0;
+  protocol::Sensor last_reading;
+  std::mt19937_64 random;
+};
+
+/// At most two sensor frames per period (a duplicate).
+struct SensorOutput {
+  std::array<protocol::CanFrame, 2> frames;
+  int count = 0;
+};
+
+class Rig {
+public:
+  Rig(const model::Plant& plant, const RigSettings& settings);
+
+  /// The rig at rest at relative pressure p_rel (Pa), time 0.
+  [[nodiscard]] RigState start(double p_rel) const;
+  /// A frame from the bus; returns false when it was bad (counted in state.bad_frames).
+  bool receive(RigState& state, const protocol::CanFrame& frame) const;
+  /// Integrates one period, then returns the sensor frames of the new time.
+  SensorOutput step(RigState& state) const;
+
+  [[nodiscard]] const RigSettings& settings() const { return settings_; }
+  /// The physics under the state's present effects.
+  [[nodiscard]] model::RigPhysics physics(const RigState& state) const;
+
+private:
+  bool refuse(RigState& state, BadFrame why) const;
+  void apply_test_control(RigState& state, const protocol::TestControl& control) const;
+  void apply_injection(RigState& state, const protocol::TestInject& inject) const;
+
+  const model::Plant& plant_;
+  RigSettings settings_;
+};
+
+/// TestInject kinds: which fault or effect the parameter sets (docs/wire-protocol.md lists them).
+enum class InjectKind : std::uint8_t {
+  drop = 1, duplicate, corrupt, sensor_stuck, sensor_dropout, supply_drop, leak,
+  coulomb_friction = 16, stribeck_friction, valve_dead_band, valve_delay, stiffness_error, force_gain,
+  polytropic_exponent, exhaust_conductance_error, supply_droop, position_offset, pressure_offset, heat_time_constant,
+};
+
+/// TestControl commands: reset (argument: the relative pressure in Pa to rest at), and the harness's answer to
+/// sensor frame `argument` in lockstep.
+enum class TestCommand : std::uint8_t { reset = 1, lockstep_answer = 2 };
+
+} // namespace pta::emulator

@@ -1,0 +1,101 @@
+#include "model/effects.hpp"
+
+#include "model/integrate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pta::model {
+
+RigPhysicsState operator+(const RigPhysicsState& a, const RigPhysicsState& b) {
+  return {a.plant + b.plant, a.gas_mass + b.gas_mass};
+}
+RigPhysicsState operator*(double factor, const RigPhysicsState& x) { return {factor * x.plant, factor * x.gas_mass}; }
+
+RigPhysics::RigPhysics(const Plant& nominal, const Effects& effects, const Relief& relief)
+    : nominal_(nominal), effects_(effects), relief_(relief) {}
+
+RigPhysicsState RigPhysics::at(const PlantState& x) const {
+  const Gas& gas = nominal_.gas();
+  const double volume = nominal_.maps().evaluate(x.z, x.p_rel).volume.value;
+  return {x, (x.p_rel + gas.ambient_pressure) * volume / (gas.gas_constant * gas.temperature)};
+}
+
+double RigPhysics::gas_temperature(const RigPhysicsState& x) const {
+  const Gas& gas = nominal_.gas();
+  const double volume = nominal_.maps().evaluate(x.plant.z, x.plant.p_rel).volume.value;
+  return (x.plant.p_rel + gas.ambient_pressure) * volume / (x.gas_mass * gas.gas_constant);
+}
+
+double RigPhysics::valve_mass_flow(const PlantState& x, double valve) const {
+  const Valve& nominal = nominal_.valve();
+  const Gas& gas = nominal_.gas();
+  const double band = effects_.valve_dead_band;
+  const double magnitude = std::abs(valve) <= band ? 0.0 : (std::abs(valve) - band) / (1.0 - band);
+  const double spool = std::copysign(magnitude, valve);
+  double conductance = nominal.conductance(spool);
+  if (conductance < 0.0) conductance *= 1.0 + effects_.exhaust_conductance_error;
+  const double supply = nominal.supply_pressure * (1.0 - effects_.supply_loss) *
+                        (1.0 - effects_.supply_droop * std::max(spool, 0.0));
+  const Valve effective{nominal.conductance, nominal.flow_function, std::max(supply, gas.ambient_pressure)};
+  return effective.mass_flow_at_conductance(conductance, x.p_rel + gas.ambient_pressure, gas.ambient_pressure,
+                                            gas.ambient_density);
+}
+
+double RigPhysics::loss_mass_flow(const PlantState& x) const {
+  const Gas& gas = nominal_.gas();
+  const double p = x.p_rel + gas.ambient_pressure;
+  double conductance = effects_.leak_conductance;
+  if (relief_.pressure > 0.0 && x.p_rel > relief_.pressure) conductance += relief_.conductance;
+  if (conductance == 0.0) return 0.0;
+  return -orifice_mass_flow(nominal_.valve().flow_function, conductance, p, gas.ambient_pressure,
+                            gas.ambient_density);
+}
+
+RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valve) const {
+  const PlantState& x = state.plant;
+  const Load& load = nominal_.load();
+  const Gas& gas = nominal_.gas();
+  const ChamberSample chamber = nominal_.maps().evaluate(x.z, x.p_rel);
+  const Friction& f = effects_.friction;
+  const double friction =
+      f.coulomb == 0.0 && f.stribeck == 0.0
+          ? 0.0
+          : -(f.coulomb + f.stribeck * std::exp(-std::pow(x.z_dot / f.stribeck_velocity, 2))) *
+                std::tanh(x.z_dot / f.smoothing_velocity);
+  const double stiffness = load.stiffness * (1.0 + effects_.stiffness_error);
+  const double acceleration =
+      (effects_.force_gain * chamber.force.value - stiffness * x.z - load.damping * x.z_dot + friction) / load.mass +
+      standard_gravity;
+
+  const double inflow = valve_mass_flow(x, valve);
+  const double loss = loss_mass_flow(x);
+  const double p = x.p_rel + gas.ambient_pressure;
+  const double volume = chamber.volume.value;
+  double p_dot = 0.0;
+  if (effects_.heat_time_constant > 0.0) {
+    // Energy balance of an ideal gas: (V + kappa p V_p) p' = kappa R (T_in mdot_in + T mdot_out) - kappa p V_z z'
+    //   + (kappa - 1) Q, with the wall heat (kappa - 1) Q = p V (T_wall - T) / (T tau).
+    constexpr double kappa = 1.4;
+    const double temperature = p * volume / (state.gas_mass * gas.gas_constant);
+    const double enthalpy_flow = gas.temperature * std::max(inflow, 0.0) + temperature * (std::min(inflow, 0.0) + loss);
+    const double heat = p * volume * (gas.temperature - temperature) / (temperature * effects_.heat_time_constant);
+    p_dot = (kappa * gas.gas_constant * enthalpy_flow - kappa * p * chamber.volume.d_dz * x.z_dot + heat) /
+            (volume + kappa * p * chamber.volume.d_dp);
+  } else {
+    const double chi = effects_.polytropic_exponent > 0.0 ? effects_.polytropic_exponent : gas.polytropic_exponent;
+    p_dot = chi * ((inflow + loss) * gas.gas_constant * gas.temperature - x.z_dot * p * chamber.volume.d_dz) /
+            (volume + chi * p * chamber.volume.d_dp);
+  }
+  return {{x.z_dot, acceleration, p_dot}, inflow + loss};
+}
+
+RigPhysicsState RigPhysics::advance(const RigPhysicsState& x, double valve, double dt, int substeps) const {
+  const double h = dt / substeps;
+  RigPhysicsState state = x;
+  const auto rate = [&](const RigPhysicsState& s) { return derivative(s, valve); };
+  for (int k = 0; k < substeps; ++k) state = rk4_step(state, h, rate);
+  return state;
+}
+
+} // namespace pta::model
