@@ -5,3 +5,7 @@ target_link_libraries(pta_controller PUBLIC pta_model)
 # The controller file (YAML) around the library.
 add_library(pta_controller_file file/controller_file.cpp)
 target_link_libraries(pta_controller_file PUBLIC pta_controller pta_plant_file)
+
+# pta-controller, the build under test: a thin process around the library on the wire protocol.
+add_executable(pta-controller main.cpp)
+target_link_libraries(pta-controller PRIVATE pta_controller_file pta_transport CLI11::CLI11 spdlog::spdlog)

@@ -26,7 +26,9 @@ public:
       ++server_.counters_.dropped;
       return;
     }
-    write(socketcand::format_frame(frame, time));
+    // The leading space is whitespace between messages to any parser; python-can 4.1.0 drops one character after
+    // the last complete message of each read, and without it that character is the '<' of a split frame.
+    write(" " + socketcand::format_frame(frame, time));
   }
   [[nodiscard]] bool raw() const { return raw_; }
   [[nodiscard]] const std::string& channel() const { return channel_; }
