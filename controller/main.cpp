@@ -61,6 +61,14 @@ public:
     }
   }
 
+  /// Before the first sensor frame: tell the bus the controller is there (the emulator's lockstep waits for it).
+  void announce() {
+    protocol::HeartbeatController beat;
+    beat.controller_heartbeat_counter = heartbeat_counter_++;
+    protocol::CanFrame frame;
+    if (protocol::encode(beat, frame)) (void)bus_.send(frame);
+  }
+
   /// No sensor frame for a while: step on the silence so that the timeout acts.
   void silence(double seconds) { step({std::nan(""), std::nan(""), false}, 0, last_sensor_counter_, seconds); }
 
@@ -203,7 +211,9 @@ int main(int argc, char** argv) {
       if (frame) {
         if (frame->id == protocol::Message<protocol::Sensor>::spec.id) last_frame = std::chrono::steady_clock::now();
         node.handle(*frame);
-      } else if (node.steps() > 0) {
+      } else if (node.steps() == 0) {
+        node.announce();
+      } else {
         const double silent = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_frame).count();
         node.silence(silent);
         last_frame = std::chrono::steady_clock::now();

@@ -129,6 +129,14 @@ void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::
   const double period = rig.settings().period;
   BadFrameLog log;
   const double start = monotonic_now();
+  // The first sensor frame goes out once every participant is on the bus, so that none misses it.
+  while (!(state.controller_seen && (!with_harness || state.harness_started))) {
+    if (const auto frame = bus.receive(std::chrono::milliseconds(10))) (void)rig.receive(state, *frame);
+    if (stop_requested) return;
+    if (monotonic_now() - start > silence_limit)
+      throw std::runtime_error(std::string("lockstep: ") + (state.controller_seen ? "no start from the harness" :
+                               "no controller heartbeat") + " within " + std::to_string(silence_limit) + " s");
+  }
   while (!stop_requested && (duration <= 0.0 || state.time < duration - 0.5 * period)) {
     const emulator::SensorOutput out = rig.step(state);
     send_all(bus, out);

@@ -70,11 +70,14 @@ bool Rig::receive(RigState& state, const protocol::CanFrame& frame) const {
     }
     return true;
   }
-  return true; // other nodes' frames (status, heartbeats, motion commands) are not the rig's business
+  if (frame.id == Message<HeartbeatController>::spec.id) state.controller_seen = true;
+  return true; // other nodes' frames (status, motion commands) are not the rig's business
 }
 
 void Rig::apply_test_control(RigState& state, const protocol::TestControl& control) const {
-  if (static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_answer) {
+  if (static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_start) {
+    state.harness_started = true;
+  } else if (static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_answer) {
     state.harness_answer = static_cast<int>(control.test_argument);
   } else if (static_cast<TestCommand>(control.test_command) == TestCommand::reset) {
     const double pressure = control.test_argument; // Pa relative to rest at

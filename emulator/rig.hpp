@@ -63,6 +63,8 @@ struct RigState {
   std::uint8_t sensor_counter = 0;
   std::uint8_t last_answered_sensor = 0; ///< SensorCounterEcho of the last valve command
   int harness_answer = -1;               ///< sensor counter the harness last answered in lockstep
+  bool harness_started = false;          ///< the harness sent lockstep_start
+  bool controller_seen = false;          ///< a controller heartbeat arrived
   std::uint64_t valve_commands = 0;
   protocol::CounterCheck valve_counter;
   std::array<std::uint64_t, static_cast<size_t>(BadFrame::count)> bad_frames{};
@@ -110,8 +112,8 @@ enum class InjectKind : std::uint8_t {
   polytropic_exponent, exhaust_conductance_error, supply_droop, position_offset, pressure_offset, heat_time_constant,
 };
 
-/// TestControl commands: reset (argument: the relative pressure in Pa to rest at), and the harness's answer to
-/// sensor frame `argument` in lockstep.
-enum class TestCommand : std::uint8_t { reset = 1, lockstep_answer = 2 };
+/// TestControl commands: reset (argument: the relative pressure in Pa to rest at); in lockstep, the harness's answer
+/// to sensor frame `argument`, and its start signal (the run begins once the controller and the harness are there).
+enum class TestCommand : std::uint8_t { reset = 1, lockstep_answer = 2, lockstep_start = 3 };
 
 } // namespace pta::emulator

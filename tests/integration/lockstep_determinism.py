@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""Lockstep: pta-emulator steps only when pta-controller and this harness have answered each sensor frame. Two runs
+with the same inputs (a move sent at the same emulated time, sensor noise with the same seed) give identical candump
+logs, timestamps in emulated time."""
+import filecmp
+import os
+import sys
+
+from rig_processes import SENSOR, TEST_CONTROL, Rig, fail, motion_command, quiet_python_can
+
+import can
+
+STEPS = 1500  # emulated ms
+
+
+def test_control(command, argument=0):
+    data = bytes([command, 0, 0, 0]) + argument.to_bytes(4, "little", signed=True)
+    return can.Message(arbitration_id=TEST_CONTROL, is_extended_id=False, data=data)
+
+
+LOCKSTEP_ANSWER, LOCKSTEP_START = 2, 3
+
+
+def line(time_s, message):
+    return f"({time_s:.6f}) vcan0 {message.arbitration_id:03X}#{bytes(message.data).hex().upper()}\n"
+
+
+def run(log_path):
+    with Rig() as rig:
+        rig.bus()
+        rig.emulator("--test-mode", "--lockstep", "--lockstep-harness", "--duration", str(STEPS / 1000),
+                     "--pressure-noise", "30", "--position-noise", "3e-6", "--seed", "5")
+        rig.controller()
+        client = rig.client()
+        sensors = 0
+        with open(log_path, "w") as log:
+            message = None
+            while message is None or message.arbitration_id != SENSOR:  # start until the first sensor frame
+                client.send(test_control(LOCKSTEP_START))
+                message = client.recv(0.1)
+            while sensors < STEPS:
+                if message is None:
+                    message = client.recv(10.0)
+                if message is None:
+                    fail(f"lockstep stalled after {sensors} sensor frames:\n" + rig.log("emulator"))
+                if message.arbitration_id != SENSOR:
+                    log.write(line(sensors * 1e-3, message))
+                    message = None
+                    continue
+                sensors += 1  # sensor frame k carries the state at k ms
+                log.write(line(sensors * 1e-3, message))
+                if sensors == 300:
+                    command = motion_command(0.026, 0.5, 7)
+                    client.send(command)
+                    log.write(line(sensors * 1e-3, command))
+                reply = test_control(LOCKSTEP_ANSWER, message.data[6])
+                client.send(reply)
+                log.write(line(sensors * 1e-3, reply))
+                message = None
+        client.shutdown()
+
+
+with quiet_python_can():
+    folder = sys.argv[1] if len(sys.argv) > 1 else "."
+    first, second = os.path.join(folder, "lockstep-1.log"), os.path.join(folder, "lockstep-2.log")
+    run(first)
+    run(second)
+    lines = sum(1 for _ in open(first))
+    print(f"{lines} frames per run")
+    if lines < 3 * STEPS:
+        fail("too few frames: sensor, valve and status each period expected")
+    if not filecmp.cmp(first, second, shallow=False):
+        fail(f"the runs differ: diff {first} {second}")
+print("PASSED")

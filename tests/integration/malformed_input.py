@@ -1,0 +1,65 @@
+#!/usr/bin/python3
+"""Malformed input on the virtual bus: garbage bytes, half messages, oversized messages, wrong DLC, unknown ids and
+wrong-length frames from a raw TCP client. Nothing crashes, the bad input is counted, and a python-can client on the
+same bus keeps receiving the emulator's sensor frames at 1 kHz."""
+import socket
+import time
+
+from rig_processes import SENSOR, Rig, fail, quiet_python_can
+
+
+def raw_client(port):
+    s = socket.create_connection(("127.0.0.1", port))
+    s.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+    assert s.recv(64) == b"< hi >"
+    s.sendall(b"< open vcan0 >")
+    assert s.recv(64) == b"< ok >"
+    s.sendall(b"< rawmode >")
+    assert s.recv(64) == b"< ok >"
+    return s
+
+
+BAD_INPUT = [
+    b"garbage outside any message\n\x00\xff",
+    b"< send 110 8 01 02",                    # half a message ...
+    b" 03 >",                                 # ... completed: a frame with too few bytes for its DLC
+    b"< " + b"x" * 5000 + b" >",               # oversized
+    b"< send 110 4 01 02 >",                  # DLC does not match the bytes: ignored by the bus
+    b"< send 110 2 01 02 >",                  # valid socketcand, wrong length for ValveCommand
+    b"< send 555 8 00 00 00 00 00 00 00 00 >",  # an id the DBC does not know
+    b"< send 110 8 00 80 00 00 00 00 00 00 >",  # spool position -1.00003: out of range
+    b"< send 7E1 8 01 01 00 00 00 00 80 3F >",  # a test frame, refused outside test mode
+    b"< send ZZZ 1 00 >", b"< frame >", b"<<<>>>", b"< send 123456789 0 >",
+]
+
+with quiet_python_can(), Rig() as rig:
+    rig.bus()
+    emulator = rig.emulator("--duration", "5")
+    client = rig.client()
+    attacker = raw_client(rig.port)
+    time.sleep(0.3)
+    for _ in range(20):
+        for chunk in BAD_INPUT:
+            attacker.sendall(chunk)
+    attacker.close()
+    start, count = time.monotonic(), 0
+    while time.monotonic() - start < 1.5:
+        message = client.recv(0.5)
+        if message is not None and message.arbitration_id == SENSOR:
+            count += 1
+    rate = count / (time.monotonic() - start)
+    print(f"sensor frames after the attack: {rate:.0f} per second")
+    if rate < 900:
+        fail("the good client no longer receives sensor frames at 1 kHz")
+    client.shutdown()
+    emulator.wait(10)
+    if emulator.returncode != 0:
+        fail(f"emulator exited with {emulator.returncode}")
+    log = rig.log("emulator")
+    for reason in ("wrong length", "unknown id", "value out of range", "test frame outside test mode"):
+        if reason not in log:
+            fail(f"emulator did not count '{reason}':\n{log}")
+    bus = rig.processes[0][1]
+    if bus.poll() is not None:
+        fail("pta-bus died")
+print("PASSED")

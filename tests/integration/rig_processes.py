@@ -1,0 +1,110 @@
+"""Starts pta-bus, pta-emulator and pta-controller as real processes for the integration tests, and stops them.
+
+Every test gets its own bus on a free port. Frames are read with Debian's python3-can (socketcand interface).
+"""
+import contextlib
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import can
+
+BUILD = os.environ.get("PTA_BUILD", "build/ci")
+SOURCE = os.environ.get("PTA_SOURCE", ".")
+PLANT = os.path.join(SOURCE, "scenarios/plants/pta200.yaml")
+CONTROLLER = os.path.join(SOURCE, "scenarios/controllers/paper.yaml")
+
+SENSOR, VALVE, MOTION, FEEDBACK, STATUS_A, STATUS_B = 0x100, 0x110, 0x200, 0x201, 0x300, 0x301
+TEST_CONTROL, TEST_INJECT = 0x7E0, 0x7E1
+
+
+def signed(data, start, length):
+    return int.from_bytes(data[start:start + length], "little", signed=True)
+
+
+def sensor_values(message):
+    """(position in m, pressure in Pa, counter) of a Sensor frame."""
+    return signed(message.data, 0, 3) * 1e-6, signed(message.data, 3, 3), message.data[6]
+
+
+def motion_command(target_m, transition_s, move_id):
+    data = (round(target_m * 1e6).to_bytes(3, "little", signed=True) + round(transition_s / 1e-4).to_bytes(3, "little")
+            + move_id.to_bytes(2, "little"))
+    return can.Message(arbitration_id=MOTION, is_extended_id=False, data=data)
+
+
+def valve_command(v, counter, echo=0):
+    data = round(v * 32767).to_bytes(2, "little", signed=True) + bytes([counter % 256, echo % 256, 0, 0, 0, 0])
+    return can.Message(arbitration_id=VALVE, is_extended_id=False, data=data)
+
+
+class Rig:
+    """The processes of one run; use as a context manager so that no child outlives the test."""
+
+    def __init__(self):
+        self.processes = []
+        self.folder = tempfile.mkdtemp(prefix="pta-it-")
+        self.port = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        for name, process, log in reversed(self.processes):
+            if process.poll() is None:
+                process.send_signal(signal.SIGTERM)
+                try:
+                    process.wait(5)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.wait()
+            log.close()
+
+    def start(self, name, *args):
+        log = open(os.path.join(self.folder, name + ".log"), "w")
+        process = subprocess.Popen(list(args), stdout=log, stderr=subprocess.STDOUT)
+        self.processes.append((name, process, log))
+        return process
+
+    def log(self, name):
+        with open(os.path.join(self.folder, name + ".log")) as f:
+            return f.read()
+
+    def bus(self):
+        port_file = os.path.join(self.folder, "bus.port")
+        self.start("bus", f"{BUILD}/protocol/pta-bus", "--port", "0", "--port-file", port_file)
+        for _ in range(100):
+            if os.path.exists(port_file):
+                self.port = int(open(port_file).read())
+                return self.transport()
+            time.sleep(0.05)
+        sys.exit("pta-bus did not start: " + self.log("bus"))
+
+    def transport(self):
+        return f"socketcand://127.0.0.1:{self.port}/vcan0"
+
+    def emulator(self, *extra):
+        return self.start("emulator", f"{BUILD}/emulator/pta-emulator", PLANT, "--transport", self.transport(), *extra)
+
+    def controller(self, controller_file=CONTROLLER, *extra):
+        return self.start("controller", f"{BUILD}/controller/pta-controller", controller_file, "--transport",
+                          self.transport(), *extra)
+
+    def client(self):
+        return can.Bus(interface="socketcand", host="127.0.0.1", port=self.port, channel="vcan0")
+
+
+def fail(message):
+    print("FAILED:", message)
+    sys.exit(1)
+
+
+@contextlib.contextmanager
+def quiet_python_can():
+    """python-can logs a warning for every read that ends inside a frame; that is normal on a busy bus."""
+    import logging
+    logging.getLogger("can").setLevel(logging.ERROR)
+    yield
