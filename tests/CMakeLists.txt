@@ -1,6 +1,7 @@
 add_subdirectory(unit)
 add_subdirectory(protocol)
 add_subdirectory(integration)
+add_subdirectory(vcan)
 
 # Every executable also runs as a smoke test, and refuses bad input with a clear message and a non-zero exit.
 set(PTA_HARNESS $<TARGET_FILE:pta-harness>)

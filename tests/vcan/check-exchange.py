@@ -1,0 +1,48 @@
+#!/usr/bin/python3
+"""Checks what happened on vcan0 inside qemu (console of tests/vcan/run-in-qemu): every sensor frame answered by a
+valve command, the 2 s move tracked, the malformed frames counted by the emulator, the candump log replayed whole by
+canplayer."""
+import re
+import sys
+
+text = open(sys.argv[1]).read()
+log = text.split("PTA-VCAN log begin\n")[1].split("PTA-VCAN log end")[0].splitlines()
+ok = True
+
+
+def check(condition, message):
+    global ok
+    print(("ok   " if condition else "FAIL ") + message)
+    ok &= condition
+
+
+frames = [re.match(r"\((\d+\.\d{6})\) vcan0 ([0-9A-F]{3})#([0-9A-F]*)$", line) for line in log]
+check(all(frames), f"{len(log)} lines in candump -L format")
+frames = [(float(m[1]), int(m[2], 16), bytes.fromhex(m[3])) for m in frames if m]
+sensors = [f for f in frames if f[1] == 0x100]
+valves = [f for f in frames if f[1] == 0x110 and len(f[2]) == 8]
+check(len(sensors) > 4500, f"{len(sensors)} sensor frames in 5 s")
+check(len(valves) >= len(sensors) - 5, f"{len(valves)} valve commands answer them")
+echoes = {v[2][3] for v in valves}
+check(len(echoes) == 256, "valve commands echo every sensor counter")
+
+reference, worst, last_z = None, 0.0, None
+move = next(t for t, i, d in frames if i == 0x200)
+for t, frame_id, data in frames:
+    if frame_id == 0x300:
+        reference = int.from_bytes(data[0:3], "little", signed=True) * 1e-6
+    elif frame_id == 0x100 and reference is not None and t > move:
+        last_z = int.from_bytes(data[0:3], "little", signed=True) * 1e-6
+        worst = max(worst, abs(last_z - reference))
+check(worst < 0.2e-3, f"move tracked: max |e| {worst * 1e3:.3f} mm (< 0.2 mm)")
+check(last_z is not None and abs(last_z - 0.026) < 0.05e-3, f"arrived at {last_z * 1e3:.3f} mm (26 mm)")
+
+emulator = text.split("PTA-VCAN emulator\n")[1].split("PTA-VCAN controller")[0]
+for reason in ("wrong length", "unknown id", "test frame outside test mode"):
+    check(reason in emulator, f"emulator counted '{reason}'")
+latency = re.search(r"wake-up latency (.*)", emulator)
+print("     emulator under qemu: " + (latency[1] if latency else "no latency line"))
+replayed = re.search(r"PTA-VCAN replayed (\d+) of (\d+)", text)
+check(replayed is not None and replayed[1] == replayed[2], "canplayer replayed the whole log: " +
+      (f"{replayed[1]} of {replayed[2]}" if replayed else "no result"))
+sys.exit(0 if ok else 1)
