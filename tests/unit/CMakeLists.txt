@@ -2,7 +2,7 @@
 function(pta_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE pta_model pta_plant_file pta_controller pta_controller_file pta_harness_lib
-                        pta_protocol pta_dbc
+                        pta_protocol pta_dbc pta_rig pta_transport
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE PTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -13,3 +13,4 @@ pta_unit_test(controller_test controller_test.cpp controller_file_test.cpp)
 pta_unit_test(model_test map_partials_test.cpp geometry_map_test.cpp valve_test.cpp plant_test.cpp map_fit_test.cpp
               plant_file_test.cpp reference_rig_test.cpp)
 pta_unit_test(protocol_test protocol_test.cpp)
+pta_unit_test(emulator_test emulator_test.cpp)

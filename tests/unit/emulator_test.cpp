@@ -1,0 +1,190 @@
+// The emulator's rig nodes and the hidden effects of model/effects, without processes.
+
+#include "emulator/rig.hpp"
+#include "harness/reference_moves.hpp"
+#include "model/effects.hpp"
+#include "model/integrate.hpp"
+#include "protocol/transport.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+namespace pta {
+namespace {
+
+using emulator::BadFrame;
+using emulator::Rig;
+using emulator::RigSettings;
+using emulator::RigState;
+
+TEST(RigPhysics, WithoutEffectsIsTheNominalPlant) {
+  const model::Plant plant = test::pta200();
+  const model::RigPhysics physics(plant, model::Effects{}, model::Relief{});
+  const harness::ValveProfile valve =
+      harness::feedforward_valve_profile(plant, harness::paper_fig7_plan(), 1e-3, harness::paper_fig7_duration);
+  model::PlantState nominal = plant.rest_state(1.8e4);
+  model::RigPhysicsState rig = physics.at(nominal);
+  const model::Rk4 rk4{1};
+  for (int k = 0; k < 10000; ++k) {
+    const double v = valve.at(k * 1e-3);
+    nominal = rk4.advance(plant, nominal, v, 1e-3);
+    rig = physics.advance(rig, v, 1e-3, 1);
+    ASSERT_NEAR(rig.plant.z, nominal.z, 1e-12) << "step " << k;
+    ASSERT_NEAR(rig.plant.p_rel, nominal.p_rel, 1e-6) << "step " << k;
+  }
+}
+
+/// Fills at v = 1 for `fill` s, then holds the valve closed; returns the pressure at the end of the fill and 2 s later.
+std::pair<double, double> fill_and_hold(const model::Plant& plant, const model::Effects& effects, double fill) {
+  const model::RigPhysics physics(plant, effects, model::Relief{});
+  model::RigPhysicsState x = physics.at(plant.rest_state(2e4));
+  for (int k = 0; k < static_cast<int>(fill / 1e-3); ++k) x = physics.advance(x, 1.0, 1e-3, 2);
+  const double after_fill = x.plant.p_rel;
+  for (int k = 0; k < 2000; ++k) x = physics.advance(x, 0.0, 1e-3, 2);
+  return {after_fill, x.plant.p_rel};
+}
+
+TEST(RigPhysics, HeatTransferRelaxesThePressureAfterAFastFill) {
+  const model::Plant plant = test::pta200();
+  const auto [polytropic_end, polytropic_later] = fill_and_hold(plant, {}, 0.15);
+  model::Effects heat;
+  heat.heat_time_constant = 0.5;
+  const auto [heat_end, heat_later] = fill_and_hold(plant, heat, 0.15);
+  // Without heat transfer the pressure only follows the settling mass; with it the gas cools to the wall.
+  const double settling = std::abs(polytropic_later - polytropic_end);
+  EXPECT_LT(settling, 500.0);
+  EXPECT_LT(heat_later, heat_end - 1000.0 - 3.0 * settling) << heat_end << " -> " << heat_later;
+}
+
+TEST(RigPhysics, LeakDrainsAClosedChamber) {
+  const model::Plant plant = test::pta200();
+  model::Effects leak;
+  leak.leak_conductance = 5e-10;
+  const auto [end, later] = fill_and_hold(plant, leak, 0.1);
+  EXPECT_LT(later, end - 2000.0);
+}
+
+TEST(RigPhysics, DeadBandPassesNoAirForSmallSpoolPositions) {
+  const model::Plant plant = test::pta200();
+  model::Effects band;
+  band.valve_dead_band = 0.1;
+  const model::RigPhysics physics(plant, band, model::Relief{});
+  const model::PlantState x{0.02, 0.0, 3e4};
+  EXPECT_EQ(physics.valve_mass_flow(x, 0.09), 0.0);
+  EXPECT_EQ(physics.valve_mass_flow(x, -0.09), 0.0);
+  EXPECT_GT(physics.valve_mass_flow(x, 0.2), 0.0);
+  EXPECT_NEAR(physics.valve_mass_flow(x, 1.0), plant.valve_mass_flow(x, 1.0), 1e-15);
+}
+
+TEST(RigPhysics, ReliefValveVentsAboveItsPressure) {
+  const model::Plant plant = test::pta200();
+  const model::RigPhysics physics(plant, {}, model::Relief{5e4, 2e-8});
+  EXPECT_EQ(physics.loss_mass_flow({0.03, 0.0, 4.9e4}), 0.0);
+  EXPECT_LT(physics.loss_mass_flow({0.03, 0.0, 5.1e4}), 0.0);
+}
+
+protocol::CanFrame valve_frame(double v, int counter) {
+  protocol::ValveCommand command;
+  command.spool_position = v;
+  command.valve_counter = counter;
+  protocol::CanFrame frame;
+  EXPECT_TRUE(protocol::encode(command, frame));
+  return frame;
+}
+
+TEST(Rig, WatchdogClosesTheValveWhenCommandsStop) {
+  const model::Plant plant = test::pta200();
+  const Rig rig(plant, RigSettings{});
+  RigState state = rig.start(2e4);
+  ASSERT_TRUE(rig.receive(state, valve_frame(0.5, 0)));
+  int steps_open = 0;
+  for (int k = 0; k < 100; ++k) {
+    (void)rig.step(state);
+    if (state.applied_valve > 0.4) ++steps_open;
+  }
+  EXPECT_TRUE(state.watchdog_tripped);
+  EXPECT_EQ(state.applied_valve, 0.0);
+  EXPECT_LE(steps_open, 51) << "closed within 50 ms (+1 period)";
+  EXPECT_GE(steps_open, 49);
+  protocol::Sensor reading;
+  ASSERT_EQ(protocol::decode(rig.step(state).frames[0], reading), protocol::DecodeStatus::ok);
+  EXPECT_EQ(reading.valve_watchdog, 1.0);
+}
+
+TEST(Rig, BadFramesAreCountedByReason) {
+  const model::Plant plant = test::pta200();
+  const Rig rig(plant, RigSettings{});
+  RigState state = rig.start(2e4);
+  // Through an in-process transport, as the lockstep runs deliver them.
+  auto sender = protocol::open_transport("inproc:rig-test");
+  auto receiver = protocol::open_transport("inproc:rig-test");
+  protocol::CanFrame unknown{0x555, 8, false, {}};
+  protocol::CanFrame short_valve = valve_frame(0.1, 0);
+  short_valve.dlc = 3;
+  protocol::CanFrame out_of_range = valve_frame(0.1, 0);
+  out_of_range.data[0] = 0x00;
+  out_of_range.data[1] = 0x80;
+  protocol::CanFrame test_frame{0x7E1, 8, false, {7, 1}};
+  for (const auto& frame : {unknown, short_valve, out_of_range, test_frame, valve_frame(0.1, 1), valve_frame(0.1, 5)})
+    ASSERT_TRUE(sender->send(frame));
+  while (const auto frame = receiver->receive(std::chrono::milliseconds(10))) (void)rig.receive(state, *frame);
+  const auto count = [&](BadFrame why) { return state.bad_frames[static_cast<size_t>(why)]; };
+  EXPECT_EQ(count(BadFrame::unknown_id), 1u);
+  EXPECT_EQ(count(BadFrame::wrong_length), 1u);
+  EXPECT_EQ(count(BadFrame::out_of_range), 1u);
+  EXPECT_EQ(count(BadFrame::test_frame_refused), 1u);
+  EXPECT_EQ(count(BadFrame::counter_jump), 1u);
+  EXPECT_EQ(state.valve_commands, 2u) << "the good commands still act";
+}
+
+TEST(Rig, TestModeAcceptsInjectionsAndResets) {
+  const model::Plant plant = test::pta200();
+  RigSettings settings;
+  settings.test_mode = true;
+  const Rig rig(plant, settings);
+  RigState state = rig.start(2e4);
+  protocol::TestInject inject;
+  inject.inject_kind = static_cast<double>(emulator::InjectKind::leak);
+  inject.inject_enable = 1;
+  inject.inject_parameter = 1e-9;
+  protocol::CanFrame frame;
+  ASSERT_TRUE(protocol::encode(inject, frame));
+  ASSERT_TRUE(rig.receive(state, frame));
+  EXPECT_FLOAT_EQ(static_cast<float>(state.conditions.effects.leak_conductance), 1e-9F);
+  for (int k = 0; k < 200; ++k) (void)rig.step(state);
+  EXPECT_LT(state.physics.plant.p_rel, 2e4 - 100.0) << "the leak drains the chamber";
+  protocol::TestControl reset;
+  reset.test_command = static_cast<double>(emulator::TestCommand::reset);
+  reset.test_argument = 30000;
+  ASSERT_TRUE(protocol::encode(reset, frame));
+  ASSERT_TRUE(rig.receive(state, frame));
+  EXPECT_EQ(state.time, 0.0);
+  EXPECT_EQ(state.physics.plant.p_rel, 30000.0);
+  EXPECT_EQ(state.conditions.effects.leak_conductance, 0.0) << "a reset restores the start conditions";
+}
+
+TEST(Rig, SensorDelayOffsetAndNoiseShapeTheReading) {
+  const model::Plant plant = test::pta200();
+  RigSettings settings;
+  settings.conditions.sensor.delay_periods = 5;
+  settings.conditions.sensor.pressure_offset = 250.0;
+  const Rig rig(plant, settings);
+  RigState state = rig.start(2e4);
+  std::vector<model::PlantState> truth;
+  std::vector<protocol::Sensor> readings;
+  for (int k = 0; k < 100; ++k) {
+    if (k % 40 == 0) (void)rig.receive(state, valve_frame(k < 40 ? 0.8 : -0.8, k / 40));
+    const auto out = rig.step(state);
+    truth.push_back(state.physics.plant);
+    protocol::Sensor reading;
+    ASSERT_EQ(protocol::decode(out.frames[0], reading), protocol::DecodeStatus::ok);
+    readings.push_back(reading);
+  }
+  for (size_t k = 5; k < truth.size(); ++k) {
+    EXPECT_NEAR(readings[k].position, truth[k - 5].z, 0.5e-6);
+    EXPECT_NEAR(readings[k].pressure, truth[k - 5].p_rel + 250.0, 0.5);
+  }
+}
+
+} // namespace
+} // namespace pta
