@@ -8,6 +8,9 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
+#include <poll.h>
+
+#include <cerrno>
 
 #include <atomic>
 #include <cstring>
@@ -69,7 +72,9 @@ private:
   std::thread thread_;
 };
 
-class SocketcandClient final : public ThreadedTransport {
+/// The socketcand client works in its caller's thread (one thread per transport, as every node here uses it):
+/// no hand-over between threads, so a lockstep round trip costs only the socket hops.
+class SocketcandClient final : public Transport {
 public:
   SocketcandClient(const std::string& host, const std::string& port, const std::string& channel)
       : socket_(io_), description_("socketcand://" + host + ":" + port + "/" + channel) {
@@ -79,58 +84,79 @@ public:
     if (error) throw std::runtime_error(description_ + ": cannot connect: " + error.message());
     socket_.set_option(asio::ip::tcp::no_delay(true));
     expect("hi");
-    write_now("< open " + channel + " >");
+    asio::write(socket_, asio::buffer(std::string("< open " + channel + " >")));
     expect("ok");
-    write_now("< rawmode >");
+    asio::write(socket_, asio::buffer(std::string("< rawmode >")));
     expect("ok");
-    read_next();
-    start();
   }
-  ~SocketcandClient() override { stop(); }
 
-  bool send(const CanFrame& frame) override { return queue_write(socketcand::format_send(frame)); }
+  bool send(const CanFrame& frame) override {
+    if (!error_.empty()) return false;
+    boost::system::error_code error;
+    asio::write(socket_, asio::buffer(socketcand::format_send(frame)), error);
+    if (error) error_ = description_ + ": write failed: " + error.message();
+    return error_.empty();
+  }
+
+  std::optional<CanFrame> receive(std::chrono::nanoseconds timeout) override {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (frames_.empty() && error_.empty()) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      pollfd ready{socket_.native_handle(), POLLIN, 0};
+      const int n = ::poll(&ready, 1, static_cast<int>(std::max<long long>(left.count(), 0)));
+      if (n < 0 && errno != EINTR) error_ = description_ + ": poll failed";
+      if (n <= 0) {
+        if (std::chrono::steady_clock::now() >= deadline) break;
+        continue;
+      }
+      read_available();
+    }
+    if (frames_.empty()) return std::nullopt;
+    const CanFrame frame = frames_.front();
+    frames_.pop_front();
+    return frame;
+  }
+  [[nodiscard]] std::string error() const override { return error_; }
+  [[nodiscard]] std::uint64_t malformed_input() const override { return malformed_; }
   [[nodiscard]] std::string describe() const override { return description_; }
 
 private:
-  void write_now(const std::string& message) { asio::write(socket_, asio::buffer(message)); }
   /// Blocking read during the handshake until one message arrives; it must be `word`.
   void expect(const std::string& word) {
     std::string got;
     bool done = false;
     while (!done) {
-      char bytes[512];
       boost::system::error_code error;
-      const size_t n = socket_.read_some(asio::buffer(bytes), error);
+      const size_t n = socket_.read_some(asio::buffer(buffer_), error);
       if (error) throw std::runtime_error(description_ + ": closed during the handshake: " + error.message());
-      splitter_.feed(std::string_view(bytes, n), [&](std::string_view body) {
+      splitter_.feed(std::string_view(buffer_.data(), n), [&](std::string_view body) {
         if (!done) got = body;
         done = true;
       });
     }
     if (got != word) throw std::runtime_error(description_ + ": expected '< " + word + " >', got '< " + got + " >'");
   }
-  void read_next() {
-    socket_.async_read_some(asio::buffer(buffer_), [this](const boost::system::error_code& error, size_t n) {
-      if (error) {
-        received_.close(description_ + ": " + error.message());
-        return;
-      }
-      splitter_.feed(std::string_view(buffer_.data(), n), [this](std::string_view body) {
-        if (const auto frame = socketcand::parse_frame(body)) received_.push(*frame);
-        else if (body != "ok" && body != "echo") ++malformed_;
-      });
-      read_next();
+  void read_available() {
+    boost::system::error_code error;
+    const size_t n = socket_.read_some(asio::buffer(buffer_), error);
+    if (error) {
+      error_ = description_ + ": " + error.message();
+      return;
+    }
+    splitter_.feed(std::string_view(buffer_.data(), n), [this](std::string_view body) {
+      if (const auto frame = socketcand::parse_frame(body)) frames_.push_back(*frame);
+      else if (body != "ok" && body != "echo") ++malformed_;
     });
   }
-  void write_next() override {
-    asio::async_write(socket_, asio::buffer(pending_.front()),
-                      [this](const boost::system::error_code& error, size_t) { write_done(error); });
-  }
 
+  asio::io_context io_;
   asio::ip::tcp::socket socket_;
   std::string description_;
   socketcand::MessageSplitter splitter_;
   std::array<char, 4096> buffer_{};
+  std::deque<CanFrame> frames_;
+  std::string error_;
+  std::uint64_t malformed_ = 0;
 };
 
 class SocketCanTransport final : public ThreadedTransport {

@@ -5,7 +5,8 @@
 //   socketcand://HOST:PORT/CHANNEL  client of a socketcand server (a rig's CAN on another host, or pta-bus)
 //   inproc:NAME                     in-process bus, for tests and lockstep runs
 //
-// Like a CAN controller, a node does not receive its own frames; every other node on the bus does.
+// Like a CAN controller, a node does not receive its own frames; every other node on the bus does. A transport is
+// used from one thread.
 
 #include "protocol/codec.hpp"
 
