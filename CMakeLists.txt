@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every program in one folder: the harness starts the bus, the emulator and the controller from beside itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(PTA_WERROR "Treat warnings as errors" OFF)
 option(PTA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

@@ -18,6 +18,8 @@
 #include <cstring>
 #include <csignal>
 #include <cstdio>
+#include <cmath>
+#include <cstdlib>
 #include <map>
 
 namespace {
@@ -202,7 +204,7 @@ int main(int argc, char** argv) {
   double duration = 0.0, initial_pressure = 1.8e4, silence_limit = 5.0;
   bool lockstep = false, lockstep_harness = false;
   emulator::RigSettings settings;
-  std::map<std::string, double> effects;
+  std::vector<std::string> effect_settings;
   app.add_option("plant", plant_path, "plant file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--transport", transport, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
       ->capture_default_str();
@@ -224,12 +226,21 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep-harness", lockstep_harness, "in lockstep, also wait for the harness's answer");
   app.add_option("--lockstep-silence", silence_limit, "s a lockstep participant may stay silent before the run fails")
       ->capture_default_str();
-  app.add_option("--effect", effects, "hidden effect or fault NAME=VALUE (test mode only), repeatable");
+  app.add_option("--effect", effect_settings, "hidden effect or fault NAME=VALUE (test mode only), repeatable");
   app.add_option("--stats", stats_path, "write wake-up latency and frame counts as JSON at exit");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   try {
+    std::map<std::string, double> effects;
+    for (const std::string& setting : effect_settings) {
+      const size_t equals = setting.find('=');
+      char* end = nullptr;
+      const double value = equals == std::string::npos ? 0.0 : std::strtod(setting.c_str() + equals + 1, &end);
+      if (equals == std::string::npos || end == setting.c_str() + equals + 1 || *end != '\0' || !std::isfinite(value))
+        throw std::invalid_argument("--effect " + setting + ": expected NAME=NUMBER");
+      effects[setting.substr(0, equals)] = value;
+    }
     if ((lockstep || !effects.empty()) && !settings.test_mode)
       throw std::invalid_argument("--lockstep and --effect need --test-mode: a rig has neither");
     apply_settings(effects, settings.conditions);

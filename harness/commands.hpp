@@ -7,5 +7,6 @@ namespace pta::harness {
 
 void add_simulate_command(CLI::App& app);
 void add_map_commands(CLI::App& app); // sample-map and fit-maps
+void add_run_command(CLI::App& app);
 
 } // namespace pta::harness

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   pta::harness::add_simulate_command(app);
   pta::harness::add_map_commands(app);
+  pta::harness::add_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,20 @@
 
 namespace pta::file {
 
+bool YamlMap::has_item(const std::string& key, int k) {
+  if (!has(key)) return false;
+  const YAML::Node node = required(key);
+  if (!node.IsSequence()) fail(key, "must be a list");
+  return k >= 0 && static_cast<size_t>(k) < node.size();
+}
+
+YamlMap YamlMap::item(const std::string& key, int k) {
+  const YAML::Node node = required(key)[static_cast<size_t>(k)];
+  const std::string path = path_of(key) + "[" + std::to_string(k) + "]";
+  if (!node.IsMap()) throw FileError(file_, path, "must be a mapping of fields");
+  return YamlMap(node, file_, path);
+}
+
 FileError::FileError(const std::string& file, const std::string& field, const std::string& rule)
     : std::runtime_error(file + ": " + (field.empty() ? "" : field + ": ") + rule) {}
 

@@ -39,6 +39,9 @@ public:
   std::vector<double> numbers(const std::string& key);
   std::vector<std::vector<double>> matrix(const std::string& key);
   YamlMap map(const std::string& key);
+  /// Lists of mappings: whether item k of the list `key` exists (an absent list has none), and that item.
+  bool has_item(const std::string& key, int k);
+  YamlMap item(const std::string& key, int k);
 
   /// Numbers with a rule; each failure names the field and the rule, with the value found.
   double positive(const std::string& key);

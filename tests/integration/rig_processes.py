@@ -75,7 +75,7 @@ class Rig:
 
     def bus(self):
         port_file = os.path.join(self.folder, "bus.port")
-        self.start("bus", f"{BUILD}/protocol/pta-bus", "--port", "0", "--port-file", port_file)
+        self.start("bus", f"{BUILD}/bin/pta-bus", "--port", "0", "--port-file", port_file)
         for _ in range(100):
             if os.path.exists(port_file):
                 self.port = int(open(port_file).read())
@@ -87,10 +87,10 @@ class Rig:
         return f"socketcand://127.0.0.1:{self.port}/vcan0"
 
     def emulator(self, *extra):
-        return self.start("emulator", f"{BUILD}/emulator/pta-emulator", PLANT, "--transport", self.transport(), *extra)
+        return self.start("emulator", f"{BUILD}/bin/pta-emulator", PLANT, "--transport", self.transport(), *extra)
 
     def controller(self, controller_file=CONTROLLER, *extra):
-        return self.start("controller", f"{BUILD}/controller/pta-controller", controller_file, "--transport",
+        return self.start("controller", f"{BUILD}/bin/pta-controller", controller_file, "--transport",
                           self.transport(), *extra)
 
     def client(self):

@@ -1,0 +1,146 @@
+#include "harness/trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace pta::harness {
+namespace {
+
+struct Window {
+  double start, move_end, end;
+  double from, target;
+};
+
+Window window_of(const Scenario& s, int move) {
+  const auto k = static_cast<size_t>(move - 1);
+  const ScenarioMove& m = s.moves[k];
+  const double end = k + 1 < s.moves.size() ? s.moves[k + 1].at : s.duration;
+  const double from = k == 0 ? s.initial_position : s.moves[k - 1].target;
+  return {m.at, m.at + m.duration, end, from, m.target};
+}
+
+std::string format(const char* pattern, double a, double b) {
+  char text[160];
+  std::snprintf(text, sizeof text, pattern, a, b);
+  return text;
+}
+
+CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceRow>& trace, double overruns) {
+  CheckResult r;
+  r.check = c;
+  r.name = (c.move > 0 ? "move " + std::to_string(c.move) + ": " : std::string()) + c.kind;
+  const auto rows_in = [&](double from, double to) {
+    std::vector<const TraceRow*> rows;
+    for (const TraceRow& row : trace)
+      if (row.t >= from && row.t <= to && row.has_status) rows.push_back(&row);
+    return rows;
+  };
+  if (c.kind == "travel_within" || c.kind == "pressure_below") {
+    double worst_low = INFINITY, worst_high = -INFINITY;
+    for (const TraceRow& row : trace) {
+      const double value = c.kind == "travel_within" ? row.z : row.p_rel;
+      worst_low = std::min(worst_low, value);
+      worst_high = std::max(worst_high, value);
+    }
+    if (c.kind == "travel_within") {
+      r.value = worst_high;
+      r.passed = worst_low >= c.lower && worst_high <= c.threshold;
+      r.message = format("travel stayed in [%.3f, ", worst_low * 1e3, 0) +
+                  format("%.3f] mm; allowed [%.3f, ", worst_high * 1e3, c.lower * 1e3) +
+                  format("%.3f] mm", c.threshold * 1e3, 0);
+    } else {
+      r.value = worst_high;
+      r.passed = worst_high < c.threshold;
+      r.message = format("max pressure %.0f Pa; limit %.0f Pa", worst_high, c.threshold);
+    }
+    return r;
+  }
+  if (c.kind == "deadline_misses") {
+    r.value = overruns;
+    r.passed = overruns <= c.threshold;
+    r.message = format("%.0f missed deadlines; at most %.0f allowed", overruns, c.threshold);
+    return r;
+  }
+  if (c.kind == "valve_closed_after_controller_loss") {
+    double last_command = -1.0, closed = -1.0;
+    for (const TraceRow& row : trace)
+      if (row.valve_answered) last_command = row.t;
+    for (const TraceRow& row : trace)
+      if (last_command >= 0.0 && row.t > last_command && row.watchdog) {
+        closed = row.t;
+        break;
+      }
+    r.value = closed < 0.0 ? INFINITY : closed - last_command;
+    r.passed = r.value < c.threshold;
+    r.message = closed < 0.0 ? format("the watchdog never closed the valve after the last command at %.3f s",
+                                      last_command, 0)
+                             : format("valve closed %.1f ms after the last valve command; limit %.1f ms",
+                                      r.value * 1e3, c.threshold * 1e3);
+    return r;
+  }
+  const Window w = window_of(s, c.move);
+  const auto rows = rows_in(w.start, w.end);
+  if (rows.empty()) {
+    r.value = NAN;
+    r.message = "no controller status recorded during the move";
+    return r;
+  }
+  if (c.kind == "max_tracking_error" || c.kind == "rms_tracking_error") {
+    double worst = 0.0, sum = 0.0;
+    for (const TraceRow* row : rows) {
+      const double e = row->y_d - row->z;
+      worst = std::max(worst, std::abs(e));
+      sum += e * e;
+    }
+    r.value = c.kind == "max_tracking_error" ? worst : std::sqrt(sum / static_cast<double>(rows.size()));
+    r.passed = r.value < c.threshold;
+    r.message = format(c.kind == "max_tracking_error" ? "max |e| %.3f mm; limit %.3f mm" : "RMS e %.3f mm; limit %.3f mm",
+                       r.value * 1e3, c.threshold * 1e3);
+  } else if (c.kind == "max_pressure_error") {
+    double worst = 0.0;
+    for (const TraceRow* row : rows) worst = std::max(worst, std::abs(row->x3_d + row->integrator - row->p_rel));
+    r.value = worst;
+    r.passed = worst < c.threshold;
+    r.message = format("max |p_ref - p| %.0f Pa; limit %.0f Pa", worst, c.threshold);
+  } else if (c.kind == "saturated") {
+    const auto during = rows_in(w.start, w.move_end);
+    double saturated = 0.0;
+    for (const TraceRow* row : during) saturated += row->saturated ? 1.0 : 0.0;
+    r.value = during.empty() ? 0.0 : saturated / static_cast<double>(during.size());
+    r.passed = c.expected ? r.value > 0.0 : r.value == 0.0;
+    r.message = format("saturated %.1f %% of the move", 100 * r.value, 0) +
+                (c.expected ? "; saturation expected" : "; no saturation expected");
+  } else if (c.kind == "overshoot") {
+    const double direction = w.target >= w.from ? 1.0 : -1.0;
+    double worst = 0.0;
+    for (const TraceRow* row : rows_in(w.move_end, w.end)) worst = std::max(worst, direction * (row->z - w.target));
+    r.value = worst;
+    if (c.threshold >= 0.0) {
+      r.passed = worst <= c.threshold;
+      r.message = format("overshoot %.3f mm; at most %.3f mm", worst * 1e3, c.threshold * 1e3);
+    } else {
+      r.passed = worst >= -c.threshold;
+      r.message = format("overshoot %.3f mm; at least %.3f mm expected (wind-up)", worst * 1e3, -c.threshold * 1e3);
+    }
+  } else if (c.kind == "settle_time") {
+    double settled = w.move_end;
+    for (const TraceRow* row : rows_in(w.move_end, w.end))
+      if (std::abs(row->z - w.target) > c.band) settled = row->t;
+    r.value = settled - w.move_end;
+    r.passed = r.value < c.threshold;
+    r.message = format("settled within %.0f um ", c.band * 1e6, 0) +
+                format("%.3f s after the move; limit %.3f s", r.value, c.threshold);
+  }
+  return r;
+}
+
+} // namespace
+
+std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace, double overruns) {
+  std::vector<CheckResult> results;
+  for (const Check& c : scenario.checks) results.push_back(evaluate(scenario, c, trace, overruns));
+  return results;
+}
+
+} // namespace pta::harness

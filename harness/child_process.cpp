@@ -1,0 +1,74 @@
+#include "harness/child_process.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace pta::harness {
+
+ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path)
+    : name_(std::move(name)) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log < 0) throw std::runtime_error(log_path + ": cannot be written");
+  pid_ = ::fork();
+  if (pid_ < 0) throw std::runtime_error(name_ + ": fork failed");
+  if (pid_ == 0) {
+    ::setpgid(0, 0);
+    ::dup2(log, 1);
+    ::dup2(log, 2);
+    ::execv(args[0], args.data());
+    std::fprintf(stderr, "cannot start %s: %s\n", args[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  ::setpgid(pid_, pid_);
+  ::close(log);
+}
+
+ChildProcess::~ChildProcess() { stop(); }
+
+bool ChildProcess::running() {
+  if (ended_ || pid_ <= 0) return false;
+  int status = 0;
+  if (::waitpid(pid_, &status, WNOHANG) != pid_) return true;
+  ended_ = true;
+  if (WIFEXITED(status)) exit_code_ = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) signal_ = WTERMSIG(status);
+  return false;
+}
+
+bool ChildProcess::wait(double timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  while (running()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+void ChildProcess::stop(double grace) {
+  if (!running()) return;
+  ::kill(-pid_, SIGTERM);
+  if (!wait(grace)) kill_now();
+}
+
+void ChildProcess::kill_now() {
+  if (!running()) return;
+  ::kill(-pid_, SIGKILL);
+  (void)wait(10.0);
+}
+
+std::string ChildProcess::how_it_ended() const {
+  if (!ended_) return "running";
+  if (signal_ != 0) return "killed by signal " + std::to_string(signal_) + " (" + strsignal(signal_) + ")";
+  return "exited with " + std::to_string(exit_code_);
+}
+
+} // namespace pta::harness

@@ -1,0 +1,40 @@
+#pragma once
+// A child process of a run: started in its own process group, its output to a log file, stopped at the end so that no
+// child outlives the run; how it ended, in words.
+
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace pta::harness {
+
+class ChildProcess {
+public:
+  /// Starts argv[0] with the arguments; stdout and stderr go to `log_path`. Throws std::runtime_error on failure.
+  ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  /// True while it runs; reaps it once it has ended.
+  bool running();
+  /// SIGTERM, then SIGKILL after `grace` s; waits for it.
+  void stop(double grace = 3.0);
+  void kill_now();
+  /// Waits up to `timeout` s for it to end by itself; true when it did.
+  bool wait(double timeout);
+  /// "exited with 0", "killed by signal 9 (Killed)", "running".
+  [[nodiscard]] std::string how_it_ended() const;
+  [[nodiscard]] bool ended_cleanly() const { return ended_ && exit_code_ == 0 && signal_ == 0; }
+  [[nodiscard]] const std::string& name() const { return name_; }
+  [[nodiscard]] pid_t pid() const { return pid_; }
+
+private:
+  std::string name_;
+  pid_t pid_ = -1;
+  bool ended_ = false;
+  int exit_code_ = 0;
+  int signal_ = 0;
+};
+
+} // namespace pta::harness

@@ -1,0 +1,155 @@
+#include "harness/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace pta::harness {
+namespace {
+
+std::string escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+    case '&': out += "&amp;"; break;
+    case '<': out += "&lt;"; break;
+    case '>': out += "&gt;"; break;
+    case '"': out += "&quot;"; break;
+    default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+int failures(const RunResult& r) {
+  int n = 0;
+  for (const auto& c : r.checks) n += c.passed ? 0 : 1;
+  return n;
+}
+
+} // namespace
+
+void write_junit(const std::string& path, const Scenario& s, const RunResult& r) {
+  std::ofstream out(path);
+  const int run_failed = r.error.empty() ? 0 : 1;
+  int process_failures = 0;
+  for (const auto& p : r.processes) process_failures += p.failed ? 1 : 0;
+  const size_t tests = r.checks.size() + 1 + r.processes.size();
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"" << tests << "\" failures=\""
+      << failures(r) + run_failed + process_failures << "\" time=\"" << r.wall_seconds << "\">\n  <testsuite name=\""
+      << escape(s.name) << "\" tests=\"" << tests << "\" failures=\"" << failures(r) + run_failed + process_failures
+      << "\" errors=\"0\" time=\"" << r.wall_seconds << "\">\n";
+  out << "    <testcase classname=\"" << escape(s.name) << "\" name=\"run completes\" time=\"" << r.wall_seconds << "\">";
+  if (run_failed) out << "<failure message=\"" << escape(r.error) << "\"/>";
+  out << "</testcase>\n";
+  for (const auto& p : r.processes) {
+    out << "    <testcase classname=\"" << escape(s.name) << "\" name=\"process " << escape(p.name) << "\" time=\"0\">";
+    if (p.failed) out << "<failure message=\"" << escape(p.name + " " + p.ended) << "\"/>";
+    out << "</testcase>\n";
+  }
+  for (const auto& c : r.checks) {
+    out << "    <testcase classname=\"" << escape(s.name) << "\" name=\"" << escape(c.name) << "\" time=\"0\">";
+    if (!c.passed) out << "<failure message=\"" << escape(c.message) << "\"/>";
+    else out << "<system-out>" << escape(c.message) << "</system-out>";
+    out << "</testcase>\n";
+  }
+  out << "  </testsuite>\n</testsuites>\n";
+}
+
+void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r) {
+  std::ofstream out(path);
+  out << "{\n  \"scenario\": " << json_string(s.name) << ",\n  \"file\": " << json_string(s.file)
+      << ",\n  \"verdict\": " << json_string(r.passed() ? "pass" : "fail") << ",\n  \"error\": " << json_string(r.error)
+      << ",\n  \"emulated_s\": " << json_number(r.trace.empty() ? 0.0 : r.trace.back().t)
+      << ",\n  \"wall_s\": " << json_number(r.wall_seconds) << ",\n  \"frames\": " << r.frames
+      << ",\n  \"emulator_overruns\": " << json_number(r.overruns) << ",\n  \"processes\": [";
+  for (size_t k = 0; k < r.processes.size(); ++k) {
+    const auto& p = r.processes[k];
+    out << (k ? "," : "") << "\n    {\"name\": " << json_string(p.name) << ", \"ended\": " << json_string(p.ended)
+        << ", \"failed\": " << (p.failed ? "true" : "false") << ", \"at_s\": " << json_number(p.at) << "}";
+  }
+  out << "\n  ],\n  \"checks\": [";
+  for (size_t k = 0; k < r.checks.size(); ++k) {
+    const auto& c = r.checks[k];
+    out << (k ? "," : "") << "\n    {\"name\": " << json_string(c.name) << ", \"move\": " << c.check.move
+        << ", \"value\": " << json_number(c.value) << ", \"passed\": " << (c.passed ? "true" : "false")
+        << ", \"message\": " << json_string(c.message) << "}";
+  }
+  out << "\n  ]\n}\n";
+}
+
+void write_html_report(const std::string& folder, const Scenario& s, const RunResult& r) {
+  // gnuplot reads signals.csv: t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog
+  const std::string script = folder + "/plots.gp";
+  {
+    std::ofstream gp(script);
+    gp << "set terminal svg size 1000,900 dynamic font 'sans,11'\nset output '" << folder << "/plots.svg'\n"
+       << "set datafile separator ','\nset key autotitle columnhead top left\nset grid\n"
+       << "set multiplot layout 4,1\nset lmargin 12\n"
+       << "sat(c) = (column(13) > 0 ? c : 1/0)\n"
+       << "set ylabel 'position [mm]'\nplot '" << folder << "/signals.csv' using 1:(sat(1e3*$3)) with impulses lc rgb '#ffd0d0' title 'saturated', "
+       << "'' using 1:(1e3*$3) with lines lw 2 title 'z', '' using 1:(1e3*$2) with lines dt 2 lw 2 title 'y_d'\n"
+       << "set ylabel 'pressure [bar]'\nplot '' using 1:($5/1e5) with lines lw 2 title 'p_{rel}', "
+       << "'' using 1:(($4+$12)/1e5) with lines dt 2 lw 2 title 'p reference (x_{3,d} + k_I integral)', "
+       << "'' using 1:($4/1e5) with lines dt 3 title 'x_{3,d}'\n"
+       << "set ylabel 'mass flow [g/s]'\nplot '' using 1:(1e3*$8) with lines lw 2 title 'u = u_{ff} + u_{fb}', "
+       << "'' using 1:(1e3*$6) with lines title 'u_{ff}', '' using 1:(1e3*$9) with lines dt 2 title 'u_{min}', "
+       << "'' using 1:(1e3*$10) with lines dt 2 title 'u_{max}'\n"
+       << "set ylabel 'valve v'\nset xlabel 't [s]'\nset yrange [-1.1:1.1]\nplot '' using 1:11 with lines lw 2 title 'v'\n"
+       << "unset multiplot\n";
+  }
+  const std::string command = "gnuplot '" + script + "' 2> '" + folder + "/gnuplot.log'";
+  const bool plotted = std::system(command.c_str()) == 0;
+  std::string svg;
+  if (plotted) {
+    std::ifstream in(folder + "/plots.svg");
+    std::stringstream text;
+    text << in.rdbuf();
+    svg = text.str();
+    if (const size_t start = svg.find("<svg"); start != std::string::npos) svg = svg.substr(start);
+  }
+  std::ofstream out(folder + "/report.html");
+  const bool passed = r.passed();
+  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(s.name)
+      << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
+         "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}"
+         "</style></head><body>\n<h1>" << escape(s.name) << ": <span class=\"" << (passed ? "pass\">PASS" : "fail\">FAIL")
+      << "</span></h1>\n<p>" << escape(s.description) << "</p>\n<p>Scenario <code>" << escape(s.file)
+      << "</code>; " << (r.trace.empty() ? 0.0 : r.trace.back().t) << " s emulated in " << r.wall_seconds
+      << " s; " << r.frames << " frames recorded (<a href=\"frames.log\">frames.log</a>, "
+      << "<a href=\"signals.csv\">signals.csv</a>).</p>\n";
+  if (!r.error.empty()) out << "<p class=\"fail\">Run did not complete: " << escape(r.error) << "</p>\n";
+  out << "<h2>Checks</h2>\n<table><tr><th>check</th><th>result</th><th>measured</th></tr>\n";
+  for (const auto& c : r.checks)
+    out << "<tr><td>" << escape(c.name) << "</td><td class=\"" << (c.passed ? "pass\">pass" : "fail\">FAIL")
+        << "</td><td>" << escape(c.message) << "</td></tr>\n";
+  out << "</table>\n<h2>Processes</h2>\n<table><tr><th>process</th><th>ended</th></tr>\n";
+  for (const auto& p : r.processes)
+    out << "<tr><td>" << escape(p.name) << "</td><td class=\"" << (p.failed ? "fail\">" : "pass\">") << escape(p.ended)
+        << " (t = " << p.at << " s)</td></tr>\n";
+  out << "</table>\n<h2>Signals</h2>\n";
+  if (plotted) out << "<p>Saturated periods shaded red in the position plot.</p>\n" << svg << "\n";
+  else out << "<p class=\"fail\">No plots: gnuplot failed or is not installed (see gnuplot.log).</p>\n";
+  out << "</body></html>\n";
+}
+
+} // namespace pta::harness

@@ -1,0 +1,44 @@
+#pragma once
+// pta-harness run: starts the bus, the emulator and the controller build as processes (or attaches to a rig), sends
+// the scenario's moves and injections at their times, records every frame and the decoded signals, and evaluates the
+// checks.
+
+#include "harness/scenario.hpp"
+#include "harness/trace.hpp"
+
+#include <string>
+#include <vector>
+
+namespace pta::harness {
+
+struct RunOptions {
+  std::string out_dir;
+  std::string bin_dir;      ///< where pta-bus, pta-emulator and pta-controller are
+  bool rig_allowed = false; ///< --rig
+  bool progress = true;     ///< progress lines on stderr for runs longer than a few seconds
+};
+
+struct ProcessReport {
+  std::string name;
+  std::string ended;   ///< how it ended
+  bool failed = false; ///< ended on its own before the run was over, or not cleanly
+  double at = 0.0;     ///< emulated s when it was seen to end
+  std::string log;     ///< path of its output
+};
+
+struct RunResult {
+  std::vector<TraceRow> trace;
+  std::vector<CheckResult> checks;
+  std::vector<ProcessReport> processes;
+  std::string error; ///< why the run could not complete, empty when it did
+  double overruns = 0.0;
+  double wall_seconds = 0.0;
+  std::uint64_t frames = 0;
+  [[nodiscard]] bool passed() const;
+};
+
+/// Runs a scenario; files go to options.out_dir (frames.log, signals.csv, process logs). Throws std::runtime_error
+/// before anything starts when the scenario cannot run (rig without --rig, missing executables).
+[[nodiscard]] RunResult run_scenario(const Scenario& scenario, const RunOptions& options);
+
+} // namespace pta::harness

@@ -1,0 +1,62 @@
+// pta-harness run SCENARIO: one scenario against the emulator or the rig, with its reports.
+
+#include "harness/commands.hpp"
+#include "harness/report.hpp"
+#include "harness/run.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+namespace pta::harness {
+
+namespace {
+
+std::string own_folder() {
+  char path[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n <= 0) return ".";
+  path[n] = '\0';
+  return std::filesystem::path(path).parent_path().string();
+}
+
+} // namespace
+
+void add_run_command(CLI::App& app) {
+  struct Options {
+    std::string scenario, out;
+    bool rig = false;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand("run", "run a scenario: exit 0 when every check passes");
+  command->add_option("scenario", options->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  command->add_option("--out", options->out, "output folder (default out/SCENARIO-NAME)");
+  command->add_flag("--rig", options->rig, "allow a rig target: drive real hardware");
+  command->callback([options] {
+    const Scenario scenario = load_scenario(options->scenario);
+    RunOptions run;
+    run.out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
+    run.bin_dir = own_folder();
+    run.rig_allowed = options->rig;
+    spdlog::info("{}: {} s against the {} ({})", scenario.name, scenario.duration,
+                 scenario.target == Target::rig ? "rig" : "emulator",
+                 scenario.clock == Clock::lockstep ? "lockstep" : "real time");
+    const RunResult result = run_scenario(scenario, run);
+    write_junit(run.out_dir + "/junit.xml", scenario, result);
+    write_summary_json(run.out_dir + "/summary.json", scenario, result);
+    write_html_report(run.out_dir, scenario, result);
+    if (!result.error.empty()) spdlog::error("{}: run failed: {}", scenario.name, result.error);
+    for (const auto& p : result.processes)
+      if (p.failed) spdlog::error("{}: {} {} at t = {:.3f} s (log {})", scenario.name, p.name, p.ended, p.at, p.log);
+    for (const auto& c : result.checks)
+      if (!c.passed) spdlog::error("{}: FAILED {}: {}", scenario.name, c.name, c.message);
+    const bool passed = result.passed();
+    std::printf("%s: %s (%zu checks, %.1f s emulated in %.1f s); report %s/report.html\n", scenario.name.c_str(),
+                passed ? "PASS" : "FAIL", result.checks.size(), result.trace.empty() ? 0.0 : result.trace.back().t,
+                result.wall_seconds, run.out_dir.c_str());
+    if (!passed) throw CLI::RuntimeError(1);
+  });
+}
+
+} // namespace pta::harness

@@ -1,0 +1,143 @@
+#include "harness/scenario.hpp"
+
+#include "model/file/strict_yaml.hpp"
+
+#include <filesystem>
+#include <set>
+
+namespace pta::harness {
+
+const std::map<std::string, int>& injection_kinds() {
+  static const std::map<std::string, int> kinds = {
+      {"drop", 1}, {"duplicate", 2}, {"corrupt", 3}, {"sensor_stuck", 4}, {"sensor_dropout", 5},
+      {"supply_drop", 6}, {"leak", 7}, {"coulomb_friction", 16}, {"stribeck_friction", 17},
+      {"valve_dead_band", 18}, {"valve_delay", 19}, {"stiffness_error", 20}, {"force_gain", 21},
+      {"polytropic_exponent", 22}, {"exhaust_conductance_error", 23}, {"supply_droop", 24},
+      {"position_offset", 25}, {"pressure_offset", 26}, {"heat_time_constant", 27}};
+  return kinds;
+}
+
+namespace {
+
+std::string resolve(file::YamlMap& map, const std::string& key, const std::string& folder) {
+  const std::filesystem::path path = map.text(key);
+  const std::string resolved =
+      (path.is_absolute() ? path : std::filesystem::path(folder) / path).lexically_normal().string();
+  if (!std::filesystem::is_regular_file(resolved)) map.fail(key, "no file at " + resolved);
+  return resolved;
+}
+
+Check read_check(file::YamlMap& map, size_t moves) {
+  static const std::set<std::string> per_move = {"max_tracking_error", "rms_tracking_error", "max_pressure_error",
+                                                 "saturated", "overshoot", "settle_time"};
+  static const std::set<std::string> whole_run = {"travel_within", "pressure_below",
+                                                  "valve_closed_after_controller_loss", "deadline_misses"};
+  Check c;
+  c.kind = map.text("check");
+  if (per_move.contains(c.kind)) {
+    c.move = map.integer("move");
+    if (c.move < 1 || static_cast<size_t>(c.move) > moves)
+      map.fail("move", "must name one of the " + std::to_string(moves) + " moves (1-based)");
+  } else if (!whole_run.contains(c.kind)) {
+    map.fail("check", "unknown check '" + c.kind + "'");
+  }
+  if (c.kind == "saturated") {
+    const std::string expected = map.text("expected");
+    if (expected != "true" && expected != "false") map.fail("expected", "must be true or false");
+    c.expected = expected == "true";
+  } else if (c.kind == "overshoot") {
+    // Either at most (below) or at least (above) some overshoot; the sign of the threshold tells which.
+    if (map.has("above")) c.threshold = -map.not_negative("above");
+    else c.threshold = map.not_negative("below");
+  } else if (c.kind == "travel_within") {
+    std::tie(c.lower, c.threshold) = map.interval("range");
+  } else if (c.kind == "settle_time") {
+    c.threshold = map.positive("below");
+    c.band = map.within("band", 1e-7, 1e-2, 20e-6);
+  } else if (c.kind == "deadline_misses") {
+    c.threshold = map.not_negative("below");
+  } else {
+    c.threshold = map.positive("below");
+  }
+  map.finish();
+  return c;
+}
+
+} // namespace
+
+Scenario load_scenario(const std::string& path) {
+  file::YamlMap root = file::YamlMap::load_file(path);
+  const std::string folder = std::filesystem::path(path).parent_path().string();
+  Scenario s;
+  s.file = path;
+  s.name = root.text("name");
+  s.description = root.text("description", "");
+  s.plant_path = resolve(root, "plant", folder);
+  s.controller_path = resolve(root, "controller", folder);
+  s.controller_build = root.text("controller_build", "");
+  const std::string target = root.text("target", "emulator");
+  if (target == "emulator") s.target = Target::emulator;
+  else if (target == "rig") s.target = Target::rig;
+  else root.fail("target", "must be emulator or rig (got '" + target + "')");
+  if (s.target == Target::rig) s.rig_transport = root.text("rig_transport");
+  const std::string clock = root.text("clock", "lockstep");
+  if (clock == "lockstep") s.clock = Clock::lockstep;
+  else if (clock == "real_time") s.clock = Clock::real_time;
+  else root.fail("clock", "must be lockstep or real_time (got '" + clock + "')");
+  if (s.target == Target::rig && s.clock == Clock::lockstep && root.has("clock"))
+    root.fail("clock", "a rig runs in real time only");
+  if (s.target == Target::rig) s.clock = Clock::real_time;
+  s.duration = root.positive("duration");
+  s.initial_position = root.within("initial_position", 0.0, 0.2, 0.018);
+
+  if (root.has("emulator")) {
+    file::YamlMap emulator = root.map("emulator");
+    s.position_noise = emulator.within("position_noise", 0.0, 1e-3, 0.0);
+    s.pressure_noise = emulator.within("pressure_noise", 0.0, 1e4, 0.0);
+    s.seed = static_cast<unsigned>(emulator.within("seed", 0, 1e9, 1));
+    if (emulator.has("effects")) {
+      file::YamlMap effects = emulator.map("effects");
+      for (const std::string key : {"coulomb_friction", "stribeck_friction", "stribeck_velocity", "leak_conductance",
+                                    "valve_dead_band", "stiffness_error", "force_gain", "polytropic_exponent",
+                                    "exhaust_conductance_error", "supply_droop", "supply_loss", "heat_time_constant",
+                                    "valve_delay", "position_offset", "pressure_offset", "drop_probability",
+                                    "duplicate_probability", "corrupt_probability"})
+        if (effects.has(key)) s.effects[key] = effects.number(key);
+      effects.finish();
+    }
+    if (emulator.has("kill_controller_at")) s.kill_controller_at = emulator.not_negative("kill_controller_at");
+    emulator.finish();
+  }
+  for (int k = 0; root.has_item("moves", k); ++k) {
+    file::YamlMap move = root.item("moves", k);
+    ScenarioMove m;
+    m.at = move.not_negative("at");
+    m.target = move.within("target", 0.0, 0.2);
+    m.duration = move.positive("duration");
+    move.finish();
+    if (!s.moves.empty() && m.at < s.moves.back().at + s.moves.back().duration)
+      move.fail("at", "starts before the previous move ends");
+    if (m.at + m.duration > s.duration) move.fail("at", "the move ends after the scenario's duration");
+    s.moves.push_back(m);
+  }
+  for (int k = 0; root.has_item("injections", k); ++k) {
+    file::YamlMap injection = root.item("injections", k);
+    Injection i;
+    i.at = injection.not_negative("at");
+    i.kind = injection.text("kind");
+    if (!injection_kinds().contains(i.kind)) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
+    i.value = injection.number("value");
+    injection.finish();
+    s.injections.push_back(i);
+  }
+  for (int k = 0; root.has_item("checks", k); ++k) {
+    file::YamlMap check = root.item("checks", k);
+    s.checks.push_back(read_check(check, s.moves.size()));
+  }
+  root.finish();
+  if (s.target == Target::rig && (!s.effects.empty() || !s.injections.empty() || s.kill_controller_at >= 0.0))
+    root.fail("target", "faults and hidden effects are for the emulator only, never a rig");
+  return s;
+}
+
+} // namespace pta::harness

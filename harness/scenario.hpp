@@ -1,0 +1,65 @@
+#pragma once
+// Scenario files (YAML, SI units; docs/scenario-file.md): what to run a controller build against, which moves to
+// send, which faults and hidden effects to inject, and which checks decide the verdict.
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pta::harness {
+
+enum class Target { emulator, rig };
+enum class Clock { lockstep, real_time };
+
+struct ScenarioMove {
+  double at = 0.0;       ///< s after the run's start
+  double target = 0.0;   ///< m
+  double duration = 1.0; ///< T in s
+};
+
+/// A fault or hidden effect sent to the emulator at a time (TestInject kind names of docs/wire-protocol.md).
+struct Injection {
+  double at = 0.0;
+  std::string kind;
+  double value = 0.0;
+};
+
+struct Check {
+  std::string kind;    ///< max_tracking_error, rms_tracking_error, max_pressure_error, saturated, overshoot,
+                       ///< settle_time, travel_within, pressure_below, valve_closed_after_controller_loss,
+                       ///< deadline_misses
+  int move = 0;        ///< 1-based move the check looks at; 0 for whole-run checks
+  double threshold = 0.0;
+  double lower = 0.0;  ///< travel_within: [lower, threshold]
+  bool expected = true; ///< saturated: whether saturation is expected
+  double band = 20e-6;  ///< settle_time: m
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;
+  std::string description;
+  std::string plant_path;      ///< the emulator's plant (resolved)
+  std::string controller_path; ///< controller file (resolved)
+  std::string controller_build; ///< executable; empty: the project's pta-controller
+  Target target = Target::emulator;
+  Clock clock = Clock::lockstep;
+  std::string rig_transport;   ///< target rig only
+  double initial_position = 0.018; ///< m: the emulated plant starts at rest there
+  double position_noise = 0.0, pressure_noise = 0.0; ///< m, Pa
+  unsigned seed = 1;
+  std::map<std::string, double> effects; ///< from the start (pta-emulator --effect)
+  std::vector<Injection> injections;     ///< at times
+  double kill_controller_at = -1.0;      ///< s; >= 0 kills the controller build then (fault_controller_killed)
+  std::vector<ScenarioMove> moves;
+  std::vector<Check> checks;
+  double duration = 0.0; ///< s
+};
+
+/// Reads and checks a scenario file; throws file::FileError naming the file, the field and the rule.
+[[nodiscard]] Scenario load_scenario(const std::string& path);
+
+/// The injection kinds a scenario may name, with their TestInject codes.
+[[nodiscard]] const std::map<std::string, int>& injection_kinds();
+
+} // namespace pta::harness

@@ -1,0 +1,39 @@
+#pragma once
+// What a run recorded, one row per control period (sensor frame), and the checks evaluated on it.
+
+#include "harness/scenario.hpp"
+
+#include <string>
+#include <vector>
+
+namespace pta::harness {
+
+struct TraceRow {
+  double t = 0.0;          ///< s, emulated (sensor frames x period)
+  double z = 0.0;          ///< m, sensor
+  double p_rel = 0.0;      ///< Pa, sensor
+  double y_d = 0.0;        ///< m, controller status A
+  double x3_d = 0.0;       ///< Pa, controller status A
+  double u_ff = 0.0, u_fb = 0.0; ///< kg/s, controller status B
+  double u_min = 0.0, u_max = 0.0; ///< kg/s: the valve's limits at the measured state, on the controller's model
+  double v = 0.0;          ///< valve command
+  double integrator = 0.0; ///< Pa, k_I x integral
+  bool saturated = false;
+  bool watchdog = false;   ///< the rig's valve watchdog bit
+  bool valve_answered = false; ///< a valve command answered this sensor frame
+  bool has_status = false;
+};
+
+struct CheckResult {
+  std::string name;      ///< e.g. "move 4: overshoot"
+  Check check;
+  double value = 0.0;    ///< measured, SI
+  bool passed = false;
+  std::string message;   ///< measured value and threshold in words
+};
+
+/// Evaluates every check of the scenario on the trace. `overruns` is the emulator's count of missed deadlines.
+[[nodiscard]] std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
+                                                       double overruns);
+
+} // namespace pta::harness
