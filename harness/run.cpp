@@ -142,10 +142,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   TraceRow row;
   auto last_sensor = std::chrono::steady_clock::now();
   auto last_progress = last_sensor;
+  const auto log_of = [&](const ChildProcess& child) {
+    return out + "/" + (&child == emulator ? "emulator" : &child == controller ? "controller" : "bus") + ".log";
+  };
   const auto note_ended = [&](ChildProcess& child) {
     const bool expected = (&child == controller && killed) || (&child == emulator && sensors >= steps);
-    result.processes.push_back({child.name(), child.how_it_ended(), !expected, sensors * period,
-                                out + "/" + (child.name() == "pta-bus" ? "bus" : &child == emulator ? "emulator" : "controller") + ".log"});
+    result.processes.push_back({child.name(), child.how_it_ended(), !expected, static_cast<double>(sensors) * period,
+                                log_of(child)});
   };
   std::vector<ChildProcess*> watched;
   for (auto& c : children) watched.push_back(c.get());
@@ -265,8 +268,14 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     ChildProcess* child = *it;
     const bool reported = std::any_of(result.processes.begin(), result.processes.end(),
                                       [&](const ProcessReport& p) { return p.name == child->name(); });
-    if (!child->running() && !reported) note_ended(*child);
+    if (reported) continue;
+    if (!child->running()) {
+      note_ended(*child);
+      continue;
+    }
     child->stop();
+    result.processes.push_back({child->name(), "stopped at the end of the run (" + child->how_it_ended() + ")", false,
+                                static_cast<double>(sensors) * period, log_of(*child)});
   }
   write_signals(out + "/signals.csv", result.trace);
   if (emulator != nullptr) result.overruns = read_overruns(out + "/emulator.json");
