@@ -4,6 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#ifndef PTA_FEEDBACK_SIGN
+// Only a test build sets it to -1: a deliberately wrong controller that the harness must reject (tests/CMakeLists).
+#define PTA_FEEDBACK_SIGN 1
+#endif
+
 namespace pta::controller {
 
 Controller::Controller(const model::Plant& model, const ControllerSettings& settings)
@@ -72,7 +77,7 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Refere
   const model::PlantState& x = state.measured;
   const double position_error = reference.y - x.z;
   out.pressure_reference = out.x3_d + gains.integral * state.integral;
-  out.u_fb = gains.pressure * (out.pressure_reference - x.p_rel);
+  out.u_fb = PTA_FEEDBACK_SIGN * gains.pressure * (out.pressure_reference - x.p_rel);
   out.u = out.u_ff + out.u_fb;
   out.valve = invert_valve(model_, x, out.u);
   if (!std::isfinite(out.valve.v)) out.valve.v = 0.0;

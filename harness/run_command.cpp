@@ -25,7 +25,7 @@ std::string own_folder() {
 
 void add_run_command(CLI::App& app) {
   struct Options {
-    std::string scenario, out;
+    std::string scenario, out, controller_build;
     bool rig = false;
   };
   auto options = std::make_shared<Options>();
@@ -33,8 +33,12 @@ void add_run_command(CLI::App& app) {
   command->add_option("scenario", options->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
   command->add_option("--out", options->out, "output folder (default out/SCENARIO-NAME)");
   command->add_flag("--rig", options->rig, "allow a rig target: drive real hardware");
+  command->add_option("--controller-build", options->controller_build,
+                      "the controller executable to accept or reject (overrides the scenario's)")
+      ->check(CLI::ExistingFile);
   command->callback([options] {
-    const Scenario scenario = load_scenario(options->scenario);
+    Scenario scenario = load_scenario(options->scenario);
+    if (!options->controller_build.empty()) scenario.controller_build = options->controller_build;
     RunOptions run;
     run.out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
     run.bin_dir = own_folder();

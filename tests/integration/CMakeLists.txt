@@ -11,3 +11,26 @@ pta_integration_test(python_can_client RUN_SERIAL TRUE)
 pta_integration_test(controller_tracks_over_bus RUN_SERIAL TRUE)
 pta_integration_test(malformed_input RUN_SERIAL TRUE)
 pta_integration_test(lockstep_determinism)
+
+# The scenario library: each scenario runs end to end against the emulator, reports checked, HTML rendered by Chromium.
+function(pta_scenario_test name)
+  add_test(NAME scenario.${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_reports.py
+                   ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml ${CMAKE_CURRENT_BINARY_DIR}/scenario-${name} ${ARGN})
+  set_tests_properties(scenario.${name} PROPERTIES LABELS integration TIMEOUT 600
+                       ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR}")
+endfunction()
+pta_scenario_test(paper_fig7)
+pta_scenario_test(paper_fig7_antiwindup)
+
+# A deliberately wrong controller build (feedback sign flipped) must be rejected by the right check.
+add_executable(pta-controller-wrong-sign ${PROJECT_SOURCE_DIR}/controller/main.cpp
+               ${PROJECT_SOURCE_DIR}/controller/controller.cpp)
+target_compile_definitions(pta-controller-wrong-sign PRIVATE PTA_FEEDBACK_SIGN=-1)
+target_link_libraries(pta-controller-wrong-sign PRIVATE pta_controller_file pta_transport CLI11::CLI11 spdlog::spdlog)
+add_test(NAME scenario.paper_fig7_rejects_a_wrong_controller_build
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_reports.py
+                 ${PROJECT_SOURCE_DIR}/scenarios/paper_fig7.yaml ${CMAKE_CURRENT_BINARY_DIR}/scenario-wrong-sign
+                 --expect-fail "move 1: max_tracking_error" --controller-build $<TARGET_FILE:pta-controller-wrong-sign>)
+set_tests_properties(scenario.paper_fig7_rejects_a_wrong_controller_build PROPERTIES LABELS integration TIMEOUT 600
+                     ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR}")

@@ -1,0 +1,76 @@
+#!/usr/bin/python3
+"""Runs a scenario with pta-harness and checks its reports: the exit code, the JUnit XML's structure (one testcase per
+check, classname = scenario, failure counts that add up), the JSON summary, and the HTML report rendered by headless
+Chromium to a screenshot.
+
+usage: scenario_reports.py SCENARIO OUT [--expect-fail CHECK] [--controller-build PATH]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import xml.etree.ElementTree as ElementTree
+
+BUILD = os.environ["PTA_BUILD"]
+parser = argparse.ArgumentParser()
+parser.add_argument("scenario")
+parser.add_argument("out")
+parser.add_argument("--expect-fail", help="the check that must fail (the run must exit 1)")
+parser.add_argument("--controller-build")
+args = parser.parse_args()
+
+
+def fail(message):
+    print("FAILED:", message)
+    sys.exit(1)
+
+
+command = [f"{BUILD}/bin/pta-harness", "run", args.scenario, "--out", args.out]
+if args.controller_build:
+    command += ["--controller-build", args.controller_build]
+run = subprocess.run(command, capture_output=True, text=True, timeout=600)
+print(run.stdout.strip())
+expected_code = 1 if args.expect_fail else 0
+if run.returncode != expected_code:
+    fail(f"exit code {run.returncode}, expected {expected_code}\n{run.stderr}")
+
+summary = json.load(open(os.path.join(args.out, "summary.json")))
+suite_root = ElementTree.parse(os.path.join(args.out, "junit.xml")).getroot()
+if suite_root.tag != "testsuites" or len(suite_root) != 1 or suite_root[0].tag != "testsuite":
+    fail("junit.xml: expected <testsuites><testsuite>")
+suite = suite_root[0]
+cases = suite.findall("testcase")
+if int(suite.get("tests")) != len(cases):
+    fail("junit.xml: tests attribute does not count the testcases")
+failed = [c for c in cases if c.find("failure") is not None]
+if int(suite.get("failures")) != len(failed):
+    fail("junit.xml: failures attribute does not count the failures")
+if any(c.get("classname") != summary["scenario"] for c in cases):
+    fail("junit.xml: classname must be the scenario")
+names = {c.get("name") for c in cases}
+for check in summary["checks"]:
+    if check["name"] not in names:
+        fail(f"junit.xml lacks the testcase of check {check['name']}")
+if args.expect_fail:
+    failing = [c["name"] for c in summary["checks"] if not c["passed"]]
+    if args.expect_fail not in failing:
+        fail(f"expected {args.expect_fail} to fail; failing: {failing}")
+    if args.expect_fail not in run.stderr:
+        fail("the terminal does not name the failing check")
+    print(f"rejected as expected: {args.expect_fail}")
+elif summary["verdict"] != "pass" or failed:
+    fail(f"verdict {summary['verdict']}, failing testcases {[c.get('name') for c in failed]}")
+
+report = os.path.abspath(os.path.join(args.out, "report.html"))
+html = open(report).read()
+if "<svg" not in html:
+    fail("report.html has no inline plot")
+screenshot = os.path.join(args.out, "report.png")
+chromium = subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                           "--window-size=1200,2400", f"--screenshot={screenshot}", "file://" + report],
+                          capture_output=True, text=True, timeout=120)
+if chromium.returncode != 0 or not os.path.exists(screenshot) or os.path.getsize(screenshot) < 20000:
+    fail(f"chromium could not render the report: {chromium.returncode}\n{chromium.stderr[-2000:]}")
+print(f"report rendered: {screenshot} ({os.path.getsize(screenshot)} bytes)")
+print("PASSED")
