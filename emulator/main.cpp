@@ -143,11 +143,13 @@ void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::
     const emulator::SensorOutput out = rig.step(state);
     send_all(bus, out);
     const auto counter = static_cast<std::uint8_t>(state.sensor_counter);
-    const std::uint64_t commands_before = state.valve_commands;
+    const std::uint64_t commands_before = state.valve_commands, answers_before = state.harness_answers;
     const double asked = monotonic_now();
+    // Answers are counted, not matched by counter: a corrupted frame (a fault) may carry any counter. A dropped one
+    // reaches nobody, so nobody answers it and the next period follows at once.
     const auto answered = [&] {
-      const bool controller = state.valve_commands > commands_before && state.last_answered_sensor == counter;
-      return (controller || out.count == 0) && (!with_harness || state.harness_answer == counter);
+      return out.count == 0 ||
+             (state.valve_commands > commands_before && (!with_harness || state.harness_answers > answers_before));
     };
     while (!answered()) {
       if (const auto frame = bus.receive(std::chrono::milliseconds(10))) (void)rig.receive(state, *frame);

@@ -78,7 +78,7 @@ void Rig::apply_test_control(RigState& state, const protocol::TestControl& contr
   if (static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_start) {
     state.harness_started = true;
   } else if (static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_answer) {
-    state.harness_answer = static_cast<int>(control.test_argument);
+    ++state.harness_answers;
   } else if (static_cast<TestCommand>(control.test_command) == TestCommand::reset) {
     const double pressure = control.test_argument; // Pa relative to rest at
     const auto bad = state.bad_frames;
@@ -134,6 +134,8 @@ SensorOutput Rig::step(RigState& state) const {
   state.state_history[state.history_index % 64] = x.plant;
 
   SensorOutput out;
+  // The sensor node counts every sample, sent or not: a lost frame shows as a counter jump to whoever listens.
+  const auto counter = ++state.sensor_counter;
   const bool dropout = faults.dropout_start >= 0.0 && state.time >= faults.dropout_start &&
                        state.time < faults.dropout_start + faults.dropout_duration;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -149,7 +151,7 @@ SensorOutput Rig::step(RigState& state) const {
     reading.position = seen.z + sensor.position_offset + sensor.position_noise * normal(state.random);
     reading.pressure = seen.p_rel + sensor.pressure_offset + sensor.pressure_noise * normal(state.random);
   }
-  reading.sensor_counter = ++state.sensor_counter;
+  reading.sensor_counter = counter;
   reading.valve_watchdog = state.watchdog_tripped ? 1.0 : 0.0;
   reading.relief_open = settings_.relief.pressure > 0.0 && x.plant.p_rel > settings_.relief.pressure ? 1.0 : 0.0;
   reading.test_mode = settings_.test_mode ? 1.0 : 0.0;

@@ -62,7 +62,7 @@ struct RigState {
   bool emergency_stop = false;
   std::uint8_t sensor_counter = 0;
   std::uint8_t last_answered_sensor = 0; ///< SensorCounterEcho of the last valve command
-  int harness_answer = -1;               ///< sensor counter the harness last answered in lockstep
+  std::uint64_t harness_answers = 0;     ///< lockstep answers from the harness
   bool harness_started = false;          ///< the harness sent lockstep_start
   bool controller_seen = false;          ///< a controller heartbeat arrived
   std::uint64_t valve_commands = 0;

@@ -146,7 +146,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     return out + "/" + (&child == emulator ? "emulator" : &child == controller ? "controller" : "bus") + ".log";
   };
   const auto note_ended = [&](ChildProcess& child) {
-    const bool expected = (&child == controller && killed) || (&child == emulator && sensors >= steps);
+    // The emulator ends by itself at the scenario's duration; the last frames may have been dropped by a fault.
+    const bool expected = &child == emulator && child.ended_cleanly();
     result.processes.push_back({child.name(), child.how_it_ended(), !expected, static_cast<double>(sensors) * period,
                                 log_of(child)});
   };
@@ -184,6 +185,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
                                                            " at t = " + std::to_string(t) + " s";
       }
     if (!result.error.empty()) break;
+    if (!frame && emulator != nullptr && !emulator->running()) break; // its last frames have all arrived
     if (!frame) {
       if (std::chrono::steady_clock::now() - last_sensor > std::chrono::duration<double>(silence_limit)) {
         result.error = "no sensor frame for " + std::to_string(silence_limit) + " s at t = " + std::to_string(t) +
@@ -214,7 +216,12 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
       continue;
     }
     Sensor sensor;
-    if (decode(*frame, sensor) != DecodeStatus::ok) continue;
+    if (decode(*frame, sensor) != DecodeStatus::ok) {
+      // A corrupted sensor frame (a fault): recorded, not a period of its own, but answered in lockstep.
+      log.write(t, "vcan0", *frame);
+      if (lockstep) send_recorded(*bus, log, t, test_control(2, 0), result.frames);
+      continue;
+    }
     const CounterStatus counter = sensor_counter.check(static_cast<std::uint8_t>(sensor.sensor_counter));
     if (counter == CounterStatus::repeated) continue;
     sensors += counter == CounterStatus::jumped ? 1 + static_cast<std::uint64_t>(sensor_counter.missed) : 1;
@@ -252,8 +259,10 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
       controller->kill_now();
       killed = true;
-      result.processes.push_back({controller->name(), controller->how_it_ended() + " by the scenario", false, now,
-                                  out + "/controller.log"});
+      // A controller that dies mid-move fails the run, even when the scenario itself killed it: the report shows
+      // what the rig did about it (the valve watchdog).
+      result.processes.push_back({controller->name(), controller->how_it_ended() + " (killed mid-run by the scenario)",
+                                  true, now, out + "/controller.log"});
     }
     if (lockstep) send_recorded(*bus, log, now, test_control(2, static_cast<int>(sensor.sensor_counter)), result.frames);
     if (options.progress && std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {

@@ -34,3 +34,8 @@ add_test(NAME scenario.paper_fig7_rejects_a_wrong_controller_build
                  --expect-fail "move 1: max_tracking_error" --controller-build $<TARGET_FILE:pta-controller-wrong-sign>)
 set_tests_properties(scenario.paper_fig7_rejects_a_wrong_controller_build PROPERTIES LABELS integration TIMEOUT 600
                      ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR}")
+foreach(fault frame_loss sensor_dropout supply_drop leak)
+  pta_scenario_test(fault_${fault})
+endforeach()
+# The controller dies mid-move: the run fails on that process, and the valve watchdog check passes.
+pta_scenario_test(fault_controller_killed --expect-fail "process controller build")

@@ -54,10 +54,14 @@ for check in summary["checks"]:
         fail(f"junit.xml lacks the testcase of check {check['name']}")
 if args.expect_fail:
     failing = [c["name"] for c in summary["checks"] if not c["passed"]]
+    failing += ["process " + p["name"] for p in summary["processes"] if p["failed"]]
     if args.expect_fail not in failing:
         fail(f"expected {args.expect_fail} to fail; failing: {failing}")
-    if args.expect_fail not in run.stderr:
-        fail("the terminal does not name the failing check")
+    if args.expect_fail.removeprefix("process ") not in run.stderr:
+        fail("the terminal does not name the failing check or process")
+    passing_checks_failed = [c["name"] for c in summary["checks"] if not c["passed"] and c["name"] != args.expect_fail]
+    if args.expect_fail.startswith("process ") and passing_checks_failed:
+        fail(f"besides the process, checks failed: {passing_checks_failed}")
     print(f"rejected as expected: {args.expect_fail}")
 elif summary["verdict"] != "pass" or failed:
     fail(f"verdict {summary['verdict']}, failing testcases {[c.get('name') for c in failed]}")
