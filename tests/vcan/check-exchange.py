@@ -45,4 +45,7 @@ print("     emulator under qemu: " + (latency[1] if latency else "no latency lin
 replayed = re.search(r"PTA-VCAN replayed (\d+) of (\d+)", text)
 check(replayed is not None and replayed[1] == replayed[2], "canplayer replayed the whole log: " +
       (f"{replayed[1]} of {replayed[2]}" if replayed else "no result"))
+ours = re.search(r"PTA-VCAN ours replayed (\d+) of (\d+)", text)
+check(ours is not None and ours[1] == ours[2] and int(ours[2]) > 0,
+      "canplayer replayed the log our writer wrote: " + (f"{ours[1]} of {ours[2]}" if ours else "no result"))
 sys.exit(0 if ok else 1)
