@@ -27,3 +27,18 @@ add_test(NAME cli.fit_maps_refuses_ragged_grid
 set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate_refuses_bad_valve_csv
                      cli.simulate_refuses_valve_outside_range cli.simulate_refuses_bad_plant
                      cli.fit_maps_refuses_ragged_grid PROPERTIES LABELS "unit;cli")
+
+# A bad scenario stops before anything starts, naming the file, the field and the rule; a rig needs --rig and never
+# takes faults or hidden effects.
+set(CLI_SCENARIOS ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenarios)
+add_test(NAME cli.run_refuses_overlapping_moves
+         COMMAND ${EXPECT_FAILURE} "overlapping-moves.yaml: moves\\[1\\].at: starts before the previous move ends"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/overlapping-moves.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-1)
+add_test(NAME cli.run_refuses_a_rig_without_the_rig_flag
+         COMMAND ${EXPECT_FAILURE} "rig.yaml: target is a rig: run with --rig"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/rig.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-2)
+add_test(NAME cli.run_refuses_effects_on_a_rig
+         COMMAND ${EXPECT_FAILURE} "rig-with-effects.yaml: target: faults and hidden effects are for the emulator only"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/rig-with-effects.yaml --rig --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-3)
+set_tests_properties(cli.run_refuses_overlapping_moves cli.run_refuses_a_rig_without_the_rig_flag
+                     cli.run_refuses_effects_on_a_rig PROPERTIES LABELS "unit;cli")
