@@ -163,40 +163,6 @@ void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::
   }
 }
 
-/// NAME=VALUE pairs for effects and faults (test mode only).
-void apply_settings(const std::map<std::string, double>& values, emulator::RigConditions& c) {
-  model::Effects& e = c.effects;
-  const std::map<std::string, double*> known = {
-      {"coulomb_friction", &e.friction.coulomb},
-      {"stribeck_friction", &e.friction.stribeck},
-      {"stribeck_velocity", &e.friction.stribeck_velocity},
-      {"leak_conductance", &e.leak_conductance},
-      {"valve_dead_band", &e.valve_dead_band},
-      {"stiffness_error", &e.stiffness_error},
-      {"force_gain", &e.force_gain},
-      {"polytropic_exponent", &e.polytropic_exponent},
-      {"exhaust_conductance_error", &e.exhaust_conductance_error},
-      {"supply_droop", &e.supply_droop},
-      {"supply_loss", &e.supply_loss},
-      {"heat_time_constant", &e.heat_time_constant},
-      {"valve_delay", &c.valve_delay},
-      {"position_offset", &c.sensor.position_offset},
-      {"pressure_offset", &c.sensor.pressure_offset},
-      {"drop_probability", &c.faults.drop_probability},
-      {"duplicate_probability", &c.faults.duplicate_probability},
-      {"corrupt_probability", &c.faults.corrupt_probability},
-  };
-  for (const auto& [name, value] : values) {
-    const auto it = known.find(name);
-    if (it == known.end()) {
-      std::string names;
-      for (const auto& [known_name, _] : known) names += " " + known_name;
-      throw std::invalid_argument("--effect " + name + ": unknown; known:" + names);
-    }
-    *it->second = value;
-  }
-}
-
 } // namespace
 
 int main(int argc, char** argv) {
@@ -245,7 +211,12 @@ int main(int argc, char** argv) {
     }
     if ((lockstep || !effects.empty()) && !settings.test_mode)
       throw std::invalid_argument("--lockstep and --effect need --test-mode: a rig has neither");
-    apply_settings(effects, settings.conditions);
+    for (const auto& [name, value] : effects)
+      if (!emulator::set_condition(settings.conditions, name, value)) {
+        std::string names;
+        for (const std::string& known : emulator::condition_names()) names += " " + known;
+        throw std::invalid_argument("--effect " + name + ": unknown; known:" + names);
+      }
     const model::Plant plant = file::load_plant(plant_path);
     const emulator::Rig rig(plant, settings);
     emulator::RigState state = rig.start(initial_pressure);

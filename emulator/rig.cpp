@@ -6,6 +6,69 @@
 
 namespace pta::emulator {
 
+namespace {
+
+/// Where each named condition lives in RigConditions.
+std::vector<std::pair<std::string, double*>> condition_fields(RigConditions& c) {
+  model::Effects& e = c.effects;
+  return {{"coulomb_friction", &e.friction.coulomb},
+          {"stribeck_friction", &e.friction.stribeck},
+          {"stribeck_velocity", &e.friction.stribeck_velocity},
+          {"leak_conductance", &e.leak_conductance},
+          {"valve_dead_band", &e.valve_dead_band},
+          {"stiffness_error", &e.stiffness_error},
+          {"force_gain", &e.force_gain},
+          {"polytropic_exponent", &e.polytropic_exponent},
+          {"exhaust_conductance_error", &e.exhaust_conductance_error},
+          {"supply_droop", &e.supply_droop},
+          {"supply_loss", &e.supply_loss},
+          {"heat_time_constant", &e.heat_time_constant},
+          {"valve_delay", &c.valve_delay},
+          {"position_offset", &c.sensor.position_offset},
+          {"pressure_offset", &c.sensor.pressure_offset},
+          {"drop_probability", &c.faults.drop_probability},
+          {"duplicate_probability", &c.faults.duplicate_probability},
+          {"corrupt_probability", &c.faults.corrupt_probability}};
+}
+
+} // namespace
+
+const std::vector<std::string>& condition_names() {
+  static const std::vector<std::string> names = [] {
+    RigConditions any;
+    std::vector<std::string> out;
+    for (const auto& [name, field] : condition_fields(any)) out.push_back(name);
+    return out;
+  }();
+  return names;
+}
+
+bool set_condition(RigConditions& conditions, const std::string& name, double value) {
+  for (const auto& [known, field] : condition_fields(conditions))
+    if (known == name) {
+      *field = value;
+      return true;
+    }
+  return false;
+}
+
+std::optional<InjectKind> inject_kind_named(const std::string& name) {
+  static const std::pair<const char*, InjectKind> names[] = {
+      {"drop", InjectKind::drop}, {"duplicate", InjectKind::duplicate}, {"corrupt", InjectKind::corrupt},
+      {"sensor_stuck", InjectKind::sensor_stuck}, {"sensor_dropout", InjectKind::sensor_dropout},
+      {"supply_drop", InjectKind::supply_drop}, {"leak", InjectKind::leak},
+      {"coulomb_friction", InjectKind::coulomb_friction}, {"stribeck_friction", InjectKind::stribeck_friction},
+      {"valve_dead_band", InjectKind::valve_dead_band}, {"valve_delay", InjectKind::valve_delay},
+      {"stiffness_error", InjectKind::stiffness_error}, {"force_gain", InjectKind::force_gain},
+      {"polytropic_exponent", InjectKind::polytropic_exponent},
+      {"exhaust_conductance_error", InjectKind::exhaust_conductance_error},
+      {"supply_droop", InjectKind::supply_droop}, {"position_offset", InjectKind::position_offset},
+      {"pressure_offset", InjectKind::pressure_offset}, {"heat_time_constant", InjectKind::heat_time_constant}};
+  for (const auto& [known, kind] : names)
+    if (name == known) return kind;
+  return std::nullopt;
+}
+
 Rig::Rig(const model::Plant& plant, const RigSettings& settings)
     : plant_(plant), settings_(settings) {
   if (!(settings_.period > 0.0) || settings_.substeps < 1) throw std::invalid_argument("rig: period and substeps");

@@ -8,7 +8,10 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace pta::emulator {
 
@@ -111,6 +114,13 @@ enum class InjectKind : std::uint8_t {
   coulomb_friction = 16, stribeck_friction, valve_dead_band, valve_delay, stiffness_error, force_gain,
   polytropic_exponent, exhaust_conductance_error, supply_droop, position_offset, pressure_offset, heat_time_constant,
 };
+
+/// The conditions `pta-emulator --effect NAME=VALUE` and a scenario's emulator.effects may set, by name.
+[[nodiscard]] const std::vector<std::string>& condition_names();
+/// Sets the named condition; false for an unknown name.
+bool set_condition(RigConditions& conditions, const std::string& name, double value);
+/// The TestInject kind a scenario's injection names, or nullopt.
+[[nodiscard]] std::optional<InjectKind> inject_kind_named(const std::string& name);
 
 /// TestControl commands: reset (argument: the relative pressure in Pa to rest at); in lockstep, the harness's answer
 /// to sensor frame `argument`, and its start signal (the run begins once the controller and the harness are there).

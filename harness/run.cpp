@@ -2,6 +2,7 @@
 
 #include "controller/feedforward.hpp"
 #include "controller/file/controller_file.hpp"
+#include "emulator/rig.hpp"
 #include "harness/child_process.hpp"
 #include "model/file/plant_file.hpp"
 #include "protocol/candump_log.hpp"
@@ -250,7 +251,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     while (next_injection < s.injections.size() && now + 0.5 * period >= s.injections[next_injection].at) {
       const Injection& injection = s.injections[next_injection++];
       TestInject inject;
-      inject.inject_kind = injection_kinds().at(injection.kind);
+      inject.inject_kind = static_cast<double>(*emulator::inject_kind_named(injection.kind));
       inject.inject_enable = 1;
       inject.inject_parameter = injection.value;
       CanFrame out_frame;

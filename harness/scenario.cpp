@@ -1,21 +1,12 @@
 #include "harness/scenario.hpp"
 
+#include "emulator/rig.hpp"
 #include "model/file/strict_yaml.hpp"
 
 #include <filesystem>
 #include <set>
 
 namespace pta::harness {
-
-const std::map<std::string, int>& injection_kinds() {
-  static const std::map<std::string, int> kinds = {
-      {"drop", 1}, {"duplicate", 2}, {"corrupt", 3}, {"sensor_stuck", 4}, {"sensor_dropout", 5},
-      {"supply_drop", 6}, {"leak", 7}, {"coulomb_friction", 16}, {"stribeck_friction", 17},
-      {"valve_dead_band", 18}, {"valve_delay", 19}, {"stiffness_error", 20}, {"force_gain", 21},
-      {"polytropic_exponent", 22}, {"exhaust_conductance_error", 23}, {"supply_droop", 24},
-      {"position_offset", 25}, {"pressure_offset", 26}, {"heat_time_constant", 27}};
-  return kinds;
-}
 
 namespace {
 
@@ -97,11 +88,7 @@ Scenario load_scenario(const std::string& path) {
     s.seed = static_cast<unsigned>(emulator.within("seed", 0, 1e9, 1));
     if (emulator.has("effects")) {
       file::YamlMap effects = emulator.map("effects");
-      for (const std::string key : {"coulomb_friction", "stribeck_friction", "stribeck_velocity", "leak_conductance",
-                                    "valve_dead_band", "stiffness_error", "force_gain", "polytropic_exponent",
-                                    "exhaust_conductance_error", "supply_droop", "supply_loss", "heat_time_constant",
-                                    "valve_delay", "position_offset", "pressure_offset", "drop_probability",
-                                    "duplicate_probability", "corrupt_probability"})
+      for (const std::string& key : emulator::condition_names())
         if (effects.has(key)) s.effects[key] = effects.number(key);
       effects.finish();
     }
@@ -125,7 +112,7 @@ Scenario load_scenario(const std::string& path) {
     Injection i;
     i.at = injection.not_negative("at");
     i.kind = injection.text("kind");
-    if (!injection_kinds().contains(i.kind)) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
+    if (!emulator::inject_kind_named(i.kind)) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
     i.value = injection.number("value");
     injection.finish();
     s.injections.push_back(i);

@@ -59,7 +59,4 @@ struct Scenario {
 /// Reads and checks a scenario file; throws file::FileError naming the file, the field and the rule.
 [[nodiscard]] Scenario load_scenario(const std::string& path);
 
-/// The injection kinds a scenario may name, with their TestInject codes.
-[[nodiscard]] const std::map<std::string, int>& injection_kinds();
-
 } // namespace pta::harness
