@@ -5,31 +5,18 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 
 namespace pta {
 namespace {
 
 using file::FileError;
 
-std::string paper_text() {
-  std::ifstream in(test::source_path("scenarios/controllers/paper.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 file::ControllerFile parse(const std::string& text) {
   return file::parse_controller(text, "edited.yaml", test::source_path("scenarios/controllers"));
 }
 
 std::string edited(const std::string& from, const std::string& to) {
-  std::string text = paper_text();
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in paper.yaml";
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
+  return test::replaced(test::source_text("scenarios/controllers/paper.yaml"), from, to);
 }
 
 void expect_refused(const std::string& text, const std::string& field, const std::string& rule) {

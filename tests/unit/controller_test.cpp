@@ -7,10 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <limits>
 #include <random>
-#include <sstream>
 
 namespace pta {
 namespace {
@@ -23,12 +21,8 @@ using harness::ClosedLoopSample;
 
 /// pta200 with its spring k1 scaled by `factor`.
 model::Plant pta200_with_spring(double factor) {
-  std::ifstream in(test::source_path("scenarios/plants/pta200.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  const std::string nominal = "stiffness: 40000";
-  yaml.replace(yaml.find(nominal), nominal.size(), "stiffness: " + std::to_string(40000 * factor));
+  const std::string yaml = test::replaced(test::source_text("scenarios/plants/pta200.yaml"), "stiffness: 40000",
+                                          "stiffness: " + std::to_string(40000 * factor));
   return file::parse_plant(yaml, "pta200-spring");
 }
 

@@ -6,27 +6,13 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 
 namespace pta::file {
 namespace {
 
-std::string reference_text() {
-  std::ifstream in(test::source_path("scenarios/plants/pta200.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+std::string reference_text() { return test::source_text("scenarios/plants/pta200.yaml"); }
 
-/// The reference file with the first occurrence of `from` replaced by `to`; asserts the edit took.
-std::string edited(const std::string& from, const std::string& to) {
-  std::string text = reference_text();
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in the reference file";
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+std::string edited(const std::string& from, const std::string& to) { return test::replaced(reference_text(), from, to); }
 
 void expect_refused(const std::string& text, const std::string& field, const std::string& rule) {
   try {

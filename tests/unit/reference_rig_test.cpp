@@ -1,5 +1,6 @@
 // The reference rig pta200 against the paper's figures and the Fig. 7 valve-limit pattern.
 
+#include "controller/feasibility.hpp"
 #include "controller/feedforward.hpp"
 #include "harness/reference_moves.hpp"
 #include "model/geometry_map.hpp"
@@ -10,35 +11,25 @@
 namespace pta {
 namespace {
 
-struct PeakFlow {
-  double inflow = 0.0;  ///< peak u_ff / u_max over the move
-  double outflow = 0.0; ///< peak u_ff / u_min over the move
-};
-
-PeakFlow peak_feedforward(const model::Plant& plant, const controller::MotionPlan& plan, size_t move_index) {
-  const controller::Move& move = plan.moves()[move_index];
-  PeakFlow peak;
-  for (int k = 0; k <= 2000; ++k) {
-    const controller::FeedforwardPoint ff =
-        controller::feedforward(plant, plan.at(move.start_time + move.duration * k / 2000.0));
-    EXPECT_EQ(ff.status, controller::InverseStatus::ok);
-    if (ff.u_ff > 0.0) peak.inflow = std::max(peak.inflow, ff.u_ff / plant.valve_mass_flow(ff.x_d, 1.0));
-    if (ff.u_ff < 0.0) peak.outflow = std::max(peak.outflow, ff.u_ff / plant.valve_mass_flow(ff.x_d, -1.0));
-  }
-  return peak;
+/// Peak u_ff over move k of the plan as fractions of the valve's limits (the controller's feasibility check).
+controller::Feasibility peak_feedforward(const model::Plant& plant, const controller::MotionPlan& plan, size_t k) {
+  const controller::Move& move = plan.moves()[k];
+  const controller::Feasibility f = controller::assess_move(plant, plan.start_position(k), move.target, move.duration, 0.8);
+  EXPECT_TRUE(f.reference_in_range) << "move " << k + 1;
+  return f;
 }
 
 TEST(ReferenceRig, SlowMovesStayUnderEightyPercentAndFastMovesExceedItDeflationMost) {
   for (const model::Plant& plant : {test::pta200(), test::pta200_geometry()}) {
     const controller::MotionPlan plan = harness::paper_fig7_plan();
-    const PeakFlow slow_in = peak_feedforward(plant, plan, 0), slow_out = peak_feedforward(plant, plan, 1);
-    const PeakFlow fast_in = peak_feedforward(plant, plan, 2), fast_out = peak_feedforward(plant, plan, 3);
-    EXPECT_LT(slow_in.inflow, 0.8);
-    EXPECT_LT(slow_out.outflow, 0.8);
-    EXPECT_GT(fast_in.inflow, 0.8);
-    EXPECT_GT(fast_out.outflow, 0.8);
-    EXPECT_GT(fast_out.outflow, fast_in.inflow);
-    EXPECT_GT(slow_out.outflow, slow_in.inflow);
+    const auto slow_in = peak_feedforward(plant, plan, 0), slow_out = peak_feedforward(plant, plan, 1);
+    const auto fast_in = peak_feedforward(plant, plan, 2), fast_out = peak_feedforward(plant, plan, 3);
+    EXPECT_LT(slow_in.peak_inflow_fraction, 0.8);
+    EXPECT_LT(slow_out.peak_outflow_fraction, 0.8);
+    EXPECT_GT(fast_in.peak_inflow_fraction, 0.8);
+    EXPECT_GT(fast_out.peak_outflow_fraction, 0.8);
+    EXPECT_GT(fast_out.peak_outflow_fraction, fast_in.peak_inflow_fraction);
+    EXPECT_GT(slow_out.peak_outflow_fraction, slow_in.peak_inflow_fraction);
   }
 }
 

@@ -3,11 +3,31 @@
 
 #include "model/file/plant_file.hpp"
 
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace pta::test {
 
 inline std::string source_path(const std::string& relative) { return std::string(PTA_SOURCE_DIR) + "/" + relative; }
+
+/// A project file's whole text.
+inline std::string source_text(const std::string& relative) {
+  std::ifstream in(source_path(relative));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// `text` with the first occurrence of `from` replaced by `to`; a test failure when `from` is not there.
+inline std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in the text";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
 
 /// The reference rig with the paper's polynomial maps.
 inline model::Plant pta200() { return file::load_plant(source_path("scenarios/plants/pta200.yaml")); }
