@@ -92,8 +92,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const std::string bin = options.bin_dir;
   const std::string controller_build =
       s.controller_build.empty() ? bin + "/pta-controller" : fs::absolute(s.controller_build).string();
-  for (const std::string& program : {bin + "/pta-bus", bin + "/pta-emulator", controller_build})
-    if (s.target == Target::emulator && !fs::exists(program))
+  if (s.target == Target::rig && !options.bus.empty())
+    throw std::runtime_error(s.file + ": a rig brings its own bus (rig_transport); --bus is for the emulator");
+  std::vector<std::string> programs = {controller_build};
+  if (s.target == Target::emulator) programs.push_back(bin + "/pta-emulator");
+  if (s.target == Target::emulator && options.bus.empty()) programs.push_back(bin + "/pta-bus");
+  for (const std::string& program : programs)
+    if (!fs::exists(program))
       throw std::runtime_error("missing executable " + program + " (build the project first)");
   fs::create_directories(options.out_dir);
   const std::string out = options.out_dir;
@@ -111,13 +116,17 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   ChildProcess* controller = nullptr;
   std::string transport = s.rig_transport;
   const bool lockstep = s.clock == Clock::lockstep;
-  if (s.target == Target::emulator) {
+  if (s.target == Target::emulator && !options.bus.empty()) {
+    transport = options.bus;
+  } else if (s.target == Target::emulator) {
     fs::remove(out + "/bus.port"); // a previous run's port is not this bus's
     auto bus = std::make_unique<ChildProcess>(
         "pta-bus", std::vector<std::string>{bin + "/pta-bus", "--port", "0", "--port-file", out + "/bus.port"},
         out + "/bus.log");
     transport = "socketcand://127.0.0.1:" + read_port(out + "/bus.port", *bus) + "/vcan0";
     children.push_back(std::move(bus));
+  }
+  if (s.target == Target::emulator) {
     std::vector<std::string> args = {bin + "/pta-emulator", s.plant_path, "--transport", transport, "--test-mode",
                                      "--duration", std::to_string(s.duration), "--initial-pressure",
                                      std::to_string(initial_pressure), "--seed", std::to_string(s.seed),

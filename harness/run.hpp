@@ -15,6 +15,7 @@ struct RunOptions {
   std::string out_dir;
   std::string bin_dir;      ///< where pta-bus, pta-emulator and pta-controller are
   bool rig_allowed = false; ///< --rig
+  std::string bus;          ///< emulator target: a bus to share instead of starting pta-bus (socketcan:vcan0, ...)
   bool progress = true;     ///< progress lines on stderr for runs longer than a few seconds
 };
 

@@ -25,7 +25,7 @@ std::string own_folder() {
 
 void add_run_command(CLI::App& app) {
   struct Options {
-    std::string scenario, out, controller_build;
+    std::string scenario, out, controller_build, bus;
     bool rig = false;
   };
   auto options = std::make_shared<Options>();
@@ -36,6 +36,9 @@ void add_run_command(CLI::App& app) {
   command->add_option("--controller-build", options->controller_build,
                       "the controller executable to accept or reject (overrides the scenario's)")
       ->check(CLI::ExistingFile);
+  command->add_option("--bus", options->bus,
+                      "emulator target: run on this bus instead of a pta-bus of its own (socketcan:vcan0, "
+                      "socketcand://HOST:PORT/CHANNEL)");
   command->callback([options] {
     Scenario scenario = load_scenario(options->scenario);
     if (!options->controller_build.empty()) scenario.controller_build = options->controller_build;
@@ -43,6 +46,7 @@ void add_run_command(CLI::App& app) {
     run.out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
     run.bin_dir = own_folder();
     run.rig_allowed = options->rig;
+    run.bus = options->bus;
     spdlog::info("{}: {} s against the {} ({})", scenario.name, scenario.duration,
                  scenario.target == Target::rig ? "rig" : "emulator",
                  scenario.clock == Clock::lockstep ? "lockstep" : "real time");

@@ -40,5 +40,9 @@ add_test(NAME cli.run_refuses_a_rig_without_the_rig_flag
 add_test(NAME cli.run_refuses_effects_on_a_rig
          COMMAND ${EXPECT_FAILURE} "rig-with-effects.yaml: target: faults and hidden effects are for the emulator only"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/rig-with-effects.yaml --rig --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-3)
+add_test(NAME cli.run_refuses_another_bus_for_a_rig
+         COMMAND ${EXPECT_FAILURE} "rig.yaml: a rig brings its own bus"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/rig.yaml --rig --bus socketcan:vcan0
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-4)
 set_tests_properties(cli.run_refuses_overlapping_moves cli.run_refuses_a_rig_without_the_rig_flag
-                     cli.run_refuses_effects_on_a_rig PROPERTIES LABELS "unit;cli")
+                     cli.run_refuses_effects_on_a_rig cli.run_refuses_another_bus_for_a_rig PROPERTIES LABELS "unit;cli")
