@@ -137,9 +137,53 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
 
 } // namespace
 
+std::vector<SweepStep> sweep_steps(const Scenario& scenario, const std::vector<CheckResult>& checks,
+                                   const std::vector<TraceRow>& trace) {
+  std::vector<SweepStep> steps;
+  if (!scenario.sweep) return steps;
+  for (size_t k = 0; k < scenario.sweep->durations.size(); ++k) {
+    SweepStep step;
+    step.duration = scenario.sweep->durations[k];
+    step.move = scenario.sweep->judged_moves[k];
+    step.passed = true;
+    for (const CheckResult& c : checks)
+      if (c.check.probe && c.check.move == step.move && !c.passed) {
+        step.passed = false;
+        step.why += (step.why.empty() ? "" : "; ") + c.check.kind + ": " + c.message;
+      }
+    Check saturation;
+    saturation.kind = "saturated";
+    saturation.move = step.move;
+    step.saturated_fraction = evaluate(scenario, saturation, trace, 0.0).value;
+    steps.push_back(step);
+  }
+  return steps;
+}
+
 std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace, double overruns) {
   std::vector<CheckResult> results;
   for (const Check& c : scenario.checks) results.push_back(evaluate(scenario, c, trace, overruns));
+  if (!scenario.sweep) return results;
+  // The shortest T before the first failure: a sweep finds where the build stops coping, not lucky passes below it.
+  const Sweep& sweep = *scenario.sweep;
+  const std::vector<SweepStep> steps = sweep_steps(scenario, results, trace);
+  const auto first_failure = std::find_if(steps.begin(), steps.end(), [](const SweepStep& s) { return !s.passed; });
+  CheckResult verdict;
+  verdict.check.kind = "sweep_shortest_duration";
+  verdict.check.threshold = sweep.shortest_at_most;
+  verdict.name = format(sweep.inflation ? "shortest T, inflation %.1f -> %.1f mm" : "shortest T, deflation %.1f -> %.1f mm",
+                        (sweep.inflation ? sweep.low : sweep.high) * 1e3, (sweep.inflation ? sweep.high : sweep.low) * 1e3);
+  verdict.value = first_failure == steps.begin() ? INFINITY : std::prev(first_failure)->duration;
+  verdict.passed = verdict.value <= sweep.shortest_at_most;
+  verdict.message = first_failure == steps.begin() ? std::string("no T passed")
+                                                   : format("T = %.3f s passes", verdict.value, 0);
+  if (first_failure != steps.end())
+    verdict.message += format("; T = %.3f s fails (saturated %.0f %% of the move): ", first_failure->duration,
+                              100 * first_failure->saturated_fraction) + first_failure->why;
+  else
+    verdict.message += ", the shortest tried";
+  verdict.message += format("; at most %.3f s required", sweep.shortest_at_most, 0);
+  results.push_back(verdict);
   return results;
 }
 

@@ -1,5 +1,6 @@
 #include "harness/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -42,8 +43,14 @@ std::string json_number(double value) {
 
 int failures(const RunResult& r) {
   int n = 0;
-  for (const auto& c : r.checks) n += c.passed ? 0 : 1;
+  for (const auto& c : r.checks) n += c.passed || c.check.probe ? 0 : 1;
   return n;
+}
+
+size_t verdict_checks(const RunResult& r) {
+  return static_cast<size_t>(std::count_if(r.checks.begin(), r.checks.end(), [](const CheckResult& c) {
+    return !c.check.probe;
+  }));
 }
 
 } // namespace
@@ -53,7 +60,8 @@ void write_junit(const std::string& path, const Scenario& s, const RunResult& r)
   const int run_failed = r.error.empty() ? 0 : 1;
   int process_failures = 0;
   for (const auto& p : r.processes) process_failures += p.failed ? 1 : 0;
-  const size_t tests = r.checks.size() + 1 + r.processes.size();
+  // A sweep's probes are expected to fail below the limit: its verdict stands for them.
+  const size_t tests = verdict_checks(r) + 1 + r.processes.size();
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"" << tests << "\" failures=\""
       << failures(r) + run_failed + process_failures << "\" time=\"" << r.wall_seconds << "\">\n  <testsuite name=\""
       << escape(s.name) << "\" tests=\"" << tests << "\" failures=\"" << failures(r) + run_failed + process_failures
@@ -67,6 +75,7 @@ void write_junit(const std::string& path, const Scenario& s, const RunResult& r)
     out << "</testcase>\n";
   }
   for (const auto& c : r.checks) {
+    if (c.check.probe) continue;
     out << "    <testcase classname=\"" << escape(s.name) << "\" name=\"" << escape(c.name) << "\" time=\"0\">";
     if (!c.passed) out << "<failure message=\"" << escape(c.message) << "\"/>";
     else out << "<system-out>" << escape(c.message) << "</system-out>";
@@ -92,8 +101,14 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
     const auto& c = r.checks[k];
     out << (k ? "," : "") << "\n    {\"name\": " << json_string(c.name) << ", \"move\": " << c.check.move
         << ", \"value\": " << json_number(c.value) << ", \"passed\": " << (c.passed ? "true" : "false")
-        << ", \"message\": " << json_string(c.message) << "}";
+        << ", \"probe\": " << (c.check.probe ? "true" : "false") << ", \"message\": " << json_string(c.message) << "}";
   }
+  out << "\n  ],\n  \"sweep\": [";
+  const std::vector<SweepStep> steps = sweep_steps(s, r.checks, r.trace);
+  for (size_t k = 0; k < steps.size(); ++k)
+    out << (k ? "," : "") << "\n    {\"duration_s\": " << json_number(steps[k].duration) << ", \"move\": "
+        << steps[k].move << ", \"passed\": " << (steps[k].passed ? "true" : "false") << ", \"saturated_fraction\": "
+        << json_number(steps[k].saturated_fraction) << ", \"why\": " << json_string(steps[k].why) << "}";
   out << "\n  ]\n}\n";
 }
 
@@ -140,9 +155,21 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   if (!r.error.empty()) out << "<p class=\"fail\">Run did not complete: " << escape(r.error) << "</p>\n";
   out << "<h2>Checks</h2>\n<table><tr><th>check</th><th>result</th><th>measured</th></tr>\n";
   for (const auto& c : r.checks)
-    out << "<tr><td>" << escape(c.name) << "</td><td class=\"" << (c.passed ? "pass\">pass" : "fail\">FAIL")
+    if (!c.check.probe)
+      out << "<tr><td>" << escape(c.name) << "</td><td class=\"" << (c.passed ? "pass\">pass" : "fail\">FAIL")
         << "</td><td>" << escape(c.message) << "</td></tr>\n";
-  out << "</table>\n<h2>Processes</h2>\n<table><tr><th>process</th><th>ended</th></tr>\n";
+  out << "</table>\n";
+  if (const std::vector<SweepStep> steps = sweep_steps(s, r.checks, r.trace); !steps.empty()) {
+    out << "<h2>Sweep</h2>\n<p>Each T is judged by the sweep's per-move checks; the verdict above is the shortest T "
+           "before the first failure.</p>\n<table><tr><th>T [s]</th><th>move</th><th>result</th><th>saturated</th>"
+           "<th>why it fails</th></tr>\n";
+    for (const SweepStep& step : steps)
+      out << "<tr><td>" << step.duration << "</td><td>" << step.move << "</td><td class=\""
+          << (step.passed ? "pass\">pass" : "fail\">FAIL") << "</td><td>" << std::lround(100 * step.saturated_fraction)
+          << " %</td><td>" << escape(step.why) << "</td></tr>\n";
+    out << "</table>\n";
+  }
+  out << "<h2>Processes</h2>\n<table><tr><th>process</th><th>ended</th></tr>\n";
   for (const auto& p : r.processes)
     out << "<tr><td>" << escape(p.name) << "</td><td class=\"" << (p.failed ? "fail\">" : "pass\">") << escape(p.ended)
         << " (t = " << p.at << " s)</td></tr>\n";

@@ -82,7 +82,7 @@ bool RunResult::passed() const {
   for (const auto& p : processes)
     if (p.failed) return false;
   for (const auto& c : checks)
-    if (!c.passed) return false;
+    if (!c.passed && !c.check.probe) return false;
   return true;
 }
 

@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <unistd.h>
 
@@ -47,7 +48,7 @@ void add_run_command(CLI::App& app) {
     run.bin_dir = own_folder();
     run.rig_allowed = options->rig;
     run.bus = options->bus;
-    spdlog::info("{}: {} s against the {} ({})", scenario.name, scenario.duration,
+    spdlog::info("{}: {:.1f} s against the {} ({})", scenario.name, scenario.duration,
                  scenario.target == Target::rig ? "rig" : "emulator",
                  scenario.clock == Clock::lockstep ? "lockstep" : "real time");
     const RunResult result = run_scenario(scenario, run);
@@ -58,10 +59,14 @@ void add_run_command(CLI::App& app) {
     for (const auto& p : result.processes)
       if (p.failed) spdlog::error("{}: {} {} at t = {:.3f} s (log {})", scenario.name, p.name, p.ended, p.at, p.log);
     for (const auto& c : result.checks)
-      if (!c.passed) spdlog::error("{}: FAILED {}: {}", scenario.name, c.name, c.message);
+      if (c.check.kind == "sweep_shortest_duration") spdlog::info("{}: {}: {}", scenario.name, c.name, c.message);
+    for (const auto& c : result.checks)
+      if (!c.passed && !c.check.probe) spdlog::error("{}: FAILED {}: {}", scenario.name, c.name, c.message);
     const bool passed = result.passed();
-    std::printf("%s: %s (%zu checks, %.1f s emulated in %.1f s); report %s/report.html\n", scenario.name.c_str(),
-                passed ? "PASS" : "FAIL", result.checks.size(), result.trace.empty() ? 0.0 : result.trace.back().t,
+    const auto checks = std::count_if(result.checks.begin(), result.checks.end(),
+                                      [](const CheckResult& c) { return !c.check.probe; });
+    std::printf("%s: %s (%td checks, %.1f s emulated in %.1f s); report %s/report.html\n", scenario.name.c_str(),
+                passed ? "PASS" : "FAIL", checks, result.trace.empty() ? 0.0 : result.trace.back().t,
                 result.wall_seconds, run.out_dir.c_str());
     if (!passed) throw CLI::RuntimeError(1);
   });

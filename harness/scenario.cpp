@@ -18,18 +18,23 @@ std::string resolve(file::YamlMap& map, const std::string& key, const std::strin
   return resolved;
 }
 
-Check read_check(file::YamlMap& map, size_t moves) {
+/// A check of the `checks` list (per-move checks name one of `moves`) or of a sweep's `each_move` list (per-move
+/// checks only; the sweep assigns the moves).
+enum class CheckList { checks, each_move };
+Check read_check(file::YamlMap& map, size_t moves, CheckList list) {
   static const std::set<std::string> per_move = {"max_tracking_error", "rms_tracking_error", "max_pressure_error",
                                                  "saturated", "overshoot", "settle_time"};
   static const std::set<std::string> whole_run = {"travel_within", "pressure_below",
                                                   "valve_closed_after_controller_loss", "deadline_misses"};
   Check c;
   c.kind = map.text("check");
-  if (per_move.contains(c.kind)) {
+  if (per_move.contains(c.kind) && list == CheckList::checks) {
     c.move = map.integer("move");
     if (c.move < 1 || static_cast<size_t>(c.move) > moves)
       map.fail("move", "must name one of the " + std::to_string(moves) + " moves (1-based)");
-  } else if (!whole_run.contains(c.kind)) {
+  } else if (whole_run.contains(c.kind) && list == CheckList::each_move) {
+    map.fail("check", "a sweep's each_move checks look at one move; '" + c.kind + "' looks at the whole run");
+  } else if (!per_move.contains(c.kind) && !whole_run.contains(c.kind)) {
     map.fail("check", "unknown check '" + c.kind + "'");
   }
   if (c.kind == "saturated") {
@@ -52,6 +57,54 @@ Check read_check(file::YamlMap& map, size_t moves) {
   }
   map.finish();
   return c;
+}
+
+/// The sweep's moves: from the start level, each judged move of shrinking T, a rest, the slow move back, a rest.
+void read_sweep(file::YamlMap& root, Scenario& s) {
+  file::YamlMap map = root.map("sweep");
+  Sweep sweep;
+  const std::string direction = map.text("direction");
+  if (direction != "inflation" && direction != "deflation")
+    map.fail("direction", "must be inflation or deflation (got '" + direction + "')");
+  sweep.inflation = direction == "inflation";
+  std::tie(sweep.low, sweep.high) = map.interval("between");
+  if (sweep.low < 0.0 || sweep.high > 0.2) map.fail("between", "must lie in [0, 0.2] m");
+  sweep.durations = map.numbers("durations");
+  if (sweep.durations.empty()) map.fail("durations", "must list at least one T");
+  for (size_t k = 0; k < sweep.durations.size(); ++k)
+    if (!(sweep.durations[k] > 0.0) || (k > 0 && !(sweep.durations[k] < sweep.durations[k - 1])))
+      map.fail("durations", "must be positive and strictly shrinking (item " + std::to_string(k) + ")");
+  const double start = map.within("start", 0.0, 60.0, 0.5);
+  const double rest = map.within("rest", 0.0, 60.0, 1.0);
+  const double return_duration = map.within("return_duration", 0.01, 60.0, 2.0);
+  sweep.shortest_at_most = map.positive("shortest_at_most");
+  std::vector<Check> each_move;
+  for (int k = 0; map.has_item("each_move", k); ++k) {
+    file::YamlMap check = map.item("each_move", k);
+    each_move.push_back(read_check(check, 0, CheckList::each_move));
+  }
+  if (each_move.empty()) map.fail("each_move", "must list at least one check: they decide which T passes");
+  map.finish();
+  if (root.has("moves") || root.has("duration") || root.has("initial_position"))
+    root.fail("sweep", "makes the moves, the duration and the initial position; the scenario cannot give them too");
+
+  const double from = sweep.inflation ? sweep.low : sweep.high, to = sweep.inflation ? sweep.high : sweep.low;
+  s.initial_position = from;
+  double t = start;
+  for (const double T : sweep.durations) {
+    s.moves.push_back({t, to, T});
+    sweep.judged_moves.push_back(static_cast<int>(s.moves.size()));
+    for (Check c : each_move) {
+      c.move = sweep.judged_moves.back();
+      c.probe = true;
+      s.checks.push_back(c);
+    }
+    t += T + rest;
+    s.moves.push_back({t, from, return_duration});
+    t += return_duration + rest;
+  }
+  s.duration = t;
+  s.sweep = sweep;
 }
 
 } // namespace
@@ -78,8 +131,12 @@ Scenario load_scenario(const std::string& path) {
   if (s.target == Target::rig && s.clock == Clock::lockstep && root.has("clock"))
     root.fail("clock", "a rig runs in real time only");
   if (s.target == Target::rig) s.clock = Clock::real_time;
-  s.duration = root.positive("duration");
-  s.initial_position = root.within("initial_position", 0.0, 0.2, 0.018);
+  if (root.has("sweep")) {
+    read_sweep(root, s);
+  } else {
+    s.duration = root.positive("duration");
+    s.initial_position = root.within("initial_position", 0.0, 0.2, 0.018);
+  }
 
   if (root.has("emulator")) {
     file::YamlMap emulator = root.map("emulator");
@@ -119,7 +176,7 @@ Scenario load_scenario(const std::string& path) {
   }
   for (int k = 0; root.has_item("checks", k); ++k) {
     file::YamlMap check = root.item("checks", k);
-    s.checks.push_back(read_check(check, s.moves.size()));
+    s.checks.push_back(read_check(check, s.moves.size(), CheckList::checks));
   }
   root.finish();
   if (s.target == Target::rig && (!s.effects.empty() || !s.injections.empty() || s.kill_controller_at >= 0.0))

@@ -3,6 +3,7 @@
 // send, which faults and hidden effects to inject, and which checks decide the verdict.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,18 @@ struct Check {
   double lower = 0.0;  ///< travel_within: [lower, threshold]
   bool expected = true; ///< saturated: whether saturation is expected
   double band = 20e-6;  ///< settle_time: m
+  bool probe = false;   ///< a sweep's per-move check: it finds the limit, the sweep's verdict judges it
+};
+
+/// Moves of shrinking T in one direction, each followed by a slow move back: finds the shortest T the controller
+/// build handles (saturation scenarios). The judged moves carry the sweep's per-move checks as probes; the verdict
+/// is that every T down to `shortest_at_most` passed.
+struct Sweep {
+  bool inflation = true;          ///< judged moves go low -> high (inflation) or high -> low (deflation)
+  double low = 0.0, high = 0.0;   ///< m
+  std::vector<double> durations;  ///< s, strictly shrinking
+  std::vector<int> judged_moves;  ///< 1-based move of each duration
+  double shortest_at_most = 0.0;  ///< s
 };
 
 struct Scenario {
@@ -53,6 +66,7 @@ struct Scenario {
   double kill_controller_at = -1.0;      ///< s; >= 0 kills the controller build then (fault_controller_killed)
   std::vector<ScenarioMove> moves;
   std::vector<Check> checks;
+  std::optional<Sweep> sweep;
   double duration = 0.0; ///< s
 };
 

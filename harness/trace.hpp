@@ -32,8 +32,22 @@ struct CheckResult {
   std::string message;   ///< measured value and threshold in words
 };
 
-/// Evaluates every check of the scenario on the trace. `overruns` is the emulator's count of missed deadlines.
+/// One judged move of a sweep: its T, whether every probe of it passed, and why not.
+struct SweepStep {
+  double duration = 0.0;           ///< T in s
+  int move = 0;                    ///< 1-based
+  bool passed = false;
+  double saturated_fraction = 0.0; ///< of the transition
+  std::string why;                 ///< the failing probes' messages
+};
+
+/// Evaluates every check of the scenario on the trace, and a sweep's verdict after its probes. `overruns` is the
+/// emulator's count of missed deadlines.
 [[nodiscard]] std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
                                                        double overruns);
+
+/// The sweep's judged moves, longest T first, from the evaluated checks; empty without a sweep.
+[[nodiscard]] std::vector<SweepStep> sweep_steps(const Scenario& scenario, const std::vector<CheckResult>& checks,
+                                                 const std::vector<TraceRow>& trace);
 
 } // namespace pta::harness

@@ -44,5 +44,12 @@ add_test(NAME cli.run_refuses_another_bus_for_a_rig
          COMMAND ${EXPECT_FAILURE} "rig.yaml: a rig brings its own bus"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/rig.yaml --rig --bus socketcan:vcan0
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-4)
+add_test(NAME cli.run_refuses_a_sweep_that_does_not_shrink
+         COMMAND ${EXPECT_FAILURE} "sweep-growing.yaml: sweep.durations: must be positive and strictly shrinking \\(item 2\\)"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/sweep-growing.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-5)
+add_test(NAME cli.run_refuses_a_whole_run_check_as_sweep_probe
+         COMMAND ${EXPECT_FAILURE} "sweep-whole-run-probe.yaml: sweep.each_move\\[0\\].check: a sweep's each_move checks look at one move"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/sweep-whole-run-probe.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-6)
 set_tests_properties(cli.run_refuses_overlapping_moves cli.run_refuses_a_rig_without_the_rig_flag
-                     cli.run_refuses_effects_on_a_rig cli.run_refuses_another_bus_for_a_rig PROPERTIES LABELS "unit;cli")
+                     cli.run_refuses_effects_on_a_rig cli.run_refuses_another_bus_for_a_rig
+                     cli.run_refuses_a_sweep_that_does_not_shrink cli.run_refuses_a_whole_run_check_as_sweep_probe PROPERTIES LABELS "unit;cli")

@@ -22,6 +22,8 @@ function(pta_scenario_test name)
 endfunction()
 pta_scenario_test(paper_fig7)
 pta_scenario_test(paper_fig7_antiwindup)
+pta_scenario_test(saturation_inflation)
+pta_scenario_test(saturation_deflation)
 
 # A deliberately wrong controller build (feedback sign flipped) must be rejected by the right check.
 add_executable(pta-controller-wrong-sign ${PROJECT_SOURCE_DIR}/controller/main.cpp

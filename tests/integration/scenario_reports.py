@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Runs a scenario with pta-harness and checks its reports: the exit code, the JUnit XML's structure (one testcase per
-check, classname = scenario, failure counts that add up), the JSON summary, and the HTML report rendered by headless
-Chromium to a screenshot.
+check, classname = scenario, failure counts that add up), the JSON summary, a sweep's verdict (the shortest T before
+the first failure, and why the next fails) in the summary, the terminal and the HTML, and the HTML report rendered by
+headless Chromium to a screenshot.
 
 usage: scenario_reports.py SCENARIO OUT [--expect-fail CHECK] [--controller-build PATH]
 """
@@ -50,7 +51,10 @@ if any(c.get("classname") != summary["scenario"] for c in cases):
     fail("junit.xml: classname must be the scenario")
 names = {c.get("name") for c in cases}
 for check in summary["checks"]:
-    if check["name"] not in names:
+    if check["probe"] == (check["name"] in names):
+        fail(f"junit.xml: check {check['name']} {'is a sweep probe' if check['probe'] else 'has no testcase'}")
+for check in summary["checks"]:
+    if not check["probe"] and check["name"] not in names:
         fail(f"junit.xml lacks the testcase of check {check['name']}")
 if args.expect_fail:
     failing = [c["name"] for c in summary["checks"] if not c["passed"]]
@@ -68,6 +72,21 @@ elif summary["verdict"] != "pass" or failed:
 
 report = os.path.abspath(os.path.join(args.out, "report.html"))
 html = open(report).read()
+if summary["sweep"]:
+    steps = summary["sweep"]
+    first_failure = next((k for k, step in enumerate(steps) if not step["passed"]), len(steps))
+    if any(bool(step["why"]) == step["passed"] for step in steps):
+        fail("sweep: a step's reason does not match its result")
+    verdict = next(c for c in summary["checks"] if c["name"].startswith("shortest T"))
+    if first_failure == 0 or abs(verdict["value"] - steps[first_failure - 1]["duration_s"]) > 1e-9:
+        fail(f"sweep verdict {verdict['value']} is not the T before the first failure")
+    if first_failure < len(steps):
+        reason = f"T = {steps[first_failure]['duration_s']:.3f} s fails"
+        if reason not in verdict["message"] or steps[first_failure]["why"] not in verdict["message"]:
+            fail(f"sweep verdict does not say why the next T fails: {verdict['message']}")
+    if verdict["message"] not in run.stderr or "<h2>Sweep</h2>" not in html:
+        fail("the sweep verdict is missing from the terminal or the HTML report")
+    print(f"sweep: {verdict['message']}")
 if "<svg" not in html:
     fail("report.html has no inline plot")
 screenshot = os.path.join(args.out, "report.png")
