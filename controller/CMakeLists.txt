@@ -6,6 +6,11 @@ target_link_libraries(pta_controller PUBLIC pta_model)
 add_library(pta_controller_file file/controller_file.cpp)
 target_link_libraries(pta_controller_file PUBLIC pta_controller pta_plant_file)
 
-# pta-controller, the build under test: a thin process around the library on the wire protocol.
+# The controller as a node on the bus (wire protocol), for pta-controller and the harness's inproc target.
+add_library(pta_controller_node node.cpp)
+target_link_libraries(pta_controller_node PUBLIC pta_controller pta_protocol PRIVATE spdlog::spdlog)
+
+# pta-controller, the build under test: a thin process around the node.
 add_executable(pta-controller main.cpp)
-target_link_libraries(pta-controller PRIVATE pta_controller_file pta_transport CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(pta-controller PRIVATE pta_controller_node pta_controller_file pta_transport CLI11::CLI11
+                      spdlog::spdlog)

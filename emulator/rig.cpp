@@ -138,11 +138,11 @@ bool Rig::receive(RigState& state, const protocol::CanFrame& frame) const {
 }
 
 void Rig::apply_test_control(RigState& state, const protocol::TestControl& control) const {
-  if (static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_start) {
+  if (static_cast<protocol::TestCommand>(control.test_command) == protocol::TestCommand::lockstep_start) {
     state.harness_started = true;
-  } else if (static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_answer) {
+  } else if (static_cast<protocol::TestCommand>(control.test_command) == protocol::TestCommand::lockstep_answer) {
     ++state.harness_answers;
-  } else if (static_cast<TestCommand>(control.test_command) == TestCommand::reset) {
+  } else if (static_cast<protocol::TestCommand>(control.test_command) == protocol::TestCommand::reset) {
     const double pressure = control.test_argument; // Pa relative to rest at
     const auto bad = state.bad_frames;
     state = start(pressure);

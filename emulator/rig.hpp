@@ -122,8 +122,4 @@ bool set_condition(RigConditions& conditions, const std::string& name, double va
 /// The TestInject kind a scenario's injection names, or nullopt.
 [[nodiscard]] std::optional<InjectKind> inject_kind_named(const std::string& name);
 
-/// TestControl commands: reset (argument: the relative pressure in Pa to rest at); in lockstep, the harness's answer
-/// to sensor frame `argument`, and its start signal (the run begins once the controller and the harness are there).
-enum class TestCommand : std::uint8_t { reset = 1, lockstep_answer = 2, lockstep_start = 3 };
-
 } // namespace pta::emulator

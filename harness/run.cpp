@@ -2,6 +2,7 @@
 
 #include "controller/feedforward.hpp"
 #include "controller/file/controller_file.hpp"
+#include "controller/node.hpp"
 #include "emulator/rig.hpp"
 #include "harness/child_process.hpp"
 #include "model/file/plant_file.hpp"
@@ -10,14 +11,18 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <utility>
 #include <thread>
+
+#include <unistd.h>
 
 namespace pta::harness {
 namespace {
@@ -40,20 +45,13 @@ std::string read_port(const std::string& path, ChildProcess& bus) {
   throw std::runtime_error("pta-bus did not start (" + bus.how_it_ended() + ")");
 }
 
-CanFrame test_control(int command, int argument) {
+CanFrame test_control(TestCommand command, int argument) {
   TestControl control;
-  control.test_command = command;
+  control.test_command = static_cast<double>(command);
   control.test_argument = argument;
   CanFrame frame;
   (void)encode(control, frame);
   return frame;
-}
-
-/// Sends a frame and records it: the bus does not echo a node's own frames.
-void send_recorded(Transport& bus, LogWriter& log, double t, const CanFrame& frame, std::uint64_t& frames) {
-  (void)bus.send(frame);
-  log.write(t, "vcan0", frame);
-  ++frames;
 }
 
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
@@ -86,28 +84,198 @@ bool RunResult::passed() const {
   return true;
 }
 
-RunResult run_scenario(const Scenario& s, const RunOptions& options) {
-  if (s.target == Target::rig && !options.rig_allowed)
-    throw std::runtime_error(s.file + ": target is a rig: run with --rig to drive real hardware");
+namespace {
+
+/// What the harness does with the frames of a run, whoever carries them (processes on a bus, or the in-process
+/// target): records every frame and the decoded signals, sends the moves and injections at their times, and answers
+/// each sensor period in lockstep.
+class Recorder {
+public:
+  /// `on_period(now)` runs at each new sensor period after the moves and injections and before the lockstep answer.
+  Recorder(const Scenario& s, const model::Plant& controller_model, Transport& bus, LogWriter& log, RunResult& result,
+           bool lockstep, std::function<void(double)> on_period)
+      : s_(s), model_(controller_model), bus_(bus), log_(log), result_(result), lockstep_(lockstep),
+        on_period_(std::move(on_period)), steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {}
+
+  [[nodiscard]] double now() const { return static_cast<double>(sensors_) * period; }
+  [[nodiscard]] bool finished() const { return sensors_ >= steps_; }
+
+  void on_frame(const CanFrame& frame) {
+    ++result_.frames;
+    if (frame.id != Message<Sensor>::spec.id) {
+      log_.write(now(), "vcan0", frame);
+      if (!result_.trace.empty()) decode_status(frame, result_.trace.back());
+      return;
+    }
+    Sensor sensor;
+    if (decode(frame, sensor) != DecodeStatus::ok) {
+      // A corrupted sensor frame (a fault): recorded, not a period of its own, but answered in lockstep.
+      log_.write(now(), "vcan0", frame);
+      if (lockstep_) send(test_control(TestCommand::lockstep_answer, 0));
+      return;
+    }
+    const CounterStatus counter = sensor_counter_.check(static_cast<std::uint8_t>(sensor.sensor_counter));
+    if (counter == CounterStatus::repeated) return;
+    sensors_ += counter == CounterStatus::jumped ? 1 + static_cast<std::uint64_t>(sensor_counter_.missed) : 1;
+    const double t = now();
+    log_.write(t, "vcan0", frame);
+    // The new period starts from the last one's controller status (it updates at 500 Hz per frame kind).
+    TraceRow row = result_.trace.empty() ? TraceRow{} : result_.trace.back();
+    row.t = t;
+    row.z = sensor.position;
+    row.p_rel = sensor.pressure;
+    row.watchdog = sensor.valve_watchdog != 0.0;
+    row.valve_answered = false;
+    const model::PlantState measured{row.z, 0.0, row.p_rel};
+    row.u_max = model_.valve_mass_flow(measured, 1.0);
+    row.u_min = model_.valve_mass_flow(measured, -1.0);
+    result_.trace.push_back(row);
+    while (next_move_ < s_.moves.size() && t + 0.5 * period >= s_.moves[next_move_].at) {
+      MotionCommand command;
+      command.target_position = s_.moves[next_move_].target;
+      command.transition_time = s_.moves[next_move_].duration;
+      command.move_id = static_cast<double>(++next_move_);
+      if (CanFrame out; encode(command, out)) send(out);
+    }
+    while (next_injection_ < s_.injections.size() && t + 0.5 * period >= s_.injections[next_injection_].at) {
+      const Injection& injection = s_.injections[next_injection_++];
+      TestInject inject;
+      inject.inject_kind = static_cast<double>(*emulator::inject_kind_named(injection.kind));
+      inject.inject_enable = 1;
+      inject.inject_parameter = injection.value;
+      if (CanFrame out; encode(inject, out)) send(out);
+    }
+    on_period_(t);
+    if (lockstep_) send(test_control(TestCommand::lockstep_answer, static_cast<int>(sensor.sensor_counter)));
+  }
+
+private:
+  static void decode_status(const CanFrame& frame, TraceRow& current) {
+    if (ControllerStatusA a; decode(frame, a) == DecodeStatus::ok) {
+      current.y_d = a.reference_position;
+      current.x3_d = a.pressure_reference;
+      current.saturated = a.saturated != 0.0;
+      current.has_status = true;
+    } else if (ControllerStatusB b; decode(frame, b) == DecodeStatus::ok) {
+      current.u_ff = b.feedforward_flow;
+      current.u_fb = b.feedback_flow;
+      current.integrator = b.integrator_pressure;
+      current.has_status = true;
+    } else if (ValveCommand v; decode(frame, v) == DecodeStatus::ok) {
+      current.v = v.spool_position;
+      current.valve_answered = true;
+    }
+  }
+
+  /// The bus does not echo a node's own frames: what the harness sends is recorded here.
+  void send(const CanFrame& frame) {
+    (void)bus_.send(frame);
+    log_.write(now(), "vcan0", frame);
+    ++result_.frames;
+  }
+
+  const Scenario& s_;
+  const model::Plant& model_;
+  Transport& bus_;
+  LogWriter& log_;
+  RunResult& result_;
+  bool lockstep_;
+  std::function<void(double)> on_period_;
+  std::uint64_t steps_;
+  std::uint64_t sensors_ = 0;
+  size_t next_move_ = 0, next_injection_ = 0;
+  CounterCheck sensor_counter_;
+};
+
+/// What both targets need before they start: the controller's model and the emulated plant's initial pressure.
+struct RunSetup {
+  file::ControllerFile controller_file;
+  model::Plant controller_model;
+  model::Plant rig_plant;
+  double initial_pressure; ///< Pa relative: the rig plant at rest at the scenario's initial position
+};
+
+RunSetup prepare(const Scenario& s) {
+  file::ControllerFile controller_file = file::load_controller(s.controller_path);
+  model::Plant controller_model = file::load_plant(controller_file.model_path);
+  model::Plant rig_plant = file::load_plant(s.plant_path);
+  const double initial_pressure =
+      controller::feedforward(rig_plant, controller::Reference{s.initial_position, 0.0, 0.0, 0.0}).x_d.p_rel;
+  return {std::move(controller_file), std::move(controller_model), std::move(rig_plant), initial_pressure};
+}
+
+/// The checks and the files every run leaves, whichever target ran it.
+void finish(const Scenario& s, const std::string& out, RunResult& result,
+            std::chrono::steady_clock::time_point wall_start) {
+  write_signals(out + "/signals.csv", result.trace);
+  result.checks = evaluate_checks(s, result.trace, result.overruns);
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+
+void drain(Transport& bus, const std::function<void(const CanFrame&)>& handle) {
+  while (const auto frame = bus.receive(std::chrono::nanoseconds(0))) handle(*frame);
+}
+
+/// The inproc target: the rig, the controller node and the recorder in this thread, on an in-process bus with the
+/// same codec and the same frames as the processes; each period runs the rig's step, then every node's frames.
+RunResult run_inproc(const Scenario& s, const RunOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::string out = options.out_dir;
+  const RunSetup setup = prepare(s);
+  emulator::RigSettings settings;
+  settings.test_mode = true;
+  settings.seed = s.seed;
+  settings.conditions.sensor.position_noise = s.position_noise;
+  settings.conditions.sensor.pressure_noise = s.pressure_noise;
+  for (const auto& [name, value] : s.effects) (void)emulator::set_condition(settings.conditions, name, value);
+  const emulator::Rig rig(setup.rig_plant, settings);
+  emulator::RigState state = rig.start(setup.initial_pressure);
+  const controller::Controller controller(setup.controller_model, setup.controller_file.settings);
+
+  static std::atomic<unsigned> runs{0};
+  const std::string bus_name = "inproc:run-" + std::to_string(::getpid()) + "-" + std::to_string(runs++);
+  const auto emulator_bus = open_transport(bus_name), controller_bus = open_transport(bus_name),
+             harness_bus = open_transport(bus_name);
+  controller::ControllerNode node(controller, *controller_bus);
+  RunResult result;
+  LogWriter log(out + "/frames.log");
+  bool killed = false;
+  Recorder recorder(s, setup.controller_model, *harness_bus, log, result, true, [&](double now) {
+    if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
+      killed = true;
+      result.processes.push_back({"controller build", "killed mid-run by the scenario (in-process: stopped)", true,
+                                  now, out + "/frames.log"});
+    }
+  });
+  node.announce();
+  (void)harness_bus->send(test_control(TestCommand::lockstep_start, 0));
+  while (!recorder.finished() && state.time < s.duration - 0.5 * period) {
+    drain(*emulator_bus, [&](const CanFrame& frame) { (void)rig.receive(state, frame); });
+    const emulator::SensorOutput sensor = rig.step(state);
+    for (int k = 0; k < sensor.count; ++k) (void)emulator_bus->send(sensor.frames[static_cast<size_t>(k)]);
+    drain(*controller_bus, [&](const CanFrame& frame) {
+      if (!killed) node.handle(frame);
+    });
+    drain(*harness_bus, [&](const CanFrame& frame) { recorder.on_frame(frame); });
+  }
+  drain(*harness_bus, [&](const CanFrame& frame) { recorder.on_frame(frame); });
+  finish(s, out, result, wall_start);
+  return result;
+}
+
+/// The emulator and rig targets: the bus, the emulator and the controller build as processes (or the rig's bus).
+RunResult run_processes(const Scenario& s, const RunOptions& options) {
   const std::string bin = options.bin_dir;
   const std::string controller_build =
       s.controller_build.empty() ? bin + "/pta-controller" : fs::absolute(s.controller_build).string();
-  if (s.target == Target::rig && !options.bus.empty())
-    throw std::runtime_error(s.file + ": a rig brings its own bus (rig_transport); --bus is for the emulator");
   std::vector<std::string> programs = {controller_build};
   if (s.target == Target::emulator) programs.push_back(bin + "/pta-emulator");
   if (s.target == Target::emulator && options.bus.empty()) programs.push_back(bin + "/pta-bus");
   for (const std::string& program : programs)
     if (!fs::exists(program))
       throw std::runtime_error("missing executable " + program + " (build the project first)");
-  fs::create_directories(options.out_dir);
   const std::string out = options.out_dir;
-
-  const file::ControllerFile controller_file = file::load_controller(s.controller_path);
-  const model::Plant controller_model = file::load_plant(controller_file.model_path);
-  const model::Plant rig_plant = file::load_plant(s.plant_path);
-  const double initial_pressure =
-      controller::feedforward(rig_plant, controller::Reference{s.initial_position, 0.0, 0.0, 0.0}).x_d.p_rel;
+  const RunSetup setup = prepare(s);
 
   RunResult result;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -129,7 +297,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   if (s.target == Target::emulator) {
     std::vector<std::string> args = {bin + "/pta-emulator", s.plant_path, "--transport", transport, "--test-mode",
                                      "--duration", std::to_string(s.duration), "--initial-pressure",
-                                     std::to_string(initial_pressure), "--seed", std::to_string(s.seed),
+                                     std::to_string(setup.initial_pressure), "--seed", std::to_string(s.seed),
                                      "--position-noise", std::to_string(s.position_noise), "--pressure-noise",
                                      std::to_string(s.pressure_noise), "--stats", out + "/emulator.json"};
     if (lockstep) args.insert(args.end(), {"--lockstep", "--lockstep-harness"});
@@ -144,22 +312,31 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
 
   const auto bus = open_transport(transport);
   LogWriter log(out + "/frames.log");
-  const auto steps = static_cast<std::uint64_t>(std::llround(s.duration / period));
-  std::uint64_t sensors = 0;
-  size_t next_move = 0, next_injection = 0;
   bool killed = false;
-  CounterCheck sensor_counter;
-  TraceRow row;
+  auto last_progress = std::chrono::steady_clock::now();
+  Recorder recorder(s, setup.controller_model, *bus, log, result, lockstep, [&](double now) {
+    if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
+      controller->kill_now();
+      killed = true;
+      // A controller that dies mid-move fails the run, even when the scenario itself killed it: the report shows
+      // what the rig did about it (the valve watchdog).
+      result.processes.push_back({controller->name(), controller->how_it_ended() + " (killed mid-run by the scenario)",
+                                  true, now, out + "/controller.log"});
+    }
+    if (options.progress && std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
+      last_progress = std::chrono::steady_clock::now();
+      spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall", s.name, now, s.duration,
+                   std::chrono::duration<double>(last_progress - wall_start).count());
+    }
+  });
   auto last_sensor = std::chrono::steady_clock::now();
-  auto last_progress = last_sensor;
   const auto log_of = [&](const ChildProcess& child) {
     return out + "/" + (&child == emulator ? "emulator" : &child == controller ? "controller" : "bus") + ".log";
   };
   const auto note_ended = [&](ChildProcess& child) {
     // The emulator ends by itself at the scenario's duration; the last frames may have been dropped by a fault.
     const bool expected = &child == emulator && child.ended_cleanly();
-    result.processes.push_back({child.name(), child.how_it_ended(), !expected, static_cast<double>(sensors) * period,
-                                log_of(child)});
+    result.processes.push_back({child.name(), child.how_it_ended(), !expected, recorder.now(), log_of(child)});
   };
   std::vector<ChildProcess*> watched;
   for (auto& c : children) watched.push_back(c.get());
@@ -168,7 +345,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   if (lockstep) {
     // The start signal until the first sensor frame arrives (the emulator waits for the controller and for us).
     while (!first_frame && result.error.empty()) {
-      (void)bus->send(test_control(3, 0));
+      (void)bus->send(test_control(TestCommand::lockstep_start, 0));
       if (auto frame = bus->receive(std::chrono::milliseconds(50)); frame && frame->id == Message<Sensor>::spec.id)
         first_frame = frame;
       else if (std::chrono::steady_clock::now() - wall_start > std::chrono::duration<double>(silence_limit))
@@ -180,9 +357,9 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     }
   }
 
-  while (result.error.empty() && sensors < steps) {
+  while (result.error.empty() && !recorder.finished()) {
     const auto frame = first_frame ? std::exchange(first_frame, std::nullopt) : bus->receive(std::chrono::milliseconds(20));
-    const double t = static_cast<double>(sensors) * period;
+    const double t = recorder.now();
     if (!bus->error().empty()) {
       result.error = "bus: " + bus->error();
       break;
@@ -204,82 +381,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
       }
       continue;
     }
-    ++result.frames;
-    if (frame->id != Message<Sensor>::spec.id) {
-      log.write(t, "vcan0", *frame);
-      if (result.trace.empty()) continue;
-      TraceRow& current = result.trace.back();
-      if (ControllerStatusA a; decode(*frame, a) == DecodeStatus::ok) {
-        current.y_d = a.reference_position;
-        current.x3_d = a.pressure_reference;
-        current.saturated = a.saturated != 0.0;
-        current.has_status = true;
-      } else if (ControllerStatusB b; decode(*frame, b) == DecodeStatus::ok) {
-        current.u_ff = b.feedforward_flow;
-        current.u_fb = b.feedback_flow;
-        current.integrator = b.integrator_pressure;
-        current.has_status = true;
-      } else if (ValveCommand v; decode(*frame, v) == DecodeStatus::ok) {
-        current.v = v.spool_position;
-        current.valve_answered = true;
-      }
-      continue;
-    }
-    Sensor sensor;
-    if (decode(*frame, sensor) != DecodeStatus::ok) {
-      // A corrupted sensor frame (a fault): recorded, not a period of its own, but answered in lockstep.
-      log.write(t, "vcan0", *frame);
-      if (lockstep) send_recorded(*bus, log, t, test_control(2, 0), result.frames);
-      continue;
-    }
-    const CounterStatus counter = sensor_counter.check(static_cast<std::uint8_t>(sensor.sensor_counter));
-    if (counter == CounterStatus::repeated) continue;
-    sensors += counter == CounterStatus::jumped ? 1 + static_cast<std::uint64_t>(sensor_counter.missed) : 1;
-    last_sensor = std::chrono::steady_clock::now();
-    const double now = static_cast<double>(sensors) * period;
-    log.write(now, "vcan0", *frame);
-    // The new period starts from the last one's controller status (it updates at 500 Hz per frame kind).
-    row = result.trace.empty() ? TraceRow{} : result.trace.back();
-    row.t = now;
-    row.z = sensor.position;
-    row.p_rel = sensor.pressure;
-    row.watchdog = sensor.valve_watchdog != 0.0;
-    row.valve_answered = false;
-    const model::PlantState measured{row.z, 0.0, row.p_rel};
-    row.u_max = controller_model.valve_mass_flow(measured, 1.0);
-    row.u_min = controller_model.valve_mass_flow(measured, -1.0);
-    result.trace.push_back(row);
-    while (next_move < s.moves.size() && now + 0.5 * period >= s.moves[next_move].at) {
-      MotionCommand command;
-      command.target_position = s.moves[next_move].target;
-      command.transition_time = s.moves[next_move].duration;
-      command.move_id = static_cast<double>(++next_move);
-      CanFrame out_frame;
-      if (encode(command, out_frame)) send_recorded(*bus, log, now, out_frame, result.frames);
-    }
-    while (next_injection < s.injections.size() && now + 0.5 * period >= s.injections[next_injection].at) {
-      const Injection& injection = s.injections[next_injection++];
-      TestInject inject;
-      inject.inject_kind = static_cast<double>(*emulator::inject_kind_named(injection.kind));
-      inject.inject_enable = 1;
-      inject.inject_parameter = injection.value;
-      CanFrame out_frame;
-      if (encode(inject, out_frame)) send_recorded(*bus, log, now, out_frame, result.frames);
-    }
-    if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
-      controller->kill_now();
-      killed = true;
-      // A controller that dies mid-move fails the run, even when the scenario itself killed it: the report shows
-      // what the rig did about it (the valve watchdog).
-      result.processes.push_back({controller->name(), controller->how_it_ended() + " (killed mid-run by the scenario)",
-                                  true, now, out + "/controller.log"});
-    }
-    if (lockstep) send_recorded(*bus, log, now, test_control(2, static_cast<int>(sensor.sensor_counter)), result.frames);
-    if (options.progress && std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
-      last_progress = std::chrono::steady_clock::now();
-      spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall", s.name, now, s.duration,
-                   std::chrono::duration<double>(last_progress - wall_start).count());
-    }
+    if (frame->id == Message<Sensor>::spec.id) last_sensor = std::chrono::steady_clock::now();
+    recorder.on_frame(*frame);
   }
   if (emulator != nullptr) (void)emulator->wait(5.0);
   // The controller first and the bus last, so that no process sees the bus vanish under it.
@@ -294,13 +397,23 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     }
     child->stop();
     result.processes.push_back({child->name(), "stopped at the end of the run (" + child->how_it_ended() + ")", false,
-                                static_cast<double>(sensors) * period, log_of(*child)});
+                                recorder.now(), log_of(*child)});
   }
-  write_signals(out + "/signals.csv", result.trace);
   if (emulator != nullptr) result.overruns = read_overruns(out + "/emulator.json");
-  result.checks = evaluate_checks(s, result.trace, result.overruns);
-  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  finish(s, out, result, wall_start);
   return result;
+}
+
+} // namespace
+
+RunResult run_scenario(const Scenario& s, const RunOptions& options) {
+  if (s.target == Target::rig && !options.rig_allowed)
+    throw std::runtime_error(s.file + ": target is a rig: run with --rig to drive real hardware");
+  if (s.target != Target::emulator && !options.bus.empty())
+    throw std::runtime_error(s.file + ": a rig brings its own bus (rig_transport) and inproc has its own; --bus is "
+                             "for the emulator");
+  fs::create_directories(options.out_dir);
+  return s.target == Target::inproc ? run_inproc(s, options) : run_processes(s, options);
 }
 
 } // namespace pta::harness

@@ -27,7 +27,7 @@ std::string own_folder() {
 void add_run_command(CLI::App& app) {
   struct Options {
     std::string scenario, out, controller_build, bus;
-    bool rig = false;
+    bool rig = false, inproc = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand("run", "run a scenario: exit 0 when every check passes");
@@ -40,16 +40,29 @@ void add_run_command(CLI::App& app) {
   command->add_option("--bus", options->bus,
                       "emulator target: run on this bus instead of a pta-bus of its own (socketcan:vcan0, "
                       "socketcand://HOST:PORT/CHANNEL)");
+  command->add_flag("--inproc", options->inproc,
+                    "run an emulator scenario in this process (lockstep, the project's controller): fast sweeps");
   command->callback([options] {
     Scenario scenario = load_scenario(options->scenario);
     if (!options->controller_build.empty()) scenario.controller_build = options->controller_build;
+    if (options->inproc) {
+      if (scenario.target == Target::rig) throw std::runtime_error(options->scenario + ": a rig cannot run inproc");
+      if (!scenario.controller_build.empty())
+        throw std::runtime_error(options->scenario + ": --inproc links the project's controller in, not " +
+                                 scenario.controller_build);
+      if (scenario.clock == Clock::real_time)
+        throw std::runtime_error(options->scenario + ": a real-time scenario (clock: real_time) cannot run inproc");
+      scenario.target = Target::inproc;
+    }
     RunOptions run;
     run.out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
     run.bin_dir = own_folder();
     run.rig_allowed = options->rig;
     run.bus = options->bus;
     spdlog::info("{}: {:.1f} s against the {} ({})", scenario.name, scenario.duration,
-                 scenario.target == Target::rig ? "rig" : "emulator",
+                 scenario.target == Target::rig      ? "rig"
+                 : scenario.target == Target::inproc ? "emulator in this process"
+                                                     : "emulator",
                  scenario.clock == Clock::lockstep ? "lockstep" : "real time");
     const RunResult result = run_scenario(scenario, run);
     write_junit(run.out_dir + "/junit.xml", scenario, result);

@@ -121,8 +121,9 @@ Scenario load_scenario(const std::string& path) {
   s.controller_build = root.text("controller_build", "");
   const std::string target = root.text("target", "emulator");
   if (target == "emulator") s.target = Target::emulator;
+  else if (target == "inproc") s.target = Target::inproc;
   else if (target == "rig") s.target = Target::rig;
-  else root.fail("target", "must be emulator or rig (got '" + target + "')");
+  else root.fail("target", "must be emulator, inproc or rig (got '" + target + "')");
   if (s.target == Target::rig) s.rig_transport = root.text("rig_transport");
   const std::string clock = root.text("clock", "lockstep");
   if (clock == "lockstep") s.clock = Clock::lockstep;
@@ -130,6 +131,8 @@ Scenario load_scenario(const std::string& path) {
   else root.fail("clock", "must be lockstep or real_time (got '" + clock + "')");
   if (s.target == Target::rig && s.clock == Clock::lockstep && root.has("clock"))
     root.fail("clock", "a rig runs in real time only");
+  if (s.target == Target::inproc && s.clock == Clock::real_time)
+    root.fail("clock", "inproc runs in lockstep only");
   if (s.target == Target::rig) s.clock = Clock::real_time;
   if (root.has("sweep")) {
     read_sweep(root, s);
@@ -179,6 +182,8 @@ Scenario load_scenario(const std::string& path) {
     s.checks.push_back(read_check(check, s.moves.size(), CheckList::checks));
   }
   root.finish();
+  if (s.target == Target::inproc && !s.controller_build.empty())
+    root.fail("controller_build", "inproc links the project's controller in; a build of its own needs target emulator");
   if (s.target == Target::rig && (!s.effects.empty() || !s.injections.empty() || s.kill_controller_at >= 0.0))
     root.fail("target", "faults and hidden effects are for the emulator only, never a rig");
   return s;

@@ -9,7 +9,9 @@
 
 namespace pta::harness {
 
-enum class Target { emulator, rig };
+/// emulator: processes on a bus; inproc: the emulator's rig and the controller node in the harness's process
+/// (lockstep, same codec and frames, for fast sweeps); rig: real hardware.
+enum class Target { emulator, inproc, rig };
 enum class Clock { lockstep, real_time };
 
 struct ScenarioMove {

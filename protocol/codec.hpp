@@ -61,4 +61,9 @@ struct CounterCheck {
   CounterStatus check(std::uint8_t counter);
 };
 
+/// TestControl commands (test mode only): reset (argument: the relative pressure in Pa to rest at); in lockstep, the
+/// harness's answer to sensor frame `argument`, and its start signal (the run begins once the controller and the
+/// harness are there; a controller that sees it knows the sensor counter is the run's only clock).
+enum class TestCommand : std::uint8_t { reset = 1, lockstep_answer = 2, lockstep_start = 3 };
+
 } // namespace pta::protocol

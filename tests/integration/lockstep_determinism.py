@@ -1,16 +1,19 @@
 #!/usr/bin/python3
 """Lockstep: pta-emulator steps only when pta-controller and this harness have answered each sensor frame. Two runs
 with the same inputs (a move sent at the same emulated time, sensor noise with the same seed) give identical candump
-logs, timestamps in emulated time."""
+logs, timestamps in emulated time, even when the harness stalls in the second run for longer than the controller's
+sensor timeout: in lockstep a pause of the bus is the run waiting, not a lost sensor."""
 import filecmp
 import os
 import sys
+import time
 
 from rig_processes import SENSOR, TEST_CONTROL, Rig, fail, motion_command, quiet_python_can
 
 import can
 
 STEPS = 1500  # emulated ms
+STALL_AT, STALL = 800, 0.1  # sensor frame, s (the controller's sensor_timeout is 0.02 s)
 
 
 def test_control(command, argument=0):
@@ -25,7 +28,7 @@ def line(time_s, message):
     return f"({time_s:.6f}) vcan0 {message.arbitration_id:03X}#{bytes(message.data).hex().upper()}\n"
 
 
-def run(log_path):
+def run(log_path, stall):
     with Rig() as rig:
         rig.bus()
         rig.emulator("--test-mode", "--lockstep", "--lockstep-harness", "--duration", str(STEPS / 1000),
@@ -53,6 +56,8 @@ def run(log_path):
                     command = motion_command(0.026, 0.5, 7)
                     client.send(command)
                     log.write(line(sensors * 1e-3, command))
+                if stall and sensors == STALL_AT:
+                    time.sleep(STALL)
                 reply = test_control(LOCKSTEP_ANSWER, message.data[6])
                 client.send(reply)
                 log.write(line(sensors * 1e-3, reply))
@@ -63,8 +68,8 @@ def run(log_path):
 with quiet_python_can():
     folder = sys.argv[1] if len(sys.argv) > 1 else "."
     first, second = os.path.join(folder, "lockstep-1.log"), os.path.join(folder, "lockstep-2.log")
-    run(first)
-    run(second)
+    run(first, stall=False)
+    run(second, stall=True)
     lines = sum(1 for _ in open(first))
     print(f"{lines} frames per run")
     if lines < 3 * STEPS:

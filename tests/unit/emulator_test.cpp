@@ -154,7 +154,7 @@ TEST(Rig, TestModeAcceptsInjectionsAndResets) {
   for (int k = 0; k < 200; ++k) (void)rig.step(state);
   EXPECT_LT(state.physics.plant.p_rel, 2e4 - 100.0) << "the leak drains the chamber";
   protocol::TestControl reset;
-  reset.test_command = static_cast<double>(emulator::TestCommand::reset);
+  reset.test_command = static_cast<double>(protocol::TestCommand::reset);
   reset.test_argument = 30000;
   ASSERT_TRUE(protocol::encode(reset, frame));
   ASSERT_TRUE(rig.receive(state, frame));
