@@ -10,6 +10,7 @@ endfunction()
 
 pta_benchmark(plant_bench plant_bench.cpp)
 pta_benchmark(controller_bench controller_bench.cpp)
+pta_benchmark(inproc_bench inproc_bench.cpp)
 
 # Over a live bus with real processes; run by bench/run-bus-benchmarks, not by ctest.
 add_executable(bus_round_trip bus_round_trip.cpp)

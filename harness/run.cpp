@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -57,11 +58,32 @@ CanFrame test_control(TestCommand command, int argument) {
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
   std::ofstream out(path);
   out << "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
-  char line[512];
+  // Fixed-point by integer arithmetic: a sweep writes a row per emulated ms, and printf or to_chars with a
+  // precision cost more than the run they record.
+  std::string line;
+  const auto add = [&line](double value, int decimals) {
+    static constexpr long long scale[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+    const double scaled = std::round(value * static_cast<double>(scale[decimals]));
+    if (!std::isfinite(scaled) || std::abs(scaled) > 9e15) {
+      char text[32];
+      line.append(text, std::to_chars(text, text + sizeof text, value, std::chars_format::fixed, decimals).ptr);
+    } else {
+      const auto units = static_cast<long long>(std::abs(scaled));
+      if (scaled < 0) line += '-';
+      line += std::to_string(units / scale[decimals]);
+      line += '.';
+      const std::string fraction = std::to_string(units % scale[decimals]);
+      line.append(static_cast<size_t>(decimals) - fraction.size(), '0');
+      line += fraction;
+    }
+    line += ',';
+  };
   for (const TraceRow& r : trace) {
-    std::snprintf(line, sizeof line, "%.3f,%.7f,%.7f,%.1f,%.1f,%.8f,%.8f,%.8f,%.8f,%.8f,%.6f,%.1f,%d,%d\n", r.t, r.y_d,
-                  r.z, r.x3_d, r.p_rel, r.u_ff, r.u_fb, r.u_ff + r.u_fb, r.u_min, r.u_max, r.v, r.integrator,
-                  r.saturated ? 1 : 0, r.watchdog ? 1 : 0);
+    line.clear();
+    add(r.t, 3), add(r.y_d, 7), add(r.z, 7), add(r.x3_d, 1), add(r.p_rel, 1), add(r.u_ff, 8), add(r.u_fb, 8);
+    add(r.u_ff + r.u_fb, 8), add(r.u_min, 8), add(r.u_max, 8), add(r.v, 6), add(r.integrator, 1);
+    line += r.saturated ? "1," : "0,";
+    line += r.watchdog ? "1\n" : "0\n";
     out << line;
   }
 }
@@ -95,7 +117,9 @@ public:
   Recorder(const Scenario& s, const model::Plant& controller_model, Transport& bus, LogWriter& log, RunResult& result,
            bool lockstep, std::function<void(double)> on_period)
       : s_(s), model_(controller_model), bus_(bus), log_(log), result_(result), lockstep_(lockstep),
-        on_period_(std::move(on_period)), steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {}
+        on_period_(std::move(on_period)), steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {
+    result_.trace.reserve(steps_ + 1);
+  }
 
   [[nodiscard]] double now() const { return static_cast<double>(sensors_) * period; }
   [[nodiscard]] bool finished() const { return sensors_ >= steps_; }

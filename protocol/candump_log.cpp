@@ -1,7 +1,9 @@
 #include "protocol/candump_log.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <utility>
 #include <stdexcept>
 
 namespace pta::protocol {
@@ -21,7 +23,10 @@ std::optional<LogEntry> refuse(std::string* error, const char* why) {
 
 } // namespace
 
-std::string format_timestamp(double time) {
+namespace {
+
+/// Whole seconds and microseconds of a timestamp, rounded to the microsecond.
+std::pair<long long, long long> split_timestamp(double time) {
   const double seconds = std::floor(time);
   auto micros = static_cast<long long>(std::llround((time - seconds) * 1e6));
   auto whole = static_cast<long long>(seconds);
@@ -29,22 +34,43 @@ std::string format_timestamp(double time) {
     ++whole;
     micros = 0;
   }
+  return {whole, micros};
+}
+
+/// "SECONDS.MICROS" at `out`; returns the end. Hand-formatted: the recorder writes several lines per emulated ms.
+char* put_timestamp(char* out, char* end, double time) {
+  const auto [whole, micros] = split_timestamp(time);
+  out = std::to_chars(out, end, whole).ptr;
+  *out++ = '.';
+  for (long long place = 100000; place > 0; place /= 10) *out++ = static_cast<char>('0' + micros / place % 10);
+  return out;
+}
+
+constexpr char hex_digits[] = "0123456789ABCDEF";
+
+} // namespace
+
+std::string format_timestamp(double time) {
   char text[40];
-  std::snprintf(text, sizeof text, "%lld.%06lld", whole, micros);
-  return text;
+  return {text, put_timestamp(text, text + sizeof text, time)};
 }
 
 std::string format_log_line(double time, std::string_view interface, const CanFrame& frame) {
-  std::string line = "(" + format_timestamp(time) + ") ";
-  line += interface;
-  char id[16];
-  std::snprintf(id, sizeof id, frame.extended ? " %08X#" : " %03X#", frame.id);
-  line += id;
-  static constexpr char digits[] = "0123456789ABCDEF";
+  std::string line(64 + interface.size(), '\0');
+  char* out = line.data();
+  *out++ = '(';
+  out = put_timestamp(out, out + 40, time);
+  *out++ = ')';
+  *out++ = ' ';
+  out = std::copy(interface.begin(), interface.end(), out);
+  *out++ = ' ';
+  for (int shift = frame.extended ? 28 : 8; shift >= 0; shift -= 4) *out++ = hex_digits[(frame.id >> shift) & 0xF];
+  *out++ = '#';
   for (int k = 0; k < frame.dlc && k < 8; ++k) {
-    line += digits[frame.data[static_cast<size_t>(k)] >> 4];
-    line += digits[frame.data[static_cast<size_t>(k)] & 0xF];
+    *out++ = hex_digits[frame.data[static_cast<size_t>(k)] >> 4];
+    *out++ = hex_digits[frame.data[static_cast<size_t>(k)] & 0xF];
   }
+  line.resize(static_cast<size_t>(out - line.data()));
   return line;
 }
 
@@ -106,7 +132,11 @@ void LogWriter::write(double time, std::string_view interface, const CanFrame& f
   const std::string line = format_log_line(time, interface, frame);
   std::fputs(line.c_str(), file_);
   std::fputc('\n', file_);
-  std::fflush(file_);
+  if (++unflushed_ % 64 != 0) return; // the clock every 64 lines, not every line
+  if (const auto now = std::chrono::steady_clock::now(); now - last_flush_ >= flush_interval) {
+    std::fflush(file_);
+    last_flush_ = now;
+  }
 }
 
 } // namespace pta::protocol

@@ -9,6 +9,7 @@
 
 #include "protocol/codec.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -40,10 +41,15 @@ public:
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
+  /// Buffered; the file is flushed at least every `flush_interval` of wall time and when the writer closes, so a
+  /// process that dies leaves at most that much unwritten, without one system call per frame.
   void write(double time, std::string_view interface, const CanFrame& frame);
+  static constexpr std::chrono::milliseconds flush_interval{100};
 
 private:
   std::FILE* file_;
+  std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
+  std::uint64_t unflushed_ = 0;
 };
 
 } // namespace pta::protocol
