@@ -3,10 +3,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace pta::harness {
 
 void add_simulate_command(CLI::App& app);
 void add_map_commands(CLI::App& app); // sample-map and fit-maps
 void add_run_command(CLI::App& app);
+void add_nightly_command(CLI::App& app);
+
+/// The running pta-harness executable's path (/proc/self/exe): pta-bus, pta-emulator and pta-controller are beside it.
+[[nodiscard]] std::string own_executable();
 
 } // namespace pta::harness

@@ -6,6 +6,16 @@
 #include <spdlog/spdlog.h>
 
 #include <exception>
+#include <stdexcept>
+#include <unistd.h>
+
+std::string pta::harness::own_executable() {
+  char path[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the pta-harness executable (/proc/self/exe)");
+  path[n] = '\0';
+  return path;
+}
 
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pta-harness")); // stdout carries data (CSV, YAML)
@@ -14,6 +24,7 @@ int main(int argc, char** argv) {
   pta::harness::add_simulate_command(app);
   pta::harness::add_map_commands(app);
   pta::harness::add_run_command(app);
+  pta::harness::add_nightly_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

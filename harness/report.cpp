@@ -41,53 +41,49 @@ std::string json_number(double value) {
   return text;
 }
 
-int failures(const RunResult& r) {
-  int n = 0;
-  for (const auto& c : r.checks) n += c.passed || c.check.probe ? 0 : 1;
-  return n;
-}
-
-size_t verdict_checks(const RunResult& r) {
-  return static_cast<size_t>(std::count_if(r.checks.begin(), r.checks.end(), [](const CheckResult& c) {
-    return !c.check.probe;
-  }));
-}
-
 } // namespace
 
-void write_junit(const std::string& path, const Scenario& s, const RunResult& r) {
+JunitSuite junit_suite(const Scenario& s, const RunResult& r) {
+  JunitSuite suite{s.name, r.wall_seconds, {}};
+  suite.cases.push_back({"run completes", !r.error.empty(), r.error});
+  for (const auto& p : r.processes) suite.cases.push_back({"process " + p.name, p.failed, p.name + " " + p.ended});
+  for (const auto& c : r.checks)
+    if (!c.check.probe) suite.cases.push_back({c.name, !c.passed, c.message});
+  return suite;
+}
+
+void write_junit(const std::string& path, const std::vector<JunitSuite>& suites) {
   std::ofstream out(path);
-  const int run_failed = r.error.empty() ? 0 : 1;
-  int process_failures = 0;
-  for (const auto& p : r.processes) process_failures += p.failed ? 1 : 0;
-  // A sweep's probes are expected to fail below the limit: its verdict stands for them.
-  const size_t tests = verdict_checks(r) + 1 + r.processes.size();
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"" << tests << "\" failures=\""
-      << failures(r) + run_failed + process_failures << "\" time=\"" << r.wall_seconds << "\">\n  <testsuite name=\""
-      << escape(s.name) << "\" tests=\"" << tests << "\" failures=\"" << failures(r) + run_failed + process_failures
-      << "\" errors=\"0\" time=\"" << r.wall_seconds << "\">\n";
-  out << "    <testcase classname=\"" << escape(s.name) << "\" name=\"run completes\" time=\"" << r.wall_seconds << "\">";
-  if (run_failed) out << "<failure message=\"" << escape(r.error) << "\"/>";
-  out << "</testcase>\n";
-  for (const auto& p : r.processes) {
-    out << "    <testcase classname=\"" << escape(s.name) << "\" name=\"process " << escape(p.name) << "\" time=\"0\">";
-    if (p.failed) out << "<failure message=\"" << escape(p.name + " " + p.ended) << "\"/>";
-    out << "</testcase>\n";
+  size_t tests = 0, failed = 0;
+  double seconds = 0.0;
+  for (const JunitSuite& suite : suites) {
+    tests += suite.cases.size();
+    seconds += suite.seconds;
+    for (const JunitCase& c : suite.cases) failed += c.failed ? 1 : 0;
   }
-  for (const auto& c : r.checks) {
-    if (c.check.probe) continue;
-    out << "    <testcase classname=\"" << escape(s.name) << "\" name=\"" << escape(c.name) << "\" time=\"0\">";
-    if (!c.passed) out << "<failure message=\"" << escape(c.message) << "\"/>";
-    else out << "<system-out>" << escape(c.message) << "</system-out>";
-    out << "</testcase>\n";
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"" << tests << "\" failures=\"" << failed
+      << "\" time=\"" << seconds << "\">\n";
+  for (const JunitSuite& suite : suites) {
+    size_t suite_failed = 0;
+    for (const JunitCase& c : suite.cases) suite_failed += c.failed ? 1 : 0;
+    out << "  <testsuite name=\"" << escape(suite.name) << "\" tests=\"" << suite.cases.size() << "\" failures=\""
+        << suite_failed << "\" errors=\"0\" time=\"" << suite.seconds << "\">\n";
+    for (const JunitCase& c : suite.cases) {
+      out << "    <testcase classname=\"" << escape(suite.name) << "\" name=\"" << escape(c.name) << "\" time=\"0\">";
+      if (c.failed) out << "<failure message=\"" << escape(c.message) << "\"/>";
+      else if (!c.message.empty()) out << "<system-out>" << escape(c.message) << "</system-out>";
+      out << "</testcase>\n";
+    }
+    out << "  </testsuite>\n";
   }
-  out << "  </testsuite>\n</testsuites>\n";
+  out << "</testsuites>\n";
 }
 
 void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r) {
   std::ofstream out(path);
   out << "{\n  \"scenario\": " << json_string(s.name) << ",\n  \"file\": " << json_string(s.file)
-      << ",\n  \"verdict\": " << json_string(r.passed() ? "pass" : "fail") << ",\n  \"error\": " << json_string(r.error)
+      << ",\n  \"verdict\": " << json_string(r.passed() ? "pass" : "fail")
+      << ",\n  \"expect_failure\": " << json_string(s.expect_failure) << ",\n  \"error\": " << json_string(r.error)
       << ",\n  \"emulated_s\": " << json_number(r.trace.empty() ? 0.0 : r.trace.back().t)
       << ",\n  \"wall_s\": " << json_number(r.wall_seconds) << ",\n  \"frames\": " << r.frames
       << ",\n  \"emulator_overruns\": " << json_number(r.overruns) << ",\n  \"processes\": [";

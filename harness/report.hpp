@@ -5,10 +5,24 @@
 #include "harness/run.hpp"
 
 #include <string>
+#include <vector>
 
 namespace pta::harness {
 
-void write_junit(const std::string& path, const Scenario& scenario, const RunResult& result);
+/// JUnit XML as CI servers read it: one testsuite per scenario, classname = scenario.
+struct JunitCase {
+  std::string name;
+  bool failed = false;
+  std::string message; ///< the failure's message, or what passed
+};
+struct JunitSuite {
+  std::string name;
+  double seconds = 0.0; ///< wall time
+  std::vector<JunitCase> cases;
+};
+/// The testcases of a run: "run completes", one per process, one per check (a sweep's probes stand behind its verdict).
+[[nodiscard]] JunitSuite junit_suite(const Scenario& scenario, const RunResult& result);
+void write_junit(const std::string& path, const std::vector<JunitSuite>& suites);
 void write_summary_json(const std::string& path, const Scenario& scenario, const RunResult& result);
 /// Needs gnuplot for the plots; without it the report says so and still lists the checks.
 void write_html_report(const std::string& folder, const Scenario& scenario, const RunResult& result);

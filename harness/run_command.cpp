@@ -8,21 +8,9 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <unistd.h>
 
 namespace pta::harness {
 
-namespace {
-
-std::string own_folder() {
-  char path[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
-  if (n <= 0) return ".";
-  path[n] = '\0';
-  return std::filesystem::path(path).parent_path().string();
-}
-
-} // namespace
 
 void add_run_command(CLI::App& app) {
   struct Options {
@@ -56,7 +44,7 @@ void add_run_command(CLI::App& app) {
     }
     RunOptions run;
     run.out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
-    run.bin_dir = own_folder();
+    run.bin_dir = std::filesystem::path(own_executable()).parent_path().string();
     run.rig_allowed = options->rig;
     run.bus = options->bus;
     spdlog::info("{}: {:.1f} s against the {} ({})", scenario.name, scenario.duration,
@@ -65,7 +53,7 @@ void add_run_command(CLI::App& app) {
                                                      : "emulator",
                  scenario.clock == Clock::lockstep ? "lockstep" : "real time");
     const RunResult result = run_scenario(scenario, run);
-    write_junit(run.out_dir + "/junit.xml", scenario, result);
+    write_junit(run.out_dir + "/junit.xml", {junit_suite(scenario, result)});
     write_summary_json(run.out_dir + "/summary.json", scenario, result);
     write_html_report(run.out_dir, scenario, result);
     if (!result.error.empty()) spdlog::error("{}: run failed: {}", scenario.name, result.error);

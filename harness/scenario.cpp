@@ -119,6 +119,7 @@ Scenario load_scenario(const std::string& path) {
   s.plant_path = resolve(root, "plant", folder);
   s.controller_path = resolve(root, "controller", folder);
   s.controller_build = root.text("controller_build", "");
+  s.expect_failure = root.text("expect_failure", "");
   const std::string target = root.text("target", "emulator");
   if (target == "emulator") s.target = Target::emulator;
   else if (target == "inproc") s.target = Target::inproc;

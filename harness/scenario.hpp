@@ -69,6 +69,9 @@ struct Scenario {
   std::vector<ScenarioMove> moves;
   std::vector<Check> checks;
   std::optional<Sweep> sweep;
+  /// A testcase that must fail: the scenario shows a failure (a controller killed mid-move). `run` still exits 1;
+  /// the nightly counts the scenario as passing when exactly this testcase fails.
+  std::string expect_failure;
   double duration = 0.0; ///< s
 };
 

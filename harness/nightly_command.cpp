@@ -1,0 +1,213 @@
+// pta-harness nightly: every scenario of a folder, in parallel, shardable across machines the way GoogleTest is
+// (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX); one merged JUnit XML and an index page linking each run's report.
+
+#include "harness/child_process.hpp"
+#include "harness/commands.hpp"
+#include "harness/report.hpp"
+#include "harness/scenario.hpp"
+
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+namespace pta::harness {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A GoogleTest sharding variable: absent gives `fallback`; anything but a non-negative integer is an error.
+int shard_variable(const char* name, int fallback) {
+  const char* text = std::getenv(name);
+  if (text == nullptr || *text == '\0') return fallback;
+  char* end = nullptr;
+  const long value = std::strtol(text, &end, 10);
+  if (*end != '\0' || value < 0 || value > 100000)
+    throw std::runtime_error(std::string(name) + "=" + text + ": expected a non-negative integer");
+  return static_cast<int>(value);
+}
+
+struct Entry {
+  std::string file;
+  std::string name;           ///< the scenario's name (its output folder), or the file's stem when it did not load
+  std::string expect_failure;
+  std::string refused;        ///< why the scenario did not load, or why it is not run
+  std::unique_ptr<ChildProcess> process;
+  JunitSuite suite;
+  bool judged = false;
+  bool passed = false;
+  std::string outcome;        ///< in words, for the index
+  double seconds = 0.0;
+};
+
+/// The run's testcases from its summary.json (YAML reads JSON), with its expected failure counted as passing.
+void judge(Entry& e, const std::string& folder) {
+  e.judged = true;
+  e.suite.name = e.name;
+  const std::string summary_path = folder + "/summary.json";
+  YAML::Node summary;
+  try {
+    summary = YAML::LoadFile(summary_path);
+  } catch (const std::exception& error) {
+    e.suite.cases.push_back({"run completes", true, "pta-harness run " + e.process->how_it_ended() +
+                                                        " without a readable " + summary_path + " (see " + folder +
+                                                        ".log)"});
+    e.outcome = "no summary: pta-harness run " + e.process->how_it_ended();
+    return;
+  }
+  e.suite.seconds = summary["wall_s"].IsNull() ? 0.0 : summary["wall_s"].as<double>();
+  e.seconds = e.suite.seconds;
+  const std::string error = summary["error"].as<std::string>();
+  e.suite.cases.push_back({"run completes", !error.empty(), error});
+  for (const auto& p : summary["processes"])
+    e.suite.cases.push_back({"process " + p["name"].as<std::string>(), p["failed"].as<bool>(),
+                             p["name"].as<std::string>() + " " + p["ended"].as<std::string>()});
+  for (const auto& c : summary["checks"])
+    if (!c["probe"].as<bool>())
+      e.suite.cases.push_back({c["name"].as<std::string>(), !c["passed"].as<bool>(), c["message"].as<std::string>()});
+  std::vector<std::string> failing;
+  for (JunitCase& c : e.suite.cases)
+    if (c.failed && c.name == e.expect_failure) {
+      c.failed = false;
+      c.message = "failed as the scenario expects: " + c.message;
+    } else if (c.failed) {
+      failing.push_back(c.name);
+    }
+  const bool expected_seen = e.expect_failure.empty() ||
+                             std::any_of(e.suite.cases.begin(), e.suite.cases.end(), [&](const JunitCase& c) {
+                               return c.name == e.expect_failure && c.message.starts_with("failed as the scenario");
+                             });
+  if (!expected_seen) {
+    e.suite.cases.push_back({"expected failure: " + e.expect_failure, true,
+                             "the scenario expects '" + e.expect_failure + "' to fail; it did not"});
+    failing.push_back(e.suite.cases.back().name);
+  }
+  e.passed = failing.empty();
+  e.outcome = e.passed ? (e.expect_failure.empty() ? "pass" : "pass (failed as expected: " + e.expect_failure + ")")
+                       : "FAIL: " + std::to_string(failing.size()) + " failing: " + failing.front() +
+                             (failing.size() > 1 ? ", ..." : "");
+}
+
+std::string escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
+void write_index(const std::string& path, const std::vector<Entry>& entries, int shard, int shards, double seconds) {
+  std::ofstream out(path);
+  size_t passed = 0;
+  for (const Entry& e : entries) passed += e.passed ? 1 : 0;
+  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>PTA nightly</title>\n<style>"
+         "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
+         "padding:4px 8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}</style></head><body>\n"
+      << "<h1>PTA nightly: " << passed << " of " << entries.size() << " scenarios pass</h1>\n<p>Shard " << shard
+      << " of " << shards << "; " << seconds << " s wall; <a href=\"junit.xml\">junit.xml</a>.</p>\n"
+      << "<table><tr><th>scenario</th><th>outcome</th><th>wall [s]</th><th>file</th></tr>\n";
+  for (const Entry& e : entries) {
+    const bool has_report = fs::exists(fs::path(path).parent_path() / e.name / "report.html");
+    out << "<tr><td>" << (has_report ? "<a href=\"" + escape(e.name) + "/report.html\">" + escape(e.name) + "</a>"
+                                     : escape(e.name))
+        << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>"
+        << e.seconds << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
+  }
+  out << "</table>\n</body></html>\n";
+}
+
+} // namespace
+
+void add_nightly_command(CLI::App& app) {
+  struct Options {
+    std::string scenarios = "scenarios", out = "out/nightly";
+    int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand(
+      "nightly", "run every scenario of a folder in parallel (sharded by GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX); "
+                 "merged JUnit XML and an index page; exit 0 when every scenario passes");
+  command->add_option("--scenarios", options->scenarios, "folder of scenario files (*.yaml)")
+      ->capture_default_str()
+      ->check(CLI::ExistingDirectory);
+  command->add_option("--out", options->out, "output folder: one folder per scenario, junit.xml, index.html")
+      ->capture_default_str();
+  command->add_option("--jobs", options->jobs, "scenarios at once")->capture_default_str()->check(CLI::PositiveNumber);
+  command->callback([options] {
+    const int shards = shard_variable("GTEST_TOTAL_SHARDS", 1);
+    const int shard = shard_variable("GTEST_SHARD_INDEX", 0);
+    if (shards < 1 || shard >= shards)
+      throw std::runtime_error("GTEST_SHARD_INDEX=" + std::to_string(shard) + " must be below GTEST_TOTAL_SHARDS=" +
+                               std::to_string(shards));
+    // GoogleTest's convention: a program that shards touches this file, so the runner knows it was honoured.
+    if (const char* status = std::getenv("GTEST_SHARD_STATUS_FILE"); status != nullptr && *status != '\0')
+      std::ofstream{status};
+
+    std::vector<std::string> files;
+    for (const auto& item : fs::directory_iterator(options->scenarios))
+      if (item.is_regular_file() && item.path().extension() == ".yaml") files.push_back(item.path().string());
+    std::sort(files.begin(), files.end());
+    std::vector<Entry> entries;
+    for (size_t k = 0; k < files.size(); ++k) {
+      if (static_cast<int>(k % static_cast<size_t>(shards)) != shard) continue; // test k goes to shard k % total
+      Entry e;
+      e.file = files[k];
+      e.name = fs::path(files[k]).stem().string();
+      try {
+        const Scenario s = load_scenario(files[k]);
+        e.name = s.name;
+        e.expect_failure = s.expect_failure;
+        if (s.target == Target::rig) e.refused = "a rig scenario: run it with pta-harness run --rig";
+      } catch (const std::exception& error) {
+        e.refused = error.what();
+        spdlog::error("nightly: {}", e.refused);
+      }
+      entries.push_back(std::move(e));
+    }
+    fs::create_directories(options->out);
+    const std::string self = own_executable();
+    spdlog::info("nightly: {} scenarios (shard {} of {}), {} at once, into {}", entries.size(), shard, shards,
+                 options->jobs, options->out);
+    const auto start = std::chrono::steady_clock::now();
+    size_t next = 0, running = 0, done = 0;
+    while (done < entries.size()) {
+      while (running < static_cast<size_t>(options->jobs) && next < entries.size()) {
+        Entry& e = entries[next++];
+        if (!e.refused.empty()) {
+          e.suite = {e.name, 0.0, {{"scenario loads", true, e.refused}}};
+          e.outcome = "FAIL: " + e.refused;
+          ++done;
+          continue;
+        }
+        const std::string folder = options->out + "/" + e.name;
+        e.process = std::make_unique<ChildProcess>(
+            "scenario " + e.name, std::vector<std::string>{self, "run", e.file, "--out", folder}, folder + ".log");
+        ++running;
+      }
+      for (Entry& e : entries)
+        if (e.process && !e.judged && !e.process->running()) {
+          judge(e, options->out + "/" + e.name);
+          spdlog::info("nightly: {}: {} ({:.1f} s)", e.name, e.outcome, e.seconds);
+          --running;
+          ++done;
+        }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::vector<JunitSuite> suites;
+    for (const Entry& e : entries) suites.push_back(e.suite);
+    write_junit(options->out + "/junit.xml", suites);
+    write_index(options->out + "/index.html", entries, shard, shards, seconds);
+    const auto failed = std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return !e.passed; });
+    std::printf("nightly: %zu of %zu scenarios pass (shard %d of %d, %.1f s); index %s/index.html\n",
+                entries.size() - static_cast<size_t>(failed), entries.size(), shard, shards, seconds,
+                options->out.c_str());
+    if (failed > 0) throw CLI::RuntimeError(1);
+  });
+}
+
+} // namespace pta::harness
