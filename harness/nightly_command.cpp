@@ -94,12 +94,6 @@ void judge(Entry& e, const std::string& folder) {
                              (failing.size() > 1 ? ", ..." : "");
 }
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return out;
-}
-
 void write_index(const std::string& path, const std::vector<Entry>& entries, int shard, int shards, double seconds) {
   std::ofstream out(path);
   size_t passed = 0;

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace pta::harness {
-namespace {
 
 std::string escape(const std::string& text) {
   std::string out;
@@ -23,6 +23,20 @@ std::string escape(const std::string& text) {
   }
   return out;
 }
+
+std::string plot_svg(const std::string& script, const std::string& svg_path) {
+  const std::string log = (std::filesystem::path(script).parent_path() / "gnuplot.log").string();
+  const std::string command = "gnuplot '" + script + "' 2> '" + log + "'";
+  if (std::system(command.c_str()) != 0) return {};
+  std::ifstream in(svg_path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string svg = text.str();
+  const size_t start = svg.find("<svg");
+  return start == std::string::npos ? std::string() : svg.substr(start);
+}
+
+namespace {
 
 std::string json_string(const std::string& text) {
   std::string out = "\"";
@@ -128,16 +142,8 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
        << "set ylabel 'valve v'\nset xlabel 't [s]'\nset yrange [-1.1:1.1]\nplot '' using 1:11 with lines lw 2 title 'v'\n"
        << "unset multiplot\n";
   }
-  const std::string command = "gnuplot '" + script + "' 2> '" + folder + "/gnuplot.log'";
-  const bool plotted = std::system(command.c_str()) == 0;
-  std::string svg;
-  if (plotted) {
-    std::ifstream in(folder + "/plots.svg");
-    std::stringstream text;
-    text << in.rdbuf();
-    svg = text.str();
-    if (const size_t start = svg.find("<svg"); start != std::string::npos) svg = svg.substr(start);
-  }
+  const std::string svg = plot_svg(script, folder + "/plots.svg");
+  const bool plotted = !svg.empty();
   std::ofstream out(folder + "/report.html");
   const bool passed = r.passed();
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(s.name)

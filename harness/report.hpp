@@ -9,6 +9,12 @@
 
 namespace pta::harness {
 
+/// Text for HTML and XML: &, <, > and " escaped.
+[[nodiscard]] std::string escape(const std::string& text);
+/// Runs gnuplot on `script`, its errors to gnuplot.log beside it; the SVG it wrote (from its <svg tag on), or empty
+/// when gnuplot failed or is not installed.
+[[nodiscard]] std::string plot_svg(const std::string& script, const std::string& svg_path);
+
 /// JUnit XML as CI servers read it: one testsuite per scenario, classname = scenario.
 struct JunitCase {
   std::string name;

@@ -50,6 +50,10 @@ add_test(NAME cli.run_refuses_a_sweep_that_does_not_shrink
 add_test(NAME cli.run_refuses_a_whole_run_check_as_sweep_probe
          COMMAND ${EXPECT_FAILURE} "sweep-whole-run-probe.yaml: sweep.each_move\\[0\\].check: a sweep's each_move checks look at one move"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/sweep-whole-run-probe.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-6)
+add_test(NAME cli.qualify_refuses_a_move_beyond_the_travel_limit
+         COMMAND ${EXPECT_FAILURE} "qualify-beyond-travel.yaml: geometries\\[0\\].length: the move's target lies beyond"
+                 ${PTA_HARNESS} qualify ${CLI_SCENARIOS}/qualify-beyond-travel.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-q)
 set_tests_properties(cli.run_refuses_overlapping_moves cli.run_refuses_a_rig_without_the_rig_flag
                      cli.run_refuses_effects_on_a_rig cli.run_refuses_another_bus_for_a_rig
-                     cli.run_refuses_a_sweep_that_does_not_shrink cli.run_refuses_a_whole_run_check_as_sweep_probe PROPERTIES LABELS "unit;cli")
+                     cli.run_refuses_a_sweep_that_does_not_shrink cli.run_refuses_a_whole_run_check_as_sweep_probe
+                     cli.qualify_refuses_a_move_beyond_the_travel_limit PROPERTIES LABELS "unit;cli")

@@ -13,6 +13,7 @@ pta_integration_test(malformed_input RUN_SERIAL TRUE)
 pta_integration_test(lockstep_determinism)
 pta_integration_test(inproc_matches_processes)
 pta_integration_test(nightly_shards)
+pta_integration_test(qualify_report)
 
 # The scenario library: each scenario runs end to end against the emulator, reports checked, HTML rendered by Chromium.
 function(pta_scenario_test name)

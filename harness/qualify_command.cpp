@@ -1,0 +1,178 @@
+// pta-harness qualify FILE: new chamber geometries on the reference rig, from the geometry model: force-travel
+// envelope, static travel per pressure, fastest feasible T of a move; a table and plots in an HTML report.
+
+#include "harness/commands.hpp"
+#include "harness/qualify.hpp"
+#include "harness/report.hpp"
+#include "model/file/plant_file.hpp"
+#include "model/file/strict_yaml.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace pta::harness {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct QualifyFile {
+  std::string name;
+  std::string plant_path;
+  QualifyRequest request;
+  std::vector<std::pair<std::string, model::ChamberGeometry>> geometries;
+};
+
+QualifyFile load_qualify_file(const std::string& path) {
+  file::YamlMap root = file::YamlMap::load_file(path);
+  QualifyFile q;
+  q.name = root.text("name");
+  const fs::path plant = root.text("plant");
+  q.plant_path = (plant.is_absolute() ? plant : fs::path(path).parent_path() / plant).lexically_normal().string();
+  if (!fs::is_regular_file(q.plant_path)) root.fail("plant", "no file at " + q.plant_path);
+  file::YamlMap move = root.map("move");
+  q.request.move_from = move.within("from", 0.0, 0.2);
+  q.request.move_to = move.within("to", 0.0, 0.2);
+  if (!(q.request.move_to > q.request.move_from)) move.fail("to", "must lie above from (the inflation's target)");
+  move.finish();
+  q.request.pressures = root.numbers("pressures");
+  for (const double p : q.request.pressures)
+    if (!(p > 0.0)) root.fail("pressures", "must be positive relative pressures in Pa");
+  q.request.feasibility_threshold = root.within("feasibility_threshold", 0.05, 1.0, 0.8);
+  const model::Plant base = file::load_plant(q.plant_path);
+  const auto* base_geometry = dynamic_cast<const model::GeometryMap*>(&base.maps());
+  for (int k = 0; root.has_item("geometries", k); ++k) {
+    file::YamlMap item = root.item("geometries", k);
+    model::ChamberGeometry g = base_geometry != nullptr ? base_geometry->geometry() : model::ChamberGeometry{};
+    const std::string name = item.text("name");
+    g.width = item.positive("width");
+    g.length = item.positive("length");
+    g.chambers = item.integer("chambers", 1);
+    if (g.chambers < 1) item.fail("chambers", "must be at least 1");
+    // The fabric, the tubing and the pressure range come from the plant unless the geometry names its own.
+    const bool needs_own = base_geometry == nullptr;
+    if (needs_own || item.has("strain")) g.strain = item.not_negative("strain");
+    if (needs_own || item.has("dead_volume")) g.dead_volume = item.positive("dead_volume");
+    if (needs_own || item.has("max_pressure")) g.max_pressure = item.positive("max_pressure");
+    item.finish();
+    if (q.request.move_to >= g.chambers * g.length * (1.0 - 2.0 / M_PI))
+      item.fail("length", "the move's target lies beyond this geometry's travel limit");
+    q.geometries.emplace_back(name, g);
+  }
+  if (q.geometries.empty()) root.fail("geometries", "must list at least one geometry");
+  root.finish();
+  return q;
+}
+
+std::string number(double value, const char* format) {
+  if (!std::isfinite(value)) return "none";
+  char text[48];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+void write_report(const std::string& out, const QualifyFile& file, const model::Plant& base,
+                  const std::vector<Qualification>& results) {
+  {
+    std::ofstream csv(out + "/qualification.csv");
+    csv << "geometry,width_m,length_m,chambers,travel_limit_m,peak_force_N,shortest_inflation_s,shortest_deflation_s";
+    for (const double p : file.request.pressures) csv << ",static_travel_m_at_" << p << "_Pa";
+    csv << "\n";
+    for (const Qualification& q : results) {
+      csv << q.name << "," << q.geometry.width << "," << q.geometry.length << "," << q.geometry.chambers << ","
+          << q.travel_limit << "," << q.peak_force << "," << q.shortest_inflation << "," << q.shortest_deflation;
+      for (const double z : q.static_travel) csv << "," << z;
+      csv << "\n";
+    }
+    // Plot data: one file per geometry (envelope: z, F; static travel: p, z) plus the load line.
+    for (size_t k = 0; k < results.size(); ++k) {
+      std::ofstream envelope(out + "/envelope-" + std::to_string(k) + ".dat");
+      for (const EnvelopePoint& point : results[k].envelope) envelope << point.z << " " << point.force << "\n";
+      std::ofstream travel(out + "/static-" + std::to_string(k) + ".dat");
+      for (size_t j = 0; j < file.request.pressures.size(); ++j)
+        if (std::isfinite(results[k].static_travel[j]))
+          travel << file.request.pressures[j] << " " << results[k].static_travel[j] << "\n";
+    }
+  }
+  const std::string script = out + "/plots.gp";
+  {
+    std::ofstream gp(script);
+    gp << "set terminal svg size 1000,800 dynamic font 'sans,11'\nset output '" << out << "/plots.svg'\n"
+       << "set multiplot layout 2,1\nset grid\nset key top right\nset lmargin 12\n"
+       << "set xlabel 'travel z [mm]'\nset ylabel 'force at the top pressure [kN]'\nplot ";
+    for (size_t k = 0; k < results.size(); ++k)
+      gp << "'" << out << "/envelope-" << k << ".dat' using (1e3*$1):($2/1e3) with lines lw 2 title '"
+         << results[k].name << "', ";
+    gp << "(x/1e3*" << base.load().stiffness << " - " << base.load().mass * model::standard_gravity
+       << ")/1e3 with lines dt 2 lc rgb 'black' title 'load line k_1 z - m_1 g'\n"
+       << "set xlabel 'pressure p_{rel} [bar]'\nset ylabel 'static travel [mm]'\nset key top left\nplot ";
+    for (size_t k = 0; k < results.size(); ++k)
+      gp << (k ? ", " : "") << "'" << out << "/static-" << k << ".dat' using ($1/1e5):(1e3*$2) with linespoints lw 2 "
+         << "title '" << results[k].name << "'";
+    gp << "\nunset multiplot\n";
+  }
+  const std::string svg = plot_svg(script, out + "/plots.svg");
+  std::ofstream html(out + "/report.html");
+  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(file.name)
+       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
+          "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}td:first-child{text-align:left}</style>"
+          "</head><body>\n<h1>Geometry qualification: " << escape(file.name) << "</h1>\n<p>On the rig of <code>"
+       << escape(file.plant_path) << "</code> (load m1 = " << base.load().mass << " kg, k1 = " << base.load().stiffness
+       << " N/m; its valve and supply), maps from the geometry model (circular arcs with fabric strain). Fastest "
+          "feasible T: the shortest transition of the move "
+       << file.request.move_from * 1e3 << " &lt;-&gt; " << file.request.move_to * 1e3
+       << " mm whose feedforward flow stays under " << 100 * file.request.feasibility_threshold
+       << " % of the valve's (paper section 5.3). Data: <a href=\"qualification.csv\">qualification.csv</a>.</p>\n"
+       << "<table><tr><th>geometry</th><th>w x L0 [mm]</th><th>chambers</th><th>travel limit [mm]</th>"
+          "<th>peak force [N]</th><th>fastest T inflation [s]</th><th>fastest T deflation [s]</th>";
+  for (const double p : file.request.pressures) html << "<th>static travel at " << p / 1e5 << " bar [mm]</th>";
+  html << "</tr>\n";
+  for (const Qualification& q : results) {
+    html << "<tr><td>" << escape(q.name) << "</td><td>" << q.geometry.width * 1e3 << " x " << q.geometry.length * 1e3
+         << "</td><td>" << q.geometry.chambers << "</td><td>" << number(q.travel_limit * 1e3, "%.1f") << "</td><td>"
+         << number(q.peak_force, "%.0f") << "</td><td>" << number(q.shortest_inflation, "%.3f") << "</td><td>"
+         << number(q.shortest_deflation, "%.3f") << "</td>";
+    for (const double z : q.static_travel) html << "<td>" << number(z * 1e3, "%.2f") << "</td>";
+    html << "</tr>\n";
+  }
+  html << "</table>\n<p>\"none\": no T up to 60 s fits, or the load line does not meet the map at that pressure.</p>\n"
+       << "<h2>Force-travel envelope and static travel</h2>\n"
+       << (svg.empty() ? "<p>No plots: gnuplot failed or is not installed (see gnuplot.log).</p>" : svg)
+       << "\n</body></html>\n";
+}
+
+} // namespace
+
+void add_qualify_command(CLI::App& app) {
+  struct Options {
+    std::string file, out;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand(
+      "qualify", "new chamber geometries on the rig: force-travel envelope, static travel, fastest feasible T");
+  command->add_option("file", options->file, "qualification file (YAML, docs/qualify-file.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--out", options->out, "output folder (default out/qualify/NAME)");
+  command->callback([options] {
+    const QualifyFile file = load_qualify_file(options->file);
+    const std::string out = options->out.empty() ? "out/qualify/" + file.name : options->out;
+    fs::create_directories(out);
+    const model::Plant base = file::load_plant(file.plant_path);
+    std::vector<Qualification> results;
+    for (const auto& [name, geometry] : file.geometries) {
+      results.push_back(qualify(name, base, geometry, file.request));
+      const Qualification& q = results.back();
+      std::printf("%-14s travel limit %6.1f mm, peak force %6.0f N, fastest T inflation %s s, deflation %s s\n",
+                  q.name.c_str(), q.travel_limit * 1e3, q.peak_force, number(q.shortest_inflation, "%.3f").c_str(),
+                  number(q.shortest_deflation, "%.3f").c_str());
+    }
+    write_report(out, file, base, results);
+    std::printf("report %s/report.html\n", out.c_str());
+  });
+}
+
+} // namespace pta::harness

@@ -1,0 +1,30 @@
+#!/usr/bin/python3
+"""pta-harness qualify on the library's geometry file: a table row per geometry on the terminal, in
+qualification.csv and in the HTML report, the plots inline, and the report rendered by headless Chromium.
+
+usage: qualify_report.py WORK_DIR"""
+import csv
+import os
+import subprocess
+import sys
+
+BUILD, SOURCE, WORK = os.environ["PTA_BUILD"], os.environ["PTA_SOURCE"], sys.argv[1]
+out = os.path.join(WORK, "qualify")
+run = subprocess.run([f"{BUILD}/bin/pta-harness", "qualify", f"{SOURCE}/scenarios/qualify/geometries.yaml", "--out", out],
+                     capture_output=True, text=True, timeout=120)
+print(run.stdout.strip())
+ok = run.returncode == 0
+names = ["200x200", "300x200", "200x400", "2 x 200x200"]
+rows = list(csv.DictReader(open(os.path.join(out, "qualification.csv")))) if ok else []
+ok &= [r["geometry"] for r in rows] == names
+ok &= all(float(r["shortest_inflation_s"]) > 0 and float(r["shortest_deflation_s"]) > 0 for r in rows)
+html = open(os.path.join(out, "report.html")).read() if ok else ""
+ok &= all(f"<tr><td>{name}</td>" in html for name in names) and "<svg" in html
+ok &= all(name in run.stdout for name in names)
+screenshot = os.path.join(out, "report.png")
+chromium = subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                           "--window-size=1100,1400", f"--screenshot={screenshot}", "file://" + os.path.abspath(
+                               os.path.join(out, "report.html"))], capture_output=True, text=True, timeout=120)
+ok &= chromium.returncode == 0 and os.path.exists(screenshot) and os.path.getsize(screenshot) > 20000
+print("PASSED" if ok else f"FAILED: exit {run.returncode}\n{run.stderr}\nchromium: {chromium.stderr[-1000:]}")
+sys.exit(0 if ok else 1)
