@@ -408,6 +408,13 @@ RunResult run_processes(const Scenario& s, const RunOptions& options) {
     if (frame->id == Message<Sensor>::spec.id) last_sensor = std::chrono::steady_clock::now();
     recorder.on_frame(*frame);
   }
+  // The last period's controller status and valve command follow its sensor frame; wait briefly for them so that the
+  // last row is as complete as the others (and as the inproc target's).
+  const auto tail_end = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+  while (result.error.empty() && !result.trace.empty() && !result.trace.back().valve_answered && !killed &&
+         std::chrono::steady_clock::now() < tail_end)
+    if (const auto frame = bus->receive(std::chrono::milliseconds(10)); frame && frame->id != Message<Sensor>::spec.id)
+      recorder.on_frame(*frame);
   if (emulator != nullptr) (void)emulator->wait(5.0);
   // The controller first and the bus last, so that no process sees the bus vanish under it.
   for (auto it = watched.rbegin(); it != watched.rend(); ++it) {
