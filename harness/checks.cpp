@@ -137,6 +137,14 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
 
 } // namespace
 
+std::vector<CheckResult> evaluate_finished_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
+                                                 double now) {
+  std::vector<CheckResult> results;
+  for (const Check& c : scenario.checks)
+    if (c.move > 0 && !c.probe && window_of(scenario, c.move).end <= now) results.push_back(evaluate(scenario, c, trace, 0.0));
+  return results;
+}
+
 std::vector<SweepStep> sweep_steps(const Scenario& scenario, const std::vector<CheckResult>& checks,
                                    const std::vector<TraceRow>& trace) {
   std::vector<SweepStep> steps;

@@ -11,6 +11,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <chrono>
@@ -349,8 +350,12 @@ RunResult run_processes(const Scenario& s, const RunOptions& options) {
     }
     if (options.progress && std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
       last_progress = std::chrono::steady_clock::now();
-      spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall", s.name, now, s.duration,
-                   std::chrono::duration<double>(last_progress - wall_start).count());
+      const std::vector<CheckResult> so_far = evaluate_finished_checks(s, result.trace, now);
+      const auto failed = std::find_if(so_far.begin(), so_far.end(), [](const CheckResult& c) { return !c.passed; });
+      const auto passing = std::count_if(so_far.begin(), so_far.end(), [](const CheckResult& c) { return c.passed; });
+      spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall; checks so far: {} of {} pass{}", s.name, now,
+                   s.duration, std::chrono::duration<double>(last_progress - wall_start).count(), passing,
+                   so_far.size(), failed == so_far.end() ? "" : " (" + failed->name + ": " + failed->message + ")");
     }
   });
   auto last_sensor = std::chrono::steady_clock::now();

@@ -46,6 +46,11 @@ struct SweepStep {
 [[nodiscard]] std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
                                                        double overruns);
 
+/// The per-move checks (a sweep's probes aside) whose move's window has ended by emulated time `now`, evaluated on the trace
+/// so far: the "checks so far" of the progress lines.
+[[nodiscard]] std::vector<CheckResult> evaluate_finished_checks(const Scenario& scenario,
+                                                                const std::vector<TraceRow>& trace, double now);
+
 /// The sweep's judged moves, longest T first, from the evaluated checks; empty without a sweep.
 [[nodiscard]] std::vector<SweepStep> sweep_steps(const Scenario& scenario, const std::vector<CheckResult>& checks,
                                                  const std::vector<TraceRow>& trace);
