@@ -12,7 +12,7 @@ PlantState operator*(double factor, const PlantState& x) {
 }
 
 Plant::Plant(std::shared_ptr<const ChamberMaps> maps, Load load, Gas gas, Valve valve)
-    : maps_(std::move(maps)), load_(load), gas_(gas), valve_(std::move(valve)) {
+    : maps_(std::move(maps)), load_(load), gas_(gas), valve_(std::move(valve)), inverse_mass_(1.0 / load.mass) {
   if (!maps_) throw std::invalid_argument("plant: no maps");
 }
 
@@ -25,7 +25,7 @@ ControlAffine Plant::control_affine(const PlantState& x) const {
   const double chi = gas_.polytropic_exponent;
   const double chi_over_capacity = chi / (volume.value + chi * p * volume.d_dp); // V + chi p V_p of eq (7)
   out.f[0] = x.z_dot;
-  out.f[1] = (force.value - load_.stiffness * x.z - load_.damping * x.z_dot) / load_.mass + standard_gravity;
+  out.f[1] = (force.value - load_.stiffness * x.z - load_.damping * x.z_dot) * inverse_mass_ + standard_gravity;
   out.f[2] = -x.z_dot * p * volume.d_dz * chi_over_capacity;
   out.g[2] = gas_.gas_constant * gas_.temperature * chi_over_capacity;
   return out;

@@ -83,6 +83,7 @@ private:
   Load load_;
   Gas gas_;
   Valve valve_;
+  double inverse_mass_; ///< 1/m1 in 1/kg: a multiplication in every derivative instead of a division
 };
 
 } // namespace pta::model

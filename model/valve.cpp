@@ -7,11 +7,12 @@
 
 namespace pta::model {
 
-double FlowFunction::subsonic(double r) const {
-  const double x = (r - critical_ratio) / (1.0 - critical_ratio);
+double FlowFunction::ellipse(double x) const {
   const double base = 1.0 - x * x;
   return subsonic_index == 0.5 ? std::sqrt(base) : std::pow(base, subsonic_index);
 }
+
+double FlowFunction::subsonic(double r) const { return ellipse((r - critical_ratio) / (1.0 - critical_ratio)); }
 
 double FlowFunction::operator()(double r) const {
   if (r <= critical_ratio) return 1.0;

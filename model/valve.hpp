@@ -14,13 +14,18 @@ struct FlowFunction {
   double laminar_ratio = 0.999;  ///< beta_lam in (b, 1); 1 switches the laminar branch off
 
   [[nodiscard]] double operator()(double pressure_ratio) const;
-  /// psi(p1, p2) for upstream p1 >= downstream p2, both absolute in Pa.
+  /// psi(p1, p2) for upstream p1 >= downstream p2, both absolute in Pa. The same as psi(p2/p1) with one division
+  /// instead of two on the subsonic branch: it is in every derivative of the plant.
   [[nodiscard]] double operator()(double upstream, double downstream) const {
-    return (*this)(downstream / upstream);
+    if (downstream <= critical_ratio * upstream) return 1.0;
+    if (downstream >= upstream || downstream > laminar_ratio * upstream) return (*this)(downstream / upstream);
+    return ellipse((downstream - critical_ratio * upstream) / ((1.0 - critical_ratio) * upstream));
   }
 
 private:
   [[nodiscard]] double subsonic(double pressure_ratio) const;
+  /// The subsonic branch at x = (r - b)/(1 - b).
+  [[nodiscard]] double ellipse(double x) const;
 };
 
 /// Flow conductance C(v) in m^3/(s Pa) over the normalised spool position v in [-1, 1], piecewise linear
