@@ -72,17 +72,15 @@ void judge(Entry& e, const std::string& folder) {
     if (!c["probe"].as<bool>())
       e.suite.cases.push_back({c["name"].as<std::string>(), !c["passed"].as<bool>(), c["message"].as<std::string>()});
   std::vector<std::string> failing;
+  bool expected_seen = e.expect_failure.empty();
   for (JunitCase& c : e.suite.cases)
     if (c.failed && c.name == e.expect_failure) {
       c.failed = false;
       c.message = "failed as the scenario expects: " + c.message;
+      expected_seen = true;
     } else if (c.failed) {
       failing.push_back(c.name);
     }
-  const bool expected_seen = e.expect_failure.empty() ||
-                             std::any_of(e.suite.cases.begin(), e.suite.cases.end(), [&](const JunitCase& c) {
-                               return c.name == e.expect_failure && c.message.starts_with("failed as the scenario");
-                             });
   if (!expected_seen) {
     e.suite.cases.push_back({"expected failure: " + e.expect_failure, true,
                              "the scenario expects '" + e.expect_failure + "' to fail; it did not"});

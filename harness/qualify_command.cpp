@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 namespace pta::harness {
 namespace {
@@ -22,6 +23,7 @@ namespace fs = std::filesystem;
 struct QualifyFile {
   std::string name;
   std::string plant_path;
+  std::shared_ptr<const model::Plant> base; ///< the rig the geometries are put on, loaded once
   QualifyRequest request;
   std::vector<std::pair<std::string, model::ChamberGeometry>> geometries;
 };
@@ -42,8 +44,8 @@ QualifyFile load_qualify_file(const std::string& path) {
   for (const double p : q.request.pressures)
     if (!(p > 0.0)) root.fail("pressures", "must be positive relative pressures in Pa");
   q.request.feasibility_threshold = root.within("feasibility_threshold", 0.05, 1.0, 0.8);
-  const model::Plant base = file::load_plant(q.plant_path);
-  const auto* base_geometry = dynamic_cast<const model::GeometryMap*>(&base.maps());
+  q.base = std::make_shared<const model::Plant>(file::load_plant(q.plant_path));
+  const auto* base_geometry = dynamic_cast<const model::GeometryMap*>(&q.base->maps());
   for (int k = 0; root.has_item("geometries", k); ++k) {
     file::YamlMap item = root.item("geometries", k);
     model::ChamberGeometry g = base_geometry != nullptr ? base_geometry->geometry() : model::ChamberGeometry{};
@@ -161,7 +163,7 @@ void add_qualify_command(CLI::App& app) {
     const QualifyFile file = load_qualify_file(options->file);
     const std::string out = options->out.empty() ? "out/qualify/" + file.name : options->out;
     fs::create_directories(out);
-    const model::Plant base = file::load_plant(file.plant_path);
+    const model::Plant& base = *file.base;
     std::vector<Qualification> results;
     for (const auto& [name, geometry] : file.geometries) {
       results.push_back(qualify(name, base, geometry, file.request));
