@@ -7,12 +7,11 @@
 
 namespace pta::model {
 
-double FlowFunction::ellipse(double x) const {
+double FlowFunction::subsonic(double r) const {
+  const double x = (r - critical_ratio) / (1.0 - critical_ratio);
   const double base = 1.0 - x * x;
   return subsonic_index == 0.5 ? std::sqrt(base) : std::pow(base, subsonic_index);
 }
-
-double FlowFunction::subsonic(double r) const { return ellipse((r - critical_ratio) / (1.0 - critical_ratio)); }
 
 double FlowFunction::operator()(double r) const {
   if (r <= critical_ratio) return 1.0;
@@ -69,8 +68,8 @@ double ConductanceTable::inverse(double c) const {
 
 double orifice_mass_flow(const FlowFunction& psi, double conductance, double p_from, double p_to,
                          double ambient_density) {
-  if (p_from >= p_to) return conductance * ambient_density * p_from * psi(p_from, p_to);
-  return -conductance * ambient_density * p_to * psi(p_to, p_from);
+  if (p_from >= p_to) return conductance * ambient_density * psi.upstream_weighted(p_from, p_to);
+  return -conductance * ambient_density * psi.upstream_weighted(p_to, p_from);
 }
 
 double Valve::mass_flow(double v, double chamber_pressure, double ambient_pressure, double ambient_density) const {

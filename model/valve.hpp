@@ -1,6 +1,7 @@
 #pragma once
 // Valve flow of the paper's eqs (8)-(9) (ratio erratum of NOTES.md section 1) with ISO 6358 options (section 2).
 
+#include <cmath>
 #include <vector>
 
 namespace pta::model {
@@ -14,18 +15,21 @@ struct FlowFunction {
   double laminar_ratio = 0.999;  ///< beta_lam in (b, 1); 1 switches the laminar branch off
 
   [[nodiscard]] double operator()(double pressure_ratio) const;
-  /// psi(p1, p2) for upstream p1 >= downstream p2, both absolute in Pa. The same as psi(p2/p1) with one division
-  /// instead of two on the subsonic branch: it is in every derivative of the plant.
-  [[nodiscard]] double operator()(double upstream, double downstream) const {
-    if (downstream <= critical_ratio * upstream) return 1.0;
-    if (downstream >= upstream || downstream > laminar_ratio * upstream) return (*this)(downstream / upstream);
-    return ellipse((downstream - critical_ratio * upstream) / ((1.0 - critical_ratio) * upstream));
+  /// p1 psi(p2/p1) in Pa for upstream p1 >= downstream p2, both absolute in Pa: what eq (9) multiplies by C rho_a.
+  /// For the classical ellipse (m = 0.5) it needs no division, p1 sqrt(1 - x^2) = sqrt((p1 - p2)((1 - 2b) p1 + p2))
+  /// / (1 - b), and the laminar line none either: it is on the critical path of every derivative of the plant.
+  [[nodiscard]] double upstream_weighted(double upstream, double downstream) const {
+    if (downstream <= critical_ratio * upstream) return upstream;
+    if (downstream >= upstream) return 0.0;
+    if (downstream > laminar_ratio * upstream)
+      return subsonic(laminar_ratio) / (1.0 - laminar_ratio) * (upstream - downstream);
+    if (subsonic_index != 0.5) return upstream * subsonic(downstream / upstream);
+    return std::sqrt((upstream - downstream) * ((1.0 - 2.0 * critical_ratio) * upstream + downstream)) /
+           (1.0 - critical_ratio);
   }
 
 private:
   [[nodiscard]] double subsonic(double pressure_ratio) const;
-  /// The subsonic branch at x = (r - b)/(1 - b).
-  [[nodiscard]] double ellipse(double x) const;
 };
 
 /// Flow conductance C(v) in m^3/(s Pa) over the normalised spool position v in [-1, 1], piecewise linear

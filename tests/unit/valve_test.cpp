@@ -48,6 +48,19 @@ TEST(Valve, FlowFunctionIsContinuousAndMonotoneIncludingLaminarBranch) {
   }
 }
 
+TEST(Valve, DivisionFreeUpstreamWeightedFlowEqualsUpstreamTimesPsi) {
+  // The plant uses p1 psi(p1, p2) without forming p2/p1; it must be the same function on every branch.
+  for (const FlowFunction psi : {FlowFunction{0.528, 0.5, 0.999}, FlowFunction{0.3, 0.5, 0.995},
+                                 FlowFunction{0.3, 0.65, 0.995}}) {
+    const double upstream = 2.5e5;
+    for (int k = 0; k <= 10000; ++k) {
+      const double downstream = upstream * k / 10000.0;
+      EXPECT_NEAR(psi.upstream_weighted(upstream, downstream), upstream * psi(downstream / upstream), 1e-9 * upstream)
+          << "p2/p1 = " << downstream / upstream;
+    }
+  }
+}
+
 TEST(Valve, MassFlowIsZeroAtEqualPressures) {
   const Valve valve = linear_valve(1.5e-8, 2.5e5);
   for (const double v : {0.1, 0.5, 1.0}) EXPECT_EQ(valve.mass_flow(v, 2.5e5, 101325.0, 1.2), 0.0);
