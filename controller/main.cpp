@@ -30,6 +30,11 @@ int main(int argc, char** argv) {
   app.add_option("controller", controller_path, "controller file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--transport", transport, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
       ->capture_default_str();
+  protocol::TransportOptions transport_options;
+  app.add_option("--busy-poll", transport_options.busy_poll,
+                 "s to poll the bus before blocking for a frame (socketcand or served bus): a faster lockstep where "
+                 "every busy node has a core of its own, slower where they share one")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
@@ -37,7 +42,7 @@ int main(int argc, char** argv) {
     const file::ControllerFile config = file::load_controller(controller_path);
     const model::Plant model = file::load_plant(config.model_path);
     const controller::Controller controller(model, config.settings);
-    const auto bus = protocol::open_transport(transport);
+    const auto bus = protocol::open_transport(transport, transport_options);
     spdlog::info("{} (model {}) on {}", controller_path, config.model_path, bus->describe());
     controller::ControllerNode node(controller, *bus);
     const auto timeout = std::chrono::duration<double>(config.settings.limits.sensor_timeout);

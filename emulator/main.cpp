@@ -3,6 +3,7 @@
 #include "emulator/latency.hpp"
 #include "emulator/rig.hpp"
 #include "model/file/plant_file.hpp"
+#include "protocol/bus_server.hpp"
 #include "protocol/transport.hpp"
 
 #include <CLI/CLI.hpp>
@@ -163,6 +164,21 @@ void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::
   }
 }
 
+/// The bus served from this process on "ADDRESS:PORT", its port written to `port_file` (if given) once listening.
+std::unique_ptr<protocol::Transport> serve_here(const std::string& address_port, const std::string& port_file,
+                                               const protocol::TransportOptions& options) {
+  const size_t colon = address_port.rfind(':');
+  char* end = nullptr;
+  const long port = colon == std::string::npos ? -1 : std::strtol(address_port.c_str() + colon + 1, &end, 10);
+  if (colon == std::string::npos || end == address_port.c_str() + colon + 1 || *end != '\0' || port < 0 ||
+      port > 65535)
+    throw std::invalid_argument("--serve-bus " + address_port + ": expected ADDRESS:PORT, PORT in 0..65535");
+  auto bus = std::make_unique<protocol::HostedBus>(address_port.substr(0, colon), static_cast<std::uint16_t>(port),
+                                                   "vcan0", options);
+  if (!port_file.empty()) protocol::write_port_file(port_file, bus->port());
+  return bus;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -174,8 +190,15 @@ int main(int argc, char** argv) {
   emulator::RigSettings settings;
   std::vector<std::string> effect_settings;
   app.add_option("plant", plant_path, "plant file (YAML)")->required()->check(CLI::ExistingFile);
-  app.add_option("--transport", transport, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
-      ->capture_default_str();
+  auto* transport_option =
+      app.add_option("--transport", transport, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
+          ->capture_default_str();
+  std::string serve_bus, port_file;
+  app.add_option("--serve-bus", serve_bus,
+                 "ADDRESS:PORT: serve the bus here (socketcand protocol, channel vcan0, port 0: any free one) instead "
+                 "of joining one: half the socket hops of a separate pta-bus")
+      ->excludes(transport_option);
+  app.add_option("--port-file", port_file, "with --serve-bus: write the port listened on to this file once listening");
   app.add_option("--duration", duration, "emulated seconds to run; 0: until SIGINT/SIGTERM");
   app.add_option("--initial-pressure", initial_pressure, "Pa relative: the plant starts at rest there")
       ->capture_default_str();
@@ -196,6 +219,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--effect", effect_settings, "hidden effect or fault NAME=VALUE (test mode only), repeatable");
   app.add_option("--stats", stats_path, "write wake-up latency and frame counts as JSON at exit");
+  protocol::TransportOptions transport_options;
+  app.add_option("--busy-poll", transport_options.busy_poll,
+                 "s to poll the bus before blocking for a frame (socketcand or served bus): a faster lockstep where "
+                 "every busy node has a core of its own, slower where they share one")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
@@ -220,7 +248,8 @@ int main(int argc, char** argv) {
     const model::Plant plant = file::load_plant(plant_path);
     const emulator::Rig rig(plant, settings);
     emulator::RigState state = rig.start(initial_pressure);
-    const auto bus = protocol::open_transport(transport);
+    const std::unique_ptr<protocol::Transport> bus =
+        serve_bus.empty() ? protocol::open_transport(transport, transport_options) : serve_here(serve_bus, port_file, transport_options);
     spdlog::info("{} on {}{}{}", plant_path, bus->describe(), lockstep ? ", lockstep" : ", real time",
                  settings.test_mode ? ", test mode" : "");
     emulator::LatencyHistogram latency;

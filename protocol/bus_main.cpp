@@ -23,14 +23,7 @@ int main(int argc, char** argv) {
   try {
     boost::asio::io_context io;
     pta::protocol::BusServer server(io, address, port, channels);
-    if (!port_file.empty()) {
-      const std::string temporary = port_file + ".tmp";
-      std::FILE* file = std::fopen(temporary.c_str(), "w");
-      if (file == nullptr) throw std::runtime_error(port_file + ": cannot be written");
-      std::fprintf(file, "%u\n", server.port());
-      std::fclose(file);
-      std::rename(temporary.c_str(), port_file.c_str());
-    }
+    if (!port_file.empty()) pta::protocol::write_port_file(port_file, server.port());
     spdlog::info("listening on {}:{}", address, server.port());
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });

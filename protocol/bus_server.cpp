@@ -1,7 +1,12 @@
 #include "protocol/bus_server.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <stdexcept>
 #include <deque>
+
+#include "protocol/frame_queue.hpp"
 
 namespace pta::protocol {
 
@@ -21,7 +26,6 @@ public:
     read_next();
   }
   void deliver(const CanFrame& frame, double time) {
-    if (!raw_) return;
     if (pending_.size() >= max_pending) {
       ++server_.counters_.dropped;
       return;
@@ -30,7 +34,15 @@ public:
     // the last complete message of each read, and without it that character is the '<' of a split frame.
     write(" " + socketcand::format_frame(frame, time));
   }
-  [[nodiscard]] bool raw() const { return raw_; }
+  /// In raw mode and past the handshake: python-can 4.1.0 reads the answer to rawmode with one recv that must hold
+  /// exactly "< ok >", so frames wait until the client has sent one itself or 5 ms have passed since that answer
+  /// (a node that joins a busy bus misses what was sent meanwhile, as on CAN).
+  [[nodiscard]] bool takes_frames() {
+    if (!raw_ || takes_frames_) return takes_frames_;
+    takes_frames_ = std::chrono::steady_clock::now() - raw_since_ >= std::chrono::milliseconds(5);
+    return takes_frames_;
+  }
+  [[nodiscard]] bool writing() const { return !pending_.empty(); }
   [[nodiscard]] const std::string& channel() const { return channel_; }
 
 private:
@@ -63,6 +75,7 @@ private:
         write("< ok >");
       } else if (!channel_.empty() && body == "rawmode") {
         raw_ = true;
+        raw_since_ = std::chrono::steady_clock::now();
         write("< ok >");
       } else if (body == "echo") {
         write("< echo >");
@@ -72,8 +85,9 @@ private:
       return;
     }
     if (const auto frame = socketcand::parse_send(body)) {
+      takes_frames_ = true;
       ++server_.counters_.frames;
-      server_.deliver(*this, channel_, *frame);
+      server_.deliver(this, channel_, *frame);
     } else if (body == "echo") {
       write("< echo >");
     } else {
@@ -114,9 +128,20 @@ private:
   std::deque<std::string> pending_;
   std::string channel_;
   bool raw_ = false;
+  std::chrono::steady_clock::time_point raw_since_{};
+  bool takes_frames_ = false;
   bool closing_ = false;
   bool closed_ = false;
 };
+
+void write_port_file(const std::string& path, std::uint16_t port) {
+  const std::string temporary = path + ".tmp";
+  std::FILE* file = std::fopen(temporary.c_str(), "w");
+  if (file == nullptr) throw std::runtime_error(path + ": cannot be written");
+  std::fprintf(file, "%u\n", port);
+  if (std::fclose(file) != 0 || std::rename(temporary.c_str(), path.c_str()) != 0)
+    throw std::runtime_error(path + ": cannot be written");
+}
 
 BusServer::BusServer(asio::io_context& io, const std::string& address, std::uint16_t port,
                      std::vector<std::string> channels)
@@ -143,11 +168,71 @@ void BusServer::accept_next() {
   });
 }
 
-void BusServer::deliver(const Session& from, const std::string& channel, const CanFrame& frame) {
+void BusServer::attach_local(std::string channel, std::function<void(const CanFrame&)> receive) {
+  local_channel_ = std::move(channel);
+  local_receive_ = std::move(receive);
+}
+
+void BusServer::send_local(const CanFrame& frame) { deliver(nullptr, local_channel_, frame); }
+
+bool BusServer::writing() const {
+  return std::any_of(sessions_.begin(), sessions_.end(), [](const auto& session) { return session->writing(); });
+}
+
+void BusServer::deliver(const Session* from, const std::string& channel, const CanFrame& frame) {
   const double now =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   for (const auto& session : sessions_)
-    if (session.get() != &from && session->raw() && session->channel() == channel) session->deliver(frame, now);
+    if (session.get() != from && session->channel() == channel && session->takes_frames()) session->deliver(frame, now);
+  if (from != nullptr && local_receive_ && channel == local_channel_) local_receive_(frame);
+}
+
+HostedBus::HostedBus(const std::string& address, std::uint16_t port, const std::string& channel,
+                     const TransportOptions& options)
+    : server_(io_, address, port, {channel}), address_(address), channel_(channel), options_(options) {
+  server_.attach_local(channel, [this](const CanFrame& frame) {
+    if (received_.size() < FrameQueue::capacity) received_.push_back(frame);
+    else ++overflowed_;
+  });
+}
+
+HostedBus::~HostedBus() {
+  // The node's last frames are still on their way to slow clients: let them go out before the bus closes.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+  while (server_.writing() && std::chrono::steady_clock::now() < end) io_.run_one_for(std::chrono::milliseconds(10));
+}
+
+bool HostedBus::send(const CanFrame& frame) {
+  server_.send_local(frame); // the clients' writes start at once; they complete as the server runs
+  io_.poll();
+  return true;
+}
+
+std::optional<CanFrame> HostedBus::receive(std::chrono::nanoseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  (void)busy_wait(options_.busy_poll, deadline, [this] {
+    io_.poll();
+    return !received_.empty();
+  });
+  while (received_.empty()) {
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= std::chrono::nanoseconds(0)) break;
+    io_.run_one_for(left);
+  }
+  if (received_.empty()) return std::nullopt;
+  const CanFrame frame = received_.front();
+  received_.pop_front();
+  return frame;
+}
+
+std::uint64_t HostedBus::malformed_input() const {
+  const BusCounters& c = server_.counters();
+  return c.malformed + c.garbage_bytes + overflowed_;
+}
+
+std::string HostedBus::describe() const {
+  return "bus served on " + address_ + ":" + std::to_string(server_.port()) + " (socketcand://" + address_ + ":" +
+         std::to_string(server_.port()) + "/" + channel_ + ")";
 }
 
 } // namespace pta::protocol

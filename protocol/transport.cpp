@@ -76,8 +76,9 @@ private:
 /// no hand-over between threads, so a lockstep round trip costs only the socket hops.
 class SocketcandClient final : public Transport {
 public:
-  SocketcandClient(const std::string& host, const std::string& port, const std::string& channel)
-      : socket_(io_), description_("socketcand://" + host + ":" + port + "/" + channel) {
+  SocketcandClient(const std::string& host, const std::string& port, const std::string& channel,
+                   const TransportOptions& options)
+      : socket_(io_), description_("socketcand://" + host + ":" + port + "/" + channel), options_(options) {
     asio::ip::tcp::resolver resolver(io_);
     boost::system::error_code error;
     asio::connect(socket_, resolver.resolve(host, port, error), error);
@@ -103,7 +104,9 @@ public:
     while (frames_.empty() && error_.empty()) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       pollfd ready{socket_.native_handle(), POLLIN, 0};
-      const int n = ::poll(&ready, 1, static_cast<int>(std::max<long long>(left.count(), 0)));
+      int n = 0;
+      if (!busy_wait(options_.busy_poll, deadline, [&] { return (n = ::poll(&ready, 1, 0)) != 0; }))
+        n = ::poll(&ready, 1, static_cast<int>(std::max<long long>(left.count(), 0)));
       if (n < 0 && errno != EINTR) error_ = description_ + ": poll failed";
       if (n <= 0) {
         if (std::chrono::steady_clock::now() >= deadline) break;
@@ -152,6 +155,7 @@ private:
   asio::io_context io_;
   asio::ip::tcp::socket socket_;
   std::string description_;
+  TransportOptions options_;
   socketcand::MessageSplitter splitter_;
   std::array<char, 4096> buffer_{};
   std::deque<CanFrame> frames_;
@@ -262,7 +266,7 @@ private:
 
 } // namespace
 
-std::unique_ptr<Transport> open_transport(const std::string& spec) {
+std::unique_ptr<Transport> open_transport(const std::string& spec, const TransportOptions& options) {
   if (spec.rfind("socketcan:", 0) == 0 && spec.size() > 10) return std::make_unique<SocketCanTransport>(spec.substr(10));
   if (spec.rfind("inproc:", 0) == 0) return std::make_unique<InprocTransport>(spec.substr(7));
   const std::string scheme = "socketcand://";
@@ -275,7 +279,7 @@ std::unique_ptr<Transport> open_transport(const std::string& spec) {
     const std::string host = rest.substr(0, colon == std::string::npos ? slash : colon);
     const std::string port = colon == std::string::npos ? std::to_string(socketcand::default_port)
                                                         : rest.substr(colon + 1, slash - colon - 1);
-    return std::make_unique<SocketcandClient>(host, port, rest.substr(slash + 1));
+    return std::make_unique<SocketcandClient>(host, port, rest.substr(slash + 1), options);
   }
   throw std::invalid_argument("transport '" + spec +
                               "': expected socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME");

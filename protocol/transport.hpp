@@ -10,6 +10,7 @@
 
 #include "protocol/codec.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -32,7 +33,27 @@ public:
   [[nodiscard]] virtual std::string describe() const = 0;
 };
 
+/// How a transport waits for frames.
+struct TransportOptions {
+  /// Before blocking in receive, poll for up to this long. A lockstep peer with a core of its own answers within
+  /// microseconds, while a blocking wait costs a process wake-up (20-30 us on a VM); on a machine with fewer cores
+  /// than busy nodes it steals the core the answer needs. The transports that work in their caller's thread honour
+  /// it (socketcand client, hosted bus); 0 blocks at once.
+  std::chrono::duration<double> busy_poll{0.0}; ///< s
+};
+
+/// Calls `ready()` until it is true, `busy_poll` has passed or `deadline` is reached; the last `ready()`.
+template <class Ready>
+bool busy_wait(std::chrono::duration<double> busy_poll, std::chrono::steady_clock::time_point deadline, Ready ready) {
+  if (busy_poll.count() <= 0.0) return ready();
+  const auto end =
+      std::min(deadline, std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(busy_poll));
+  while (!ready())
+    if (std::chrono::steady_clock::now() >= end) return ready();
+  return true;
+}
+
 /// Opens a transport; throws std::invalid_argument for a bad spec and std::runtime_error when it cannot connect.
-[[nodiscard]] std::unique_ptr<Transport> open_transport(const std::string& spec);
+[[nodiscard]] std::unique_ptr<Transport> open_transport(const std::string& spec, const TransportOptions& options = {});
 
 } // namespace pta::protocol

@@ -24,9 +24,14 @@ add_test(NAME cli.simulate_refuses_bad_plant
 add_test(NAME cli.fit_maps_refuses_ragged_grid
          COMMAND ${EXPECT_FAILURE} "ragged-grid.csv:3: 3 cells where the header has 4"
                  ${PTA_HARNESS} fit-maps ${CMAKE_CURRENT_SOURCE_DIR}/cli/ragged-grid.csv)
+add_test(NAME cli.emulator_refuses_a_bad_served_bus_address
+         COMMAND ${EXPECT_FAILURE} "--serve-bus 127.0.0.1:http: expected ADDRESS:PORT, PORT in 0..65535"
+                 $<TARGET_FILE:pta-emulator> ${PROJECT_SOURCE_DIR}/scenarios/plants/pta200.yaml
+                 --serve-bus 127.0.0.1:http)
 set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate_refuses_bad_valve_csv
                      cli.simulate_refuses_valve_outside_range cli.simulate_refuses_bad_plant
-                     cli.fit_maps_refuses_ragged_grid PROPERTIES LABELS "unit;cli")
+                     cli.fit_maps_refuses_ragged_grid cli.emulator_refuses_a_bad_served_bus_address
+                     PROPERTIES LABELS "unit;cli")
 
 # A bad scenario stops before anything starts, naming the file, the field and the rule; a rig needs --rig and never
 # takes faults or hidden effects.

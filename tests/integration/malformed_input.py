@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Malformed input on the virtual bus: garbage bytes, half messages, oversized messages, wrong DLC, unknown ids and
-wrong-length frames from a raw TCP client. Nothing crashes, the bad input is counted, and a python-can client on the
-same bus keeps receiving the emulator's sensor frames at 1 kHz."""
+wrong-length frames from a raw TCP client, on pta-bus and on the bus the emulator serves itself. Nothing crashes, the
+bad input is counted, and a python-can client on the same bus keeps receiving the emulator's sensor frames at 1 kHz."""
 import socket
 import time
 
@@ -32,34 +32,46 @@ BAD_INPUT = [
     b"< send ZZZ 1 00 >", b"< frame >", b"<<<>>>", b"< send 123456789 0 >",
 ]
 
-with quiet_python_can(), Rig() as rig:
-    rig.bus()
-    emulator = rig.emulator("--duration", "5")
-    client = rig.client()
-    attacker = raw_client(rig.port)
-    time.sleep(0.3)
-    for _ in range(20):
-        for chunk in BAD_INPUT:
-            attacker.sendall(chunk)
-    attacker.close()
-    start, count = time.monotonic(), 0
-    while time.monotonic() - start < 1.5:
-        message = client.recv(0.5)
-        if message is not None and message.arbitration_id == SENSOR:
-            count += 1
-    rate = count / (time.monotonic() - start)
-    print(f"sensor frames after the attack: {rate:.0f} per second")
-    if rate < 900:
-        fail("the good client no longer receives sensor frames at 1 kHz")
-    client.shutdown()
-    emulator.wait(10)
-    if emulator.returncode != 0:
-        fail(f"emulator exited with {emulator.returncode}")
-    log = rig.log("emulator")
-    for reason in ("wrong length", "unknown id", "value out of range", "test frame outside test mode"):
-        if reason not in log:
-            fail(f"emulator did not count '{reason}':\n{log}")
-    bus = rig.processes[0][1]
-    if bus.poll() is not None:
-        fail("pta-bus died")
+def attack(served):
+    with quiet_python_can(), Rig() as rig:
+        if served:
+            emulator = rig.served_bus("--duration", "5")
+        else:
+            rig.bus()
+            emulator = rig.emulator("--duration", "5")
+        client = rig.client()
+        attacker = raw_client(rig.port)
+        time.sleep(0.3)
+        for _ in range(20):
+            for chunk in BAD_INPUT:
+                attacker.sendall(chunk)
+        attacker.close()
+        start, count = time.monotonic(), 0
+        while time.monotonic() - start < 1.5:
+            message = client.recv(0.5)
+            if message is not None and message.arbitration_id == SENSOR:
+                count += 1
+        rate = count / (time.monotonic() - start)
+        print(f"{'served bus' if served else 'pta-bus'}: sensor frames after the attack: {rate:.0f} per second")
+        if rate < 900:
+            fail("the good client no longer receives sensor frames at 1 kHz")
+        client.shutdown()
+        emulator.wait(10)
+        if emulator.returncode != 0:
+            fail(f"emulator exited with {emulator.returncode}")
+        log = rig.log("emulator")
+        for reason in ("wrong length", "unknown id", "value out of range", "test frame outside test mode"):
+            if reason not in log:
+                fail(f"emulator did not count '{reason}':\n{log}")
+        if served:
+            import re
+            malformed = re.search(r"malformed transport input (\d+)", log)
+            if not malformed or int(malformed.group(1)) == 0:
+                fail(f"the served bus did not count the malformed input:\n{log}")
+        elif rig.processes[0][1].poll() is not None:
+            fail("pta-bus died")
+
+
+for served in (False, True):
+    attack(served)
 print("PASSED")

@@ -83,6 +83,18 @@ class Rig:
             time.sleep(0.05)
         sys.exit("pta-bus did not start: " + self.log("bus"))
 
+    def served_bus(self, *extra):
+        """pta-emulator serving the bus itself (--serve-bus) instead of joining a pta-bus."""
+        port_file = os.path.join(self.folder, "served.port")
+        emulator = self.start("emulator", f"{BUILD}/bin/pta-emulator", PLANT, "--serve-bus", "127.0.0.1:0",
+                              "--port-file", port_file, *extra)
+        for _ in range(100):
+            if os.path.exists(port_file):
+                self.port = int(open(port_file).read())
+                return emulator
+            time.sleep(0.05)
+        sys.exit("pta-emulator did not serve its bus: " + self.log("emulator"))
+
     def transport(self):
         return f"socketcand://127.0.0.1:{self.port}/vcan0"
 
