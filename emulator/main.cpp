@@ -248,8 +248,9 @@ int main(int argc, char** argv) {
     const model::Plant plant = file::load_plant(plant_path);
     const emulator::Rig rig(plant, settings);
     emulator::RigState state = rig.start(initial_pressure);
-    const std::unique_ptr<protocol::Transport> bus =
-        serve_bus.empty() ? protocol::open_transport(transport, transport_options) : serve_here(serve_bus, port_file, transport_options);
+    const std::unique_ptr<protocol::Transport> bus = serve_bus.empty()
+                                                         ? protocol::open_transport(transport, transport_options)
+                                                         : serve_here(serve_bus, port_file, transport_options);
     spdlog::info("{} on {}{}{}", plant_path, bus->describe(), lockstep ? ", lockstep" : ", real time",
                  settings.test_mode ? ", test mode" : "");
     emulator::LatencyHistogram latency;

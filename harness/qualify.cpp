@@ -13,17 +13,8 @@ model::Plant plant_with_geometry(const model::Plant& base, const model::ChamberG
 
 double static_travel(const model::Plant& plant, double p_rel) {
   const model::MapRange range = plant.maps().range();
-  const auto excess = [&](double z) {
-    return plant.maps().evaluate(z, p_rel).force.value -
-           (plant.load().stiffness * z - plant.load().mass * model::standard_gravity);
-  };
-  double low = range.z_min, high = range.z_max;
-  if (excess(low) < 0.0 || excess(high) > 0.0) return NAN;
-  for (int k = 0; k < 100 && high - low > 1e-12; ++k) {
-    const double mid = 0.5 * (low + high);
-    (excess(mid) > 0.0 ? low : high) = mid;
-  }
-  return 0.5 * (low + high);
+  const double z = plant.rest_state(p_rel).z;
+  return z >= range.z_min && z <= range.z_max ? z : NAN;
 }
 
 Qualification qualify(const std::string& name, const model::Plant& base, const model::ChamberGeometry& geometry,

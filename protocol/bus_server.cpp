@@ -1,12 +1,12 @@
 #include "protocol/bus_server.hpp"
 
+#include "protocol/frame_queue.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <stdexcept>
 #include <deque>
-
-#include "protocol/frame_queue.hpp"
+#include <stdexcept>
 
 namespace pta::protocol {
 
@@ -183,7 +183,8 @@ void BusServer::deliver(const Session* from, const std::string& channel, const C
   const double now =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   for (const auto& session : sessions_)
-    if (session.get() != from && session->channel() == channel && session->takes_frames()) session->deliver(frame, now);
+    if (session.get() != from && session->channel() == channel && session->takes_frames())
+      session->deliver(frame, now);
   if (from != nullptr && local_receive_ && channel == local_channel_) local_receive_(frame);
 }
 

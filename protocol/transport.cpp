@@ -105,8 +105,9 @@ public:
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       pollfd ready{socket_.native_handle(), POLLIN, 0};
       int n = 0;
-      if (!busy_wait(options_.busy_poll, deadline, [&] { return (n = ::poll(&ready, 1, 0)) != 0; }))
-        n = ::poll(&ready, 1, static_cast<int>(std::max<long long>(left.count(), 0)));
+      const bool polled = options_.busy_poll.count() > 0.0 &&
+                          busy_wait(options_.busy_poll, deadline, [&] { return (n = ::poll(&ready, 1, 0)) != 0; });
+      if (!polled) n = ::poll(&ready, 1, static_cast<int>(std::max<long long>(left.count(), 0)));
       if (n < 0 && errno != EINTR) error_ = description_ + ": poll failed";
       if (n <= 0) {
         if (std::chrono::steady_clock::now() >= deadline) break;

@@ -46,8 +46,8 @@ struct TransportOptions {
 template <class Ready>
 bool busy_wait(std::chrono::duration<double> busy_poll, std::chrono::steady_clock::time_point deadline, Ready ready) {
   if (busy_poll.count() <= 0.0) return ready();
-  const auto end =
-      std::min(deadline, std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(busy_poll));
+  const auto end = std::min(deadline, std::chrono::steady_clock::now() +
+                                          std::chrono::duration_cast<std::chrono::nanoseconds>(busy_poll));
   while (!ready())
     if (std::chrono::steady_clock::now() >= end) return ready();
   return true;

@@ -73,27 +73,28 @@ class Rig:
         with open(os.path.join(self.folder, name + ".log")) as f:
             return f.read()
 
-    def bus(self):
-        port_file = os.path.join(self.folder, "bus.port")
-        self.start("bus", f"{BUILD}/bin/pta-bus", "--port", "0", "--port-file", port_file)
+    def _serving(self, name, port_file):
+        """Waits until process `name` has written the port it serves the bus on."""
         for _ in range(100):
             if os.path.exists(port_file):
                 self.port = int(open(port_file).read())
-                return self.transport()
+                return
             time.sleep(0.05)
-        sys.exit("pta-bus did not start: " + self.log("bus"))
+        sys.exit(f"{name} did not serve its bus: " + self.log(name))
+
+    def bus(self):
+        port_file = os.path.join(self.folder, "bus.port")
+        self.start("bus", f"{BUILD}/bin/pta-bus", "--port", "0", "--port-file", port_file)
+        self._serving("bus", port_file)
+        return self.transport()
 
     def served_bus(self, *extra):
         """pta-emulator serving the bus itself (--serve-bus) instead of joining a pta-bus."""
         port_file = os.path.join(self.folder, "served.port")
         emulator = self.start("emulator", f"{BUILD}/bin/pta-emulator", PLANT, "--serve-bus", "127.0.0.1:0",
                               "--port-file", port_file, *extra)
-        for _ in range(100):
-            if os.path.exists(port_file):
-                self.port = int(open(port_file).read())
-                return emulator
-            time.sleep(0.05)
-        sys.exit("pta-emulator did not serve its bus: " + self.log("emulator"))
+        self._serving("emulator", port_file)
+        return emulator
 
     def transport(self):
         return f"socketcand://127.0.0.1:{self.port}/vcan0"
