@@ -6,13 +6,22 @@
 
 namespace pta::model {
 
+namespace {
+
+/// Compiled with fused multiply-add where the CPU has it, and with the rate inlined: for polynomial maps the
+/// whole step stays in registers (Plant::visit_rate).
+template <class Rate>
+__attribute__((target_clones("arch=x86-64-v3", "default"), flatten)) PlantState
+rk4_steps(const Rate& rate, PlantState x, double h, int substeps) {
+  for (int k = 0; k < substeps; ++k) x = rk4_step(x, h, rate);
+  return x;
+}
+
+} // namespace
+
 PlantState Rk4::advance(const Plant& plant, const PlantState& x, double valve, double dt) const {
-  const double h = dt / substeps;
-  const double conductance = plant.valve().conductance(valve);
-  const auto rate = [&](const PlantState& s) { return plant.derivative_at_conductance(s, conductance); };
-  PlantState state = x;
-  for (int k = 0; k < substeps; ++k) state = rk4_step(state, h, rate);
-  return state;
+  return plant.visit_rate(plant.valve().conductance(valve),
+                          [&](const auto& rate) { return rk4_steps(rate, x, dt / substeps, substeps); });
 }
 
 PlantState DormandPrince::advance(const Plant& plant, const PlantState& x, double valve, double dt) const {

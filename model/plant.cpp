@@ -4,36 +4,24 @@
 
 namespace pta::model {
 
-PlantState operator+(const PlantState& a, const PlantState& b) {
-  return {a.z + b.z, a.z_dot + b.z_dot, a.p_rel + b.p_rel};
-}
-PlantState operator*(double factor, const PlantState& x) {
-  return {factor * x.z, factor * x.z_dot, factor * x.p_rel};
-}
-
 Plant::Plant(std::shared_ptr<const ChamberMaps> maps, Load load, Gas gas, Valve valve)
     : maps_(std::move(maps)), load_(load), gas_(gas), valve_(std::move(valve)), inverse_mass_(1.0 / load.mass) {
   if (!maps_) throw std::invalid_argument("plant: no maps");
+  if (const auto* polynomial = dynamic_cast<const PolynomialMaps*>(maps_.get())) {
+    const std::array degrees{polynomial->force().degree_z, polynomial->force().degree_p,
+                             polynomial->volume().degree_z, polynomial->volume().degree_p};
+    [&]<size_t... k>(std::index_sequence<k...>) {
+      (void)((degrees == std::tuple_element_t<k, detail::RateKernels>::degrees && (rate_kernel_ = k + 1) > 0) || ...);
+    }(std::make_index_sequence<std::tuple_size_v<detail::RateKernels>>{});
+  }
 }
 
 ControlAffine Plant::control_affine(const PlantState& x) const {
-  ControlAffine out;
-  out.chamber = maps_->evaluate(x.z, x.p_rel);
-  const MapSample& force = out.chamber.force;
-  const MapSample& volume = out.chamber.volume;
-  const double p = x.p_rel + gas_.ambient_pressure;
-  const double chi = gas_.polytropic_exponent;
-  const double chi_over_capacity = chi / (volume.value + chi * p * volume.d_dp); // V + chi p V_p of eq (7)
-  out.f[0] = x.z_dot;
-  out.f[1] = (force.value - load_.stiffness * x.z - load_.damping * x.z_dot) * inverse_mass_ + standard_gravity;
-  out.f[2] = -x.z_dot * p * volume.d_dz * chi_over_capacity;
-  out.g[2] = gas_.gas_constant * gas_.temperature * chi_over_capacity;
-  return out;
+  return control_affine(x, maps_->evaluate(x.z, x.p_rel));
 }
 
 PlantState Plant::derivative(const PlantState& x, double mass_flow) const {
-  const ControlAffine fg = control_affine(x);
-  return {fg.f[0], fg.f[1], fg.f[2] + fg.g[2] * mass_flow};
+  return control_affine(x).derivative(mass_flow);
 }
 
 double Plant::valve_mass_flow(const PlantState& x, double valve) const {
@@ -45,8 +33,7 @@ PlantState Plant::derivative_at_valve(const PlantState& x, double valve) const {
 }
 
 PlantState Plant::derivative_at_conductance(const PlantState& x, double conductance) const {
-  return derivative(x, valve_.mass_flow_at_conductance(conductance, x.p_rel + gas_.ambient_pressure,
-                                                       gas_.ambient_pressure, gas_.ambient_density));
+  return derivative_at_conductance(x, conductance, maps_->evaluate(x.z, x.p_rel));
 }
 
 PlantOutputs Plant::outputs(const PlantState& x, double valve) const {

@@ -3,10 +3,14 @@
 // eq (12a) misprints -g). State x = [z, z_dot, p - p_a], input u = mdot.
 
 #include "model/maps.hpp"
+#include "model/polynomial_map.hpp"
 #include "model/valve.hpp"
 
+#include <algorithm>
 #include <array>
 #include <memory>
+#include <tuple>
+#include <utility>
 
 namespace pta::model {
 
@@ -19,8 +23,12 @@ struct PlantState {
   double z_dot = 0.0; ///< velocity x2 in m/s
   double p_rel = 0.0; ///< chamber pressure above ambient x3 in Pa
 };
-PlantState operator+(const PlantState& a, const PlantState& b);
-PlantState operator*(double factor, const PlantState& x);
+inline PlantState operator+(const PlantState& a, const PlantState& b) {
+  return {a.z + b.z, a.z_dot + b.z_dot, a.p_rel + b.p_rel};
+}
+inline PlantState operator*(double factor, const PlantState& x) {
+  return {factor * x.z, factor * x.z_dot, factor * x.p_rel};
+}
 
 /// Mass-spring-damper of eq (2).
 struct Load {
@@ -42,6 +50,8 @@ struct ControlAffine {
   std::array<double, 3> f{};
   std::array<double, 3> g{};
   ChamberSample chamber;
+  /// dx/dt = f(x) + g(x) u for a mass flow u in kg/s.
+  [[nodiscard]] PlantState derivative(double mass_flow) const { return {f[0], f[1], f[2] + g[2] * mass_flow}; }
 };
 
 /// What a simulation reports beside the state.
@@ -59,12 +69,37 @@ public:
 
   /// f(x), g(x) of eq (12).
   [[nodiscard]] ControlAffine control_affine(const PlantState& x) const;
+  /// f(x), g(x) of eq (12) from the maps already sampled at x (of the force, only the value is used).
+  [[nodiscard]] ControlAffine control_affine(const PlantState& x, const ChamberSample& chamber) const {
+    ControlAffine out;
+    out.chamber = chamber;
+    const double p = x.p_rel + gas_.ambient_pressure;
+    const double chi = gas_.polytropic_exponent;
+    const double chi_over_capacity = chi / (chamber.volume.value + chi * p * chamber.volume.d_dp); // V + chi p V_p
+    out.f[0] = x.z_dot;
+    out.f[1] = (chamber.force.value - load_.stiffness * x.z - load_.damping * x.z_dot) * inverse_mass_ +
+               standard_gravity;
+    out.f[2] = -x.z_dot * p * chamber.volume.d_dz * chi_over_capacity;
+    out.g[2] = gas_.gas_constant * gas_.temperature * chi_over_capacity;
+    return out;
+  }
   /// dx/dt = f(x) + g(x) u for a mass flow u in kg/s.
   [[nodiscard]] PlantState derivative(const PlantState& x, double mass_flow) const;
   /// dx/dt with the valve at spool position v (eq 9 feeding eq 12).
   [[nodiscard]] PlantState derivative_at_valve(const PlantState& x, double valve) const;
   /// dx/dt at a valve conductance c = C(v) in m^3/(s Pa) already looked up (it is constant over a held period).
   [[nodiscard]] PlantState derivative_at_conductance(const PlantState& x, double conductance) const;
+  /// The same from the maps already sampled at x.
+  [[nodiscard]] PlantState derivative_at_conductance(const PlantState& x, double conductance,
+                                                     const ChamberSample& chamber) const {
+    return control_affine(x, chamber).derivative(valve_.mass_flow_at_conductance(
+        conductance, x.p_rel + gas_.ambient_pressure, gas_.ambient_pressure, gas_.ambient_density));
+  }
+  /// Calls visit(rate) with rate(x) = dx/dt at the held conductance, of a type fixed at compile time where the maps
+  /// are polynomials of common degrees (PolynomialRate): an integrator that inlines it runs the maps, the physics
+  /// and the valve flow in registers. Every rate gives the derivative_at_conductance of the state to rounding.
+  template <class Visitor>
+  decltype(auto) visit_rate(double conductance, Visitor&& visit) const;
   /// Mass flow of eq (9) in kg/s at spool position v and state x.
   [[nodiscard]] double valve_mass_flow(const PlantState& x, double valve) const;
   [[nodiscard]] PlantOutputs outputs(const PlantState& x, double valve) const;
@@ -84,6 +119,57 @@ private:
   Gas gas_;
   Valve valve_;
   double inverse_mass_; ///< 1/m1 in 1/kg: a multiplication in every derivative instead of a division
+  /// 1 + the index in PolynomialRate::kernel_degrees of the maps' degrees; 0 for the general path.
+  size_t rate_kernel_ = 0;
 };
+
+/// dx/dt of a plant with polynomial maps of degrees known at compile time (see Plant::visit_rate).
+template <int force_z, int force_p, int volume_z, int volume_p>
+struct PolynomialRate {
+  const Plant& plant;
+  const double* force_coefficients;
+  const double* volume_coefficients;
+  double conductance; ///< m^3/(s Pa), held
+  static constexpr std::array degrees{force_z, force_p, volume_z, volume_p};
+  [[nodiscard]] PlantState operator()(const PlantState& x) const {
+    ChamberSample chamber{horner<force_z, force_p>(force_coefficients, x.z, x.p_rel),
+                          horner<volume_z, volume_p>(volume_coefficients, x.z, x.p_rel)};
+    chamber.force.value = std::max(chamber.force.value, 0.0); // tension only, as PolynomialMaps::evaluate
+    return plant.derivative_at_conductance(x, conductance, chamber);
+  }
+};
+
+/// The general rate: the maps behind their interface.
+struct MapsRate {
+  const Plant& plant;
+  double conductance; ///< m^3/(s Pa), held
+  [[nodiscard]] PlantState operator()(const PlantState& x) const {
+    return plant.derivative_at_conductance(x, conductance);
+  }
+};
+
+namespace detail {
+/// The degrees (force z, force p, volume z, volume p) with a rate of their own: the paper's, and neighbours a fit
+/// might choose. Other degrees take the general path.
+using RateKernels = std::tuple<PolynomialRate<4, 2, 2, 1>, PolynomialRate<3, 2, 2, 1>, PolynomialRate<5, 2, 2, 1>,
+                               PolynomialRate<4, 3, 2, 2>, PolynomialRate<3, 2, 3, 2>>;
+} // namespace detail
+
+template <class Visitor>
+decltype(auto) Plant::visit_rate(double conductance, Visitor&& visit) const {
+  return [&]<size_t... k>(std::index_sequence<k...>) {
+    using Result = decltype(visit(MapsRate{*this, conductance}));
+    Result result{};
+    const auto* polynomial = static_cast<const PolynomialMaps*>(maps_.get());
+    const bool specialised = ((rate_kernel_ == k + 1 &&
+                               (result = visit(std::tuple_element_t<k, detail::RateKernels>{
+                                    *this, polynomial->force().coefficients.data(),
+                                    polynomial->volume().coefficients.data(), conductance}),
+                                true)) ||
+                              ...);
+    if (!specialised) result = visit(MapsRate{*this, conductance});
+    return result;
+  }(std::make_index_sequence<std::tuple_size_v<detail::RateKernels>>{});
+}
 
 } // namespace pta::model

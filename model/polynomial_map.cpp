@@ -9,23 +9,11 @@ namespace pta::model {
 
 namespace {
 
-/// Horner in z for each power of p, giving a_j(z) and a_j'(z), then Horner in p. Degrees are template arguments so
-/// that the loops unroll, and a clone with fused multiply-add is picked at load time where the CPU has it: the
-/// plant's step spends most of its time here.
+/// A clone with fused multiply-add is picked at load time where the CPU has it.
 template <int degree_z, int degree_p>
-__attribute__((target_clones("arch=x86-64-v3", "default"))) MapSample horner(const double* c, double z, double p) {
-  MapSample out;
-  for (int j = degree_p; j >= 0; --j) {
-    double a = 0.0, a_z = 0.0;
-    for (int i = degree_z; i >= 0; --i) {
-      a_z = a_z * z + a;
-      a = a * z + c[i * (degree_p + 1) + j];
-    }
-    out.d_dp = out.d_dp * p + out.value;
-    out.value = out.value * p + a;
-    out.d_dz = out.d_dz * p + a_z;
-  }
-  return out;
+__attribute__((target_clones("arch=x86-64-v3", "default"))) MapSample horner_kernel(const double* c, double z,
+                                                                                      double p) {
+  return horner<degree_z, degree_p>(c, z, p);
 }
 
 using Kernel = MapSample (*)(const double*, double, double);
@@ -33,7 +21,7 @@ constexpr int degrees = max_polynomial_degree + 1;
 
 template <size_t... index>
 constexpr std::array<Kernel, sizeof...(index)> make_kernels(std::index_sequence<index...>) {
-  return {&horner<static_cast<int>(index) / degrees, static_cast<int>(index) % degrees>...};
+  return {&horner_kernel<static_cast<int>(index) / degrees, static_cast<int>(index) % degrees>...};
 }
 constexpr std::array<Kernel, degrees * degrees> kernels = make_kernels(std::make_index_sequence<degrees * degrees>{});
 

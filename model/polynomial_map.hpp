@@ -22,6 +22,33 @@ struct PolynomialSurface {
   [[nodiscard]] MapSample evaluate(double z, double p_rel) const;
 };
 
+/// sum c_ij z^i p^j with its partials, degrees fixed at compile time so that the loops unroll: Horner in z for each
+/// power of p, giving a_j(z) and a_j'(z), then Horner in p. Inline, so that a caller using the value alone (the
+/// plant's force) does not pay for the partials.
+template <int degree_z, int degree_p>
+[[nodiscard]] inline MapSample horner(const double* c, double z, double p) {
+  // Each sum starts at its leading term rather than at 0 * z + c: the compiler may not drop a multiplication by zero
+  // (z could be infinite), and the plant's step would pay for it.
+  const auto coefficient = [c](int i, int j) { return c[i * (degree_p + 1) + j]; };
+  MapSample out;
+  for (int j = degree_p; j >= 0; --j) {
+    double a = coefficient(degree_z, j), a_z = 0.0;
+    for (int i = degree_z - 1; i >= 0; --i) {
+      a_z = i == degree_z - 1 ? a : a_z * z + a;
+      a = a * z + coefficient(i, j);
+    }
+    if (j == degree_p) {
+      out.value = a;
+      out.d_dz = a_z;
+    } else {
+      out.d_dp = j == degree_p - 1 ? out.value : out.d_dp * p + out.value;
+      out.value = out.value * p + a;
+      out.d_dz = out.d_dz * p + a_z;
+    }
+  }
+  return out;
+}
+
 /// Eq (1a) and (1b). Force is clamped at zero: a PTA transmits tension only, whatever the fit says outside its range.
 class PolynomialMaps final : public ChamberMaps {
 public:

@@ -66,20 +66,8 @@ double ConductanceTable::inverse(double c) const {
   return position_[k - 1] + t * (position_[k] - position_[k - 1]);
 }
 
-double orifice_mass_flow(const FlowFunction& psi, double conductance, double p_from, double p_to,
-                         double ambient_density) {
-  if (p_from >= p_to) return conductance * ambient_density * psi.upstream_weighted(p_from, p_to);
-  return -conductance * ambient_density * psi.upstream_weighted(p_to, p_from);
-}
-
 double Valve::mass_flow(double v, double chamber_pressure, double ambient_pressure, double ambient_density) const {
   return mass_flow_at_conductance(conductance(v), chamber_pressure, ambient_pressure, ambient_density);
-}
-
-double Valve::mass_flow_at_conductance(double c, double chamber_pressure, double ambient_pressure,
-                                       double ambient_density) const {
-  if (c > 0.0) return orifice_mass_flow(flow_function, c, supply_pressure, chamber_pressure, ambient_density);
-  return -orifice_mass_flow(flow_function, -c, chamber_pressure, ambient_pressure, ambient_density);
 }
 
 } // namespace pta::model

@@ -24,8 +24,9 @@ struct FlowFunction {
     if (downstream > laminar_ratio * upstream)
       return subsonic(laminar_ratio) / (1.0 - laminar_ratio) * (upstream - downstream);
     if (subsonic_index != 0.5) return upstream * subsonic(downstream / upstream);
-    return std::sqrt((upstream - downstream) * ((1.0 - 2.0 * critical_ratio) * upstream + downstream)) /
-           (1.0 - critical_ratio);
+    // The reciprocal does not depend on the state: a loop hoists it, and the square root is not followed by a division.
+    return std::sqrt((upstream - downstream) * ((1.0 - 2.0 * critical_ratio) * upstream + downstream)) *
+           (1.0 / (1.0 - critical_ratio));
   }
 
 private:
@@ -54,6 +55,14 @@ private:
   std::vector<double> conductance_;
 };
 
+/// Mass flow in kg/s through an orifice of conductance c >= 0 (m^3/(s Pa)) from pressure p_from to p_to
+/// (absolute, Pa); negative when p_to is the higher. Inline with the valve's flow below: the plant's hot path.
+[[nodiscard]] inline double orifice_mass_flow(const FlowFunction& psi, double conductance, double p_from, double p_to,
+                                              double ambient_density) {
+  if (p_from >= p_to) return conductance * ambient_density * psi.upstream_weighted(p_from, p_to);
+  return -conductance * ambient_density * psi.upstream_weighted(p_to, p_from);
+}
+
 /// The proportional valve: supply port for v > 0, exhaust to ambient for v <= 0 (eq 9).
 struct Valve {
   ConductanceTable conductance;
@@ -66,12 +75,11 @@ struct Valve {
                                  double ambient_density) const;
   /// The same for a conductance c = C(v) already looked up: c > 0 opens the supply path, c < 0 the exhaust.
   [[nodiscard]] double mass_flow_at_conductance(double conductance, double chamber_pressure, double ambient_pressure,
-                                                double ambient_density) const;
+                                                double ambient_density) const {
+    if (conductance > 0.0)
+      return orifice_mass_flow(flow_function, conductance, supply_pressure, chamber_pressure, ambient_density);
+    return -orifice_mass_flow(flow_function, -conductance, chamber_pressure, ambient_pressure, ambient_density);
+  }
 };
-
-/// Mass flow in kg/s through an orifice of conductance c >= 0 (m^3/(s Pa)) from pressure p_from to p_to
-/// (absolute, Pa); negative when p_to is the higher.
-[[nodiscard]] double orifice_mass_flow(const FlowFunction& psi, double conductance, double p_from, double p_to,
-                                       double ambient_density);
 
 } // namespace pta::model

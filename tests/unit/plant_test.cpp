@@ -10,6 +10,9 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <random>
+#include <type_traits>
+#include <utility>
 
 namespace pta::model {
 namespace {
@@ -93,6 +96,55 @@ TEST(Plant, IsothermalFillingAddsTheIntegratedMassFlow) {
   const double added = gas_mass(state) - start_mass;
   EXPECT_GT(std::abs(state[3]), 1e-4) << "some gas should have moved";
   EXPECT_NEAR(added, state[3], 1e-6 * std::abs(state[3]));
+}
+
+/// Polynomial maps of the given degrees: pseudo-random coefficients of the reference rig's order of magnitude, the
+/// force crossing zero inside the test region so that the tension clamp is exercised.
+std::shared_ptr<const ChamberMaps> polynomial_maps(std::array<int, 4> degrees, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto surface = [&](int degree_z, int degree_p, double offset, double size) {
+    PolynomialSurface s{degree_z, degree_p, {}, {0.0, 0.07, 0.0, 1e5}};
+    for (int i = 0; i <= degree_z; ++i)
+      for (int j = 0; j <= degree_p; ++j)
+        s.coefficients.push_back(size * unit(random) / (std::pow(0.05, i) * std::pow(5e4, j)));
+    s.coefficients[0] += offset;
+    return s;
+  };
+  return std::make_shared<PolynomialMaps>(surface(degrees[0], degrees[1], 0.0, 2e3),
+                                          surface(degrees[2], degrees[3], 1e-3, 2e-4));
+}
+
+template <class Rate>
+constexpr bool is_compiled_rate = !std::is_same_v<Rate, MapsRate>;
+
+TEST(Plant, CompiledRatesGiveTheGeneralDerivative) {
+  const Plant reference = test::pta200();
+  const auto check = [&](std::array<int, 4> degrees, bool compiled) {
+    SCOPED_TRACE(testing::Message() << "degrees " << degrees[0] << degrees[1] << degrees[2] << degrees[3]);
+    const Plant plant(polynomial_maps(degrees, 7), reference.load(), reference.gas(), reference.valve());
+    int clamped = 0;
+    for (const double conductance : {1.5e-8, 0.0, -1.2e-8})
+      for (double z = 0.005; z < 0.065; z += 0.01)
+        for (double p = 5e3; p < 9e4; p += 1.7e4) {
+          const PlantState x{z, 0.05 - 2.0 * z, p};
+          const PlantState general = plant.derivative_at_conductance(x, conductance);
+          const PlantState rate = plant.visit_rate(conductance, [&](const auto& compiled_rate) {
+            EXPECT_EQ(is_compiled_rate<std::decay_t<decltype(compiled_rate)>>, compiled);
+            return compiled_rate(x);
+          });
+          clamped += plant.maps().evaluate(z, p).force.value == 0.0;
+          EXPECT_NEAR(rate.z, general.z, 1e-12 * std::abs(general.z));
+          EXPECT_NEAR(rate.z_dot, general.z_dot, 1e-12 * (std::abs(general.z_dot) + standard_gravity));
+          EXPECT_NEAR(rate.p_rel, general.p_rel, 1e-12 * std::abs(general.p_rel));
+        }
+    EXPECT_GT(clamped, 0) << "some points should have the force clamped at zero";
+  };
+  [&]<size_t... k>(std::index_sequence<k...>) {
+    (check(std::tuple_element_t<k, detail::RateKernels>::degrees, true), ...);
+  }(std::make_index_sequence<std::tuple_size_v<detail::RateKernels>>{});
+  check({2, 2, 1, 1}, false);
+  check({6, 1, 2, 1}, false);
 }
 
 TEST(Plant, MassSettlesWhereForceBalancesSpringAndGravity) {
