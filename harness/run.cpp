@@ -56,37 +56,43 @@ CanFrame test_control(TestCommand command, int argument) {
   return frame;
 }
 
+/// `value` with `decimals` digits after the point at `out`; returns the end. By hand: a sweep writes a row of 14
+/// numbers per emulated ms, and to_chars with a precision costs more than the run it records.
+char* put_fixed(char* out, double value, int decimals) {
+  static constexpr double scale[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
+  const double scaled = value * scale[decimals];
+  if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 64, value, std::chars_format::fixed, decimals).ptr;
+  // Adding and taking away 1.5 * 2^52 rounds to an integer (half to even) without a call into libm.
+  const auto units = static_cast<long long>((std::abs(scaled) + 0x1.8p52) - 0x1.8p52);
+  if (units != 0 && scaled < 0) *out++ = '-';
+  char digits[24];
+  const int count = static_cast<int>(std::to_chars(digits, digits + sizeof digits, units).ptr - digits);
+  const int whole = std::max(count - decimals, 0);
+  out = whole > 0 ? std::copy(digits, digits + whole, out) : (*out++ = '0', out);
+  *out++ = '.';
+  out = std::fill_n(out, decimals - (count - whole), '0');
+  return std::copy(digits + whole, digits + count, out);
+}
+
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
-  std::ofstream out(path);
-  out << "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
-  // Fixed-point by integer arithmetic: a sweep writes a row per emulated ms, and printf or to_chars with a
-  // precision cost more than the run they record.
-  std::string line;
-  const auto add = [&line](double value, int decimals) {
-    static constexpr long long scale[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
-    const double scaled = std::round(value * static_cast<double>(scale[decimals]));
-    if (!std::isfinite(scaled) || std::abs(scaled) > 9e15) {
-      char text[32];
-      line.append(text, std::to_chars(text, text + sizeof text, value, std::chars_format::fixed, decimals).ptr);
-    } else {
-      const auto units = static_cast<long long>(std::abs(scaled));
-      if (scaled < 0) line += '-';
-      line += std::to_string(units / scale[decimals]);
-      line += '.';
-      const std::string fraction = std::to_string(units % scale[decimals]);
-      line.append(static_cast<size_t>(decimals) - fraction.size(), '0');
-      line += fraction;
-    }
-    line += ',';
-  };
+  std::string text = "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
+  text.reserve(text.size() + trace.size() * 160);
   for (const TraceRow& r : trace) {
-    line.clear();
-    add(r.t, 3), add(r.y_d, 7), add(r.z, 7), add(r.x3_d, 1), add(r.p_rel, 1), add(r.u_ff, 8), add(r.u_fb, 8);
-    add(r.u_ff + r.u_fb, 8), add(r.u_min, 8), add(r.u_max, 8), add(r.v, 6), add(r.integrator, 1);
-    line += r.saturated ? "1," : "0,";
-    line += r.watchdog ? "1\n" : "0\n";
-    out << line;
+    char row[14 * 64]; // room for any row
+    char* out = row;
+    for (const auto& [value, decimals] : {std::pair{r.t, 3}, {r.y_d, 7}, {r.z, 7}, {r.x3_d, 1}, {r.p_rel, 1},
+                                          {r.u_ff, 8}, {r.u_fb, 8}, {r.u_ff + r.u_fb, 8}, {r.u_min, 8},
+                                          {r.u_max, 8}, {r.v, 6}, {r.integrator, 1}}) {
+      out = put_fixed(out, value, decimals);
+      *out++ = ',';
+    }
+    *out++ = r.saturated ? '1' : '0';
+    *out++ = ',';
+    *out++ = r.watchdog ? '1' : '0';
+    *out++ = '\n';
+    text.append(row, out);
   }
+  std::ofstream(path, std::ios::binary).write(text.data(), static_cast<std::streamsize>(text.size()));
 }
 
 double read_overruns(const std::string& stats) {

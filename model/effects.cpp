@@ -37,9 +37,8 @@ double RigPhysics::valve_mass_flow(const PlantState& x, double valve) const {
   if (conductance < 0.0) conductance *= 1.0 + effects_.exhaust_conductance_error;
   const double supply = nominal.supply_pressure * (1.0 - effects_.supply_loss) *
                         (1.0 - effects_.supply_droop * std::max(spool, 0.0));
-  const Valve effective{nominal.conductance, nominal.flow_function, std::max(supply, gas.ambient_pressure)};
-  return effective.mass_flow_at_conductance(conductance, x.p_rel + gas.ambient_pressure, gas.ambient_pressure,
-                                            gas.ambient_density);
+  return model::valve_mass_flow(nominal.flow_function, conductance, std::max(supply, gas.ambient_pressure),
+                                x.p_rel + gas.ambient_pressure, gas.ambient_pressure, gas.ambient_density);
 }
 
 double RigPhysics::loss_mass_flow(const PlantState& x) const {
@@ -53,10 +52,14 @@ double RigPhysics::loss_mass_flow(const PlantState& x) const {
 }
 
 RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valve) const {
+  return derivative(state, valve, nominal_.maps().evaluate(state.plant.z, state.plant.p_rel));
+}
+
+RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valve,
+                                       const ChamberSample& chamber) const {
   const PlantState& x = state.plant;
   const Load& load = nominal_.load();
   const Gas& gas = nominal_.gas();
-  const ChamberSample chamber = nominal_.maps().evaluate(x.z, x.p_rel);
   const Friction& f = effects_.friction;
   const double friction =
       f.coulomb == 0.0 && f.stribeck == 0.0
@@ -91,11 +94,11 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valv
 }
 
 RigPhysicsState RigPhysics::advance(const RigPhysicsState& x, double valve, double dt, int substeps) const {
-  const double h = dt / substeps;
-  RigPhysicsState state = x;
-  const auto rate = [&](const RigPhysicsState& s) { return derivative(s, valve); };
-  for (int k = 0; k < substeps; ++k) state = rk4_step(state, h, rate);
-  return state;
+  return nominal_.visit_maps([&](const auto& sample) {
+    return rk4_steps(x, dt / substeps, substeps, [&](const RigPhysicsState& s) {
+      return derivative(s, valve, sample(s.plant.z, s.plant.p_rel));
+    });
+  });
 }
 
 } // namespace pta::model

@@ -62,6 +62,8 @@ public:
   [[nodiscard]] const Effects& effects() const { return effects_; }
 
 private:
+  [[nodiscard]] RigPhysicsState derivative(const RigPhysicsState& x, double valve, const ChamberSample& chamber) const;
+
   const Plant& nominal_;
   Effects effects_;
   Relief relief_;

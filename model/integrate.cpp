@@ -6,22 +6,13 @@
 
 namespace pta::model {
 
-namespace {
-
-/// Compiled with fused multiply-add where the CPU has it, and with the rate inlined: for polynomial maps the
-/// whole step stays in registers (Plant::visit_rate).
-template <class Rate>
-__attribute__((target_clones("arch=x86-64-v3", "default"), flatten)) PlantState
-rk4_steps(const Rate& rate, PlantState x, double h, int substeps) {
-  for (int k = 0; k < substeps; ++k) x = rk4_step(x, h, rate);
-  return x;
-}
-
-} // namespace
-
 PlantState Rk4::advance(const Plant& plant, const PlantState& x, double valve, double dt) const {
-  return plant.visit_rate(plant.valve().conductance(valve),
-                          [&](const auto& rate) { return rk4_steps(rate, x, dt / substeps, substeps); });
+  const double conductance = plant.valve().conductance(valve);
+  return plant.visit_maps([&](const auto& sample) {
+    return rk4_steps(x, dt / substeps, substeps, [&](const PlantState& s) {
+      return plant.derivative_at_conductance(s, conductance, sample(s.z, s.p_rel));
+    });
+  });
 }
 
 PlantState DormandPrince::advance(const Plant& plant, const PlantState& x, double valve, double dt) const {

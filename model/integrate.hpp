@@ -15,6 +15,15 @@ State rk4_step(const State& x, double h, const Rate& rate) {
   return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+/// `substeps` RK4 steps of h (s), compiled with fused multiply-add where the CPU has it and with the rate inlined:
+/// with a compiled map sampler (Plant::visit_maps) a whole step stays in registers.
+template <class State, class Rate>
+__attribute__((target_clones("arch=x86-64-v3", "default"), flatten)) State rk4_steps(State x, double h, int substeps,
+                                                                                      const Rate& rate) {
+  for (int k = 0; k < substeps; ++k) x = rk4_step(x, h, rate);
+  return x;
+}
+
 /// Fixed-step RK4 with sub-steps: for real time, where every period must cost the same.
 struct Rk4 {
   int substeps = 1;

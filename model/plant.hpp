@@ -95,11 +95,11 @@ public:
     return control_affine(x, chamber).derivative(valve_.mass_flow_at_conductance(
         conductance, x.p_rel + gas_.ambient_pressure, gas_.ambient_pressure, gas_.ambient_density));
   }
-  /// Calls visit(rate) with rate(x) = dx/dt at the held conductance, of a type fixed at compile time where the maps
-  /// are polynomials of common degrees (PolynomialRate): an integrator that inlines it runs the maps, the physics
-  /// and the valve flow in registers. Every rate gives the derivative_at_conductance of the state to rounding.
+  /// Calls visit(sample) with sample(z, p_rel) = maps().evaluate(z, p_rel), of a type fixed at compile time where
+  /// the maps are polynomials of common degrees (PolynomialSampler): an integrator that inlines it evaluates the
+  /// maps in registers and skips the partials it does not use. Equal to evaluate to rounding.
   template <class Visitor>
-  decltype(auto) visit_rate(double conductance, Visitor&& visit) const;
+  decltype(auto) visit_maps(Visitor&& visit) const;
   /// Mass flow of eq (9) in kg/s at spool position v and state x.
   [[nodiscard]] double valve_mass_flow(const PlantState& x, double valve) const;
   [[nodiscard]] PlantOutputs outputs(const PlantState& x, double valve) const;
@@ -119,57 +119,48 @@ private:
   Gas gas_;
   Valve valve_;
   double inverse_mass_; ///< 1/m1 in 1/kg: a multiplication in every derivative instead of a division
-  /// 1 + the index in PolynomialRate::kernel_degrees of the maps' degrees; 0 for the general path.
-  size_t rate_kernel_ = 0;
+  /// 1 + the index in detail::CompiledSamplers of the maps' degrees; 0 for the general path.
+  size_t compiled_sampler_ = 0;
 };
 
-/// dx/dt of a plant with polynomial maps of degrees known at compile time (see Plant::visit_rate).
+/// PolynomialMaps::evaluate for degrees known at compile time (see Plant::visit_maps).
 template <int force_z, int force_p, int volume_z, int volume_p>
-struct PolynomialRate {
-  const Plant& plant;
-  const double* force_coefficients;
-  const double* volume_coefficients;
-  double conductance; ///< m^3/(s Pa), held
+struct PolynomialSampler {
+  const PolynomialMaps& maps;
   static constexpr std::array degrees{force_z, force_p, volume_z, volume_p};
-  [[nodiscard]] PlantState operator()(const PlantState& x) const {
-    ChamberSample chamber{horner<force_z, force_p>(force_coefficients, x.z, x.p_rel),
-                          horner<volume_z, volume_p>(volume_coefficients, x.z, x.p_rel)};
-    chamber.force.value = std::max(chamber.force.value, 0.0); // tension only, as PolynomialMaps::evaluate
-    return plant.derivative_at_conductance(x, conductance, chamber);
+  [[nodiscard]] ChamberSample operator()(double z, double p_rel) const {
+    return maps.sample(horner<force_z, force_p>(maps.force().coefficients.data(), z, p_rel),
+                       horner<volume_z, volume_p>(maps.volume().coefficients.data(), z, p_rel), z, p_rel);
   }
 };
 
-/// The general rate: the maps behind their interface.
-struct MapsRate {
-  const Plant& plant;
-  double conductance; ///< m^3/(s Pa), held
-  [[nodiscard]] PlantState operator()(const PlantState& x) const {
-    return plant.derivative_at_conductance(x, conductance);
-  }
+/// The general sampler: the maps behind their interface.
+struct InterfaceSampler {
+  const ChamberMaps& maps;
+  [[nodiscard]] ChamberSample operator()(double z, double p_rel) const { return maps.evaluate(z, p_rel); }
 };
 
 namespace detail {
-/// The degrees (force z, force p, volume z, volume p) with a rate of their own: the paper's, and neighbours a fit
-/// might choose. Other degrees take the general path.
-using RateKernels = std::tuple<PolynomialRate<4, 2, 2, 1>, PolynomialRate<3, 2, 2, 1>, PolynomialRate<5, 2, 2, 1>,
-                               PolynomialRate<4, 3, 2, 2>, PolynomialRate<3, 2, 3, 2>>;
+/// The degrees (force z, force p, volume z, volume p) with a sampler of their own: the paper's, and neighbours a
+/// fit might choose. Other degrees take the general path.
+using CompiledSamplers = std::tuple<PolynomialSampler<4, 2, 2, 1>, PolynomialSampler<3, 2, 2, 1>,
+                                    PolynomialSampler<5, 2, 2, 1>, PolynomialSampler<4, 3, 2, 2>,
+                                    PolynomialSampler<3, 2, 3, 2>>;
 } // namespace detail
 
 template <class Visitor>
-decltype(auto) Plant::visit_rate(double conductance, Visitor&& visit) const {
+decltype(auto) Plant::visit_maps(Visitor&& visit) const {
   return [&]<size_t... k>(std::index_sequence<k...>) {
-    using Result = decltype(visit(MapsRate{*this, conductance}));
+    using Result = decltype(visit(InterfaceSampler{*maps_}));
     Result result{};
-    const auto* polynomial = static_cast<const PolynomialMaps*>(maps_.get());
-    const bool specialised = ((rate_kernel_ == k + 1 &&
-                               (result = visit(std::tuple_element_t<k, detail::RateKernels>{
-                                    *this, polynomial->force().coefficients.data(),
-                                    polynomial->volume().coefficients.data(), conductance}),
-                                true)) ||
-                              ...);
-    if (!specialised) result = visit(MapsRate{*this, conductance});
+    const auto& polynomial = static_cast<const PolynomialMaps&>(*maps_);
+    const bool compiled =
+        ((compiled_sampler_ == k + 1 && (result = visit(std::tuple_element_t<k, detail::CompiledSamplers>{polynomial}),
+                                         true)) ||
+         ...);
+    if (!compiled) result = visit(InterfaceSampler{*maps_});
     return result;
-  }(std::make_index_sequence<std::tuple_size_v<detail::RateKernels>>{});
+  }(std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
 }
 
 } // namespace pta::model

@@ -27,8 +27,12 @@ constexpr std::array<Kernel, degrees * degrees> kernels = make_kernels(std::make
 
 } // namespace
 
+MapSample PolynomialSurface::evaluate_unflagged(double z, double p_rel) const {
+  return kernels[degree_z * degrees + degree_p](coefficients.data(), z, p_rel);
+}
+
 MapSample PolynomialSurface::evaluate(double z, double p_rel) const {
-  MapSample out = kernels[degree_z * degrees + degree_p](coefficients.data(), z, p_rel);
+  MapSample out = evaluate_unflagged(z, p_rel);
   out.in_range = range.contains(z, p_rel);
   return out;
 }
@@ -44,9 +48,7 @@ PolynomialMaps::PolynomialMaps(PolynomialSurface force, PolynomialSurface volume
 }
 
 ChamberSample PolynomialMaps::evaluate(double z, double p_rel) const {
-  ChamberSample sample{force_.evaluate(z, p_rel), volume_.evaluate(z, p_rel)};
-  if (sample.force.value < 0.0) sample.force = {0.0, 0.0, 0.0, false};
-  return sample;
+  return sample(force_.evaluate_unflagged(z, p_rel), volume_.evaluate_unflagged(z, p_rel), z, p_rel);
 }
 
 MapRange PolynomialMaps::range() const {

@@ -20,6 +20,8 @@ struct PolynomialSurface {
   [[nodiscard]] double coefficient(int i, int j) const { return coefficients[i * (degree_p + 1) + j]; }
   /// Value and partials at (z, p_rel); in_range tells whether the point lies in the data range.
   [[nodiscard]] MapSample evaluate(double z, double p_rel) const;
+  /// The same without in_range.
+  [[nodiscard]] MapSample evaluate_unflagged(double z, double p_rel) const;
 };
 
 /// sum c_ij z^i p^j with its partials, degrees fixed at compile time so that the loops unroll: Horner in z for each
@@ -54,6 +56,13 @@ class PolynomialMaps final : public ChamberMaps {
 public:
   PolynomialMaps(PolynomialSurface force, PolynomialSurface volume);
   [[nodiscard]] ChamberSample evaluate(double z, double p_rel) const override;
+  /// The chamber sample from the two surfaces' values at (z, p_rel): range flags, and tension only.
+  [[nodiscard]] ChamberSample sample(MapSample force, MapSample volume, double z, double p_rel) const {
+    force.in_range = force_.range.contains(z, p_rel);
+    volume.in_range = volume_.range.contains(z, p_rel);
+    if (force.value < 0.0) force = {0.0, 0.0, 0.0, false};
+    return {force, volume};
+  }
   /// The intersection of the force and volume data ranges.
   [[nodiscard]] MapRange range() const override;
   [[nodiscard]] const PolynomialSurface& force() const { return force_; }

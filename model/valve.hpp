@@ -63,6 +63,14 @@ private:
   return -conductance * ambient_density * psi.upstream_weighted(p_to, p_from);
 }
 
+/// Mass flow into the chamber in kg/s through a valve of conductance c (m^3/(s Pa)): from the supply p_s for c > 0,
+/// to ambient p_a for c < 0; pressures absolute in Pa, rho_a in kg/m^3.
+[[nodiscard]] inline double valve_mass_flow(const FlowFunction& psi, double conductance, double supply_pressure,
+                                            double chamber_pressure, double ambient_pressure, double ambient_density) {
+  if (conductance > 0.0) return orifice_mass_flow(psi, conductance, supply_pressure, chamber_pressure, ambient_density);
+  return -orifice_mass_flow(psi, -conductance, chamber_pressure, ambient_pressure, ambient_density);
+}
+
 /// The proportional valve: supply port for v > 0, exhaust to ambient for v <= 0 (eq 9).
 struct Valve {
   ConductanceTable conductance;
@@ -76,9 +84,8 @@ struct Valve {
   /// The same for a conductance c = C(v) already looked up: c > 0 opens the supply path, c < 0 the exhaust.
   [[nodiscard]] double mass_flow_at_conductance(double conductance, double chamber_pressure, double ambient_pressure,
                                                 double ambient_density) const {
-    if (conductance > 0.0)
-      return orifice_mass_flow(flow_function, conductance, supply_pressure, chamber_pressure, ambient_density);
-    return -orifice_mass_flow(flow_function, -conductance, chamber_pressure, ambient_pressure, ambient_density);
+    return valve_mass_flow(flow_function, conductance, supply_pressure, chamber_pressure, ambient_pressure,
+                           ambient_density);
   }
 };
 

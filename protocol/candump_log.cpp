@@ -55,9 +55,10 @@ std::string format_timestamp(double time) {
   return {text, put_timestamp(text, text + sizeof text, time)};
 }
 
-std::string format_log_line(double time, std::string_view interface, const CanFrame& frame) {
-  std::string line(64 + interface.size(), '\0');
-  char* out = line.data();
+namespace {
+
+/// One log line without the newline at `out` (room for 64 + interface.size() characters); returns the end.
+char* put_log_line(char* out, double time, std::string_view interface, const CanFrame& frame) {
   *out++ = '(';
   out = put_timestamp(out, out + 40, time);
   *out++ = ')';
@@ -70,7 +71,14 @@ std::string format_log_line(double time, std::string_view interface, const CanFr
     *out++ = hex_digits[frame.data[static_cast<size_t>(k)] >> 4];
     *out++ = hex_digits[frame.data[static_cast<size_t>(k)] & 0xF];
   }
-  line.resize(static_cast<size_t>(out - line.data()));
+  return out;
+}
+
+} // namespace
+
+std::string format_log_line(double time, std::string_view interface, const CanFrame& frame) {
+  std::string line(64 + interface.size(), '\0');
+  line.resize(static_cast<size_t>(put_log_line(line.data(), time, interface, frame) - line.data()));
   return line;
 }
 
@@ -124,19 +132,29 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
 
 LogWriter::LogWriter(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
   if (file_ == nullptr) throw std::runtime_error(path + ": cannot be opened for writing");
+  buffer_.resize(buffer_size);
 }
 
-LogWriter::~LogWriter() { std::fclose(file_); }
+LogWriter::~LogWriter() {
+  flush();
+  std::fclose(file_);
+}
+
+void LogWriter::flush() {
+  std::fwrite(buffer_.data(), 1, used_, file_);
+  std::fflush(file_);
+  used_ = 0;
+  last_flush_ = std::chrono::steady_clock::now();
+}
 
 void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
-  const std::string line = format_log_line(time, interface, frame);
-  std::fputs(line.c_str(), file_);
-  std::fputc('\n', file_);
+  if (used_ + 65 + interface.size() > buffer_.size()) flush();
+  if (65 + interface.size() > buffer_.size()) buffer_.resize(65 + interface.size());
+  char* end = put_log_line(buffer_.data() + used_, time, interface, frame);
+  *end++ = '\n';
+  used_ = static_cast<size_t>(end - buffer_.data());
   if (++unflushed_ % 64 != 0) return; // the clock every 64 lines, not every line
-  if (const auto now = std::chrono::steady_clock::now(); now - last_flush_ >= flush_interval) {
-    std::fflush(file_);
-    last_flush_ = now;
-  }
+  if (std::chrono::steady_clock::now() - last_flush_ >= flush_interval) flush();
 }
 
 } // namespace pta::protocol

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace pta::protocol {
 
@@ -47,7 +48,12 @@ public:
   static constexpr std::chrono::milliseconds flush_interval{100};
 
 private:
+  void flush();
+  static constexpr size_t buffer_size = 1 << 16; ///< bytes gathered before a write
+
   std::FILE* file_;
+  std::vector<char> buffer_; ///< lines not yet handed to the file, the first used_ bytes
+  size_t used_ = 0;
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
   std::uint64_t unflushed_ = 0;
 };

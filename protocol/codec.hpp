@@ -5,7 +5,10 @@
 #include "protocol/pta_frames.hpp"
 
 #include <array>
+#include <bit>
+#include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace pta::protocol {
 
@@ -26,29 +29,106 @@ enum class DecodeStatus : std::uint8_t {
 };
 [[nodiscard]] const char* to_string(DecodeStatus status);
 
+namespace detail {
+
+/// std::round (half away from zero) without a call into libm, which x86-64 needs for it without SSE4.1: adding and
+/// taking away 1.5 * 2^52 rounds half to even, and a tie is then moved away from zero.
+[[nodiscard]] inline double round_half_away(double x) {
+  if (!(std::abs(x) < 0x1p51)) return x; // already an integer (or not finite)
+  const double even = (x + 0x1.8p52) - 0x1.8p52;
+  return std::abs(x - even) == 0.5 ? x + std::copysign(0.5, x) : even;
+}
+
+[[nodiscard]] inline std::uint64_t mask_of(int length) { return length == 64 ? ~0ULL : (1ULL << length) - 1; }
+
+/// Physical value within the signal's DBC range, allowing half a step for the rounding of the raw value.
+[[nodiscard]] inline bool in_range(const SignalSpec& s, double physical) {
+  const double slack = s.is_float ? 0.0 : 0.5 * std::abs(s.factor);
+  return physical >= s.minimum - slack && physical <= s.maximum + slack;
+}
+
+/// ORs one signal's raw value into `bits`; false when the value is not finite or does not fit.
+[[nodiscard]] [[gnu::always_inline]] inline bool pack_signal(const SignalSpec& s, double physical,
+                                                             std::uint64_t& bits) {
+  if (!std::isfinite(physical) || !in_range(s, physical)) return false;
+  std::uint64_t raw = 0;
+  if (s.is_float) {
+    raw = std::bit_cast<std::uint32_t>(static_cast<float>(physical));
+  } else {
+    const double scaled = round_half_away((physical - s.offset) / s.factor);
+    const double lowest = s.is_signed ? -std::ldexp(1.0, s.length - 1) : 0.0;
+    const double highest = s.is_signed ? std::ldexp(1.0, s.length - 1) - 1.0 : std::ldexp(1.0, s.length) - 1.0;
+    if (scaled < lowest || scaled > highest) return false;
+    raw = static_cast<std::uint64_t>(static_cast<std::int64_t>(scaled)) & mask_of(s.length);
+  }
+  bits |= raw << s.start_bit;
+  return true;
+}
+
+/// One signal's physical value from the frame's bits; false when it lies outside its DBC range.
+[[nodiscard]] [[gnu::always_inline]] inline bool unpack_signal(const SignalSpec& s, std::uint64_t bits,
+                                                               double& physical) {
+  const std::uint64_t raw = (bits >> s.start_bit) & mask_of(s.length);
+  if (s.is_float) {
+    physical = std::bit_cast<float>(static_cast<std::uint32_t>(raw));
+  } else {
+    auto value = static_cast<std::int64_t>(raw);
+    if (s.is_signed && s.length < 64 && (raw >> (s.length - 1)) != 0)
+      value -= static_cast<std::int64_t>(1ULL << s.length);
+    physical = static_cast<double>(value) * s.factor + s.offset;
+  }
+  return std::isfinite(physical) && in_range(s, physical);
+}
+
+/// The frame's 8 data bytes as one little-endian word.
+[[nodiscard]] inline std::uint64_t to_bits(const CanFrame& frame) {
+  std::uint64_t bits = 0;
+  for (int k = 7; k >= 0; --k) bits = bits << 8 | frame.data[static_cast<size_t>(k)];
+  return bits;
+}
+
+inline void set_payload(const MessageSpec& spec, std::uint64_t bits, CanFrame& frame) {
+  frame.id = spec.id;
+  frame.extended = false;
+  frame.dlc = static_cast<std::uint8_t>(spec.dlc);
+  frame.data = {};
+  for (int k = 0; k < spec.dlc; ++k) frame.data[static_cast<size_t>(k)] = static_cast<std::uint8_t>(bits >> (8 * k));
+}
+
+} // namespace detail
+
 /// Generic forms over a MessageSpec; values in signal order, physical units.
 [[nodiscard]] bool pack(const MessageSpec& spec, const double* values, CanFrame& frame);
 [[nodiscard]] DecodeStatus unpack(const MessageSpec& spec, const CanFrame& frame, double* values);
 /// The DBC's message with this id, or nullptr.
 [[nodiscard]] const MessageSpec* find_message(std::uint32_t id);
 
-/// Encodes a message; false (frame untouched) when a value is not finite or outside its DBC range.
+/// Encodes a message; false (frame untouched) when a value is not finite or outside its DBC range. The same as pack
+/// over the message's spec, unrolled at compile time: each signal's factor, offset, place and limits are constants.
 template <class M>
 [[nodiscard]] bool encode(const M& message, CanFrame& frame) {
+  constexpr auto& spec = Message<M>::spec;
   constexpr auto& fields = Message<M>::fields;
-  std::array<double, fields.size()> values{};
-  for (size_t k = 0; k < fields.size(); ++k) values[k] = message.*fields[k];
-  return pack(Message<M>::spec, values.data(), frame);
+  std::uint64_t bits = 0;
+  const bool fits = [&]<size_t... k>(std::index_sequence<k...>) {
+    return (detail::pack_signal(spec.signals[k], message.*fields[k], bits) && ...);
+  }(std::make_index_sequence<fields.size()>{});
+  if (fits) detail::set_payload(spec, bits, frame);
+  return fits;
 }
 
+/// Decodes a message: the same as unpack over the message's spec, unrolled at compile time.
 template <class M>
 [[nodiscard]] DecodeStatus decode(const CanFrame& frame, M& message) {
+  constexpr auto& spec = Message<M>::spec;
   constexpr auto& fields = Message<M>::fields;
-  std::array<double, fields.size()> values{};
-  const DecodeStatus status = unpack(Message<M>::spec, frame, values.data());
-  if (status == DecodeStatus::ok || status == DecodeStatus::out_of_range)
-    for (size_t k = 0; k < fields.size(); ++k) message.*fields[k] = values[k];
-  return status;
+  if (frame.id != spec.id || frame.extended) return DecodeStatus::wrong_id;
+  if (frame.dlc != spec.dlc) return DecodeStatus::wrong_length;
+  const std::uint64_t bits = detail::to_bits(frame);
+  const bool in_range = [&]<size_t... k>(std::index_sequence<k...>) {
+    return (static_cast<int>(detail::unpack_signal(spec.signals[k], bits, message.*fields[k])) & ...) != 0;
+  }(std::make_index_sequence<fields.size()>{});
+  return in_range ? DecodeStatus::ok : DecodeStatus::out_of_range;
 }
 
 /// Rolling 8-bit counters: tells a frame in sequence from a repeat or a jump.

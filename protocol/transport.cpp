@@ -226,35 +226,41 @@ private:
 /// Named in-process buses: every endpoint's frames reach every other endpoint of the same name.
 class InprocTransport;
 struct InprocBus {
-  std::mutex mutex;
   std::vector<InprocTransport*> endpoints;
 };
 std::mutex registry_mutex;
 std::map<std::string, std::shared_ptr<InprocBus>> registry;
 
+/// All endpoints of one in-process bus live in one thread (the inproc target runs rig, controller node and recorder
+/// in turn): a frame is appended to each other endpoint's inbox, without a lock, and nothing can arrive while a
+/// receive would wait, so it never waits.
 class InprocTransport final : public Transport {
 public:
   explicit InprocTransport(const std::string& name) : name_(name) {
-    {
-      const std::lock_guard lock(registry_mutex);
-      auto& bus = registry[name];
-      if (!bus) bus = std::make_shared<InprocBus>();
-      bus_ = bus;
-    }
-    const std::lock_guard lock(bus_->mutex);
+    const std::lock_guard lock(registry_mutex);
+    auto& bus = registry[name];
+    if (!bus) bus = std::make_shared<InprocBus>();
+    bus_ = bus;
     bus_->endpoints.push_back(this);
   }
   ~InprocTransport() override {
-    const std::lock_guard lock(bus_->mutex);
+    const std::lock_guard lock(registry_mutex);
     std::erase(bus_->endpoints, this);
+    if (bus_->endpoints.empty()) registry.erase(name_);
   }
   bool send(const CanFrame& frame) override {
-    const std::lock_guard lock(bus_->mutex);
     for (InprocTransport* other : bus_->endpoints)
-      if (other != this) other->received_.push(frame);
+      if (other != this && other->inbox_.size() - other->read_ < FrameQueue::capacity) other->inbox_.push_back(frame);
     return true;
   }
-  std::optional<CanFrame> receive(std::chrono::nanoseconds timeout) override { return received_.pop(timeout); }
+  std::optional<CanFrame> receive(std::chrono::nanoseconds) override {
+    if (read_ == inbox_.size()) {
+      inbox_.clear(); // keeps its capacity: no allocation once the bus has run a period
+      read_ = 0;
+      return std::nullopt;
+    }
+    return inbox_[read_++];
+  }
   [[nodiscard]] std::string error() const override { return {}; }
   [[nodiscard]] std::uint64_t malformed_input() const override { return 0; }
   [[nodiscard]] std::string describe() const override { return "inproc:" + name_; }
@@ -262,7 +268,8 @@ public:
 private:
   std::string name_;
   std::shared_ptr<InprocBus> bus_;
-  FrameQueue received_;
+  std::vector<CanFrame> inbox_;
+  size_t read_ = 0; ///< frames of inbox_ already received
 };
 
 } // namespace

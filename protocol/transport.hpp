@@ -3,7 +3,7 @@
 //
 //   socketcan:IFACE                 CAN_RAW socket (the rig, vcan)
 //   socketcand://HOST:PORT/CHANNEL  client of a socketcand server (a rig's CAN on another host, or pta-bus)
-//   inproc:NAME                     in-process bus, for tests and lockstep runs
+//   inproc:NAME                     in-process bus, every node in one thread: for tests and lockstep runs
 //
 // Like a CAN controller, a node does not receive its own frames; every other node on the bus does. A transport is
 // used from one thread.

@@ -115,36 +115,54 @@ std::shared_ptr<const ChamberMaps> polynomial_maps(std::array<int, 4> degrees, u
                                           surface(degrees[2], degrees[3], 1e-3, 2e-4));
 }
 
-template <class Rate>
-constexpr bool is_compiled_rate = !std::is_same_v<Rate, MapsRate>;
-
-TEST(Plant, CompiledRatesGiveTheGeneralDerivative) {
-  const Plant reference = test::pta200();
-  const auto check = [&](std::array<int, 4> degrees, bool compiled) {
+TEST(Plant, CompiledMapSamplersGiveTheMapsEvaluation) {
+  const auto check = [](std::array<int, 4> degrees, bool compiled) {
     SCOPED_TRACE(testing::Message() << "degrees " << degrees[0] << degrees[1] << degrees[2] << degrees[3]);
-    const Plant plant(polynomial_maps(degrees, 7), reference.load(), reference.gas(), reference.valve());
-    int clamped = 0;
-    for (const double conductance : {1.5e-8, 0.0, -1.2e-8})
-      for (double z = 0.005; z < 0.065; z += 0.01)
-        for (double p = 5e3; p < 9e4; p += 1.7e4) {
-          const PlantState x{z, 0.05 - 2.0 * z, p};
-          const PlantState general = plant.derivative_at_conductance(x, conductance);
-          const PlantState rate = plant.visit_rate(conductance, [&](const auto& compiled_rate) {
-            EXPECT_EQ(is_compiled_rate<std::decay_t<decltype(compiled_rate)>>, compiled);
-            return compiled_rate(x);
-          });
-          clamped += plant.maps().evaluate(z, p).force.value == 0.0;
-          EXPECT_NEAR(rate.z, general.z, 1e-12 * std::abs(general.z));
-          EXPECT_NEAR(rate.z_dot, general.z_dot, 1e-12 * (std::abs(general.z_dot) + standard_gravity));
-          EXPECT_NEAR(rate.p_rel, general.p_rel, 1e-12 * std::abs(general.p_rel));
-        }
+    const Plant plant(polynomial_maps(degrees, 7), Load{}, Gas{}, test::pta200().valve());
+    int clamped = 0, outside = 0;
+    // Beyond the maps' range (z 0-70 mm, p 0-1 bar) too, where in_range must be false.
+    for (double z = -0.005; z < 0.08; z += 0.01)
+      for (double p = -5e3; p < 1.2e5; p += 1.7e4) {
+        const ChamberSample general = plant.maps().evaluate(z, p);
+        const ChamberSample fast = plant.visit_maps([&](const auto& sample) {
+          const bool is_compiled = !std::is_same_v<std::decay_t<decltype(sample)>, InterfaceSampler>;
+          EXPECT_EQ(is_compiled, compiled);
+          return sample(z, p);
+        });
+        clamped += general.force.value == 0.0;
+        outside += !general.volume.in_range;
+        const auto expect_near = [](const MapSample& a, const MapSample& b, double value, double length) {
+          EXPECT_NEAR(a.value, b.value, 1e-12 * value);
+          EXPECT_NEAR(a.d_dz, b.d_dz, 1e-12 * value / length);
+          EXPECT_NEAR(a.d_dp, b.d_dp, 1e-12 * value / 5e4);
+          EXPECT_EQ(a.in_range, b.in_range);
+        };
+        expect_near(fast.force, general.force, 1e4, 0.05);
+        expect_near(fast.volume, general.volume, 1e-2, 0.05);
+      }
     EXPECT_GT(clamped, 0) << "some points should have the force clamped at zero";
+    EXPECT_GT(outside, 0) << "some points should lie outside the maps' range";
   };
   [&]<size_t... k>(std::index_sequence<k...>) {
-    (check(std::tuple_element_t<k, detail::RateKernels>::degrees, true), ...);
-  }(std::make_index_sequence<std::tuple_size_v<detail::RateKernels>>{});
+    (check(std::tuple_element_t<k, detail::CompiledSamplers>::degrees, true), ...);
+  }(std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
   check({2, 2, 1, 1}, false);
   check({6, 1, 2, 1}, false);
+}
+
+TEST(Plant, Rk4WithTheCompiledSamplerFollowsTheGeneralDerivative) {
+  const Plant plant = test::pta200(); // the paper's degrees: Rk4::advance takes the compiled sampler
+  PlantState fast = plant.rest_state(2e4), general = fast;
+  for (int k = 0; k < 400; ++k) {
+    const double valve = k < 200 ? 0.6 : -0.8; // fill, then vent
+    fast = Rk4{2}.advance(plant, fast, valve, 1e-3);
+    for (int step = 0; step < 2; ++step)
+      general = rk4_step(general, 5e-4, [&](const PlantState& x) { return plant.derivative_at_valve(x, valve); });
+  }
+  EXPECT_GT(std::abs(fast.z - plant.rest_state(2e4).z), 1e-3) << "the chamber should have moved";
+  EXPECT_NEAR(fast.z, general.z, 1e-12);
+  EXPECT_NEAR(fast.z_dot, general.z_dot, 1e-10);
+  EXPECT_NEAR(fast.p_rel, general.p_rel, 1e-6);
 }
 
 TEST(Plant, MassSettlesWhereForceBalancesSpringAndGravity) {
