@@ -5,25 +5,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pta::controller {
 namespace {
 
 constexpr int samples_per_move = 400;
 
-Feasibility peak_fractions(const model::Plant& model, double from, double to, double duration) {
+bool fits(const Feasibility& f, double threshold) {
+  return f.reference_in_range && f.peak_inflow_fraction <= threshold && f.peak_outflow_fraction <= threshold;
+}
+
+/// The move's peak flow fractions over its samples; with `stop_unless_fits`, stops at the first sample that shows the
+/// move does not fit that threshold (the bisection needs the verdict only, and a failing move is usually told early).
+Feasibility peak_fractions(const model::Plant& model, double from, double to, double duration,
+                           double stop_unless_fits = std::numeric_limits<double>::infinity()) {
   Feasibility out;
   for (int k = 0; k <= samples_per_move; ++k) {
     const FeedforwardPoint ff = feedforward(model, move_reference(from, to, duration, duration * k / samples_per_move));
     if (ff.status != InverseStatus::ok) out.reference_in_range = false;
     if (ff.u_ff > 0.0) out.peak_inflow_fraction = std::max(out.peak_inflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0));
     if (ff.u_ff < 0.0) out.peak_outflow_fraction = std::max(out.peak_outflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
+    if (!fits(out, stop_unless_fits)) break;
   }
   return out;
-}
-
-bool fits(const Feasibility& f, double threshold) {
-  return f.reference_in_range && f.peak_inflow_fraction <= threshold && f.peak_outflow_fraction <= threshold;
 }
 
 } // namespace
@@ -31,7 +36,7 @@ bool fits(const Feasibility& f, double threshold) {
 Feasibility assess_move(const model::Plant& model, double from, double to, double duration, double threshold) {
   Feasibility out = peak_fractions(model, from, to, duration);
   out.warning = !fits(out, threshold);
-  const auto fits_at = [&](double t) { return fits(peak_fractions(model, from, to, t), threshold); };
+  const auto fits_at = [&](double t) { return fits(peak_fractions(model, from, to, t, threshold), threshold); };
   // Shorter moves need more flow: find a feasible T above an infeasible one, then bisect between them.
   double lo = 0.0, hi = duration;
   if (out.warning) {

@@ -33,13 +33,14 @@ PressureSolution bracketed_newton(const model::ChamberMaps& maps, double z, doub
 
 } // namespace
 
-PressureSolution solve_pressure(const model::ChamberMaps& maps, double z, double force) {
+PressureSolution solve_pressure(const model::Plant& model, double z, double force) {
+  const model::ChamberMaps& maps = model.maps();
   const model::MapRange range = maps.range();
   const double at_bottom = maps.evaluate(z, range.p_min).force.value;
   const double at_top = maps.evaluate(z, range.p_max).force.value;
   if (force <= at_bottom) return {range.p_min, InverseStatus::below_range};
   if (force >= at_top) return {range.p_max, InverseStatus::above_range};
-  if (const auto* polynomial = dynamic_cast<const model::PolynomialMaps*>(&maps);
+  if (const model::PolynomialMaps* polynomial = model.polynomial_maps();
       polynomial != nullptr && polynomial->force().degree_p <= 2) {
     const model::PolynomialSurface& s = polynomial->force();
     double a[3] = {0.0, 0.0, 0.0};
@@ -56,7 +57,7 @@ FeedforwardPoint feedforward(const model::Plant& model, const Reference& referen
   // Eq (15) solved for F: m1 (y'' - g) + d1 y' + k1 y.
   const double force = load.mass * (reference.y_ddot - model::standard_gravity) + load.damping * reference.y_dot +
                        load.stiffness * reference.y;
-  const PressureSolution pressure = solve_pressure(model.maps(), reference.y, force);
+  const PressureSolution pressure = solve_pressure(model, reference.y, force);
   FeedforwardPoint out;
   out.status = pressure.status;
   out.x_d = {reference.y, reference.y_dot, pressure.p_rel};

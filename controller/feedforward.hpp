@@ -17,9 +17,9 @@ struct PressureSolution {
   InverseStatus status = InverseStatus::ok;
 };
 
-/// Solves F(z, p_rel) = force (N) for p_rel within the maps' pressure range: in closed form where the maps are
+/// Solves F(z, p_rel) = force (N) for p_rel within the range of the model's maps: in closed form where the maps are
 /// polynomials of degree <= 2 in p, by bracketed Newton for any other map.
-[[nodiscard]] PressureSolution solve_pressure(const model::ChamberMaps& maps, double z, double force);
+[[nodiscard]] PressureSolution solve_pressure(const model::Plant& model, double z, double force);
 
 struct FeedforwardPoint {
   model::PlantState x_d; ///< desired state, eq (18)

@@ -229,7 +229,11 @@ struct RunSetup {
 RunSetup prepare(const Scenario& s) {
   file::ControllerFile controller_file = file::load_controller(s.controller_path);
   model::Plant controller_model = file::load_plant(controller_file.model_path);
-  model::Plant rig_plant = file::load_plant(s.plant_path);
+  // Acceptance runs usually give the controller the rig's own plant file: read once.
+  std::error_code ignored;
+  model::Plant rig_plant = fs::equivalent(controller_file.model_path, s.plant_path, ignored)
+                               ? controller_model
+                               : file::load_plant(s.plant_path);
   const double initial_pressure =
       controller::feedforward(rig_plant, controller::Reference{s.initial_position, 0.0, 0.0, 0.0}).x_d.p_rel;
   return {std::move(controller_file), std::move(controller_model), std::move(rig_plant), initial_pressure};

@@ -5,9 +5,10 @@
 namespace pta::model {
 
 Plant::Plant(std::shared_ptr<const ChamberMaps> maps, Load load, Gas gas, Valve valve)
-    : maps_(std::move(maps)), load_(load), gas_(gas), valve_(std::move(valve)), inverse_mass_(1.0 / load.mass) {
+    : maps_(std::move(maps)), load_(load), gas_(gas), valve_(std::move(valve)), inverse_mass_(1.0 / load.mass),
+      polynomial_maps_(dynamic_cast<const PolynomialMaps*>(maps_.get())) {
   if (!maps_) throw std::invalid_argument("plant: no maps");
-  if (const auto* polynomial = dynamic_cast<const PolynomialMaps*>(maps_.get())) {
+  if (const PolynomialMaps* polynomial = polynomial_maps_) {
     const std::array degrees{polynomial->force().degree_z, polynomial->force().degree_p,
                              polynomial->volume().degree_z, polynomial->volume().degree_p};
     [&]<size_t... k>(std::index_sequence<k...>) {

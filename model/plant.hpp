@@ -109,6 +109,8 @@ public:
   [[nodiscard]] PlantState rest_state(double p_rel) const;
 
   [[nodiscard]] const ChamberMaps& maps() const { return *maps_; }
+  /// The maps when they are polynomials (eq 1), else null: found once, not by a cast per call.
+  [[nodiscard]] const PolynomialMaps* polynomial_maps() const { return polynomial_maps_; }
   [[nodiscard]] const Load& load() const { return load_; }
   [[nodiscard]] const Gas& gas() const { return gas_; }
   [[nodiscard]] const Valve& valve() const { return valve_; }
@@ -119,6 +121,7 @@ private:
   Gas gas_;
   Valve valve_;
   double inverse_mass_; ///< 1/m1 in 1/kg: a multiplication in every derivative instead of a division
+  const PolynomialMaps* polynomial_maps_;
   /// 1 + the index in detail::CompiledSamplers of the maps' degrees; 0 for the general path.
   size_t compiled_sampler_ = 0;
 };
@@ -153,7 +156,7 @@ decltype(auto) Plant::visit_maps(Visitor&& visit) const {
   return [&]<size_t... k>(std::index_sequence<k...>) {
     using Result = decltype(visit(InterfaceSampler{*maps_}));
     Result result{};
-    const auto& polynomial = static_cast<const PolynomialMaps&>(*maps_);
+    const PolynomialMaps& polynomial = *polynomial_maps_;
     const bool compiled =
         ((compiled_sampler_ == k + 1 && (result = visit(std::tuple_element_t<k, detail::CompiledSamplers>{polynomial}),
                                          true)) ||

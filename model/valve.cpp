@@ -44,7 +44,8 @@ ConductanceTable::ConductanceTable(std::vector<double> position, std::vector<dou
 }
 
 double ConductanceTable::operator()(double v) const {
-  v = std::clamp(v, -1.0, 1.0);
+  if (v >= 1.0) return conductance_.back(); // fully open: exactly C(1), without a search
+  if (v <= -1.0) return conductance_.front();
   size_t k = 1;
   while (k + 1 < position_.size() && position_[k] < v) ++k;
   const double t = (v - position_[k - 1]) / (position_[k] - position_[k - 1]);

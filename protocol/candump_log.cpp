@@ -57,12 +57,17 @@ std::string format_timestamp(double time) {
 
 namespace {
 
-/// One log line without the newline at `out` (room for 64 + interface.size() characters); returns the end.
-char* put_log_line(char* out, double time, std::string_view interface, const CanFrame& frame) {
+/// "(SECONDS.MICROS) " at `out` (room for 40 characters); returns the end.
+char* put_log_prefix(char* out, double time) {
   *out++ = '(';
   out = put_timestamp(out, out + 40, time);
   *out++ = ')';
   *out++ = ' ';
+  return out;
+}
+
+/// "INTERFACE ID#DATA" at `out` (room for 28 + interface.size() characters); returns the end.
+char* put_log_frame(char* out, std::string_view interface, const CanFrame& frame) {
   out = std::copy(interface.begin(), interface.end(), out);
   *out++ = ' ';
   for (int shift = frame.extended ? 28 : 8; shift >= 0; shift -= 4) *out++ = hex_digits[(frame.id >> shift) & 0xF];
@@ -78,7 +83,7 @@ char* put_log_line(char* out, double time, std::string_view interface, const Can
 
 std::string format_log_line(double time, std::string_view interface, const CanFrame& frame) {
   std::string line(64 + interface.size(), '\0');
-  line.resize(static_cast<size_t>(put_log_line(line.data(), time, interface, frame) - line.data()));
+  line.resize(static_cast<size_t>(put_log_frame(put_log_prefix(line.data(), time), interface, frame) - line.data()));
   return line;
 }
 
@@ -150,7 +155,12 @@ void LogWriter::flush() {
 void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
   if (used_ + 65 + interface.size() > buffer_.size()) flush();
   if (65 + interface.size() > buffer_.size()) buffer_.resize(65 + interface.size());
-  char* end = put_log_line(buffer_.data() + used_, time, interface, frame);
+  if (time != prefix_time_) { // several frames share a period's time: its text is formatted once
+    prefix_time_ = time;
+    prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time) - prefix_.data());
+  }
+  char* end = std::copy_n(prefix_.data(), prefix_size_, buffer_.data() + used_);
+  end = put_log_frame(end, interface, frame);
   *end++ = '\n';
   used_ = static_cast<size_t>(end - buffer_.data());
   if (++unflushed_ % 64 != 0) return; // the clock every 64 lines, not every line

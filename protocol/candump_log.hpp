@@ -9,6 +9,7 @@
 
 #include "protocol/codec.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -54,6 +55,9 @@ private:
   std::FILE* file_;
   std::vector<char> buffer_; ///< lines not yet handed to the file, the first used_ bytes
   size_t used_ = 0;
+  double prefix_time_ = -1.0;         ///< s: the time whose "(TIME) " is in prefix_
+  std::array<char, 48> prefix_{};
+  size_t prefix_size_ = 0;
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
   std::uint64_t unflushed_ = 0;
 };

@@ -137,7 +137,7 @@ TEST(Controller, FeedbackRemovesTheSteadyErrorOfASofterSpringAndTheIntegratorHol
     // carries exactly that offset.
     const ClosedLoopSample& rest = trace[static_cast<size_t>(std::lround((move_end + 1.0) / 1e-3))];
     const double target = rest.control.reference.y;
-    const double needed = controller::solve_pressure(soft.maps(), target,
+    const double needed = controller::solve_pressure(soft, target,
                                                      soft.load().stiffness * target - soft.load().mass *
                                                                                           model::standard_gravity)
                               .p_rel;
