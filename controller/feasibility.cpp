@@ -24,8 +24,10 @@ Feasibility peak_fractions(const model::Plant& model, double from, double to, do
   for (int k = 0; k <= samples_per_move; ++k) {
     const FeedforwardPoint ff = feedforward(model, move_reference(from, to, duration, duration * k / samples_per_move));
     if (ff.status != InverseStatus::ok) out.reference_in_range = false;
-    if (ff.u_ff > 0.0) out.peak_inflow_fraction = std::max(out.peak_inflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0));
-    if (ff.u_ff < 0.0) out.peak_outflow_fraction = std::max(out.peak_outflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
+    if (ff.u_ff > 0.0)
+      out.peak_inflow_fraction = std::max(out.peak_inflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0));
+    if (ff.u_ff < 0.0)
+      out.peak_outflow_fraction = std::max(out.peak_outflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
     if (!fits(out, stop_unless_fits)) break;
   }
   return out;

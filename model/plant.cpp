@@ -12,8 +12,8 @@ Plant::Plant(std::shared_ptr<const ChamberMaps> maps, Load load, Gas gas, Valve 
     const std::array degrees{polynomial->force().degree_z, polynomial->force().degree_p,
                              polynomial->volume().degree_z, polynomial->volume().degree_p};
     [&]<size_t... k>(std::index_sequence<k...>) {
-      (void)((degrees == std::tuple_element_t<k, detail::CompiledSamplers>::degrees && (compiled_sampler_ = k + 1) > 0) ||
-             ...);
+      using Samplers = detail::CompiledSamplers;
+      (void)((degrees == std::tuple_element_t<k, Samplers>::degrees && (compiled_sampler_ = k + 1) > 0) || ...);
     }(std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
   }
 }

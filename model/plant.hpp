@@ -6,7 +6,6 @@
 #include "model/polynomial_map.hpp"
 #include "model/valve.hpp"
 
-#include <algorithm>
 #include <array>
 #include <memory>
 #include <tuple>
@@ -156,10 +155,9 @@ decltype(auto) Plant::visit_maps(Visitor&& visit) const {
   return [&]<size_t... k>(std::index_sequence<k...>) {
     using Result = decltype(visit(InterfaceSampler{*maps_}));
     Result result{};
-    const PolynomialMaps& polynomial = *polynomial_maps_;
+    using Samplers = detail::CompiledSamplers;
     const bool compiled =
-        ((compiled_sampler_ == k + 1 && (result = visit(std::tuple_element_t<k, detail::CompiledSamplers>{polynomial}),
-                                         true)) ||
+        ((compiled_sampler_ == k + 1 && (result = visit(std::tuple_element_t<k, Samplers>{*polynomial_maps_}), true)) ||
          ...);
     if (!compiled) result = visit(InterfaceSampler{*maps_});
     return result;
