@@ -11,17 +11,21 @@ namespace pta::controller {
 namespace {
 
 constexpr int samples_per_move = 400;
+/// Samples are visited in steps of this stride modulo samples_per_move + 1 (a prime): spread over the move from the
+/// start, so that a peak that breaks the threshold is met early; the peaks over all samples do not depend on the order.
+constexpr int sample_stride = 97;
 
 bool fits(const Feasibility& f, double threshold) {
   return f.reference_in_range && f.peak_inflow_fraction <= threshold && f.peak_outflow_fraction <= threshold;
 }
 
 /// The move's peak flow fractions over its samples; with `stop_unless_fits`, stops at the first sample that shows the
-/// move does not fit that threshold (the bisection needs the verdict only, and a failing move is usually told early).
+/// move does not fit that threshold (the bisection needs the verdict only).
 Feasibility peak_fractions(const model::Plant& model, double from, double to, double duration,
                            double stop_unless_fits = std::numeric_limits<double>::infinity()) {
   Feasibility out;
-  for (int k = 0; k <= samples_per_move; ++k) {
+  for (int visited = 0, k = 0; visited <= samples_per_move;
+       ++visited, k = (k + sample_stride) % (samples_per_move + 1)) {
     const FeedforwardPoint ff = feedforward(model, move_reference(from, to, duration, duration * k / samples_per_move));
     if (ff.status != InverseStatus::ok) out.reference_in_range = false;
     if (ff.u_ff > 0.0)

@@ -56,22 +56,29 @@ CanFrame test_control(TestCommand command, int argument) {
   return frame;
 }
 
-/// `value` with `decimals` digits after the point at `out`; returns the end. By hand: a sweep writes a row of 14
-/// numbers per emulated ms, and to_chars with a precision costs more than the run it records.
-char* put_fixed(char* out, double value, int decimals) {
-  static constexpr double scale[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
-  const double scaled = value * scale[decimals];
+/// `value` with `decimals` digits after the point at `out`; returns the end. By hand, the number of decimals a
+/// constant so that splitting off the fraction needs no division: a sweep writes a row of 14 numbers per emulated ms,
+/// and to_chars with a precision costs more than the run it records.
+template <int decimals>
+char* put_fixed(char* out, double value) {
+  constexpr std::uint64_t divisor = [] {
+    std::uint64_t d = 1;
+    for (int k = 0; k < decimals; ++k) d *= 10;
+    return d;
+  }();
+  const double scaled = value * static_cast<double>(divisor);
   if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 64, value, std::chars_format::fixed, decimals).ptr;
   // Adding and taking away 1.5 * 2^52 rounds to an integer (half to even) without a call into libm.
-  const auto units = static_cast<long long>((std::abs(scaled) + 0x1.8p52) - 0x1.8p52);
+  const auto units = static_cast<std::uint64_t>((std::abs(scaled) + 0x1.8p52) - 0x1.8p52);
   if (units != 0 && scaled < 0) *out++ = '-';
-  char digits[24];
-  const int count = static_cast<int>(std::to_chars(digits, digits + sizeof digits, units).ptr - digits);
-  const int whole = std::max(count - decimals, 0);
-  out = whole > 0 ? std::copy(digits, digits + whole, out) : (*out++ = '0', out);
+  out = std::to_chars(out, out + 24, units / divisor).ptr;
   *out++ = '.';
-  out = std::fill_n(out, decimals - (count - whole), '0');
-  return std::copy(digits + whole, digits + count, out);
+  std::uint64_t fraction = units % divisor;
+  for (int k = decimals - 1; k >= 0; --k) {
+    out[k] = static_cast<char>('0' + fraction % 10);
+    fraction /= 10;
+  }
+  return out + decimals;
 }
 
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
@@ -80,12 +87,22 @@ void write_signals(const std::string& path, const std::vector<TraceRow>& trace) 
   for (const TraceRow& r : trace) {
     char row[14 * 64]; // room for any row
     char* out = row;
-    for (const auto& [value, decimals] : {std::pair{r.t, 3}, {r.y_d, 7}, {r.z, 7}, {r.x3_d, 1}, {r.p_rel, 1},
-                                          {r.u_ff, 8}, {r.u_fb, 8}, {r.u_ff + r.u_fb, 8}, {r.u_min, 8},
-                                          {r.u_max, 8}, {r.v, 6}, {r.integrator, 1}}) {
-      out = put_fixed(out, value, decimals);
+    const auto field = [&out]<int decimals>(double value) {
+      out = put_fixed<decimals>(out, value);
       *out++ = ',';
-    }
+    };
+    field.operator()<3>(r.t);
+    field.operator()<7>(r.y_d);
+    field.operator()<7>(r.z);
+    field.operator()<1>(r.x3_d);
+    field.operator()<1>(r.p_rel);
+    field.operator()<8>(r.u_ff);
+    field.operator()<8>(r.u_fb);
+    field.operator()<8>(r.u_ff + r.u_fb);
+    field.operator()<8>(r.u_min);
+    field.operator()<8>(r.u_max);
+    field.operator()<6>(r.v);
+    field.operator()<1>(r.integrator);
     *out++ = r.saturated ? '1' : '0';
     *out++ = ',';
     *out++ = r.watchdog ? '1' : '0';

@@ -1,8 +1,10 @@
 #include "protocol/candump_log.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <utility>
 #include <stdexcept>
 
@@ -47,6 +49,12 @@ char* put_timestamp(char* out, char* end, double time) {
 }
 
 constexpr char hex_digits[] = "0123456789ABCDEF";
+/// The two hex digits of every byte: a data byte is one copy.
+constexpr auto hex_pairs = [] {
+  std::array<std::array<char, 2>, 256> pairs{};
+  for (size_t b = 0; b < 256; ++b) pairs[b] = {hex_digits[b >> 4], hex_digits[b & 0xF]};
+  return pairs;
+}();
 
 } // namespace
 
@@ -72,10 +80,8 @@ char* put_log_frame(char* out, std::string_view interface, const CanFrame& frame
   *out++ = ' ';
   for (int shift = frame.extended ? 28 : 8; shift >= 0; shift -= 4) *out++ = hex_digits[(frame.id >> shift) & 0xF];
   *out++ = '#';
-  for (int k = 0; k < frame.dlc && k < 8; ++k) {
-    *out++ = hex_digits[frame.data[static_cast<size_t>(k)] >> 4];
-    *out++ = hex_digits[frame.data[static_cast<size_t>(k)] & 0xF];
-  }
+  for (int k = 0; k < frame.dlc && k < 8; ++k, out += 2)
+    std::memcpy(out, hex_pairs[frame.data[static_cast<size_t>(k)]].data(), 2);
   return out;
 }
 
