@@ -68,8 +68,7 @@ char* put_fixed(char* out, double value) {
   }();
   const double scaled = value * static_cast<double>(divisor);
   if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 64, value, std::chars_format::fixed, decimals).ptr;
-  // Adding and taking away 1.5 * 2^52 rounds to an integer (half to even) without a call into libm.
-  const auto units = static_cast<std::uint64_t>((std::abs(scaled) + 0x1.8p52) - 0x1.8p52);
+  const auto units = static_cast<std::uint64_t>(round_half_away(std::abs(scaled)));
   if (units != 0 && scaled < 0) *out++ = '-';
   out = std::to_chars(out, out + 24, units / divisor).ptr;
   *out++ = '.';

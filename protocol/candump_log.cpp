@@ -159,8 +159,10 @@ void LogWriter::flush() {
 }
 
 void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
-  if (used_ + 65 + interface.size() > buffer_.size()) flush();
-  if (65 + interface.size() > buffer_.size()) buffer_.resize(65 + interface.size());
+  // The longest line: prefix 30, interface, space, 8 id digits, '#', 16 data digits, newline.
+  const size_t longest = 57 + interface.size();
+  if (used_ + longest > buffer_.size()) flush();
+  if (longest > buffer_.size()) buffer_.resize(longest);
   if (time != prefix_time_) { // several frames share a period's time: its text is formatted once
     prefix_time_ = time;
     prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time) - prefix_.data());

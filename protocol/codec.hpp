@@ -29,15 +29,16 @@ enum class DecodeStatus : std::uint8_t {
 };
 [[nodiscard]] const char* to_string(DecodeStatus status);
 
-namespace detail {
-
 /// std::round (half away from zero) without a call into libm, which x86-64 needs for it without SSE4.1: adding and
-/// taking away 1.5 * 2^52 rounds half to even, and a tie is then moved away from zero.
+/// taking away 1.5 * 2^52 rounds half to even, and a tie is then moved away from zero. The codec's raw values and the
+/// recorder's fixed-point text round with it.
 [[nodiscard]] inline double round_half_away(double x) {
   if (!(std::abs(x) < 0x1p51)) return x; // already an integer (or not finite)
   const double even = (x + 0x1.8p52) - 0x1.8p52;
   return std::abs(x - even) == 0.5 ? x + std::copysign(0.5, x) : even;
 }
+
+namespace detail {
 
 [[nodiscard]] inline std::uint64_t mask_of(int length) { return length == 64 ? ~0ULL : (1ULL << length) - 1; }
 

@@ -2,6 +2,7 @@
 """Malformed input on the virtual bus: garbage bytes, half messages, oversized messages, wrong DLC, unknown ids and
 wrong-length frames from a raw TCP client, on pta-bus and on the bus the emulator serves itself. Nothing crashes, the
 bad input is counted, and a python-can client on the same bus keeps receiving the emulator's sensor frames at 1 kHz."""
+import re
 import socket
 import time
 
@@ -64,7 +65,6 @@ def attack(served):
             if reason not in log:
                 fail(f"emulator did not count '{reason}':\n{log}")
         if served:
-            import re
             malformed = re.search(r"malformed transport input (\d+)", log)
             if not malformed or int(malformed.group(1)) == 0:
                 fail(f"the served bus did not count the malformed input:\n{log}")
