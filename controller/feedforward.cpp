@@ -2,6 +2,7 @@
 
 #include "model/polynomial_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pta::controller {
@@ -34,22 +35,25 @@ PressureSolution bracketed_newton(const model::ChamberMaps& maps, double z, doub
 } // namespace
 
 PressureSolution solve_pressure(const model::Plant& model, double z, double force) {
-  const model::ChamberMaps& maps = model.maps();
-  const model::MapRange range = maps.range();
-  const double at_bottom = maps.evaluate(z, range.p_min).force.value;
-  const double at_top = maps.evaluate(z, range.p_max).force.value;
-  if (force <= at_bottom) return {range.p_min, InverseStatus::below_range};
-  if (force >= at_top) return {range.p_max, InverseStatus::above_range};
-  if (const model::PolynomialMaps* polynomial = model.polynomial_maps();
-      polynomial != nullptr && polynomial->force().degree_p <= 2) {
-    const model::PolynomialSurface& s = polynomial->force();
-    double a[3] = {0.0, 0.0, 0.0};
-    for (int j = 0; j <= s.degree_p; ++j)
-      for (int i = s.degree_z; i >= 0; --i) a[j] = a[j] * z + s.coefficient(i, j);
-    const double p = rising_root(a[0] - force, a[1], a[2]);
-    if (p >= range.p_min && p <= range.p_max) return {p, InverseStatus::ok};
+  const model::MapRange& range = model.map_range();
+  const model::PolynomialMaps* polynomial = model.polynomial_maps();
+  if (polynomial == nullptr || polynomial->force().degree_p > 2) {
+    const model::ChamberMaps& maps = model.maps();
+    if (force <= maps.evaluate(z, range.p_min).force.value) return {range.p_min, InverseStatus::below_range};
+    if (force >= maps.evaluate(z, range.p_max).force.value) return {range.p_max, InverseStatus::above_range};
+    return bracketed_newton(maps, z, force, range.p_min, range.p_max);
   }
-  return bracketed_newton(maps, z, force, range.p_min, range.p_max);
+  // F(z, p) = a0 + a1 p + a2 p^2 at this z, evaluated as the maps do (Horner in z, then in p; tension only).
+  const model::PolynomialSurface& s = polynomial->force();
+  double a[3] = {0.0, 0.0, 0.0};
+  for (int j = 0; j <= s.degree_p; ++j)
+    for (int i = s.degree_z; i >= 0; --i) a[j] = a[j] * z + s.coefficient(i, j);
+  const auto force_at = [&a](double p) { return std::max(0.0, (a[2] * p + a[1]) * p + a[0]); };
+  if (force <= force_at(range.p_min)) return {range.p_min, InverseStatus::below_range};
+  if (force >= force_at(range.p_max)) return {range.p_max, InverseStatus::above_range};
+  const double p = rising_root(a[0] - force, a[1], a[2]);
+  if (p >= range.p_min && p <= range.p_max) return {p, InverseStatus::ok};
+  return bracketed_newton(model.maps(), z, force, range.p_min, range.p_max);
 }
 
 FeedforwardPoint feedforward(const model::Plant& model, const Reference& reference) {

@@ -1,5 +1,7 @@
 #include "emulator/rig.hpp"
 
+#include <boost/random/normal_distribution.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -201,8 +203,11 @@ SensorOutput Rig::step(RigState& state) const {
   const auto counter = ++state.sensor_counter;
   const bool dropout = faults.dropout_start >= 0.0 && state.time >= faults.dropout_start &&
                        state.time < faults.dropout_start + faults.dropout_duration;
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  if (settings_.test_mode && (dropout || uniform(state.random) < faults.drop_probability)) return out;
+  // A fault of probability zero draws nothing: the noise is the run's only use of the generator then.
+  const auto happens = [&state](double probability) {
+    return probability > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(state.random) < probability;
+  };
+  if (settings_.test_mode && (dropout || happens(faults.drop_probability))) return out;
 
   const model::PlantState& seen =
       state.state_history[(state.history_index + 64 - static_cast<std::uint32_t>(sensor.delay_periods)) % 64];
@@ -210,7 +215,7 @@ SensorOutput Rig::step(RigState& state) const {
   if (settings_.test_mode && faults.sensor_stuck) {
     reading = state.last_reading;
   } else {
-    std::normal_distribution<double> normal(0.0, 1.0);
+    boost::random::normal_distribution<double> normal(0.0, 1.0); // ziggurat: one draw per value, mostly
     reading.position = seen.z + sensor.position_offset + sensor.position_noise * normal(state.random);
     reading.pressure = seen.p_rel + sensor.pressure_offset + sensor.pressure_noise * normal(state.random);
   }
@@ -229,9 +234,9 @@ SensorOutput Rig::step(RigState& state) const {
   state.last_reading = reading;
   if (!protocol::encode(reading, out.frames[0])) return out;
   out.count = 1;
-  if (settings_.test_mode && uniform(state.random) < faults.corrupt_probability)
+  if (settings_.test_mode && happens(faults.corrupt_probability))
     out.frames[0].data[state.random() % 8] ^= static_cast<std::uint8_t>(1 + state.random() % 255);
-  if (settings_.test_mode && uniform(state.random) < faults.duplicate_probability) {
+  if (settings_.test_mode && happens(faults.duplicate_probability)) {
     out.frames[1] = out.frames[0];
     out.count = 2;
   }

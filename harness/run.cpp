@@ -12,10 +12,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -56,6 +58,13 @@ CanFrame test_control(TestCommand command, int argument) {
   return frame;
 }
 
+/// The two decimal digits of 0 to 99: a fraction is written two digits per division.
+constexpr auto decimal_pairs = [] {
+  std::array<std::array<char, 2>, 100> pairs{};
+  for (size_t n = 0; n < 100; ++n) pairs[n] = {static_cast<char>('0' + n / 10), static_cast<char>('0' + n % 10)};
+  return pairs;
+}();
+
 /// `value` with `decimals` digits after the point at `out`; returns the end. By hand, the number of decimals a
 /// constant so that splitting off the fraction needs no division: a sweep writes a row of 14 numbers per emulated ms,
 /// and to_chars with a precision costs more than the run it records.
@@ -72,11 +81,14 @@ char* put_fixed(char* out, double value) {
   if (units != 0 && scaled < 0) *out++ = '-';
   out = std::to_chars(out, out + 24, units / divisor).ptr;
   *out++ = '.';
-  std::uint64_t fraction = units % divisor;
-  for (int k = decimals - 1; k >= 0; --k) {
-    out[k] = static_cast<char>('0' + fraction % 10);
-    fraction /= 10;
+  static_assert(divisor <= 1'000'000'000, "the fraction's arithmetic is 32-bit");
+  auto fraction = static_cast<std::uint32_t>(units % divisor);
+  char* digit = out + decimals; // the fraction from its last digit back
+  for (int k = 0; k + 2 <= decimals; k += 2, fraction /= 100) {
+    digit -= 2;
+    std::memcpy(digit, decimal_pairs[fraction % 100].data(), 2);
   }
+  if constexpr (decimals % 2 != 0) *--digit = static_cast<char>('0' + fraction);
   return out + decimals;
 }
 

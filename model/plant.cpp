@@ -8,6 +8,7 @@ Plant::Plant(std::shared_ptr<const ChamberMaps> maps, Load load, Gas gas, Valve 
     : maps_(std::move(maps)), load_(load), gas_(gas), valve_(std::move(valve)), inverse_mass_(1.0 / load.mass),
       polynomial_maps_(dynamic_cast<const PolynomialMaps*>(maps_.get())) {
   if (!maps_) throw std::invalid_argument("plant: no maps");
+  map_range_ = maps_->range();
   if (const PolynomialMaps* polynomial = polynomial_maps_) {
     const std::array degrees{polynomial->force().degree_z, polynomial->force().degree_p,
                              polynomial->volume().degree_z, polynomial->volume().degree_p};
@@ -19,7 +20,7 @@ Plant::Plant(std::shared_ptr<const ChamberMaps> maps, Load load, Gas gas, Valve 
 }
 
 ControlAffine Plant::control_affine(const PlantState& x) const {
-  return control_affine(x, maps_->evaluate(x.z, x.p_rel));
+  return visit_maps([&](const auto& sample) { return control_affine(x, sample(x.z, x.p_rel)); });
 }
 
 PlantState Plant::derivative(const PlantState& x, double mass_flow) const {

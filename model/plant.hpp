@@ -108,6 +108,8 @@ public:
   [[nodiscard]] PlantState rest_state(double p_rel) const;
 
   [[nodiscard]] const ChamberMaps& maps() const { return *maps_; }
+  /// maps().range(), found once.
+  [[nodiscard]] const MapRange& map_range() const { return map_range_; }
   /// The maps when they are polynomials (eq 1), else null: found once, not by a cast per call.
   [[nodiscard]] const PolynomialMaps* polynomial_maps() const { return polynomial_maps_; }
   [[nodiscard]] const Load& load() const { return load_; }
@@ -121,6 +123,7 @@ private:
   Valve valve_;
   double inverse_mass_; ///< 1/m1 in 1/kg: a multiplication in every derivative instead of a division
   const PolynomialMaps* polynomial_maps_;
+  MapRange map_range_;
   /// 1 + the index in detail::CompiledSamplers of the maps' degrees; 0 for the general path.
   size_t compiled_sampler_ = 0;
 };

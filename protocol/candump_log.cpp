@@ -74,15 +74,26 @@ char* put_log_prefix(char* out, double time) {
   return out;
 }
 
-/// "INTERFACE ID#DATA" at `out` (room for 28 + interface.size() characters); returns the end.
-char* put_log_frame(char* out, std::string_view interface, const CanFrame& frame) {
-  out = std::copy(interface.begin(), interface.end(), out);
-  *out++ = ' ';
-  for (int shift = frame.extended ? 28 : 8; shift >= 0; shift -= 4) *out++ = hex_digits[(frame.id >> shift) & 0xF];
+/// "ID#DATA" at `out` (room for 25 characters); returns the end.
+char* put_frame_text(char* out, const CanFrame& frame) {
+  if (frame.extended) {
+    for (int shift = 28; shift >= 0; shift -= 4) *out++ = hex_digits[(frame.id >> shift) & 0xF];
+  } else {
+    out[0] = hex_digits[(frame.id >> 8) & 0xF];
+    std::memcpy(out + 1, hex_pairs[frame.id & 0xFF].data(), 2);
+    out += 3;
+  }
   *out++ = '#';
   for (int k = 0; k < frame.dlc && k < 8; ++k, out += 2)
     std::memcpy(out, hex_pairs[frame.data[static_cast<size_t>(k)]].data(), 2);
   return out;
+}
+
+/// "INTERFACE ID#DATA" at `out` (room for 26 + interface.size() characters); returns the end.
+char* put_log_frame(char* out, std::string_view interface, const CanFrame& frame) {
+  out = std::copy(interface.begin(), interface.end(), out);
+  *out++ = ' ';
+  return put_frame_text(out, frame);
 }
 
 } // namespace
@@ -159,18 +170,26 @@ void LogWriter::flush() {
 }
 
 void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
-  // The longest line: prefix 30, interface, space, 8 id digits, '#', 16 data digits, newline.
-  const size_t longest = 57 + interface.size();
+  if (time != prefix_time_ || interface != prefix_interface_) { // a period's frames share "(TIME) INTERFACE "
+    prefix_time_ = time;
+    prefix_interface_ = interface;
+    prefix_.resize(std::max(prefix_copy, 64 + interface.size()));
+    char* end = put_log_prefix(prefix_.data(), time);
+    end = std::copy(interface.begin(), interface.end(), end);
+    *end++ = ' ';
+    prefix_size_ = static_cast<size_t>(end - prefix_.data());
+  }
+  // The longest line: the prefix, 8 id digits, '#', 16 data digits, newline; and room for a prefix copied whole.
+  const size_t longest = std::max(prefix_size_, prefix_copy) + 26;
   if (used_ + longest > buffer_.size()) flush();
   if (longest > buffer_.size()) buffer_.resize(longest);
-  if (time != prefix_time_) { // several frames share a period's time: its text is formatted once
-    prefix_time_ = time;
-    prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time) - prefix_.data());
-  }
-  char* end = std::copy_n(prefix_.data(), prefix_size_, buffer_.data() + used_);
-  end = put_log_frame(end, interface, frame);
-  *end++ = '\n';
-  used_ = static_cast<size_t>(end - buffer_.data());
+  char* out = buffer_.data() + used_;
+  // A fixed-size copy is a few moves; one of prefix_size_ bytes would be a call.
+  if (prefix_size_ <= prefix_copy) std::memcpy(out, prefix_.data(), prefix_copy);
+  else std::memcpy(out, prefix_.data(), prefix_size_);
+  out = put_frame_text(out + prefix_size_, frame);
+  *out++ = '\n';
+  used_ = static_cast<size_t>(out - buffer_.data());
   if (++unflushed_ % 64 != 0) return; // the clock every 64 lines, not every line
   if (std::chrono::steady_clock::now() - last_flush_ >= flush_interval) flush();
 }

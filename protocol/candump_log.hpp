@@ -55,8 +55,10 @@ private:
   std::FILE* file_;
   std::vector<char> buffer_; ///< lines not yet handed to the file, the first used_ bytes
   size_t used_ = 0;
-  double prefix_time_ = -1.0;         ///< s: the time whose "(TIME) " is in prefix_
-  std::array<char, 48> prefix_{};
+  static constexpr size_t prefix_copy = 48; ///< bytes of the prefix copied at once when it is no longer
+  double prefix_time_ = -1.0;                ///< s: the time whose "(TIME) INTERFACE " is in prefix_
+  std::string prefix_interface_;
+  std::vector<char> prefix_;                 ///< the first prefix_size_ bytes
   size_t prefix_size_ = 0;
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
   std::uint64_t unflushed_ = 0;

@@ -66,19 +66,31 @@ namespace detail {
   return true;
 }
 
-/// One signal's physical value from the frame's bits; false when it lies outside its DBC range.
+/// Whether a raw value of the signal can decode to a value outside its DBC range: not when every raw value its bits
+/// can hold lies within it (counters and flags), so that a decoder unrolled at compile time skips the comparison.
+[[nodiscard]] constexpr bool raw_can_leave_range(const SignalSpec& s) {
+  if (s.is_float || s.length >= 53) return true;
+  const double span = static_cast<double>(1ULL << (s.is_signed ? s.length - 1 : s.length));
+  const double lowest = s.is_signed ? -span : 0.0, highest = span - 1.0;
+  const double slack = 0.5 * (s.factor < 0.0 ? -s.factor : s.factor);
+  const double a = lowest * s.factor + s.offset, b = highest * s.factor + s.offset;
+  return (a < b ? a : b) < s.minimum - slack || (a < b ? b : a) > s.maximum + slack;
+}
+
+/// One signal's physical value from the frame's bits; false when it lies outside its DBC range (never, when
+/// `check_range` is false: for a signal where raw_can_leave_range is false).
+template <bool check_range = true>
 [[nodiscard]] [[gnu::always_inline]] inline bool unpack_signal(const SignalSpec& s, std::uint64_t bits,
                                                                double& physical) {
   const std::uint64_t raw = (bits >> s.start_bit) & mask_of(s.length);
   if (s.is_float) {
     physical = std::bit_cast<float>(static_cast<std::uint32_t>(raw));
-  } else {
-    auto value = static_cast<std::int64_t>(raw);
-    if (s.is_signed && s.length < 64 && (raw >> (s.length - 1)) != 0)
-      value -= static_cast<std::int64_t>(1ULL << s.length);
-    physical = static_cast<double>(value) * s.factor + s.offset;
+    return std::isfinite(physical) && in_range(s, physical);
   }
-  return std::isfinite(physical) && in_range(s, physical);
+  const int unused = 64 - s.length; // a signed raw value sign-extends through an arithmetic shift
+  const auto value = s.is_signed ? static_cast<std::int64_t>(raw << unused) >> unused : static_cast<std::int64_t>(raw);
+  physical = static_cast<double>(value) * s.factor + s.offset;
+  return !check_range || in_range(s, physical);
 }
 
 /// The frame's 8 data bytes as one little-endian word.
@@ -127,7 +139,9 @@ template <class M>
   if (frame.dlc != spec.dlc) return DecodeStatus::wrong_length;
   const std::uint64_t bits = detail::to_bits(frame);
   const bool in_range = [&]<size_t... k>(std::index_sequence<k...>) {
-    return (static_cast<int>(detail::unpack_signal(spec.signals[k], bits, message.*fields[k])) & ...) != 0;
+    return (static_cast<int>(detail::unpack_signal<detail::raw_can_leave_range(spec.signals[k])>(
+                spec.signals[k], bits, message.*fields[k])) &
+            ...) != 0;
   }(std::make_index_sequence<fields.size()>{});
   return in_range ? DecodeStatus::ok : DecodeStatus::out_of_range;
 }

@@ -7,8 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace pta::protocol {
 namespace {
@@ -130,6 +134,48 @@ TEST(Codec, WrongIdLengthOrRangeIsReported) {
   EXPECT_EQ(find_message(0x100), &Message<Sensor>::spec);
 }
 
+/// decode<M> (unrolled, range checks skipped where no raw value can leave the range) against unpack over the spec.
+/// Returns how many of the random frames were out of range.
+template <class M>
+int expect_decode_matches_unpack(std::mt19937_64& random) {
+  constexpr auto& spec = Message<M>::spec;
+  int out_of_range = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    CanFrame frame{spec.id, static_cast<std::uint8_t>(spec.dlc), false, {}};
+    const std::uint64_t bits = random();
+    for (size_t k = 0; k < 8; ++k) frame.data[k] = static_cast<std::uint8_t>(bits >> (8 * k));
+    M message;
+    std::array<double, 64> values{};
+    const DecodeStatus status = decode(frame, message);
+    EXPECT_EQ(status, unpack(spec, frame, values.data())) << spec.name;
+    out_of_range += status == DecodeStatus::out_of_range;
+    for (size_t k = 0; k < spec.signals.size(); ++k) {
+      const double value = message.*Message<M>::fields[k];
+      if (std::isnan(value) && std::isnan(values[k])) continue; // a float signal's NaN bits
+      EXPECT_EQ(value, values[k]) << spec.name << "." << spec.signals[k].name;
+    }
+  }
+  return out_of_range;
+}
+
+TEST(Codec, UnrolledDecodeAgreesWithTheGenericUnpackOnRandomFrames) {
+  std::mt19937_64 random(3);
+  // Random bits put the position out of range mostly: the comparison is exercised, not only skipped.
+  EXPECT_GT(expect_decode_matches_unpack<Sensor>(random), 1000);
+  expect_decode_matches_unpack<ValveCommand>(random);
+  expect_decode_matches_unpack<MotionCommand>(random);
+  expect_decode_matches_unpack<MoveFeedback>(random);
+  expect_decode_matches_unpack<ControllerStatusA>(random);
+  expect_decode_matches_unpack<ControllerStatusB>(random);
+  expect_decode_matches_unpack<EmulatorStatus>(random);
+  expect_decode_matches_unpack<TestControl>(random);
+  expect_decode_matches_unpack<TestInject>(random);
+  expect_decode_matches_unpack<EmergencyStop>(random);
+  // A counter of 8 bits over [0, 255] cannot leave its range; a 24-bit position over [-0.01, 0.2] m can.
+  EXPECT_FALSE(detail::raw_can_leave_range(Message<Sensor>::spec.signals[2]));
+  EXPECT_TRUE(detail::raw_can_leave_range(Message<Sensor>::spec.signals[0]));
+}
+
 TEST(Codec, CounterCheckTellsSequenceRepeatAndJump) {
   CounterCheck check;
   EXPECT_EQ(check.check(254), CounterStatus::first);
@@ -153,6 +199,36 @@ TEST(CandumpLog, LinesRoundTripInTheCandumpFormat) {
   EXPECT_EQ(format_log_line(0.0015, "can0", extended), "(0.001500) can0 01234567#");
   EXPECT_EQ(parse_log_line("(0.001500) can0 01234567#")->frame, extended);
   EXPECT_TRUE(parse_log_line("(0.002000) vcan0 123#R")->remote);
+}
+
+TEST(CandumpLog, WriterLinesAreTheFormattedLines) {
+  const std::string path = ::testing::TempDir() + "/writer-lines.log";
+  std::vector<std::string> expected;
+  {
+    LogWriter writer(path);
+    std::mt19937_64 random(5);
+    const char* interfaces[] = {"vcan0", "vcan0", "can-with-a-rather-long-interface-name-0", "can1"};
+    for (int k = 0; k < 5000; ++k) {
+      CanFrame frame;
+      frame.extended = k % 7 == 0;
+      frame.id = static_cast<std::uint32_t>(random() % (frame.extended ? 0x20000000 : 0x800));
+      frame.dlc = static_cast<std::uint8_t>(random() % 9);
+      for (auto& byte : frame.data) byte = static_cast<std::uint8_t>(random());
+      const double time = 1e-3 * (k / 3) + (k % 11 == 0 ? 1e5 : 0.0); // shared and changing times
+      const char* interface = interfaces[random() % 4];
+      writer.write(time, interface, frame);
+      expected.push_back(format_log_line(time, interface, frame));
+    }
+  }
+  std::ifstream in(path);
+  std::string line;
+  size_t n = 0;
+  while (std::getline(in, line)) {
+    ASSERT_LT(n, expected.size());
+    ASSERT_EQ(line, expected[n]) << "line " << n + 1;
+    ++n;
+  }
+  EXPECT_EQ(n, expected.size());
 }
 
 TEST(CandumpLog, MalformedLinesAreRefusedWithAReason) {
