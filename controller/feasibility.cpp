@@ -23,18 +23,21 @@ bool fits(const Feasibility& f, double threshold) {
 /// move does not fit that threshold (the bisection needs the verdict only).
 Feasibility peak_fractions(const model::Plant& model, double from, double to, double duration,
                            double stop_unless_fits = std::numeric_limits<double>::infinity()) {
-  Feasibility out;
-  for (int visited = 0, k = 0; visited <= samples_per_move;
-       ++visited, k = (k + sample_stride) % (samples_per_move + 1)) {
-    const FeedforwardPoint ff = feedforward(model, move_reference(from, to, duration, duration * k / samples_per_move));
-    if (ff.status != InverseStatus::ok) out.reference_in_range = false;
-    if (ff.u_ff > 0.0)
-      out.peak_inflow_fraction = std::max(out.peak_inflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0));
-    if (ff.u_ff < 0.0)
-      out.peak_outflow_fraction = std::max(out.peak_outflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
-    if (!fits(out, stop_unless_fits)) break;
-  }
-  return out;
+  return model.visit_maps([&](const auto& sample) {
+    Feasibility out;
+    for (int visited = 0, k = 0; visited <= samples_per_move;
+         ++visited, k = (k + sample_stride) % (samples_per_move + 1)) {
+      const FeedforwardPoint ff =
+          detail::feedforward(model, sample, move_reference(from, to, duration, duration * k / samples_per_move));
+      if (ff.status != InverseStatus::ok) out.reference_in_range = false;
+      if (ff.u_ff > 0.0)
+        out.peak_inflow_fraction = std::max(out.peak_inflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0));
+      if (ff.u_ff < 0.0)
+        out.peak_outflow_fraction = std::max(out.peak_outflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
+      if (!fits(out, stop_unless_fits)) break;
+    }
+    return out;
+  });
 }
 
 } // namespace

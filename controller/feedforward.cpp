@@ -34,20 +34,12 @@ PressureSolution bracketed_newton(const model::ChamberMaps& maps, double z, doub
 
 } // namespace
 
-PressureSolution solve_pressure(const model::Plant& model, double z, double force) {
+namespace detail {
+
+PressureSolution solve_quadratic_pressure(const model::Plant& model, const std::array<double, 3>& a, double z,
+                                          double force) {
   const model::MapRange& range = model.map_range();
-  const model::PolynomialMaps* polynomial = model.polynomial_maps();
-  if (polynomial == nullptr || polynomial->force().degree_p > 2) {
-    const model::ChamberMaps& maps = model.maps();
-    if (force <= maps.evaluate(z, range.p_min).force.value) return {range.p_min, InverseStatus::below_range};
-    if (force >= maps.evaluate(z, range.p_max).force.value) return {range.p_max, InverseStatus::above_range};
-    return bracketed_newton(maps, z, force, range.p_min, range.p_max);
-  }
-  // F(z, p) = a0 + a1 p + a2 p^2 at this z, evaluated as the maps do (Horner in z, then in p; tension only).
-  const model::PolynomialSurface& s = polynomial->force();
-  double a[3] = {0.0, 0.0, 0.0};
-  for (int j = 0; j <= s.degree_p; ++j)
-    for (int i = s.degree_z; i >= 0; --i) a[j] = a[j] * z + s.coefficient(i, j);
+  // Evaluated as the maps do (Horner in p; tension only).
   const auto force_at = [&a](double p) { return std::max(0.0, (a[2] * p + a[1]) * p + a[0]); };
   if (force <= force_at(range.p_min)) return {range.p_min, InverseStatus::below_range};
   if (force >= force_at(range.p_max)) return {range.p_max, InverseStatus::above_range};
@@ -56,21 +48,17 @@ PressureSolution solve_pressure(const model::Plant& model, double z, double forc
   return bracketed_newton(model.maps(), z, force, range.p_min, range.p_max);
 }
 
-FeedforwardPoint feedforward(const model::Plant& model, const Reference& reference) {
-  const model::Load& load = model.load();
-  // Eq (15) solved for F: m1 (y'' - g) + d1 y' + k1 y.
-  const double force = load.mass * (reference.y_ddot - model::standard_gravity) + load.damping * reference.y_dot +
-                       load.stiffness * reference.y;
-  const PressureSolution pressure = solve_pressure(model, reference.y, force);
-  FeedforwardPoint out;
-  out.status = pressure.status;
-  out.x_d = {reference.y, reference.y_dot, pressure.p_rel};
-  const model::ControlAffine fg = model.control_affine(out.x_d);
-  const model::MapSample& f = fg.chamber.force;
-  out.alpha = ((f.d_dz - load.stiffness) * fg.f[0] - load.damping * fg.f[1] + f.d_dp * fg.f[2]) / load.mass;
-  out.beta = f.d_dp * fg.g[2] / load.mass;
-  out.u_ff = (reference.y_dddot - out.alpha) / out.beta;
-  return out;
+} // namespace detail
+
+PressureSolution solve_pressure(const model::Plant& model, double z, double force) {
+  const model::PolynomialMaps* polynomial = model.polynomial_maps();
+  if (polynomial != nullptr && polynomial->force().degree_p <= 2)
+    return detail::solve_quadratic_pressure(model, polynomial->force().coefficients_in_p(z), z, force);
+  const model::MapRange& range = model.map_range();
+  const model::ChamberMaps& maps = model.maps();
+  if (force <= maps.evaluate(z, range.p_min).force.value) return {range.p_min, InverseStatus::below_range};
+  if (force >= maps.evaluate(z, range.p_max).force.value) return {range.p_max, InverseStatus::above_range};
+  return bracketed_newton(maps, z, force, range.p_min, range.p_max);
 }
 
 } // namespace pta::controller

@@ -4,6 +4,8 @@
 #include "controller/trajectory.hpp"
 #include "model/plant.hpp"
 
+#include <array>
+
 namespace pta::controller {
 
 enum class InverseStatus {
@@ -29,7 +31,42 @@ struct FeedforwardPoint {
   InverseStatus status = InverseStatus::ok;
 };
 
+namespace detail {
+
+/// solve_pressure for a force a[0] + a[1] p + a[2] p^2 at this z (N; the polynomial maps' force at fixed z).
+[[nodiscard]] PressureSolution solve_quadratic_pressure(const model::Plant& model, const std::array<double, 3>& a,
+                                                        double z, double force);
+
+/// feedforward with the maps sampled by `sample` (a sampler of Plant::visit_maps): a loop over many references
+/// visits the maps once and has the polynomials' degrees as constants.
+template <class Sampler>
+[[nodiscard]] FeedforwardPoint feedforward(const model::Plant& model, const Sampler& sample,
+                                           const Reference& reference) {
+  const model::Load& load = model.load();
+  // Eq (15) solved for F: m1 (y'' - g) + d1 y' + k1 y.
+  const double force = load.mass * (reference.y_ddot - model::standard_gravity) + load.damping * reference.y_dot +
+                       load.stiffness * reference.y;
+  PressureSolution pressure;
+  if constexpr (requires { sample.force_in_p(reference.y); })
+    pressure = solve_quadratic_pressure(model, sample.force_in_p(reference.y), reference.y, force);
+  else
+    pressure = solve_pressure(model, reference.y, force);
+  FeedforwardPoint out;
+  out.status = pressure.status;
+  out.x_d = {reference.y, reference.y_dot, pressure.p_rel};
+  const model::ControlAffine fg = model.control_affine(out.x_d, sample(out.x_d.z, out.x_d.p_rel));
+  const model::MapSample& f = fg.chamber.force;
+  out.alpha = ((f.d_dz - load.stiffness) * fg.f[0] - load.damping * fg.f[1] + f.d_dp * fg.f[2]) / load.mass;
+  out.beta = f.d_dp * fg.g[2] / load.mass;
+  out.u_ff = (reference.y_dddot - out.alpha) / out.beta;
+  return out;
+}
+
+} // namespace detail
+
 /// Eqs (17)-(19) on the controller's model of the plant.
-[[nodiscard]] FeedforwardPoint feedforward(const model::Plant& model, const Reference& reference);
+[[nodiscard]] inline FeedforwardPoint feedforward(const model::Plant& model, const Reference& reference) {
+  return model.visit_maps([&](const auto& sample) { return detail::feedforward(model, sample, reference); });
+}
 
 } // namespace pta::controller

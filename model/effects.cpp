@@ -27,18 +27,27 @@ double RigPhysics::gas_temperature(const RigPhysicsState& x) const {
   return (x.plant.p_rel + gas.ambient_pressure) * volume / (x.gas_mass * gas.gas_constant);
 }
 
-double RigPhysics::valve_mass_flow(const PlantState& x, double valve) const {
+RigPhysics::Opening RigPhysics::opening(double valve) const {
   const Valve& nominal = nominal_.valve();
-  const Gas& gas = nominal_.gas();
   const double band = effects_.valve_dead_band;
   const double magnitude = std::abs(valve) <= band ? 0.0 : (std::abs(valve) - band) / (1.0 - band);
   const double spool = std::copysign(magnitude, valve);
-  double conductance = nominal.conductance(spool);
-  if (conductance < 0.0) conductance *= 1.0 + effects_.exhaust_conductance_error;
+  Opening out{nominal.conductance(spool), 0.0};
+  if (out.conductance < 0.0) out.conductance *= 1.0 + effects_.exhaust_conductance_error;
   const double supply = nominal.supply_pressure * (1.0 - effects_.supply_loss) *
                         (1.0 - effects_.supply_droop * std::max(spool, 0.0));
-  return model::valve_mass_flow(nominal.flow_function, conductance, std::max(supply, gas.ambient_pressure),
+  out.supply = std::max(supply, nominal_.gas().ambient_pressure);
+  return out;
+}
+
+double RigPhysics::valve_mass_flow(const PlantState& x, const Opening& opening) const {
+  const Gas& gas = nominal_.gas();
+  return model::valve_mass_flow(nominal_.valve().flow_function, opening.conductance, opening.supply,
                                 x.p_rel + gas.ambient_pressure, gas.ambient_pressure, gas.ambient_density);
+}
+
+double RigPhysics::valve_mass_flow(const PlantState& x, double valve) const {
+  return valve_mass_flow(x, opening(valve));
 }
 
 double RigPhysics::loss_mass_flow(const PlantState& x) const {
@@ -52,10 +61,10 @@ double RigPhysics::loss_mass_flow(const PlantState& x) const {
 }
 
 RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valve) const {
-  return derivative(state, valve, nominal_.maps().evaluate(state.plant.z, state.plant.p_rel));
+  return derivative(state, opening(valve), nominal_.maps().evaluate(state.plant.z, state.plant.p_rel));
 }
 
-RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valve,
+RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Opening& opening,
                                        const ChamberSample& chamber) const {
   const PlantState& x = state.plant;
   const Load& load = nominal_.load();
@@ -71,7 +80,7 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valv
       (effects_.force_gain * chamber.force.value - stiffness * x.z - load.damping * x.z_dot + friction) / load.mass +
       standard_gravity;
 
-  const double inflow = valve_mass_flow(x, valve);
+  const double inflow = valve_mass_flow(x, opening);
   const double loss = loss_mass_flow(x);
   const double p = x.p_rel + gas.ambient_pressure;
   const double volume = chamber.volume.value;
@@ -94,9 +103,10 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valv
 }
 
 RigPhysicsState RigPhysics::advance(const RigPhysicsState& x, double valve, double dt, int substeps) const {
+  const Opening held = opening(valve); // the spool is held over the period: its table is looked up once
   return nominal_.visit_maps([&](const auto& sample) {
     return rk4_steps(x, dt / substeps, substeps, [&](const RigPhysicsState& s) {
-      return derivative(s, valve, sample(s.plant.z, s.plant.p_rel));
+      return derivative(s, held, sample(s.plant.z, s.plant.p_rel));
     });
   });
 }

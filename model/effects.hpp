@@ -62,7 +62,15 @@ public:
   [[nodiscard]] const Effects& effects() const { return effects_; }
 
 private:
-  [[nodiscard]] RigPhysicsState derivative(const RigPhysicsState& x, double valve, const ChamberSample& chamber) const;
+  /// What a held spool position sets for a period: the valve's conductance and the supply pressure behind it.
+  struct Opening {
+    double conductance = 0.0; ///< m^3/(s Pa), after dead band and exhaust error
+    double supply = 0.0;      ///< Pa absolute, after loss and droop
+  };
+  [[nodiscard]] Opening opening(double valve) const;
+  [[nodiscard]] double valve_mass_flow(const PlantState& x, const Opening& opening) const;
+  [[nodiscard]] RigPhysicsState derivative(const RigPhysicsState& x, const Opening& opening,
+                                           const ChamberSample& chamber) const;
 
   const Plant& nominal_;
   Effects effects_;

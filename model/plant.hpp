@@ -137,6 +137,12 @@ struct PolynomialSampler {
     return maps.sample(horner<force_z, force_p>(maps.force().coefficients.data(), z, p_rel),
                        horner<volume_z, volume_p>(maps.volume().coefficients.data(), z, p_rel), z, p_rel);
   }
+  /// PolynomialSurface::coefficients_in_p of the force, where it is quadratic in p or less.
+  [[nodiscard]] std::array<double, 3> force_in_p(double z) const
+    requires(force_p <= 2)
+  {
+    return coefficients_in_p(maps.force().coefficients.data(), force_z, force_p, z);
+  }
 };
 
 /// The general sampler: the maps behind their interface.

@@ -27,6 +27,10 @@ constexpr std::array<Kernel, degrees * degrees> kernels = make_kernels(std::make
 
 } // namespace
 
+std::array<double, 3> PolynomialSurface::coefficients_in_p(double z) const {
+  return model::coefficients_in_p(coefficients.data(), degree_z, degree_p, z);
+}
+
 MapSample PolynomialSurface::evaluate_unflagged(double z, double p_rel) const {
   return kernels[degree_z * degrees + degree_p](coefficients.data(), z, p_rel);
 }

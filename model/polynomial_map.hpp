@@ -3,6 +3,7 @@
 
 #include "model/maps.hpp"
 
+#include <array>
 #include <vector>
 
 namespace pta::model {
@@ -22,7 +23,21 @@ struct PolynomialSurface {
   [[nodiscard]] MapSample evaluate(double z, double p_rel) const;
   /// The same without in_range.
   [[nodiscard]] MapSample evaluate_unflagged(double z, double p_rel) const;
+  /// a_j(z) = sum_i c_ij z^i for j <= 2 (Horner in z, as evaluate): the surface as a polynomial in p at this z.
+  /// Needs degree_p <= 2.
+  [[nodiscard]] std::array<double, 3> coefficients_in_p(double z) const;
 };
+
+/// PolynomialSurface::coefficients_in_p over coefficients c_ij at index i * (degree_p + 1) + j. Inline: with the
+/// degrees constants (PolynomialSampler) the loops unroll.
+[[nodiscard]] inline std::array<double, 3> coefficients_in_p(const double* c, int degree_z, int degree_p, double z) {
+  std::array<double, 3> a{};
+  for (int j = 0; j <= degree_p && j < 3; ++j) {
+    a[j] = c[degree_z * (degree_p + 1) + j];
+    for (int i = degree_z - 1; i >= 0; --i) a[j] = a[j] * z + c[i * (degree_p + 1) + j];
+  }
+  return a;
+}
 
 /// sum c_ij z^i p^j with its partials, degrees fixed at compile time so that the loops unroll: Horner in z for each
 /// power of p, giving a_j(z) and a_j'(z), then Horner in p. Inline, so that a caller using the value alone (the
