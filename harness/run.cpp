@@ -7,6 +7,7 @@
 #include "harness/child_process.hpp"
 #include "model/file/plant_file.hpp"
 #include "protocol/candump_log.hpp"
+#include "protocol/text_digits.hpp"
 #include "protocol/transport.hpp"
 
 #include <spdlog/spdlog.h>
@@ -58,13 +59,6 @@ CanFrame test_control(TestCommand command, int argument) {
   return frame;
 }
 
-/// The two decimal digits of 0 to 99: a fraction is written two digits per division.
-constexpr auto decimal_pairs = [] {
-  std::array<std::array<char, 2>, 100> pairs{};
-  for (size_t n = 0; n < 100; ++n) pairs[n] = {static_cast<char>('0' + n / 10), static_cast<char>('0' + n % 10)};
-  return pairs;
-}();
-
 /// `value` with `decimals` digits after the point at `out`; returns the end. By hand, the number of decimals a
 /// constant so that splitting off the fraction needs no division: a sweep writes a row of 14 numbers per emulated ms,
 /// and to_chars with a precision costs more than the run it records.
@@ -79,17 +73,12 @@ char* put_fixed(char* out, double value) {
   if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 64, value, std::chars_format::fixed, decimals).ptr;
   const auto units = static_cast<std::uint64_t>(round_half_away(std::abs(scaled)));
   if (units != 0 && scaled < 0) *out++ = '-';
-  out = std::to_chars(out, out + 24, units / divisor).ptr;
+  const std::uint64_t whole = units / divisor;
+  if (whole < 10) *out++ = static_cast<char>('0' + whole); // most signals: to_chars costs more than the digit
+  else out = std::to_chars(out, out + 24, whole).ptr;
   *out++ = '.';
   static_assert(divisor <= 1'000'000'000, "the fraction's arithmetic is 32-bit");
-  auto fraction = static_cast<std::uint32_t>(units % divisor);
-  char* digit = out + decimals; // the fraction from its last digit back
-  for (int k = 0; k + 2 <= decimals; k += 2, fraction /= 100) {
-    digit -= 2;
-    std::memcpy(digit, decimal_pairs[fraction % 100].data(), 2);
-  }
-  if constexpr (decimals % 2 != 0) *--digit = static_cast<char>('0' + fraction);
-  return out + decimals;
+  return put_decimal_digits<decimals>(out, static_cast<std::uint32_t>(units % divisor));
 }
 
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {

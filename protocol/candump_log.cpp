@@ -1,5 +1,7 @@
 #include "protocol/candump_log.hpp"
 
+#include "protocol/text_digits.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -44,17 +46,8 @@ char* put_timestamp(char* out, char* end, double time) {
   const auto [whole, micros] = split_timestamp(time);
   out = std::to_chars(out, end, whole).ptr;
   *out++ = '.';
-  for (long long place = 100000; place > 0; place /= 10) *out++ = static_cast<char>('0' + micros / place % 10);
-  return out;
+  return put_decimal_digits<6>(out, static_cast<std::uint32_t>(micros));
 }
-
-constexpr char hex_digits[] = "0123456789ABCDEF";
-/// The two hex digits of every byte: a data byte is one copy.
-constexpr auto hex_pairs = [] {
-  std::array<std::array<char, 2>, 256> pairs{};
-  for (size_t b = 0; b < 256; ++b) pairs[b] = {hex_digits[b >> 4], hex_digits[b & 0xF]};
-  return pairs;
-}();
 
 } // namespace
 

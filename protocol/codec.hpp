@@ -32,7 +32,7 @@ enum class DecodeStatus : std::uint8_t {
 /// std::round (half away from zero) without a call into libm, which x86-64 needs for it without SSE4.1: adding and
 /// taking away 1.5 * 2^52 rounds half to even, and a tie is then moved away from zero. The codec's raw values and the
 /// recorder's fixed-point text round with it.
-[[nodiscard]] inline double round_half_away(double x) {
+[[nodiscard]] [[gnu::always_inline]] inline double round_half_away(double x) {
   if (!(std::abs(x) < 0x1p51)) return x; // already an integer (or not finite)
   const double even = (x + 0x1.8p52) - 0x1.8p52;
   return std::abs(x - even) == 0.5 ? x + std::copysign(0.5, x) : even;
@@ -51,7 +51,8 @@ namespace detail {
 /// ORs one signal's raw value into `bits`; false when the value is not finite or does not fit.
 [[nodiscard]] [[gnu::always_inline]] inline bool pack_signal(const SignalSpec& s, double physical,
                                                              std::uint64_t& bits) {
-  if (!std::isfinite(physical) || !in_range(s, physical)) return false;
+  // in_range refuses NaN, and infinities where the DBC range is finite; an integer signal's raw limits refuse the rest.
+  if ((s.is_float && !std::isfinite(physical)) || !in_range(s, physical)) return false;
   std::uint64_t raw = 0;
   if (s.is_float) {
     raw = std::bit_cast<std::uint32_t>(static_cast<float>(physical));
