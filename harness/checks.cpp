@@ -30,10 +30,11 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
   CheckResult r;
   r.check = c;
   r.name = (c.move > 0 ? "move " + std::to_string(c.move) + ": " : std::string()) + c.kind;
-  const auto rows_in = [&](double from, double to) {
+  const auto rows_in = [&](double from, double to) { // the trace is in time order: one row per period
     std::vector<const TraceRow*> rows;
-    for (const TraceRow& row : trace)
-      if (row.t >= from && row.t <= to && row.has_status) rows.push_back(&row);
+    auto row = std::lower_bound(trace.begin(), trace.end(), from, [](const TraceRow& r, double t) { return r.t < t; });
+    for (; row != trace.end() && row->t <= to; ++row)
+      if (row->has_status) rows.push_back(&*row);
     return rows;
   };
   if (c.kind == "travel_within" || c.kind == "pressure_below") {

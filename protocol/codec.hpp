@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <utility>
 
 namespace pta::protocol {
@@ -96,8 +97,9 @@ template <bool check_range = true>
 
 /// The frame's 8 data bytes as one little-endian word.
 [[nodiscard]] inline std::uint64_t to_bits(const CanFrame& frame) {
+  static_assert(std::endian::native == std::endian::little, "the word is the data bytes as they lie in memory");
   std::uint64_t bits = 0;
-  for (int k = 7; k >= 0; --k) bits = bits << 8 | frame.data[static_cast<size_t>(k)];
+  std::memcpy(&bits, frame.data.data(), 8);
   return bits;
 }
 

@@ -24,15 +24,24 @@ inline constexpr auto decimal_pairs = [] {
   return pairs;
 }();
 
-/// The last `count` decimal digits of `value`, zero-padded, at `out`; returns the end. Two digits per division.
+/// The `count` decimal digits of `value` < 10^count, zero-padded, at `out`; returns the end. Split in halves, so
+/// that the divisions of the two halves do not wait for each other.
 template <int count>
 char* put_decimal_digits(char* out, std::uint32_t value) {
-  char* digit = out + count;
-  for (int k = 0; k + 2 <= count; k += 2, value /= 100) {
-    digit -= 2;
-    std::memcpy(digit, decimal_pairs[value % 100].data(), 2);
+  if constexpr (count == 1) {
+    *out = static_cast<char>('0' + value);
+  } else if constexpr (count == 2) {
+    std::memcpy(out, decimal_pairs[value].data(), 2);
+  } else {
+    constexpr int low = count / 2;
+    constexpr std::uint32_t divisor = [] {
+      std::uint32_t d = 1;
+      for (int k = 0; k < low; ++k) d *= 10;
+      return d;
+    }();
+    put_decimal_digits<count - low>(out, value / divisor);
+    put_decimal_digits<low>(out + count - low, value % divisor);
   }
-  if constexpr (count % 2 != 0) *--digit = static_cast<char>('0' + value % 10);
   return out + count;
 }
 
