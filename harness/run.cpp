@@ -24,6 +24,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 #include <thread>
 
@@ -73,20 +74,24 @@ char* put_fixed(char* out, double value) {
   if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 64, value, std::chars_format::fixed, decimals).ptr;
   const auto units = static_cast<std::uint64_t>(round_half_away(std::abs(scaled)));
   if (units != 0 && scaled < 0) *out++ = '-';
-  const std::uint64_t whole = units / divisor;
-  if (whole < 10) *out++ = static_cast<char>('0' + whole); // most signals: to_chars costs more than the digit
-  else out = std::to_chars(out, out + 24, whole).ptr;
+  out = put_decimal(out, units / divisor);
   *out++ = '.';
   static_assert(divisor <= 1'000'000'000, "the fraction's arithmetic is 32-bit");
   return put_decimal_digits<decimals>(out, static_cast<std::uint32_t>(units % divisor));
 }
 
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
-  std::string text = "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
-  text.reserve(text.size() + trace.size() * 160);
+  constexpr std::string_view header = "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
+  constexpr std::ptrdiff_t longest_row = 14 * 64; // room for any row
+  std::ofstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(path + ": cannot be opened for writing");
+  std::vector<char> buffer(1 << 16); // rows are formatted here and written a buffer at a time
+  char* out = std::copy(header.begin(), header.end(), buffer.data());
   for (const TraceRow& r : trace) {
-    char row[14 * 64]; // room for any row
-    char* out = row;
+    if (buffer.data() + buffer.size() - out < longest_row) {
+      file.write(buffer.data(), out - buffer.data());
+      out = buffer.data();
+    }
     const auto field = [&out]<int decimals>(double value) {
       out = put_fixed<decimals>(out, value);
       *out++ = ',';
@@ -107,9 +112,9 @@ void write_signals(const std::string& path, const std::vector<TraceRow>& trace) 
     *out++ = ',';
     *out++ = r.watchdog ? '1' : '0';
     *out++ = '\n';
-    text.append(row, out);
   }
-  std::ofstream(path, std::ios::binary).write(text.data(), static_cast<std::streamsize>(text.size()));
+  file.write(buffer.data(), out - buffer.data());
+  if (!file.flush()) throw std::runtime_error(path + ": writing failed (disk full?)");
 }
 
 double read_overruns(const std::string& stats) {

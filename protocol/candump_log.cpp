@@ -44,7 +44,7 @@ std::pair<long long, long long> split_timestamp(double time) {
 /// "SECONDS.MICROS" at `out`; returns the end. Hand-formatted: the recorder writes several lines per emulated ms.
 char* put_timestamp(char* out, char* end, double time) {
   const auto [whole, micros] = split_timestamp(time);
-  out = std::to_chars(out, end, whole).ptr;
+  out = whole >= 0 ? put_decimal(out, static_cast<std::uint64_t>(whole)) : std::to_chars(out, end, whole).ptr;
   *out++ = '.';
   return put_decimal_digits<6>(out, static_cast<std::uint32_t>(micros));
 }

@@ -3,6 +3,7 @@
 // run writes several lines and a row of numbers per emulated millisecond.
 
 #include <array>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 
@@ -43,6 +44,18 @@ char* put_decimal_digits(char* out, std::uint32_t value) {
     put_decimal_digits<low>(out + count - low, value % divisor);
   }
   return out + count;
+}
+
+/// `value` in decimal without leading zeros at `out` (room for 20 characters); returns the end. Small values, the
+/// recorders' usual ones, without to_chars.
+inline char* put_decimal(char* out, std::uint64_t value) {
+  if (value < 10) return put_decimal_digits<1>(out, static_cast<std::uint32_t>(value));
+  if (value < 100) return put_decimal_digits<2>(out, static_cast<std::uint32_t>(value));
+  if (value < 1000) return put_decimal_digits<3>(out, static_cast<std::uint32_t>(value));
+  if (value < 10000) return put_decimal_digits<4>(out, static_cast<std::uint32_t>(value));
+  if (value < 100000) return put_decimal_digits<5>(out, static_cast<std::uint32_t>(value));
+  if (value < 1000000) return put_decimal_digits<6>(out, static_cast<std::uint32_t>(value));
+  return std::to_chars(out, out + 20, value).ptr;
 }
 
 } // namespace pta::protocol
