@@ -165,7 +165,7 @@ void LogWriter::flush() {
 void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
   if (time != prefix_time_ || interface != prefix_interface_) { // a period's frames share "(TIME) INTERFACE "
     prefix_time_ = time;
-    prefix_interface_ = interface;
+    if (interface != prefix_interface_) prefix_interface_ = interface;
     prefix_.resize(std::max(prefix_copy, 64 + interface.size()));
     char* end = put_log_prefix(prefix_.data(), time);
     end = std::copy(interface.begin(), interface.end(), end);
