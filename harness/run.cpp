@@ -269,7 +269,8 @@ void finish(const Scenario& s, const std::string& out, RunResult& result,
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 }
 
-void drain(Transport& bus, const std::function<void(const CanFrame&)>& handle) {
+template <class Handler>
+void drain(Transport& bus, const Handler& handle) {
   while (const auto frame = bus.receive(std::chrono::nanoseconds(0))) handle(*frame);
 }
 
@@ -297,7 +298,9 @@ RunResult run_inproc(const Scenario& s, const RunOptions& options) {
   RunResult result;
   LogWriter log(out + "/frames.log");
   bool killed = false;
-  Recorder recorder(s, setup.controller_model, *harness_bus, log, result, true, [&](double now) {
+  // The loop runs the nodes in turn, so nothing waits for the harness's lockstep answers: none are sent (they would
+  // be a quarter of the frames).
+  Recorder recorder(s, setup.controller_model, *harness_bus, log, result, false, [&](double now) {
     if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
       killed = true;
       result.processes.push_back({"controller build", "killed mid-run by the scenario (in-process: stopped)", true,
