@@ -59,7 +59,12 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Refere
   state.last_step_time = t;
   state.has_stepped = true;
 
-  const FeedforwardPoint ff = feedforward(model_, reference);
+  if (!state.has_feedforward || !(reference == state.feedforward_reference)) {
+    state.feedforward = feedforward(model_, reference);
+    state.feedforward_reference = reference;
+    state.has_feedforward = true;
+  }
+  const FeedforwardPoint& ff = state.feedforward;
   out.x3_d = ff.x_d.p_rel;
   out.inverse = ff.status;
   // A reference the maps cannot reach has no meaningful feedforward: feedback alone then acts.

@@ -28,6 +28,10 @@ struct ControllerState {
   bool has_sample = false;
   bool has_stepped = false;
   std::uint64_t rejected_samples = 0;
+  /// The last step's feedforward and its reference: a reference at rest repeats, and so does its feedforward.
+  Reference feedforward_reference;
+  FeedforwardPoint feedforward;
+  bool has_feedforward = false;
 };
 
 /// Safety events of one step: why the valve command was overridden, and whether the sample was rejected.

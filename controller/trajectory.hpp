@@ -13,6 +13,7 @@ struct Reference {
   double y = 0.0, y_dot = 0.0, y_ddot = 0.0, y_dddot = 0.0;
   /// [y, y', y''], the flat coordinates x* of eq (14).
   [[nodiscard]] std::array<double, 3> flat() const { return {y, y_dot, y_ddot}; }
+  bool operator==(const Reference&) const = default;
 };
 
 /// One move from its start position to `target` (m) over `duration` T (s), starting at `start_time` (s).

@@ -204,6 +204,29 @@ TEST(Controller, NonFiniteOrImplausibleSamplesNeverGiveANonFiniteOrOutOfRangeCom
   }
 }
 
+TEST(Controller, TheFeedforwardKeptForARepeatedReferenceIsTheOneComputedAfresh) {
+  const model::Plant plant = test::pta200();
+  const Controller controller(plant, ControllerSettings{});
+  ControllerState kept, fresh;
+  const controller::MotionPlan plan = harness::paper_fig7_plan();
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  int repeated = 0;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = 1e-3 * k;
+    const controller::Reference reference = plan.at(t);
+    repeated += kept.has_feedforward && reference == kept.feedforward_reference;
+    const controller::SensorSample sample{plan.at(t).y + 1e-5 * noise(random), 3e4 + 100 * noise(random), true};
+    fresh.has_feedforward = false; // computes the feedforward at every step
+    const auto a = controller.step(kept, t, reference, sample, false);
+    const auto b = controller.step(fresh, t, reference, sample, false);
+    ASSERT_EQ(a.u_ff, b.u_ff) << "t " << t;
+    ASSERT_EQ(a.x3_d, b.x3_d) << "t " << t;
+    ASSERT_EQ(a.valve.v, b.valve.v) << "t " << t;
+  }
+  EXPECT_GT(repeated, 3000) << "the rests between the moves repeat their reference";
+}
+
 TEST(Controller, SilentSensorLeadsToTheTimeoutValveAfterTheTimeout) {
   const model::Plant plant = test::pta200();
   ControllerSettings settings;
