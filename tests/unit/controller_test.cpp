@@ -120,6 +120,24 @@ TEST(Controller, FeasibilityWarningFiresForTheFastMovesAndNotTheSlowOnes) {
   }
 }
 
+TEST(Controller, TheShortestFeasibleDurationIsFoundToAMillisecondForMovesOfEverySize) {
+  const model::Plant plant = test::pta200();
+  int cases = 0;
+  for (const double from : {0.014, 0.018, 0.030})
+    for (const double to : {0.016, 0.026, 0.040})
+      for (const double duration : {0.2, 1.0, 4.0})
+        for (const double threshold : {0.5, 0.8}) {
+          if (from == to) continue;
+          const controller::Feasibility f = controller::assess_move(plant, from, to, duration, threshold);
+          if (!f.reference_in_range) continue;
+          ++cases;
+          const auto warns = [&](double t) { return controller::assess_move(plant, from, to, t, threshold).warning; };
+          EXPECT_FALSE(warns(f.shortest_duration)) << from << " -> " << to << " in " << duration << " s";
+          EXPECT_TRUE(warns(f.shortest_duration - 1e-3)) << from << " -> " << to << " in " << duration << " s";
+        }
+  EXPECT_GT(cases, 10);
+}
+
 TEST(Controller, FeasibilityReportsNoDurationForATargetOutsideTheMaps) {
   const controller::Feasibility f = controller::assess_move(test::pta200(), 0.018, 0.060, 2.0, 0.8);
   EXPECT_TRUE(f.warning);
