@@ -60,9 +60,10 @@ CanFrame test_control(TestCommand command, int argument) {
   return frame;
 }
 
-/// `value` with `decimals` digits after the point at `out`; returns the end. By hand, the number of decimals a
-/// constant so that splitting off the fraction needs no division: a sweep writes a row of 14 numbers per emulated ms,
-/// and to_chars with a precision costs more than the run it records.
+/// `value` with `decimals` digits after the point at `out` (at most 24 characters); returns the end. By hand, the
+/// number of decimals a constant so that splitting off the fraction needs no division: a sweep writes a row of 14
+/// numbers per emulated ms, and to_chars with a precision costs more than the run it records. A value beyond 2^51
+/// units (no signal of a sane run) is written in its shortest exact form, 1e+300 rather than 301 digits.
 template <int decimals>
 char* put_fixed(char* out, double value) {
   constexpr std::uint64_t divisor = [] {
@@ -71,7 +72,7 @@ char* put_fixed(char* out, double value) {
     return d;
   }();
   const double scaled = value * static_cast<double>(divisor);
-  if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 64, value, std::chars_format::fixed, decimals).ptr;
+  if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 24, value).ptr;
   const auto units = static_cast<std::uint64_t>(round_half_away(std::abs(scaled)));
   if (units != 0 && scaled < 0) *out++ = '-';
   out = put_decimal(out, units / divisor);
@@ -80,6 +81,27 @@ char* put_fixed(char* out, double value) {
   return put_decimal_digits<decimals>(out, static_cast<std::uint32_t>(units % divisor));
 }
 
+/// A column's text for its last value: the controller's status changes at 500 Hz and a rest repeats its reference,
+/// so a value is often the one of the row above, and its text is copied rather than formatted again.
+template <int decimals>
+class ColumnText {
+public:
+  /// The text of `value` at `out` (room for 32 characters); returns the end.
+  char* put(char* out, double value) {
+    if (!(value == value_)) { // NaN never equals: the first value is formatted, and a NaN every time
+      value_ = value;
+      size_ = static_cast<size_t>(put_fixed<decimals>(text_.data(), value) - text_.data());
+    }
+    std::memcpy(out, text_.data(), text_.size()); // a fixed-size copy is a few moves
+    return out + size_;
+  }
+
+private:
+  double value_ = NAN;
+  std::array<char, 32> text_{};
+  size_t size_ = 0;
+};
+
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
   constexpr std::string_view header = "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
   constexpr std::ptrdiff_t longest_row = 14 * 64; // room for any row
@@ -87,27 +109,32 @@ void write_signals(const std::string& path, const std::vector<TraceRow>& trace) 
   if (!file) throw std::runtime_error(path + ": cannot be opened for writing");
   std::vector<char> buffer(1 << 16); // rows are formatted here and written a buffer at a time
   char* out = std::copy(header.begin(), header.end(), buffer.data());
+  ColumnText<3> t;
+  ColumnText<7> y_d, z;
+  ColumnText<1> x3_d, p_rel, integrator;
+  ColumnText<8> u_ff, u_fb, u, u_min, u_max;
+  ColumnText<6> v;
   for (const TraceRow& r : trace) {
     if (buffer.data() + buffer.size() - out < longest_row) {
       file.write(buffer.data(), out - buffer.data());
       out = buffer.data();
     }
-    const auto field = [&out]<int decimals>(double value) {
-      out = put_fixed<decimals>(out, value);
+    const auto field = [&out](auto& column, double value) {
+      out = column.put(out, value);
       *out++ = ',';
     };
-    field.operator()<3>(r.t);
-    field.operator()<7>(r.y_d);
-    field.operator()<7>(r.z);
-    field.operator()<1>(r.x3_d);
-    field.operator()<1>(r.p_rel);
-    field.operator()<8>(r.u_ff);
-    field.operator()<8>(r.u_fb);
-    field.operator()<8>(r.u_ff + r.u_fb);
-    field.operator()<8>(r.u_min);
-    field.operator()<8>(r.u_max);
-    field.operator()<6>(r.v);
-    field.operator()<1>(r.integrator);
+    field(t, r.t);
+    field(y_d, r.y_d);
+    field(z, r.z);
+    field(x3_d, r.x3_d);
+    field(p_rel, r.p_rel);
+    field(u_ff, r.u_ff);
+    field(u_fb, r.u_fb);
+    field(u, r.u_ff + r.u_fb);
+    field(u_min, r.u_min);
+    field(u_max, r.u_max);
+    field(v, r.v);
+    field(integrator, r.integrator);
     *out++ = r.saturated ? '1' : '0';
     *out++ = ',';
     *out++ = r.watchdog ? '1' : '0';
