@@ -13,7 +13,7 @@ RigPhysicsState operator+(const RigPhysicsState& a, const RigPhysicsState& b) {
 RigPhysicsState operator*(double factor, const RigPhysicsState& x) { return {factor * x.plant, factor * x.gas_mass}; }
 
 RigPhysics::RigPhysics(const Plant& nominal, const Effects& effects, const Relief& relief)
-    : nominal_(nominal), effects_(effects), relief_(relief), inverse_mass_(1.0 / nominal.load().mass) {}
+    : nominal_(nominal), effects_(effects), relief_(relief) {}
 
 RigPhysicsState RigPhysics::at(const PlantState& x) const {
   const Gas& gas = nominal_.gas();
@@ -76,9 +76,8 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
           : -(f.coulomb + f.stribeck * std::exp(-std::pow(x.z_dot / f.stribeck_velocity, 2))) *
                 std::tanh(x.z_dot / f.smoothing_velocity);
   const double stiffness = load.stiffness * (1.0 + effects_.stiffness_error);
-  const double acceleration =
-      (effects_.force_gain * chamber.force.value - stiffness * x.z - load.damping * x.z_dot + friction) * inverse_mass_ +
-      standard_gravity;
+  const double acceleration = (effects_.force_gain * chamber.force.value - stiffness * x.z - load.damping * x.z_dot +
+                               friction) * nominal_.inverse_mass() + standard_gravity;
 
   const double inflow = valve_mass_flow(x, opening);
   const double loss = loss_mass_flow(x);

@@ -75,7 +75,6 @@ private:
   const Plant& nominal_;
   Effects effects_;
   Relief relief_;
-  double inverse_mass_; ///< 1/m1 in 1/kg: a multiplication in every derivative instead of a division
 };
 
 } // namespace pta::model

@@ -113,6 +113,8 @@ public:
   /// The maps when they are polynomials (eq 1), else null: found once, not by a cast per call.
   [[nodiscard]] const PolynomialMaps* polynomial_maps() const { return polynomial_maps_; }
   [[nodiscard]] const Load& load() const { return load_; }
+  /// 1/m1 in 1/kg, found once: a multiplication in every derivative instead of a division.
+  [[nodiscard]] double inverse_mass() const { return inverse_mass_; }
   [[nodiscard]] const Gas& gas() const { return gas_; }
   [[nodiscard]] const Valve& valve() const { return valve_; }
 
