@@ -15,8 +15,6 @@ constexpr int samples_per_move = 400;
 /// start, so that a peak that breaks the threshold is met early; the peaks over all samples do not depend on the order.
 constexpr int sample_stride = 97;
 
-double peak_of(const Feasibility& f) { return std::max(f.peak_inflow_fraction, f.peak_outflow_fraction); }
-
 bool fits(const Feasibility& f, double threshold) {
   return f.reference_in_range && f.peak_inflow_fraction <= threshold && f.peak_outflow_fraction <= threshold;
 }
@@ -64,14 +62,14 @@ Feasibility assess_move(const model::Plant& model, double from, double to, doubl
   // The peak fraction falls about as a power of T. Fitted through the assessment at T and one at the T that a 1/T law
   // predicts, it names the shortest T closely enough that a bracket of 1 ms around it mostly holds: two or three
   // assessments instead of a dozen bisection steps. Every step keeps lo infeasible (or 0) and hi feasible.
-  if (out.reference_in_range && peak_of(out) > 0.0) {
-    const double first = duration * peak_of(out) / threshold;
+  if (out.reference_in_range && out.peak_fraction() > 0.0) {
+    const double first = duration * out.peak_fraction() / threshold;
     if (first > lo && first < hi) {
       const Feasibility at_first = peak_fractions(model, from, to, first);
       (fits(at_first, threshold) ? hi : lo) = first;
-      const double exponent = std::log(peak_of(at_first) / peak_of(out)) / std::log(duration / first);
+      const double exponent = std::log(at_first.peak_fraction() / out.peak_fraction()) / std::log(duration / first);
       if (at_first.reference_in_range && exponent > 0.0 && std::isfinite(exponent)) {
-        const double guess = first * std::pow(peak_of(at_first) / threshold, 1.0 / exponent);
+        const double guess = first * std::pow(at_first.peak_fraction() / threshold, 1.0 / exponent);
         constexpr double half_bracket = 0.49e-3; // s: the two sides end the bisection at once
         if (guess - half_bracket > lo && guess + half_bracket < hi && fits_at(guess + half_bracket)) {
           hi = guess + half_bracket;

@@ -4,6 +4,8 @@
 
 #include "model/plant.hpp"
 
+#include <algorithm>
+
 namespace pta::controller {
 
 struct Feasibility {
@@ -13,6 +15,8 @@ struct Feasibility {
   bool warning = false;               ///< a fraction exceeds the threshold, or the reference left the range
   /// Shortest T in s (to 1 ms) with both fractions under the threshold; NaN when none up to max_duration.
   double shortest_duration = 0.0;
+  /// The larger of the two fractions.
+  [[nodiscard]] double peak_fraction() const { return std::max(peak_inflow_fraction, peak_outflow_fraction); }
 };
 
 /// Assesses the move from `from` to `to` (m) over `duration` (s) on the controller's model.

@@ -136,7 +136,7 @@ void ControllerNode::accept_move(const protocol::MotionCommand& command) {
     plan_.add({start, command.target_position, command.transition_time, static_cast<int>(command.move_id)});
     feedback.move_accepted = 1;
     feedback.feasibility_warning = f.warning ? 1 : 0;
-    feedback.peak_flow_fraction = std::min(std::max(f.peak_inflow_fraction, f.peak_outflow_fraction), 65.535);
+    feedback.peak_flow_fraction = std::min(f.peak_fraction(), 65.535);
     feedback.shortest_transition = std::isfinite(f.shortest_duration) ? std::min(f.shortest_duration, 1677.0) : 0.0;
     if (f.warning)
       spdlog::warn("move {} ({:.1f} -> {:.1f} mm in {:.3f} s) needs {:.0f} % of the valve's flow (limit {:.0f} %);"
