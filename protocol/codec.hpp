@@ -44,8 +44,8 @@ namespace detail {
 [[nodiscard]] inline std::uint64_t mask_of(int length) { return length == 64 ? ~0ULL : (1ULL << length) - 1; }
 
 /// Physical value within the signal's DBC range, allowing half a step for the rounding of the raw value.
-[[nodiscard]] inline bool in_range(const SignalSpec& s, double physical) {
-  const double slack = s.is_float ? 0.0 : 0.5 * std::abs(s.factor);
+[[nodiscard]] constexpr bool in_range(const SignalSpec& s, double physical) {
+  const double slack = s.is_float ? 0.0 : 0.5 * (s.factor < 0.0 ? -s.factor : s.factor);
   return physical >= s.minimum - slack && physical <= s.maximum + slack;
 }
 
@@ -74,9 +74,8 @@ namespace detail {
   if (s.is_float || s.length >= 53) return true;
   const double span = static_cast<double>(1ULL << (s.is_signed ? s.length - 1 : s.length));
   const double lowest = s.is_signed ? -span : 0.0, highest = span - 1.0;
-  const double slack = 0.5 * (s.factor < 0.0 ? -s.factor : s.factor);
-  const double a = lowest * s.factor + s.offset, b = highest * s.factor + s.offset;
-  return (a < b ? a : b) < s.minimum - slack || (a < b ? b : a) > s.maximum + slack;
+  // Decoding is monotonic in the raw value: the two extremes tell.
+  return !in_range(s, lowest * s.factor + s.offset) || !in_range(s, highest * s.factor + s.offset);
 }
 
 /// One signal's physical value from the frame's bits; false when it lies outside its DBC range (never, when
