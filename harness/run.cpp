@@ -66,11 +66,7 @@ CanFrame test_control(TestCommand command, int argument) {
 /// units (no signal of a sane run) is written in its shortest exact form, 1e+300 rather than 301 digits.
 template <int decimals>
 char* put_fixed(char* out, double value) {
-  constexpr std::uint64_t divisor = [] {
-    std::uint64_t d = 1;
-    for (int k = 0; k < decimals; ++k) d *= 10;
-    return d;
-  }();
+  constexpr std::uint64_t divisor = power_of_ten<decimals>;
   const double scaled = value * static_cast<double>(divisor);
   if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 24, value).ptr;
   const auto units = static_cast<std::uint64_t>(round_half_away(std::abs(scaled)));

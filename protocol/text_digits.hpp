@@ -25,6 +25,12 @@ inline constexpr auto decimal_pairs = [] {
   return pairs;
 }();
 
+/// 10^n.
+template <int n>
+inline constexpr std::uint64_t power_of_ten = 10 * power_of_ten<n - 1>;
+template <>
+inline constexpr std::uint64_t power_of_ten<0> = 1;
+
 /// The `count` decimal digits of `value` < 10^count, zero-padded, at `out`; returns the end. Split in halves, so
 /// that the divisions of the two halves do not wait for each other.
 template <int count>
@@ -35,11 +41,7 @@ char* put_decimal_digits(char* out, std::uint32_t value) {
     std::memcpy(out, decimal_pairs[value].data(), 2);
   } else {
     constexpr int low = count / 2;
-    constexpr std::uint32_t divisor = [] {
-      std::uint32_t d = 1;
-      for (int k = 0; k < low; ++k) d *= 10;
-      return d;
-    }();
+    constexpr auto divisor = static_cast<std::uint32_t>(power_of_ten<low>);
     put_decimal_digits<count - low>(out, value / divisor);
     put_decimal_digits<low>(out + count - low, value % divisor);
   }
