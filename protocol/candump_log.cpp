@@ -3,7 +3,6 @@
 #include "protocol/text_digits.hpp"
 
 #include <algorithm>
-#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -58,11 +57,13 @@ std::string format_timestamp(double time) {
 
 namespace {
 
-/// "(SECONDS.MICROS) " at `out` (room for 40 characters); returns the end.
-char* put_log_prefix(char* out, double time) {
+/// "(SECONDS.MICROS) INTERFACE " at `out` (room for 42 + interface.size() characters); returns the end.
+char* put_log_prefix(char* out, double time, std::string_view interface) {
   *out++ = '(';
   out = put_timestamp(out, out + 40, time);
   *out++ = ')';
+  *out++ = ' ';
+  out = std::copy(interface.begin(), interface.end(), out);
   *out++ = ' ';
   return out;
 }
@@ -82,18 +83,11 @@ char* put_frame_text(char* out, const CanFrame& frame) {
   return out;
 }
 
-/// "INTERFACE ID#DATA" at `out` (room for 26 + interface.size() characters); returns the end.
-char* put_log_frame(char* out, std::string_view interface, const CanFrame& frame) {
-  out = std::copy(interface.begin(), interface.end(), out);
-  *out++ = ' ';
-  return put_frame_text(out, frame);
-}
-
 } // namespace
 
 std::string format_log_line(double time, std::string_view interface, const CanFrame& frame) {
   std::string line(64 + interface.size(), '\0');
-  line.resize(static_cast<size_t>(put_log_frame(put_log_prefix(line.data(), time), interface, frame) - line.data()));
+  line.resize(static_cast<size_t>(put_frame_text(put_log_prefix(line.data(), time, interface), frame) - line.data()));
   return line;
 }
 
@@ -163,14 +157,14 @@ void LogWriter::flush() {
 }
 
 void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
-  if (time != prefix_time_ || interface != prefix_interface_) { // a period's frames share "(TIME) INTERFACE "
+  const bool other_interface = interface != prefix_interface_;
+  if (time != prefix_time_ || other_interface) { // a period's frames share "(TIME) INTERFACE "
+    if (other_interface) {
+      prefix_interface_ = interface;
+      prefix_.resize(std::max(prefix_copy, 64 + interface.size()));
+    }
     prefix_time_ = time;
-    if (interface != prefix_interface_) prefix_interface_ = interface;
-    prefix_.resize(std::max(prefix_copy, 64 + interface.size()));
-    char* end = put_log_prefix(prefix_.data(), time);
-    end = std::copy(interface.begin(), interface.end(), end);
-    *end++ = ' ';
-    prefix_size_ = static_cast<size_t>(end - prefix_.data());
+    prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time, interface) - prefix_.data());
   }
   // The longest line: the prefix, 8 id digits, '#', 16 data digits, newline; and room for a prefix copied whole.
   const size_t longest = std::max(prefix_size_, prefix_copy) + 26;

@@ -9,7 +9,6 @@
 
 #include "protocol/codec.hpp"
 
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -58,7 +57,8 @@ private:
   static constexpr size_t prefix_copy = 48; ///< bytes of the prefix copied at once when it is no longer
   double prefix_time_ = -1.0;                ///< s: the time whose "(TIME) INTERFACE " is in prefix_
   std::string prefix_interface_;
-  std::vector<char> prefix_;                 ///< the first prefix_size_ bytes
+  /// The first prefix_size_ bytes are "(TIME) INTERFACE "; it grows for a long interface.
+  std::vector<char> prefix_ = std::vector<char>(prefix_copy + 64);
   size_t prefix_size_ = 0;
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
   std::uint64_t unflushed_ = 0;
