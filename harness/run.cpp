@@ -101,9 +101,14 @@ private:
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
   constexpr std::string_view header = "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
   constexpr std::ptrdiff_t longest_row = 14 * 64; // room for any row
-  std::ofstream file(path, std::ios::binary);
-  if (!file) throw std::runtime_error(path + ": cannot be opened for writing");
   std::vector<char> buffer(1 << 16); // rows are formatted here and written a buffer at a time
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(open_new_file(path), &std::fclose);
+  if (!file) throw std::runtime_error(path + ": cannot be opened for writing");
+  bool written = true;
+  const auto write = [&](const char* end) {
+    const auto size = static_cast<size_t>(end - buffer.data());
+    written = written && std::fwrite(buffer.data(), 1, size, file.get()) == size;
+  };
   char* out = std::copy(header.begin(), header.end(), buffer.data());
   ColumnText<3> t;
   ColumnText<7> y_d, z;
@@ -112,7 +117,7 @@ void write_signals(const std::string& path, const std::vector<TraceRow>& trace) 
   ColumnText<6> v;
   for (const TraceRow& r : trace) {
     if (buffer.data() + buffer.size() - out < longest_row) {
-      file.write(buffer.data(), out - buffer.data());
+      write(out);
       out = buffer.data();
     }
     const auto field = [&out](auto& column, double value) {
@@ -136,8 +141,8 @@ void write_signals(const std::string& path, const std::vector<TraceRow>& trace) 
     *out++ = r.watchdog ? '1' : '0';
     *out++ = '\n';
   }
-  file.write(buffer.data(), out - buffer.data());
-  if (!file.flush()) throw std::runtime_error(path + ": writing failed (disk full?)");
+  write(out);
+  if (!written || std::fflush(file.get()) != 0) throw std::runtime_error(path + ": writing failed (disk full?)");
 }
 
 double read_overruns(const std::string& stats) {

@@ -139,7 +139,12 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
   return entry;
 }
 
-LogWriter::LogWriter(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
+std::FILE* open_new_file(const std::string& path) {
+  std::remove(path.c_str()); // none there is fine; a file that cannot be replaced fails the open
+  return std::fopen(path.c_str(), "w");
+}
+
+LogWriter::LogWriter(const std::string& path) : file_(open_new_file(path)) {
   if (file_ == nullptr) throw std::runtime_error(path + ": cannot be opened for writing");
   buffer_.resize(buffer_size);
 }

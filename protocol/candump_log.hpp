@@ -34,7 +34,11 @@ struct LogEntry {
 /// Parses one line; nullopt with `error` set when it is not a candump log line.
 [[nodiscard]] std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error = nullptr);
 
-/// Appends lines to a file, flushing each so that everything written survives a crash of the writer.
+/// Opens `path` for writing as a new file (nullptr when it cannot be). A file an earlier run left there is removed
+/// rather than truncated: truncating it on open cost an inproc run a fifth of its time on ext4 and an eighth on tmpfs.
+[[nodiscard]] std::FILE* open_new_file(const std::string& path);
+
+/// Writes lines to a new file, buffered and flushed often, so that a crash of the writer loses little.
 class LogWriter {
 public:
   /// Throws std::runtime_error naming the path when it cannot be opened.
