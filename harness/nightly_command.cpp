@@ -5,9 +5,9 @@
 #include "harness/commands.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario.hpp"
+#include "model/file/strict_yaml.hpp"
 
 #include <spdlog/spdlog.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
@@ -51,26 +51,26 @@ void judge(Entry& e, const std::string& folder) {
   e.judged = true;
   e.suite.name = e.name;
   const std::string summary_path = folder + "/summary.json";
-  YAML::Node summary;
   try {
-    summary = YAML::LoadFile(summary_path);
+    file::YamlMap summary = file::YamlMap::load_file(summary_path);
+    e.suite.seconds = summary.number("wall_s", 0.0); // null when the run had no clock
+    const std::string error = summary.text("error");
+    e.suite.cases.push_back({"run completes", !error.empty(), error});
+    for (int k = 0; summary.has_item("processes", k); ++k) {
+      file::YamlMap p = summary.item("processes", k);
+      const std::string name = p.text("name");
+      e.suite.cases.push_back({"process " + name, p.boolean("failed"), name + " " + p.text("ended")});
+    }
+    for (int k = 0; summary.has_item("checks", k); ++k)
+      if (file::YamlMap c = summary.item("checks", k); !c.boolean("probe"))
+        e.suite.cases.push_back({c.text("name"), !c.boolean("passed"), c.text("message")});
   } catch (const std::exception& error) {
-    e.suite.cases.push_back({"run completes", true, "pta-harness run " + e.process->how_it_ended() +
-                                                        " without a readable " + summary_path + " (see " + folder +
-                                                        ".log)"});
+    e.suite.cases = {{"run completes", true, "pta-harness run " + e.process->how_it_ended() + " without a readable " +
+                                                 summary_path + " (" + error.what() + "; see " + folder + ".log)"}};
     e.outcome = "no summary: pta-harness run " + e.process->how_it_ended();
     return;
   }
-  e.suite.seconds = summary["wall_s"].IsNull() ? 0.0 : summary["wall_s"].as<double>();
   e.seconds = e.suite.seconds;
-  const std::string error = summary["error"].as<std::string>();
-  e.suite.cases.push_back({"run completes", !error.empty(), error});
-  for (const auto& p : summary["processes"])
-    e.suite.cases.push_back({"process " + p["name"].as<std::string>(), p["failed"].as<bool>(),
-                             p["name"].as<std::string>() + " " + p["ended"].as<std::string>()});
-  for (const auto& c : summary["checks"])
-    if (!c["probe"].as<bool>())
-      e.suite.cases.push_back({c["name"].as<std::string>(), !c["passed"].as<bool>(), c["message"].as<std::string>()});
   std::vector<std::string> failing;
   bool expected_seen = e.expect_failure.empty();
   for (JunitCase& c : e.suite.cases)

@@ -6,4 +6,4 @@ target_link_libraries(pta_model PUBLIC Eigen3::Eigen Boost::headers)
 
 # The plant file (YAML) around the model: the one part of model/ that reads files.
 add_library(pta_plant_file file/strict_yaml.cpp file/plant_file.cpp)
-target_link_libraries(pta_plant_file PUBLIC pta_model yaml-cpp)
+target_link_libraries(pta_plant_file PUBLIC pta_model PRIVATE PkgConfig::LIBYAML)

@@ -1,40 +1,208 @@
 #include "model/file/strict_yaml.hpp"
 
+#include <yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 
 namespace pta::file {
+namespace {
+
+using Kind = YamlNode::Kind;
+
+/// libyaml's parser and its current event, released however the reading ends.
+class EventParser {
+public:
+  explicit EventParser(const std::string& text) {
+    yaml_parser_initialize(&parser_);
+    yaml_parser_set_input_string(&parser_, reinterpret_cast<const unsigned char*>(text.data()), text.size());
+  }
+  ~EventParser() {
+    if (has_event_) yaml_event_delete(&event_);
+    yaml_parser_delete(&parser_);
+  }
+  EventParser(const EventParser&) = delete;
+  EventParser& operator=(const EventParser&) = delete;
+
+  /// The next event; nullptr with `problem` set when the text is not valid YAML.
+  const yaml_event_t* next(std::string& problem) {
+    if (has_event_) yaml_event_delete(&event_);
+    has_event_ = yaml_parser_parse(&parser_, &event_) != 0;
+    if (has_event_) return &event_;
+    const yaml_mark_t& mark = parser_.problem_mark;
+    problem = std::string(parser_.problem != nullptr ? parser_.problem : "unreadable") +
+              (parser_.context != nullptr ? std::string(" ") + parser_.context : std::string()) + " at line " +
+              std::to_string(mark.line + 1);
+    return nullptr;
+  }
+
+private:
+  yaml_parser_t parser_{};
+  yaml_event_t event_{};
+  bool has_event_ = false;
+};
+
+std::string anchor_of(const unsigned char* anchor) {
+  return anchor == nullptr ? std::string() : reinterpret_cast<const char*>(anchor);
+}
+
+/// A plain scalar that YAML reads as null: nothing, ~ or null.
+bool is_null(const yaml_event_t& scalar) {
+  if (scalar.data.scalar.style != YAML_PLAIN_SCALAR_STYLE) return false;
+  const std::string_view text(reinterpret_cast<const char*>(scalar.data.scalar.value), scalar.data.scalar.length);
+  return text.empty() || text == "~" || text == "null" || text == "Null" || text == "NULL";
+}
+
+/// The first document of `text` as a tree; throws FileError naming `name` when it is not valid YAML.
+YamlNode parse_document(const std::string& text, const std::string& name) {
+  constexpr size_t max_depth = 64;
+  struct Open { // a sequence or mapping being read, and the key whose value comes next
+    YamlNode node;
+    std::string anchor;
+    std::optional<std::string> key;
+  };
+  std::vector<Open> open;
+  std::map<std::string, YamlNode, std::less<>> anchors;
+  YamlNode root;
+  bool done = false;
+  const auto refuse = [&](const std::string& problem) { throw FileError(name, "", "not valid YAML: " + problem); };
+  // A finished node goes to the sequence or mapping around it, or is the document.
+  const auto place = [&](YamlNode node, const std::string& anchor) {
+    if (!anchor.empty()) anchors[anchor] = node;
+    if (open.empty()) {
+      root = std::move(node);
+      return;
+    }
+    Open& parent = open.back();
+    if (parent.node.kind == Kind::sequence) {
+      parent.node.items.push_back(std::move(node));
+    } else if (!parent.key) {
+      if (node.kind == Kind::sequence || node.kind == Kind::mapping)
+        refuse("a key must be text, not a list or mapping, at line " + std::to_string(node.line));
+      if (parent.node.field(node.text) != nullptr)
+        refuse("the key '" + node.text + "' appears twice, at line " + std::to_string(node.line));
+      parent.key = std::move(node.text);
+    } else {
+      parent.node.fields.emplace_back(std::move(*parent.key), std::move(node));
+      parent.key.reset();
+    }
+  };
+  EventParser parser(text);
+  std::string problem;
+  while (!done) {
+    const yaml_event_t* event = parser.next(problem);
+    if (event == nullptr) refuse(problem);
+    const int line = static_cast<int>(event->start_mark.line) + 1;
+    switch (event->type) {
+    case YAML_SCALAR_EVENT: {
+      YamlNode node;
+      node.line = line;
+      node.kind = is_null(*event) ? Kind::null : Kind::scalar;
+      node.text.assign(reinterpret_cast<const char*>(event->data.scalar.value), event->data.scalar.length);
+      place(std::move(node), anchor_of(event->data.scalar.anchor));
+      break;
+    }
+    case YAML_SEQUENCE_START_EVENT:
+    case YAML_MAPPING_START_EVENT: {
+      const bool sequence = event->type == YAML_SEQUENCE_START_EVENT;
+      // No set-up file nests deeply; a bound keeps a hostile one from exhausting the stack when its tree is freed.
+      if (open.size() == max_depth)
+        refuse("nested deeper than " + std::to_string(max_depth) + " levels at line " + std::to_string(line));
+      Open item;
+      item.node.kind = sequence ? Kind::sequence : Kind::mapping;
+      item.node.line = line;
+      item.anchor = anchor_of(sequence ? event->data.sequence_start.anchor : event->data.mapping_start.anchor);
+      open.push_back(std::move(item));
+      break;
+    }
+    case YAML_SEQUENCE_END_EVENT:
+    case YAML_MAPPING_END_EVENT: {
+      Open closed = std::move(open.back());
+      open.pop_back();
+      place(std::move(closed.node), closed.anchor);
+      break;
+    }
+    case YAML_ALIAS_EVENT: {
+      const std::string anchor = anchor_of(event->data.alias.anchor);
+      const auto found = anchors.find(anchor);
+      if (found == anchors.end())
+        refuse("*" + anchor + " names no finished &" + anchor + ", at line " + std::to_string(line));
+      place(found->second, "");
+      break;
+    }
+    case YAML_DOCUMENT_END_EVENT: // the first document is the file
+    case YAML_STREAM_END_EVENT:
+      done = true;
+      break;
+    default: // stream and document starts
+      break;
+    }
+  }
+  return root;
+}
+
+/// A scalar's number as YAML writes numbers: decimal, with an optional sign and exponent, or .inf and .nan.
+bool parse_number(const std::string& text, double& value) {
+  static const std::map<std::string, double, std::less<>> special = {
+      {".inf", INFINITY}, {".Inf", INFINITY}, {".INF", INFINITY}, {"+.inf", INFINITY}, {"+.Inf", INFINITY},
+      {"+.INF", INFINITY}, {"-.inf", -INFINITY}, {"-.Inf", -INFINITY}, {"-.INF", -INFINITY},
+      {".nan", NAN}, {".NaN", NAN}, {".NAN", NAN}};
+  if (const auto found = special.find(text); found != special.end()) {
+    value = found->second;
+    return true;
+  }
+  std::string_view digits = text;
+  const bool plus = !digits.empty() && digits.front() == '+'; // from_chars takes a minus but no plus
+  if (plus) digits.remove_prefix(1);
+  const std::string_view magnitude = !plus && !digits.empty() && digits.front() == '-' ? digits.substr(1) : digits;
+  // from_chars alone would also take "inf" and "nan"
+  if (magnitude.empty() || !(std::isdigit(static_cast<unsigned char>(magnitude.front())) || magnitude.front() == '.'))
+    return false;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  return error == std::errc() && end == digits.data() + digits.size();
+}
+
+} // namespace
+
+const YamlNode* YamlNode::field(const std::string& key) const {
+  const auto found = std::find_if(fields.begin(), fields.end(), [&](const auto& entry) { return entry.first == key; });
+  return found == fields.end() ? nullptr : &found->second;
+}
 
 bool YamlMap::has_item(const std::string& key, int k) {
   if (!has(key)) return false;
-  const YAML::Node node = required(key);
-  if (!node.IsSequence()) fail(key, "must be a list");
-  return k >= 0 && static_cast<size_t>(k) < node.size();
+  const YamlNode& node = required(key);
+  if (node.kind != Kind::sequence) fail(key, "must be a list");
+  return k >= 0 && static_cast<size_t>(k) < node.items.size();
 }
 
 YamlMap YamlMap::item(const std::string& key, int k) {
-  const YAML::Node node = required(key)[static_cast<size_t>(k)];
+  const YamlNode& list = required(key);
   const std::string path = path_of(key) + "[" + std::to_string(k) + "]";
-  if (!node.IsMap()) throw FileError(file_, path, "must be a mapping of fields");
-  return YamlMap(node, file_, path);
+  if (list.kind != Kind::sequence || k < 0 || static_cast<size_t>(k) >= list.items.size())
+    throw FileError(file_, path, "missing (required)");
+  const YamlNode& node = list.items[static_cast<size_t>(k)];
+  if (node.kind != Kind::mapping) throw FileError(file_, path, "must be a mapping of fields");
+  return YamlMap(document_, node, file_, path);
 }
 
 FileError::FileError(const std::string& file, const std::string& field, const std::string& rule)
     : std::runtime_error(file + ": " + (field.empty() ? "" : field + ": ") + rule) {}
 
-YamlMap::YamlMap(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+YamlMap::YamlMap(std::shared_ptr<const YamlNode> document, const YamlNode& node, std::string file, std::string path)
+    : document_(std::move(document)), node_(&node), file_(std::move(file)), path_(std::move(path)) {}
 
 YamlMap YamlMap::load_text(const std::string& text, const std::string& name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw FileError(name, "", "not valid YAML: " + e.msg + " at line " + std::to_string(e.mark.line + 1));
-  }
-  if (!root.IsMap()) throw FileError(name, "", "must be a mapping of fields");
-  return YamlMap(root, name, "");
+  auto root = std::make_shared<const YamlNode>(parse_document(text, name));
+  if (root->kind != Kind::mapping) throw FileError(name, "", "must be a mapping of fields");
+  const YamlNode& node = *root;
+  return YamlMap(std::move(root), node, name, "");
 }
 
 YamlMap YamlMap::load_file(const std::string& path) {
@@ -52,21 +220,19 @@ void YamlMap::fail(const std::string& key, const std::string& rule) const {
 }
 
 bool YamlMap::has(const std::string& key) const {
-  const YAML::Node value = node_[key];
-  return value.IsDefined() && !value.IsNull();
+  const YamlNode* value = node_->field(key);
+  return value != nullptr && value->kind != Kind::null;
 }
 
-YAML::Node YamlMap::required(const std::string& key) {
+const YamlNode& YamlMap::required(const std::string& key) {
   used_.insert(key);
   if (!has(key)) fail(key, "missing (required)");
-  const YAML::Node& node = node_; // the const lookup never inserts the key
-  return node[key];
+  return *node_->field(key);
 }
 
-double YamlMap::to_number(const YAML::Node& node, const std::string& field) const {
+double YamlMap::to_number(const YamlNode& node, const std::string& field) const {
   double value = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value))
-    throw FileError(file_, field, "must be a number");
+  if (node.kind != Kind::scalar || !parse_number(node.text, value)) throw FileError(file_, field, "must be a number");
   if (!std::isfinite(value)) throw FileError(file_, field, "must be finite");
   return value;
 }
@@ -85,42 +251,55 @@ int YamlMap::integer(const std::string& key, int fallback) {
   return has(key) ? integer(key) : (used_.insert(key), fallback);
 }
 
+bool YamlMap::boolean(const std::string& key) {
+  static const std::set<std::string, std::less<>> yes = {"true", "True", "TRUE", "yes", "Yes", "YES",
+                                                          "on",   "On",   "ON"};
+  static const std::set<std::string, std::less<>> no = {"false", "False", "FALSE", "no", "No", "NO",
+                                                         "off",   "Off",   "OFF"};
+  const YamlNode& node = required(key);
+  if (node.kind == Kind::scalar && yes.contains(node.text)) return true;
+  if (node.kind == Kind::scalar && no.contains(node.text)) return false;
+  fail(key, "must be true or false");
+}
+
 std::string YamlMap::text(const std::string& key) {
-  const YAML::Node node = required(key);
-  if (!node.IsScalar()) fail(key, "must be a string");
-  return node.Scalar();
+  const YamlNode& node = required(key);
+  if (node.kind != Kind::scalar) fail(key, "must be a string");
+  return node.text;
 }
 std::string YamlMap::text(const std::string& key, const std::string& fallback) {
   return has(key) ? text(key) : (used_.insert(key), fallback);
 }
 
 std::vector<double> YamlMap::numbers(const std::string& key) {
-  const YAML::Node node = required(key);
-  if (!node.IsSequence()) fail(key, "must be a list of numbers");
+  const YamlNode& node = required(key);
+  if (node.kind != Kind::sequence) fail(key, "must be a list of numbers");
   std::vector<double> out;
-  for (size_t k = 0; k < node.size(); ++k) out.push_back(to_number(node[k], path_of(key) + "[" + std::to_string(k) + "]"));
+  for (size_t k = 0; k < node.items.size(); ++k)
+    out.push_back(to_number(node.items[k], path_of(key) + "[" + std::to_string(k) + "]"));
   return out;
 }
 
 std::vector<std::vector<double>> YamlMap::matrix(const std::string& key) {
-  const YAML::Node node = required(key);
-  if (!node.IsSequence()) fail(key, "must be a list of rows (lists of numbers)");
+  const YamlNode& node = required(key);
+  if (node.kind != Kind::sequence) fail(key, "must be a list of rows (lists of numbers)");
   std::vector<std::vector<double>> out;
-  for (size_t row = 0; row < node.size(); ++row) {
+  for (size_t row = 0; row < node.items.size(); ++row) {
     const std::string row_path = path_of(key) + "[" + std::to_string(row) + "]";
-    if (!node[row].IsSequence()) throw FileError(file_, row_path, "must be a list of numbers");
+    const YamlNode& cells = node.items[row];
+    if (cells.kind != Kind::sequence) throw FileError(file_, row_path, "must be a list of numbers");
     std::vector<double> values;
-    for (size_t col = 0; col < node[row].size(); ++col)
-      values.push_back(to_number(node[row][col], row_path + "[" + std::to_string(col) + "]"));
+    for (size_t col = 0; col < cells.items.size(); ++col)
+      values.push_back(to_number(cells.items[col], row_path + "[" + std::to_string(col) + "]"));
     out.push_back(std::move(values));
   }
   return out;
 }
 
 YamlMap YamlMap::map(const std::string& key) {
-  const YAML::Node node = required(key);
-  if (!node.IsMap()) fail(key, "must be a mapping of fields");
-  return YamlMap(node, file_, path_of(key));
+  const YamlNode& node = required(key);
+  if (node.kind != Kind::mapping) fail(key, "must be a mapping of fields");
+  return YamlMap(document_, node, file_, path_of(key));
 }
 
 std::string show_number(double value) {
@@ -162,10 +341,8 @@ std::pair<double, double> YamlMap::interval(const std::string& key) {
 }
 
 void YamlMap::finish() const {
-  for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+  for (const auto& [key, value] : node_->fields)
     if (!used_.contains(key)) fail(key, "unknown field");
-  }
 }
 
 } // namespace pta::file

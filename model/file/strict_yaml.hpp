@@ -2,8 +2,7 @@
 // Strict reading of YAML set-up files (plant, controller, scenario): every field is required unless a default is
 // given, unknown fields are errors, and every error names the file, the field and the rule.
 
-#include <yaml-cpp/yaml.h>
-
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -21,6 +20,18 @@ public:
   FileError(const std::string& file, const std::string& field, const std::string& rule);
 };
 
+/// A node of a parsed YAML document (read with libyaml): a scalar's text, a list's items or a mapping's fields in file
+/// order. Aliases are copies of their anchor's node.
+struct YamlNode {
+  enum class Kind : unsigned char { null, scalar, sequence, mapping };
+  Kind kind = Kind::null;
+  std::string text;                                     ///< a scalar's text
+  std::vector<YamlNode> items;                          ///< a sequence's items
+  std::vector<std::pair<std::string, YamlNode>> fields; ///< a mapping's keys (scalars) and values
+  int line = 0;                                         ///< 1-based line where the node starts
+  [[nodiscard]] const YamlNode* field(const std::string& key) const;
+};
+
 /// A YAML mapping being read; tracks which keys were used so that finish() can refuse the others.
 class YamlMap {
 public:
@@ -34,6 +45,8 @@ public:
   double number(const std::string& key, double fallback);
   int integer(const std::string& key);
   int integer(const std::string& key, int fallback);
+  /// true or false (also yes/no, on/off in any case, as YAML 1.1 reads them).
+  bool boolean(const std::string& key);
   std::string text(const std::string& key);
   std::string text(const std::string& key, const std::string& fallback);
   std::vector<double> numbers(const std::string& key);
@@ -59,11 +72,12 @@ public:
   [[nodiscard]] const std::string& file() const { return file_; }
 
 private:
-  YamlMap(YAML::Node node, std::string file, std::string path);
-  YAML::Node required(const std::string& key);
-  double to_number(const YAML::Node& node, const std::string& field) const;
+  YamlMap(std::shared_ptr<const YamlNode> document, const YamlNode& node, std::string file, std::string path);
+  const YamlNode& required(const std::string& key);
+  double to_number(const YamlNode& node, const std::string& field) const;
 
-  YAML::Node node_;
+  std::shared_ptr<const YamlNode> document_; ///< owns node_
+  const YamlNode* node_;
   std::string file_;
   std::string path_;
   std::set<std::string> used_;

@@ -11,7 +11,7 @@ endfunction()
 include(GoogleTest)
 pta_unit_test(controller_test controller_test.cpp controller_file_test.cpp)
 pta_unit_test(model_test map_partials_test.cpp geometry_map_test.cpp valve_test.cpp plant_test.cpp map_fit_test.cpp
-              plant_file_test.cpp reference_rig_test.cpp)
+              plant_file_test.cpp strict_yaml_test.cpp reference_rig_test.cpp)
 pta_unit_test(protocol_test protocol_test.cpp)
 pta_unit_test(emulator_test emulator_test.cpp)
 pta_unit_test(harness_test qualify_test.cpp checks_test.cpp)
