@@ -190,7 +190,7 @@ SensorOutput Rig::step(RigState& state) const {
   const double command = state.watchdog_tripped || state.emergency_stop ? 0.0 : state.commanded_valve;
   state.history_index = (state.history_index + 1) % 256;
   state.valve_history[state.history_index] = command;
-  const auto lag = static_cast<std::uint32_t>(std::lround(state.conditions.valve_delay / period));
+  const auto lag = static_cast<std::uint32_t>(protocol::round_half_away(state.conditions.valve_delay / period));
   state.applied_valve = state.valve_history[(state.history_index + 256 - lag) % 256];
 
   model::RigPhysicsState& x = state.physics;

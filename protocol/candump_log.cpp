@@ -31,7 +31,7 @@ namespace {
 /// Whole seconds and microseconds of a timestamp, rounded to the microsecond.
 std::pair<long long, long long> split_timestamp(double time) {
   const double seconds = std::floor(time);
-  auto micros = static_cast<long long>(std::llround((time - seconds) * 1e6));
+  auto micros = static_cast<long long>(round_half_away((time - seconds) * 1e6));
   auto whole = static_cast<long long>(seconds);
   if (micros == 1000000) {
     ++whole;
@@ -162,7 +162,9 @@ void LogWriter::flush() {
 }
 
 void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
-  const bool other_interface = interface != prefix_interface_;
+  // Byte by byte: an interface name is a few bytes, and a comparison of a size known only at run time is a call.
+  bool other_interface = interface.size() != prefix_interface_.size();
+  for (size_t k = 0; k < interface.size() && !other_interface; ++k) other_interface = interface[k] != prefix_interface_[k];
   if (time != prefix_time_ || other_interface) { // a period's frames share "(TIME) INTERFACE "
     if (other_interface) {
       prefix_interface_ = interface;

@@ -30,13 +30,14 @@ enum class DecodeStatus : std::uint8_t {
 };
 [[nodiscard]] const char* to_string(DecodeStatus status);
 
-/// std::round (half away from zero) without a call into libm, which x86-64 needs for it without SSE4.1: adding and
-/// taking away 1.5 * 2^52 rounds half to even, and a tie is then moved away from zero. The codec's raw values and the
-/// recorder's fixed-point text round with it.
+/// std::round (half away from zero; a zero's sign aside) without a call into libm, which x86-64 needs for it without
+/// SSE4.1: adding the largest double under one half (with x's sign) and truncating moves a tie and everything beyond
+/// it, and nothing else, past the next integer. The codec's raw values and the recorder's fixed-point text round with
+/// it.
 [[nodiscard]] [[gnu::always_inline]] inline double round_half_away(double x) {
-  if (!(std::abs(x) < 0x1p51)) return x; // already an integer (or not finite)
-  const double even = (x + 0x1.8p52) - 0x1.8p52;
-  return std::abs(x - even) == 0.5 ? x + std::copysign(0.5, x) : even;
+  if (!(std::abs(x) < 0x1p52)) return x; // already an integer (or not finite)
+  constexpr double below_half = 0.49999999999999994;
+  return static_cast<double>(static_cast<std::int64_t>(x + std::copysign(below_half, x)));
 }
 
 namespace detail {
