@@ -103,12 +103,13 @@ template <bool check_range = true>
   return bits;
 }
 
+/// The signals' bits as the frame's data: bytes beyond the DLC are zero, as the signals leave them.
 inline void set_payload(const MessageSpec& spec, std::uint64_t bits, CanFrame& frame) {
   frame.id = spec.id;
   frame.extended = false;
   frame.dlc = static_cast<std::uint8_t>(spec.dlc);
-  frame.data = {};
-  for (int k = 0; k < spec.dlc; ++k) frame.data[static_cast<size_t>(k)] = static_cast<std::uint8_t>(bits >> (8 * k));
+  const std::uint64_t payload = spec.dlc >= 8 ? bits : bits & ((1ULL << (8 * spec.dlc)) - 1);
+  std::memcpy(frame.data.data(), &payload, 8);
 }
 
 } // namespace detail
