@@ -35,7 +35,8 @@ struct LogEntry {
 [[nodiscard]] std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error = nullptr);
 
 /// Opens `path` for writing as a new file (nullptr when it cannot be). A file an earlier run left there is removed
-/// rather than truncated: truncating it on open cost an inproc run a fifth of its time on ext4 and an eighth on tmpfs.
+/// rather than truncated: ext4 writes a truncated and rewritten file back when it is closed, and truncating it again
+/// waits for that, which cost an inproc run a fifth of its time.
 [[nodiscard]] std::FILE* open_new_file(const std::string& path);
 
 /// Writes lines to a new file, buffered and flushed often, so that a crash of the writer loses little.
