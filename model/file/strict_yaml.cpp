@@ -59,22 +59,40 @@ bool is_null(const yaml_event_t& scalar) {
   return text.empty() || text == "~" || text == "null" || text == "Null" || text == "NULL";
 }
 
+size_t tree_size(const YamlNode& node) {
+  size_t size = 1;
+  for (const YamlNode& item : node.items) size += tree_size(item);
+  for (const auto& [key, value] : node.fields) size += tree_size(value);
+  return size;
+}
+
 /// The first document of `text` as a tree; throws FileError naming `name` when it is not valid YAML.
 YamlNode parse_document(const std::string& text, const std::string& name) {
-  constexpr size_t max_depth = 64;
+  constexpr size_t max_depth = 64, max_nodes = 100'000;
   struct Open { // a sequence or mapping being read, and the key whose value comes next
     YamlNode node;
     std::string anchor;
     std::optional<std::string> key;
   };
+  struct Anchored {
+    YamlNode node;
+    size_t nodes; ///< in its tree, itself included
+  };
   std::vector<Open> open;
-  std::map<std::string, YamlNode, std::less<>> anchors;
+  std::map<std::string, Anchored, std::less<>> anchors;
   YamlNode root;
   bool done = false;
+  size_t nodes = 0; // read so far, aliases counted with their whole tree
   const auto refuse = [&](const std::string& problem) { throw FileError(name, "", "not valid YAML: " + problem); };
+  // Aliases of aliases double a tree at each step ("billion laughs"); no set-up file comes near this.
+  const auto count = [&](size_t more, int line) {
+    nodes += more;
+    if (nodes > max_nodes)
+      refuse("more than " + std::to_string(max_nodes) + " values (aliases expanding?) at line " + std::to_string(line));
+  };
   // A finished node goes to the sequence or mapping around it, or is the document.
   const auto place = [&](YamlNode node, const std::string& anchor) {
-    if (!anchor.empty()) anchors[anchor] = node;
+    if (!anchor.empty()) anchors[anchor] = {node, tree_size(node)};
     if (open.empty()) {
       root = std::move(node);
       return;
@@ -99,6 +117,9 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
     const yaml_event_t* event = parser.next(problem);
     if (event == nullptr) refuse(problem);
     const int line = static_cast<int>(event->start_mark.line) + 1;
+    if (event->type == YAML_SCALAR_EVENT || event->type == YAML_SEQUENCE_START_EVENT ||
+        event->type == YAML_MAPPING_START_EVENT)
+      count(1, line);
     switch (event->type) {
     case YAML_SCALAR_EVENT: {
       YamlNode node;
@@ -133,7 +154,8 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
       const auto found = anchors.find(anchor);
       if (found == anchors.end())
         refuse("*" + anchor + " names no finished &" + anchor + ", at line " + std::to_string(line));
-      place(found->second, "");
+      count(found->second.nodes, line);
+      place(found->second.node, "");
       break;
     }
     case YAML_DOCUMENT_END_EVENT: // the first document is the file

@@ -63,6 +63,15 @@ TEST(StrictYaml, AnAliasIsItsAnchorsValue) {
   YamlMap map = YamlMap::load_text("base: &range [0.005, 0.065]\ncopy: *range\n", "alias.yaml");
   EXPECT_EQ(map.interval("copy"), std::make_pair(0.005, 0.065));
   EXPECT_NE(refusal("a: *nowhere\n", [](YamlMap&) {}).find("not valid YAML"), std::string::npos);
+  // Each level ten aliases of the one before: 10^9 values from 300 bytes, refused at the fifth level.
+  std::string laughs = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 9; ++level) {
+    laughs += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) laughs += (k ? ", *l" : "*l") + std::to_string(level - 1);
+    laughs += "]\n";
+  }
+  EXPECT_NE(refusal(laughs, [](YamlMap&) {}).find("more than 100000 values (aliases expanding?) at line 5"),
+            std::string::npos);
 }
 
 TEST(StrictYaml, BooleansReadAsYamlWritesThem) {
