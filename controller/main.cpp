@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
       if (frame) {
         if (frame->id == protocol::Message<protocol::Sensor>::spec.id) last_frame = std::chrono::steady_clock::now();
         node.handle(*frame);
-      } else if (node.steps() == 0) {
+      } else if (node.should_announce()) {
         node.announce();
       } else if (!node.in_lockstep()) {
         const double silent = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_frame).count();

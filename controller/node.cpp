@@ -55,6 +55,7 @@ void ControllerNode::announce() {
   beat.controller_heartbeat_counter = heartbeat_counter_++;
   protocol::CanFrame frame;
   if (protocol::encode(beat, frame)) (void)bus_.send(frame);
+  announced_ = true;
 }
 
 void ControllerNode::silence(double seconds) {

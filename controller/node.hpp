@@ -19,6 +19,10 @@ public:
   void handle(const protocol::CanFrame& frame);
   /// Before the first sensor frame: tell the bus the controller is there (the emulator's lockstep waits for it).
   void announce();
+  /// Whether a silence before the first sensor frame calls for announce(): not once a lockstep run started that was
+  /// announced already. Its heartbeats follow the sensor counter, and one sent on a wall-clock silence could reach the
+  /// bus after the first sensor frame and make the recording depend on wall time.
+  [[nodiscard]] bool should_announce() const { return steps_ == 0 && !(lockstep_ && announced_); }
   /// No sensor frame for `seconds`: step on the silence so that the sensor timeout acts.
   void silence(double seconds);
   /// A lockstep run started (TestControl lockstep_start): the sensor counter is the only clock, and silence is the
@@ -49,6 +53,7 @@ private:
   std::uint8_t last_sensor_counter_ = 0;
   std::uint8_t valve_counter_ = 0;
   std::uint8_t heartbeat_counter_ = 0;
+  bool announced_ = false;
   std::uint64_t status_counter_ = 0;
   std::uint64_t steps_ = 0, saturated_steps_ = 0, bad_frames_ = 0, missed_sensor_frames_ = 0;
 };

@@ -1,9 +1,11 @@
 // The paper's controller (section 5) with anti-windup and safety, in closed loop with the plant model in-process.
 
 #include "controller/feasibility.hpp"
+#include "controller/node.hpp"
 #include "controller_support.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/polynomial_map.hpp"
+#include "protocol/transport.hpp"
 
 #include <gtest/gtest.h>
 
@@ -295,6 +297,29 @@ TEST(Controller, PressureAndTravelLimitsForbidFillingBeyondThem) {
   EXPECT_LE(travel.valve.v, 0.0);
   ControllerState inside;
   EXPECT_GT(controller.step(inside, 0.0, far_up, {0.025, 3e4, true}, false).valve.v, 0.0);
+}
+
+TEST(ControllerNode, ALockstepRunIsAnnouncedOnceAndThenWaitsSilently) {
+  const Controller controller(test::pta200(), ControllerSettings{});
+  const auto bus = protocol::open_transport("inproc:announce-test");
+  const auto other = protocol::open_transport("inproc:announce-test");
+  protocol::CanFrame start;
+  protocol::TestControl control;
+  control.test_command = static_cast<double>(protocol::TestCommand::lockstep_start);
+  ASSERT_TRUE(protocol::encode(control, start));
+  // Started before it announced itself: it must still announce once, or the emulator's lockstep never begins.
+  controller::ControllerNode late(controller, *bus);
+  late.handle(start);
+  EXPECT_TRUE(late.should_announce());
+  late.announce();
+  EXPECT_FALSE(late.should_announce());
+  // Announced, then started: its silences until the first sensor frame send nothing more.
+  controller::ControllerNode early(controller, *bus);
+  early.announce();
+  EXPECT_TRUE(early.should_announce()); // not in lockstep: it keeps saying it is there
+  early.handle(start);
+  EXPECT_FALSE(early.should_announce());
+  EXPECT_TRUE(other->receive(std::chrono::nanoseconds(0)).has_value()); // the announcements went out
 }
 
 } // namespace
