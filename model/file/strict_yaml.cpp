@@ -241,15 +241,18 @@ void YamlMap::fail(const std::string& key, const std::string& rule) const {
   throw FileError(file_, path_of(key), rule);
 }
 
-bool YamlMap::has(const std::string& key) const {
+const YamlNode* YamlMap::value_of(const std::string& key) const {
   const YamlNode* value = node_->field(key);
-  return value != nullptr && value->kind != Kind::null;
+  return value != nullptr && value->kind != Kind::null ? value : nullptr;
 }
+
+bool YamlMap::has(const std::string& key) const { return value_of(key) != nullptr; }
 
 const YamlNode& YamlMap::required(const std::string& key) {
   used_.insert(key);
-  if (!has(key)) fail(key, "missing (required)");
-  return *node_->field(key);
+  const YamlNode* value = value_of(key);
+  if (value == nullptr) fail(key, "missing (required)");
+  return *value;
 }
 
 double YamlMap::to_number(const YamlNode& node, const std::string& field) const {

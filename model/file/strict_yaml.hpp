@@ -73,6 +73,8 @@ public:
 
 private:
   YamlMap(std::shared_ptr<const YamlNode> document, const YamlNode& node, std::string file, std::string path);
+  /// The field's value, or nullptr when it is absent or null.
+  [[nodiscard]] const YamlNode* value_of(const std::string& key) const;
   const YamlNode& required(const std::string& key);
   double to_number(const YamlNode& node, const std::string& field) const;
 
