@@ -45,7 +45,7 @@ public:
   double number(const std::string& key, double fallback);
   int integer(const std::string& key);
   int integer(const std::string& key, int fallback);
-  /// true or false (also yes/no, on/off in any case, as YAML 1.1 reads them).
+  /// true or false (also yes/no and on/off; each in lower case, capitalised or upper case, as YAML 1.1 reads them).
   bool boolean(const std::string& key);
   std::string text(const std::string& key);
   std::string text(const std::string& key, const std::string& fallback);
