@@ -164,7 +164,8 @@ void LogWriter::flush() {
 void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
   // Byte by byte: an interface name is a few bytes, and a comparison of a size known only at run time is a call.
   bool other_interface = interface.size() != prefix_interface_.size();
-  for (size_t k = 0; k < interface.size() && !other_interface; ++k) other_interface = interface[k] != prefix_interface_[k];
+  for (size_t k = 0; k < interface.size() && !other_interface; ++k)
+    other_interface = interface[k] != prefix_interface_[k];
   if (time != prefix_time_ || other_interface) { // a period's frames share "(TIME) INTERFACE "
     if (other_interface) {
       prefix_interface_ = interface;

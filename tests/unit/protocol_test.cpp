@@ -178,13 +178,14 @@ TEST(Codec, UnrolledDecodeAgreesWithTheGenericUnpackOnRandomFrames) {
 
 TEST(Codec, RoundHalfAwayIsStdRoundForEveryMagnitude) {
   std::mt19937_64 random(3);
-  std::vector<double> values = {0.0, 0.5, 1.5, 2.5, 0.49999999999999994, 0x1p51 - 0.5, 0x1p51 - 0.75, 0x1p51, 0x1p52 + 1,
-                                1e300, INFINITY};
+  std::vector<double> values = {0.0, 0.5, 0.49999999999999994, 1.5, 2.5, 0x1p51 - 0.5,
+                                0x1p51 - 0.75, 0x1p51, 0x1p52 + 1, 1e300, INFINITY};
   for (int k = 0; k < 200000; ++k) {
     const int exponent = static_cast<int>(random() % 56) - 4; // from 1/16 to beyond 2^51
     const double magnitude = std::ldexp(std::uniform_real_distribution<double>(1.0, 2.0)(random), exponent);
     const double tie = std::floor(magnitude) + 0.5; // and the doubles on either side of a tie
-    for (const double v : {magnitude, tie, std::nextafter(tie, 0.0), std::nextafter(tie, INFINITY)}) values.push_back(v);
+    for (const double v : {magnitude, tie, std::nextafter(tie, 0.0), std::nextafter(tie, INFINITY)})
+      values.push_back(v);
   }
   for (const double v : values)
     for (const double x : {v, -v}) ASSERT_EQ(round_half_away(x), std::round(x)) << std::hexfloat << x;
