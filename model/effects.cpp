@@ -64,6 +64,13 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valv
   return derivative(state, opening(valve), nominal_.maps().evaluate(state.plant.z, state.plant.p_rel));
 }
 
+bool RigPhysics::derivative_is_nominal() const {
+  const Effects& e = effects_;
+  return e.friction.coulomb == 0.0 && e.friction.stribeck == 0.0 && e.leak_conductance == 0.0 &&
+         e.stiffness_error == 0.0 && e.force_gain == 1.0 && e.polytropic_exponent == 0.0 && e.heat_time_constant == 0.0;
+}
+
+template <bool only_relief>
 RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Opening& opening,
                                        const ChamberSample& chamber) const {
   const PlantState& x = state.plant;
@@ -71,20 +78,21 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
   const Gas& gas = nominal_.gas();
   const Friction& f = effects_.friction;
   const double friction =
-      f.coulomb == 0.0 && f.stribeck == 0.0
+      only_relief || (f.coulomb == 0.0 && f.stribeck == 0.0)
           ? 0.0
           : -(f.coulomb + f.stribeck * std::exp(-std::pow(x.z_dot / f.stribeck_velocity, 2))) *
                 std::tanh(x.z_dot / f.smoothing_velocity);
-  const double stiffness = load.stiffness * (1.0 + effects_.stiffness_error);
-  const double acceleration = (effects_.force_gain * chamber.force.value - stiffness * x.z - load.damping * x.z_dot +
-                               friction) * nominal_.inverse_mass() + standard_gravity;
+  const double stiffness = only_relief ? load.stiffness : load.stiffness * (1.0 + effects_.stiffness_error);
+  const double force = only_relief ? chamber.force.value : effects_.force_gain * chamber.force.value;
+  const double acceleration =
+      (force - stiffness * x.z - load.damping * x.z_dot + friction) * nominal_.inverse_mass() + standard_gravity;
 
   const double inflow = valve_mass_flow(x, opening);
   const double loss = loss_mass_flow(x);
   const double p = x.p_rel + gas.ambient_pressure;
   const double volume = chamber.volume.value;
   double p_dot = 0.0;
-  if (effects_.heat_time_constant > 0.0) {
+  if (!only_relief && effects_.heat_time_constant > 0.0) {
     // Energy balance of an ideal gas: (V + kappa p V_p) p' = kappa R (T_in mdot_in + T mdot_out) - kappa p V_z z'
     //   + (kappa - 1) Q, with the wall heat (kappa - 1) Q = p V (T_wall - T) / (T tau).
     constexpr double kappa = 1.4;
@@ -94,7 +102,8 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
     p_dot = (kappa * gas.gas_constant * enthalpy_flow - kappa * p * chamber.volume.d_dz * x.z_dot + heat) /
             (volume + kappa * p * chamber.volume.d_dp);
   } else {
-    const double chi = effects_.polytropic_exponent > 0.0 ? effects_.polytropic_exponent : gas.polytropic_exponent;
+    const double chi = !only_relief && effects_.polytropic_exponent > 0.0 ? effects_.polytropic_exponent
+                                                                          : gas.polytropic_exponent;
     p_dot = chi * ((inflow + loss) * gas.gas_constant * gas.temperature - x.z_dot * p * chamber.volume.d_dz) /
             (volume + chi * p * chamber.volume.d_dp);
   }
@@ -103,11 +112,14 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
 
 RigPhysicsState RigPhysics::advance(const RigPhysicsState& x, double valve, double dt, int substeps) const {
   const Opening held = opening(valve); // the spool is held over the period: its table is looked up once
-  return nominal_.visit_maps([&](const auto& sample) {
-    return rk4_steps(x, dt / substeps, substeps, [&](const RigPhysicsState& s) {
-      return derivative(s, held, sample(s.plant.z, s.plant.p_rel));
+  const auto steps = [&]<bool only_relief>(std::bool_constant<only_relief>) {
+    return nominal_.visit_maps([&](const auto& sample) {
+      return rk4_steps(x, dt / substeps, substeps, [&](const RigPhysicsState& s) {
+        return derivative<only_relief>(s, held, sample(s.plant.z, s.plant.p_rel));
+      });
     });
-  });
+  };
+  return derivative_is_nominal() ? steps(std::true_type{}) : steps(std::false_type{});
 }
 
 } // namespace pta::model

@@ -58,6 +58,8 @@ public:
   /// RK4 over dt (s) in `substeps` steps with the valve held.
   [[nodiscard]] RigPhysicsState advance(const RigPhysicsState& x, double valve, double dt, int substeps) const;
 
+  /// Whether every effect that acts in the derivative is off: friction, leak, stiffness and force errors, chi, heat.
+  [[nodiscard]] bool derivative_is_nominal() const;
   [[nodiscard]] const Plant& nominal() const { return nominal_; }
   [[nodiscard]] const Effects& effects() const { return effects_; }
 
@@ -69,6 +71,9 @@ private:
   };
   [[nodiscard]] Opening opening(double valve) const;
   [[nodiscard]] double valve_mass_flow(const PlantState& x, const Opening& opening) const;
+  /// With `only_relief`, the effects that act in the derivative are known to be off (the usual case: faults and
+  /// hidden effects mostly act on the valve's opening), and their terms are not computed.
+  template <bool only_relief = false>
   [[nodiscard]] RigPhysicsState derivative(const RigPhysicsState& x, const Opening& opening,
                                            const ChamberSample& chamber) const;
 

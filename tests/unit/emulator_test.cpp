@@ -34,6 +34,33 @@ TEST(RigPhysics, WithoutEffectsIsTheNominalPlant) {
   }
 }
 
+// Effects that leave every number as it is (a stiffness error below rounding, a force gain of one and a friction of
+// zero set apart) take the general derivative; with none the terms are skipped: both give the same numbers to
+// rounding (fused multiply-adds may round the two differently).
+TEST(RigPhysics, TheNominalDerivativeIsTheGeneralOneToRounding) {
+  const model::Plant plant = test::pta200();
+  const model::Relief relief{1.2e5, 2e-8};
+  const model::RigPhysics nominal(plant, model::Effects{}, relief);
+  model::Effects unnoticeable;
+  unnoticeable.stiffness_error = 1e-300;
+  const model::RigPhysics general(plant, unnoticeable, relief);
+  ASSERT_TRUE(nominal.derivative_is_nominal());
+  ASSERT_FALSE(general.derivative_is_nominal());
+  model::RigPhysicsState a = nominal.at(plant.rest_state(1.8e4)), b = a;
+  double highest = 0.0; // Pa relative
+  for (int k = 0; k < 3000; ++k) {
+    const double v = k < 1500 ? 1.0 : -1.0; // through the relief pressure and back
+    a = nominal.advance(a, v, 1e-3, 1);
+    b = general.advance(b, v, 1e-3, 1);
+    ASSERT_NEAR(a.plant.z, b.plant.z, 1e-15) << "step " << k;          // m
+    ASSERT_NEAR(a.plant.z_dot, b.plant.z_dot, 1e-12) << "step " << k;  // m/s
+    ASSERT_NEAR(a.plant.p_rel, b.plant.p_rel, 1e-8) << "step " << k;   // Pa
+    ASSERT_NEAR(a.gas_mass, b.gas_mass, 1e-15) << "step " << k;        // kg
+    highest = std::max(highest, a.plant.p_rel);
+  }
+  EXPECT_GT(highest, relief.pressure);
+}
+
 /// Fills at v = 1 for `fill` s, then holds the valve closed; returns the pressure at the end of the fill and 2 s later.
 std::pair<double, double> fill_and_hold(const model::Plant& plant, const model::Effects& effects, double fill) {
   const model::RigPhysics physics(plant, effects, model::Relief{});
