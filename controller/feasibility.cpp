@@ -3,38 +3,75 @@
 #include "controller/feedforward.hpp"
 #include "controller/trajectory.hpp"
 
+#include <boost/math/tools/minima.hpp>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 namespace pta::controller {
 namespace {
 
-constexpr int samples_per_move = 400;
-/// Samples are visited in steps of this stride modulo samples_per_move + 1 (a prime): spread over the move from the
-/// start, so that a peak that breaks the threshold is met early; the peaks over all samples do not depend on the order.
-constexpr int sample_stride = 97;
+/// The move is sampled at coarse_intervals + 1 points, and the flow fraction's peak is then refined between the
+/// neighbours of each coarse local maximum near the highest (Brent's method): 60-odd feedforward evaluations for the
+/// peak to 1e-6 instead of the 401 of a grid of T/400, which missed its top by up to 2e-5 of its height.
+constexpr int coarse_intervals = 40;
+/// Coarse samples are visited in steps of this stride modulo coarse_intervals + 1 (a prime): spread over the move
+/// from the start, so that a peak that breaks the threshold is met early; the peaks do not depend on the order.
+constexpr int sample_stride = 17;
+/// A coarse local maximum lower than the highest by more than this fraction cannot hide a higher peak between its
+/// samples: the top of a peak lies at most a few percent above the coarse samples around it.
+constexpr double refined_within = 0.1;
+/// Bits of the refined peak's time: Brent's method stops within about 2^-bits of it relative.
+constexpr int refined_bits = 20;
 
 bool fits(const Feasibility& f, double threshold) {
   return f.reference_in_range && f.peak_inflow_fraction <= threshold && f.peak_outflow_fraction <= threshold;
 }
 
-/// The move's peak flow fractions over its samples; with `stop_unless_fits`, stops at the first sample that shows the
-/// move does not fit that threshold (the bisection needs the verdict only).
+/// The move's peak flow fractions; with `stop_unless_fits`, stops at the first sample that shows the move does not fit
+/// that threshold (the search for the shortest T needs the verdict only).
 Feasibility peak_fractions(const model::Plant& model, double from, double to, double duration,
                            double stop_unless_fits = std::numeric_limits<double>::infinity()) {
   return model.visit_maps([&](const auto& sample) {
     Feasibility out;
-    for (int visited = 0, k = 0; visited <= samples_per_move;
-         ++visited, k = (k + sample_stride) % (samples_per_move + 1)) {
-      const FeedforwardPoint ff =
-          detail::feedforward(model, sample, move_reference(from, to, duration, duration * k / samples_per_move));
+    // The inflow fraction (positive) or the outflow fraction (negative) at time t into the move, 0 at rest.
+    const auto signed_fraction = [&](double t) {
+      const FeedforwardPoint ff = detail::feedforward(model, sample, move_reference(from, to, duration, t));
       if (ff.status != InverseStatus::ok) out.reference_in_range = false;
-      if (ff.u_ff > 0.0)
-        out.peak_inflow_fraction = std::max(out.peak_inflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0));
-      if (ff.u_ff < 0.0)
-        out.peak_outflow_fraction = std::max(out.peak_outflow_fraction, ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
-      if (!fits(out, stop_unless_fits)) break;
+      if (ff.u_ff > 0.0) return ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0);
+      if (ff.u_ff < 0.0) return -(ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
+      return 0.0;
+    };
+    const auto take = [&out](double fraction) {
+      double& peak = fraction > 0.0 ? out.peak_inflow_fraction : out.peak_outflow_fraction;
+      peak = std::max(peak, std::abs(fraction));
+    };
+    const double step = duration / coarse_intervals;
+    std::array<double, coarse_intervals + 1> coarse{};
+    for (int visited = 0, k = 0; visited <= coarse_intervals;
+         ++visited, k = (k + sample_stride) % (coarse_intervals + 1)) {
+      coarse[static_cast<size_t>(k)] = signed_fraction(step * k);
+      take(coarse[static_cast<size_t>(k)]);
+      if (!fits(out, stop_unless_fits)) return out;
+    }
+    const std::array<double, 2> coarse_peaks{out.peak_inflow_fraction, out.peak_outflow_fraction};
+    for (int k = 0; k <= coarse_intervals; ++k) {
+      const double here = coarse[static_cast<size_t>(k)];
+      const double sign = here > 0.0 ? 1.0 : -1.0; // the side whose peak this sample may be
+      const double before = k > 0 ? sign * coarse[static_cast<size_t>(k - 1)] : 0.0;
+      const double after = k < coarse_intervals ? sign * coarse[static_cast<size_t>(k + 1)] : 0.0;
+      const double height = sign * here;
+      if (height == 0.0 || height < before || height < after ||
+          height < (1.0 - refined_within) * coarse_peaks[here > 0.0 ? 0 : 1])
+        continue;
+      const double lowest = boost::math::tools::brent_find_minima(
+                                [&](double t) { return -sign * signed_fraction(t); }, step * std::max(k - 1, 0),
+                                step * std::min(k + 1, coarse_intervals), refined_bits)
+                                .second;
+      take(-sign * lowest);
+      if (!fits(out, stop_unless_fits)) return out;
     }
     return out;
   });

@@ -122,6 +122,34 @@ TEST(Controller, FeasibilityWarningFiresForTheFastMovesAndNotTheSlowOnes) {
   }
 }
 
+// The peak is refined from a coarse sampling of the move: it must be the top of a dense grid's (10,001 samples, whose
+// own shortfall at a peak is about 1e-7 relative), never below it, for inflation and deflation moves of every size.
+TEST(Controller, FeasibilityFindsThePeakFlowFractionOfADenseSampling) {
+  const model::Plant plant = test::pta200();
+  int moves = 0;
+  for (const double from : {0.014, 0.018, 0.022, 0.026})
+    for (const double to : {0.012, 0.016, 0.020, 0.024, 0.030})
+      for (const double duration : {0.1, 0.5, 2.0}) {
+        const controller::Feasibility f = controller::assess_move(plant, from, to, duration, 0.8);
+        if (!f.reference_in_range) continue;
+        ++moves;
+        std::array<double, 2> dense{}; // inflow, outflow
+        for (int k = 0; k <= 10000; ++k) {
+          const controller::FeedforwardPoint ff =
+              controller::feedforward(plant, controller::move_reference(from, to, duration, duration * k / 10000));
+          if (ff.u_ff > 0.0) dense[0] = std::max(dense[0], ff.u_ff / plant.valve_mass_flow(ff.x_d, 1.0));
+          if (ff.u_ff < 0.0) dense[1] = std::max(dense[1], ff.u_ff / plant.valve_mass_flow(ff.x_d, -1.0));
+        }
+        const std::string move = std::to_string(from) + " -> " + std::to_string(to) + " m in " +
+                                 std::to_string(duration) + " s";
+        EXPECT_GE(f.peak_inflow_fraction, dense[0] * (1.0 - 1e-9)) << move;
+        EXPECT_LE(f.peak_inflow_fraction, dense[0] * (1.0 + 1e-6)) << move;
+        EXPECT_GE(f.peak_outflow_fraction, dense[1] * (1.0 - 1e-9)) << move;
+        EXPECT_LE(f.peak_outflow_fraction, dense[1] * (1.0 + 1e-6)) << move;
+      }
+  EXPECT_GT(moves, 15);
+}
+
 TEST(Controller, TheShortestFeasibleDurationIsFoundToAMillisecondForMovesOfEverySize) {
   const model::Plant plant = test::pta200();
   int cases = 0;
