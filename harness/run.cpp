@@ -69,8 +69,9 @@ char* put_fixed(char* out, double value) {
   constexpr std::uint64_t divisor = power_of_ten<decimals>;
   const double scaled = value * static_cast<double>(divisor);
   if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 24, value).ptr;
-  const auto units = static_cast<std::uint64_t>(round_half_away(std::abs(scaled)));
-  if (units != 0 && scaled < 0) *out++ = '-';
+  const auto signed_units = static_cast<std::int64_t>(round_half_away(scaled)); // exact: |scaled| < 2^51
+  if (signed_units < 0) *out++ = '-';
+  const auto units = static_cast<std::uint64_t>(signed_units < 0 ? -signed_units : signed_units);
   out = put_decimal(out, units / divisor);
   *out++ = '.';
   static_assert(divisor <= 1'000'000'000, "the fraction's arithmetic is 32-bit");

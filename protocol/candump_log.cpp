@@ -78,9 +78,9 @@ char* put_frame_text(char* out, const CanFrame& frame) {
     out += 3;
   }
   *out++ = '#';
-  for (int k = 0; k < frame.dlc && k < 8; ++k, out += 2)
-    std::memcpy(out, hex_pairs[frame.data[static_cast<size_t>(k)]].data(), 2);
-  return out;
+  // All 8 bytes unrolled, then the end after the DLC's: a loop to the DLC would branch per byte.
+  for (size_t k = 0; k < 8; ++k) std::memcpy(out + 2 * k, hex_pairs[frame.data[k]].data(), 2);
+  return out + 2 * std::min<size_t>(frame.dlc, 8);
 }
 
 } // namespace

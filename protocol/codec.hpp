@@ -30,14 +30,18 @@ enum class DecodeStatus : std::uint8_t {
 };
 [[nodiscard]] const char* to_string(DecodeStatus status);
 
+/// std::round of x as an integer, for |x| < 2^52: adding the largest double under one half (with x's sign) and
+/// truncating moves a tie and everything beyond it, and nothing else, past the next integer.
+[[nodiscard]] [[gnu::always_inline]] inline std::int64_t round_half_away_to_integer(double x) {
+  constexpr double below_half = 0.49999999999999994;
+  return static_cast<std::int64_t>(x + std::copysign(below_half, x));
+}
+
 /// std::round (half away from zero; a zero's sign aside) without a call into libm, which x86-64 needs for it without
-/// SSE4.1: adding the largest double under one half (with x's sign) and truncating moves a tie and everything beyond
-/// it, and nothing else, past the next integer. The codec's raw values and the recorder's fixed-point text round with
-/// it.
+/// SSE4.1. The codec's raw values and the recorder's fixed-point text round with it.
 [[nodiscard]] [[gnu::always_inline]] inline double round_half_away(double x) {
   if (!(std::abs(x) < 0x1p52)) return x; // already an integer (or not finite)
-  constexpr double below_half = 0.49999999999999994;
-  return static_cast<double>(static_cast<std::int64_t>(x + std::copysign(below_half, x)));
+  return static_cast<double>(round_half_away_to_integer(x));
 }
 
 namespace detail {
@@ -59,11 +63,20 @@ namespace detail {
   if (s.is_float) {
     raw = std::bit_cast<std::uint32_t>(static_cast<float>(physical));
   } else {
-    const double scaled = round_half_away((physical - s.offset) / s.factor);
+    const double quotient = (physical - s.offset) / s.factor;
     const double lowest = s.is_signed ? -std::ldexp(1.0, s.length - 1) : 0.0;
     const double highest = s.is_signed ? std::ldexp(1.0, s.length - 1) - 1.0 : std::ldexp(1.0, s.length) - 1.0;
-    if (scaled < lowest || scaled > highest) return false;
-    raw = static_cast<std::uint64_t>(static_cast<std::int64_t>(scaled)) & mask_of(s.length);
+    std::int64_t rounded = 0;
+    if (s.length <= 52) {
+      // The quotient rounds into [lowest, highest] exactly when it lies within half a step of it; the bounds are exact.
+      if (!(quotient > lowest - 0.5 && quotient < highest + 0.5)) return false;
+      rounded = round_half_away_to_integer(quotient);
+    } else {
+      const double scaled = round_half_away(quotient);
+      if (scaled < lowest || scaled > highest) return false;
+      rounded = static_cast<std::int64_t>(scaled);
+    }
+    raw = static_cast<std::uint64_t>(rounded) & mask_of(s.length);
   }
   bits |= raw << s.start_bit;
   return true;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -103,6 +104,42 @@ TEST(Codec, TypedMessagesKeepTheirFields) {
   EXPECT_EQ(back.sensor_counter, 254.0);
   EXPECT_EQ(back.valve_watchdog, 1.0);
   EXPECT_EQ(back.sensor_fault, 0.0);
+}
+
+// The rule, written out with std::round: an integer signal's value is encoded when it lies within its DBC range
+// (half a step of slack) and its rounded quotient within the raw values its bits hold, probed at both edges of both.
+TEST(Codec, AValueIsEncodedExactlyWhenItRoundsIntoItsRanges) {
+  int probes = 0;
+  for (const MessageSpec* spec : all_messages) {
+    std::vector<double> values;
+    for (const SignalSpec& s : spec->signals)
+      values.push_back(std::clamp(0.0, std::max(s.minimum, -1e30), std::min(s.maximum, 1e30)));
+    for (size_t k = 0; k < spec->signals.size(); ++k) {
+      const SignalSpec& s = spec->signals[k];
+      if (s.is_float || s.length > 52) continue;
+      const double lowest = s.is_signed ? -std::ldexp(1.0, s.length - 1) : 0.0;
+      const double highest = s.is_signed ? std::ldexp(1.0, s.length - 1) - 1.0 : std::ldexp(1.0, s.length) - 1.0;
+      const double step = std::abs(s.factor);
+      for (const double edge : {lowest, highest, (s.minimum - s.offset) / s.factor, (s.maximum - s.offset) / s.factor})
+        for (const double offset : {-0.5 - 1e-6, -0.5, -0.49999999999999994, -0.25, 0.0, 0.25, 0.49999999999999994,
+                                    0.5, 0.5 + 1e-6}) {
+          std::vector<double> probe = values;
+          probe[k] = (edge + offset) * s.factor + s.offset;
+          const double quotient = std::round((probe[k] - s.offset) / s.factor);
+          const bool expected = probe[k] >= s.minimum - 0.5 * step && probe[k] <= s.maximum + 0.5 * step &&
+                                quotient >= lowest && quotient <= highest;
+          CanFrame frame;
+          const std::string what = std::string(spec->name) + "." + s.name + " = " + std::to_string(probe[k]);
+          ASSERT_EQ(pack(*spec, probe.data(), frame), expected) << what;
+          ++probes;
+          if (!expected) continue;
+          std::vector<double> decoded(probe.size());
+          (void)unpack(*spec, frame, decoded.data());
+          EXPECT_EQ(decoded[k], quotient * s.factor + s.offset) << what;
+        }
+    }
+  }
+  EXPECT_GT(probes, 500);
 }
 
 TEST(Codec, OutOfRangeOrNonFiniteValuesAreNotEncoded) {
