@@ -185,14 +185,14 @@ public:
   void on_frame(const CanFrame& frame) {
     ++result_.frames;
     if (frame.id != Message<Sensor>::spec.id) {
-      log_.write(now(), "vcan0", frame);
+      log_.write(now(), frame);
       if (!result_.trace.empty()) decode_status(frame, result_.trace.back());
       return;
     }
     Sensor sensor;
     if (decode(frame, sensor) != DecodeStatus::ok) {
       // A corrupted sensor frame (a fault): recorded, not a period of its own, but answered in lockstep.
-      log_.write(now(), "vcan0", frame);
+      log_.write(now(), frame);
       if (lockstep_) send(test_control(TestCommand::lockstep_answer, 0));
       return;
     }
@@ -200,7 +200,7 @@ public:
     if (counter == CounterStatus::repeated) return;
     sensors_ += counter == CounterStatus::jumped ? 1 + static_cast<std::uint64_t>(sensor_counter_.missed) : 1;
     const double t = now();
-    log_.write(t, "vcan0", frame);
+    log_.write(t, frame);
     // The new period starts from the last one's controller status (it updates at 500 Hz per frame kind).
     TraceRow row = result_.trace.empty() ? TraceRow{} : result_.trace.back();
     row.t = t;
@@ -252,7 +252,7 @@ private:
   /// The bus does not echo a node's own frames: what the harness sends is recorded here.
   void send(const CanFrame& frame) {
     (void)bus_.send(frame);
-    log_.write(now(), "vcan0", frame);
+    log_.write(now(), frame);
     ++result_.frames;
   }
 
@@ -325,7 +325,7 @@ RunResult run_inproc(const Scenario& s, const RunOptions& options) {
              harness_bus = open_transport(bus_name);
   controller::ControllerNode node(controller, *controller_bus);
   RunResult result;
-  LogWriter log(out + "/frames.log");
+  LogWriter log(out + "/frames.log", "vcan0");
   bool killed = false;
   // The loop runs the nodes in turn, so nothing waits for the harness's lockstep answers: none are sent (they would
   // be a quarter of the frames).
@@ -400,7 +400,7 @@ RunResult run_processes(const Scenario& s, const RunOptions& options) {
   controller = children.back().get();
 
   const auto bus = open_transport(transport);
-  LogWriter log(out + "/frames.log");
+  LogWriter log(out + "/frames.log", "vcan0");
   bool killed = false;
   auto last_progress = std::chrono::steady_clock::now();
   Recorder recorder(s, setup.controller_model, *bus, log, result, lockstep, [&](double now) {

@@ -144,9 +144,11 @@ std::FILE* open_new_file(const std::string& path) {
   return std::fopen(path.c_str(), "w");
 }
 
-LogWriter::LogWriter(const std::string& path) : file_(open_new_file(path)) {
+LogWriter::LogWriter(const std::string& path, std::string_view interface)
+    : file_(open_new_file(path)), interface_(interface), prefix_(std::max(prefix_copy, 42 + interface.size())) {
   if (file_ == nullptr) throw std::runtime_error(path + ": cannot be opened for writing");
-  buffer_.resize(buffer_size);
+  // The longest line: the prefix, 8 id digits, '#', 16 data digits, newline; and room for a prefix copied whole.
+  buffer_.resize(std::max(buffer_size, prefix_.size() + 26));
 }
 
 LogWriter::~LogWriter() {
@@ -161,23 +163,12 @@ void LogWriter::flush() {
   last_flush_ = std::chrono::steady_clock::now();
 }
 
-void LogWriter::write(double time, std::string_view interface, const CanFrame& frame) {
-  // Byte by byte: an interface name is a few bytes, and a comparison of a size known only at run time is a call.
-  bool other_interface = interface.size() != prefix_interface_.size();
-  for (size_t k = 0; k < interface.size() && !other_interface; ++k)
-    other_interface = interface[k] != prefix_interface_[k];
-  if (time != prefix_time_ || other_interface) { // a period's frames share "(TIME) INTERFACE "
-    if (other_interface) {
-      prefix_interface_ = interface;
-      prefix_.resize(std::max(prefix_copy, 64 + interface.size()));
-    }
+void LogWriter::write(double time, const CanFrame& frame) {
+  if (time != prefix_time_) { // a period's frames share "(TIME) INTERFACE "
     prefix_time_ = time;
-    prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time, interface) - prefix_.data());
+    prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time, interface_) - prefix_.data());
   }
-  // The longest line: the prefix, 8 id digits, '#', 16 data digits, newline; and room for a prefix copied whole.
-  const size_t longest = std::max(prefix_size_, prefix_copy) + 26;
-  if (used_ + longest > buffer_.size()) flush();
-  if (longest > buffer_.size()) buffer_.resize(longest);
+  if (used_ + prefix_.size() + 26 > buffer_.size()) flush();
   char* out = buffer_.data() + used_;
   // A fixed-size copy is a few moves; one of prefix_size_ bytes would be a call.
   if (prefix_size_ <= prefix_copy) std::memcpy(out, prefix_.data(), prefix_copy);

@@ -42,14 +42,15 @@ struct LogEntry {
 /// Writes lines to a new file, buffered and flushed often, so that a crash of the writer loses little.
 class LogWriter {
 public:
-  /// Throws std::runtime_error naming the path when it cannot be opened.
-  explicit LogWriter(const std::string& path);
+  /// Lines of the bus `interface` (a recording is of one bus). Throws std::runtime_error naming the path when it
+  /// cannot be opened.
+  LogWriter(const std::string& path, std::string_view interface);
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
   /// Buffered; the file is flushed at least every `flush_interval` of wall time and when the writer closes, so a
   /// process that dies leaves at most that much unwritten, without one system call per frame.
-  void write(double time, std::string_view interface, const CanFrame& frame);
+  void write(double time, const CanFrame& frame);
   static constexpr std::chrono::milliseconds flush_interval{100};
 
 private:
@@ -60,10 +61,10 @@ private:
   std::vector<char> buffer_; ///< lines not yet handed to the file, the first used_ bytes
   size_t used_ = 0;
   static constexpr size_t prefix_copy = 48; ///< bytes of the prefix copied at once when it is no longer
-  double prefix_time_ = -1.0;                ///< s: the time whose "(TIME) INTERFACE " is in prefix_
-  std::string prefix_interface_;
-  /// The first prefix_size_ bytes are "(TIME) INTERFACE "; it grows for a long interface.
-  std::vector<char> prefix_ = std::vector<char>(prefix_copy + 64);
+  std::string interface_;
+  double prefix_time_ = -1.0; ///< s: the time whose "(TIME) INTERFACE " is in prefix_
+  /// The first prefix_size_ bytes are "(TIME) INTERFACE ".
+  std::vector<char> prefix_;
   size_t prefix_size_ = 0;
   std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
   std::uint64_t unflushed_ = 0;

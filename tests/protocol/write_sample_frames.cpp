@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   using namespace pta::protocol;
-  LogWriter log(argv[1]);
+  LogWriter log(argv[1], "vcan0");
   std::FILE* csv = std::fopen(argv[2], "w");
   if (csv == nullptr) return 1;
   std::fprintf(csv, "line,message,signal,value\n");
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
       if (!pack(*spec, values.data(), frame)) return 1;
       std::vector<double> encoded(values.size());
       (void)unpack(*spec, frame, encoded.data()); // what the frame carries after rounding
-      log.write(0.001 * line, "vcan0", frame);
+      log.write(0.001 * line, frame);
       for (size_t k = 0; k < values.size(); ++k)
         std::fprintf(csv, "%d,%s,%s,%.17g\n", line, spec->name, spec->signals[k].name, encoded[k]);
       ++line;

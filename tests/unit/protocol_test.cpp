@@ -255,33 +255,33 @@ TEST(CandumpLog, LinesRoundTripInTheCandumpFormat) {
 }
 
 TEST(CandumpLog, WriterLinesAreTheFormattedLines) {
-  const std::string path = ::testing::TempDir() + "/writer-lines.log";
-  std::vector<std::string> expected;
-  {
-    LogWriter writer(path);
-    std::mt19937_64 random(5);
-    const char* interfaces[] = {"vcan0", "vcan0", "can-with-a-rather-long-interface-name-0", "can1"};
-    for (int k = 0; k < 5000; ++k) {
-      CanFrame frame;
-      frame.extended = k % 7 == 0;
-      frame.id = static_cast<std::uint32_t>(random() % (frame.extended ? 0x20000000 : 0x800));
-      frame.dlc = static_cast<std::uint8_t>(random() % 9);
-      for (auto& byte : frame.data) byte = static_cast<std::uint8_t>(random());
-      const double time = 1e-3 * (k / 3) + (k % 11 == 0 ? 1e5 : 0.0); // shared and changing times
-      const char* interface = interfaces[random() % 4];
-      writer.write(time, interface, frame);
-      expected.push_back(format_log_line(time, interface, frame));
+  for (const char* interface : {"vcan0", "can-with-a-rather-long-interface-name-0"}) {
+    const std::string path = ::testing::TempDir() + "/writer-lines.log";
+    std::vector<std::string> expected;
+    {
+      LogWriter writer(path, interface);
+      std::mt19937_64 random(5);
+      for (int k = 0; k < 5000; ++k) {
+        CanFrame frame;
+        frame.extended = k % 7 == 0;
+        frame.id = static_cast<std::uint32_t>(random() % (frame.extended ? 0x20000000 : 0x800));
+        frame.dlc = static_cast<std::uint8_t>(random() % 9);
+        for (auto& byte : frame.data) byte = static_cast<std::uint8_t>(random());
+        const double time = 1e-3 * (k / 3) + (k % 11 == 0 ? 1e5 : 0.0); // shared and changing times
+        writer.write(time, frame);
+        expected.push_back(format_log_line(time, interface, frame));
+      }
     }
+    std::ifstream in(path);
+    std::string line;
+    size_t n = 0;
+    while (std::getline(in, line)) {
+      ASSERT_LT(n, expected.size()) << interface;
+      ASSERT_EQ(line, expected[n]) << interface << ", line " << n + 1;
+      ++n;
+    }
+    EXPECT_EQ(n, expected.size()) << interface;
   }
-  std::ifstream in(path);
-  std::string line;
-  size_t n = 0;
-  while (std::getline(in, line)) {
-    ASSERT_LT(n, expected.size());
-    ASSERT_EQ(line, expected[n]) << "line " << n + 1;
-    ++n;
-  }
-  EXPECT_EQ(n, expected.size());
 }
 
 TEST(CandumpLog, MalformedLinesAreRefusedWithAReason) {
