@@ -4,8 +4,9 @@ namespace pta::controller {
 
 ValveCommand invert_valve(const model::Plant& model, const model::PlantState& x, double u) {
   ValveCommand out;
-  out.u_max = model.valve_mass_flow(x, 1.0);
-  out.u_min = model.valve_mass_flow(x, -1.0);
+  const model::Plant::FlowLimits limits = model.valve_flow_limits(x);
+  out.u_max = limits.inflow;
+  out.u_min = limits.outflow;
   if (u >= out.u_max && u > 0.0) {
     out.v = 1.0;
     out.saturated = u > out.u_max;

@@ -209,8 +209,9 @@ public:
     row.watchdog = sensor.valve_watchdog != 0.0;
     row.valve_answered = false;
     const model::PlantState measured{row.z, 0.0, row.p_rel};
-    row.u_max = model_.valve_mass_flow(measured, 1.0);
-    row.u_min = model_.valve_mass_flow(measured, -1.0);
+    const model::Plant::FlowLimits limits = model_.valve_flow_limits(measured);
+    row.u_max = limits.inflow;
+    row.u_min = limits.outflow;
     result_.trace.push_back(row);
     while (next_move_ < s_.moves.size() && t + 0.5 * period >= s_.moves[next_move_].at) {
       MotionCommand command;

@@ -101,6 +101,19 @@ public:
   decltype(auto) visit_maps(Visitor&& visit) const;
   /// Mass flow of eq (9) in kg/s at spool position v and state x.
   [[nodiscard]] double valve_mass_flow(const PlantState& x, double valve) const;
+  /// The valve's limits at x, valve_mass_flow at v = 1 and v = -1, in kg/s: what the controller's valve inversion
+  /// and the recorder need every period, inline.
+  struct FlowLimits {
+    double inflow;  ///< u_max, kg/s: fully open to the supply
+    double outflow; ///< u_min, kg/s (negative): fully open to the exhaust
+  };
+  [[nodiscard]] FlowLimits valve_flow_limits(const PlantState& x) const {
+    const double p = x.p_rel + gas_.ambient_pressure;
+    const auto at = [&](double conductance) {
+      return valve_.mass_flow_at_conductance(conductance, p, gas_.ambient_pressure, gas_.ambient_density);
+    };
+    return {at(valve_.conductance.max()), at(valve_.conductance.min())};
+  }
   [[nodiscard]] PlantOutputs outputs(const PlantState& x, double valve) const;
   /// phi(x) of eq (15): [y, y', y''].
   [[nodiscard]] std::array<double, 3> flat_coordinates(const PlantState& x) const;

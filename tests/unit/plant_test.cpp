@@ -37,6 +37,18 @@ double closed_chamber_pressure(const Plant& plant, double p0, double duration, d
   return p;
 }
 
+// The inline limits are the valve's flows at v = 1 and v = -1, bit for bit, from vacuum to past the supply pressure
+// (choked, subsonic and laminar inflow; outflow in every regime, and flows that turn round).
+TEST(Plant, ValveFlowLimitsAreTheFlowsAtFullOpening) {
+  const Plant plant = test::pta200();
+  for (double p_rel = -0.9e5; p_rel <= 7e5; p_rel += 137.0) {
+    const PlantState x{0.02, 0.0, p_rel};
+    const Plant::FlowLimits limits = plant.valve_flow_limits(x);
+    ASSERT_EQ(limits.inflow, plant.valve_mass_flow(x, 1.0)) << p_rel;
+    ASSERT_EQ(limits.outflow, plant.valve_mass_flow(x, -1.0)) << p_rel;
+  }
+}
+
 TEST(Plant, RigidClosedChamberKeepsPressure) {
   const Plant plant = test::pta200_geometry();
   const double p0 = 4.2e4;
