@@ -73,9 +73,27 @@ char* put_fixed(char* out, double value) {
   if (signed_units < 0) *out++ = '-';
   const auto units = static_cast<std::uint64_t>(signed_units < 0 ? -signed_units : signed_units);
   out = put_decimal(out, units / divisor);
+  if constexpr (decimals == 0) return out;
   *out++ = '.';
   static_assert(divisor <= 1'000'000'000, "the fraction's arithmetic is 32-bit");
   return put_decimal_digits<decimals>(out, static_cast<std::uint32_t>(units % divisor));
+}
+
+/// The decimals that write every value of a decoded signal exactly: the fewest whose unit divides the signal's step
+/// (1e-6 m: 6, 5e-7 kg/s: 7, 2 Pa: 0; the DBC's offsets are 0). A step no power of ten divides (the spool's
+/// 1/32767) gets the decimals that resolve a thirtieth of it.
+template <class M>
+constexpr int csv_decimals(double M::*field) {
+  const auto& fields = protocol::Message<M>::fields;
+  const size_t k = static_cast<size_t>(std::find(fields.begin(), fields.end(), field) - fields.begin());
+  const double step = std::abs(protocol::Message<M>::spec.signals[k].factor);
+  double scale = 1.0;
+  for (int d = 0; d < 9; ++d, scale *= 10.0) {
+    const double units = step * scale, nearest = static_cast<double>(static_cast<std::int64_t>(units + 0.5));
+    if (nearest >= 1.0 && std::abs(units - nearest) <= 1e-9 * units) return d;
+    if (units >= 30.0) return d;
+  }
+  return 9;
 }
 
 /// A column's text for its last value: the controller's status changes at 500 Hz and a rest repeats its reference,
@@ -111,11 +129,18 @@ void write_signals(const std::string& path, const std::vector<TraceRow>& trace) 
     written = written && std::fwrite(buffer.data(), 1, size, file.get()) == size;
   };
   char* out = std::copy(header.begin(), header.end(), buffer.data());
+  // The decoded columns as exact as their frames carry them, no digit more; t to the period; u as exact as u_ff and
+  // u_fb; u_min and u_max, computed on the controller's model, to 1e-8 kg/s.
   ColumnText<3> t;
-  ColumnText<7> y_d, z;
-  ColumnText<1> x3_d, p_rel, integrator;
-  ColumnText<8> u_ff, u_fb, u, u_min, u_max;
-  ColumnText<6> v;
+  ColumnText<csv_decimals(&ControllerStatusA::reference_position)> y_d;
+  ColumnText<csv_decimals(&Sensor::position)> z;
+  ColumnText<csv_decimals(&ControllerStatusA::pressure_reference)> x3_d;
+  ColumnText<csv_decimals(&Sensor::pressure)> p_rel;
+  ColumnText<csv_decimals(&ControllerStatusB::feedforward_flow)> u_ff, u;
+  ColumnText<csv_decimals(&ControllerStatusB::feedback_flow)> u_fb;
+  ColumnText<8> u_min, u_max;
+  ColumnText<csv_decimals(&ValveCommand::spool_position)> v;
+  ColumnText<csv_decimals(&ControllerStatusB::integrator_pressure)> integrator;
   for (const TraceRow& r : trace) {
     if (buffer.data() + buffer.size() - out < longest_row) {
       write(out);
