@@ -38,6 +38,10 @@ void ControllerNode::handle(const protocol::CanFrame& frame) {
     EmergencyStop stop;
     if (decode(frame, stop) == DecodeStatus::ok) emergency_stop_ = stop.stop_active != 0.0;
     else ++bad_frames_;
+  } else if (frame.id == Message<HeartbeatRig>::spec.id) {
+    // An emulator that joins a lockstep run calls the roll: the announcement it missed is repeated, once, by a node
+    // that went quiet after announcing (should_announce), so that no wall-clock heartbeat follows the first sensor.
+    if (steps_ == 0 && lockstep_ && announced_) announce();
   } else if (frame.id == Message<TestControl>::spec.id) {
     // An emulator's lockstep run (test mode): sensor frames come when every participant has answered, so a pause of
     // the bus is the run waiting, not a lost sensor.

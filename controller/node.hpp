@@ -21,7 +21,8 @@ public:
   void announce();
   /// Whether a silence before the first sensor frame calls for announce(): not once a lockstep run started that was
   /// announced already. Its heartbeats follow the sensor counter, and one sent on a wall-clock silence could reach the
-  /// bus after the first sensor frame and make the recording depend on wall time.
+  /// bus after the first sensor frame and make the recording depend on wall time. An emulator that joins later calls
+  /// the roll with its heartbeat, and handle() answers it then.
   [[nodiscard]] bool should_announce() const { return steps_ == 0 && !(lockstep_ && announced_); }
   /// No sensor frame for `seconds`: step on the silence so that the sensor timeout acts.
   void silence(double seconds);

@@ -71,6 +71,14 @@ void send_all(protocol::Transport& bus, const emulator::SensorOutput& out) {
   for (int k = 0; k < out.count; ++k) (void)bus.send(out.frames[static_cast<size_t>(k)]);
 }
 
+void send_heartbeat(protocol::Transport& bus, const emulator::RigState& state) {
+  protocol::HeartbeatRig beat;
+  beat.rig_state = state.watchdog_tripped ? 1 : 0;
+  beat.rig_heartbeat_counter = static_cast<double>(static_cast<std::uint8_t>(state.time * 10));
+  protocol::CanFrame frame;
+  if (protocol::encode(beat, frame)) (void)bus.send(frame);
+}
+
 void send_status(protocol::Transport& bus, const emulator::RigState& state, const emulator::LatencyHistogram& latency,
                  std::uint64_t overruns) {
   protocol::EmulatorStatus status;
@@ -80,10 +88,7 @@ void send_status(protocol::Transport& bus, const emulator::RigState& state, cons
   status.bad_frames = static_cast<double>(std::min<std::uint64_t>(total_bad(state), 65535));
   protocol::CanFrame frame;
   if (protocol::encode(status, frame)) (void)bus.send(frame);
-  protocol::HeartbeatRig beat;
-  beat.rig_state = state.watchdog_tripped ? 1 : 0;
-  beat.rig_heartbeat_counter = static_cast<double>(static_cast<std::uint8_t>(state.time * 10));
-  if (protocol::encode(beat, frame)) (void)bus.send(frame);
+  send_heartbeat(bus, state);
 }
 
 void drain(protocol::Transport& bus, const emulator::Rig& rig, emulator::RigState& state) {
@@ -132,7 +137,10 @@ void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::
   const double period = rig.settings().period;
   BadFrameLog log;
   const double start = monotonic_now();
-  // The first sensor frame goes out once every participant is on the bus, so that none misses it.
+  // The first sensor frame goes out once every participant is on the bus, so that none misses it. The heartbeat is a
+  // roll call: a controller that announced itself before this emulator joined, and then went quiet because the run
+  // had started, answers it (ControllerNode::handle).
+  send_heartbeat(bus, state);
   while (!(state.controller_seen && (!with_harness || state.harness_started))) {
     if (const auto frame = bus.receive(std::chrono::milliseconds(10))) (void)rig.receive(state, *frame);
     if (stop_requested) return;

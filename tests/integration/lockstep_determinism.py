@@ -2,7 +2,8 @@
 """Lockstep: pta-emulator steps only when pta-controller and this harness have answered each sensor frame. Two runs
 with the same inputs (a move sent at the same emulated time, sensor noise with the same seed) give identical candump
 logs, timestamps in emulated time, even when the harness stalls in the second run for longer than the controller's
-sensor timeout: in lockstep a pause of the bus is the run waiting, not a lost sensor."""
+sensor timeout: in lockstep a pause of the bus is the run waiting, not a lost sensor. And an emulator that joins the
+bus after the controller has announced itself and gone quiet for the started run still starts it (its roll call)."""
 import filecmp
 import os
 import sys
@@ -22,6 +23,7 @@ def test_control(command, argument=0):
 
 
 LOCKSTEP_ANSWER, LOCKSTEP_START = 2, 3
+HEARTBEAT_CONTROLLER = 0x702
 
 
 def line(time_s, message):
@@ -65,7 +67,47 @@ def run(log_path, stall):
         client.shutdown()
 
 
+def late_emulator():
+    """The controller announces itself and sees the start before the emulator is there; the emulator must still
+    begin, and no controller heartbeat may follow the first sensor frame (it would depend on wall time)."""
+    with Rig() as rig:
+        rig.bus()
+        rig.controller()
+        client = rig.client()
+        heard = set()
+        quiet_since = time.monotonic()
+        while time.monotonic() - quiet_since < 0.3:  # until the controller has said nothing for 0.3 s
+            client.send(test_control(LOCKSTEP_START))
+            message = client.recv(0.05)
+            if message is not None:
+                heard.add(message.arbitration_id)
+                quiet_since = time.monotonic()
+        if HEARTBEAT_CONTROLLER not in heard:
+            fail("the controller never announced itself:\n" + rig.log("controller"))
+        rig.emulator("--test-mode", "--lockstep", "--lockstep-harness", "--duration", "0.2")
+        started = time.monotonic()
+        message = None
+        while message is None or message.arbitration_id != SENSOR:
+            if time.monotonic() - started > 5.0:
+                fail("an emulator that joined late never started:\n" + rig.log("emulator"))
+            client.send(test_control(LOCKSTEP_START))
+            message = client.recv(0.1)
+        for sensors in range(1, 50):
+            client.send(test_control(LOCKSTEP_ANSWER, message.data[6]))
+            while True:
+                message = client.recv(10.0)
+                if message is None:
+                    fail(f"lockstep stalled after {sensors} sensor frames:\n" + rig.log("emulator"))
+                if message.arbitration_id == HEARTBEAT_CONTROLLER:
+                    fail(f"a controller heartbeat after sensor frame {sensors}")
+                if message.arbitration_id == SENSOR:
+                    break
+        client.shutdown()
+    print("ok   an emulator that joined late started the run, and no heartbeat followed its first sensor frame")
+
+
 with quiet_python_can():
+    late_emulator()
     folder = sys.argv[1] if len(sys.argv) > 1 else "."
     first, second = os.path.join(folder, "lockstep-1.log"), os.path.join(folder, "lockstep-2.log")
     run(first, stall=False)

@@ -348,6 +348,20 @@ TEST(ControllerNode, ALockstepRunIsAnnouncedOnceAndThenWaitsSilently) {
   early.handle(start);
   EXPECT_FALSE(early.should_announce());
   EXPECT_TRUE(other->receive(std::chrono::nanoseconds(0)).has_value()); // the announcements went out
+  while (other->receive(std::chrono::nanoseconds(0))) {
+  }
+  // An emulator that joins now calls the roll with its heartbeat: the quiet node answers it, once per call.
+  protocol::CanFrame roll_call;
+  ASSERT_TRUE(protocol::encode(protocol::HeartbeatRig{}, roll_call));
+  early.handle(roll_call);
+  const auto answer = other->receive(std::chrono::nanoseconds(0));
+  ASSERT_TRUE(answer.has_value());
+  EXPECT_EQ(answer->id, protocol::Message<protocol::HeartbeatController>::spec.id);
+  EXPECT_FALSE(other->receive(std::chrono::nanoseconds(0)).has_value());
+  // Outside lockstep a rig's heartbeat (the real-time emulator sends one every 100 ms) asks for nothing.
+  controller::ControllerNode free_running(controller, *bus);
+  free_running.handle(roll_call);
+  EXPECT_FALSE(other->receive(std::chrono::nanoseconds(0)).has_value());
 }
 
 } // namespace
