@@ -69,7 +69,7 @@ char* put_fixed(char* out, double value) {
   constexpr std::uint64_t divisor = power_of_ten<decimals>;
   const double scaled = value * static_cast<double>(divisor);
   if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 24, value).ptr;
-  const auto signed_units = static_cast<std::int64_t>(round_half_away(scaled)); // exact: |scaled| < 2^51
+  const std::int64_t signed_units = round_half_away_to_integer(scaled); // |scaled| < 2^51
   if (signed_units < 0) *out++ = '-';
   const auto units = static_cast<std::uint64_t>(signed_units < 0 ? -signed_units : signed_units);
   out = put_decimal(out, units / divisor);

@@ -31,7 +31,7 @@ namespace {
 /// Whole seconds and microseconds of a timestamp, rounded to the microsecond.
 std::pair<long long, long long> split_timestamp(double time) {
   const double seconds = std::floor(time);
-  auto micros = static_cast<long long>(round_half_away((time - seconds) * 1e6));
+  auto micros = static_cast<long long>(round_half_away_to_integer((time - seconds) * 1e6)); // in [0, 1e6]
   auto whole = static_cast<long long>(seconds);
   if (micros == 1000000) {
     ++whole;
@@ -147,8 +147,8 @@ std::FILE* open_new_file(const std::string& path) {
 LogWriter::LogWriter(const std::string& path, std::string_view interface)
     : file_(open_new_file(path)), interface_(interface), prefix_(std::max(prefix_copy, 42 + interface.size())) {
   if (file_ == nullptr) throw std::runtime_error(path + ": cannot be opened for writing");
-  // The longest line: the prefix, 8 id digits, '#', 16 data digits, newline; and room for a prefix copied whole.
-  buffer_.resize(std::max(buffer_size, prefix_.size() + 26));
+  // Room for the longest line, with a prefix copied whole.
+  buffer_.resize(std::max(buffer_size, prefix_.size() + frame_text_room));
 }
 
 LogWriter::~LogWriter() {
@@ -168,7 +168,7 @@ void LogWriter::write(double time, const CanFrame& frame) {
     prefix_time_ = time;
     prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time, interface_) - prefix_.data());
   }
-  if (used_ + prefix_.size() + 26 > buffer_.size()) flush();
+  if (used_ + prefix_.size() + frame_text_room > buffer_.size()) flush();
   char* out = buffer_.data() + used_;
   // A fixed-size copy is a few moves; one of prefix_size_ bytes would be a call.
   if (prefix_size_ <= prefix_copy) std::memcpy(out, prefix_.data(), prefix_copy);
