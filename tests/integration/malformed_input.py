@@ -42,7 +42,12 @@ def attack(served):
             emulator = rig.emulator("--duration", "5")
         client = rig.client()
         attacker = raw_client(rig.port)
-        time.sleep(0.3)
+        # The attack counts only once the emulator is on the bus: its first sensor frame says so (a fixed 0.3 s was
+        # too short for an emulator started on a loaded machine, which then counted nothing).
+        waited = time.monotonic()
+        while (message := client.recv(0.5)) is None or message.arbitration_id != SENSOR:
+            if time.monotonic() - waited > 5.0:
+                fail("the emulator sent no sensor frame within 5 s:\n" + rig.log("emulator"))
         for _ in range(20):
             for chunk in BAD_INPUT:
                 attacker.sendall(chunk)
