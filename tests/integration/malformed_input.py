@@ -1,12 +1,11 @@
 #!/usr/bin/python3
 """Malformed input on the virtual bus: garbage bytes, half messages, oversized messages, wrong DLC, unknown ids and
 wrong-length frames from a raw TCP client, on pta-bus and on the bus the emulator serves itself. Nothing crashes, the
-bad input is counted, and a python-can client on the same bus keeps receiving the emulator's sensor frames at 1 kHz."""
+bad input is counted, and a python-can client on the same bus still receives every sensor frame, at 1 kHz."""
 import re
 import socket
-import time
 
-from rig_processes import SENSOR, Rig, fail, quiet_python_can
+from rig_processes import Rig, check_sensor_stream, fail, quiet_python_can, sensor_stream
 
 
 def raw_client(port):
@@ -44,23 +43,12 @@ def attack(served):
         attacker = raw_client(rig.port)
         # The attack counts only once the emulator is on the bus: its first sensor frame says so (a fixed 0.3 s was
         # too short for an emulator started on a loaded machine, which then counted nothing).
-        waited = time.monotonic()
-        while (message := client.recv(0.5)) is None or message.arbitration_id != SENSOR:
-            if time.monotonic() - waited > 5.0:
-                fail("the emulator sent no sensor frame within 5 s:\n" + rig.log("emulator"))
+        sensor_stream(client, 1, within_s=5.0)
         for _ in range(20):
             for chunk in BAD_INPUT:
                 attacker.sendall(chunk)
         attacker.close()
-        start, count = time.monotonic(), 0
-        while time.monotonic() - start < 1.5:
-            message = client.recv(0.5)
-            if message is not None and message.arbitration_id == SENSOR:
-                count += 1
-        rate = count / (time.monotonic() - start)
-        print(f"{'served bus' if served else 'pta-bus'}: sensor frames after the attack: {rate:.0f} per second")
-        if rate < 900:
-            fail("the good client no longer receives sensor frames at 1 kHz")
+        check_sensor_stream(sensor_stream(client, 1500), f"{'served bus' if served else 'pta-bus'} after the attack")
         client.shutdown()
         emulator.wait(10)
         if emulator.returncode != 0:

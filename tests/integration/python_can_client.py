@@ -3,31 +3,19 @@
 command it sends raises the emulated pressure."""
 import time
 
-from rig_processes import Rig, SENSOR, fail, quiet_python_can, sensor_values, valve_command
+from rig_processes import (Rig, SENSOR, check_sensor_stream, fail, quiet_python_can, sensor_stream, sensor_values,
+                           valve_command)
 
 with quiet_python_can(), Rig() as rig:
     rig.bus()
     rig.emulator("--duration", "6")
     client = rig.client()
-    first = None
-    while first is None:  # wait for the emulator's first frame
-        message = client.recv(5.0)
-        if message is None:
-            fail("no frame within 5 s")
-        if message.arbitration_id == SENSOR:
-            first = message
-    start, count, counters = time.monotonic(), 0, set()
-    while time.monotonic() - start < 2.0:
-        message = client.recv(0.5)
-        if message is not None and message.arbitration_id == SENSOR:
-            count += 1
-            counters.add(message.data[6])
-    rate = count / (time.monotonic() - start)
-    print(f"sensor frames: {rate:.1f} per second, {len(counters)} distinct counters")
-    if not 950 <= rate <= 1050:
-        fail(f"sensor rate {rate:.1f} Hz, expected 1000 Hz within 5 %")
-    if len(counters) != 256:
+    sensor_stream(client, 1, within_s=5.0)  # the emulator is on the bus
+    frames = sensor_stream(client, 2000)
+    check_sensor_stream(frames, "python-can client")
+    if len({frame.data[6] for frame in frames}) != 256:
         fail("the rolling counter does not cover 0..255")
+    message = frames[-1]
     _, p_before, _ = sensor_values(message)
     for k in range(60):  # v = 0.5 for 0.6 s, inside the 50 ms watchdog
         client.send(valve_command(0.5, k))

@@ -110,6 +110,30 @@ class Rig:
         return can.Bus(interface="socketcand", host="127.0.0.1", port=self.port, channel="vcan0")
 
 
+def sensor_stream(client, count, within_s=10.0):
+    """The next `count` Sensor frames `client` receives; fails if they take longer than `within_s`."""
+    frames, deadline = [], time.monotonic() + within_s
+    while len(frames) < count:
+        if time.monotonic() > deadline:
+            fail(f"{len(frames)} of {count} sensor frames within {within_s} s")
+        message = client.recv(0.5)
+        if message is not None and message.arbitration_id == SENSOR:
+            frames.append(message)
+    return frames
+
+
+def check_sensor_stream(frames, label):
+    """Every frame the emulator sent reached the client (its counter steps by one), at 1 kHz within 5 % in the bus's
+    time stamps: a client that reads late on a loaded machine still sees the rate the bus passed the frames on."""
+    gaps = sum(1 for a, b in zip(frames, frames[1:]) if (b.data[6] - a.data[6]) % 256 != 1)
+    rate = (len(frames) - 1) / (frames[-1].timestamp - frames[0].timestamp)
+    print(f"{label}: {len(frames)} sensor frames, {gaps} gaps in their counter, {rate:.1f} per second in bus time")
+    if gaps:
+        fail(f"{label}: {gaps} sensor frames lost on the way to the client")
+    if not 950 <= rate <= 1050:
+        fail(f"{label}: sensor rate {rate:.1f} Hz in bus time, expected 1000 Hz within 5 %")
+
+
 def fail(message):
     print("FAILED:", message)
     sys.exit(1)
