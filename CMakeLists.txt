@@ -19,6 +19,18 @@ if(PTA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# GCC's profile-guided optimisation in two builds of one tree (ci/build-pgo): `generate` compiles counters into every
+# object and a training run leaves its profile beside the objects; `use` compiles again with it.
+set(PTA_PGO "" CACHE STRING "profile-guided optimisation: generate, use, or empty for none")
+if(PTA_PGO STREQUAL "generate")
+  add_compile_options(-fprofile-generate)
+  add_link_options(-fprofile-generate)
+elseif(PTA_PGO STREQUAL "use")
+  # Code the training did not run stays optimised as without a profile; a file it never reached has none.
+  add_compile_options(-fprofile-use -fprofile-partial-training -Wno-missing-profile)
+elseif(NOT PTA_PGO STREQUAL "")
+  message(FATAL_ERROR "PTA_PGO is '${PTA_PGO}': expected generate, use or empty")
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

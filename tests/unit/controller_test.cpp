@@ -142,10 +142,12 @@ TEST(Controller, FeasibilityFindsThePeakFlowFractionOfADenseSampling) {
         }
         const std::string move = std::to_string(from) + " -> " + std::to_string(to) + " m in " +
                                  std::to_string(duration) + " s";
-        EXPECT_GE(f.peak_inflow_fraction, dense[0] * (1.0 - 1e-9)) << move;
-        EXPECT_LE(f.peak_inflow_fraction, dense[0] * (1.0 + 1e-6)) << move;
-        EXPECT_GE(f.peak_outflow_fraction, dense[1] * (1.0 - 1e-9)) << move;
-        EXPECT_LE(f.peak_outflow_fraction, dense[1] * (1.0 + 1e-6)) << move;
+        // A move's peak in the other direction is zero but for rounding (up to 4e-15 with fused multiply-add).
+        constexpr double rounding = 1e-12;
+        EXPECT_GE(f.peak_inflow_fraction, dense[0] * (1.0 - 1e-9) - rounding) << move;
+        EXPECT_LE(f.peak_inflow_fraction, dense[0] * (1.0 + 1e-6) + rounding) << move;
+        EXPECT_GE(f.peak_outflow_fraction, dense[1] * (1.0 - 1e-9) - rounding) << move;
+        EXPECT_LE(f.peak_outflow_fraction, dense[1] * (1.0 + 1e-6) + rounding) << move;
       }
   EXPECT_GT(moves, 15);
 }

@@ -112,10 +112,13 @@ TEST(MapFit, ReferenceRigMapsAreTheFitOfItsStoredGrid) {
   const SurfaceFit volume = fit_surface(grid, 2, 1, true);
   ASSERT_EQ(maps.force().coefficients.size(), force.surface.coefficients.size());
   ASSERT_EQ(maps.volume().coefficients.size(), volume.surface.coefficients.size());
+  // To the rounding of the least-squares solve, which differs with fused multiply-add (a build for the machine's CPU):
+  // up to 2e-13 relative there.
+  const auto same_fit = [](double stored, double refit) { return std::abs(stored - refit) <= 1e-11 * std::abs(refit); };
   for (size_t k = 0; k < force.surface.coefficients.size(); ++k)
-    EXPECT_DOUBLE_EQ(maps.force().coefficients[k], force.surface.coefficients[k]) << "force c" << k;
+    EXPECT_PRED2(same_fit, maps.force().coefficients[k], force.surface.coefficients[k]) << "force c" << k;
   for (size_t k = 0; k < volume.surface.coefficients.size(); ++k)
-    EXPECT_DOUBLE_EQ(maps.volume().coefficients[k], volume.surface.coefficients[k]) << "volume c" << k;
+    EXPECT_PRED2(same_fit, maps.volume().coefficients[k], volume.surface.coefficients[k]) << "volume c" << k;
   // ... and the grid is the geometry model's.
   const Plant geometry = test::pta200_geometry();
   for (const MapPoint& q : grid) {
