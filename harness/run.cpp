@@ -73,10 +73,13 @@ char* put_fixed(char* out, double value) {
   if (signed_units < 0) *out++ = '-';
   const auto units = static_cast<std::uint64_t>(signed_units < 0 ? -signed_units : signed_units);
   out = put_decimal(out, units / divisor);
-  if constexpr (decimals == 0) return out;
-  *out++ = '.';
-  static_assert(divisor <= 1'000'000'000, "the fraction's arithmetic is 32-bit");
-  return put_decimal_digits<decimals>(out, static_cast<std::uint32_t>(units % divisor));
+  if constexpr (decimals == 0) {
+    return out;
+  } else {
+    *out++ = '.';
+    static_assert(divisor <= 1'000'000'000, "the fraction's arithmetic is 32-bit");
+    return put_decimal_digits<decimals>(out, static_cast<std::uint32_t>(units % divisor));
+  }
 }
 
 /// The decimals that write every value of a decoded signal exactly: the fewest whose unit divides the signal's step

@@ -28,6 +28,11 @@ std::optional<LogEntry> refuse(std::string* error, const char* why) {
 
 namespace {
 
+/// Characters of "SECONDS.MICROS" at their longest: a signed 64-bit count of seconds, the point and six decimals.
+constexpr size_t timestamp_room = 20 + 1 + 6;
+/// Characters of "(SECONDS.MICROS) INTERFACE " besides the interface: the parentheses and two spaces.
+constexpr size_t log_prefix_room = timestamp_room + 4;
+
 /// Whole seconds and microseconds of a timestamp, rounded to the microsecond.
 std::pair<long long, long long> split_timestamp(double time) {
   const double seconds = std::floor(time);
@@ -51,16 +56,16 @@ char* put_timestamp(char* out, char* end, double time) {
 } // namespace
 
 std::string format_timestamp(double time) {
-  char text[40];
+  char text[timestamp_room];
   return {text, put_timestamp(text, text + sizeof text, time)};
 }
 
 namespace {
 
-/// "(SECONDS.MICROS) INTERFACE " at `out` (room for 42 + interface.size() characters); returns the end.
+/// "(SECONDS.MICROS) INTERFACE " at `out` (room for log_prefix_room + interface.size() characters); returns the end.
 char* put_log_prefix(char* out, double time, std::string_view interface) {
   *out++ = '(';
-  out = put_timestamp(out, out + 40, time);
+  out = put_timestamp(out, out + timestamp_room, time);
   *out++ = ')';
   *out++ = ' ';
   out = std::copy(interface.begin(), interface.end(), out);
@@ -145,7 +150,8 @@ std::FILE* open_new_file(const std::string& path) {
 }
 
 LogWriter::LogWriter(const std::string& path, std::string_view interface)
-    : file_(open_new_file(path)), interface_(interface), prefix_(std::max(prefix_copy, 42 + interface.size())) {
+    : file_(open_new_file(path)), interface_(interface),
+      prefix_(std::max(prefix_copy, log_prefix_room + interface.size())) {
   if (file_ == nullptr) throw std::runtime_error(path + ": cannot be opened for writing");
   // Room for the longest line, with a prefix copied whole.
   buffer_.resize(std::max(buffer_size, prefix_.size() + frame_text_room));

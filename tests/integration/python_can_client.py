@@ -15,8 +15,7 @@ with quiet_python_can(), Rig() as rig:
     check_sensor_stream(frames, "python-can client")
     if len({frame.data[6] for frame in frames}) != 256:
         fail("the rolling counter does not cover 0..255")
-    message = frames[-1]
-    _, p_before, _ = sensor_values(message)
+    _, p_before, _ = sensor_values(frames[-1])
     for k in range(60):  # v = 0.5 for 0.6 s, inside the 50 ms watchdog
         client.send(valve_command(0.5, k))
         time.sleep(0.01)

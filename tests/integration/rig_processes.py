@@ -122,10 +122,15 @@ def sensor_stream(client, count, within_s=10.0):
     return frames
 
 
+def counter_gaps(frames):
+    """Places where the Sensor frames' rolling counter does not step by one: frames lost between them."""
+    return sum(1 for a, b in zip(frames, frames[1:]) if (b.data[6] - a.data[6]) % 256 != 1)
+
+
 def check_sensor_stream(frames, label):
     """Every frame the emulator sent reached the client (its counter steps by one), at 1 kHz within 5 % in the bus's
     time stamps: a client that reads late on a loaded machine still sees the rate the bus passed the frames on."""
-    gaps = sum(1 for a, b in zip(frames, frames[1:]) if (b.data[6] - a.data[6]) % 256 != 1)
+    gaps = counter_gaps(frames)
     rate = (len(frames) - 1) / (frames[-1].timestamp - frames[0].timestamp)
     print(f"{label}: {len(frames)} sensor frames, {gaps} gaps in their counter, {rate:.1f} per second in bus time")
     if gaps:

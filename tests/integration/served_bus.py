@@ -6,14 +6,14 @@ import re
 
 import can
 
-from rig_processes import CONTROLLER, SENSOR, STATUS_A, VALVE, Rig, fail, quiet_python_can
+from rig_processes import CONTROLLER, SENSOR, STATUS_A, VALVE, Rig, counter_gaps, fail, quiet_python_can
 
 with quiet_python_can(), Rig() as rig:
     emulator = rig.served_bus("--test-mode", "--lockstep", "--duration", "1", "--busy-poll", "5e-5")
     client = rig.client()
     rig.controller(CONTROLLER, "--busy-poll", "5e-5")
     counts = {SENSOR: 0, STATUS_A: 0, VALVE: 0}
-    counters = []
+    sensors = []
     while True:
         try:
             message = client.recv(2.0)
@@ -24,7 +24,7 @@ with quiet_python_can(), Rig() as rig:
         if message.arbitration_id in counts:
             counts[message.arbitration_id] += 1
         if message.arbitration_id == SENSOR:
-            counters.append(message.data[6])
+            sensors.append(message)
     emulator.wait(10)
     log = rig.log("emulator")
     print(f"frames seen by python-can: sensor {counts[SENSOR]}, valve {counts[VALVE]}, status {counts[STATUS_A]}")
@@ -37,7 +37,7 @@ with quiet_python_can(), Rig() as rig:
         fail(f"{counts[SENSOR]} sensor frames reached python-can, expected 1000")
     if counts[VALVE] < 1000 or counts[STATUS_A] < 500:  # status at 500 Hz
         fail("the controller's frames were not relayed to the other client")
-    gaps = sum((b - a) % 256 != 1 for a, b in zip(counters, counters[1:]))
+    gaps = counter_gaps(sensors)
     if gaps:
         fail(f"{gaps} gaps in the sensor counter")
     if "bus served on 127.0.0.1" not in log:
