@@ -2,5 +2,9 @@
 add_library(pta_rig rig.cpp)
 target_link_libraries(pta_rig PUBLIC pta_model pta_protocol)
 
+# pta-emulator's options: its parser, and the arguments the harness starts it with.
+add_library(pta_emulator_command_line command_line.cpp)
+target_link_libraries(pta_emulator_command_line PUBLIC pta_rig pta_transport CLI11::CLI11)
+
 add_executable(pta-emulator main.cpp)
-target_link_libraries(pta-emulator PRIVATE pta_rig pta_plant_file pta_transport CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(pta-emulator PRIVATE pta_emulator_command_line pta_plant_file spdlog::spdlog)

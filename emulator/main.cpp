@@ -1,5 +1,6 @@
 // pta-emulator: the rig's nodes (valve driver, sensor node, plant) on a bus, in real time or in lockstep.
 
+#include "emulator/command_line.hpp"
 #include "emulator/latency.hpp"
 #include "emulator/rig.hpp"
 #include "model/file/plant_file.hpp"
@@ -21,7 +22,6 @@
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
-#include <map>
 
 namespace {
 
@@ -192,87 +192,33 @@ std::unique_ptr<protocol::Transport> serve_here(const std::string& address_port,
 int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pta-emulator"));
   CLI::App app{"pta-emulator: the PTA rig (valve driver, sensor node, plant) on a CAN bus"};
-  std::string plant_path, transport = "socketcand://127.0.0.1:29536/vcan0", stats_path;
-  double duration = 0.0, initial_pressure = 1.8e4, silence_limit = 5.0;
-  bool lockstep = false, lockstep_harness = false;
-  emulator::RigSettings settings;
-  std::vector<std::string> effect_settings;
-  app.add_option("plant", plant_path, "plant file (YAML)")->required()->check(CLI::ExistingFile);
-  auto* transport_option =
-      app.add_option("--transport", transport, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
-          ->capture_default_str();
-  std::string serve_bus, port_file;
-  app.add_option("--serve-bus", serve_bus,
-                 "ADDRESS:PORT: serve the bus here (socketcand protocol, channel vcan0, port 0: any free one) instead "
-                 "of joining one: half the socket hops of a separate pta-bus")
-      ->excludes(transport_option);
-  app.add_option("--port-file", port_file, "with --serve-bus: write the port listened on to this file once listening");
-  app.add_option("--duration", duration, "emulated seconds to run; 0: until SIGINT/SIGTERM");
-  app.add_option("--initial-pressure", initial_pressure, "Pa relative: the plant starts at rest there")
-      ->capture_default_str();
-  app.add_option("--substeps", settings.substeps, "RK4 steps per 1 ms period")->check(CLI::PositiveNumber);
-  app.add_option("--watchdog", settings.watchdog_timeout, "s without a valve command before the valve closes")
-      ->capture_default_str();
-  app.add_option("--relief-pressure", settings.relief.pressure, "Pa relative where the relief valve opens; 0: none")
-      ->capture_default_str();
-  app.add_option("--position-noise", settings.conditions.sensor.position_noise, "m, standard deviation");
-  app.add_option("--pressure-noise", settings.conditions.sensor.pressure_noise, "Pa, standard deviation");
-  app.add_option("--sensor-delay", settings.conditions.sensor.delay_periods, "periods the sensor lags")
-      ->check(CLI::Range(0, 63));
-  app.add_option("--seed", settings.seed, "noise and fault random seed");
-  app.add_flag("--test-mode", settings.test_mode, "accept test frames (reset, faults, effects, lockstep)");
-  app.add_flag("--lockstep", lockstep, "step only when the controller answered each sensor frame (test mode)");
-  app.add_flag("--lockstep-harness", lockstep_harness, "in lockstep, also wait for the harness's answer");
-  app.add_option("--lockstep-silence", silence_limit, "s a lockstep participant may stay silent before the run fails")
-      ->capture_default_str();
-  app.add_option("--effect", effect_settings, "hidden effect or fault NAME=VALUE (test mode only), repeatable");
-  app.add_option("--stats", stats_path, "write wake-up latency and frame counts as JSON at exit");
-  protocol::TransportOptions transport_options;
-  app.add_option("--busy-poll", transport_options.busy_poll,
-                 "s to poll the bus before blocking for a frame (socketcand or served bus): a faster lockstep where "
-                 "every busy node has a core of its own, slower where they share one")
-      ->check(CLI::NonNegativeNumber);
+  const emulator::EmulatorOptions options(app);
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   try {
-    std::map<std::string, double> effects;
-    for (const std::string& setting : effect_settings) {
-      const size_t equals = setting.find('=');
-      char* end = nullptr;
-      const double value = equals == std::string::npos ? 0.0 : std::strtod(setting.c_str() + equals + 1, &end);
-      if (equals == std::string::npos || end == setting.c_str() + equals + 1 || *end != '\0' || !std::isfinite(value))
-        throw std::invalid_argument("--effect " + setting + ": expected NAME=NUMBER");
-      effects[setting.substr(0, equals)] = value;
-    }
-    if ((lockstep || !effects.empty()) && !settings.test_mode)
-      throw std::invalid_argument("--lockstep and --effect need --test-mode: a rig has neither");
-    for (const auto& [name, value] : effects)
-      if (!emulator::set_condition(settings.conditions, name, value)) {
-        std::string names;
-        for (const std::string& known : emulator::condition_names()) names += " " + known;
-        throw std::invalid_argument("--effect " + name + ": unknown; known:" + names);
-      }
-    const model::Plant plant = file::load_plant(plant_path);
+    const emulator::EmulatorCommandLine line = options.command_line();
+    const emulator::RigSettings& settings = line.rig.settings;
+    const model::Plant plant = file::load_plant(line.rig.plant_path);
     const emulator::Rig rig(plant, settings);
-    emulator::RigState state = rig.start(initial_pressure);
-    const std::unique_ptr<protocol::Transport> bus = serve_bus.empty()
-                                                         ? protocol::open_transport(transport, transport_options)
-                                                         : serve_here(serve_bus, port_file, transport_options);
-    spdlog::info("{} on {}{}{}", plant_path, bus->describe(), lockstep ? ", lockstep" : ", real time",
+    emulator::RigState state = rig.start(line.rig.initial_pressure);
+    const std::unique_ptr<protocol::Transport> bus =
+        line.serve_bus.empty() ? protocol::open_transport(line.transport, line.transport_options)
+                               : serve_here(line.serve_bus, line.port_file, line.transport_options);
+    spdlog::info("{} on {}{}{}", line.rig.plant_path, bus->describe(), line.lockstep ? ", lockstep" : ", real time",
                  settings.test_mode ? ", test mode" : "");
     emulator::LatencyHistogram latency;
     std::uint64_t overruns = 0;
-    if (lockstep) run_lockstep(*bus, rig, state, duration, lockstep_harness, silence_limit);
-    else overruns = run_real_time(*bus, rig, state, duration, latency);
+    if (line.lockstep) run_lockstep(*bus, rig, state, line.duration, line.lockstep_harness, line.silence_limit);
+    else overruns = run_real_time(*bus, rig, state, line.duration, latency);
     spdlog::info("ran {:.3f} s emulated; valve commands {}; bad frames {}; malformed transport input {}", state.time,
                  state.valve_commands, total_bad(state), bus->malformed_input());
-    if (!lockstep)
+    if (!line.lockstep)
       spdlog::info("wake-up latency p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us; overruns {}",
                    latency.quantile(0.5) * 1e6, latency.quantile(0.99) * 1e6, latency.max() * 1e6, overruns);
-    if (!stats_path.empty()) {
-      std::FILE* file = std::fopen(stats_path.c_str(), "w");
-      if (file == nullptr) throw std::runtime_error(stats_path + ": cannot be written");
+    if (!line.stats_path.empty()) {
+      std::FILE* file = std::fopen(line.stats_path.c_str(), "w");
+      if (file == nullptr) throw std::runtime_error(line.stats_path + ": cannot be written");
       std::fprintf(file,
                    "{\"emulated_s\": %.6f, \"valve_commands\": %llu, \"bad_frames\": %llu, \"latency_p50_s\": %.9f, "
                    "\"latency_p99_s\": %.9f, \"latency_max_s\": %.9f, \"overruns\": %llu, \"watchdog_tripped\": %s}\n",

@@ -10,65 +10,68 @@ namespace pta::emulator {
 
 namespace {
 
-/// Where each named condition lives in RigConditions.
-std::vector<std::pair<std::string, double*>> condition_fields(RigConditions& c) {
-  model::Effects& e = c.effects;
-  return {{"coulomb_friction", &e.friction.coulomb},
-          {"stribeck_friction", &e.friction.stribeck},
-          {"stribeck_velocity", &e.friction.stribeck_velocity},
-          {"leak_conductance", &e.leak_conductance},
-          {"valve_dead_band", &e.valve_dead_band},
-          {"stiffness_error", &e.stiffness_error},
-          {"force_gain", &e.force_gain},
-          {"polytropic_exponent", &e.polytropic_exponent},
-          {"exhaust_conductance_error", &e.exhaust_conductance_error},
-          {"supply_droop", &e.supply_droop},
-          {"supply_loss", &e.supply_loss},
-          {"heat_time_constant", &e.heat_time_constant},
-          {"valve_delay", &c.valve_delay},
-          {"position_offset", &c.sensor.position_offset},
-          {"pressure_offset", &c.sensor.pressure_offset},
-          {"drop_probability", &c.faults.drop_probability},
-          {"duplicate_probability", &c.faults.duplicate_probability},
-          {"corrupt_probability", &c.faults.corrupt_probability}};
-}
+template <auto member>
+constexpr double& effect(RigConditions& c) { return c.effects.*member; }
+template <auto member>
+constexpr double& friction(RigConditions& c) { return c.effects.friction.*member; }
+template <auto member>
+constexpr double& fault(RigConditions& c) { return c.faults.*member; }
+template <auto member>
+constexpr double& sensor(RigConditions& c) { return c.sensor.*member; }
+constexpr double& valve_delay(RigConditions& c) { return c.valve_delay; }
+
+using model::Effects;
+using model::Friction;
+constexpr Condition condition_table[] = {
+    {"coulomb_friction", "coulomb_friction", InjectKind::coulomb_friction, friction<&Friction::coulomb>},
+    {"stribeck_friction", "stribeck_friction", InjectKind::stribeck_friction, friction<&Friction::stribeck>},
+    {"stribeck_velocity", "", InjectKind::none, friction<&Friction::stribeck_velocity>},
+    {"leak_conductance", "leak", InjectKind::leak, effect<&Effects::leak_conductance>},
+    {"valve_dead_band", "valve_dead_band", InjectKind::valve_dead_band, effect<&Effects::valve_dead_band>},
+    {"stiffness_error", "stiffness_error", InjectKind::stiffness_error, effect<&Effects::stiffness_error>},
+    {"force_gain", "force_gain", InjectKind::force_gain, effect<&Effects::force_gain>, 1.0},
+    {"polytropic_exponent", "polytropic_exponent", InjectKind::polytropic_exponent,
+     effect<&Effects::polytropic_exponent>},
+    {"exhaust_conductance_error", "exhaust_conductance_error", InjectKind::exhaust_conductance_error,
+     effect<&Effects::exhaust_conductance_error>},
+    {"supply_droop", "supply_droop", InjectKind::supply_droop, effect<&Effects::supply_droop>},
+    {"supply_loss", "supply_drop", InjectKind::supply_drop, effect<&Effects::supply_loss>},
+    {"heat_time_constant", "heat_time_constant", InjectKind::heat_time_constant,
+     effect<&Effects::heat_time_constant>},
+    {"valve_delay", "valve_delay", InjectKind::valve_delay, valve_delay},
+    {"position_offset", "position_offset", InjectKind::position_offset, sensor<&SensorSettings::position_offset>},
+    {"pressure_offset", "pressure_offset", InjectKind::pressure_offset, sensor<&SensorSettings::pressure_offset>},
+    {"drop_probability", "drop", InjectKind::drop, fault<&Faults::drop_probability>},
+    {"duplicate_probability", "duplicate", InjectKind::duplicate, fault<&Faults::duplicate_probability>},
+    {"corrupt_probability", "corrupt", InjectKind::corrupt, fault<&Faults::corrupt_probability>},
+    {"", "sensor_dropout", InjectKind::sensor_dropout, fault<&Faults::dropout_duration>},
+    {"", "sensor_stuck", InjectKind::sensor_stuck, nullptr},
+};
 
 } // namespace
 
-const std::vector<std::string>& condition_names() {
-  static const std::vector<std::string> names = [] {
-    RigConditions any;
-    std::vector<std::string> out;
-    for (const auto& [name, field] : condition_fields(any)) out.push_back(name);
-    return out;
-  }();
+std::span<const Condition> conditions() { return condition_table; }
+
+const Condition* condition_named(std::string_view name) {
+  for (const Condition& c : condition_table)
+    if (!c.name.empty() && c.name == name) return &c;
+  return nullptr;
+}
+
+const Condition* injection_named(std::string_view name) {
+  for (const Condition& c : condition_table)
+    if (!c.inject_name.empty() && c.inject_name == name) return &c;
+  return nullptr;
+}
+
+std::string condition_list() {
+  std::string names;
+  for (const Condition& c : condition_table) {
+    if (c.name.empty()) continue;
+    if (!names.empty()) names.append(", ");
+    names.append(c.name);
+  }
   return names;
-}
-
-bool set_condition(RigConditions& conditions, const std::string& name, double value) {
-  for (const auto& [known, field] : condition_fields(conditions))
-    if (known == name) {
-      *field = value;
-      return true;
-    }
-  return false;
-}
-
-std::optional<InjectKind> inject_kind_named(const std::string& name) {
-  static const std::pair<const char*, InjectKind> names[] = {
-      {"drop", InjectKind::drop}, {"duplicate", InjectKind::duplicate}, {"corrupt", InjectKind::corrupt},
-      {"sensor_stuck", InjectKind::sensor_stuck}, {"sensor_dropout", InjectKind::sensor_dropout},
-      {"supply_drop", InjectKind::supply_drop}, {"leak", InjectKind::leak},
-      {"coulomb_friction", InjectKind::coulomb_friction}, {"stribeck_friction", InjectKind::stribeck_friction},
-      {"valve_dead_band", InjectKind::valve_dead_band}, {"valve_delay", InjectKind::valve_delay},
-      {"stiffness_error", InjectKind::stiffness_error}, {"force_gain", InjectKind::force_gain},
-      {"polytropic_exponent", InjectKind::polytropic_exponent},
-      {"exhaust_conductance_error", InjectKind::exhaust_conductance_error},
-      {"supply_droop", InjectKind::supply_droop}, {"position_offset", InjectKind::position_offset},
-      {"pressure_offset", InjectKind::pressure_offset}, {"heat_time_constant", InjectKind::heat_time_constant}};
-  for (const auto& [known, kind] : names)
-    if (name == known) return kind;
-  return std::nullopt;
 }
 
 Rig::Rig(const model::Plant& plant, const RigSettings& settings)
@@ -153,32 +156,25 @@ void Rig::apply_test_control(RigState& state, const protocol::TestControl& contr
 }
 
 void Rig::apply_injection(RigState& state, const protocol::TestInject& inject) const {
-  const double value = inject.inject_enable != 0.0 ? inject.inject_parameter : 0.0;
-  Faults& f = state.conditions.faults;
-  model::Effects& e = state.conditions.effects;
-  SensorSettings& sensor = state.conditions.sensor;
-  switch (static_cast<InjectKind>(inject.inject_kind)) {
-  case InjectKind::drop: f.drop_probability = value; break;
-  case InjectKind::duplicate: f.duplicate_probability = value; break;
-  case InjectKind::corrupt: f.corrupt_probability = value; break;
-  case InjectKind::sensor_stuck: f.sensor_stuck = value != 0.0; break;
-  case InjectKind::sensor_dropout: f.dropout_start = state.time; f.dropout_duration = value; break;
-  case InjectKind::supply_drop: e.supply_loss = value; break;
-  case InjectKind::leak: e.leak_conductance = value; break;
-  case InjectKind::coulomb_friction: e.friction.coulomb = value; break;
-  case InjectKind::stribeck_friction: e.friction.stribeck = value; break;
-  case InjectKind::valve_dead_band: e.valve_dead_band = std::clamp(value, 0.0, 0.99); break;
-  case InjectKind::valve_delay: state.conditions.valve_delay = std::clamp(value, 0.0, 254 * settings_.period); break;
-  case InjectKind::stiffness_error: e.stiffness_error = value; break;
-  case InjectKind::force_gain: e.force_gain = inject.inject_enable != 0.0 ? value : 1.0; break;
-  case InjectKind::polytropic_exponent: e.polytropic_exponent = value; break;
-  case InjectKind::exhaust_conductance_error: e.exhaust_conductance_error = value; break;
-  case InjectKind::supply_droop: e.supply_droop = value; break;
-  case InjectKind::position_offset: sensor.position_offset = value; break;
-  case InjectKind::pressure_offset: sensor.pressure_offset = value; break;
-  case InjectKind::heat_time_constant: e.heat_time_constant = value; break;
-  default: ++state.bad_frames[static_cast<size_t>(BadFrame::out_of_range)]; return;
+  const auto kind = static_cast<InjectKind>(inject.inject_kind);
+  const auto entry = std::find_if(std::begin(condition_table), std::end(condition_table),
+                                  [kind](const Condition& c) { return c.kind == kind && kind != InjectKind::none; });
+  if (entry == std::end(condition_table)) {
+    ++state.bad_frames[static_cast<size_t>(BadFrame::out_of_range)];
+    return;
   }
+  const bool enable = inject.inject_enable != 0.0;
+  Faults& f = state.conditions.faults;
+  if (entry->field == nullptr) { // sensor_stuck
+    f.sensor_stuck = enable && inject.inject_parameter != 0.0;
+    return;
+  }
+  double& field = entry->field(state.conditions);
+  field = enable ? inject.inject_parameter : entry->disabled;
+  // What the rig's nodes cannot do is limited to what they can: a spool that still opens, a delay line's length.
+  if (kind == InjectKind::valve_dead_band) field = std::clamp(field, 0.0, 0.99);
+  if (kind == InjectKind::valve_delay) field = std::clamp(field, 0.0, 254 * settings_.period);
+  if (kind == InjectKind::sensor_dropout) f.dropout_start = state.time;
 }
 
 SensorOutput Rig::step(RigState& state) const {

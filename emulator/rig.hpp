@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <optional>
 #include <random>
+#include <span>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,7 @@ struct SensorSettings {
   double position_offset = 0.0;  ///< m
   double pressure_offset = 0.0;  ///< Pa
   int delay_periods = 0;         ///< samples the reading lags behind the plant (< 64)
+  bool operator==(const SensorSettings&) const = default;
 };
 
 /// Faults, test mode only. A supply pressure drop and a leak act on the physics (model::Effects).
@@ -31,6 +34,7 @@ struct Faults {
   bool sensor_stuck = false;          ///< the sensor repeats its last reading
   double dropout_start = -1.0;        ///< s: no sensor frames from then ...
   double dropout_duration = 0.0;      ///< s: ... for this long
+  bool operator==(const Faults&) const = default;
 };
 
 /// What test frames may change while the emulator runs; starts from RigSettings, lives in RigState.
@@ -39,6 +43,7 @@ struct RigConditions {
   model::Effects effects;
   double valve_delay = 0.0; ///< s from command to spool (valve and tube); hidden effect; below 255 periods
   Faults faults;
+  bool operator==(const RigConditions&) const = default;
 };
 
 struct RigSettings {
@@ -49,6 +54,7 @@ struct RigSettings {
   RigConditions conditions;      ///< at start and after a reset
   bool test_mode = false;        ///< accept test frames (reset, inject) and apply faults
   std::uint64_t seed = 1;
+  bool operator==(const RigSettings&) const = default;
 };
 
 /// Why a received frame was refused; each is counted.
@@ -110,16 +116,27 @@ private:
 
 /// TestInject kinds: which fault or effect the parameter sets (docs/wire-protocol.md lists them).
 enum class InjectKind : std::uint8_t {
-  drop = 1, duplicate, corrupt, sensor_stuck, sensor_dropout, supply_drop, leak,
+  none = 0, drop, duplicate, corrupt, sensor_stuck, sensor_dropout, supply_drop, leak,
   coulomb_friction = 16, stribeck_friction, valve_dead_band, valve_delay, stiffness_error, force_gain,
   polytropic_exponent, exhaust_conductance_error, supply_droop, position_offset, pressure_offset, heat_time_constant,
 };
 
-/// The conditions `pta-emulator --effect NAME=VALUE` and a scenario's emulator.effects may set, by name.
-[[nodiscard]] const std::vector<std::string>& condition_names();
-/// Sets the named condition; false for an unknown name.
-bool set_condition(RigConditions& conditions, const std::string& name, double value);
-/// The TestInject kind a scenario's injection names, or nullopt.
-[[nodiscard]] std::optional<InjectKind> inject_kind_named(const std::string& name);
+/// One fault or effect: its name as a condition (a scenario's emulator.effects, `pta-emulator --effect NAME=VALUE`),
+/// its name and kind as an injection (a scenario's injections, TestInject), and where it lives in RigConditions.
+/// conditions() is the one table of these names.
+struct Condition {
+  std::string_view name;        ///< as a condition; empty: injection only
+  std::string_view inject_name; ///< as an injection; empty: a condition only
+  InjectKind kind;              ///< none: a condition only
+  double& (*field)(RigConditions&); ///< nullptr: sensor_stuck, a flag
+  double disabled = 0.0;        ///< what a TestInject with InjectEnable 0 sets
+};
+[[nodiscard]] std::span<const Condition> conditions();
+/// The entry of that condition name, or nullptr.
+[[nodiscard]] const Condition* condition_named(std::string_view name);
+/// The entry of that injection name (a scenario's injections[].kind), or nullptr.
+[[nodiscard]] const Condition* injection_named(std::string_view name);
+/// The condition names, for messages.
+[[nodiscard]] std::string condition_list();
 
 } // namespace pta::emulator

@@ -3,6 +3,7 @@
 #include "controller/feedforward.hpp"
 #include "controller/file/controller_file.hpp"
 #include "controller/node.hpp"
+#include "emulator/command_line.hpp"
 #include "emulator/rig.hpp"
 #include "harness/child_process.hpp"
 #include "model/file/plant_file.hpp"
@@ -36,7 +37,6 @@ namespace {
 using namespace protocol;
 namespace fs = std::filesystem;
 
-constexpr double period = 1e-3;   // s, the sensor frame period
 constexpr double silence_limit = 5.0; // s of wall time without a sensor frame before the run is declared hung
 
 std::string read_port(const std::string& path, ChildProcess& bus) {
@@ -200,14 +200,14 @@ namespace {
 class Recorder {
 public:
   /// `on_period(now)` runs at each new sensor period after the moves and injections and before the lockstep answer.
-  Recorder(const Scenario& s, const model::Plant& controller_model, Transport& bus, LogWriter& log, RunResult& result,
-           bool lockstep, std::function<void(double)> on_period)
-      : s_(s), model_(controller_model), bus_(bus), log_(log), result_(result), lockstep_(lockstep),
+  Recorder(const Scenario& s, double period, const model::Plant& controller_model, Transport& bus, LogWriter& log,
+           RunResult& result, bool lockstep, std::function<void(double)> on_period)
+      : s_(s), period_(period), model_(controller_model), bus_(bus), log_(log), result_(result), lockstep_(lockstep),
         on_period_(std::move(on_period)), steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {
     result_.trace.reserve(steps_ + 1);
   }
 
-  [[nodiscard]] double now() const { return static_cast<double>(sensors_) * period; }
+  [[nodiscard]] double now() const { return static_cast<double>(sensors_) * period_; }
   [[nodiscard]] bool finished() const { return sensors_ >= steps_; }
 
   void on_frame(const CanFrame& frame) {
@@ -241,17 +241,17 @@ public:
     row.u_max = limits.inflow;
     row.u_min = limits.outflow;
     result_.trace.push_back(row);
-    while (next_move_ < s_.moves.size() && t + 0.5 * period >= s_.moves[next_move_].at) {
+    while (next_move_ < s_.moves.size() && t + 0.5 * period_ >= s_.moves[next_move_].at) {
       MotionCommand command;
       command.target_position = s_.moves[next_move_].target;
       command.transition_time = s_.moves[next_move_].duration;
       command.move_id = static_cast<double>(++next_move_);
       if (CanFrame out; encode(command, out)) send(out);
     }
-    while (next_injection_ < s_.injections.size() && t + 0.5 * period >= s_.injections[next_injection_].at) {
+    while (next_injection_ < s_.injections.size() && t + 0.5 * period_ >= s_.injections[next_injection_].at) {
       const Injection& injection = s_.injections[next_injection_++];
       TestInject inject;
-      inject.inject_kind = static_cast<double>(*emulator::inject_kind_named(injection.kind));
+      inject.inject_kind = static_cast<double>(emulator::injection_named(injection.kind)->kind);
       inject.inject_enable = 1;
       inject.inject_parameter = injection.value;
       if (CanFrame out; encode(inject, out)) send(out);
@@ -286,6 +286,7 @@ private:
   }
 
   const Scenario& s_;
+  double period_; ///< s between sensor frames
   const model::Plant& model_;
   Transport& bus_;
   LogWriter& log_;
@@ -298,12 +299,12 @@ private:
   CounterCheck sensor_counter_;
 };
 
-/// What both targets need before they start: the controller's model and the emulated plant's initial pressure.
+/// What every target needs before it starts: the controller's file and model, the rig the scenario asks for.
 struct RunSetup {
   file::ControllerFile controller_file;
   model::Plant controller_model;
   model::Plant rig_plant;
-  double initial_pressure; ///< Pa relative: the rig plant at rest at the scenario's initial position
+  emulator::RigDescription rig;
 };
 
 RunSetup prepare(const Scenario& s) {
@@ -314,9 +315,13 @@ RunSetup prepare(const Scenario& s) {
   model::Plant rig_plant = fs::equivalent(controller_file.model_path, s.plant_path, ignored)
                                ? controller_model
                                : file::load_plant(s.plant_path);
-  const double initial_pressure =
-      controller::feedforward(rig_plant, controller::Reference{s.initial_position, 0.0, 0.0, 0.0}).x_d.p_rel;
-  return {std::move(controller_file), std::move(controller_model), std::move(rig_plant), initial_pressure};
+  emulator::RigDescription rig = describe_rig(s, rig_plant);
+  const double control_period = controller_file.settings.control_period;
+  if (control_period != rig.settings.period)
+    throw std::runtime_error(s.controller_path + ": control_period " + emulator::exact_text(control_period) +
+                             " s differs from the rig's sensor period " + emulator::exact_text(rig.settings.period) +
+                             " s: the controller steps once per sensor frame");
+  return {std::move(controller_file), std::move(controller_model), std::move(rig_plant), std::move(rig)};
 }
 
 /// The checks and the files every run leaves, whichever target ran it.
@@ -338,14 +343,9 @@ RunResult run_inproc(const Scenario& s, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const std::string out = options.out_dir;
   const RunSetup setup = prepare(s);
-  emulator::RigSettings settings;
-  settings.test_mode = true;
-  settings.seed = s.seed;
-  settings.conditions.sensor.position_noise = s.position_noise;
-  settings.conditions.sensor.pressure_noise = s.pressure_noise;
-  for (const auto& [name, value] : s.effects) (void)emulator::set_condition(settings.conditions, name, value);
-  const emulator::Rig rig(setup.rig_plant, settings);
-  emulator::RigState state = rig.start(setup.initial_pressure);
+  const emulator::Rig rig(setup.rig_plant, setup.rig.settings);
+  emulator::RigState state = rig.start(setup.rig.initial_pressure);
+  const double period = setup.rig.settings.period;
   const controller::Controller controller(setup.controller_model, setup.controller_file.settings);
 
   static std::atomic<unsigned> runs{0};
@@ -358,7 +358,7 @@ RunResult run_inproc(const Scenario& s, const RunOptions& options) {
   bool killed = false;
   // The loop runs the nodes in turn, so nothing waits for the harness's lockstep answers: none are sent (they would
   // be a quarter of the frames).
-  Recorder recorder(s, setup.controller_model, *harness_bus, log, result, false, [&](double now) {
+  Recorder recorder(s, period, setup.controller_model, *harness_bus, log, result, false, [&](double now) {
     if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
       killed = true;
       result.processes.push_back({"controller build", "killed mid-run by the scenario (in-process: stopped)", true,
@@ -413,13 +413,11 @@ RunResult run_processes(const Scenario& s, const RunOptions& options) {
     children.push_back(std::move(bus));
   }
   if (s.target == Target::emulator) {
-    std::vector<std::string> args = {bin + "/pta-emulator", s.plant_path, "--transport", transport, "--test-mode",
-                                     "--duration", std::to_string(s.duration), "--initial-pressure",
-                                     std::to_string(setup.initial_pressure), "--seed", std::to_string(s.seed),
-                                     "--position-noise", std::to_string(s.position_noise), "--pressure-noise",
-                                     std::to_string(s.pressure_noise), "--stats", out + "/emulator.json"};
+    std::vector<std::string> args = {bin + "/pta-emulator"};
+    for (std::string& arg : emulator::rig_arguments(setup.rig)) args.push_back(std::move(arg));
+    args.insert(args.end(), {"--transport", transport, "--duration", emulator::exact_text(s.duration), "--stats",
+                             out + "/emulator.json"});
     if (lockstep) args.insert(args.end(), {"--lockstep", "--lockstep-harness"});
-    for (const auto& [name, value] : s.effects) args.insert(args.end(), {"--effect", name + "=" + std::to_string(value)});
     children.push_back(std::make_unique<ChildProcess>("pta-emulator", args, out + "/emulator.log"));
     emulator = children.back().get();
   }
@@ -432,7 +430,8 @@ RunResult run_processes(const Scenario& s, const RunOptions& options) {
   LogWriter log(out + "/frames.log", "vcan0");
   bool killed = false;
   auto last_progress = std::chrono::steady_clock::now();
-  Recorder recorder(s, setup.controller_model, *bus, log, result, lockstep, [&](double now) {
+  Recorder recorder(s, setup.rig.settings.period, setup.controller_model, *bus, log, result, lockstep,
+                    [&](double now) {
     if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
       controller->kill_now();
       killed = true;
@@ -534,6 +533,20 @@ RunResult run_processes(const Scenario& s, const RunOptions& options) {
 }
 
 } // namespace
+
+emulator::RigDescription describe_rig(const Scenario& s, const model::Plant& rig_plant) {
+  emulator::RigDescription rig;
+  rig.plant_path = s.plant_path;
+  emulator::RigSettings& settings = rig.settings;
+  settings.test_mode = true;
+  settings.seed = s.seed;
+  settings.conditions.sensor.position_noise = s.position_noise;
+  settings.conditions.sensor.pressure_noise = s.pressure_noise;
+  for (const auto& [name, value] : s.effects) emulator::condition_named(name)->field(settings.conditions) = value;
+  rig.initial_pressure =
+      controller::feedforward(rig_plant, controller::Reference{s.initial_position, 0.0, 0.0, 0.0}).x_d.p_rel;
+  return rig;
+}
 
 RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   if (s.target == Target::rig && !options.rig_allowed)

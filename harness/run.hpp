@@ -3,6 +3,7 @@
 // the scenario's moves and injections at their times, records every frame and the decoded signals, and evaluates the
 // checks.
 
+#include "emulator/command_line.hpp"
 #include "harness/scenario.hpp"
 #include "harness/trace.hpp"
 
@@ -37,6 +38,10 @@ struct RunResult {
   std::uint64_t frames = 0;
   [[nodiscard]] bool passed() const;
 };
+
+/// The rig the scenario asks for (plant, effects, faults and noise at the start, seed), at rest at its initial
+/// position: what every target runs. Injections reach it later, as TestInject frames on the bus.
+[[nodiscard]] emulator::RigDescription describe_rig(const Scenario& scenario, const model::Plant& rig_plant);
 
 /// Runs a scenario; files go to options.out_dir (frames.log, signals.csv, process logs). Throws std::runtime_error
 /// before anything starts when the scenario cannot run (rig without --rig, missing executables).

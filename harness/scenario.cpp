@@ -149,8 +149,8 @@ Scenario load_scenario(const std::string& path) {
     s.seed = static_cast<unsigned>(emulator.within("seed", 0, 1e9, 1));
     if (emulator.has("effects")) {
       file::YamlMap effects = emulator.map("effects");
-      for (const std::string& key : emulator::condition_names())
-        if (effects.has(key)) s.effects[key] = effects.number(key);
+      for (const emulator::Condition& c : emulator::conditions())
+        if (const std::string key(c.name); !key.empty() && effects.has(key)) s.effects[key] = effects.number(key);
       effects.finish();
     }
     if (emulator.has("kill_controller_at")) s.kill_controller_at = emulator.not_negative("kill_controller_at");
@@ -173,7 +173,7 @@ Scenario load_scenario(const std::string& path) {
     Injection i;
     i.at = injection.not_negative("at");
     i.kind = injection.text("kind");
-    if (!emulator::inject_kind_named(i.kind)) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
+    if (!emulator::injection_named(i.kind)) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
     i.value = injection.number("value");
     injection.finish();
     s.injections.push_back(i);

@@ -12,6 +12,7 @@ struct Friction {
   double stribeck = 0.0;            ///< F_s in N: extra breakaway force near rest
   double stribeck_velocity = 1e-3;  ///< v_s in m/s
   double smoothing_velocity = 1e-4; ///< m/s: replaces sign(z') by a smooth step for the solver
+  bool operator==(const Friction&) const = default;
 };
 
 struct Effects {
@@ -27,12 +28,14 @@ struct Effects {
   /// s; > 0 makes the gas adiabatic (kappa 1.4) exchanging heat with the wall at the gas temperature T of the plant
   /// file, with this time constant: the pressure relaxes for seconds after a fast fill or vent.
   double heat_time_constant = 0.0;
+  bool operator==(const Effects&) const = default;
 };
 
 /// The rig's relief valve: an orifice to ambient that opens above a pressure.
 struct Relief {
   double pressure = 0.0;    ///< Pa relative; 0: no relief valve
   double conductance = 0.0; ///< m^3/(s Pa) when open
+  bool operator==(const Relief&) const = default;
 };
 
 /// The physical state with the gas mass, which heat transfer needs (T = p V / (m R)).
