@@ -2,7 +2,7 @@
 function(pta_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE pta_model pta_plant_file pta_controller pta_controller_file pta_harness_lib
-                        pta_protocol pta_dbc pta_rig pta_transport
+                        pta_protocol pta_dbc pta_rig pta_transport pta_emulator_command_line
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE PTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -14,4 +14,4 @@ pta_unit_test(model_test map_partials_test.cpp geometry_map_test.cpp valve_test.
               plant_file_test.cpp strict_yaml_test.cpp reference_rig_test.cpp)
 pta_unit_test(protocol_test protocol_test.cpp)
 pta_unit_test(emulator_test emulator_test.cpp)
-pta_unit_test(harness_test qualify_test.cpp checks_test.cpp)
+pta_unit_test(harness_test qualify_test.cpp checks_test.cpp rig_description_test.cpp)
