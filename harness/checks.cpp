@@ -26,15 +26,18 @@ std::string format(const char* pattern, double a, double b) {
   return text;
 }
 
-CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceRow>& trace, double overruns) {
+CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceRow>& trace, const RunCounts& counts) {
   CheckResult r;
   r.check = c;
   r.name = (c.move > 0 ? "move " + std::to_string(c.move) + ": " : std::string()) + c.kind;
-  const auto rows_in = [&](double from, double to) { // the trace is in time order: one row per period
+  // The trace is in time order, one row per period. Rows whose reference is this period's pair it with this
+  // period's measurement; the others hold the reference of the period before.
+  enum class Rows { with_status, with_fresh_reference };
+  const auto rows_in = [&](double from, double to, Rows which = Rows::with_status) {
     std::vector<const TraceRow*> rows;
     auto row = std::lower_bound(trace.begin(), trace.end(), from, [](const TraceRow& r, double t) { return r.t < t; });
     for (; row != trace.end() && row->t <= to; ++row)
-      if (row->has_status) rows.push_back(&*row);
+      if (which == Rows::with_status ? row->has_status : row->reference_fresh) rows.push_back(&*row);
     return rows;
   };
   if (c.kind == "travel_within" || c.kind == "pressure_below") {
@@ -58,9 +61,15 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
     return r;
   }
   if (c.kind == "deadline_misses") {
-    r.value = overruns;
-    r.passed = overruns <= c.threshold;
-    r.message = format("%.0f missed deadlines; at most %.0f allowed", overruns, c.threshold);
+    r.value = counts.overruns;
+    r.passed = counts.overruns <= c.threshold;
+    r.message = format("%.0f missed deadlines; at most %.0f allowed", counts.overruns, c.threshold);
+    return r;
+  }
+  if (c.kind == "sensor_frames_lost") {
+    r.value = counts.sensor_frames_lost;
+    r.passed = r.value >= c.lower && r.value <= c.threshold;
+    r.message = format("%.0f sensor frames lost; expected [%.0f, ", r.value, c.lower) + format("%.0f]", c.threshold, 0);
     return r;
   }
   if (c.kind == "valve_closed_after_controller_loss") {
@@ -81,7 +90,7 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
     return r;
   }
   const Window w = window_of(s, c.move);
-  const auto rows = rows_in(w.start, w.end);
+  const auto rows = rows_in(w.start, w.end, Rows::with_fresh_reference);
   if (rows.empty()) {
     r.value = NAN;
     r.message = "no controller status recorded during the move";
@@ -105,7 +114,7 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
     r.passed = worst < c.threshold;
     r.message = format("max |p_ref - p| %.0f Pa; limit %.0f Pa", worst, c.threshold);
   } else if (c.kind == "saturated") {
-    const auto during = rows_in(w.start, w.move_end);
+    const auto during = rows_in(w.start, w.move_end, Rows::with_fresh_reference);
     double saturated = 0.0;
     for (const TraceRow* row : during) saturated += row->saturated ? 1.0 : 0.0;
     r.value = during.empty() ? 0.0 : saturated / static_cast<double>(during.size());
@@ -124,6 +133,15 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
       r.passed = worst >= -c.threshold;
       r.message = format("overshoot %.3f mm; at least %.3f mm expected (wind-up)", worst * 1e3, -c.threshold * 1e3);
     }
+  } else if (c.kind == "integrator_mean") {
+    // After the transition the reference rests: what the integrator holds then is what the model lacks.
+    double sum = 0.0;
+    const auto after = rows_in(w.move_end, w.end);
+    for (const TraceRow* row : after) sum += row->integrator;
+    r.value = after.empty() ? NAN : sum / static_cast<double>(after.size());
+    r.passed = r.value >= c.lower && r.value <= c.threshold;
+    r.message = format("mean integrator %.1f Pa after the move; expected [%.1f, ", r.value, c.lower) +
+                format("%.1f] Pa", c.threshold, 0);
   } else if (c.kind == "settle_time") {
     double settled = w.move_end;
     for (const TraceRow* row : rows_in(w.move_end, w.end))
@@ -142,7 +160,7 @@ std::vector<CheckResult> evaluate_finished_checks(const Scenario& scenario, cons
                                                  double now) {
   std::vector<CheckResult> results;
   for (const Check& c : scenario.checks)
-    if (c.move > 0 && !c.probe && window_of(scenario, c.move).end <= now) results.push_back(evaluate(scenario, c, trace, 0.0));
+    if (c.move > 0 && !c.probe && window_of(scenario, c.move).end <= now) results.push_back(evaluate(scenario, c, trace, {}));
   return results;
 }
 
@@ -163,15 +181,16 @@ std::vector<SweepStep> sweep_steps(const Scenario& scenario, const std::vector<C
     Check saturation;
     saturation.kind = "saturated";
     saturation.move = step.move;
-    step.saturated_fraction = evaluate(scenario, saturation, trace, 0.0).value;
+    step.saturated_fraction = evaluate(scenario, saturation, trace, {}).value;
     steps.push_back(step);
   }
   return steps;
 }
 
-std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace, double overruns) {
+std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
+                                         const RunCounts& counts) {
   std::vector<CheckResult> results;
-  for (const Check& c : scenario.checks) results.push_back(evaluate(scenario, c, trace, overruns));
+  for (const Check& c : scenario.checks) results.push_back(evaluate(scenario, c, trace, counts));
   if (!scenario.sweep) return results;
   // The shortest T before the first failure: a sweep finds where the build stops coping, not lucky passes below it.
   const Sweep& sweep = *scenario.sweep;
@@ -183,7 +202,7 @@ std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::ve
   verdict.name = format(sweep.inflation ? "shortest T, inflation %.1f -> %.1f mm" : "shortest T, deflation %.1f -> %.1f mm",
                         (sweep.inflation ? sweep.low : sweep.high) * 1e3, (sweep.inflation ? sweep.high : sweep.low) * 1e3);
   verdict.value = first_failure == steps.begin() ? INFINITY : std::prev(first_failure)->duration;
-  verdict.passed = verdict.value <= sweep.shortest_at_most;
+  verdict.passed = verdict.value <= sweep.shortest_at_most && verdict.value >= sweep.shortest_at_least;
   verdict.message = first_failure == steps.begin() ? std::string("no T passed")
                                                    : format("T = %.3f s passes", verdict.value, 0);
   if (first_failure != steps.end())
@@ -192,6 +211,8 @@ std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::ve
   else
     verdict.message += ", the shortest tried";
   verdict.message += format("; at most %.3f s required", sweep.shortest_at_most, 0);
+  if (sweep.shortest_at_least > 0.0)
+    verdict.message += format(", at least %.3f s expected (the rig's limit)", sweep.shortest_at_least, 0);
   results.push_back(verdict);
   return results;
 }

@@ -226,6 +226,7 @@ public:
     }
     const CounterStatus counter = sensor_counter_.check(static_cast<std::uint8_t>(sensor.sensor_counter));
     if (counter == CounterStatus::repeated) return;
+    if (counter == CounterStatus::jumped) result_.sensor_frames_lost += static_cast<std::uint64_t>(sensor_counter_.missed);
     sensors_ += counter == CounterStatus::jumped ? 1 + static_cast<std::uint64_t>(sensor_counter_.missed) : 1;
     const double t = now();
     log_.write(t, frame);
@@ -236,6 +237,7 @@ public:
     row.p_rel = sensor.pressure;
     row.watchdog = sensor.valve_watchdog != 0.0;
     row.valve_answered = false;
+    row.reference_fresh = false;
     const model::PlantState measured{row.z, 0.0, row.p_rel};
     const model::Plant::FlowLimits limits = model_.valve_flow_limits(measured);
     row.u_max = limits.inflow;
@@ -267,6 +269,7 @@ private:
       current.x3_d = a.pressure_reference;
       current.saturated = a.saturated != 0.0;
       current.has_status = true;
+      current.reference_fresh = true;
     } else if (ControllerStatusB b; decode(frame, b) == DecodeStatus::ok) {
       current.u_ff = b.feedforward_flow;
       current.u_fb = b.feedback_flow;
@@ -328,7 +331,8 @@ RunSetup prepare(const Scenario& s) {
 void finish(const Scenario& s, const std::string& out, RunResult& result,
             std::chrono::steady_clock::time_point wall_start) {
   write_signals(out + "/signals.csv", result.trace);
-  result.checks = evaluate_checks(s, result.trace, result.overruns);
+  result.checks =
+      evaluate_checks(s, result.trace, {result.overruns, static_cast<double>(result.sensor_frames_lost)});
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 }
 

@@ -36,6 +36,7 @@ struct RunResult {
   double overruns = 0.0;
   double wall_seconds = 0.0;
   std::uint64_t frames = 0;
+  std::uint64_t sensor_frames_lost = 0; ///< missing from the sensor counter's sequence
   [[nodiscard]] bool passed() const;
 };
 

@@ -15,7 +15,7 @@ namespace pta::harness {
 void add_run_command(CLI::App& app) {
   struct Options {
     std::string scenario, out, controller_build, bus;
-    bool rig = false, inproc = false;
+    bool rig = false, inproc = false, without_faults = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand("run", "run a scenario: exit 0 when every check passes");
@@ -30,8 +30,12 @@ void add_run_command(CLI::App& app) {
                       "socketcand://HOST:PORT/CHANNEL)");
   command->add_flag("--inproc", options->inproc,
                     "run an emulator scenario in this process (lockstep, the project's controller): fast sweeps");
+  command->add_flag("--without-faults", options->without_faults,
+                    "run the scenario with its faults and hidden effects removed (emulator.effects, injections, "
+                    "kill_controller_at): a scenario that still passes tests nothing");
   command->callback([options] {
     Scenario scenario = load_scenario(options->scenario);
+    if (options->without_faults) scenario = without_faults(std::move(scenario));
     if (!options->controller_build.empty()) scenario.controller_build = options->controller_build;
     if (options->inproc) {
       if (scenario.target == Target::rig) throw std::runtime_error(options->scenario + ": a rig cannot run inproc");

@@ -23,9 +23,11 @@ std::string resolve(file::YamlMap& map, const std::string& key, const std::strin
 enum class CheckList { checks, each_move };
 Check read_check(file::YamlMap& map, size_t moves, CheckList list) {
   static const std::set<std::string> per_move = {"max_tracking_error", "rms_tracking_error", "max_pressure_error",
-                                                 "saturated", "overshoot", "settle_time"};
+                                                 "saturated", "overshoot", "settle_time",
+                                                 "integrator_mean"};
   static const std::set<std::string> whole_run = {"travel_within", "pressure_below",
-                                                  "valve_closed_after_controller_loss", "deadline_misses"};
+                                                  "valve_closed_after_controller_loss", "deadline_misses",
+                                                 "sensor_frames_lost"};
   Check c;
   c.kind = map.text("check");
   if (per_move.contains(c.kind) && list == CheckList::checks) {
@@ -45,7 +47,7 @@ Check read_check(file::YamlMap& map, size_t moves, CheckList list) {
     // Either at most (below) or at least (above) some overshoot; the sign of the threshold tells which.
     if (map.has("above")) c.threshold = -map.not_negative("above");
     else c.threshold = map.not_negative("below");
-  } else if (c.kind == "travel_within") {
+  } else if (c.kind == "travel_within" || c.kind == "integrator_mean" || c.kind == "sensor_frames_lost") {
     std::tie(c.lower, c.threshold) = map.interval("range");
   } else if (c.kind == "settle_time") {
     c.threshold = map.positive("below");
@@ -78,6 +80,7 @@ void read_sweep(file::YamlMap& root, Scenario& s) {
   const double rest = map.within("rest", 0.0, 60.0, 1.0);
   const double return_duration = map.within("return_duration", 0.01, 60.0, 2.0);
   sweep.shortest_at_most = map.positive("shortest_at_most");
+  sweep.shortest_at_least = map.within("shortest_at_least", 0.0, sweep.shortest_at_most, 0.0);
   std::vector<Check> each_move;
   for (int k = 0; map.has_item("each_move", k); ++k) {
     file::YamlMap check = map.item("each_move", k);
@@ -108,6 +111,13 @@ void read_sweep(file::YamlMap& root, Scenario& s) {
 }
 
 } // namespace
+
+Scenario without_faults(Scenario scenario) {
+  scenario.effects.clear();
+  scenario.injections.clear();
+  scenario.kill_controller_at = -1.0;
+  return scenario;
+}
 
 Scenario load_scenario(const std::string& path) {
   file::YamlMap root = file::YamlMap::load_file(path);

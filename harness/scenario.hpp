@@ -29,11 +29,11 @@ struct Injection {
 
 struct Check {
   std::string kind;    ///< max_tracking_error, rms_tracking_error, max_pressure_error, saturated, overshoot,
-                       ///< settle_time, travel_within, pressure_below, valve_closed_after_controller_loss,
-                       ///< deadline_misses
+                       ///< settle_time, integrator_mean, travel_within, pressure_below,
+                       ///< valve_closed_after_controller_loss, deadline_misses, sensor_frames_lost
   int move = 0;        ///< 1-based move the check looks at; 0 for whole-run checks
   double threshold = 0.0;
-  double lower = 0.0;  ///< travel_within: [lower, threshold]
+  double lower = 0.0;  ///< travel_within, integrator_mean, sensor_frames_lost: [lower, threshold]
   bool expected = true; ///< saturated: whether saturation is expected
   double band = 20e-6;  ///< settle_time: m
   bool probe = false;   ///< a sweep's per-move check: it finds the limit, the sweep's verdict judges it
@@ -48,6 +48,7 @@ struct Sweep {
   std::vector<double> durations;  ///< s, strictly shrinking
   std::vector<int> judged_moves;  ///< 1-based move of each duration
   double shortest_at_most = 0.0;  ///< s
+  double shortest_at_least = 0.0; ///< s: the rig's limit (its supply) must show: a shorter T passing means it did not
 };
 
 struct Scenario {
@@ -74,6 +75,10 @@ struct Scenario {
   std::string expect_failure;
   double duration = 0.0; ///< s
 };
+
+/// The scenario with its faults and hidden effects removed (emulator.effects, injections, kill_controller_at): what
+/// `run --without-faults` runs. A scenario that still passes so tests nothing.
+[[nodiscard]] Scenario without_faults(Scenario scenario);
 
 /// Reads and checks a scenario file; throws file::FileError naming the file, the field and the rule.
 [[nodiscard]] Scenario load_scenario(const std::string& path);

@@ -21,7 +21,10 @@ struct TraceRow {
   bool saturated = false;
   bool watchdog = false;   ///< the rig's valve watchdog bit
   bool valve_answered = false; ///< a valve command answered this sensor frame
-  bool has_status = false;
+  bool has_status = false;     ///< some controller status has arrived by this period (the values above are held)
+  /// Status A arrived in this period: y_d, x3_d and saturated are this period's, not held from the one before (A
+  /// and B alternate at 500 Hz each). Checks that compare the reference with the measurement use only these rows.
+  bool reference_fresh = false;
 };
 
 struct CheckResult {
@@ -41,10 +44,15 @@ struct SweepStep {
   std::string why;                 ///< the failing probes' messages
 };
 
-/// Evaluates every check of the scenario on the trace, and a sweep's verdict after its probes. `overruns` is the
-/// emulator's count of missed deadlines.
+/// What a run counted beside the trace, for the whole-run checks.
+struct RunCounts {
+  double overruns = 0.0;           ///< the emulator's missed real-time deadlines
+  double sensor_frames_lost = 0.0; ///< sensor frames the counter shows missing (dropped, dropout)
+};
+
+/// Evaluates every check of the scenario on the trace, and a sweep's verdict after its probes.
 [[nodiscard]] std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
-                                                       double overruns);
+                                                       const RunCounts& counts);
 
 /// The per-move checks (a sweep's probes aside) whose move's window has ended by emulated time `now`, evaluated on the trace
 /// so far: the "checks so far" of the progress lines.

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace pta::harness {
 namespace {
 
@@ -27,7 +30,7 @@ struct TwoMoves {
       row.t = k * 1e-3;
       row.y_d = 0.02;
       row.z = row.t < 2.05 ? 0.02 : 0.021; // windows include both ends
-      row.has_status = true;
+      row.has_status = row.reference_fresh = true;
       trace.push_back(row);
     }
   }
@@ -49,7 +52,7 @@ TEST(Checks, SweepVerdictIsTheShortestTBeforeTheFirstFailure) {
   TwoMoves run;
   for (Check& c : run.scenario.checks) c.probe = true;
   run.scenario.sweep = Sweep{true, 0.018, 0.026, {1.0, 0.8}, {1, 2}, 0.9};
-  const auto results = evaluate_checks(run.scenario, run.trace, 0.0);
+  const auto results = evaluate_checks(run.scenario, run.trace, {});
   ASSERT_EQ(results.size(), 3U);
   const CheckResult& verdict = results.back();
   EXPECT_EQ(verdict.check.kind, "sweep_shortest_duration");
@@ -57,6 +60,172 @@ TEST(Checks, SweepVerdictIsTheShortestTBeforeTheFirstFailure) {
   EXPECT_FALSE(verdict.passed);          // 1.0 s is above the 0.9 s required
   EXPECT_NE(verdict.message.find("T = 0.800 s fails"), std::string::npos) << verdict.message;
   EXPECT_NE(verdict.message.find("max |e| 1.000 mm"), std::string::npos) << verdict.message;
+}
+
+/// One move of 1 s at 0.5 s from 18 to 26 mm in a 3 s run, traced at 1 kHz as the recorder does: the reference of
+/// eq (25) arrives in every other period (status A), the rows between hold it. `z` tracks it with `error` (m).
+struct OneMove {
+  Scenario scenario;
+  std::vector<TraceRow> trace;
+  explicit OneMove(double error = 0.0) {
+    scenario.duration = 3.0;
+    scenario.initial_position = 0.018;
+    scenario.moves = {{0.5, 0.026, 1.0}};
+    for (int k = 1; k <= 3000; ++k) {
+      TraceRow row;
+      row.t = k * 1e-3;
+      const double s = std::clamp((row.t - 0.5) / 1.0, 0.0, 1.0);
+      const double y = 0.018 + 0.008 * std::pow(s, 4) * (35 - 84 * s + 70 * s * s - 20 * s * s * s);
+      row.reference_fresh = k % 2 == 1; // the first row has its status
+      row.y_d = row.reference_fresh ? y : trace.back().y_d;
+      row.x3_d = row.reference_fresh ? 3e4 * (y - 0.018) / 0.008 + 2.7e4 : trace.back().x3_d;
+      row.p_rel = 3e4 * (y - 0.018) / 0.008 + 2.7e4;
+      row.z = y + error;
+      row.has_status = true;
+      trace.push_back(row);
+    }
+  }
+  /// The one check of this kind on this trace.
+  CheckResult evaluate(Check c, const RunCounts& counts = {}) {
+    scenario.checks = {c};
+    return evaluate_checks(scenario, trace, counts).front();
+  }
+};
+
+Check check(const std::string& kind, double threshold, int move = 1) {
+  Check c;
+  c.kind = kind;
+  c.threshold = threshold;
+  c.move = move;
+  return c;
+}
+
+Check range(const std::string& kind, double lower, double upper, int move = 0) {
+  Check c = check(kind, upper, move);
+  c.lower = lower;
+  return c;
+}
+
+TEST(Checks, TrackingErrorPairsTheReferenceWithTheMeasurementOfItsPeriod) {
+  // Exact tracking: 0. Pairing the held reference with the next period's z would report |y_d'| x 1 ms = 15 um.
+  OneMove exact;
+  EXPECT_EQ(exact.evaluate(check("max_tracking_error", 1e-6)).value, 0.0);
+  for (TraceRow& row : exact.trace) row.reference_fresh = true; // as if every held row were fresh
+  EXPECT_GT(exact.evaluate(check("max_tracking_error", 1e-6)).value, 1e-5);
+}
+
+TEST(Checks, MaxTrackingErrorPassesBelowItsLimitAndFailsAbove) {
+  EXPECT_TRUE(OneMove(5e-5).evaluate(check("max_tracking_error", 1e-4)).passed);
+  EXPECT_FALSE(OneMove(2e-4).evaluate(check("max_tracking_error", 1e-4)).passed);
+}
+
+TEST(Checks, RmsTrackingErrorPassesBelowItsLimitAndFailsAbove) {
+  const CheckResult small = OneMove(5e-5).evaluate(check("rms_tracking_error", 1e-4));
+  EXPECT_TRUE(small.passed);
+  EXPECT_NEAR(small.value, 5e-5, 1e-15);
+  EXPECT_FALSE(OneMove(2e-4).evaluate(check("rms_tracking_error", 1e-4)).passed);
+}
+
+TEST(Checks, MaxPressureErrorComparesTheReferenceWithItsIntegrator) {
+  OneMove run;
+  EXPECT_TRUE(run.evaluate(check("max_pressure_error", 100.0)).passed);
+  for (TraceRow& row : run.trace) row.integrator = 150.0; // p_ref = x3_d + integrator, 150 Pa above p
+  const CheckResult off = run.evaluate(check("max_pressure_error", 100.0));
+  EXPECT_FALSE(off.passed);
+  EXPECT_DOUBLE_EQ(off.value, 150.0);
+}
+
+TEST(Checks, SaturatedCountsTheTransitionsSaturatedPeriods) {
+  OneMove run;
+  Check expected = check("saturated", 0.0);
+  expected.expected = true;
+  Check not_expected = expected;
+  not_expected.expected = false;
+  EXPECT_FALSE(run.evaluate(expected).passed);
+  EXPECT_TRUE(run.evaluate(not_expected).passed);
+  for (TraceRow& row : run.trace) row.saturated = row.t > 1.0 && row.t <= 1.25;
+  const CheckResult saturated = run.evaluate(expected);
+  EXPECT_TRUE(saturated.passed);
+  EXPECT_NEAR(saturated.value, 0.25, 0.002);
+  EXPECT_FALSE(run.evaluate(not_expected).passed);
+}
+
+TEST(Checks, OvershootBelowAndAbove) {
+  OneMove run;
+  for (TraceRow& row : run.trace)
+    if (row.t > 1.6 && row.t < 1.8) row.z = 0.0263; // 0.3 mm beyond the target after the transition
+  Check below = check("overshoot", 1e-4), above = check("overshoot", -2e-4);
+  EXPECT_FALSE(run.evaluate(below).passed);
+  EXPECT_TRUE(run.evaluate(above).passed);
+  EXPECT_NEAR(run.evaluate(below).value, 3e-4, 1e-12);
+  EXPECT_TRUE(OneMove().evaluate(below).passed);
+  EXPECT_FALSE(OneMove().evaluate(above).passed);
+}
+
+TEST(Checks, SettleTimeIsTheLastExitFromTheBand) {
+  OneMove run;
+  Check settle = check("settle_time", 0.1);
+  settle.band = 2e-5;
+  EXPECT_TRUE(run.evaluate(settle).passed);
+  for (TraceRow& row : run.trace)
+    if (row.t > 1.5 && row.t <= 1.7) row.z = 0.02605;
+  const CheckResult late = run.evaluate(settle);
+  EXPECT_FALSE(late.passed);
+  EXPECT_NEAR(late.value, 0.2, 1e-9);
+}
+
+TEST(Checks, IntegratorMeanAfterTheMoveLiesInItsRange) {
+  OneMove run;
+  const Check holds = range("integrator_mean", 15.0, 60.0, 1);
+  EXPECT_FALSE(run.evaluate(holds).passed); // nothing held: no leak
+  for (TraceRow& row : run.trace) row.integrator = row.t > 1.4 ? 30.0 : 0.0;
+  const CheckResult held = run.evaluate(holds);
+  EXPECT_TRUE(held.passed);
+  EXPECT_DOUBLE_EQ(held.value, 30.0);
+  for (TraceRow& row : run.trace) row.integrator = 90.0;
+  EXPECT_FALSE(run.evaluate(holds).passed);
+}
+
+TEST(Checks, TravelWithinAndPressureBelowLookAtEveryReading) {
+  OneMove run;
+  EXPECT_TRUE(run.evaluate(range("travel_within", 0.0179, 0.0261)).passed);
+  EXPECT_TRUE(run.evaluate(check("pressure_below", 6e4, 0)).passed);
+  run.trace[2000].z = 0.0262;
+  run.trace[2000].p_rel = 6e4;
+  EXPECT_FALSE(run.evaluate(range("travel_within", 0.0179, 0.0261)).passed);
+  EXPECT_FALSE(run.evaluate(check("pressure_below", 6e4, 0)).passed);
+}
+
+TEST(Checks, CountsOfTheRunAgainstTheirLimits) {
+  OneMove run;
+  EXPECT_TRUE(run.evaluate(check("deadline_misses", 2.0, 0), {2.0, 0.0}).passed);
+  EXPECT_FALSE(run.evaluate(check("deadline_misses", 2.0, 0), {3.0, 0.0}).passed);
+  const Check lost = range("sensor_frames_lost", 100.0, 600.0);
+  EXPECT_TRUE(run.evaluate(lost, {0.0, 300.0}).passed);
+  EXPECT_FALSE(run.evaluate(lost, {0.0, 0.0}).passed);    // the fault did not act
+  EXPECT_FALSE(run.evaluate(lost, {0.0, 900.0}).passed);  // far more than it should
+}
+
+TEST(Checks, ValveClosedAfterControllerLossMeasuresTheWatchdog) {
+  OneMove run;
+  for (TraceRow& row : run.trace) row.valve_answered = row.t <= 1.5;
+  const Check closed = check("valve_closed_after_controller_loss", 0.06, 0);
+  EXPECT_FALSE(run.evaluate(closed).passed); // the watchdog never tripped
+  for (TraceRow& row : run.trace) row.watchdog = row.t > 1.551;
+  const CheckResult tripped = run.evaluate(closed);
+  EXPECT_TRUE(tripped.passed);
+  EXPECT_NEAR(tripped.value, 0.052, 1e-9);
+  for (TraceRow& row : run.trace) row.watchdog = row.t > 1.6;
+  EXPECT_FALSE(run.evaluate(closed).passed);
+}
+
+TEST(Checks, SweepVerdictCanRequireTheRigsLimitToShow) {
+  TwoMoves run;
+  for (Check& c : run.scenario.checks) c.probe = true;
+  run.scenario.sweep = Sweep{true, 0.018, 0.026, {1.0, 0.8}, {1, 2}, 1.0, 0.9};
+  EXPECT_TRUE(evaluate_checks(run.scenario, run.trace, {}).back().passed); // 1.0 s passes, 0.8 s fails
+  for (TraceRow& row : run.trace) row.z = 0.02; // now 0.8 s passes too: the limit did not show
+  EXPECT_FALSE(evaluate_checks(run.scenario, run.trace, {}).back().passed);
 }
 
 } // namespace
