@@ -35,7 +35,11 @@ void add_run_command(CLI::App& app) {
                     "kill_controller_at): a scenario that still passes tests nothing");
   command->callback([options] {
     Scenario scenario = load_scenario(options->scenario);
-    if (options->without_faults) scenario = without_faults(std::move(scenario));
+    if (options->without_faults) {
+      if (scenario.effects.empty() && scenario.injections.empty() && scenario.kill_controller_at < 0.0)
+        throw std::runtime_error(options->scenario + ": --without-faults: the scenario has no fault or hidden effect");
+      scenario = without_faults(std::move(scenario));
+    }
     if (!options->controller_build.empty()) scenario.controller_build = options->controller_build;
     if (options->inproc) {
       if (scenario.target == Target::rig) throw std::runtime_error(options->scenario + ": a rig cannot run inproc");

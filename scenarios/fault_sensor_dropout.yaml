@@ -1,5 +1,6 @@
 # The sensor goes silent for 50 ms in the middle of a move: past its 20 ms timeout the controller closes the valve,
-# and when the sensor returns it catches up with the reference.
+# and when the sensor returns it catches up with the reference. Limits about 1.5-3x what the run measures; without
+# the dropout sensor_frames_lost counts 0 and fails.
 name: fault_sensor_dropout
 description: A 50 ms sensor dropout at t = 1.5 s, mid-move; the controller holds the air (about 0.33 mm behind), then recovers.
 plant: plants/pta200.yaml
@@ -13,6 +14,7 @@ moves:
 injections:
   - {at: 1.5, kind: sensor_dropout, value: 0.05}
 checks:
-  - {check: max_tracking_error, move: 1, below: 0.0005}
-  - {check: settle_time, move: 1, below: 0.5, band: 0.00005}
-  - {check: travel_within, range: [0.005, 0.065]}
+  - {check: sensor_frames_lost, range: [25, 100]}           # measured 50: 50 ms at 1 kHz
+  - {check: max_tracking_error, move: 1, below: 0.0005}     # m; measured 0.33 mm, the air held for 30 ms
+  - {check: settle_time, move: 1, below: 0.1, band: 0.00005} # s; measured 0
+  - {check: travel_within, range: [0.017995, 0.02601]}      # measured [17.998, 26.004] mm

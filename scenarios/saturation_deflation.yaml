@@ -1,7 +1,8 @@
 # Saturation sweep, deflation: moves between 18 and 26 mm of shrinking T, each followed by a slow move back, against the
-# emulated reference rig (its supply droops as in paper_fig7). Each T is judged by the same per-move checks; the
-# verdict is the shortest T before the first failure, with the reason the next T fails. Fields:
-# docs/scenario-file.md. Units: SI.
+# emulated reference rig. Each T is judged by the same per-move checks; the verdict is the shortest T before the first
+# failure, with the reason the next T fails. Deflation is limited by the exhaust, not the supply: the supply droop of
+# paper_fig7 did not change a single check value here, so this scenario has no hidden effect (and so none to remove).
+# Fields: docs/scenario-file.md. Units: SI.
 name: saturation_deflation
 description: >
   Deflation moves 26 -> 18 mm with T shrinking from 2 s to 0.7 s: the report states the shortest T that still tracks
@@ -12,7 +13,6 @@ emulator:
   position_noise: 1.0e-6   # m
   pressure_noise: 20       # Pa
   seed: 7
-  effects: {supply_droop: 0.1}
 sweep:
   direction: deflation
   between: [0.018, 0.026]                                 # m

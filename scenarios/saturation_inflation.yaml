@@ -23,6 +23,7 @@ sweep:
     - {check: max_tracking_error, below: 0.0002}
     - {check: overshoot, below: 0.0001}
   shortest_at_most: 0.6   # s: the paper's controller must track inflation moves this fast
+  shortest_at_least: 0.5  # s: and the rig's drooping supply must stop it there (without the droop 0.45 s passes)
 checks:
   - {check: travel_within, range: [0.005, 0.065]}
   - {check: pressure_below, below: 90000}

@@ -21,7 +21,7 @@ function(pta_scenario_test name)
   add_test(NAME scenario.${name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_reports.py
                    ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml ${CMAKE_CURRENT_BINARY_DIR}/scenario-${name} ${ARGN})
-  set_tests_properties(scenario.${name} PROPERTIES LABELS integration TIMEOUT 600
+  set_tests_properties(scenario.${name} PROPERTIES LABELS "integration;scenario" TIMEOUT 600
                        ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR}")
 endfunction()
 pta_scenario_test(paper_fig7)
@@ -39,10 +39,26 @@ add_test(NAME scenario.paper_fig7_rejects_a_wrong_controller_build
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_reports.py
                  ${PROJECT_SOURCE_DIR}/scenarios/paper_fig7.yaml ${CMAKE_CURRENT_BINARY_DIR}/scenario-wrong-sign
                  --expect-fail "move 1: max_tracking_error" --controller-build $<TARGET_FILE:pta-controller-wrong-sign>)
-set_tests_properties(scenario.paper_fig7_rejects_a_wrong_controller_build PROPERTIES LABELS integration TIMEOUT 600
+set_tests_properties(scenario.paper_fig7_rejects_a_wrong_controller_build PROPERTIES LABELS "integration;scenario" TIMEOUT 600
                      ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR}")
 foreach(fault frame_loss sensor_dropout supply_drop leak)
   pta_scenario_test(fault_${fault})
 endforeach()
 # The controller dies mid-move: the run fails on that process, and the valve watchdog check passes.
 pta_scenario_test(fault_controller_killed --expect-fail "process controller build")
+
+# Every scenario of the library with a fault or hidden effect must FAIL with it removed (run --without-faults, which
+# refuses a scenario that has none): found by globbing, so a new scenario is covered without a line here.
+set(PTA_SCENARIOS_WITHOUT_FAULTS saturation_deflation) # deflation: the exhaust limits it, no effect is hidden
+file(GLOB PTA_LIBRARY_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+foreach(path ${PTA_LIBRARY_SCENARIOS})
+  get_filename_component(name ${path} NAME_WE)
+  if(name IN_LIST PTA_SCENARIOS_WITHOUT_FAULTS)
+    continue()
+  endif()
+  add_test(NAME scenario.${name}.fails_without_its_fault
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fails_without_fault.py ${path}
+                   ${CMAKE_CURRENT_BINARY_DIR}/without-fault-${name})
+  set_tests_properties(scenario.${name}.fails_without_its_fault PROPERTIES LABELS "integration;scenario" TIMEOUT 600
+                       ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR}")
+endforeach()
