@@ -12,7 +12,7 @@ pta_integration_test(controller_tracks_over_bus RUN_SERIAL TRUE)
 pta_integration_test(malformed_input RUN_SERIAL TRUE)
 pta_integration_test(lockstep_determinism)
 pta_integration_test(served_bus)
-pta_integration_test(inproc_matches_processes)
+pta_integration_test(inproc_matches_processes TIMEOUT 600)
 pta_integration_test(nightly_shards)
 pta_integration_test(qualify_report)
 

@@ -1,11 +1,12 @@
 #!/usr/bin/python3
-"""The inproc target (rig and controller node linked into pta-harness, in-process bus) gives the results of the
-process target (pta-bus, pta-emulator, pta-controller) within the sensor noise: the same verdict, the same check
-values, and the same signals period by period, for the paper's Fig. 7 and for a scenario with random frame loss. And
-signals.csv writes the measured position and pressure exactly as the sensor frames of frames.log carry them.
+"""The inproc target (rig and controller node linked into pta-harness, in-process bus) and the process target
+(pta-bus, pta-emulator, pta-controller) run the same rig from the same scenario: for every lockstep scenario of the
+library, same seed, the two write byte-identical signals.csv and the same check values to the last digit. Real-time
+scenarios cannot run in process and are listed as such. And signals.csv writes the measured position and pressure
+exactly as the sensor frames of frames.log carry them.
 
 usage: inproc_matches_processes.py WORK_DIR"""
-import csv
+import glob
 import json
 import os
 import subprocess
@@ -21,13 +22,14 @@ def check(condition, message):
     ok &= condition
 
 
-def run(scenario, inproc):
-    out = os.path.join(WORK, f"inproc-{scenario}-{'inproc' if inproc else 'processes'}")
-    command = [f"{BUILD}/bin/pta-harness", "run", f"{SOURCE}/scenarios/{scenario}.yaml", "--out", out]
+def run(path, inproc):
+    name = os.path.splitext(os.path.basename(path))[0]
+    out = os.path.join(WORK, f"inproc-{name}-{'inproc' if inproc else 'processes'}")
+    command = [f"{BUILD}/bin/pta-harness", "run", path, "--out", out]
     result = subprocess.run(command + (["--inproc"] if inproc else []), capture_output=True, text=True, timeout=300)
     print(result.stdout.strip())
     summary = json.load(open(os.path.join(out, "summary.json")))
-    signals = list(csv.DictReader(open(os.path.join(out, "signals.csv"))))
+    signals = open(os.path.join(out, "signals.csv")).read().splitlines()
     return result.returncode, summary, signals, out
 
 
@@ -41,32 +43,33 @@ def sensor_readings(out):
                    int.from_bytes(payload[3:6], "little", signed=True))
 
 
-for scenario, position_noise, pressure_noise in (("paper_fig7", 1e-6, 20.0), ("fault_frame_loss", 0.0, 20.0)):
-    code_p, summary_p, signals_p, _ = run(scenario, False)
-    code_i, summary_i, signals_i, out_i = run(scenario, True)
-    if scenario == "paper_fig7":
+compared = []
+for path in sorted(glob.glob(f"{SOURCE}/scenarios/*.yaml")):
+    name = os.path.splitext(os.path.basename(path))[0]
+    if "clock: real_time" in open(path).read():
+        print(f"--   {name}: real time, cannot run in process")
+        continue
+    compared.append(name)
+    code_p, summary_p, signals_p, _ = run(path, False)
+    code_i, summary_i, signals_i, out_i = run(path, True)
+    if name == "paper_fig7":
         # Steps of 1 um and 1 Pa: six decimals and none, each value the frame's to the digit.
-        texts = [(row["z"], row["p_rel"]) for row in signals_i]
+        header = signals_i[0].split(",")
+        z, p = header.index("z"), header.index("p_rel")
+        texts = [(row.split(",")[z], row.split(",")[p]) for row in signals_i[1:]]
         frames = [(f"{position / 1e6:.6f}", str(pressure)) for position, pressure in sensor_readings(out_i)]
         differing = [(a, b) for a, b in zip(texts, frames) if a != b]
         first = f", the first {differing[0][0]} against {differing[0][1]}" if differing else ""
         check(len(texts) == len(frames) and not differing,
-              f"{scenario}: signals.csv's z and p_rel are the sensor frames' to the digit ({len(frames)} frames, "
+              f"{name}: signals.csv's z and p_rel are the sensor frames' to the digit ({len(frames)} frames, "
               f"{len(differing)} rows differ{first})")
-    check(code_p == code_i == 0, f"{scenario}: both pass (exit {code_p}, {code_i})")
-    check(len(signals_p) == len(signals_i), f"{scenario}: {len(signals_i)} periods inproc, {len(signals_p)} in processes")
-    # Within the sensor noise: three standard deviations, and never less than the sensors' resolution.
-    z_limit, p_limit = max(3 * position_noise, 1e-6), max(3 * pressure_noise, 1.0)
-    dz = max(abs(float(a["z"]) - float(b["z"])) for a, b in zip(signals_p, signals_i))
-    dp = max(abs(float(a["p_rel"]) - float(b["p_rel"])) for a, b in zip(signals_p, signals_i))
-    check(dz <= z_limit, f"{scenario}: position differs by at most {dz * 1e6:.2f} um (limit {z_limit * 1e6:.1f} um)")
-    check(dp <= p_limit, f"{scenario}: pressure differs by at most {dp:.1f} Pa (limit {p_limit:.0f} Pa)")
-    values_p = {c["name"]: (c["passed"], c["value"]) for c in summary_p["checks"]}
-    values_i = {c["name"]: (c["passed"], c["value"]) for c in summary_i["checks"]}
-    check(values_p.keys() == values_i.keys(), f"{scenario}: the same {len(values_i)} checks")
-    for name in values_p.keys() & values_i.keys():
-        (passed_p, value_p), (passed_i, value_i) = values_p[name], values_i[name]
-        limit = p_limit if "pressure" in name else z_limit
-        check(passed_p == passed_i and abs(value_p - value_i) <= limit,
-              f"{scenario}: {name}: {value_i:.6g} inproc, {value_p:.6g} in processes")
+    check(code_p == code_i, f"{name}: the same exit code ({code_p} in processes, {code_i} inproc)")
+    differing = [k for k, (a, b) in enumerate(zip(signals_p, signals_i)) if a != b]
+    first = f"; first at line {differing[0] + 1}: {signals_p[differing[0]]} | {signals_i[differing[0]]}" if differing else ""
+    check(len(signals_p) == len(signals_i) and not differing,
+          f"{name}: signals.csv identical ({len(signals_p)} and {len(signals_i)} lines, {len(differing)} differ{first})")
+    values_p = [(c["name"], c["passed"], c["value"]) for c in summary_p["checks"]]
+    values_i = [(c["name"], c["passed"], c["value"]) for c in summary_i["checks"]]
+    check(values_p == values_i, f"{name}: the same {len(values_i)} check values to the last digit")
+check(len(compared) >= 7, f"{len(compared)} lockstep scenarios compared: {', '.join(compared)}")
 sys.exit(0 if ok else 1)
