@@ -220,26 +220,37 @@ TEST(Plant, Rk4ConvergesAtFourthOrderAgainstDormandPrince) {
 }
 
 TEST(Plant, FlatCoordinatesEqualOutputAndItsDerivatives) {
-  // phi(x) of eq (15) is [y, y', y'']; with eq (12a)'s printed -g the last entry would be off by 2 g.
+  // phi(x) of eq (15) is [y, y', y'']. y'' is checked against eq (2) written out here, m1 (z'' - g) + d1 z' + k1 z =
+  // F(z, p), not against the plant's own f[1]: with eq (12a)'s printed -g, phi[2] is off by 2 g = 19.6 m/s^2.
   const Plant plant = test::pta200();
+  const Load& load = plant.load();
+  const auto eq2_acceleration = [&](const PlantState& x) {
+    const double force = plant.maps().evaluate(x.z, x.p_rel).force.value;
+    return (force - load.stiffness * x.z - load.damping * x.z_dot) / load.mass + 9.80665;
+  };
+  const PlantState rest = plant.rest_state(2e4);
+  EXPECT_NEAR(plant.flat_coordinates(rest)[2], 0.0, 1e-9) << "at rest the mass does not accelerate";
   const double h = 1e-4;
-  std::vector<PlantState> states{plant.rest_state(2e4)};
+  std::vector<PlantState> states{rest};
   const DormandPrince integrator{1e-13, 1e-13};
   for (int k = 0; k < 3000; ++k)
     states.push_back(integrator.advance(plant, states.back(), k < 1500 ? 0.5 : -0.5, h));
-  double worst_velocity = 0.0, worst_acceleration = 0.0, largest_acceleration = 0.0;
+  double worst_velocity = 0.0, worst_acceleration = 0.0, worst_simulated = 0.0, largest_acceleration = 0.0;
   for (size_t k = 1; k + 1 < states.size(); ++k) {
     if (k == 1500) continue; // the valve switches here: y'' jumps
     const std::array<double, 3> phi = plant.flat_coordinates(states[k]);
     const double velocity = (states[k + 1].z - states[k - 1].z) / (2 * h);
-    const double acceleration = (states[k + 1].z_dot - states[k - 1].z_dot) / (2 * h);
+    const double simulated = (states[k + 1].z_dot - states[k - 1].z_dot) / (2 * h);
+    const double expected = eq2_acceleration(states[k]);
     EXPECT_EQ(phi[0], states[k].z);
     worst_velocity = std::max(worst_velocity, std::abs(phi[1] - velocity));
-    worst_acceleration = std::max(worst_acceleration, std::abs(phi[2] - acceleration));
-    largest_acceleration = std::max(largest_acceleration, std::abs(acceleration));
+    worst_acceleration = std::max(worst_acceleration, std::abs(phi[2] - expected));
+    worst_simulated = std::max(worst_simulated, std::abs(simulated - expected));
+    largest_acceleration = std::max(largest_acceleration, std::abs(expected));
   }
   EXPECT_LT(worst_velocity, 1e-6);
-  EXPECT_LT(worst_acceleration, 1e-3 * largest_acceleration + 1e-6);
+  EXPECT_LT(worst_acceleration, 1e-9 * largest_acceleration + 1e-9) << "phi[2] is not eq (2)'s z''";
+  EXPECT_LT(worst_simulated, 1e-3 * largest_acceleration + 1e-6) << "the simulation does not follow eq (2)";
   EXPECT_GT(largest_acceleration, 0.1) << "the run should accelerate the mass";
 }
 
