@@ -39,7 +39,10 @@ Feasibility peak_fractions(const model::Plant& model, double from, double to, do
     // The inflow fraction (positive) or the outflow fraction (negative) at time t into the move, 0 at rest.
     const auto signed_fraction = [&](double t) {
       const FeedforwardPoint ff = detail::feedforward(model, sample, move_reference(from, to, duration, t));
-      if (ff.status != InverseStatus::ok) out.reference_in_range = false;
+      if (ff.status != InverseStatus::ok) { // the controller commands no feedforward there (Controller::step)
+        out.reference_in_range = false;
+        return 0.0;
+      }
       if (ff.u_ff > 0.0) return ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0);
       if (ff.u_ff < 0.0) return -(ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
       return 0.0;

@@ -144,9 +144,10 @@ void ControllerNode::accept_move(const protocol::MotionCommand& command) {
     feedback.peak_flow_fraction = std::min(f.peak_fraction(), 65.535);
     feedback.shortest_transition = std::isfinite(f.shortest_duration) ? std::min(f.shortest_duration, 1677.0) : 0.0;
     if (f.warning)
-      spdlog::warn("move {} ({:.1f} -> {:.1f} mm in {:.3f} s) needs {:.0f} % of the valve's flow (limit {:.0f} %);"
+      spdlog::warn("move {} ({:.1f} -> {:.1f} mm in {:.3f} s) needs {:.0f} % of the valve's flow (limit {:.0f} %){};"
                    " {}", command.move_id, from * 1e3, command.target_position * 1e3, command.transition_time,
                    100 * feedback.peak_flow_fraction, 100 * s.feasibility_threshold,
+                   f.reference_in_range ? "" : " and leaves the maps' pressure range, where it has no feedforward",
                    std::isfinite(f.shortest_duration)
                        ? fmt::format("the shortest T that fits is {:.3f} s", f.shortest_duration)
                        : std::string("no T up to 60 s fits"));

@@ -177,6 +177,16 @@ TEST(Controller, FeasibilityReportsNoDurationForATargetOutsideTheMaps) {
   EXPECT_TRUE(std::isnan(f.shortest_duration));
 }
 
+TEST(Controller, FeasibilityReportsTheFlowTheControllerWillCommand) {
+  // 18 -> 14 mm in 2 s leaves the maps' pressure range below: the controller commands no feedforward there, so its
+  // flow counts as none, not as u_ff at the clamped pressure (117 % of the valve's flow); the warning stands for the
+  // range.
+  const controller::Feasibility f = controller::assess_move(test::pta200(), 0.018, 0.014, 2.0, 0.8);
+  EXPECT_FALSE(f.reference_in_range);
+  EXPECT_TRUE(f.warning);
+  EXPECT_LT(f.peak_fraction(), 0.1);
+}
+
 TEST(Controller, FeedbackRemovesTheSteadyErrorOfASofterSpringAndTheIntegratorHoldsThePressureOffset) {
   const model::Plant model = test::pta200();
   const model::Plant soft = pta200_with_spring(0.9);
