@@ -1,10 +1,13 @@
 # The rig's nodes around the plant (pure), and pta-emulator, the process that puts them on a bus.
 add_library(pta_rig rig.cpp)
 target_link_libraries(pta_rig PUBLIC pta_model pta_protocol)
+# The rig as a node on a bus: pta-emulator's loops and the harness's inproc target.
+add_library(pta_rig_node node.cpp)
+target_link_libraries(pta_rig_node PUBLIC pta_rig pta_transport)
 
 # pta-emulator's options: its parser, and the arguments the harness starts it with.
 add_library(pta_emulator_command_line command_line.cpp)
 target_link_libraries(pta_emulator_command_line PUBLIC pta_rig pta_transport CLI11::CLI11)
 
 add_executable(pta-emulator main.cpp)
-target_link_libraries(pta-emulator PRIVATE pta_emulator_command_line pta_plant_file spdlog::spdlog)
+target_link_libraries(pta-emulator PRIVATE pta_emulator_command_line pta_rig_node pta_plant_file spdlog::spdlog)

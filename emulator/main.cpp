@@ -2,6 +2,7 @@
 
 #include "emulator/command_line.hpp"
 #include "emulator/latency.hpp"
+#include "emulator/node.hpp"
 #include "emulator/rig.hpp"
 #include "model/file/plant_file.hpp"
 #include "protocol/bus_server.hpp"
@@ -67,32 +68,16 @@ timespec to_timespec(double seconds) {
   return out;
 }
 
-void send_all(protocol::Transport& bus, const emulator::SensorOutput& out) {
-  for (int k = 0; k < out.count; ++k) (void)bus.send(out.frames[static_cast<size_t>(k)]);
-}
-
-void send_heartbeat(protocol::Transport& bus, const emulator::RigState& state) {
-  protocol::HeartbeatRig beat;
-  beat.rig_state = state.watchdog_tripped ? 1 : 0;
-  beat.rig_heartbeat_counter = static_cast<double>(static_cast<std::uint8_t>(state.time * 10));
-  protocol::CanFrame frame;
-  if (protocol::encode(beat, frame)) (void)bus.send(frame);
-}
-
-void send_status(protocol::Transport& bus, const emulator::RigState& state, const emulator::LatencyHistogram& latency,
+void send_status(protocol::Transport& bus, emulator::RigNode& node, const emulator::LatencyHistogram& latency,
                  std::uint64_t overruns) {
   protocol::EmulatorStatus status;
   status.wake_latency_p99 = std::min(latency.quantile(0.99), 0.065535);
   status.wake_latency_max = std::min(latency.max(), 0.065535);
   status.overruns = static_cast<double>(std::min<std::uint64_t>(overruns, 65535));
-  status.bad_frames = static_cast<double>(std::min<std::uint64_t>(total_bad(state), 65535));
+  status.bad_frames = static_cast<double>(std::min<std::uint64_t>(total_bad(node.state()), 65535));
   protocol::CanFrame frame;
   if (protocol::encode(status, frame)) (void)bus.send(frame);
-  send_heartbeat(bus, state);
-}
-
-void drain(protocol::Transport& bus, const emulator::Rig& rig, emulator::RigState& state) {
-  while (const auto frame = bus.receive(std::chrono::nanoseconds(0))) (void)rig.receive(state, *frame);
+  node.send_heartbeat();
 }
 
 /// Absolute-deadline loop; returns the number of overruns.
@@ -104,6 +89,7 @@ std::uint64_t run_real_time(protocol::Transport& bus, const emulator::Rig& rig, 
   priority.sched_priority = 80;
   if (sched_setscheduler(0, SCHED_FIFO, &priority) != 0)
     spdlog::warn("SCHED_FIFO not permitted ({}): running best effort at normal priority", std::strerror(errno));
+  emulator::RigNode node(rig, state, bus, false);
   const double period = rig.settings().period;
   const double start = monotonic_now();
   double deadline = start;
@@ -121,9 +107,9 @@ std::uint64_t run_real_time(protocol::Transport& bus, const emulator::Rig& rig, 
       overruns += static_cast<std::uint64_t>((now - deadline) / period);
       deadline = now;
     }
-    drain(bus, rig, state);
-    send_all(bus, rig.step(state));
-    if (k % 100 == 0) send_status(bus, state, latency, overruns);
+    node.receive_pending();
+    node.step();
+    if (k % 100 == 0) send_status(bus, node, latency, overruns);
     log.update(state, now - start);
     if (!bus.error().empty()) throw std::runtime_error(bus.error());
   }
@@ -134,38 +120,30 @@ std::uint64_t run_real_time(protocol::Transport& bus, const emulator::Rig& rig, 
 /// frame; as fast as they allow.
 void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::RigState& state, double duration,
                   bool with_harness, double silence_limit) {
+  emulator::RigNode node(rig, state, bus, with_harness);
   const double period = rig.settings().period;
   BadFrameLog log;
   const double start = monotonic_now();
-  // The first sensor frame goes out once every participant is on the bus, so that none misses it. The heartbeat is a
-  // roll call: a controller that announced itself before this emulator joined, and then went quiet because the run
-  // had started, answers it (ControllerNode::handle).
-  send_heartbeat(bus, state);
-  while (!(state.controller_seen && (!with_harness || state.harness_started))) {
-    if (const auto frame = bus.receive(std::chrono::milliseconds(10))) (void)rig.receive(state, *frame);
+  // The first sensor frame goes out once every participant is on the bus, so that none misses it; the heartbeat
+  // calls the roll (ControllerNode::handle).
+  node.send_heartbeat();
+  while (!node.everyone_present()) {
+    node.receive(std::chrono::milliseconds(10));
     if (stop_requested) return;
     if (monotonic_now() - start > silence_limit)
       throw std::runtime_error(std::string("lockstep: ") + (state.controller_seen ? "no start from the harness" :
                                "no controller heartbeat") + " within " + std::to_string(silence_limit) + " s");
   }
   while (!stop_requested && (duration <= 0.0 || state.time < duration - 0.5 * period)) {
-    const emulator::SensorOutput out = rig.step(state);
-    send_all(bus, out);
-    const auto counter = static_cast<std::uint8_t>(state.sensor_counter);
-    const std::uint64_t commands_before = state.valve_commands, answers_before = state.harness_answers;
+    node.step();
     const double asked = monotonic_now();
-    // Answers are counted, not matched by counter: a corrupted frame (a fault) may carry any counter. A dropped one
-    // reaches nobody, so nobody answers it and the next period follows at once.
-    const auto answered = [&] {
-      return out.count == 0 ||
-             (state.valve_commands > commands_before && (!with_harness || state.harness_answers > answers_before));
-    };
-    while (!answered()) {
-      if (const auto frame = bus.receive(std::chrono::milliseconds(10))) (void)rig.receive(state, *frame);
+    while (!node.answered()) {
+      node.receive(std::chrono::milliseconds(10));
       if (stop_requested) return;
       if (monotonic_now() - asked > silence_limit)
-        throw std::runtime_error("lockstep: no answer to sensor frame " + std::to_string(counter) + " at t = " +
-                                 std::to_string(state.time) + " s within " + std::to_string(silence_limit) + " s");
+        throw std::runtime_error("lockstep: no answer to sensor frame " + std::to_string(state.sensor_counter) +
+                                 " at t = " + std::to_string(state.time) + " s within " +
+                                 std::to_string(silence_limit) + " s");
     }
     log.update(state, monotonic_now() - start);
     if (!bus.error().empty()) throw std::runtime_error(bus.error());

@@ -4,6 +4,7 @@
 #include "controller/file/controller_file.hpp"
 #include "controller/node.hpp"
 #include "emulator/command_line.hpp"
+#include "emulator/node.hpp"
 #include "emulator/rig.hpp"
 #include "harness/child_process.hpp"
 #include "model/file/plant_file.hpp"
@@ -371,10 +372,10 @@ RunResult run_inproc(const Scenario& s, const RunOptions& options) {
   });
   node.announce();
   (void)harness_bus->send(test_control(TestCommand::lockstep_start, 0));
+  emulator::RigNode rig_node(rig, state, *emulator_bus, false);
   while (!recorder.finished() && state.time < s.duration - 0.5 * period) {
-    drain(*emulator_bus, [&](const CanFrame& frame) { (void)rig.receive(state, frame); });
-    const emulator::SensorOutput sensor = rig.step(state);
-    for (int k = 0; k < sensor.count; ++k) (void)emulator_bus->send(sensor.frames[static_cast<size_t>(k)]);
+    rig_node.receive_pending();
+    rig_node.step();
     drain(*controller_bus, [&](const CanFrame& frame) {
       if (!killed) node.handle(frame);
     });
