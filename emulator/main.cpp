@@ -16,7 +16,10 @@
 #include <sys/mman.h>
 #include <time.h>
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
+#include <fstream>
 #include <cerrno>
 #include <cstring>
 #include <csignal>
@@ -195,15 +198,17 @@ int main(int argc, char** argv) {
       spdlog::info("wake-up latency p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us; overruns {}",
                    latency.quantile(0.5) * 1e6, latency.quantile(0.99) * 1e6, latency.max() * 1e6, overruns);
     if (!line.stats_path.empty()) {
-      std::FILE* file = std::fopen(line.stats_path.c_str(), "w");
-      if (file == nullptr) throw std::runtime_error(line.stats_path + ": cannot be written");
-      std::fprintf(file,
-                   "{\"emulated_s\": %.6f, \"valve_commands\": %llu, \"bad_frames\": %llu, \"latency_p50_s\": %.9f, "
-                   "\"latency_p99_s\": %.9f, \"latency_max_s\": %.9f, \"overruns\": %llu, \"watchdog_tripped\": %s}\n",
-                   state.time, static_cast<unsigned long long>(state.valve_commands),
-                   static_cast<unsigned long long>(total_bad(state)), latency.quantile(0.5), latency.quantile(0.99),
-                   latency.max(), static_cast<unsigned long long>(overruns), state.watchdog_tripped ? "true" : "false");
-      std::fclose(file);
+      const nlohmann::json stats = {{"emulated_s", state.time},
+                                    {"valve_commands", state.valve_commands},
+                                    {"bad_frames", total_bad(state)},
+                                    {"latency_p50_s", latency.quantile(0.5)},
+                                    {"latency_p99_s", latency.quantile(0.99)},
+                                    {"latency_max_s", latency.max()},
+                                    {"overruns", overruns},
+                                    {"watchdog_tripped", state.watchdog_tripped}};
+      std::ofstream file(line.stats_path);
+      file << stats.dump() << '\n';
+      if (!file.flush()) throw std::runtime_error(line.stats_path + ": cannot be written");
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

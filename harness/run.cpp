@@ -12,6 +12,7 @@
 #include "protocol/text_digits.hpp"
 #include "protocol/transport.hpp"
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -175,11 +176,13 @@ void write_signals(const std::string& path, const std::vector<TraceRow>& trace) 
   if (!written || std::fflush(file.get()) != 0) throw std::runtime_error(path + ": writing failed (disk full?)");
 }
 
-double read_overruns(const std::string& stats) {
-  std::ifstream in(stats);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const size_t at = text.find("\"overruns\": ");
-  return at == std::string::npos ? 0.0 : std::stod(text.substr(at + 12));
+/// The emulator's missed deadlines from its statistics file; an error when the file is missing or not its JSON.
+double read_overruns(const std::string& path) {
+  std::ifstream in(path);
+  const nlohmann::json stats = nlohmann::json::parse(in, nullptr, false);
+  if (stats.is_discarded() || !stats.contains("overruns") || !stats["overruns"].is_number())
+    throw std::runtime_error(path + ": no emulator statistics (\"overruns\") in it");
+  return stats["overruns"].get<double>();
 }
 
 } // namespace
@@ -532,7 +535,13 @@ RunResult run_processes(const Scenario& s, const RunOptions& options) {
     result.processes.push_back({child->name(), "stopped at the end of the run (" + child->how_it_ended() + ")", false,
                                 recorder.now(), log_of(*child)});
   }
-  if (emulator != nullptr) result.overruns = read_overruns(out + "/emulator.json");
+  if (emulator != nullptr && result.error.empty()) {
+    try {
+      result.overruns = read_overruns(out + "/emulator.json");
+    } catch (const std::exception& e) {
+      result.error = e.what();
+    }
+  }
   finish(s, out, result, wall_start);
   return result;
 }
