@@ -1,12 +1,13 @@
 #include "harness/run.hpp"
 
-#include "controller/feedforward.hpp"
 #include "controller/file/controller_file.hpp"
 #include "controller/node.hpp"
 #include "emulator/command_line.hpp"
 #include "emulator/node.hpp"
 #include "emulator/rig.hpp"
 #include "harness/child_process.hpp"
+#include "harness/recorder.hpp"
+#include "harness/signals_csv.hpp"
 #include "model/file/plant_file.hpp"
 #include "protocol/candump_log.hpp"
 #include "protocol/text_digits.hpp"
@@ -53,128 +54,7 @@ std::string read_port(const std::string& path, ChildProcess& bus) {
   throw std::runtime_error("pta-bus did not start (" + bus.how_it_ended() + ")");
 }
 
-CanFrame test_control(TestCommand command, int argument) {
-  TestControl control;
-  control.test_command = static_cast<double>(command);
-  control.test_argument = argument;
-  CanFrame frame;
-  (void)encode(control, frame);
-  return frame;
-}
 
-/// `value` with `decimals` digits after the point at `out` (at most 24 characters); returns the end. By hand, the
-/// number of decimals a constant so that splitting off the fraction needs no division: a sweep writes a row of 14
-/// numbers per emulated ms, and to_chars with a precision costs more than the run it records. A value beyond 2^51
-/// units (no signal of a sane run) is written in its shortest exact form, 1e+300 rather than 301 digits.
-template <int decimals>
-char* put_fixed(char* out, double value) {
-  constexpr std::uint64_t divisor = power_of_ten<decimals>;
-  const double scaled = value * static_cast<double>(divisor);
-  if (!(std::abs(scaled) < 0x1p51)) return std::to_chars(out, out + 24, value).ptr;
-  const std::int64_t signed_units = round_half_away_to_integer(scaled); // |scaled| < 2^51
-  if (signed_units < 0) *out++ = '-';
-  const auto units = static_cast<std::uint64_t>(signed_units < 0 ? -signed_units : signed_units);
-  out = put_decimal(out, units / divisor);
-  if constexpr (decimals == 0) {
-    return out;
-  } else {
-    *out++ = '.';
-    static_assert(divisor <= 1'000'000'000, "the fraction's arithmetic is 32-bit");
-    return put_decimal_digits<decimals>(out, static_cast<std::uint32_t>(units % divisor));
-  }
-}
-
-/// The decimals that write every value of a decoded signal exactly: the fewest whose unit divides the signal's step
-/// (1e-6 m: 6, 5e-7 kg/s: 7, 2 Pa: 0; the DBC's offsets are 0). A step no power of ten divides (the spool's
-/// 1/32767) gets the decimals that resolve a thirtieth of it.
-template <class M>
-constexpr int csv_decimals(double M::*field) {
-  const auto& fields = protocol::Message<M>::fields;
-  const size_t k = static_cast<size_t>(std::find(fields.begin(), fields.end(), field) - fields.begin());
-  const double step = std::abs(protocol::Message<M>::spec.signals[k].factor);
-  double scale = 1.0;
-  for (int d = 0; d < 9; ++d, scale *= 10.0) {
-    const double units = step * scale, nearest = static_cast<double>(static_cast<std::int64_t>(units + 0.5));
-    if (nearest >= 1.0 && std::abs(units - nearest) <= 1e-9 * units) return d;
-    if (units >= 30.0) return d;
-  }
-  return 9;
-}
-
-/// A column's text for its last value: the controller's status changes at 500 Hz and a rest repeats its reference,
-/// so a value is often the one of the row above, and its text is copied rather than formatted again.
-template <int decimals>
-class ColumnText {
-public:
-  /// The text of `value` at `out` (room for 32 characters); returns the end.
-  char* put(char* out, double value) {
-    if (!(value == value_)) { // NaN never equals: the first value is formatted, and a NaN every time
-      value_ = value;
-      size_ = static_cast<size_t>(put_fixed<decimals>(text_.data(), value) - text_.data());
-    }
-    std::memcpy(out, text_.data(), text_.size()); // a fixed-size copy is a few moves
-    return out + size_;
-  }
-
-private:
-  double value_ = NAN;
-  std::array<char, 32> text_{};
-  size_t size_ = 0;
-};
-
-void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
-  constexpr std::string_view header = "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
-  constexpr std::ptrdiff_t longest_row = 14 * 64; // room for any row
-  std::vector<char> buffer(1 << 16); // rows are formatted here and written a buffer at a time
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(open_new_file(path), &std::fclose);
-  if (!file) throw std::runtime_error(path + ": cannot be opened for writing");
-  bool written = true;
-  const auto write = [&](const char* end) {
-    const auto size = static_cast<size_t>(end - buffer.data());
-    written = written && std::fwrite(buffer.data(), 1, size, file.get()) == size;
-  };
-  char* out = std::copy(header.begin(), header.end(), buffer.data());
-  // The decoded columns as exact as their frames carry them, no digit more; t to the period; u as exact as u_ff and
-  // u_fb; u_min and u_max, computed on the controller's model, to 1e-8 kg/s.
-  ColumnText<3> t;
-  ColumnText<csv_decimals(&ControllerStatusA::reference_position)> y_d;
-  ColumnText<csv_decimals(&Sensor::position)> z;
-  ColumnText<csv_decimals(&ControllerStatusA::pressure_reference)> x3_d;
-  ColumnText<csv_decimals(&Sensor::pressure)> p_rel;
-  ColumnText<csv_decimals(&ControllerStatusB::feedforward_flow)> u_ff, u;
-  ColumnText<csv_decimals(&ControllerStatusB::feedback_flow)> u_fb;
-  ColumnText<8> u_min, u_max;
-  ColumnText<csv_decimals(&ValveCommand::spool_position)> v;
-  ColumnText<csv_decimals(&ControllerStatusB::integrator_pressure)> integrator;
-  for (const TraceRow& r : trace) {
-    if (buffer.data() + buffer.size() - out < longest_row) {
-      write(out);
-      out = buffer.data();
-    }
-    const auto field = [&out](auto& column, double value) {
-      out = column.put(out, value);
-      *out++ = ',';
-    };
-    field(t, r.t);
-    field(y_d, r.y_d);
-    field(z, r.z);
-    field(x3_d, r.x3_d);
-    field(p_rel, r.p_rel);
-    field(u_ff, r.u_ff);
-    field(u_fb, r.u_fb);
-    field(u, r.u_ff + r.u_fb);
-    field(u_min, r.u_min);
-    field(u_max, r.u_max);
-    field(v, r.v);
-    field(integrator, r.integrator);
-    *out++ = r.saturated ? '1' : '0';
-    *out++ = ',';
-    *out++ = r.watchdog ? '1' : '0';
-    *out++ = '\n';
-  }
-  write(out);
-  if (!written || std::fflush(file.get()) != 0) throw std::runtime_error(path + ": writing failed (disk full?)");
-}
 
 /// The emulator's missed deadlines from its statistics file; an error when the file is missing or not its JSON.
 double read_overruns(const std::string& path) {
@@ -198,113 +78,6 @@ bool RunResult::passed() const {
 
 namespace {
 
-/// What the harness does with the frames of a run, whoever carries them (processes on a bus, or the in-process
-/// target): records every frame and the decoded signals, sends the moves and injections at their times, and answers
-/// each sensor period in lockstep.
-class Recorder {
-public:
-  /// `on_period(now)` runs at each new sensor period after the moves and injections and before the lockstep answer.
-  Recorder(const Scenario& s, double period, const model::Plant& controller_model, Transport& bus, LogWriter& log,
-           RunResult& result, bool lockstep, std::function<void(double)> on_period)
-      : s_(s), period_(period), model_(controller_model), bus_(bus), log_(log), result_(result), lockstep_(lockstep),
-        on_period_(std::move(on_period)), steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {
-    result_.trace.reserve(steps_ + 1);
-  }
-
-  [[nodiscard]] double now() const { return static_cast<double>(sensors_) * period_; }
-  [[nodiscard]] bool finished() const { return sensors_ >= steps_; }
-
-  void on_frame(const CanFrame& frame) {
-    ++result_.frames;
-    if (frame.id != Message<Sensor>::spec.id) {
-      log_.write(now(), frame);
-      if (!result_.trace.empty()) decode_status(frame, result_.trace.back());
-      return;
-    }
-    Sensor sensor;
-    if (decode(frame, sensor) != DecodeStatus::ok) {
-      // A corrupted sensor frame (a fault): recorded, not a period of its own, but answered in lockstep.
-      log_.write(now(), frame);
-      if (lockstep_) send(test_control(TestCommand::lockstep_answer, 0));
-      return;
-    }
-    const CounterStatus counter = sensor_counter_.check(static_cast<std::uint8_t>(sensor.sensor_counter));
-    if (counter == CounterStatus::repeated) return;
-    if (counter == CounterStatus::jumped) result_.sensor_frames_lost += static_cast<std::uint64_t>(sensor_counter_.missed);
-    sensors_ += counter == CounterStatus::jumped ? 1 + static_cast<std::uint64_t>(sensor_counter_.missed) : 1;
-    const double t = now();
-    log_.write(t, frame);
-    // The new period starts from the last one's controller status (it updates at 500 Hz per frame kind).
-    TraceRow row = result_.trace.empty() ? TraceRow{} : result_.trace.back();
-    row.t = t;
-    row.z = sensor.position;
-    row.p_rel = sensor.pressure;
-    row.watchdog = sensor.valve_watchdog != 0.0;
-    row.valve_answered = false;
-    row.reference_fresh = false;
-    const model::PlantState measured{row.z, 0.0, row.p_rel};
-    const model::Plant::FlowLimits limits = model_.valve_flow_limits(measured);
-    row.u_max = limits.inflow;
-    row.u_min = limits.outflow;
-    result_.trace.push_back(row);
-    while (next_move_ < s_.moves.size() && t + 0.5 * period_ >= s_.moves[next_move_].at) {
-      MotionCommand command;
-      command.target_position = s_.moves[next_move_].target;
-      command.transition_time = s_.moves[next_move_].duration;
-      command.move_id = static_cast<double>(++next_move_);
-      if (CanFrame out; encode(command, out)) send(out);
-    }
-    while (next_injection_ < s_.injections.size() && t + 0.5 * period_ >= s_.injections[next_injection_].at) {
-      const Injection& injection = s_.injections[next_injection_++];
-      TestInject inject;
-      inject.inject_kind = static_cast<double>(emulator::injection_named(injection.kind)->kind);
-      inject.inject_enable = 1;
-      inject.inject_parameter = injection.value;
-      if (CanFrame out; encode(inject, out)) send(out);
-    }
-    on_period_(t);
-    if (lockstep_) send(test_control(TestCommand::lockstep_answer, static_cast<int>(sensor.sensor_counter)));
-  }
-
-private:
-  static void decode_status(const CanFrame& frame, TraceRow& current) {
-    if (ControllerStatusA a; decode(frame, a) == DecodeStatus::ok) {
-      current.y_d = a.reference_position;
-      current.x3_d = a.pressure_reference;
-      current.saturated = a.saturated != 0.0;
-      current.has_status = true;
-      current.reference_fresh = true;
-    } else if (ControllerStatusB b; decode(frame, b) == DecodeStatus::ok) {
-      current.u_ff = b.feedforward_flow;
-      current.u_fb = b.feedback_flow;
-      current.integrator = b.integrator_pressure;
-      current.has_status = true;
-    } else if (ValveCommand v; decode(frame, v) == DecodeStatus::ok) {
-      current.v = v.spool_position;
-      current.valve_answered = true;
-    }
-  }
-
-  /// The bus does not echo a node's own frames: what the harness sends is recorded here.
-  void send(const CanFrame& frame) {
-    (void)bus_.send(frame);
-    log_.write(now(), frame);
-    ++result_.frames;
-  }
-
-  const Scenario& s_;
-  double period_; ///< s between sensor frames
-  const model::Plant& model_;
-  Transport& bus_;
-  LogWriter& log_;
-  RunResult& result_;
-  bool lockstep_;
-  std::function<void(double)> on_period_;
-  std::uint64_t steps_;
-  std::uint64_t sensors_ = 0;
-  size_t next_move_ = 0, next_injection_ = 0;
-  CounterCheck sensor_counter_;
-};
 
 /// What every target needs before it starts: the controller's file and model, the rig the scenario asks for.
 struct RunSetup {
@@ -557,8 +330,11 @@ emulator::RigDescription describe_rig(const Scenario& s, const model::Plant& rig
   settings.conditions.sensor.position_noise = s.position_noise;
   settings.conditions.sensor.pressure_noise = s.pressure_noise;
   for (const auto& [name, value] : s.effects) emulator::condition_named(name)->field(settings.conditions) = value;
-  rig.initial_pressure =
-      controller::feedforward(rig_plant, controller::Reference{s.initial_position, 0.0, 0.0, 0.0}).x_d.p_rel;
+  const std::optional<double> rest = rig_plant.rest_pressure(s.initial_position);
+  if (!rest)
+    throw std::runtime_error(s.file + ": initial_position " + emulator::exact_text(s.initial_position) +
+                             " m: the plant " + s.plant_path + " rests there at no pressure of its maps' range");
+  rig.initial_pressure = *rest;
   return rig;
 }
 

@@ -64,4 +64,17 @@ PlantState Plant::rest_state(double p_rel) const {
   return {0.5 * (lo + hi), 0.0, p_rel};
 }
 
+std::optional<double> Plant::rest_pressure(double z) const {
+  // The PTA holds the spring against the weight: F(z, p) = k1 z - m1 g, F rising with p over the maps' range.
+  const double needed = load_.stiffness * z - load_.mass * standard_gravity;
+  const auto excess = [&](double p_rel) { return maps_->evaluate(z, p_rel).force.value - needed; };
+  double lo = map_range_.p_min, hi = map_range_.p_max;
+  if (excess(lo) > 0.0 || excess(hi) < 0.0) return std::nullopt;
+  for (int iteration = 0; iteration < 200 && hi - lo > 1e-9 * std::max(1.0, hi); ++iteration) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) < 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 } // namespace pta::model

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <tuple>
 #include <utility>
 
@@ -119,6 +120,9 @@ public:
   [[nodiscard]] std::array<double, 3> flat_coordinates(const PlantState& x) const;
   /// The rest state at relative pressure p_rel: F(z, p) = k1 z - m1 g solved for z by bisection.
   [[nodiscard]] PlantState rest_state(double p_rel) const;
+  /// The relative pressure in Pa at which the plant rests at travel z (m): F(z, p) = k1 z - m1 g solved for p by
+  /// bisection over the maps' pressure range, to 1e-9 relative; nullopt when no pressure of that range holds it.
+  [[nodiscard]] std::optional<double> rest_pressure(double z) const;
 
   [[nodiscard]] const ChamberMaps& maps() const { return *maps_; }
   /// maps().range(), found once.

@@ -219,6 +219,17 @@ TEST(Plant, Rk4ConvergesAtFourthOrderAgainstDormandPrince) {
   EXPECT_GT(errors[2], 1e-12) << "the finest error must stay well above the reference's own";
 }
 
+TEST(Plant, RestPressureHoldsThePlantWhereItIsAsked) {
+  const Plant plant = test::pta200();
+  for (const double z : {0.018, 0.022, 0.026}) {
+    const std::optional<double> p = plant.rest_pressure(z);
+    ASSERT_TRUE(p) << z;
+    EXPECT_NEAR(plant.rest_state(*p).z, z, 1e-9) << z;
+    EXPECT_NEAR(plant.flat_coordinates({z, 0.0, *p})[2], 0.0, 1e-6) << z;
+  }
+  EXPECT_FALSE(plant.rest_pressure(0.3)) << "beyond the maps' pressure range";
+}
+
 TEST(Plant, FlatCoordinatesEqualOutputAndItsDerivatives) {
   // phi(x) of eq (15) is [y, y', y'']. y'' is checked against eq (2) written out here, m1 (z'' - g) + d1 z' + k1 z =
   // F(z, p), not against the plant's own f[1]: with eq (12a)'s printed -g, phi[2] is off by 2 g = 19.6 m/s^2.

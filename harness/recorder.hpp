@@ -1,0 +1,60 @@
+#pragma once
+// The recorder: what the harness does with the frames of a run, whoever carries them (processes on a bus, or the
+// in-process target).
+
+#include "harness/run.hpp"
+#include "model/plant.hpp"
+#include "protocol/candump_log.hpp"
+#include "protocol/codec.hpp"
+#include "protocol/transport.hpp"
+
+#include <cstdint>
+#include <cmath>
+#include <functional>
+
+namespace pta::harness {
+
+/// A TestControl frame of the harness (lockstep start and answers).
+[[nodiscard]] protocol::CanFrame test_control(protocol::TestCommand command, int argument);
+
+/// What the harness does with the frames of a run, whoever carries them (processes on a bus, or the in-process
+/// target): records every frame and the decoded signals, sends the moves and injections at their times, and answers
+/// each sensor period in lockstep.
+class Recorder {
+public:
+  /// `on_period(now)` runs at each new sensor period after the moves and injections and before the lockstep answer.
+  Recorder(const Scenario& s, double period, const model::Plant& controller_model, protocol::Transport& bus, protocol::LogWriter& log,
+           RunResult& result, bool lockstep, std::function<void(double)> on_period)
+      : s_(s), period_(period), model_(controller_model), bus_(bus), log_(log), result_(result), lockstep_(lockstep),
+        on_period_(std::move(on_period)), steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {
+    result_.trace.reserve(steps_ + 1);
+  }
+
+  [[nodiscard]] double now() const { return static_cast<double>(sensors_) * period_; }
+  [[nodiscard]] bool finished() const { return sensors_ >= steps_; }
+
+  /// Records a frame from the bus; a new sensor period also sends the moves and injections due and the lockstep
+  /// answer.
+  void on_frame(const protocol::CanFrame& frame);
+
+private:
+  /// The controller's status and valve command into the row of the period they answer.
+  static void decode_status(const protocol::CanFrame& frame, TraceRow& current);
+  /// The bus does not echo a node's own frames: what the harness sends is recorded here.
+  void send(const protocol::CanFrame& frame);
+
+  const Scenario& s_;
+  double period_; ///< s between sensor frames
+  const model::Plant& model_;
+  protocol::Transport& bus_;
+  protocol::LogWriter& log_;
+  RunResult& result_;
+  bool lockstep_;
+  std::function<void(double)> on_period_;
+  std::uint64_t steps_;
+  std::uint64_t sensors_ = 0;
+  size_t next_move_ = 0, next_injection_ = 0;
+  protocol::CounterCheck sensor_counter_;
+};
+
+} // namespace pta::harness
