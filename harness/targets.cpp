@@ -1,0 +1,273 @@
+#include "harness/targets.hpp"
+
+#include "controller/node.hpp"
+#include "emulator/node.hpp"
+#include "harness/child_process.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+namespace pta::harness {
+namespace {
+
+using namespace protocol;
+namespace fs = std::filesystem;
+using WallClock = std::chrono::steady_clock;
+
+constexpr double silence_limit = 5.0; // s of wall time without a sensor frame before the run is declared hung
+
+/// The in-process target: the rig node and the controller node in this thread, on an in-process bus with the same
+/// codec and the same frames as the processes. When the harness has no frame waiting, the nodes run one period: the
+/// rig steps and sends its sensor frames, the controller answers. Nothing waits for the harness's lockstep answers,
+/// so none are sent (they would be a quarter of the frames).
+class InprocTarget final : public RunTarget {
+public:
+  InprocTarget(const Scenario& s, const RunSetup& setup, const RunOptions& options)
+      : scenario_(s), out_(options.out_dir), rig_(setup.rig_plant, setup.rig.settings),
+        state_(rig_.start(setup.rig.initial_pressure)),
+        controller_(setup.controller_model, setup.controller_file.settings), bus_name_(unique_bus_name()),
+        emulator_bus_(open_transport(bus_name_)), controller_bus_(open_transport(bus_name_)),
+        harness_bus_(open_transport(bus_name_)), rig_node_(rig_, state_, *emulator_bus_, false),
+        controller_node_(controller_, *controller_bus_) {}
+
+  Transport& bus() override { return *harness_bus_; }
+  bool answers_lockstep() const override { return false; }
+
+  void start(RunResult&) override {
+    controller_node_.announce();
+    (void)harness_bus_->send(test_control(TestCommand::lockstep_start, 0));
+  }
+
+  std::optional<CanFrame> next_frame(double, RunResult&) override {
+    const double period = rig_.settings().period;
+    while (true) {
+      if (auto frame = harness_bus_->receive(std::chrono::nanoseconds(0))) return frame;
+      if (state_.time >= scenario_.duration - 0.5 * period) return std::nullopt;
+      rig_node_.receive_pending();
+      rig_node_.step();
+      while (const auto frame = controller_bus_->receive(std::chrono::nanoseconds(0)))
+        if (!controller_killed_) controller_node_.handle(*frame);
+    }
+  }
+
+  void kill_controller(double now, RunResult& result) override {
+    controller_killed_ = true;
+    result.processes.push_back({"controller build", "killed mid-run by the scenario (in-process: stopped)", true,
+                                now, out_ + "/frames.log"});
+  }
+
+  void finish(Recorder& recorder, RunResult&) override {
+    while (const auto frame = harness_bus_->receive(std::chrono::nanoseconds(0))) recorder.on_frame(*frame);
+  }
+
+private:
+  static std::string unique_bus_name() {
+    static std::atomic<unsigned> runs{0};
+    return "inproc:run-" + std::to_string(::getpid()) + "-" + std::to_string(runs++);
+  }
+
+  const Scenario& scenario_;
+  std::string out_;
+  emulator::Rig rig_;
+  emulator::RigState state_;
+  controller::Controller controller_;
+  std::string bus_name_;
+  std::unique_ptr<Transport> emulator_bus_, controller_bus_, harness_bus_;
+  emulator::RigNode rig_node_;
+  controller::ControllerNode controller_node_;
+  bool controller_killed_ = false;
+};
+
+std::string read_port(const std::string& path, ChildProcess& bus) {
+  for (int k = 0; k < 200; ++k) {
+    if (std::ifstream in(path); in) {
+      int port = 0;
+      if (in >> port && port > 0) return std::to_string(port);
+    }
+    if (!bus.running()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("pta-bus did not start (" + bus.how_it_ended() + ")");
+}
+
+/// The emulator's missed deadlines from its statistics file; an error when the file is missing or not its JSON.
+double read_overruns(const std::string& path) {
+  std::ifstream in(path);
+  const nlohmann::json stats = nlohmann::json::parse(in, nullptr, false);
+  if (stats.is_discarded() || !stats.contains("overruns") || !stats["overruns"].is_number())
+    throw std::runtime_error(path + ": no emulator statistics (\"overruns\") in it");
+  return stats["overruns"].get<double>();
+}
+
+/// The emulator and rig targets: the controller build as a process, with pta-bus and pta-emulator against the
+/// emulator (or on the bus given with --bus), on the rig's own bus against a rig. Supervises them: a process that
+/// ends before the run is over fails it, a silent bus hangs it, and at the end they stop controller first.
+class ProcessTarget final : public RunTarget {
+public:
+  ProcessTarget(const Scenario& s, const RunSetup& setup, const RunOptions& options)
+      : out_(options.out_dir), lockstep_(s.clock == Clock::lockstep), wall_start_(WallClock::now()) {
+    const std::string bin = options.bin_dir;
+    const std::string controller_build =
+        s.controller_build.empty() ? bin + "/pta-controller" : fs::absolute(s.controller_build).string();
+    std::vector<std::string> programs = {controller_build};
+    if (s.target == Target::emulator) programs.push_back(bin + "/pta-emulator");
+    if (s.target == Target::emulator && options.bus.empty()) programs.push_back(bin + "/pta-bus");
+    for (const std::string& program : programs)
+      if (!fs::exists(program))
+        throw std::runtime_error("missing executable " + program + " (build the project first)");
+    std::string transport = s.rig_transport;
+    if (s.target == Target::emulator && !options.bus.empty()) {
+      transport = options.bus;
+    } else if (s.target == Target::emulator) {
+      fs::remove(out_ + "/bus.port"); // a previous run's port is not this bus's
+      auto bus = std::make_unique<ChildProcess>(
+          "pta-bus", std::vector<std::string>{bin + "/pta-bus", "--port", "0", "--port-file", out_ + "/bus.port"},
+          out_ + "/bus.log");
+      transport = "socketcand://127.0.0.1:" + read_port(out_ + "/bus.port", *bus) + "/vcan0";
+      children_.push_back(std::move(bus));
+    }
+    if (s.target == Target::emulator) {
+      std::vector<std::string> args = {bin + "/pta-emulator"};
+      for (std::string& arg : emulator::rig_arguments(setup.rig)) args.push_back(std::move(arg));
+      args.insert(args.end(), {"--transport", transport, "--duration", emulator::exact_text(s.duration), "--stats",
+                               out_ + "/emulator.json"});
+      if (lockstep_) args.insert(args.end(), {"--lockstep", "--lockstep-harness"});
+      children_.push_back(std::make_unique<ChildProcess>("pta-emulator", args, out_ + "/emulator.log"));
+      emulator_ = children_.back().get();
+    }
+    children_.push_back(std::make_unique<ChildProcess>(
+        "controller build", std::vector<std::string>{controller_build, s.controller_path, "--transport", transport},
+        out_ + "/controller.log"));
+    controller_ = children_.back().get();
+    bus_ = open_transport(transport);
+  }
+
+  Transport& bus() override { return *bus_; }
+  bool answers_lockstep() const override { return lockstep_; }
+
+  void start(RunResult& result) override {
+    last_sensor_ = WallClock::now();
+    if (!lockstep_) return;
+    // The start signal until the first sensor frame arrives (the emulator waits for the controller and for us).
+    while (!first_frame_ && result.error.empty()) {
+      (void)bus_->send(test_control(TestCommand::lockstep_start, 0));
+      if (auto frame = bus_->receive(std::chrono::milliseconds(50)); frame && frame->id == Message<Sensor>::spec.id)
+        first_frame_ = frame;
+      else if (WallClock::now() - wall_start_ > std::chrono::duration<double>(silence_limit))
+        result.error = "the emulator sent no sensor frame within " + std::to_string(silence_limit) + " s";
+      for (const auto& child : children_)
+        if (result.error.empty() && !child->running())
+          result.error = child->name() + " " + child->how_it_ended() + " before the run started (see its log in " +
+                         out_ + ")";
+    }
+  }
+
+  std::optional<CanFrame> next_frame(double now, RunResult& result) override {
+    while (true) {
+      const auto frame =
+          first_frame_ ? std::exchange(first_frame_, std::nullopt) : bus_->receive(std::chrono::milliseconds(20));
+      if (!bus_->error().empty()) {
+        result.error = "bus: " + bus_->error();
+        return std::nullopt;
+      }
+      for (const auto& child : children_)
+        if (!child->running() && !reported(result, *child)) {
+          note_ended(result, *child, now);
+          if (result.processes.back().failed)
+            result.error = child->name() + " " + child->how_it_ended() + " at t = " + std::to_string(now) + " s";
+        }
+      if (!result.error.empty()) return std::nullopt;
+      if (!frame && emulator_ != nullptr && !emulator_->running()) return std::nullopt; // its last frames arrived
+      if (!frame) {
+        if (WallClock::now() - last_sensor_ > std::chrono::duration<double>(silence_limit)) {
+          result.error = "no sensor frame for " + std::to_string(silence_limit) + " s at t = " + std::to_string(now) +
+                         " s: a process hangs";
+          return std::nullopt;
+        }
+        continue;
+      }
+      if (frame->id == Message<Sensor>::spec.id) last_sensor_ = WallClock::now();
+      return frame;
+    }
+  }
+
+  void kill_controller(double now, RunResult& result) override {
+    controller_->kill_now();
+    controller_killed_ = true;
+    // A controller that dies mid-move fails the run, even when the scenario itself killed it: the report shows what
+    // the rig did about it (the valve watchdog).
+    result.processes.push_back({controller_->name(), controller_->how_it_ended() + " (killed mid-run by the scenario)",
+                                true, now, out_ + "/controller.log"});
+  }
+
+  void finish(Recorder& recorder, RunResult& result) override {
+    // The last period's controller status and valve command follow its sensor frame; wait briefly for them so that
+    // the last row is as complete as the others (and as the inproc target's).
+    const auto tail_end = WallClock::now() + std::chrono::milliseconds(200);
+    while (result.error.empty() && !result.trace.empty() && !result.trace.back().valve_answered &&
+           !controller_killed_ && WallClock::now() < tail_end)
+      if (const auto frame = bus_->receive(std::chrono::milliseconds(10));
+          frame && frame->id != Message<Sensor>::spec.id)
+        recorder.on_frame(*frame);
+    if (emulator_ != nullptr) (void)emulator_->wait(5.0);
+    // The controller first and the bus last, so that no process sees the bus vanish under it.
+    for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
+      ChildProcess& child = **it;
+      if (reported(result, child)) continue;
+      if (!child.running()) {
+        note_ended(result, child, recorder.now());
+        continue;
+      }
+      child.stop();
+      result.processes.push_back({child.name(), "stopped at the end of the run (" + child.how_it_ended() + ")",
+                                  false, recorder.now(), log_of(child)});
+    }
+    if (emulator_ != nullptr && result.error.empty()) {
+      try {
+        result.overruns = read_overruns(out_ + "/emulator.json");
+      } catch (const std::exception& e) {
+        result.error = e.what();
+      }
+    }
+  }
+
+private:
+  std::string log_of(const ChildProcess& child) const {
+    return out_ + "/" + (&child == emulator_ ? "emulator" : &child == controller_ ? "controller" : "bus") + ".log";
+  }
+  static bool reported(const RunResult& result, const ChildProcess& child) {
+    return std::any_of(result.processes.begin(), result.processes.end(),
+                       [&](const ProcessReport& p) { return p.name == child.name(); });
+  }
+  void note_ended(RunResult& result, const ChildProcess& child, double now) const {
+    // The emulator ends by itself at the scenario's duration; the last frames may have been dropped by a fault.
+    const bool expected = &child == emulator_ && child.ended_cleanly();
+    result.processes.push_back({child.name(), child.how_it_ended(), !expected, now, log_of(child)});
+  }
+
+  std::string out_;
+  bool lockstep_;
+  WallClock::time_point wall_start_, last_sensor_;
+  std::vector<std::unique_ptr<ChildProcess>> children_; ///< in start order: bus, emulator, controller
+  ChildProcess* emulator_ = nullptr;
+  ChildProcess* controller_ = nullptr;
+  std::unique_ptr<Transport> bus_;
+  std::optional<CanFrame> first_frame_;
+  bool controller_killed_ = false;
+};
+
+} // namespace
+
+std::unique_ptr<RunTarget> make_target(const Scenario& s, const RunSetup& setup, const RunOptions& options) {
+  if (s.target == Target::inproc) return std::make_unique<InprocTarget>(s, setup, options);
+  return std::make_unique<ProcessTarget>(s, setup, options);
+}
+
+} // namespace pta::harness
