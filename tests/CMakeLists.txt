@@ -58,7 +58,16 @@ add_test(NAME cli.run_refuses_a_whole_run_check_as_sweep_probe
 add_test(NAME cli.qualify_refuses_a_move_beyond_the_travel_limit
          COMMAND ${EXPECT_FAILURE} "qualify-beyond-travel.yaml: geometries\\[0\\].length: the move's target lies beyond"
                  ${PTA_HARNESS} qualify ${CLI_SCENARIOS}/qualify-beyond-travel.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-q)
+add_test(NAME cli.run_refuses_a_controller_period_the_rig_does_not_have
+         COMMAND ${EXPECT_FAILURE} "controller-2ms.yaml: control_period 0.002 s differs from the rig's sensor period 0.001 s"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/period-mismatch.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-7)
+add_test(NAME cli.run_without_faults_refuses_a_scenario_without_faults
+         COMMAND ${EXPECT_FAILURE} "period-mismatch.yaml: --without-faults: the scenario has no fault or hidden effect"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/period-mismatch.yaml --without-faults
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-8)
 set_tests_properties(cli.run_refuses_overlapping_moves cli.run_refuses_a_rig_without_the_rig_flag
                      cli.run_refuses_effects_on_a_rig cli.run_refuses_another_bus_for_a_rig
                      cli.run_refuses_a_sweep_that_does_not_shrink cli.run_refuses_a_whole_run_check_as_sweep_probe
-                     cli.qualify_refuses_a_move_beyond_the_travel_limit PROPERTIES LABELS "unit;cli")
+                     cli.qualify_refuses_a_move_beyond_the_travel_limit
+                     cli.run_refuses_a_controller_period_the_rig_does_not_have
+                     cli.run_without_faults_refuses_a_scenario_without_faults PROPERTIES LABELS "unit;cli")
