@@ -48,7 +48,9 @@ void expect_same_rig(const emulator::RigDescription& sent, const emulator::RigDe
 
 /// A scenario file of the library, or one written here with values that short decimal text cannot carry.
 Scenario scenario_with_awkward_values() {
-  const std::string path = ::testing::TempDir() + "/awkward-rig.yaml";
+  // A file of each test's own: ctest runs the tests of this file side by side.
+  const std::string path = ::testing::TempDir() + "/awkward-rig-" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml";
   std::ofstream(path) << "name: awkward\nplant: " << test::source_path("scenarios/plants/pta200.yaml")
                       << "\ncontroller: " << test::source_path("scenarios/controllers/paper.yaml")
                       << "\nduration: 1.0\ninitial_position: 0.0213456789012345\n"
