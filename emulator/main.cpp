@@ -23,8 +23,6 @@
 #include <cerrno>
 #include <cstring>
 #include <csignal>
-#include <cstdio>
-#include <cmath>
 #include <cstdlib>
 
 namespace {

@@ -8,12 +8,10 @@
 
 #include <array>
 #include <cstdint>
-#include <optional>
 #include <random>
 #include <span>
 #include <string_view>
 #include <string>
-#include <vector>
 
 namespace pta::emulator {
 
