@@ -1,5 +1,7 @@
 #include "emulator/command_line.hpp"
 
+#include "emulator/plant_effects.hpp"
+
 #include <charconv>
 #include <cmath>
 
@@ -70,6 +72,8 @@ EmulatorOptions::EmulatorOptions(CLI::App& app) {
 
 EmulatorCommandLine EmulatorOptions::command_line() const {
   EmulatorCommandLine line = line_;
+  // The plant file's own effects are the rig's; --effect is set over them.
+  apply_effects(plant_effects(line.rig.plant_path), line.rig.settings.conditions);
   for (const std::string& setting : effects_) {
     const size_t equals = setting.find('=');
     if (equals == std::string::npos) throw std::invalid_argument("--effect " + setting + ": expected NAME=NUMBER");

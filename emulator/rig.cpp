@@ -35,17 +35,17 @@ constexpr Condition condition_table[] = {
     {"exhaust_conductance_error", "exhaust_conductance_error", InjectKind::exhaust_conductance_error,
      effect<&Effects::exhaust_conductance_error>},
     {"supply_droop", "supply_droop", InjectKind::supply_droop, effect<&Effects::supply_droop>},
-    {"supply_loss", "supply_drop", InjectKind::supply_drop, effect<&Effects::supply_loss>},
+    {"supply_loss", "supply_drop", InjectKind::supply_drop, effect<&Effects::supply_loss>, 0.0, true},
     {"heat_time_constant", "heat_time_constant", InjectKind::heat_time_constant,
      effect<&Effects::heat_time_constant>},
     {"valve_delay", "valve_delay", InjectKind::valve_delay, valve_delay},
     {"position_offset", "position_offset", InjectKind::position_offset, sensor<&SensorSettings::position_offset>},
     {"pressure_offset", "pressure_offset", InjectKind::pressure_offset, sensor<&SensorSettings::pressure_offset>},
-    {"drop_probability", "drop", InjectKind::drop, fault<&Faults::drop_probability>},
-    {"duplicate_probability", "duplicate", InjectKind::duplicate, fault<&Faults::duplicate_probability>},
-    {"corrupt_probability", "corrupt", InjectKind::corrupt, fault<&Faults::corrupt_probability>},
-    {"", "sensor_dropout", InjectKind::sensor_dropout, fault<&Faults::dropout_duration>},
-    {"", "sensor_stuck", InjectKind::sensor_stuck, nullptr},
+    {"drop_probability", "drop", InjectKind::drop, fault<&Faults::drop_probability>, 0.0, true},
+    {"duplicate_probability", "duplicate", InjectKind::duplicate, fault<&Faults::duplicate_probability>, 0.0, true},
+    {"corrupt_probability", "corrupt", InjectKind::corrupt, fault<&Faults::corrupt_probability>, 0.0, true},
+    {"", "sensor_dropout", InjectKind::sensor_dropout, fault<&Faults::dropout_duration>, 0.0, true},
+    {"", "sensor_stuck", InjectKind::sensor_stuck, nullptr, 0.0, true},
 };
 
 } // namespace

@@ -128,6 +128,7 @@ struct Condition {
   InjectKind kind;              ///< none: a condition only
   double& (*field)(RigConditions&); ///< nullptr: sensor_stuck, a flag
   double disabled = 0.0;        ///< what a TestInject with InjectEnable 0 sets
+  bool fault = false;           ///< a test-mode fault, never a property of the rig (not in a plant file's effects)
 };
 [[nodiscard]] std::span<const Condition> conditions();
 /// The entry of that condition name, or nullptr.

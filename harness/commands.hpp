@@ -12,6 +12,7 @@ void add_map_commands(CLI::App& app); // sample-map and fit-maps
 void add_run_command(CLI::App& app);
 void add_nightly_command(CLI::App& app);
 void add_qualify_command(CLI::App& app);
+void add_diagnose_command(CLI::App& app);
 
 /// The running pta-harness executable's path (/proc/self/exe): pta-bus, pta-emulator and pta-controller are beside it.
 [[nodiscard]] std::string own_executable();

@@ -1,5 +1,7 @@
 #include "harness/run.hpp"
 
+#include "emulator/plant_effects.hpp"
+
 #include "controller/file/controller_file.hpp"
 #include "emulator/rig.hpp"
 #include "harness/recorder.hpp"
@@ -99,7 +101,9 @@ emulator::RigDescription describe_rig(const Scenario& s, const model::Plant& rig
   settings.seed = s.seed;
   settings.conditions.sensor.position_noise = s.position_noise;
   settings.conditions.sensor.pressure_noise = s.pressure_noise;
-  for (const auto& [name, value] : s.effects) emulator::condition_named(name)->field(settings.conditions) = value;
+  // The plant file's effects are the rig's own; the scenario's hidden effects are set over them.
+  emulator::apply_effects(emulator::plant_effects(s.plant_path), settings.conditions);
+  emulator::apply_effects(s.effects, settings.conditions);
   const std::optional<double> rest = rig_plant.rest_pressure(s.initial_position);
   if (!rest)
     throw std::runtime_error(s.file + ": initial_position " + emulator::exact_text(s.initial_position) +

@@ -1,5 +1,7 @@
 #include "harness/scenario.hpp"
 
+#include "emulator/plant_effects.hpp"
+
 #include "emulator/rig.hpp"
 #include "model/file/strict_yaml.hpp"
 
@@ -159,9 +161,7 @@ Scenario load_scenario(const std::string& path) {
     s.seed = static_cast<unsigned>(emulator.within("seed", 0, 1e9, 1));
     if (emulator.has("effects")) {
       file::YamlMap effects = emulator.map("effects");
-      for (const emulator::Condition& c : emulator::conditions())
-        if (const std::string key(c.name); !key.empty() && effects.has(key)) s.effects[key] = effects.number(key);
-      effects.finish();
+      s.effects = emulator::read_effects(effects, true);
     }
     if (emulator.has("kill_controller_at")) s.kill_controller_at = emulator.not_negative("kill_controller_at");
     emulator.finish();

@@ -124,6 +124,9 @@ model::Plant read_plant(YamlMap& root) {
   const model::Gas gas = read_gas(gas_map);
   YamlMap valve_map = root.map("valve");
   model::Valve valve = read_valve(valve_map, gas);
+  // The rig's effects (docs/plant-file.md) are the emulator's to run (emulator/plant_effects); the nominal model,
+  // which a controller uses, is without them.
+  if (root.has("effects")) (void)root.map("effects");
   return model::Plant(std::move(maps), load, gas, std::move(valve));
 }
 

@@ -1,0 +1,372 @@
+#include "diagnose/diagnose.hpp"
+
+#include "diagnose/candidates.hpp"
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/NonLinearOptimization>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+namespace pta::diagnose {
+namespace {
+
+double& field_of(emulator::RigConditions& conditions, std::string_view effect) {
+  return emulator::condition_named(effect)->field(conditions);
+}
+
+/// A candidate's value at the fit's coordinate theta: 0 and 1 are the ends of its range, beyond them it is held.
+double value_at(const Candidate& c, double theta) {
+  theta = std::clamp(theta, 0.0, 1.0);
+  return c.logarithmic ? std::exp(std::log(c.lower) + theta * (std::log(c.upper) - std::log(c.lower)))
+                       : c.lower + theta * (c.upper - c.lower);
+}
+double theta_of(const Candidate& c, double value) {
+  return c.logarithmic ? (std::log(value) - std::log(c.lower)) / (std::log(c.upper) - std::log(c.lower))
+                       : (value - c.lower) / (c.upper - c.lower);
+}
+
+/// The residuals of the model with the parameters at theta.
+struct Evaluation {
+  std::vector<double> residuals;
+  std::vector<size_t> segment_ends;
+  [[nodiscard]] double cost() const {
+    double sum = 0.0;
+    for (double r : residuals) sum += r * r;
+    return residuals.empty() ? 0.0 : sum / static_cast<double>(residuals.size());
+  }
+  /// RMS of the z and p_rel residuals, unscaled (m, Pa).
+  [[nodiscard]] std::pair<double, double> channel_rms(const ReplayData& data) const {
+    double z = 0.0, p = 0.0;
+    for (size_t k = 0; k + 1 < residuals.size(); k += 2) {
+      z += residuals[k] * residuals[k];
+      p += residuals[k + 1] * residuals[k + 1];
+    }
+    const double samples = std::max(1.0, static_cast<double>(residuals.size() / 2));
+    return {std::sqrt(z / samples) * data.scale_z, std::sqrt(p / samples) * data.scale_p};
+  }
+};
+
+/// The nominal model with some candidates set: what one fit varies.
+struct Parametrised {
+  const Model& base;
+  const ReplayData& data;
+  std::vector<const Candidate*> parameters;
+
+  [[nodiscard]] Model at(const Eigen::VectorXd& theta) const {
+    Model m = base;
+    for (size_t i = 0; i < parameters.size(); ++i)
+      field_of(m.conditions, parameters[i]->effect) = value_at(*parameters[i], theta[static_cast<Eigen::Index>(i)]);
+    return m;
+  }
+  [[nodiscard]] Evaluation evaluate(const Eigen::VectorXd& theta, bool validation) const {
+    Evaluation e;
+    residuals(at(theta), data, validation, e.residuals, e.segment_ends);
+    return e;
+  }
+};
+
+/// Output error on the estimation segments, for Eigen's Levenberg-Marquardt (MINPACK's lmder).
+struct OutputError {
+  const Parametrised& problem;
+  int value_count;
+  static constexpr double step = 1e-4; ///< of theta (the range is 1) for the forward-difference Jacobian
+
+  [[nodiscard]] int inputs() const { return static_cast<int>(problem.parameters.size()); }
+  [[nodiscard]] int values() const { return value_count; }
+  int operator()(const Eigen::VectorXd& theta, Eigen::VectorXd& f) const {
+    const Evaluation e = problem.evaluate(theta, false);
+    f = Eigen::Map<const Eigen::VectorXd>(e.residuals.data(), static_cast<Eigen::Index>(e.residuals.size()));
+    return 0;
+  }
+  int df(const Eigen::VectorXd& theta, Eigen::MatrixXd& jacobian) const {
+    Eigen::VectorXd base, moved;
+    (*this)(theta, base);
+    jacobian.resize(base.size(), theta.size());
+    for (Eigen::Index i = 0; i < theta.size(); ++i) {
+      Eigen::VectorXd shifted = theta;
+      // Inside the range, so that the clamp at its ends does not flatten the difference.
+      const double h = theta[i] + step > 1.0 ? -step : step;
+      shifted[i] += h;
+      (*this)(shifted, moved);
+      jacobian.col(i) = (moved - base) / h;
+    }
+    return 0;
+  }
+};
+
+struct Criteria {
+  double aic = 0.0, bic = 0.0;
+};
+Criteria criteria(const Evaluation& e, size_t parameters) {
+  const auto n = static_cast<double>(e.residuals.size());
+  const double v = std::max(e.cost(), 1e-300);
+  const auto k = static_cast<double>(parameters);
+  return {n * std::log(v) + 2.0 * k, n * std::log(v) + k * std::log(n)};
+}
+
+/// What a round starts from: the model with the causes found so far, judged on the validation segments.
+struct Reference {
+  Model model;
+  std::vector<const Candidate*> causes;
+  std::vector<double> values;
+  double validation_cost = 0.0;
+};
+
+/// The value a model has for the candidate: its condition, where the plant file's polytropic exponent stands behind 0.
+double nominal_value(const Model& m, const Candidate& c) {
+  emulator::RigConditions conditions = m.conditions;
+  const double value = field_of(conditions, c.effect);
+  if (c.effect == "polytropic_exponent" && value == 0.0) return m.plant->gas().polytropic_exponent;
+  return value;
+}
+
+CandidateFit fit_candidate(const Reference& ref, const ReplayData& data, const Candidate& candidate,
+                           const Options& options) {
+  Parametrised problem{ref.model, data, ref.causes};
+  problem.parameters.push_back(&candidate);
+  const auto k = static_cast<Eigen::Index>(problem.parameters.size());
+  Eigen::VectorXd theta(k);
+  for (size_t i = 0; i < ref.causes.size(); ++i) theta[static_cast<Eigen::Index>(i)] = theta_of(*ref.causes[i], ref.values[i]);
+
+  // A coarse scan first: several effects (dead band, delay, a time constant) have more than one dip.
+  constexpr int scan_points = 9;
+  double best_cost = INFINITY, lowest = INFINITY, highest = 0.0;
+  double best_theta = 0.0;
+  for (int s = 0; s < scan_points; ++s) {
+    theta[k - 1] = static_cast<double>(s) / (scan_points - 1);
+    const double cost = problem.evaluate(theta, false).cost();
+    lowest = std::min(lowest, cost);
+    highest = std::max(highest, cost);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_theta = theta[k - 1];
+    }
+  }
+  theta[k - 1] = best_theta;
+
+  CandidateFit fit;
+  fit.effect = std::string(candidate.effect);
+  for (const Candidate* p : problem.parameters) fit.effects.emplace_back(p->effect);
+  // Over its whole range the candidate moves the replay by less than 0.1 % of the misfit: nothing in the recording
+  // shows it.
+  fit.excited = highest - lowest > 1e-3 * lowest;
+
+  const Evaluation start = problem.evaluate(theta, false);
+  OutputError functor{problem, static_cast<int>(start.residuals.size())};
+  Eigen::LevenbergMarquardt<OutputError> lm(functor);
+  lm.parameters.maxfev = 40 * static_cast<int>(k);
+  lm.parameters.xtol = 1e-6;
+  lm.parameters.ftol = 1e-8;
+  if (fit.excited) (void)lm.minimize(theta);
+  for (Eigen::Index i = 0; i < k; ++i) theta[i] = std::clamp(theta[i], 0.0, 1.0);
+
+  const Evaluation estimation = problem.evaluate(theta, false);
+  fit.estimation_cost = estimation.cost();
+  const Criteria c = criteria(estimation, static_cast<size_t>(k));
+  fit.aic = c.aic;
+  fit.bic = c.bic;
+
+  // Uncertainty: the sandwich (H^-1 B H^-1) with the segments as clusters, since the residuals within a segment are
+  // far from independent and (J^T J)^-1 s^2 would claim a precision the data does not have.
+  Eigen::MatrixXd jacobian;
+  functor.df(theta, jacobian);
+  const Eigen::MatrixXd h = jacobian.transpose() * jacobian;
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(k, k);
+  size_t begin = 0;
+  for (size_t end : estimation.segment_ends) {
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+    for (size_t row = begin; row < end; ++row)
+      g += jacobian.row(static_cast<Eigen::Index>(row)).transpose() * estimation.residuals[row];
+    b += g * g.transpose();
+    begin = end;
+  }
+  const Eigen::MatrixXd h_inverse = h.completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::MatrixXd covariance = h_inverse * b * h_inverse;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Candidate& p = *problem.parameters[static_cast<size_t>(i)];
+    const double value = value_at(p, theta[i]);
+    const double slope = (value_at(p, std::min(theta[i] + 1e-6, 1.0)) - value_at(p, std::max(theta[i] - 1e-6, 0.0))) /
+                         (std::min(theta[i] + 1e-6, 1.0) - std::max(theta[i] - 1e-6, 0.0));
+    fit.values.push_back(value);
+    fit.uncertainties.push_back(std::sqrt(std::max(covariance(i, i), 0.0)) * std::abs(slope));
+  }
+
+  const Evaluation validation = problem.evaluate(theta, true);
+  fit.validation_cost = validation.cost();
+  std::tie(fit.rms_z, fit.rms_p) = validation.channel_rms(data);
+  fit.rms_ratio = ref.validation_cost > 0.0 ? std::sqrt(fit.validation_cost / ref.validation_cost) : 1.0;
+  // Significant: the candidate's own value stands more than `significance` standard errors from what the reference
+  // model has (validation is judged by the margin; with tens of thousands of samples a t test of the residuals would
+  // find any difference significant, and one of per-segment costs none where only the moves show the effect).
+  const double reference_value = nominal_value(ref.model, candidate);
+  fit.significance = fit.uncertainties.back() > 0.0
+                         ? std::abs(fit.values.back() - reference_value) / fit.uncertainties.back()
+                         : (fit.values.back() != reference_value ? INFINITY : 0.0);
+  fit.counts = fit.excited && fit.rms_ratio <= 1.0 - options.margin && fit.significance >= options.significance;
+  return fit;
+}
+
+Reference make_reference(const Model& nominal, const ReplayData& data, std::vector<const Candidate*> causes,
+                         std::vector<double> values) {
+  Reference ref{nominal, std::move(causes), std::move(values), 0.0};
+  for (size_t i = 0; i < ref.causes.size(); ++i) field_of(ref.model.conditions, ref.causes[i]->effect) = ref.values[i];
+  Evaluation e;
+  residuals(ref.model, data, true, e.residuals, e.segment_ends);
+  ref.validation_cost = e.cost();
+  return ref;
+}
+
+std::string describe(const CandidateFit& f) {
+  std::ostringstream out;
+  out.precision(4);
+  out << f.effect << " = " << f.values.back();
+  if (!f.excited) out << ": not excited by the recording";
+  else
+    out << ": validation RMS z " << f.rms_z * 1e6 << " um, p_rel " << f.rms_p << " Pa (" << f.rms_ratio * 100
+        << " % of the reference; " << f.significance << " standard errors from the reference's value)" << (f.counts ? " counts" : "");
+  return out.str();
+}
+
+} // namespace
+
+Diagnosis diagnose(const Model& nominal, const Recording& recording, const Options& options,
+                   const std::function<void(const std::string&)>& progress) {
+  Diagnosis d;
+  d.period = check_recording(recording, *nominal.plant);
+  ReplayData data = prepare_replay(recording, d.period, options.segment_duration);
+  if (data.segments.size() < 3)
+    throw RecordingError(recording.source + ": too short for three segments of " +
+                         std::to_string(options.segment_duration) + " s");
+
+  std::vector<const Candidate*> wanted;
+  if (options.candidates.empty())
+    for (const Candidate& c : candidates()) wanted.push_back(&c);
+  for (const std::string& name : options.candidates) {
+    const Candidate* c = candidate_named(name);
+    if (c == nullptr) throw DiagnosisError("--candidates: unknown effect '" + name + "' (known: " + candidate_list() + ")");
+    wanted.push_back(c);
+  }
+
+  // The residuals are divided by the nominal model's misfit per channel (floored at the wire's quantisation), so
+  // that travel and pressure weigh alike in every fit.
+  {
+    Evaluation nominal_all;
+    ReplayData unscaled = data;
+    unscaled.scale_z = unscaled.scale_p = 1.0;
+    std::vector<double> est, val;
+    std::vector<size_t> ends;
+    residuals(nominal, unscaled, false, est, ends);
+    residuals(nominal, unscaled, true, val, ends);
+    est.insert(est.end(), val.begin(), val.end());
+    nominal_all.residuals = std::move(est);
+    const auto [z, p] = nominal_all.channel_rms(unscaled);
+    data.scale_z = std::max(z, 3e-7);
+    data.scale_p = std::max(p, 0.6);
+  }
+  d.scale_z = data.scale_z;
+  d.scale_p = data.scale_p;
+
+  Reference ref = make_reference(nominal, data, {}, {});
+  for (int round = 0; round < options.max_causes; ++round) {
+    Round r;
+    for (const Candidate* c : ref.causes) r.reference.emplace_back(c->effect);
+    r.reference_cost = ref.validation_cost;
+    {
+      Evaluation e;
+      residuals(ref.model, data, false, e.residuals, e.segment_ends);
+      const Criteria c = criteria(e, ref.causes.size());
+      r.reference_aic = c.aic;
+      r.reference_bic = c.bic;
+    }
+    std::vector<const Candidate*> tried;
+    for (const Candidate* c : wanted) {
+      const bool is_cause = std::find(ref.causes.begin(), ref.causes.end(), c) != ref.causes.end();
+      const bool base_present = c->refines.empty() || std::any_of(ref.causes.begin(), ref.causes.end(),
+                                                                   [&](const Candidate* x) { return x->effect == c->refines; });
+      if (!is_cause && base_present) tried.push_back(c);
+    }
+    if (tried.empty()) break;
+    r.fits.resize(tried.size());
+    std::atomic<size_t> next{0};
+    std::mutex report;
+    {
+      std::vector<std::jthread> workers;
+      for (int w = 0; w < std::max(1, options.threads); ++w)
+        workers.emplace_back([&] {
+          for (size_t i = next++; i < tried.size(); i = next++) {
+            r.fits[i] = fit_candidate(ref, data, *tried[i], options);
+            const std::lock_guard lock(report);
+            progress("round " + std::to_string(round + 1) + ": " + describe(r.fits[i]));
+          }
+        });
+    }
+    for (size_t i = 0; i < tried.size(); ++i)
+      if (!r.fits[i].excited && !options.candidates.empty())
+      {
+        std::ostringstream message;
+        message << recording.source << ": " << r.fits[i].effect << " is not excited: over its range ["
+                << tried[i]->lower << ", " << tried[i]->upper << "] " << tried[i]->unit
+                << " it changes the replay by less than 0.1 %; it needs " << tried[i]->excited_by;
+        throw DiagnosisError(message.str());
+      }
+    std::sort(r.fits.begin(), r.fits.end(),
+              [](const CandidateFit& a, const CandidateFit& b) { return a.validation_cost < b.validation_cost; });
+    const auto best = std::find_if(r.fits.begin(), r.fits.end(), [](const CandidateFit& f) { return f.counts; });
+    if (best == r.fits.end()) {
+      d.rounds.push_back(std::move(r));
+      break;
+    }
+    r.chosen = best->effect;
+    // Ambiguous: another candidate that counts comes within 20 % of the chosen one's validation RMS.
+    for (const CandidateFit& f : r.fits)
+      if (f.counts && &f != &*best && f.validation_cost <= 1.44 * best->validation_cost)
+        r.ambiguous.push_back(f.effect);
+    if (!r.ambiguous.empty() && d.ambiguous.empty()) {
+      d.ambiguous.push_back(r.chosen);
+      d.ambiguous.insert(d.ambiguous.end(), r.ambiguous.begin(), r.ambiguous.end());
+      for (size_t i = 1; i < d.ambiguous.size(); ++i) {
+        if (!d.separation.empty()) d.separation += "; ";
+        d.separation += d.ambiguous[0] + " vs " + d.ambiguous[i] + ": " + separation_of(d.ambiguous[0], d.ambiguous[i]);
+      }
+    }
+    std::vector<const Candidate*> causes;
+    for (const std::string& effect : best->effects) causes.push_back(candidate_named(effect));
+    const CandidateFit chosen = *best;
+    d.rounds.push_back(std::move(r));
+    ref = make_reference(nominal, data, causes, chosen.values);
+    d.causes.clear();
+    for (size_t i = 0; i < causes.size(); ++i) d.causes.push_back({chosen.effects[i], chosen.values[i], chosen.uncertainties[i]});
+  }
+  d.verdict = d.causes.empty() ? "none" : d.ambiguous.empty() ? "cause" : "ambiguous";
+  d.extended = ref.model;
+
+  d.nominal_prediction = predict_all(nominal, data);
+  d.extended_prediction = predict_all(d.extended, data);
+  std::vector<bool> held_out(recording.size(), false);
+  for (const Segment& s : data.segments)
+    if (s.validation)
+      for (size_t k = s.begin + 1; k <= s.end; ++k) held_out[k] = true;
+  const auto on_validation = [&](size_t k) { return held_out[k]; };
+  d.before = agreement(recording, d.nominal_prediction, on_validation);
+  d.after = agreement(recording, d.extended_prediction, on_validation);
+  const auto& v = recording.v;
+  const auto& rate = data.z.rate;
+  const std::pair<const char*, std::function<bool(size_t)>> phases[] = {
+      {"all", [](size_t) { return true; }},
+      {"filling", [&](size_t k) { return v[k] > 0.05; }},
+      {"venting", [&](size_t k) { return v[k] < -0.05; }},
+      {"holding", [&](size_t k) { return std::abs(rate[k]) < 1e-3; }},
+      {"moving", [&](size_t k) { return std::abs(rate[k]) >= 1e-3; }},
+  };
+  for (const auto& [name, include] : phases) d.phases.push_back({name, agreement(recording, d.nominal_prediction, include)});
+  d.evidence = gather_evidence(nominal, data, d.nominal_prediction);
+  return d;
+}
+
+} // namespace pta::diagnose

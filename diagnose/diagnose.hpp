@@ -1,0 +1,89 @@
+#pragma once
+// Diagnosis of a recording: replay on the nominal model, fit every candidate effect by output error on the
+// estimation segments, judge each on the held-out validation segments, and go on from the extended model (forward
+// selection) while a further cause clears the margin. docs/diagnosis.md says how it decides.
+
+#include "diagnose/evidence.hpp"
+#include "diagnose/replay.hpp"
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace pta::diagnose {
+
+struct Options {
+  std::vector<std::string> candidates; ///< names (candidates()); empty: all
+  double segment_duration = 0.3;       ///< s of each multiple-shooting segment
+  /// A cause counts only when it brings the validation RMS (both channels, each divided by the nominal misfit)
+  /// down by this fraction of the reference model's, and significantly (see `significance`).
+  double margin = 0.2;
+  double significance = 3.0;           ///< standard errors between the fitted value and the reference model's
+  int max_causes = 3;
+  int threads = 2;
+};
+
+/// One candidate fitted in one round: its parameters are the earlier causes' and its own, all fitted again.
+struct CandidateFit {
+  std::string effect;                ///< the candidate this round adds
+  std::vector<std::string> effects;  ///< every fitted parameter: the earlier causes, then the candidate
+  std::vector<double> values;        ///< in each effect's unit
+  std::vector<double> uncertainties; ///< standard errors, robust to correlated residuals within a segment
+  bool excited = true;               ///< the recording moves the replay when the value moves over its range
+  double estimation_cost = 0.0;      ///< mean square of the scaled residuals on the estimation segments
+  double validation_cost = 0.0;      ///< the same on the validation segments
+  double aic = 0.0, bic = 0.0;       ///< on the estimation segments (NOTES.md section 4)
+  double rms_z = 0.0, rms_p = 0.0;   ///< m, Pa: validation
+  double rms_ratio = 1.0;            ///< sqrt(validation cost / the reference model's)
+  double significance = 0.0;         ///< |value - the reference model's value| / uncertainty
+  bool counts = false;               ///< clears margin and significance
+};
+
+/// One forward-selection step: the model it starts from, every candidate tried (best validation first).
+struct Round {
+  std::vector<std::string> reference; ///< causes already in the model
+  double reference_cost = 0.0;        ///< its validation cost
+  double reference_aic = 0.0, reference_bic = 0.0;
+  std::vector<CandidateFit> fits;
+  std::string chosen;                 ///< empty: no candidate counts, the search ends
+  std::vector<std::string> ambiguous; ///< candidates that explain about as much as the chosen one
+};
+
+struct Cause {
+  std::string effect;
+  double value = 0.0, uncertainty = 0.0; ///< the effect's unit
+};
+
+struct PhaseAgreement {
+  std::string phase; ///< all, filling, venting, holding, moving
+  Agreement agreement;
+};
+
+struct Diagnosis {
+  std::string verdict;                ///< cause, ambiguous or none
+  std::vector<Cause> causes;          ///< in the order found
+  std::vector<std::string> ambiguous; ///< the chosen cause and those the data cannot tell from it
+  std::string separation;             ///< the excitation that would tell them apart
+  std::vector<Round> rounds;
+  Agreement before, after;            ///< validation segments: nominal and extended model
+  std::vector<PhaseAgreement> phases; ///< the nominal replay over all segments, by phase
+  Model extended;
+  Prediction nominal_prediction, extended_prediction;
+  Evidence evidence;                  ///< of the nominal model
+  double scale_z = 0.0, scale_p = 0.0; ///< m, Pa: the nominal misfit the residuals are divided by
+  double period = 0.0;                ///< s
+};
+
+/// A candidate asked for by name that the recording does not excite, or an unknown name.
+class DiagnosisError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Diagnoses the recording against `nominal` (plant and conditions: a plant file's effects are part of the nominal
+/// model). `progress` gets a line per fitted candidate, from several threads one at a time.
+[[nodiscard]] Diagnosis diagnose(const Model& nominal, const Recording& recording, const Options& options,
+                                 const std::function<void(const std::string&)>& progress);
+
+} // namespace pta::diagnose

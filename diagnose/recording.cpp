@@ -1,0 +1,77 @@
+#include "diagnose/recording.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace pta::diagnose {
+namespace {
+
+[[noreturn]] void refuse(const Recording& r, size_t row, const std::string& rule) {
+  std::ostringstream out;
+  out.precision(17);
+  out << r.source << ": sample " << row + 1;
+  if (row < r.t.size() && std::isfinite(r.t[row])) out << " (t = " << r.t[row] << " s)";
+  out << ": " << rule;
+  throw RecordingError(out.str());
+}
+
+} // namespace
+
+double check_recording(const Recording& r, const model::Plant& plant) {
+  const size_t n = r.size();
+  if (r.v.size() != n || r.z.size() != n || r.p_rel.size() != n)
+    throw RecordingError(r.source + ": the columns t, v, z, p_rel differ in length");
+  if (n < 3) throw RecordingError(r.source + ": " + std::to_string(n) + " samples; at least 2 s are needed");
+  const struct {
+    const std::vector<double>& values;
+    const char* name;
+  } columns[] = {{r.t, "t"}, {r.v, "v"}, {r.z, "z"}, {r.p_rel, "p_rel"}};
+  for (const auto& column : columns)
+    for (size_t k = 0; k < n; ++k)
+      if (!std::isfinite(column.values[k])) refuse(r, k, std::string(column.name) + " is not a finite number");
+  for (size_t k = 0; k < n; ++k)
+    if (std::abs(r.v[k]) > 1.0) refuse(r, k, "v is outside [-1, 1]");
+  std::vector<double> steps(n - 1);
+  for (size_t k = 1; k < n; ++k) {
+    steps[k - 1] = r.t[k] - r.t[k - 1];
+    if (!(steps[k - 1] > 0.0)) refuse(r, k, "t does not increase");
+  }
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  const double period = steps[steps.size() / 2];
+  for (size_t k = 1; k < n; ++k) {
+    const double step = r.t[k] - r.t[k - 1];
+    if (step > 1.5 * period || step < 0.5 * period) {
+      std::ostringstream rule;
+      rule.precision(6);
+      rule << "a step of " << step << " s where the recording's period is " << period
+           << " s: samples are missing (a gap) or time is irregular";
+      refuse(r, k, rule.str());
+    }
+  }
+  if (r.t.back() - r.t.front() < shortest_recording) {
+    std::ostringstream rule;
+    rule << r.source << ": " << r.t.back() - r.t.front() << " s recorded; the analysis needs at least "
+         << shortest_recording << " s";
+    throw RecordingError(rule.str());
+  }
+  // The maps are fitted over a range; a model replayed outside it extrapolates polynomials and says nothing.
+  const model::MapRange& range = plant.map_range();
+  size_t outside = 0, first_outside = n;
+  for (size_t k = 0; k < n; ++k)
+    if (r.z[k] < range.z_min || r.z[k] > range.z_max || r.p_rel[k] < range.p_min || r.p_rel[k] > range.p_max) {
+      ++outside;
+      first_outside = std::min(first_outside, k);
+    }
+  if (outside > n / 100) {
+    std::ostringstream rule;
+    rule.precision(6);
+    rule << outside << " of " << n << " samples lie outside the plant's maps (z in [" << range.z_min << ", "
+         << range.z_max << "] m, p_rel in [" << range.p_min << ", " << range.p_max
+         << "] Pa); this one is the first: the plant file has no maps for the recorded range";
+    refuse(r, first_outside, rule.str());
+  }
+  return period;
+}
+
+} // namespace pta::diagnose

@@ -1,0 +1,180 @@
+#include "diagnose/replay.hpp"
+
+#include "model/effects.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pta::diagnose {
+namespace {
+
+/// The replay's model of one recording: the measured state at a sample, and one period of the rig from a state.
+class Stepper {
+public:
+  Stepper(const Model& m, const model::RigPhysics& physics, const ReplayData& data)
+      : m_(m), physics_(physics), data_(data), wall_(m.plant->gas().temperature) {
+    // The valve and its tube delay the command by `lag` periods, a fraction of one included: over the first part of
+    // a period the spool still holds the command before.
+    const double lag = std::max(m.conditions.valve_delay, 0.0) / data.period;
+    whole_ = static_cast<std::ptrdiff_t>(std::floor(lag));
+    fraction_ = lag - static_cast<double>(whole_);
+  }
+  /// The measured state at sample k with the gas at `temperature` (K).
+  [[nodiscard]] model::RigPhysicsState measured(size_t k, double temperature) const {
+    const emulator::SensorSettings& sensor = m_.conditions.sensor;
+    model::RigPhysicsState x = physics_.at({data_.z.value[k] - sensor.position_offset, data_.z.rate[k],
+                                            data_.p_rel.value[k] - sensor.pressure_offset});
+    x.gas_mass *= wall_ / temperature;
+    return x;
+  }
+  /// From sample k to k + 1.
+  [[nodiscard]] model::RigPhysicsState advance(const model::RigPhysicsState& x, size_t k) const {
+    const auto n = static_cast<std::ptrdiff_t>(k);
+    model::RigPhysicsState next = x;
+    if (fraction_ > 1e-9) next = physics_.advance(next, command(n - whole_ - 1), fraction_ * data_.period, 1);
+    return physics_.advance(next, command(n - whole_), (1.0 - fraction_) * data_.period, 1);
+  }
+  /// The gas temperature (K) at every sample. With heat exchange it is a state no sensor measures: it is followed
+  /// over the whole recording with the measured travel and pressure imposed at every step, so that a segment after a
+  /// fast fill starts hot as the rig's gas does. Without, the wall's.
+  [[nodiscard]] std::vector<double> gas_temperatures() const {
+    std::vector<double> out(data_.recording->size(), wall_);
+    if (!(m_.conditions.effects.heat_time_constant > 0.0)) return out;
+    for (size_t k = 0; k + 1 < out.size(); ++k) {
+      const double next = physics_.gas_temperature(advance(measured(k, out[k]), k));
+      out[k + 1] = std::isfinite(next) && next > 0.0 ? next : out[k];
+    }
+    return out;
+  }
+
+private:
+  [[nodiscard]] double command(std::ptrdiff_t k) const {
+    return data_.recording->v[static_cast<size_t>(std::max<std::ptrdiff_t>(k, 0))];
+  }
+  const Model& m_;
+  const model::RigPhysics& physics_;
+  const ReplayData& data_;
+  double wall_;               ///< K
+  std::ptrdiff_t whole_ = 0;  ///< periods of valve delay
+  double fraction_ = 0.0;     ///< and the fraction of one
+};
+
+/// The replays of the segments of one part: calls emit(k, z, p_rel) for every predicted sample k, as the sensor
+/// reads it, and end_segment() after each segment.
+template <class Emit, class EndSegment>
+void replay_part(const Model& m, const ReplayData& data, bool validation, const Emit& emit,
+                 const EndSegment& end_segment) {
+  const model::RigPhysics physics(*m.plant, m.conditions.effects, m.relief);
+  const Stepper stepper(m, physics, data);
+  const std::vector<double> temperatures = stepper.gas_temperatures();
+  const emulator::SensorSettings& sensor = m.conditions.sensor;
+  for (const Segment& s : data.segments) {
+    if (s.validation != validation) continue;
+    model::RigPhysicsState x = stepper.measured(s.begin, temperatures[s.begin]);
+    for (size_t k = s.begin; k < s.end; ++k) {
+      x = stepper.advance(x, k);
+      emit(k + 1, x.plant.z + sensor.position_offset, x.plant.p_rel + sensor.pressure_offset);
+    }
+    end_segment();
+  }
+}
+
+} // namespace
+
+Smoothed smooth(std::span<const double> signal, double period, int half_width) {
+  const int width = 2 * half_width + 1;
+  constexpr int degree = 3;
+  // coefficients[c + h] holds, for a sample at offset c from its window's centre, the weights of value, rate and
+  // acceleration over the window.
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> weights;
+  for (int c = -half_width; c <= half_width; ++c) {
+    Eigen::MatrixXd basis(width, degree + 1);
+    for (int i = 0; i < width; ++i)
+      for (int power = 0; power <= degree; ++power) basis(i, power) = std::pow(i - half_width - c, power);
+    const Eigen::MatrixXd solve = basis.colPivHouseholderQr().solve(Eigen::MatrixXd::Identity(width, width));
+    Eigen::Matrix<double, 3, Eigen::Dynamic> w(3, width);
+    w.row(0) = solve.row(0);
+    w.row(1) = solve.row(1) / period;
+    w.row(2) = 2.0 * solve.row(2) / (period * period);
+    weights.push_back(w);
+  }
+  const auto n = static_cast<std::ptrdiff_t>(signal.size());
+  Smoothed out;
+  out.value.resize(signal.size());
+  out.rate.resize(signal.size());
+  out.acceleration.resize(signal.size());
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const std::ptrdiff_t centre = std::clamp<std::ptrdiff_t>(k, half_width, std::max<std::ptrdiff_t>(n - 1 - half_width, half_width));
+    const auto& w = weights[static_cast<size_t>(k - centre + half_width)];
+    double estimate[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < width; ++i) {
+      const std::ptrdiff_t j = std::clamp<std::ptrdiff_t>(centre - half_width + i, 0, n - 1);
+      for (int row = 0; row < 3; ++row) estimate[row] += w(row, i) * signal[static_cast<size_t>(j)];
+    }
+    out.value[static_cast<size_t>(k)] = estimate[0];
+    out.rate[static_cast<size_t>(k)] = estimate[1];
+    out.acceleration[static_cast<size_t>(k)] = estimate[2];
+  }
+  return out;
+}
+
+ReplayData prepare_replay(const Recording& recording, double period, double segment_duration) {
+  ReplayData data;
+  data.recording = &recording;
+  data.period = period;
+  // About 10 ms either side: the sensor noise averages out, a valve's step in pressure still shows.
+  const int half_width = std::max(2, static_cast<int>(std::lround(0.01 / period)));
+  data.z = smooth(recording.z, period, half_width);
+  data.p_rel = smooth(recording.p_rel, period, half_width);
+  const size_t length = std::max<size_t>(2, static_cast<size_t>(std::lround(segment_duration / period)));
+  for (size_t begin = 0, k = 0; begin + length < recording.size(); begin += length, ++k)
+    data.segments.push_back({begin, begin + length, k % 3 == 1});
+  return data;
+}
+
+void predict(const Model& m, const ReplayData& data, bool validation, Prediction& out) {
+  const size_t n = data.recording->size();
+  out.z.assign(n, std::numeric_limits<double>::quiet_NaN());
+  out.p_rel.assign(n, std::numeric_limits<double>::quiet_NaN());
+  replay_part(
+      m, data, validation,
+      [&](size_t k, double z, double p) {
+        out.z[k] = z;
+        out.p_rel[k] = p;
+      },
+      [] {});
+}
+
+Prediction predict_all(const Model& m, const ReplayData& data) {
+  Prediction all, held_out;
+  predict(m, data, false, all);
+  predict(m, data, true, held_out);
+  for (size_t k = 0; k < all.z.size(); ++k)
+    if (std::isnan(all.z[k])) {
+      all.z[k] = held_out.z[k];
+      all.p_rel[k] = held_out.p_rel[k];
+    }
+  return all;
+}
+
+void residuals(const Model& m, const ReplayData& data, bool validation, std::vector<double>& out,
+               std::vector<size_t>& segment_ends) {
+  const Recording& r = *data.recording;
+  out.clear();
+  segment_ends.clear();
+  // A model that blows up (a parameter far off) gets a large, finite residual: the fit turns away from it.
+  constexpr double blown_up = 1e3;
+  replay_part(
+      m, data, validation,
+      [&](size_t k, double z, double p) {
+        const double ez = (z - r.z[k]) / data.scale_z, ep = (p - r.p_rel[k]) / data.scale_p;
+        out.push_back(std::isfinite(ez) ? ez : blown_up);
+        out.push_back(std::isfinite(ep) ? ep : blown_up);
+      },
+      [&] { segment_ends.push_back(out.size()); });
+}
+
+} // namespace pta::diagnose

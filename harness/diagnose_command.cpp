@@ -1,0 +1,262 @@
+// pta-harness diagnose RECORDING --plant PLANT: what the model gets wrong in a recording of the rig, the cause, the
+// extended plant file and the gain on held-out data (docs/diagnosis.md).
+
+#include "diagnose/candidates.hpp"
+#include "diagnose/diagnose.hpp"
+#include "emulator/command_line.hpp"
+#include "emulator/plant_effects.hpp"
+#include "harness/commands.hpp"
+#include "harness/recording_file.hpp"
+#include "harness/report.hpp"
+#include "model/file/plant_file.hpp"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace pta::harness {
+namespace {
+
+using emulator::exact_text;
+
+nlohmann::json agreement_json(const diagnose::Agreement& a) {
+  return {{"fit_z_percent", a.fit_z}, {"fit_p_rel_percent", a.fit_p}, {"rms_z_m", a.rms_z},   {"max_z_m", a.max_z},
+          {"rms_p_rel_Pa", a.rms_p},   {"max_p_rel_Pa", a.max_p},       {"samples", a.samples}};
+}
+
+std::string unit_of(const std::string& effect) {
+  const diagnose::Candidate* c = diagnose::candidate_named(effect);
+  return c == nullptr ? "" : std::string(c->unit);
+}
+
+nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const std::string& recording, const std::string& plant) {
+  nlohmann::json causes = nlohmann::json::array(), rounds = nlohmann::json::array(), ranking = nlohmann::json::array();
+  for (const diagnose::Cause& c : d.causes)
+    causes.push_back({{"effect", c.effect}, {"value", c.value}, {"uncertainty", c.uncertainty}, {"unit", unit_of(c.effect)}});
+  for (const diagnose::Round& r : d.rounds) {
+    nlohmann::json fits = nlohmann::json::array();
+    for (const diagnose::CandidateFit& f : r.fits)
+      fits.push_back({{"effect", f.effect},
+                      {"value", f.values.back()},
+                      {"uncertainty", f.uncertainties.back()},
+                      {"unit", unit_of(f.effect)},
+                      {"fitted_with", f.effects},
+                      {"values", f.values},
+                      {"excited", f.excited},
+                      {"aic", f.aic},
+                      {"bic", f.bic},
+                      {"validation_rms_z_m", f.rms_z},
+                      {"validation_rms_p_rel_Pa", f.rms_p},
+                      {"validation_rms_ratio", f.rms_ratio},
+                      {"significance_standard_errors", f.significance},
+                      {"counts", f.counts}});
+    rounds.push_back({{"reference", r.reference},
+                      {"reference_aic", r.reference_aic},
+                      {"reference_bic", r.reference_bic},
+                      {"chosen", r.chosen},
+                      {"ambiguous_with", r.ambiguous},
+                      {"fits", fits}});
+  }
+  if (!d.rounds.empty()) ranking = rounds.front()["fits"];
+  nlohmann::json phases = nlohmann::json::object();
+  for (const diagnose::PhaseAgreement& p : d.phases) phases[p.phase] = agreement_json(p.agreement);
+  nlohmann::json correlations = nlohmann::json::array();
+  for (const diagnose::SignatureCorrelation& c : d.evidence.correlations)
+    correlations.push_back({{"signature", c.signature}, {"suggests", c.suggests}, {"mechanical", c.mechanical},
+                            {"pneumatic", c.pneumatic}});
+  return {{"recording", recording},
+          {"plant", plant},
+          {"period_s", d.period},
+          {"verdict", d.verdict},
+          {"causes", causes},
+          {"ambiguous", d.ambiguous},
+          {"separation", d.separation},
+          {"ranking", ranking},
+          {"rounds", rounds},
+          {"validation", {{"before", agreement_json(d.before)}, {"after", agreement_json(d.after)}}},
+          {"nominal_replay", phases},
+          {"evidence",
+           {{"mechanical_error_rms_N", d.evidence.mechanical_rms},
+            {"pneumatic_error_rms_Pa_per_s", d.evidence.pneumatic_rms},
+            {"whiteness_z", d.evidence.whiteness_z},
+            {"whiteness_p_rel", d.evidence.whiteness_p},
+            {"correlations", correlations}}},
+          {"residual_scale", {{"z_m", d.scale_z}, {"p_rel_Pa", d.scale_p}}}};
+}
+
+/// The nominal plant file's text with its effects section, if any, replaced by the diagnosis's causes.
+std::string extended_plant_text(const std::string& plant_path, const diagnose::Diagnosis& d,
+                                emulator::RigConditions extended) {
+  std::ifstream in(plant_path);
+  std::string text, line;
+  bool in_effects = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("effects:", 0) == 0) in_effects = true;
+    else if (in_effects && !line.empty() && line[0] != ' ' && line[0] != '#') in_effects = false;
+    if (!in_effects) text += line + "\n";
+  }
+  std::map<std::string, double> effects = emulator::plant_effects(plant_path);
+  for (const diagnose::Cause& c : d.causes) effects[c.effect] = emulator::condition_named(c.effect)->field(extended);
+  if (effects.empty()) return text;
+  text += "# Fitted by pta-harness diagnose (diagnosis.json): the rig's departures from the nominal model above, which\n"
+          "# pta-emulator runs; a controller's model ignores them. Units: docs/scenario-file.md, emulator.effects.\n"
+          "effects:\n";
+  for (const auto& [name, value] : effects) {
+    text += "  " + name + ": " + exact_text(value);
+    if (const std::string unit = unit_of(name); !unit.empty()) text += "  # " + unit;
+    text += "\n";
+  }
+  return text;
+}
+
+void write_replay_csv(const std::string& path, const diagnose::Recording& r, const diagnose::Diagnosis& d) {
+  std::ofstream out(path);
+  out << "t_s,v,z_m,p_rel_Pa,z_nominal_m,p_rel_nominal_Pa,z_extended_m,p_rel_extended_Pa\n";
+  const auto value = [](double x) { return std::isnan(x) ? std::string() : exact_text(x); };
+  for (size_t k = 0; k < r.size(); ++k)
+    out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ',' << exact_text(r.p_rel[k]) << ','
+        << value(d.nominal_prediction.z[k]) << ',' << value(d.nominal_prediction.p_rel[k]) << ','
+        << value(d.extended_prediction.z[k]) << ',' << value(d.extended_prediction.p_rel[k]) << '\n';
+  if (!out.flush()) throw std::runtime_error(path + ": writing failed (disk full?)");
+}
+
+void write_report(const std::string& folder, const std::string& recording, const diagnose::Diagnosis& d) {
+  const std::string script = folder + "/diagnosis.gp";
+  {
+    std::ofstream gp(script);
+    gp << "set terminal svg size 1000,1000 dynamic font 'sans,11'\nset output '" << folder << "/diagnosis.svg'\n"
+       << "set datafile separator ','\nset datafile missing ''\nset key top left\nset grid\n"
+       << "set multiplot layout 4,1\nset lmargin 12\n"
+       << "set ylabel 'position [mm]'\nplot '" << folder << "/replay.csv' using 1:(1e3*$3) with lines lw 2 title 'measured', "
+       << "'' using 1:(1e3*$5) with lines title 'nominal model', '' using 1:(1e3*$7) with lines dt 2 title 'extended model'\n"
+       << "set ylabel 'pressure [bar]'\nplot '' using 1:($4/1e5) with lines lw 2 title 'measured', "
+       << "'' using 1:($6/1e5) with lines title 'nominal model', '' using 1:($8/1e5) with lines dt 2 title 'extended model'\n"
+       << "set ylabel 'z residual [um]'\nplot '' using 1:(1e6*($5-$3)) with lines title 'nominal', "
+       << "'' using 1:(1e6*($7-$3)) with lines title 'extended'\n"
+       << "set ylabel 'p residual [Pa]'\nset xlabel 't [s]'\nplot '' using 1:($6-$4) with lines title 'nominal', "
+       << "'' using 1:($8-$4) with lines title 'extended'\nunset multiplot\n";
+  }
+  const std::string svg = plot_svg(script, folder + "/diagnosis.svg");
+  std::ofstream out(folder + "/report.html");
+  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis of " << escape(recording)
+      << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
+         "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.yes{color:#070;font-weight:bold}</style>"
+         "</head><body>\n<h1>Diagnosis: " << escape(d.verdict) << "</h1>\n<p>Recording <code>" << escape(recording)
+      << "</code>, period " << d.period << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
+      << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n<ul>\n";
+  for (const diagnose::Cause& c : d.causes)
+    out << "<li><b>" << escape(c.effect) << "</b> = " << c.value << " &plusmn; " << c.uncertainty << " "
+        << escape(unit_of(c.effect)) << "</li>\n";
+  if (d.causes.empty()) out << "<li>No significant discrepancy: no candidate clears the margin.</li>\n";
+  out << "</ul>\n";
+  if (!d.ambiguous.empty()) {
+    out << "<p>The data cannot tell these apart: ";
+    for (const std::string& a : d.ambiguous) out << "<code>" << escape(a) << "</code> ";
+    out << ". What would separate them: " << escape(d.separation) << "</p>\n";
+  }
+  out << "<h2>Gain on the validation segments</h2>\n<table><tr><th>model</th><th>fit z</th><th>fit p_rel</th>"
+         "<th>RMS z</th><th>RMS p_rel</th></tr>\n";
+  for (const auto& [name, a] : {std::pair{"nominal", d.before}, std::pair{"extended", d.after}})
+    out << "<tr><td>" << name << "</td><td>" << a.fit_z << " %</td><td>" << a.fit_p << " %</td><td>" << a.rms_z * 1e6
+        << " um</td><td>" << a.rms_p << " Pa</td></tr>\n";
+  out << "</table>\n<h2>Replay</h2>\n<p>Multiple shooting: every " << "segment starts from the measured state; "
+         "one in three is held out for validation.</p>\n";
+  out << (svg.empty() ? "<p>No plots: gnuplot failed or is not installed (see gnuplot.log).</p>\n" : svg + "\n");
+  out << "<h3>Nominal model by phase (all segments)</h3>\n<table><tr><th>phase</th><th>samples</th><th>fit z</th>"
+         "<th>RMS z</th><th>max z</th><th>fit p_rel</th><th>RMS p_rel</th><th>max p_rel</th></tr>\n";
+  for (const diagnose::PhaseAgreement& p : d.phases) {
+    const diagnose::Agreement& a = p.agreement;
+    out << "<tr><td>" << p.phase << "</td><td>" << a.samples << "</td><td>" << a.fit_z << " %</td><td>" << a.rms_z * 1e6
+        << " um</td><td>" << a.max_z * 1e6 << " um</td><td>" << a.fit_p << " %</td><td>" << a.rms_p << " Pa</td><td>"
+        << a.max_p << " Pa</td></tr>\n";
+  }
+  out << "</table>\n<h2>Evidence: equation errors of the nominal model</h2>\n<p>Mechanical (eq 2) RMS "
+      << d.evidence.mechanical_rms << " N, pneumatic (eq 7 with eq 9) RMS " << d.evidence.pneumatic_rms
+      << " Pa/s. Replay residual autocorrelations outside the 99 % band (lags 1-50): z " << 100 * d.evidence.whiteness_z
+      << " %, p_rel " << 100 * d.evidence.whiteness_p << " %.</p>\n<table><tr><th>signature</th><th>suggests</th>"
+         "<th>correlation, mechanical</th><th>correlation, pneumatic</th></tr>\n";
+  for (const diagnose::SignatureCorrelation& c : d.evidence.correlations)
+    out << "<tr><td>" << escape(c.signature) << "</td><td>" << escape(c.suggests) << "</td><td>" << c.mechanical
+        << "</td><td>" << c.pneumatic << "</td></tr>\n";
+  out << "</table>\n";
+  for (size_t k = 0; k < d.rounds.size(); ++k) {
+    const diagnose::Round& r = d.rounds[k];
+    out << "<h2>Round " << k + 1 << ": candidates added to the " << (r.reference.empty() ? "nominal model" : "model with ");
+    for (const std::string& e : r.reference) out << escape(e) << " ";
+    out << "</h2>\n<p>Reference: AIC " << r.reference_aic << ", BIC " << r.reference_bic << ". A candidate counts when "
+           "its validation RMS (both channels, scaled) is at most 80 % of the reference's and its value stands at least 3 standard errors from the reference's.</p>\n"
+           "<table><tr><th>candidate</th><th>value</th><th>&plusmn;</th><th>BIC</th><th>validation RMS z</th>"
+           "<th>validation RMS p_rel</th><th>ratio</th><th>standard errors from reference</th><th>counts</th></tr>\n";
+    for (const diagnose::CandidateFit& f : r.fits)
+      out << "<tr><td>" << escape(f.effect) << "</td><td>" << f.values.back() << " " << escape(unit_of(f.effect))
+          << "</td><td>" << f.uncertainties.back() << "</td><td>" << f.bic << "</td><td>" << f.rms_z * 1e6
+          << " um</td><td>" << f.rms_p << " Pa</td><td>" << f.rms_ratio << "</td><td>" << f.significance << "</td><td"
+          << (f.counts ? " class=\"yes\">yes" : (f.excited ? ">no" : ">not excited")) << "</td></tr>\n";
+    out << "</table>\n";
+  }
+  out << "</body></html>\n";
+  if (!out.flush()) throw std::runtime_error(folder + "/report.html: writing failed (disk full?)");
+}
+
+} // namespace
+
+void add_diagnose_command(CLI::App& app) {
+  struct Options {
+    std::string recording, plant, out = "out/diagnosis";
+    std::vector<std::string> candidates;
+    diagnose::Options fit;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand(
+      "diagnose", "what the model gets wrong in a recording of the rig: the cause, the extended plant file, the gain");
+  command->add_option("recording", options->recording, "CSV with t, v, z, p_rel (signals.csv) or a candump log")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--plant", options->plant, "the nominal plant file")->required()->check(CLI::ExistingFile);
+  command->add_option("--out", options->out, "output folder")->capture_default_str();
+  command->add_option("--candidates", options->candidates, "effects to try (default all): " + diagnose::candidate_list())
+      ->delimiter(',');
+  command->add_option("--segment", options->fit.segment_duration, "s of each multiple-shooting segment")
+      ->capture_default_str()
+      ->check(CLI::Range(0.02, 10.0));
+  command->add_option("--threads", options->fit.threads, "candidates fitted at once")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  command->callback([options] {
+    const model::Plant plant = file::load_plant(options->plant);
+    diagnose::Model nominal{&plant, {}, {}};
+    emulator::apply_effects(emulator::plant_effects(options->plant), nominal.conditions);
+    const diagnose::Recording recording = read_recording(options->recording);
+    spdlog::info("{}: {} samples; fitting {}", options->recording, recording.size(),
+                 options->fit.candidates.empty() ? "every candidate" : "the candidates asked for");
+    options->fit.candidates = options->candidates;
+    const diagnose::Diagnosis d =
+        diagnose::diagnose(nominal, recording, options->fit, [](const std::string& line) { spdlog::info("{}", line); });
+    std::filesystem::create_directories(options->out);
+    {
+      std::ofstream json(options->out + "/diagnosis.json");
+      json << diagnosis_json(d, options->recording, options->plant).dump(2) << '\n';
+      if (!json.flush()) throw std::runtime_error(options->out + "/diagnosis.json: writing failed (disk full?)");
+    }
+    {
+      std::ofstream yaml(options->out + "/plant.yaml");
+      yaml << extended_plant_text(options->plant, d, d.extended.conditions);
+      if (!yaml.flush()) throw std::runtime_error(options->out + "/plant.yaml: writing failed (disk full?)");
+    }
+    write_replay_csv(options->out + "/replay.csv", recording, d);
+    write_report(options->out, options->recording, d);
+    std::printf("verdict: %s\n", d.verdict.c_str());
+    for (const diagnose::Cause& c : d.causes)
+      std::printf("cause: %s = %.6g +- %.2g %s\n", c.effect.c_str(), c.value, c.uncertainty, unit_of(c.effect).c_str());
+    if (!d.ambiguous.empty()) std::printf("cannot tell apart: %s\n", d.separation.c_str());
+    std::printf("validation RMS z %.3g um -> %.3g um, p_rel %.3g Pa -> %.3g Pa; fit z %.2f %% -> %.2f %%\n",
+                d.before.rms_z * 1e6, d.after.rms_z * 1e6, d.before.rms_p, d.after.rms_p, d.before.fit_z, d.after.fit_z);
+    std::printf("report %s/report.html\n", options->out.c_str());
+  });
+}
+
+} // namespace pta::harness

@@ -1,0 +1,88 @@
+#include "harness/recording_file.hpp"
+
+#include "harness/csv.hpp"
+#include "protocol/candump_log.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <optional>
+
+namespace pta::harness {
+namespace {
+
+using diagnose::RecordingError;
+
+diagnose::Recording read_csv_recording(const std::string& path) {
+  const CsvTable table = read_csv(path);
+  diagnose::Recording r;
+  r.source = path;
+  for (const char* name : {"t", "v", "z", "p_rel"})
+    if (std::find(table.header.begin(), table.header.end(), name) == table.header.end())
+      throw RecordingError(path + ": no column '" + name + "' (a recording needs t [s], v [-1..1], z [m], p_rel [Pa])");
+  r.t = table.values("t");
+  r.v = table.values("v");
+  r.z = table.values("z");
+  r.p_rel = table.values("p_rel");
+  return r;
+}
+
+/// The sensor samples in order, each with the valve command that answered it (SensorCounterEcho), or the one before
+/// when none did (the valve holds it). Time is the sample count times the median period of the log's time stamps,
+/// since a real-time log's stamps carry the host's jitter.
+diagnose::Recording read_candump_recording(const std::string& path, std::ifstream& in) {
+  diagnose::Recording r;
+  r.source = path;
+  std::vector<double> stamps;
+  std::vector<int> counters;
+  std::string line, error;
+  double valve = 0.0;
+  for (size_t number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const std::optional<protocol::LogEntry> entry = protocol::parse_log_line(line, &error);
+    if (!entry) throw RecordingError(path + ":" + std::to_string(number) + ": not a candump log line: " + error);
+    const protocol::CanFrame& frame = entry->frame;
+    if (frame.id == protocol::Message<protocol::Sensor>::spec.id && !entry->remote) {
+      protocol::Sensor sensor;
+      if (protocol::decode(frame, sensor) != protocol::DecodeStatus::ok)
+        throw RecordingError(path + ":" + std::to_string(number) + ": a Sensor frame that does not decode");
+      const int counter = static_cast<int>(sensor.sensor_counter);
+      if (!counters.empty() && counter == counters.back()) continue; // a duplicate
+      if (!counters.empty() && counter != (counters.back() + 1) % 256)
+        throw RecordingError(path + ":" + std::to_string(number) + ": sensor counter jumps from " +
+                             std::to_string(counters.back()) + " to " + std::to_string(counter) +
+                             ": samples are missing (a gap)");
+      counters.push_back(counter);
+      stamps.push_back(entry->time);
+      r.z.push_back(sensor.position);
+      r.p_rel.push_back(sensor.pressure);
+      r.v.push_back(valve);
+    } else if (frame.id == protocol::Message<protocol::ValveCommand>::spec.id && !entry->remote) {
+      protocol::ValveCommand command;
+      if (protocol::decode(frame, command) != protocol::DecodeStatus::ok)
+        throw RecordingError(path + ":" + std::to_string(number) + ": a ValveCommand frame that does not decode");
+      valve = command.spool_position;
+      if (!counters.empty() && static_cast<int>(command.sensor_counter_echo) == counters.back()) r.v.back() = valve;
+    }
+  }
+  if (stamps.size() < 3) throw RecordingError(path + ": fewer than 3 Sensor frames");
+  std::vector<double> steps;
+  for (size_t k = 1; k < stamps.size(); ++k) steps.push_back(stamps[k] - stamps[k - 1]);
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  const double period = steps[steps.size() / 2];
+  if (!(period > 0.0)) throw RecordingError(path + ": the Sensor frames' time stamps do not increase");
+  for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(stamps.front() + static_cast<double>(k) * period);
+  return r;
+}
+
+} // namespace
+
+diagnose::Recording read_recording(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw RecordingError(path + ": cannot be opened");
+  const int first = in.peek();
+  if (first == '(') return read_candump_recording(path, in);
+  in.close();
+  return read_csv_recording(path);
+}
+
+} // namespace pta::harness
