@@ -75,7 +75,10 @@ struct Parametrised {
 struct OutputError {
   const Parametrised& problem;
   int value_count;
-  static constexpr double step = 1e-4; ///< of theta (the range is 1) for the forward-difference Jacobian
+  /// Of theta (the range is 1), for the central-difference Jacobian: wide, because the replay's cost is rough at
+  /// small scales where friction makes the mechanics stiff (a sticking mass), and central, so that the width does
+  /// not shift the minimum.
+  static constexpr double step = 1e-2;
 
   [[nodiscard]] int inputs() const { return static_cast<int>(problem.parameters.size()); }
   [[nodiscard]] int values() const { return value_count; }
@@ -85,16 +88,17 @@ struct OutputError {
     return 0;
   }
   int df(const Eigen::VectorXd& theta, Eigen::MatrixXd& jacobian) const {
-    Eigen::VectorXd base, moved;
-    (*this)(theta, base);
-    jacobian.resize(base.size(), theta.size());
+    Eigen::VectorXd up, down;
+    jacobian.resize(value_count, theta.size());
     for (Eigen::Index i = 0; i < theta.size(); ++i) {
-      Eigen::VectorXd shifted = theta;
       // Inside the range, so that the clamp at its ends does not flatten the difference.
-      const double h = theta[i] + step > 1.0 ? -step : step;
-      shifted[i] += h;
-      (*this)(shifted, moved);
-      jacobian.col(i) = (moved - base) / h;
+      Eigen::VectorXd high = theta, low = theta;
+      high[i] = std::min(theta[i] + step, 1.0);
+      low[i] = std::max(theta[i] - step, 0.0);
+      if (high[i] - low[i] < step) (high[i] >= 1.0 ? low[i] : high[i]) = (high[i] >= 1.0 ? 1.0 - step : step);
+      (*this)(high, up);
+      (*this)(low, down);
+      jacobian.col(i) = (up - down) / (high[i] - low[i]);
     }
     return 0;
   }

@@ -62,3 +62,23 @@ foreach(path ${PTA_LIBRARY_SCENARIOS})
   set_tests_properties(scenario.${name}.fails_without_its_fault PROPERTIES LABELS "integration;scenario" TIMEOUT 600
                        ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR}")
 endforeach()
+
+# Diagnosis must find an effect hidden in a closed-loop recording (tests/integration/diagnosis.py): each candidate
+# effect at a seeded magnitude, Stribeck friction behind the Coulomb candidate, none in 9 of 10 clean recordings, two
+# effects at once, and the extended plant file reproducing the recording. The nightly draws new seeds
+# (PTA_DIAGNOSIS_SEED=random).
+function(pta_diagnosis_test name)
+  add_test(NAME diagnosis.${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/diagnosis.py ${ARGN}
+                   ${CMAKE_CURRENT_BINARY_DIR}/diagnosis-${name})
+  set_tests_properties(diagnosis.${name} PROPERTIES LABELS "integration;diagnosis" TIMEOUT 600
+                       ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
+endfunction()
+foreach(effect coulomb_friction leak_conductance valve_dead_band valve_delay stiffness_error force_gain
+        polytropic_exponent exhaust_conductance_error supply_droop position_offset pressure_offset heat_time_constant)
+  pta_diagnosis_test(finds_${effect} effect ${effect})
+endforeach()
+pta_diagnosis_test(names_coulomb_behind_stribeck_friction stribeck)
+pta_diagnosis_test(finds_nothing_in_9_of_10_clean_recordings none)
+pta_diagnosis_test(names_two_effects_at_once two)
+pta_diagnosis_test(extended_plant_reproduces_the_recording extended)

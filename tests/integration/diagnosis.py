@@ -1,0 +1,221 @@
+#!/usr/bin/python3
+"""Diagnosis must find an effect hidden in a recording. A closed-loop run (pta-harness run --inproc: pta-controller's
+node against pta-emulator's rig, sensor noise and quantisation on) of scenarios/diagnosis/excitation.yaml with the
+effect hidden at a magnitude drawn from a seeded range, then `pta-harness diagnose` of its signals.csv with only the
+nominal plant.
+
+usage: diagnosis.py effect NAME OUT      the hidden effect is the top cause (or in a documented confounded pair of
+                                         at most 2), its value within 25 % (offsets: or 1 noise sigma), validation
+                                         RMS z down at least 50 %
+       diagnosis.py stribeck OUT         Coulomb and Stribeck friction hidden: coulomb_friction named
+       diagnosis.py none OUT             no effect, 10 noise seeds: verdict none in at least 9
+       diagnosis.py two OUT              a leak and Coulomb friction at once: both named
+       diagnosis.py extended OUT         the extended plant.yaml as the emulator's plant reproduces the recording
+Seeds are fixed (CI); PTA_DIAGNOSIS_SEED=random draws one and prints it, PTA_DIAGNOSIS_SEED=N repeats it."""
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+
+BUILD = os.environ["PTA_BUILD"]
+SOURCE = os.environ["PTA_SOURCE"]
+HARNESS = f"{BUILD}/bin/pta-harness"
+PLANT = f"{SOURCE}/scenarios/plants/pta200.yaml"
+POSITION_NOISE, PRESSURE_NOISE = 1e-6, 20.0  # m, Pa: the excitation scenario's sensor
+
+# Magnitudes that matter in practice, in the units of emulator.effects (docs/scenario-file.md); signed ones either way.
+RANGES = {
+    "coulomb_friction": (20.0, 60.0, False),
+    "leak_conductance": (1e-10, 4e-10, False),
+    "valve_dead_band": (0.03, 0.10, False),
+    "valve_delay": (0.004, 0.020, False),
+    "stiffness_error": (0.05, 0.15, True),
+    "force_gain": (0.05, 0.12, True),  # the gain is 1 +- this
+    "polytropic_exponent": (1.30, 1.40, False),
+    "exhaust_conductance_error": (0.10, 0.30, True),
+    "supply_droop": (0.10, 0.30, False),
+    "position_offset": (2e-4, 1e-3, True),
+    "pressure_offset": (500.0, 2000.0, True),
+    "heat_time_constant": (0.5, 3.0, False),
+}
+
+
+def seed_for(name):
+    chosen = os.environ.get("PTA_DIAGNOSIS_SEED", "")
+    seed = random.SystemRandom().randrange(1 << 31) if chosen == "random" else int(chosen or 1)
+    print(f"seed {seed} (repeat with PTA_DIAGNOSIS_SEED={seed})")
+    return seed * 1000 + sum(map(ord, name))
+
+
+def draw(name, rng):
+    lo, hi, signed = RANGES[name]
+    value = lo + (hi - lo) * rng.random()
+    if signed and rng.random() < 0.5:
+        value = -value
+    return 1.0 + value if name == "force_gain" else value
+
+
+def record(out, effects, seed=11, plant=PLANT):
+    """Runs the excitation scenario with `effects` hidden; returns the signals.csv path."""
+    os.makedirs(out, exist_ok=True)
+    text = open(f"{SOURCE}/scenarios/diagnosis/excitation.yaml").read()
+    text = text.replace("../plants/pta200.yaml", plant).replace("../controllers/", f"{SOURCE}/scenarios/controllers/")
+    inline = ", ".join(f"{k}: {v!r}" for k, v in effects.items())
+    text = text.replace("  seed: 11", f"  seed: {seed}" + (f"\n  effects: {{{inline}}}" if effects else ""))
+    scenario = os.path.join(out, "scenario.yaml")
+    open(scenario, "w").write(text)
+    run = subprocess.run([HARNESS, "run", "--inproc", scenario, "--out", f"{out}/run"], capture_output=True,
+                         text=True, timeout=600)
+    if run.returncode != 0:
+        sys.exit(f"FAILED: the recording run failed (exit {run.returncode}): {run.stderr[-2000:]}")
+    return f"{out}/run/signals.csv"
+
+
+def diagnose(recording, out, plant=PLANT):
+    run = subprocess.run([HARNESS, "diagnose", recording, "--plant", plant, "--out", out], capture_output=True,
+                         text=True, timeout=600)
+    print(run.stdout.strip())
+    if run.returncode != 0:
+        sys.exit(f"FAILED: diagnose exit {run.returncode}: {run.stderr[-2000:]}")
+    return json.load(open(f"{out}/diagnosis.json"))
+
+
+def documented_pair(a, b):
+    for line in open(f"{SOURCE}/docs/diagnosis.md"):
+        if line.startswith("|") and f"`{a}`" in line and f"`{b}`" in line:
+            return True
+    return False
+
+
+def named(d, name):
+    """The cause of that name in the diagnosis, or None."""
+    return next((c for c in d["causes"] if c["effect"] == name), None)
+
+
+# Effects whose "off" is not 0: the tolerance is on the departure from the nominal model.
+NOMINAL = {"force_gain": 1.0, "polytropic_exponent": 1.2}
+
+
+def check_value(name, fitted, hidden):
+    tolerance = 0.25 * abs(hidden - NOMINAL.get(name, 0.0))
+    if name == "position_offset":
+        tolerance = max(tolerance, POSITION_NOISE)
+    if name == "pressure_offset":
+        tolerance = max(tolerance, PRESSURE_NOISE)
+    ok = abs(fitted - hidden) <= tolerance
+    print(f"{name}: fitted {fitted:.6g}, hidden {hidden:.6g}, tolerance {tolerance:.3g}: {'ok' if ok else 'FAILED'}")
+    return ok
+
+
+def effect(name, out):
+    rng = random.Random(seed_for(name))
+    hidden = draw(name, rng)
+    print(f"hidden: {name} = {hidden!r}")
+    d = diagnose(record(out, {name: hidden}), f"{out}/diagnosis")
+    failures = []
+    top = d["causes"][0]["effect"] if d["causes"] else None
+    if d["verdict"] == "ambiguous" and name in d["ambiguous"]:
+        others = [a for a in d["ambiguous"] if a != name]
+        if len(d["ambiguous"]) > 2 or not all(documented_pair(name, o) for o in others):
+            failures.append(f"ambiguous between {d['ambiguous']}: not a documented confounded pair of 2")
+    elif top != name:
+        failures.append(f"top cause {top} (verdict {d['verdict']}), hidden {name}")
+    cause = named(d, name)
+    if cause is None and d["verdict"] == "ambiguous":
+        cause = next((f for f in d["ranking"] if f["effect"] == name), None)
+    if cause is None or not check_value(name, cause["value"], hidden):
+        failures.append("fitted value not within the tolerance")
+    before, after = d["validation"]["before"]["rms_z_m"], d["validation"]["after"]["rms_z_m"]
+    print(f"validation RMS z {before:.4g} m -> {after:.4g} m")
+    if not after <= 0.5 * before:
+        failures.append(f"validation RMS z only down to {after / before:.0%} of the nominal model's")
+    return failures
+
+
+def stribeck(out):
+    rng = random.Random(seed_for("stribeck"))
+    coulomb = draw("coulomb_friction", rng)
+    breakaway = 0.5 * coulomb
+    print(f"hidden: coulomb_friction = {coulomb!r}, stribeck_friction = {breakaway!r}")
+    d = diagnose(record(out, {"coulomb_friction": coulomb, "stribeck_friction": breakaway}), f"{out}/diagnosis")
+    top = d["causes"][0]["effect"] if d["causes"] else None
+    failures = [] if top == "coulomb_friction" else [f"top cause {top}, not coulomb_friction"]
+    # Moves run faster than the Stribeck velocity (1 mm/s) most of the time: the Coulomb level is what they show.
+    if top == "coulomb_friction" and not check_value("coulomb_friction", d["causes"][0]["value"], coulomb):
+        failures.append("coulomb_friction not within 25 % of the hidden Coulomb level")
+    return failures
+
+
+def none(out):
+    rng = random.Random(seed_for("none"))
+    seeds = [rng.randrange(1, 10**9) for _ in range(10)]
+    verdicts = []
+    for seed in seeds:
+        d = diagnose(record(f"{out}/{seed}", {}, seed=seed), f"{out}/{seed}/diagnosis")
+        verdicts.append(d["verdict"])
+        print(f"noise seed {seed}: {d['verdict']} {[c['effect'] for c in d['causes']]}")
+    count = verdicts.count("none")
+    print(f"verdict none in {count} of 10")
+    return [] if count >= 9 else [f"verdict none in only {count} of 10 recordings without an effect"]
+
+
+def two(out):
+    rng = random.Random(seed_for("two"))
+    hidden = {"leak_conductance": draw("leak_conductance", rng), "coulomb_friction": draw("coulomb_friction", rng)}
+    print(f"hidden: {hidden}")
+    d = diagnose(record(out, hidden), f"{out}/diagnosis")
+    failures = []
+    for name, value in hidden.items():
+        cause = named(d, name)
+        if cause is None:
+            failures.append(f"{name} not named (causes {[c['effect'] for c in d['causes']]})")
+        elif not check_value(name, cause["value"], value):
+            failures.append(f"{name}: fitted value not within 25 %")
+    return failures
+
+
+def rms_difference(a, b, column):
+    rows_a = [line.split(",") for line in open(a).read().splitlines()]
+    rows_b = [line.split(",") for line in open(b).read().splitlines()]
+    k = rows_a[0].index(column)
+    pairs = [(float(x[k]), float(y[k])) for x, y in zip(rows_a[1:], rows_b[1:])]
+    return math.sqrt(sum((x - y) ** 2 for x, y in pairs) / len(pairs))
+
+
+def extended(out):
+    rng = random.Random(seed_for("extended"))
+    hidden = {"valve_dead_band": draw("valve_dead_band", rng), "leak_conductance": draw("leak_conductance", rng)}
+    print(f"hidden: {hidden}")
+    recording = record(f"{out}/hidden", hidden)
+    d = diagnose(recording, f"{out}/diagnosis")
+    failures = []
+    # Replayed on the extended plant, the recording shows nothing left to find, and its misfit is the noise's.
+    again = diagnose(recording, f"{out}/again", plant=f"{out}/diagnosis/plant.yaml")
+    replay = again["validation"]["before"]
+    print(f"replay on plant.yaml: RMS z {replay['rms_z_m']:.3g} m, p_rel {replay['rms_p_rel_Pa']:.3g} Pa")
+    if again["verdict"] != "none":
+        failures.append(f"on the extended plant the diagnosis still finds {again['causes']}")
+    if not (replay["rms_z_m"] < 3 * POSITION_NOISE and replay["rms_p_rel_Pa"] < 1.5 * PRESSURE_NOISE):
+        failures.append("the extended plant does not replay the recording within the sensor noise")
+    # As the emulator's plant (no hidden effect left in the scenario), the same run again: the same recording.
+    rerun = record(f"{out}/rerun", {}, plant=f"{out}/diagnosis/plant.yaml")
+    z, p = rms_difference(recording, rerun, "z"), rms_difference(recording, rerun, "p_rel")
+    print(f"emulator on plant.yaml against the recording: RMS difference z {z:.3g} m, p_rel {p:.3g} Pa")
+    nominal = record(f"{out}/nominal", {})
+    z_nominal = rms_difference(recording, nominal, "z")
+    print(f"emulator on the nominal plant against the recording: RMS difference z {z_nominal:.3g} m")
+    if not (z < POSITION_NOISE and p < PRESSURE_NOISE):
+        failures.append("the emulator on plant.yaml does not reproduce the recording within the sensor noise")
+    if d["verdict"] == "none":
+        failures.append("nothing found in the recording with hidden effects")
+    return failures
+
+
+if __name__ == "__main__":
+    kind = sys.argv[1]
+    failures = effect(sys.argv[2], sys.argv[3]) if kind == "effect" else globals()[kind](sys.argv[2])
+    for f in failures:
+        print(f"FAILED: {f}")
+    sys.exit(1 if failures else 0)
