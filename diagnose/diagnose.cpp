@@ -315,8 +315,8 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
       {
         std::ostringstream message;
         message << recording.source << ": " << r.fits[i].effect << " is not excited: over its range ["
-                << tried[i]->lower << ", " << tried[i]->upper << "] " << tried[i]->unit
-                << " it changes the replay by less than 0.1 %; it needs " << tried[i]->excited_by;
+                << tried[i]->lower << ", " << tried[i]->upper << "]"
+                << (tried[i]->unit.empty() ? "" : " ") << tried[i]->unit << " it changes the replay by less than 0.1 %; it needs " << tried[i]->excited_by;
         throw DiagnosisError(message.str());
       }
     std::sort(r.fits.begin(), r.fits.end(),

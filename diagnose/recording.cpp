@@ -1,6 +1,7 @@
 #include "diagnose/recording.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -8,12 +9,12 @@ namespace pta::diagnose {
 namespace {
 
 [[noreturn]] void refuse(const Recording& r, size_t row, const std::string& rule) {
-  std::ostringstream out;
-  out.precision(17);
-  out << r.source << ": sample " << row + 1;
-  if (row < r.t.size() && std::isfinite(r.t[row])) out << " (t = " << r.t[row] << " s)";
-  out << ": " << rule;
-  throw RecordingError(out.str());
+  std::string where = r.source + ": sample " + std::to_string(row + 1);
+  if (row < r.t.size() && std::isfinite(r.t[row])) {
+    char t[32];
+    where += " (t = " + std::string(t, std::to_chars(t, t + sizeof t, r.t[row]).ptr) + " s)";
+  }
+  throw RecordingError(where + ": " + rule);
 }
 
 } // namespace

@@ -9,7 +9,8 @@ usage: diagnosis.py effect NAME OUT      the hidden effect is the top cause (or 
                                          RMS z down at least 50 %
        diagnosis.py stribeck OUT         Coulomb and Stribeck friction hidden: coulomb_friction named
        diagnosis.py none OUT             no effect, 10 noise seeds: verdict none in at least 9
-       diagnosis.py two OUT              a leak and Coulomb friction at once: both named
+       diagnosis.py two OUT              a leak and Coulomb friction at once: both named, from signals.csv and
+                                         from the run's frames.log alike
        diagnosis.py extended OUT         the extended plant.yaml as the emulator's plant reproduces the recording
 Seeds are fixed (CI); PTA_DIAGNOSIS_SEED=random draws one and prints it, PTA_DIAGNOSIS_SEED=N repeats it."""
 import json
@@ -165,8 +166,13 @@ def two(out):
     rng = random.Random(seed_for("two"))
     hidden = {"leak_conductance": draw("leak_conductance", rng), "coulomb_friction": draw("coulomb_friction", rng)}
     print(f"hidden: {hidden}")
-    d = diagnose(record(out, hidden), f"{out}/diagnosis")
+    recording = record(out, hidden)
+    d = diagnose(recording, f"{out}/diagnosis")
+    # The run's candump log (frames.log, decoded through the DBC's frames) is the same recording.
+    log = diagnose(recording.replace("signals.csv", "frames.log"), f"{out}/from-frames-log")
     failures = []
+    if sorted(c["effect"] for c in log["causes"]) != sorted(c["effect"] for c in d["causes"]):
+        failures.append(f"frames.log gives causes {log['causes']}, signals.csv {d['causes']}")
     for name, value in hidden.items():
         cause = named(d, name)
         if cause is None:
