@@ -5,7 +5,11 @@
 namespace pta::diagnose {
 namespace {
 
+// The costliest fit first (the gas temperature is followed over the whole recording), so that the threads that fit
+// candidates side by side finish together.
 constexpr Candidate candidate_table[] = {
+    {"heat_time_constant", "s", 0.02, 30.0, true, "",
+     "pressure relaxes for seconds after a fast fill or vent", "fast fills or vents followed by holds"},
     {"coulomb_friction", "N", 0.0, 300.0, false, "",
      "mechanical equation error follows the sign of the velocity; moves stop short",
      "moves in both directions"},
@@ -28,8 +32,6 @@ constexpr Candidate candidate_table[] = {
      "filling at large openings"},
     {"position_offset", "m", -5e-3, 5e-3, false, "", "constant travel residual at rest", "any recording"},
     {"pressure_offset", "Pa", -1e4, 1e4, false, "", "constant pressure residual at rest", "any recording"},
-    {"heat_time_constant", "s", 0.02, 30.0, true, "",
-     "pressure relaxes for seconds after a fast fill or vent", "fast fills or vents followed by holds"},
 };
 
 constexpr ConfoundedPair pair_table[] = {

@@ -124,21 +124,24 @@ void write_replay_csv(const std::string& path, const diagnose::Recording& r, con
   if (!out.flush()) throw std::runtime_error(path + ": writing failed (disk full?)");
 }
 
-void write_report(const std::string& folder, const std::string& recording, const diagnose::Diagnosis& d) {
+void write_report(const std::string& folder, const std::string& recording, const diagnose::Diagnosis& d,
+                  size_t samples) {
   const std::string script = folder + "/diagnosis.gp";
   {
+    // At most about 5000 points a line: a minute at 1 kHz in full is a 9 MB page that takes gnuplot seconds.
+    const std::string every = " every " + std::to_string(std::max<size_t>(1, samples / 5000));
     std::ofstream gp(script);
     gp << "set terminal svg size 1000,1000 dynamic font 'sans,11'\nset output '" << folder << "/diagnosis.svg'\n"
        << "set datafile separator ','\nset datafile missing ''\nset key top left\nset grid\n"
        << "set multiplot layout 4,1\nset lmargin 12\n"
-       << "set ylabel 'position [mm]'\nplot '" << folder << "/replay.csv' using 1:(1e3*$3) with lines lw 2 title 'measured', "
-       << "'' using 1:(1e3*$5) with lines title 'nominal model', '' using 1:(1e3*$7) with lines dt 2 title 'extended model'\n"
-       << "set ylabel 'pressure [bar]'\nplot '' using 1:($4/1e5) with lines lw 2 title 'measured', "
-       << "'' using 1:($6/1e5) with lines title 'nominal model', '' using 1:($8/1e5) with lines dt 2 title 'extended model'\n"
-       << "set ylabel 'z residual [um]'\nplot '' using 1:(1e6*($5-$3)) with lines title 'nominal', "
-       << "'' using 1:(1e6*($7-$3)) with lines title 'extended'\n"
-       << "set ylabel 'p residual [Pa]'\nset xlabel 't [s]'\nplot '' using 1:($6-$4) with lines title 'nominal', "
-       << "'' using 1:($8-$4) with lines title 'extended'\nunset multiplot\n";
+       << "set ylabel 'position [mm]'\nplot '" << folder << "/replay.csv'" << every << " using 1:(1e3*$3) with lines lw 2 title 'measured', "
+       << "''" << every << " using 1:(1e3*$5) with lines title 'nominal model', ''" << every << " using 1:(1e3*$7) with lines dt 2 title 'extended model'\n"
+       << "set ylabel 'pressure [bar]'\nplot ''" << every << " using 1:($4/1e5) with lines lw 2 title 'measured', "
+       << "''" << every << " using 1:($6/1e5) with lines title 'nominal model', ''" << every << " using 1:($8/1e5) with lines dt 2 title 'extended model'\n"
+       << "set ylabel 'z residual [um]'\nplot ''" << every << " using 1:(1e6*($5-$3)) with lines title 'nominal', "
+       << "''" << every << " using 1:(1e6*($7-$3)) with lines title 'extended'\n"
+       << "set ylabel 'p residual [Pa]'\nset xlabel 't [s]'\nplot ''" << every << " using 1:($6-$4) with lines title 'nominal', "
+       << "''" << every << " using 1:($8-$4) with lines title 'extended'\nunset multiplot\n";
   }
   const std::string svg = plot_svg(script, folder + "/diagnosis.svg");
   std::ofstream out(folder + "/report.html");
@@ -248,7 +251,7 @@ void add_diagnose_command(CLI::App& app) {
       if (!yaml.flush()) throw std::runtime_error(options->out + "/plant.yaml: writing failed (disk full?)");
     }
     write_replay_csv(options->out + "/replay.csv", recording, d);
-    write_report(options->out, options->recording, d);
+    write_report(options->out, options->recording, d, recording.size());
     std::printf("verdict: %s\n", d.verdict.c_str());
     for (const diagnose::Cause& c : d.causes)
       std::printf("cause: %s = %.6g +- %.2g %s\n", c.effect.c_str(), c.value, c.uncertainty, unit_of(c.effect).c_str());
