@@ -87,3 +87,12 @@ add_test(NAME diagnosis.refuses_bad_input
                  ${CMAKE_CURRENT_BINARY_DIR}/diagnosis-bad-input)
 set_tests_properties(diagnosis.refuses_bad_input PROPERTIES LABELS "integration;diagnosis" TIMEOUT 300
                      ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
+# A rig simulated independently in Python (its own integration, friction and leak laws, fractional valve delay and
+# controller): diagnosis must not be tuned to its own emulator.
+foreach(case none friction leak delay)
+  add_test(NAME diagnosis.foreign_rig_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/foreign_rig.py ${case}
+                   ${CMAKE_CURRENT_BINARY_DIR}/diagnosis-foreign-${case})
+  set_tests_properties(diagnosis.foreign_rig_${case} PROPERTIES LABELS "integration;diagnosis" TIMEOUT 300
+                       ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,10 +1,13 @@
 // The plant file: the reference rig loads; every broken rule stops with the file, the field and the rule.
 
+#include "emulator/plant_effects.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/geometry_map.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 
 namespace pta::file {
@@ -83,6 +86,33 @@ TEST(PlantFile, UnknownMapKindIsRefused) {
 TEST(PlantFile, UnreadableOrMalformedFileIsRefused) {
   EXPECT_THROW((void)load_plant("/nonexistent/plant.yaml"), FileError);
   expect_refused("load: [1, 2\n", "", "not valid YAML");
+}
+
+} // namespace
+} // namespace pta::file
+
+namespace pta::file {
+namespace {
+
+TEST(PlantFile, TheEffectsSectionIsTheEmulatorsAndTheNominalModelIgnoresIt) {
+  const std::string path = ::testing::TempDir() + "plant-with-effects.yaml";
+  {
+    std::ofstream file(path);
+    file << reference_text() << "effects:\n  coulomb_friction: 40.5\n  valve_delay: 0.009\n";
+  }
+  const model::Plant nominal = load_plant(path);
+  EXPECT_EQ(nominal.load().stiffness, 4e4); // the nominal model loads as without the section
+  const std::map<std::string, double> effects = emulator::plant_effects(path);
+  EXPECT_EQ(effects, (std::map<std::string, double>{{"coulomb_friction", 40.5}, {"valve_delay", 0.009}}));
+  emulator::RigConditions conditions;
+  emulator::apply_effects(effects, conditions);
+  EXPECT_EQ(conditions.effects.friction.coulomb, 40.5);
+  EXPECT_EQ(conditions.valve_delay, 0.009);
+  {
+    std::ofstream file(path);
+    file << reference_text() << "effects:\n  supply_loss: 0.5\n";
+  }
+  EXPECT_THROW((void)emulator::plant_effects(path), FileError); // a fault is no property of a rig
 }
 
 } // namespace

@@ -1,0 +1,154 @@
+#!/usr/bin/python3
+"""Diagnosis against a recording that is not this project's: a rig simulated here in Python, independently of
+model/ and emulator/ (the paper's eqs 1, 2, 7, 9 from the plant file's numbers; RK4 at 4 substeps per period; its own
+friction law, leak law, fractional valve delay and controller), written as a CSV recording. The diagnosis must hold
+up against these small model-form differences: no cause where nothing is hidden, and the effect's candidate where one
+is.
+
+usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay"""
+import json
+import math
+import os
+import random
+import re
+import subprocess
+import sys
+
+BUILD, SOURCE = os.environ["PTA_BUILD"], os.environ["PTA_SOURCE"]
+PLANT = f"{SOURCE}/scenarios/plants/pta200.yaml"
+PERIOD, SUBSTEPS, G = 1e-3, 4, 9.80665
+
+
+def number(text, key):
+    return float(re.search(rf"^\s*{key}:\s*([-0-9.e+]+)", text, re.M).group(1))
+
+
+def surface(text, name):
+    block = re.search(rf"  {name}:\n(.*?)z_range", text, re.S).group(1)
+    rows = [[float(x) for x in row.split(",")] for row in re.findall(r"- \[([^\]]+)\]", block)]
+    return lambda z, p: sum(c * z ** i * p ** j for i, row in enumerate(rows) for j, c in enumerate(row))
+
+
+text = open(PLANT).read()
+force, volume = surface(text, "force"), surface(text, "volume")
+mass, stiffness, damping = number(text, "mass"), number(text, "stiffness"), number(text, "damping")
+chi, temperature = number(text, "polytropic_exponent"), number(text, "temperature")
+ambient, density = number(text, "ambient_pressure"), number(text, "ambient_density")
+supply, b, m_index = number(text, "supply_pressure"), number(text, "critical_ratio"), number(text, "subsonic_index")
+c_max = 1.5e-8  # m^3/(s Pa), the plant file's C(1) = -C(-1), linear in v
+R = 287.058
+
+
+def psi(r):
+    """ISO 6358 with a laminar branch above r = 0.999, as NOTES.md section 2 describes it."""
+    if r <= b:
+        return 1.0
+    lam = 0.999
+    if r <= lam:
+        return (1.0 - ((r - b) / (1.0 - b)) ** 2) ** m_index
+    at = (1.0 - ((lam - b) / (1.0 - b)) ** 2) ** m_index
+    return at * (1.0 - r) / (1.0 - lam)
+
+
+def valve_flow(v, p):
+    c = c_max * v
+    if c >= 0.0:
+        return c * density * supply * psi(p / supply)
+    return c * density * p * psi(ambient / p)
+
+
+def simulate(effects, seed, duration=30.0):
+    coulomb, leak, delay = effects.get("friction", 0.0), effects.get("leak", 0.0), effects.get("delay", 0.0)
+
+    def rate(x, v):
+        z, zd, p_rel = x
+        p = p_rel + ambient
+        h = 1e-7
+        vz = (volume(z + h, p_rel) - volume(z - h, p_rel)) / (2 * h)
+        vp = (volume(z, p_rel + 100.0) - volume(z, p_rel - 100.0)) / 200.0
+        friction = -coulomb * zd / math.sqrt(zd * zd + 4e-8)  # a smooth sign of its own, 0.2 mm/s wide
+        zdd = (force(z, p_rel) - stiffness * z - damping * zd + friction) / mass + G
+        flow = valve_flow(v, p) - leak * p_rel  # the leak laminar: in proportion to the pressure above ambient
+        pd = chi * (flow * R * temperature - zd * p * vz) / (volume(z, p_rel) + chi * p * vp)
+        return (zd, zdd, pd)
+
+    def rk4(x, v, h):
+        k1 = rate(x, v)
+        k2 = rate([a + 0.5 * h * k for a, k in zip(x, k1)], v)
+        k3 = rate([a + 0.5 * h * k for a, k in zip(x, k2)], v)
+        k4 = rate([a + h * k for a, k in zip(x, k3)], v)
+        return [a + h / 6 * (p + 2 * q + 2 * r + s) for a, p, q, r, s in zip(x, k1, k2, k3, k4)]
+
+    def rest_pressure(z):
+        lo, hi = 1e4, 9e4
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if force(z, mid) < stiffness * z - mass * G else (lo, mid)
+        return 0.5 * (lo + hi)
+
+    moves = [(0.5, 0.026, 2.0), (3.5, 0.020, 1.0), (5.5, 0.030, 1.5), (8.0, 0.0185, 3.0), (12.0, 0.022, 0.6),
+             (14.0, 0.018, 0.8), (16.0, 0.028, 2.5), (20.0, 0.024, 0.7), (22.0, 0.019, 1.2), (25.0, 0.027, 1.0),
+             (27.5, 0.020, 1.5)]
+
+    def reference(t):
+        z = 0.018
+        for at, target, length in moves:
+            if t >= at:
+                s = min((t - at) / length, 1.0)
+                z = z + (target - z) * s * s * s * (10 - 15 * s + 6 * s * s)
+        return z
+
+    rng = random.Random(seed)
+    z0 = 0.018
+    x = [z0, 0.0, rest_pressure(z0)]
+    integral, commands, rows = 0.0, [], []
+    for k in range(int(duration / PERIOD) + 1):
+        t = k * PERIOD
+        z_meas = round((x[0] + rng.gauss(0, 1e-6)) / 1e-6) * 1e-6
+        p_meas = round((x[2] + rng.gauss(0, 20.0)) / 2.0) * 2.0
+        z_ref = reference(t)
+        integral += (z_ref - z_meas) * PERIOD
+        p_ref = rest_pressure(z_ref) + 4e5 * (z_ref - z_meas) + 4e6 * integral
+        v = max(-1.0, min(1.0, (p_ref - p_meas) / 4000.0))
+        v = round(v * 32767) / 32767
+        rows.append((t, v, z_meas, p_meas))
+        commands.append(v)
+        # The valve follows the command `delay` late, a fraction of a period included.
+        lag = delay / PERIOD
+        whole, fraction = int(lag), lag - int(lag)
+        older = commands[max(k - whole - 1, 0)]
+        newer = commands[max(k - whole, 0)]
+        h = PERIOD / SUBSTEPS
+        for s in range(SUBSTEPS):
+            x = rk4(x, older if (s + 0.5) * h < fraction * PERIOD else newer, h)
+    return rows
+
+
+case, out = sys.argv[1], sys.argv[2]
+os.makedirs(out, exist_ok=True)
+effects = {"none": {}, "friction": {"friction": 40.0}, "leak": {"leak": 7.5e-10},  # kg/(s Pa): about an orifice of 2e-10 m^3/(s Pa) at 40 kPa
+           "delay": {"delay": 0.0065}}[case]
+rows = simulate(effects, seed=5)
+with open(f"{out}/recording.csv", "w") as f:
+    f.write("t,v,z,p_rel\n")
+    for row in rows:
+        f.write(",".join(repr(x) for x in row) + "\n")
+run = subprocess.run([f"{BUILD}/bin/pta-harness", "diagnose", f"{out}/recording.csv", "--plant", PLANT, "--out",
+                      f"{out}/diagnosis"], capture_output=True, text=True, timeout=600)
+print(run.stdout.strip())
+if run.returncode != 0:
+    sys.exit(f"FAILED: diagnose exit {run.returncode}: {run.stderr[-2000:]}")
+d = json.load(open(f"{out}/diagnosis/diagnosis.json"))
+causes = [c["effect"] for c in d["causes"]]
+expected = {"none": None, "friction": "coulomb_friction", "leak": "leak_conductance", "delay": "valve_delay"}[case]
+if expected is None:
+    ok = d["verdict"] == "none"
+else:
+    ok = bool(causes) and causes[0] == expected
+    top = d["causes"][0] if causes else {}
+    if ok and case == "friction":
+        ok = abs(top["value"] - 40.0) <= 10.0
+    if ok and case == "delay":
+        ok = abs(top["value"] - 0.0065) <= 0.25 * 0.0065
+print(f"{case}: verdict {d['verdict']}, causes {d['causes']}: {'ok' if ok else 'FAILED'}")
+sys.exit(0 if ok else 1)
