@@ -82,6 +82,7 @@ pta_diagnosis_test(names_coulomb_behind_stribeck_friction stribeck)
 pta_diagnosis_test(finds_nothing_in_9_of_10_clean_recordings none)
 pta_diagnosis_test(names_two_effects_at_once two)
 pta_diagnosis_test(extended_plant_reproduces_the_recording extended)
+pta_diagnosis_test(ambiguous_between_stiffness_and_force_gain_quasi_statically quasi_static)
 add_test(NAME diagnosis.refuses_bad_input
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/diagnosis_bad_input.py
                  ${CMAKE_CURRENT_BINARY_DIR}/diagnosis-bad-input)

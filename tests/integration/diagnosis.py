@@ -12,6 +12,7 @@ usage: diagnosis.py effect NAME OUT      the hidden effect is the top cause (or 
        diagnosis.py two OUT              a leak and Coulomb friction at once: both named, from signals.csv and
                                          from the run's frames.log alike
        diagnosis.py extended OUT         the extended plant.yaml as the emulator's plant reproduces the recording
+       diagnosis.py quasi_static OUT     stiffness_error around one operating point: ambiguous with force_gain
 Seeds are fixed (CI); PTA_DIAGNOSIS_SEED=random draws one and prints it, PTA_DIAGNOSIS_SEED=N repeats it."""
 import json
 import math
@@ -58,17 +59,17 @@ def draw(name, rng):
     return 1.0 + value if name == "force_gain" else value
 
 
-def record(out, effects, seed=11, plant=PLANT):
-    """Runs the excitation scenario with `effects` hidden; returns the signals.csv path."""
+def record(out, effects, seed=11, plant=PLANT, scenario="excitation", inproc=True):
+    """Runs a scenario of scenarios/diagnosis with `effects` hidden; returns the signals.csv path."""
     os.makedirs(out, exist_ok=True)
-    text = open(f"{SOURCE}/scenarios/diagnosis/excitation.yaml").read()
+    text = open(f"{SOURCE}/scenarios/diagnosis/{scenario}.yaml").read()
     text = text.replace("../plants/pta200.yaml", plant).replace("../controllers/", f"{SOURCE}/scenarios/controllers/")
     inline = ", ".join(f"{k}: {v!r}" for k, v in effects.items())
     text = text.replace("  seed: 11", f"  seed: {seed}" + (f"\n  effects: {{{inline}}}" if effects else ""))
     scenario = os.path.join(out, "scenario.yaml")
     open(scenario, "w").write(text)
-    run = subprocess.run([HARNESS, "run", "--inproc", scenario, "--out", f"{out}/run"], capture_output=True,
-                         text=True, timeout=600)
+    run = subprocess.run([HARNESS, "run", *(["--inproc"] if inproc else []), scenario, "--out", f"{out}/run"],
+                         capture_output=True, text=True, timeout=600)
     if run.returncode != 0:
         sys.exit(f"FAILED: the recording run failed (exit {run.returncode}): {run.stderr[-2000:]}")
     return f"{out}/run/signals.csv"
@@ -205,8 +206,9 @@ def extended(out):
         failures.append(f"on the extended plant the diagnosis still finds {again['causes']}")
     if not (replay["rms_z_m"] < 3 * POSITION_NOISE and replay["rms_p_rel_Pa"] < 1.5 * PRESSURE_NOISE):
         failures.append("the extended plant does not replay the recording within the sensor noise")
-    # As the emulator's plant (no hidden effect left in the scenario), the same run again: the same recording.
-    rerun = record(f"{out}/rerun", {}, plant=f"{out}/diagnosis/plant.yaml")
+    # As the emulator's plant (no hidden effect left in the scenario), the same run again, pta-emulator and
+    # pta-controller as processes: the same recording.
+    rerun = record(f"{out}/rerun", {}, plant=f"{out}/diagnosis/plant.yaml", inproc=False)
     z, p = rms_difference(recording, rerun, "z"), rms_difference(recording, rerun, "p_rel")
     print(f"emulator on plant.yaml against the recording: RMS difference z {z:.3g} m, p_rel {p:.3g} Pa")
     nominal = record(f"{out}/nominal", {})
@@ -216,6 +218,24 @@ def extended(out):
         failures.append("the emulator on plant.yaml does not reproduce the recording within the sensor noise")
     if d["verdict"] == "none":
         failures.append("nothing found in the recording with hidden effects")
+    return failures
+
+
+def quasi_static(out):
+    rng = random.Random(seed_for("quasi_static"))
+    hidden = draw("stiffness_error", rng)
+    print(f"hidden: stiffness_error = {hidden!r}, around one operating point")
+    d = diagnose(record(out, {"stiffness_error": hidden}, scenario="quasi_static"), f"{out}/diagnosis")
+    failures = []
+    if d["verdict"] != "ambiguous" or sorted(d["ambiguous"]) != ["force_gain", "stiffness_error"]:
+        failures.append(f"verdict {d['verdict']} {d['ambiguous']}, not ambiguous between stiffness_error and force_gain")
+    if not documented_pair("stiffness_error", "force_gain"):
+        failures.append("the pair is not in docs/diagnosis.md")
+    if "force_gain" not in d["separation"] or "travel" not in d["separation"]:
+        failures.append(f"no excitation that separates them: {d['separation']!r}")
+    cause = named(d, "stiffness_error") or next((f for f in d["ranking"] if f["effect"] == "stiffness_error"), None)
+    if cause is None or not check_value("stiffness_error", cause["value"], hidden):
+        failures.append("stiffness_error not within 25 %")
     return failures
 
 
