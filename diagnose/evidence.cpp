@@ -57,6 +57,7 @@ Evidence gather_evidence(const Model& m, const ReplayData& data, const Predictio
   // The smoothed estimates need a few samples either side; the ends are left out.
   const size_t margin = 20;
   Evidence e;
+  e.first_sample = margin;
   std::vector<double> velocity_sign, travel, force, pressure, small_valve, closed_above_ambient, flow_change;
   const auto lag_samples = static_cast<size_t>(std::lround(0.01 / data.period));
   for (size_t k = margin; k + margin < n; ++k) {
@@ -65,6 +66,7 @@ Evidence gather_evidence(const Model& m, const ReplayData& data, const Predictio
     const model::RigPhysicsState state = physics.at(x);
     const model::RigPhysicsState rate = physics.derivative(state, r.v[k]);
     const double mass = plant.load().mass;
+    e.velocity.push_back(x.z_dot);
     e.mechanical_error.push_back(mass * (data.z.acceleration[k] - rate.plant.z_dot));
     e.pneumatic_error.push_back(data.p_rel.rate[k] - rate.plant.p_rel);
     velocity_sign.push_back(std::tanh(x.z_dot / 1e-3));

@@ -19,6 +19,8 @@ struct SignatureCorrelation {
 };
 
 struct Evidence {
+  size_t first_sample = 0;              ///< the recording's sample of the errors' first entry (the ends are left out)
+  std::vector<double> velocity;         ///< m/s per sample, smoothed: what friction's error follows
   std::vector<double> mechanical_error; ///< N per sample: m z'' - (F - k z - d z' + m g)
   std::vector<double> pneumatic_error;  ///< Pa/s per sample: p' - model p'
   double mechanical_rms = 0.0;          ///< N

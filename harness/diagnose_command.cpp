@@ -124,6 +124,20 @@ void write_replay_csv(const std::string& path, const diagnose::Recording& r, con
   if (!out.flush()) throw std::runtime_error(path + ": writing failed (disk full?)");
 }
 
+/// The nominal model's equation errors beside the signals they follow (the report's signature plots).
+void write_evidence_csv(const std::string& path, const diagnose::Recording& r, const diagnose::Diagnosis& d) {
+  std::ofstream out(path);
+  out << "t_s,v,z_m,p_rel_Pa,z_dot_m_per_s,mechanical_error_N,pneumatic_error_Pa_per_s\n";
+  const diagnose::Evidence& e = d.evidence;
+  for (size_t i = 0; i < e.mechanical_error.size(); ++i) {
+    const size_t k = e.first_sample + i;
+    out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ','
+        << exact_text(r.p_rel[k]) << ',' << exact_text(e.velocity[i]) << ',' << exact_text(e.mechanical_error[i]) << ','
+        << exact_text(e.pneumatic_error[i]) << '\n';
+  }
+  if (!out.flush()) throw std::runtime_error(path + ": writing failed (disk full?)");
+}
+
 void write_report(const std::string& folder, const std::string& recording, const diagnose::Diagnosis& d,
                   size_t samples) {
   const std::string script = folder + "/diagnosis.gp";
@@ -144,6 +158,21 @@ void write_report(const std::string& folder, const std::string& recording, const
        << "''" << every << " using 1:($8-$4) with lines title 'extended'\nunset multiplot\n";
   }
   const std::string svg = plot_svg(script, folder + "/diagnosis.svg");
+  // Signatures: the equation errors against the signals the candidates' errors follow, velocity from the travel.
+  const std::string signature_script = folder + "/signatures.gp";
+  {
+    const std::string every = " every " + std::to_string(std::max<size_t>(1, samples / 5000));
+    std::ofstream gp(signature_script);
+    gp << "set terminal svg size 1000,360 dynamic font 'sans,11'\nset output '" << folder << "/signatures.svg'\n"
+       << "set datafile separator ','\nset key off\nset grid\nset multiplot layout 1,3\n"
+       << "set xlabel 'velocity [mm/s]'\nset ylabel 'mechanical error [N]'\nplot '" << folder << "/evidence.csv'"
+       << every << " using (1e3*$5):6 with dots lw 2\n"
+       << "set xlabel 'travel [mm]'\nplot ''" << every << " using (1e3*$3):6 with dots lw 2\n"
+       << "set xlabel 'pressure [kPa]'\nset ylabel 'pneumatic error [kPa/s]'\nplot ''" << every
+       << " using ($4/1e3):($7/1e3) with dots lw 2\n"
+       << "unset multiplot\n";
+  }
+  const std::string signatures = plot_svg(signature_script, folder + "/signatures.svg");
   std::ofstream out(folder + "/report.html");
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis of " << escape(recording)
       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
@@ -180,7 +209,10 @@ void write_report(const std::string& folder, const std::string& recording, const
   out << "</table>\n<h2>Evidence: equation errors of the nominal model</h2>\n<p>Mechanical (eq 2) RMS "
       << d.evidence.mechanical_rms << " N, pneumatic (eq 7 with eq 9) RMS " << d.evidence.pneumatic_rms
       << " Pa/s. Replay residual autocorrelations outside the 99 % band (lags 1-50): z " << 100 * d.evidence.whiteness_z
-      << " %, p_rel " << 100 * d.evidence.whiteness_p << " %.</p>\n<table><tr><th>signature</th><th>suggests</th>"
+      << " %, p_rel " << 100 * d.evidence.whiteness_p << " %. Friction shows as a step of the mechanical error at zero "
+         "velocity, a stiffness or force error as its slope over travel, a leak or a wrong exponent in the pneumatic "
+         "error over pressure.</p>\n"
+      << signatures << "\n<table><tr><th>signature</th><th>suggests</th>"
          "<th>correlation, mechanical</th><th>correlation, pneumatic</th></tr>\n";
   for (const diagnose::SignatureCorrelation& c : d.evidence.correlations)
     out << "<tr><td>" << escape(c.signature) << "</td><td>" << escape(c.suggests) << "</td><td>" << c.mechanical
@@ -251,6 +283,7 @@ void add_diagnose_command(CLI::App& app) {
       if (!yaml.flush()) throw std::runtime_error(options->out + "/plant.yaml: writing failed (disk full?)");
     }
     write_replay_csv(options->out + "/replay.csv", recording, d);
+    write_evidence_csv(options->out + "/evidence.csv", recording, d);
     write_report(options->out, options->recording, d, recording.size());
     std::printf("verdict: %s\n", d.verdict.c_str());
     for (const diagnose::Cause& c : d.causes)
