@@ -53,7 +53,7 @@ cases = [
     ("not excited", write("never-filling", header, [edit(r, V, str(min(float(r.split(",")[V]), 0.0))) for r in rows]),
      ["--candidates", "supply_droop"], r"never-filling.csv: supply_droop is not excited: .* it needs filling at large"),
     ("unknown candidate", f"{out}/run/signals.csv", ["--candidates", "coulomb_friction,stiction"],
-     r"--candidates: unknown effect 'stiction' \(known: coulomb_friction, "),
+     r"--candidates: unknown effect 'stiction' \(known: heat_time_constant, coulomb_friction, "),
 ]
 bad_plant = f"{out}/bad-effects.yaml"
 open(bad_plant, "w").write(open(PLANT).read() + "effects:\n  drop_probability: 0.1\n")
