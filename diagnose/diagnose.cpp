@@ -9,7 +9,6 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
-#include <numeric>
 #include <sstream>
 #include <thread>
 

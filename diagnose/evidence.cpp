@@ -3,7 +3,6 @@
 #include "model/effects.hpp"
 
 #include <cmath>
-#include <functional>
 #include <numeric>
 
 namespace pta::diagnose {

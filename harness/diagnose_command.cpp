@@ -16,7 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <map>
 
 namespace pta::harness {
 namespace {
