@@ -142,8 +142,7 @@ void write_report(const std::string& folder, const std::string& recording, const
                   size_t samples) {
   const std::string script = folder + "/diagnosis.gp";
   {
-    // At most about 5000 points a line: a minute at 1 kHz in full is a 9 MB page that takes gnuplot seconds.
-    const std::string every = " every " + std::to_string(std::max<size_t>(1, samples / 5000));
+    const std::string every = plot_every(samples);
     std::ofstream gp(script);
     gp << "set terminal svg size 1000,1000 dynamic font 'sans,11'\nset output '" << folder << "/diagnosis.svg'\n"
        << "set datafile separator ','\nset datafile missing ''\nset key top left\nset grid\n"
@@ -161,7 +160,7 @@ void write_report(const std::string& folder, const std::string& recording, const
   // Signatures: the equation errors against the signals the candidates' errors follow, velocity from the travel.
   const std::string signature_script = folder + "/signatures.gp";
   {
-    const std::string every = " every " + std::to_string(std::max<size_t>(1, samples / 5000));
+    const std::string every = plot_every(samples);
     std::ofstream gp(signature_script);
     gp << "set terminal svg size 1000,360 dynamic font 'sans,11'\nset output '" << folder << "/signatures.svg'\n"
        << "set datafile separator ','\nset key off\nset grid\nset multiplot layout 1,3\n"

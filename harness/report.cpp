@@ -36,6 +36,8 @@ std::string plot_svg(const std::string& script, const std::string& svg_path) {
   return start == std::string::npos ? std::string() : svg.substr(start);
 }
 
+std::string plot_every(size_t rows) { return " every " + std::to_string(std::max<size_t>(1, rows / 5000)); }
+
 namespace {
 
 std::string json_string(const std::string& text) {
@@ -126,20 +128,21 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   // gnuplot reads signals.csv: t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog
   const std::string script = folder + "/plots.gp";
   {
+    const std::string every = plot_every(r.trace.size());
     std::ofstream gp(script);
     gp << "set terminal svg size 1000,900 dynamic font 'sans,11'\nset output '" << folder << "/plots.svg'\n"
        << "set datafile separator ','\nset key autotitle columnhead top left\nset grid\n"
        << "set multiplot layout 4,1\nset lmargin 12\n"
        << "sat(c) = (column(13) > 0 ? c : 1/0)\n"
-       << "set ylabel 'position [mm]'\nplot '" << folder << "/signals.csv' using 1:(sat(1e3*$3)) with impulses lc rgb '#ffd0d0' title 'saturated', "
-       << "'' using 1:(1e3*$3) with lines lw 2 title 'z', '' using 1:(1e3*$2) with lines dt 2 lw 2 title 'y_d'\n"
-       << "set ylabel 'pressure [bar]'\nplot '' using 1:($5/1e5) with lines lw 2 title 'p_{rel}', "
-       << "'' using 1:(($4+$12)/1e5) with lines dt 2 lw 2 title 'p reference (x_{3,d} + k_I integral)', "
-       << "'' using 1:($4/1e5) with lines dt 3 title 'x_{3,d}'\n"
-       << "set ylabel 'mass flow [g/s]'\nplot '' using 1:(1e3*$8) with lines lw 2 title 'u = u_{ff} + u_{fb}', "
-       << "'' using 1:(1e3*$6) with lines title 'u_{ff}', '' using 1:(1e3*$9) with lines dt 2 title 'u_{min}', "
-       << "'' using 1:(1e3*$10) with lines dt 2 title 'u_{max}'\n"
-       << "set ylabel 'valve v'\nset xlabel 't [s]'\nset yrange [-1.1:1.1]\nplot '' using 1:11 with lines lw 2 title 'v'\n"
+       << "set ylabel 'position [mm]'\nplot '" << folder << "/signals.csv'" << every << " using 1:(sat(1e3*$3)) with impulses lc rgb '#ffd0d0' title 'saturated', "
+       << "''" << every << " using 1:(1e3*$3) with lines lw 2 title 'z', ''" << every << " using 1:(1e3*$2) with lines dt 2 lw 2 title 'y_d'\n"
+       << "set ylabel 'pressure [bar]'\nplot ''" << every << " using 1:($5/1e5) with lines lw 2 title 'p_{rel}', "
+       << "''" << every << " using 1:(($4+$12)/1e5) with lines dt 2 lw 2 title 'p reference (x_{3,d} + k_I integral)', "
+       << "''" << every << " using 1:($4/1e5) with lines dt 3 title 'x_{3,d}'\n"
+       << "set ylabel 'mass flow [g/s]'\nplot ''" << every << " using 1:(1e3*$8) with lines lw 2 title 'u = u_{ff} + u_{fb}', "
+       << "''" << every << " using 1:(1e3*$6) with lines title 'u_{ff}', ''" << every << " using 1:(1e3*$9) with lines dt 2 title 'u_{min}', "
+       << "''" << every << " using 1:(1e3*$10) with lines dt 2 title 'u_{max}'\n"
+       << "set ylabel 'valve v'\nset xlabel 't [s]'\nset yrange [-1.1:1.1]\nplot ''" << every << " using 1:11 with lines lw 2 title 'v'\n"
        << "unset multiplot\n";
   }
   const std::string svg = plot_svg(script, folder + "/plots.svg");

@@ -14,6 +14,9 @@ namespace pta::harness {
 /// Runs gnuplot on `script`, its errors to gnuplot.log beside it; the SVG it wrote (from its <svg tag on), or empty
 /// when gnuplot failed or is not installed.
 [[nodiscard]] std::string plot_svg(const std::string& script, const std::string& svg_path);
+/// gnuplot's " every N" that plots at most about 5000 of `rows` points a line: a minute at 1 kHz in full is a page of
+/// megabytes that takes gnuplot seconds, more than the run it shows.
+[[nodiscard]] std::string plot_every(size_t rows);
 
 /// JUnit XML as CI servers read it: one testsuite per scenario, classname = scenario.
 struct JunitCase {
