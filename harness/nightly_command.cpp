@@ -143,6 +143,8 @@ void add_nightly_command(CLI::App& app) {
     for (const auto& item : fs::directory_iterator(options->scenarios))
       if (item.is_regular_file() && item.path().extension() == ".yaml") files.push_back(item.path().string());
     std::sort(files.begin(), files.end());
+    // A nightly of nothing would pass and show a CI server nothing: no scenario is an error, not "0 of 0 pass".
+    if (files.empty()) throw std::runtime_error(options->scenarios + ": no scenario files (*.yaml) to run");
     std::vector<Entry> entries;
     for (size_t k = 0; k < files.size(); ++k) {
       if (static_cast<int>(k % static_cast<size_t>(shards)) != shard) continue; // test k goes to shard k % total

@@ -28,9 +28,14 @@ add_test(NAME cli.emulator_refuses_a_bad_served_bus_address
          COMMAND ${EXPECT_FAILURE} "--serve-bus 127.0.0.1:http: expected ADDRESS:PORT, PORT in 0..65535"
                  $<TARGET_FILE:pta-emulator> ${PROJECT_SOURCE_DIR}/scenarios/plants/pta200.yaml
                  --serve-bus 127.0.0.1:http)
+add_test(NAME cli.nightly_refuses_a_folder_without_scenarios
+         COMMAND sh -c "mkdir -p \"$3\" && exec \"$0\" \"$1\" \"$2\" nightly --scenarios \"$3\" --out \"$3/out\""
+                 ${EXPECT_FAILURE} "no scenario files \\(\\*\\.yaml\\) to run" ${PTA_HARNESS}
+                 ${CMAKE_CURRENT_BINARY_DIR}/empty-scenarios)
 set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate_refuses_bad_valve_csv
                      cli.simulate_refuses_valve_outside_range cli.simulate_refuses_bad_plant
                      cli.fit_maps_refuses_ragged_grid cli.emulator_refuses_a_bad_served_bus_address
+                     cli.nightly_refuses_a_folder_without_scenarios
                      PROPERTIES LABELS "unit;cli")
 
 # A bad scenario stops before anything starts, naming the file, the field and the rule; a rig needs --rig and never
