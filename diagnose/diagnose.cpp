@@ -259,16 +259,11 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
   // The residuals are divided by the nominal model's misfit per channel (floored at the wire's quantisation), so
   // that travel and pressure weigh alike in every fit.
   {
-    Evaluation nominal_all;
-    ReplayData unscaled = data;
-    unscaled.scale_z = unscaled.scale_p = 1.0;
-    std::vector<double> est, val;
-    std::vector<size_t> ends;
-    residuals(nominal, unscaled, false, est, ends);
-    residuals(nominal, unscaled, true, val, ends);
-    est.insert(est.end(), val.begin(), val.end());
-    nominal_all.residuals = std::move(est);
-    const auto [z, p] = nominal_all.channel_rms(unscaled);
+    Evaluation nominal_all, held_out; // prepare_replay leaves the scales at 1: these residuals are in m and Pa
+    residuals(nominal, data, false, nominal_all.residuals, nominal_all.segment_ends);
+    residuals(nominal, data, true, held_out.residuals, held_out.segment_ends);
+    nominal_all.residuals.insert(nominal_all.residuals.end(), held_out.residuals.begin(), held_out.residuals.end());
+    const auto [z, p] = nominal_all.channel_rms(data);
     data.scale_z = std::max(z, 3e-7);
     data.scale_p = std::max(p, 0.6);
   }

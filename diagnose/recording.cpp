@@ -19,6 +19,13 @@ namespace {
 
 } // namespace
 
+double median_step(const std::vector<double>& times) {
+  std::vector<double> steps;
+  for (size_t k = 1; k < times.size(); ++k) steps.push_back(times[k] - times[k - 1]);
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  return steps[steps.size() / 2];
+}
+
 double check_recording(const Recording& r, const model::Plant& plant) {
   const size_t n = r.size();
   if (r.v.size() != n || r.z.size() != n || r.p_rel.size() != n)
@@ -33,13 +40,9 @@ double check_recording(const Recording& r, const model::Plant& plant) {
       if (!std::isfinite(column.values[k])) refuse(r, k, std::string(column.name) + " is not a finite number");
   for (size_t k = 0; k < n; ++k)
     if (std::abs(r.v[k]) > 1.0) refuse(r, k, "v is outside [-1, 1]");
-  std::vector<double> steps(n - 1);
-  for (size_t k = 1; k < n; ++k) {
-    steps[k - 1] = r.t[k] - r.t[k - 1];
-    if (!(steps[k - 1] > 0.0)) refuse(r, k, "t does not increase");
-  }
-  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-  const double period = steps[steps.size() / 2];
+  for (size_t k = 1; k < n; ++k)
+    if (!(r.t[k] > r.t[k - 1])) refuse(r, k, "t does not increase");
+  const double period = median_step(r.t);
   for (size_t k = 1; k < n; ++k) {
     const double step = r.t[k] - r.t[k - 1];
     if (step > 1.5 * period || step < 0.5 * period) {

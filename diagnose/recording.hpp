@@ -27,6 +27,10 @@ public:
 
 inline constexpr double shortest_recording = 2.0; ///< s
 
+/// The median of the steps between successive times (s): a recording's period, whatever a few late samples did.
+/// Needs at least two times.
+[[nodiscard]] double median_step(const std::vector<double>& times);
+
 /// Checks the recording against the rules of docs/recording-file.md (finite values, time increasing at one period
 /// without gaps, at least 2 s, v in [-1, 1], inside the plant's maps) and returns its period in s.
 double check_recording(const Recording& recording, const model::Plant& plant);

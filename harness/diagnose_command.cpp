@@ -88,9 +88,9 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const std::string& r
           {"residual_scale", {{"z_m", d.scale_z}, {"p_rel_Pa", d.scale_p}}}};
 }
 
-/// The nominal plant file's text with its effects section, if any, replaced by the diagnosis's causes.
-std::string extended_plant_text(const std::string& plant_path, const diagnose::Diagnosis& d,
-                                emulator::RigConditions extended) {
+/// The nominal plant file's text with its effects section, if any, replaced by its effects and the diagnosis's causes.
+std::string extended_plant_text(const std::string& plant_path, std::map<std::string, double> effects,
+                                const diagnose::Diagnosis& d) {
   std::ifstream in(plant_path);
   std::string text, line;
   bool in_effects = false;
@@ -99,8 +99,7 @@ std::string extended_plant_text(const std::string& plant_path, const diagnose::D
     else if (in_effects && !line.empty() && line[0] != ' ' && line[0] != '#') in_effects = false;
     if (!in_effects) text += line + "\n";
   }
-  std::map<std::string, double> effects = emulator::plant_effects(plant_path);
-  for (const diagnose::Cause& c : d.causes) effects[c.effect] = emulator::condition_named(c.effect)->field(extended);
+  for (const diagnose::Cause& c : d.causes) effects[c.effect] = c.value;
   if (effects.empty()) return text;
   text += "# Fitted by pta-harness diagnose (diagnosis.json): the rig's departures from the nominal model above, which\n"
           "# pta-emulator runs; a controller's model ignores them. Units: docs/scenario-file.md, emulator.effects.\n"
@@ -241,7 +240,6 @@ void write_report(const std::string& folder, const std::string& recording, const
 void add_diagnose_command(CLI::App& app) {
   struct Options {
     std::string recording, plant, out = "out/diagnosis";
-    std::vector<std::string> candidates;
     diagnose::Options fit;
   };
   auto options = std::make_shared<Options>();
@@ -252,7 +250,7 @@ void add_diagnose_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("--plant", options->plant, "the nominal plant file")->required()->check(CLI::ExistingFile);
   command->add_option("--out", options->out, "output folder")->capture_default_str();
-  command->add_option("--candidates", options->candidates, "effects to try (default all): " + diagnose::candidate_list())
+  command->add_option("--candidates", options->fit.candidates, "effects to try (default all): " + diagnose::candidate_list())
       ->delimiter(',');
   command->add_option("--segment", options->fit.segment_duration, "s of each multiple-shooting segment")
       ->capture_default_str()
@@ -263,11 +261,11 @@ void add_diagnose_command(CLI::App& app) {
   command->callback([options] {
     const model::Plant plant = file::load_plant(options->plant);
     diagnose::Model nominal{&plant, {}, {}};
-    emulator::apply_effects(emulator::plant_effects(options->plant), nominal.conditions);
+    const std::map<std::string, double> plant_effects = emulator::plant_effects(options->plant);
+    emulator::apply_effects(plant_effects, nominal.conditions);
     const diagnose::Recording recording = read_recording(options->recording);
     spdlog::info("{}: {} samples; fitting {}", options->recording, recording.size(),
                  options->fit.candidates.empty() ? "every candidate" : "the candidates asked for");
-    options->fit.candidates = options->candidates;
     const diagnose::Diagnosis d =
         diagnose::diagnose(nominal, recording, options->fit, [](const std::string& line) { spdlog::info("{}", line); });
     std::filesystem::create_directories(options->out);
@@ -278,7 +276,7 @@ void add_diagnose_command(CLI::App& app) {
     }
     {
       std::ofstream yaml(options->out + "/plant.yaml");
-      yaml << extended_plant_text(options->plant, d, d.extended.conditions);
+      yaml << extended_plant_text(options->plant, plant_effects, d);
       if (!yaml.flush()) throw std::runtime_error(options->out + "/plant.yaml: writing failed (disk full?)");
     }
     write_replay_csv(options->out + "/replay.csv", recording, d);

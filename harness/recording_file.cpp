@@ -65,10 +65,7 @@ diagnose::Recording read_candump_recording(const std::string& path, std::ifstrea
     }
   }
   if (stamps.size() < 3) throw RecordingError(path + ": fewer than 3 Sensor frames");
-  std::vector<double> steps;
-  for (size_t k = 1; k < stamps.size(); ++k) steps.push_back(stamps[k] - stamps[k - 1]);
-  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-  const double period = steps[steps.size() / 2];
+  const double period = diagnose::median_step(stamps);
   if (!(period > 0.0)) throw RecordingError(path + ": the Sensor frames' time stamps do not increase");
   for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(stamps.front() + static_cast<double>(k) * period);
   return r;
