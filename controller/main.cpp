@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
         last_frame = std::chrono::steady_clock::now();
       }
     }
-    spdlog::info("steps {}, saturated {}, missed sensor frames {}, bad frames {}", node.steps(),
+    node.close_valve();
+    spdlog::info("stopped: valve closed; steps {}, saturated {}, missed sensor frames {}, bad frames {}", node.steps(),
                  node.saturated_steps(), node.missed_sensor_frames(), node.bad_frames());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

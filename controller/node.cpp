@@ -62,6 +62,15 @@ void ControllerNode::announce() {
   announced_ = true;
 }
 
+void ControllerNode::close_valve() {
+  protocol::ValveCommand command;
+  command.spool_position = 0.0;
+  command.valve_counter = valve_counter_++;
+  command.sensor_counter_echo = last_sensor_counter_;
+  protocol::CanFrame frame;
+  if (protocol::encode(command, frame)) (void)bus_.send(frame);
+}
+
 void ControllerNode::silence(double seconds) {
   step({std::nan(""), std::nan(""), false}, 0, last_sensor_counter_, seconds);
 }

@@ -24,6 +24,9 @@ public:
   /// bus after the first sensor frame and make the recording depend on wall time. An emulator that joins later calls
   /// the roll with its heartbeat, and handle() answers it then.
   [[nodiscard]] bool should_announce() const { return steps_ == 0 && !(lockstep_ && announced_); }
+  /// The controller is stopping: the valve closed (spool at rest), the rig's watchdog then takes over. Sent once, so
+  /// that the valve does not stay open for the watchdog's time after the last step.
+  void close_valve();
   /// No sensor frame for `seconds`: step on the silence so that the sensor timeout acts.
   void silence(double seconds);
   /// A lockstep run started (TestControl lockstep_start): the sensor counter is the only clock, and silence is the

@@ -35,7 +35,8 @@ bool RigNode::everyone_present() const {
 
 bool RigNode::answered() const {
   return sent_ == 0 ||
-         (state_.valve_commands > commands_before_ && (!with_harness_ || state_.harness_answers > answers_before_));
+         ((state_.valve_commands > commands_before_ || state_.controller_gone) &&
+          (!with_harness_ || state_.harness_answers > answers_before_));
 }
 
 } // namespace pta::emulator

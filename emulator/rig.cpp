@@ -147,6 +147,8 @@ void Rig::apply_test_control(RigState& state, const protocol::TestControl& contr
     state.harness_started = true;
   } else if (static_cast<protocol::TestCommand>(control.test_command) == protocol::TestCommand::lockstep_answer) {
     ++state.harness_answers;
+  } else if (static_cast<protocol::TestCommand>(control.test_command) == protocol::TestCommand::controller_gone) {
+    state.controller_gone = true;
   } else if (static_cast<protocol::TestCommand>(control.test_command) == protocol::TestCommand::reset) {
     const double pressure = control.test_argument; // Pa relative to rest at
     const auto bad = state.bad_frames;

@@ -72,6 +72,7 @@ struct RigState {
   std::uint64_t harness_answers = 0;     ///< lockstep answers from the harness
   bool harness_started = false;          ///< the harness sent lockstep_start
   bool controller_seen = false;          ///< a controller heartbeat arrived
+  bool controller_gone = false;          ///< the harness said the controller stopped: lockstep no longer waits for it
   std::uint64_t valve_commands = 0;
   protocol::CounterCheck valve_counter;
   std::array<std::uint64_t, static_cast<size_t>(BadFrame::count)> bad_frames{};

@@ -72,21 +72,22 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
     r.message = format("%.0f sensor frames lost; expected [%.0f, ", r.value, c.lower) + format("%.0f]", c.threshold, 0);
     return r;
   }
-  if (c.kind == "valve_closed_after_controller_loss") {
-    double last_command = -1.0, closed = -1.0;
-    for (const TraceRow& row : trace)
-      if (row.valve_answered) last_command = row.t;
-    for (const TraceRow& row : trace)
-      if (last_command >= 0.0 && row.t > last_command && row.watchdog) {
-        closed = row.t;
-        break;
-      }
-    r.value = closed < 0.0 ? INFINITY : closed - last_command;
+  if (c.kind == "safe_state_within") {
+    double closed = -1.0;
+    if (counts.controller_stopped_at >= 0.0)
+      for (const TraceRow& row : trace)
+        if (row.t >= counts.controller_stopped_at && row.watchdog) {
+          closed = row.t;
+          break;
+        }
+    r.value = closed < 0.0 ? INFINITY : closed - counts.controller_stopped_at;
     r.passed = r.value < c.threshold;
-    r.message = closed < 0.0 ? format("the watchdog never closed the valve after the last command at %.3f s",
-                                      last_command, 0)
-                             : format("valve closed %.1f ms after the last valve command; limit %.1f ms",
-                                      r.value * 1e3, c.threshold * 1e3);
+    r.message = counts.controller_stopped_at < 0.0
+                    ? std::string("the controller did not stop during the run")
+                : closed < 0.0 ? format("no sensor frame shows the valve closed (watchdog) after the controller stopped "
+                                        "at %.3f s", counts.controller_stopped_at, 0)
+                               : format("valve closed (watchdog) %.1f ms after the controller stopped; limit %.1f ms",
+                                        r.value * 1e3, c.threshold * 1e3);
     return r;
   }
   const Window w = window_of(s, c.move);

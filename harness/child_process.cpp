@@ -5,30 +5,35 @@
 #include <cstring>
 #include <fcntl.h>
 #include <stdexcept>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 
 namespace pta::harness {
 
-ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path)
+ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path,
+                           pid_t group, int death_signal)
     : name_(std::move(name)) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log < 0) throw std::runtime_error(log_path + ": cannot be written");
+  const pid_t parent = ::getpid();
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error(name_ + ": fork failed");
   if (pid_ == 0) {
-    ::setpgid(0, 0);
+    ::setpgid(0, group);
+    // A harness that died between fork and prctl sends no death signal: then end at once.
+    if (::prctl(PR_SET_PDEATHSIG, death_signal) != 0 || ::getppid() != parent) ::_exit(127);
     ::dup2(log, 1);
     ::dup2(log, 2);
     ::execv(args[0], args.data());
     std::fprintf(stderr, "cannot start %s: %s\n", args[0], std::strerror(errno));
     ::_exit(127);
   }
-  ::setpgid(pid_, pid_);
+  ::setpgid(pid_, group == 0 ? pid_ : group); // also here, so that the group exists when the next child joins it
   ::close(log);
 }
 
@@ -53,15 +58,18 @@ bool ChildProcess::wait(double timeout) {
   return true;
 }
 
+void ChildProcess::terminate() {
+  if (running()) ::kill(pid_, SIGTERM);
+}
+
 void ChildProcess::stop(double grace) {
-  if (!running()) return;
-  ::kill(-pid_, SIGTERM);
+  terminate();
   if (!wait(grace)) kill_now();
 }
 
 void ChildProcess::kill_now() {
   if (!running()) return;
-  ::kill(-pid_, SIGKILL);
+  ::kill(pid_, SIGKILL);
   (void)wait(10.0);
 }
 

@@ -1,7 +1,9 @@
 #pragma once
-// A child process of a run: started in its own process group, its output to a log file, stopped at the end so that no
-// child outlives the run; how it ended, in words.
+// A child process of a run: in the run's process group, its output to a log file, stopped at the end so that no
+// child outlives the run, and sent its parent-death signal when the harness dies first (even by SIGKILL); how it
+// ended, in words.
 
+#include <csignal>
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -10,8 +12,11 @@ namespace pta::harness {
 
 class ChildProcess {
 public:
-  /// Starts argv[0] with the arguments; stdout and stderr go to `log_path`. Throws std::runtime_error on failure.
-  ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path);
+  /// Starts argv[0] with the arguments; stdout and stderr go to `log_path`. It joins process group `group`, or leads
+  /// a new one with 0. `death_signal` reaches it when the harness ends before it. Throws std::runtime_error on
+  /// failure.
+  ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path, pid_t group = 0,
+               int death_signal = SIGKILL);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -20,6 +25,9 @@ public:
   bool running();
   /// SIGTERM, then SIGKILL after `grace` s; waits for it.
   void stop(double grace = 3.0);
+  /// SIGTERM, without waiting.
+  void terminate();
+  /// SIGKILL and wait.
   void kill_now();
   /// Waits up to `timeout` s for it to end by itself; true when it did.
   bool wait(double timeout);

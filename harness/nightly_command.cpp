@@ -3,6 +3,7 @@
 
 #include "harness/child_process.hpp"
 #include "harness/commands.hpp"
+#include "harness/interrupt.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario.hpp"
 #include "model/file/strict_yaml.hpp"
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -55,7 +57,9 @@ void judge(Entry& e, const std::string& folder) {
     file::YamlMap summary = file::YamlMap::load_file(summary_path);
     e.suite.seconds = summary.number("wall_s", 0.0); // null when the run had no clock
     const std::string error = summary.text("error");
-    e.suite.cases.push_back({"run completes", !error.empty(), error});
+    const bool interrupted = summary.text("verdict") == "interrupted";
+    e.suite.cases.push_back({"run completes", !error.empty() || interrupted,
+                             error.empty() && interrupted ? std::string("interrupted") : error});
     for (int k = 0; summary.has_item("processes", k); ++k) {
       file::YamlMap p = summary.item("processes", k);
       const std::string name = p.text("name");
@@ -168,7 +172,22 @@ void add_nightly_command(CLI::App& app) {
                  options->jobs, options->out);
     const auto start = std::chrono::steady_clock::now();
     size_t next = 0, running = 0, done = 0;
+    catch_interrupts();
+    bool interrupted = false;
     while (done < entries.size()) {
+      if (!interrupted && interrupt_signal() != 0) {
+        // Each running scenario stops in order (its own SIGTERM handling) and reports; the rest are not started.
+        interrupted = true;
+        spdlog::warn("nightly: {}: stopping {} running scenarios, {} not started", strsignal(interrupt_signal()),
+                     running, entries.size() - next);
+        for (Entry& e : entries)
+          if (e.process) e.process->terminate();
+        for (; next < entries.size(); ++next, ++done) {
+          Entry& e = entries[next];
+          e.suite = {e.name, 0.0, {{"run completes", true, "not run: the nightly was interrupted"}}};
+          e.outcome = "not run: the nightly was interrupted";
+        }
+      }
       while (running < static_cast<size_t>(options->jobs) && next < entries.size()) {
         Entry& e = entries[next++];
         if (!e.refused.empty()) {
@@ -178,8 +197,10 @@ void add_nightly_command(CLI::App& app) {
           continue;
         }
         const std::string folder = options->out + "/" + e.name;
+        // A nightly that dies stops each run in order (SIGTERM), as an interrupt does.
         e.process = std::make_unique<ChildProcess>(
-            "scenario " + e.name, std::vector<std::string>{self, "run", e.file, "--out", folder}, folder + ".log");
+            "scenario " + e.name, std::vector<std::string>{self, "run", e.file, "--out", folder}, folder + ".log", 0,
+            SIGTERM);
         ++running;
       }
       for (Entry& e : entries)
@@ -200,6 +221,7 @@ void add_nightly_command(CLI::App& app) {
     std::printf("nightly: %zu of %zu scenarios pass (shard %d of %d, %.1f s); index %s/index.html\n",
                 entries.size() - static_cast<size_t>(failed), entries.size(), shard, shards, seconds,
                 options->out.c_str());
+    if (interrupted) throw CLI::RuntimeError(exit_interrupted);
     if (failed > 0) throw CLI::RuntimeError(1);
   });
 }

@@ -48,6 +48,11 @@ void Recorder::on_frame(const CanFrame& frame) {
   row.u_max = limits.inflow;
   row.u_min = limits.outflow;
   result_.trace.push_back(row);
+  if (commanding_) send_due(t);
+  if (lockstep_) send(test_control(TestCommand::lockstep_answer, static_cast<int>(sensor.sensor_counter)));
+}
+
+void Recorder::send_due(double t) {
   while (next_move_ < s_.moves.size() && t + 0.5 * period_ >= s_.moves[next_move_].at) {
     MotionCommand command;
     command.target_position = s_.moves[next_move_].target;
@@ -64,7 +69,6 @@ void Recorder::on_frame(const CanFrame& frame) {
     if (CanFrame out; encode(inject, out)) send(out);
   }
   on_period_(t);
-  if (lockstep_) send(test_control(TestCommand::lockstep_answer, static_cast<int>(sensor.sensor_counter)));
 }
 
 void Recorder::decode_status(const CanFrame& frame, TraceRow& current) {

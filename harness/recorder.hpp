@@ -33,11 +33,22 @@ public:
   [[nodiscard]] double now() const { return static_cast<double>(sensors_) * period_; }
   [[nodiscard]] bool finished() const { return sensors_ >= steps_; }
 
+  /// The run is cut short: no more moves, injections or scenario events (on_period), only recording and answers.
+  void stop_commands() { commanding_ = false; }
+
+  /// The controller has stopped: a lockstep emulator is told to step on without it, so that its valve watchdog acts
+  /// in emulated time as a real-time rig's does.
+  void controller_gone() {
+    if (lockstep_) send(test_control(protocol::TestCommand::controller_gone, 0));
+  }
+
   /// Records a frame from the bus; a new sensor period also sends the moves and injections due and the lockstep
   /// answer.
   void on_frame(const protocol::CanFrame& frame);
 
 private:
+  /// The moves and injections due at sensor time `t`, then the scenario's events of the period.
+  void send_due(double t);
   /// The controller's status and valve command into the row of the period they answer.
   static void decode_status(const protocol::CanFrame& frame, TraceRow& current);
   /// The bus does not echo a node's own frames: what the harness sends is recorded here.
@@ -50,6 +61,7 @@ private:
   protocol::LogWriter& log_;
   RunResult& result_;
   bool lockstep_;
+  bool commanding_ = true;
   std::function<void(double)> on_period_;
   std::uint64_t steps_;
   std::uint64_t sensors_ = 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -61,7 +62,10 @@ std::string json_number(double value) {
 
 JunitSuite junit_suite(const Scenario& s, const RunResult& r) {
   JunitSuite suite{s.name, r.wall_seconds, {}};
-  suite.cases.push_back({"run completes", !r.error.empty(), r.error});
+  const std::string interrupted =
+      r.interrupted_by != 0 ? std::string("interrupted by ") + strsignal(r.interrupted_by) : std::string();
+  suite.cases.push_back({"run completes", !r.error.empty() || r.interrupted_by != 0,
+                         r.error.empty() ? interrupted : r.error});
   for (const auto& p : r.processes) suite.cases.push_back({"process " + p.name, p.failed, p.name + " " + p.ended});
   for (const auto& c : r.checks)
     if (!c.check.probe) suite.cases.push_back({c.name, !c.passed, c.message});
@@ -98,7 +102,7 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
 void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r) {
   std::ofstream out(path);
   out << "{\n  \"scenario\": " << json_string(s.name) << ",\n  \"file\": " << json_string(s.file)
-      << ",\n  \"verdict\": " << json_string(r.passed() ? "pass" : "fail")
+      << ",\n  \"verdict\": " << json_string(r.verdict())
       << ",\n  \"expect_failure\": " << json_string(s.expect_failure) << ",\n  \"error\": " << json_string(r.error)
       << ",\n  \"emulated_s\": " << json_number(r.trace.empty() ? 0.0 : r.trace.back().t)
       << ",\n  \"wall_s\": " << json_number(r.wall_seconds) << ",\n  \"frames\": " << r.frames
@@ -148,15 +152,19 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   const std::string svg = plot_svg(script, folder + "/plots.svg");
   const bool plotted = !svg.empty();
   std::ofstream out(folder + "/report.html");
-  const bool passed = r.passed();
+  const std::string verdict = r.verdict();
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(s.name)
       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
          "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}"
-         "</style></head><body>\n<h1>" << escape(s.name) << ": <span class=\"" << (passed ? "pass\">PASS" : "fail\">FAIL")
+         "</style></head><body>\n<h1>" << escape(s.name) << ": <span class=\"" << (verdict == "pass" ? "pass\">PASS" : verdict == "fail" ? "fail\">FAIL" : "fail\">INTERRUPTED")
       << "</span></h1>\n<p>" << escape(s.description) << "</p>\n<p>Scenario <code>" << escape(s.file)
       << "</code>; " << (r.trace.empty() ? 0.0 : r.trace.back().t) << " s emulated in " << r.wall_seconds
       << " s; " << r.frames << " frames recorded (<a href=\"frames.log\">frames.log</a>, "
       << "<a href=\"signals.csv\">signals.csv</a>).</p>\n";
+  if (r.interrupted_by != 0)
+    out << "<p class=\"fail\">Run interrupted by " << escape(strsignal(r.interrupted_by))
+        << ": the controller was stopped first and the rig recorded for " << safe_state_tail
+        << " s more (its safe state is checked below).</p>\n";
   if (!r.error.empty()) out << "<p class=\"fail\">Run did not complete: " << escape(r.error) << "</p>\n";
   out << "<h2>Checks</h2>\n<table><tr><th>check</th><th>result</th><th>measured</th></tr>\n";
   for (const auto& c : r.checks)

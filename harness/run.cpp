@@ -4,6 +4,7 @@
 
 #include "controller/file/controller_file.hpp"
 #include "emulator/rig.hpp"
+#include "harness/interrupt.hpp"
 #include "harness/recorder.hpp"
 #include "harness/signals_csv.hpp"
 #include "harness/targets.hpp"
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -21,13 +23,15 @@
 namespace pta::harness {
 
 bool RunResult::passed() const {
-  if (!error.empty()) return false;
+  if (!error.empty() || interrupted_by != 0) return false;
   for (const auto& p : processes)
     if (p.failed) return false;
   for (const auto& c : checks)
     if (!c.passed && !c.check.probe) return false;
   return true;
 }
+
+std::string RunResult::verdict() const { return interrupted_by != 0 ? "interrupted" : passed() ? "pass" : "fail"; }
 
 namespace {
 
@@ -78,15 +82,49 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     }
   });
   target->start(result);
-  while (result.error.empty() && !recorder.finished()) {
+  // A run cut short (interrupted, a process ended, an error) stops the controller first and records the rig for
+  // safe_state_tail more, in emulated time (and at most a second more of wall time when its frames stop coming).
+  double cut_at = -1.0;
+  bool told_controller_gone = false;
+  auto tail_deadline = std::chrono::steady_clock::time_point::max();
+  while (!recorder.finished()) {
+    if (cut_at < 0.0 && (interrupt_signal() != 0 || !result.error.empty())) {
+      cut_at = recorder.now();
+      result.cut_short = true;
+      result.interrupted_by = interrupt_signal();
+      if (result.interrupted_by != 0)
+        spdlog::warn("{}: {} at t = {:.3f} s: stopping the controller, recording the rig's safe state", s.name,
+                     strsignal(result.interrupted_by), cut_at);
+      recorder.stop_commands();
+      target->stop_controller(cut_at, result);
+      tail_deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                              std::chrono::duration<double>(safe_state_tail + 1.0));
+    }
+    if (cut_at >= 0.0 &&
+        (recorder.now() >= cut_at + safe_state_tail || std::chrono::steady_clock::now() > tail_deadline))
+      break;
+    if (!told_controller_gone && result.controller_stopped_at >= 0.0) {
+      told_controller_gone = true;
+      recorder.controller_gone();
+    }
     const std::optional<protocol::CanFrame> frame = target->next_frame(recorder.now(), result);
-    if (!frame) break;
-    recorder.on_frame(*frame);
+    if (frame) recorder.on_frame(*frame);
+    else if (cut_at >= 0.0 || result.error.empty()) break; // the end, or the tail's frames stopped coming
   }
   target->finish(recorder, result);
   write_signals(options.out_dir + "/signals.csv", result.trace);
-  result.checks =
-      evaluate_checks(s, result.trace, {result.overruns, static_cast<double>(result.sensor_frames_lost)});
+  Scenario judged = s;
+  const bool checks_safe_state = std::any_of(s.checks.begin(), s.checks.end(),
+                                             [](const Check& c) { return c.kind == "safe_state_within"; });
+  if (result.cut_short && !checks_safe_state) {
+    Check safe;
+    safe.kind = "safe_state_within";
+    safe.threshold = safe_state_default_limit;
+    judged.checks.push_back(safe);
+  }
+  result.checks = evaluate_checks(judged, result.trace,
+                                  {result.overruns, static_cast<double>(result.sensor_frames_lost),
+                                   result.controller_stopped_at});
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

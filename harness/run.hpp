@@ -28,6 +28,12 @@ struct ProcessReport {
   std::string log;     ///< path of its output
 };
 
+/// s of emulated time recorded after a run is cut short (interrupted, a process ended, an error), so that the rig's
+/// safe state (valve watchdog, 50 ms) is in frames.log and checked.
+inline constexpr double safe_state_tail = 0.2;
+/// s: the safe_state_within limit of a run cut short whose scenario sets none.
+inline constexpr double safe_state_default_limit = 0.1;
+
 struct RunResult {
   std::vector<TraceRow> trace;
   std::vector<CheckResult> checks;
@@ -37,7 +43,12 @@ struct RunResult {
   double wall_seconds = 0.0;
   std::uint64_t frames = 0;
   std::uint64_t sensor_frames_lost = 0; ///< missing from the sensor counter's sequence
+  bool cut_short = false;                 ///< ended before its duration: interrupted, a process ended, an error
+  int interrupted_by = 0;                 ///< SIGINT or SIGTERM that stopped the run, 0 if none did
+  double controller_stopped_at = -1.0;    ///< emulated s when the controller stopped mid-run, negative if it did not
   [[nodiscard]] bool passed() const;
+  /// "pass", "fail" or "interrupted".
+  [[nodiscard]] std::string verdict() const;
 };
 
 /// The rig the scenario asks for (plant, effects, faults and noise at the start, seed), at rest at its initial

@@ -1,12 +1,14 @@
 // pta-harness run SCENARIO: one scenario against the emulator or the rig, with its reports.
 
 #include "harness/commands.hpp"
+#include "harness/interrupt.hpp"
 #include "harness/report.hpp"
 #include "harness/run.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 
 namespace pta::harness {
@@ -60,6 +62,7 @@ void add_run_command(CLI::App& app) {
                  : scenario.target == Target::inproc ? "emulator in this process"
                                                      : "emulator",
                  scenario.clock == Clock::lockstep ? "lockstep" : "real time");
+    catch_interrupts();
     const RunResult result = run_scenario(scenario, run);
     write_junit(run.out_dir + "/junit.xml", {junit_suite(scenario, result)});
     write_summary_json(run.out_dir + "/summary.json", scenario, result);
@@ -71,13 +74,15 @@ void add_run_command(CLI::App& app) {
       if (c.check.kind == "sweep_shortest_duration") spdlog::info("{}: {}: {}", scenario.name, c.name, c.message);
     for (const auto& c : result.checks)
       if (!c.passed && !c.check.probe) spdlog::error("{}: FAILED {}: {}", scenario.name, c.name, c.message);
-    const bool passed = result.passed();
     const auto checks = std::count_if(result.checks.begin(), result.checks.end(),
                                       [](const CheckResult& c) { return !c.check.probe; });
+    std::string verdict = result.verdict();
+    std::transform(verdict.begin(), verdict.end(), verdict.begin(), [](unsigned char c) { return std::toupper(c); });
     std::printf("%s: %s (%td checks, %.1f s emulated in %.1f s); report %s/report.html\n", scenario.name.c_str(),
-                passed ? "PASS" : "FAIL", checks, result.trace.empty() ? 0.0 : result.trace.back().t,
-                result.wall_seconds, run.out_dir.c_str());
-    if (!passed) throw CLI::RuntimeError(1);
+                verdict.c_str(), checks, result.trace.empty() ? 0.0 : result.trace.back().t, result.wall_seconds,
+                run.out_dir.c_str());
+    if (result.interrupted_by != 0) throw CLI::RuntimeError(exit_interrupted);
+    if (!result.passed()) throw CLI::RuntimeError(1);
   });
 }
 

@@ -28,7 +28,7 @@ Check read_check(file::YamlMap& map, size_t moves, CheckList list) {
                                                  "saturated", "overshoot", "settle_time",
                                                  "integrator_mean"};
   static const std::set<std::string> whole_run = {"travel_within", "pressure_below",
-                                                  "valve_closed_after_controller_loss", "deadline_misses",
+                                                  "safe_state_within", "deadline_misses",
                                                  "sensor_frames_lost"};
   Check c;
   c.kind = map.text("check");

@@ -3,6 +3,7 @@
 #include "controller/node.hpp"
 #include "emulator/node.hpp"
 #include "harness/child_process.hpp"
+#include "harness/interrupt.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -12,6 +13,7 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#include <csignal>
 #include <unistd.h>
 
 namespace pta::harness {
@@ -59,8 +61,18 @@ public:
 
   void kill_controller(double now, RunResult& result) override {
     controller_killed_ = true;
+    result.controller_stopped_at = now;
     result.processes.push_back({"controller build", "killed mid-run by the scenario (in-process: stopped)", true,
                                 now, out_ + "/frames.log"});
+  }
+
+  void stop_controller(double now, RunResult& result) override {
+    if (controller_killed_) return;
+    controller_node_.close_valve();
+    controller_killed_ = true;
+    result.controller_stopped_at = now;
+    result.processes.push_back({"controller build", "stopped: the run was cut short (valve closed)", false, now,
+                                out_ + "/frames.log"});
   }
 
   void finish(Recorder& recorder, RunResult&) override {
@@ -108,7 +120,9 @@ double read_overruns(const std::string& path) {
 
 /// The emulator and rig targets: the controller build as a process, with pta-bus and pta-emulator against the
 /// emulator (or on the bus given with --bus), on the rig's own bus against a rig. Supervises them: a process that
-/// ends before the run is over fails it, a silent bus hangs it, and at the end they stop controller first.
+/// ends before the run is over fails it, a silent bus hangs it, and at the end they stop controller first. They
+/// share one process group, apart from the terminal's, so that Ctrl-C reaches the harness alone and it stops them in
+/// order; each has a parent-death signal for a harness that dies.
 class ProcessTarget final : public RunTarget {
 public:
   ProcessTarget(const Scenario& s, const RunSetup& setup, const RunOptions& options)
@@ -130,6 +144,7 @@ public:
       auto bus = std::make_unique<ChildProcess>(
           "pta-bus", std::vector<std::string>{bin + "/pta-bus", "--port", "0", "--port-file", out_ + "/bus.port"},
           out_ + "/bus.log");
+      group_ = bus->pid();
       transport = "socketcand://127.0.0.1:" + read_port(out_ + "/bus.port", *bus) + "/vcan0";
       children_.push_back(std::move(bus));
     }
@@ -139,13 +154,15 @@ public:
       args.insert(args.end(), {"--transport", transport, "--duration", emulator::exact_text(s.duration), "--stats",
                                out_ + "/emulator.json"});
       if (lockstep_) args.insert(args.end(), {"--lockstep", "--lockstep-harness"});
-      children_.push_back(std::make_unique<ChildProcess>("pta-emulator", args, out_ + "/emulator.log"));
+      children_.push_back(std::make_unique<ChildProcess>("pta-emulator", args, out_ + "/emulator.log", group_));
       emulator_ = children_.back().get();
+      if (group_ == 0) group_ = emulator_->pid();
     }
     children_.push_back(std::make_unique<ChildProcess>(
         "controller build", std::vector<std::string>{controller_build, s.controller_path, "--transport", transport},
-        out_ + "/controller.log"));
+        out_ + "/controller.log", group_, SIGTERM)); // SIGTERM: it closes the valve as it ends
     controller_ = children_.back().get();
+    if (group_ == 0) group_ = controller_->pid();
     bus_ = open_transport(transport);
   }
 
@@ -166,25 +183,28 @@ public:
         if (result.error.empty() && !child->running())
           result.error = child->name() + " " + child->how_it_ended() + " before the run started (see its log in " +
                          out_ + ")";
+      if (result.error.empty() && interrupt_signal() != 0) result.error = "interrupted before the run started";
     }
   }
 
   std::optional<CanFrame> next_frame(double now, RunResult& result) override {
+    const bool tail = !result.error.empty(); // a failed run's last frames: until they stop coming
     while (true) {
       const auto frame =
           first_frame_ ? std::exchange(first_frame_, std::nullopt) : bus_->receive(std::chrono::milliseconds(20));
       if (!bus_->error().empty()) {
-        result.error = "bus: " + bus_->error();
+        if (result.error.empty()) result.error = "bus: " + bus_->error();
         return std::nullopt;
       }
       for (const auto& child : children_)
         if (!child->running() && !reported(result, *child)) {
           note_ended(result, *child, now);
-          if (result.processes.back().failed)
+          if (child.get() == controller_) controller_gone(now, result);
+          if (result.processes.back().failed && result.error.empty())
             result.error = child->name() + " " + child->how_it_ended() + " at t = " + std::to_string(now) + " s";
         }
-      if (!result.error.empty()) return std::nullopt;
-      if (!frame && emulator_ != nullptr && !emulator_->running()) return std::nullopt; // its last frames arrived
+      if (!result.error.empty() && !tail) return std::nullopt; // the run is cut short: its tail comes next
+      if (!frame && (tail || (emulator_ != nullptr && !emulator_->running()))) return std::nullopt;
       if (!frame) {
         if (WallClock::now() - last_sensor_ > std::chrono::duration<double>(silence_limit)) {
           result.error = "no sensor frame for " + std::to_string(silence_limit) + " s at t = " + std::to_string(now) +
@@ -200,23 +220,33 @@ public:
 
   void kill_controller(double now, RunResult& result) override {
     controller_->kill_now();
-    controller_killed_ = true;
     // A controller that dies mid-move fails the run, even when the scenario itself killed it: the report shows what
     // the rig did about it (the valve watchdog).
     result.processes.push_back({controller_->name(), controller_->how_it_ended() + " (killed mid-run by the scenario)",
                                 true, now, out_ + "/controller.log"});
+    controller_gone(now, result);
+  }
+
+  void stop_controller(double now, RunResult& result) override {
+    if (controller_->running()) {
+      // SIGTERM: pta-controller sends a closed-valve command as it ends; SIGKILL after a second if it does not end.
+      controller_->stop(1.0);
+      result.processes.push_back({controller_->name(), "stopped: the run was cut short (" +
+                                  controller_->how_it_ended() + ")", false, now, out_ + "/controller.log"});
+    }
+    controller_gone(now, result);
   }
 
   void finish(Recorder& recorder, RunResult& result) override {
     // The last period's controller status and valve command follow its sensor frame; wait briefly for them so that
     // the last row is as complete as the others (and as the inproc target's).
     const auto tail_end = WallClock::now() + std::chrono::milliseconds(200);
-    while (result.error.empty() && !result.trace.empty() && !result.trace.back().valve_answered &&
-           !controller_killed_ && WallClock::now() < tail_end)
+    while (!result.cut_short && !result.trace.empty() && !result.trace.back().valve_answered &&
+           result.controller_stopped_at < 0.0 && WallClock::now() < tail_end)
       if (const auto frame = bus_->receive(std::chrono::milliseconds(10));
           frame && frame->id != Message<Sensor>::spec.id)
         recorder.on_frame(*frame);
-    if (emulator_ != nullptr) (void)emulator_->wait(5.0);
+    if (emulator_ != nullptr && !result.cut_short) (void)emulator_->wait(5.0);
     // The controller first and the bus last, so that no process sees the bus vanish under it.
     for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
       ChildProcess& child = **it;
@@ -229,6 +259,7 @@ public:
       result.processes.push_back({child.name(), "stopped at the end of the run (" + child.how_it_ended() + ")",
                                   false, recorder.now(), log_of(child)});
     }
+    ::kill(-group_, SIGKILL); // nothing of the run's process group outlives it
     if (emulator_ != nullptr && result.error.empty()) {
       try {
         result.overruns = read_overruns(out_ + "/emulator.json");
@@ -246,6 +277,9 @@ private:
     return std::any_of(result.processes.begin(), result.processes.end(),
                        [&](const ProcessReport& p) { return p.name == child.name(); });
   }
+  static void controller_gone(double now, RunResult& result) {
+    if (result.controller_stopped_at < 0.0) result.controller_stopped_at = now;
+  }
   void note_ended(RunResult& result, const ChildProcess& child, double now) const {
     // The emulator ends by itself at the scenario's duration; the last frames may have been dropped by a fault.
     const bool expected = &child == emulator_ && child.ended_cleanly();
@@ -260,7 +294,7 @@ private:
   ChildProcess* controller_ = nullptr;
   std::unique_ptr<Transport> bus_;
   std::optional<CanFrame> first_frame_;
-  bool controller_killed_ = false;
+  pid_t group_ = 0; ///< the run's process group, led by its first child
 };
 
 } // namespace

@@ -30,10 +30,14 @@ public:
   [[nodiscard]] virtual bool answers_lockstep() const = 0;
   /// Up to the first frame of the run; a failure goes to result.error.
   virtual void start(RunResult& result) = 0;
-  /// The next frame for the recorder at emulated time `now`; nullopt when the run is over or failed (result.error).
+  /// The next frame for the recorder at emulated time `now`; nullopt when the run is over, when it failed
+  /// (result.error) and nothing more can come, or in a failed run's tail when the frames stop.
   [[nodiscard]] virtual std::optional<protocol::CanFrame> next_frame(double now, RunResult& result) = 0;
   /// The scenario's fault: the controller build dies now.
   virtual void kill_controller(double now, RunResult& result) = 0;
+  /// The run is cut short at emulated time `now`: the controller stops first (it closes the valve; a lockstep
+  /// emulator is told to go on without it, so that its watchdog acts), the rig goes on for the recording's tail.
+  virtual void stop_controller(double now, RunResult& result) = 0;
   /// After the last period: the frames that answer it, then everything stopped and its statistics read.
   virtual void finish(Recorder& recorder, RunResult& result) = 0;
 };

@@ -48,6 +48,8 @@ struct SweepStep {
 struct RunCounts {
   double overruns = 0.0;           ///< the emulator's missed real-time deadlines
   double sensor_frames_lost = 0.0; ///< sensor frames the counter shows missing (dropped, dropout)
+  double controller_stopped_at = -1.0; ///< emulated s when the controller stopped mid-run (killed, died, or the run
+                                       ///< was cut short); negative when it ran to the end
 };
 
 /// Evaluates every check of the scenario on the trace, and a sweep's verdict after its probes.

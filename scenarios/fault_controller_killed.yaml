@@ -12,5 +12,5 @@ emulator:
 moves:
   - {at: 0.5, target: 0.026, duration: 2.0}
 checks:
-  - {check: valve_closed_after_controller_loss, below: 0.06}
+  - {check: safe_state_within, below: 0.06}
   - {check: pressure_below, below: 90000}

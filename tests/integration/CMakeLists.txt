@@ -97,3 +97,13 @@ foreach(case none friction leak delay)
   set_tests_properties(diagnosis.foreign_rig_${case} PROPERTIES LABELS "integration;diagnosis" TIMEOUT 300
                        ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# A harness interrupted (SIGINT, SIGTERM) or killed (SIGKILL) mid-run: no process of the run survives 1 s, and an
+# interrupted run's report says so and shows the valve closed (tests/integration/interrupted_run.py).
+foreach(case sigint sigterm sigkill)
+  add_test(NAME integration.interrupted_run_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interrupted_run.py ${case}
+                   ${CMAKE_CURRENT_BINARY_DIR}/interrupted-${case})
+  set_tests_properties(integration.interrupted_run_${case} PROPERTIES LABELS integration TIMEOUT 120
+                       ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
+endforeach()

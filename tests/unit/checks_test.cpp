@@ -206,17 +206,19 @@ TEST(Checks, CountsOfTheRunAgainstTheirLimits) {
   EXPECT_FALSE(run.evaluate(lost, {0.0, 900.0}).passed);  // far more than it should
 }
 
-TEST(Checks, ValveClosedAfterControllerLossMeasuresTheWatchdog) {
+TEST(Checks, SafeStateWithinMeasuresTheWatchdogFromTheControllersStop) {
   OneMove run;
-  for (TraceRow& row : run.trace) row.valve_answered = row.t <= 1.5;
-  const Check closed = check("valve_closed_after_controller_loss", 0.06, 0);
-  EXPECT_FALSE(run.evaluate(closed).passed); // the watchdog never tripped
+  const Check safe = check("safe_state_within", 0.06, 0);
+  EXPECT_FALSE(run.evaluate(safe).passed); // the controller never stopped: the fault did not act
+  RunCounts stopped;
+  stopped.controller_stopped_at = 1.5;
+  EXPECT_FALSE(run.evaluate(safe, stopped).passed); // the watchdog never tripped
   for (TraceRow& row : run.trace) row.watchdog = row.t > 1.551;
-  const CheckResult tripped = run.evaluate(closed);
+  const CheckResult tripped = run.evaluate(safe, stopped);
   EXPECT_TRUE(tripped.passed);
   EXPECT_NEAR(tripped.value, 0.052, 1e-9);
-  for (TraceRow& row : run.trace) row.watchdog = row.t > 1.6;
-  EXPECT_FALSE(run.evaluate(closed).passed);
+  for (TraceRow& row : run.trace) row.watchdog = row.t > 1.6 || row.t < 1.0; // a trip before the stop is not it
+  EXPECT_FALSE(run.evaluate(safe, stopped).passed);
 }
 
 TEST(Checks, SweepVerdictCanRequireTheRigsLimitToShow) {
