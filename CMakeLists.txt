@@ -19,6 +19,14 @@ if(PTA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer (clang): the code under test carries coverage counters; tests/fuzz links the fuzzer's main.
+option(PTA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; with PTA_SANITIZE)" OFF)
+if(PTA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PTA_FUZZ needs clang (libFuzzer); CMAKE_CXX_COMPILER is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 # GCC's profile-guided optimisation in two builds of one tree (ci/build-pgo): `generate` compiles counters into every
 # object and a training run leaves its profile beside the objects; `use` compiles again with it.
 set(PTA_PGO "" CACHE STRING "profile-guided optimisation: generate, use, or empty for none")

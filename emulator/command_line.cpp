@@ -26,11 +26,6 @@ CLI::Option* add_exact(CLI::App& app, const std::string& name, double& target, c
 
 } // namespace
 
-std::string exact_text(double value) {
-  char text[32];
-  return {text, std::to_chars(text, text + sizeof text, value).ptr};
-}
-
 EmulatorOptions::EmulatorOptions(CLI::App& app) {
   RigDescription& rig = line_.rig;
   RigSettings& settings = rig.settings;

@@ -4,6 +4,7 @@
 // read back with from_chars, so that a rig crosses the process boundary bit for bit.
 
 #include "emulator/rig.hpp"
+#include "protocol/text_digits.hpp"
 #include "protocol/transport.hpp"
 
 #include <CLI/CLI.hpp>
@@ -52,7 +53,6 @@ private:
 /// std::invalid_argument for a part of the rig no option carries (a fault that only an injection starts).
 [[nodiscard]] std::vector<std::string> rig_arguments(const RigDescription& rig);
 
-/// The shortest text that reads back as exactly `value` (std::to_chars).
-[[nodiscard]] std::string exact_text(double value);
+using protocol::exact_text; // the arguments' numbers: shortest exact text
 
 } // namespace pta::emulator

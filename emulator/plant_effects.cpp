@@ -1,5 +1,7 @@
 #include "emulator/plant_effects.hpp"
 
+#include "protocol/text_digits.hpp"
+
 namespace pta::emulator {
 
 std::map<std::string, double> read_effects(file::YamlMap& effects, bool faults_allowed) {
@@ -9,7 +11,9 @@ std::map<std::string, double> read_effects(file::YamlMap& effects, bool faults_a
     if (key.empty() || !effects.has(key)) continue;
     if (c.fault && !faults_allowed)
       effects.fail(key, "is a test-mode fault, not a property of the rig; it belongs in a scenario's emulator.effects");
-    out[key] = effects.number(key);
+    const double value = effects.number(key);
+    if (!c.allows(value)) effects.fail(key, "must lie in " + c.range_text() + " (got " + protocol::exact_text(value) + ")");
+    out[key] = value;
   }
   effects.finish();
   return out;

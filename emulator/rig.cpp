@@ -1,5 +1,7 @@
 #include "emulator/rig.hpp"
 
+#include "protocol/text_digits.hpp"
+
 #include <boost/random/normal_distribution.hpp>
 
 #include <algorithm>
@@ -23,34 +25,46 @@ constexpr double& valve_delay(RigConditions& c) { return c.valve_delay; }
 using model::Effects;
 using model::Friction;
 constexpr Condition condition_table[] = {
-    {"coulomb_friction", "coulomb_friction", InjectKind::coulomb_friction, friction<&Friction::coulomb>},
-    {"stribeck_friction", "stribeck_friction", InjectKind::stribeck_friction, friction<&Friction::stribeck>},
-    {"stribeck_velocity", "", InjectKind::none, friction<&Friction::stribeck_velocity>},
-    {"leak_conductance", "leak", InjectKind::leak, effect<&Effects::leak_conductance>},
-    {"valve_dead_band", "valve_dead_band", InjectKind::valve_dead_band, effect<&Effects::valve_dead_band>},
-    {"stiffness_error", "stiffness_error", InjectKind::stiffness_error, effect<&Effects::stiffness_error>},
-    {"force_gain", "force_gain", InjectKind::force_gain, effect<&Effects::force_gain>, 1.0},
+    {"coulomb_friction", "coulomb_friction", InjectKind::coulomb_friction, friction<&Friction::coulomb>, "N", 0.0,
+     5000.0},
+    {"stribeck_friction", "stribeck_friction", InjectKind::stribeck_friction, friction<&Friction::stribeck>, "N", 0.0,
+     5000.0},
+    {"stribeck_velocity", "", InjectKind::none, friction<&Friction::stribeck_velocity>, "m/s", 1e-6, 1.0, 1e-3},
+    {"leak_conductance", "leak", InjectKind::leak, effect<&Effects::leak_conductance>, "m^3/(s Pa)", 0.0, 1e-7},
+    {"valve_dead_band", "valve_dead_band", InjectKind::valve_dead_band, effect<&Effects::valve_dead_band>, "", 0.0,
+     0.99},
+    {"stiffness_error", "stiffness_error", InjectKind::stiffness_error, effect<&Effects::stiffness_error>, "", -0.9,
+     10.0},
+    {"force_gain", "force_gain", InjectKind::force_gain, effect<&Effects::force_gain>, "", 0.1, 10.0, 1.0},
     {"polytropic_exponent", "polytropic_exponent", InjectKind::polytropic_exponent,
-     effect<&Effects::polytropic_exponent>},
+     effect<&Effects::polytropic_exponent>, "", 1.0, 1.67},
     {"exhaust_conductance_error", "exhaust_conductance_error", InjectKind::exhaust_conductance_error,
-     effect<&Effects::exhaust_conductance_error>},
-    {"supply_droop", "supply_droop", InjectKind::supply_droop, effect<&Effects::supply_droop>},
-    {"supply_loss", "supply_drop", InjectKind::supply_drop, effect<&Effects::supply_loss>, 0.0, true},
+     effect<&Effects::exhaust_conductance_error>, "", -0.99, 10.0},
+    {"supply_droop", "supply_droop", InjectKind::supply_droop, effect<&Effects::supply_droop>, "", 0.0, 0.99},
+    {"supply_loss", "supply_drop", InjectKind::supply_drop, effect<&Effects::supply_loss>, "", 0.0, 1.0, 0.0, true},
     {"heat_time_constant", "heat_time_constant", InjectKind::heat_time_constant,
-     effect<&Effects::heat_time_constant>},
-    {"valve_delay", "valve_delay", InjectKind::valve_delay, valve_delay},
-    {"position_offset", "position_offset", InjectKind::position_offset, sensor<&SensorSettings::position_offset>},
-    {"pressure_offset", "pressure_offset", InjectKind::pressure_offset, sensor<&SensorSettings::pressure_offset>},
-    {"drop_probability", "drop", InjectKind::drop, fault<&Faults::drop_probability>, 0.0, true},
-    {"duplicate_probability", "duplicate", InjectKind::duplicate, fault<&Faults::duplicate_probability>, 0.0, true},
-    {"corrupt_probability", "corrupt", InjectKind::corrupt, fault<&Faults::corrupt_probability>, 0.0, true},
-    {"", "sensor_dropout", InjectKind::sensor_dropout, fault<&Faults::dropout_duration>, 0.0, true},
-    {"", "sensor_stuck", InjectKind::sensor_stuck, nullptr, 0.0, true},
+     effect<&Effects::heat_time_constant>, "s", 1e-3, 1e4},
+    {"valve_delay", "valve_delay", InjectKind::valve_delay, valve_delay, "s", 0.0, 0.25},
+    {"position_offset", "position_offset", InjectKind::position_offset, sensor<&SensorSettings::position_offset>, "m",
+     -0.01, 0.01},
+    {"pressure_offset", "pressure_offset", InjectKind::pressure_offset, sensor<&SensorSettings::pressure_offset>, "Pa",
+     -1e5, 1e5},
+    {"drop_probability", "drop", InjectKind::drop, fault<&Faults::drop_probability>, "", 0.0, 1.0, 0.0, true},
+    {"duplicate_probability", "duplicate", InjectKind::duplicate, fault<&Faults::duplicate_probability>, "", 0.0, 1.0,
+     0.0, true},
+    {"corrupt_probability", "corrupt", InjectKind::corrupt, fault<&Faults::corrupt_probability>, "", 0.0, 1.0, 0.0,
+     true},
+    {"", "sensor_dropout", InjectKind::sensor_dropout, fault<&Faults::dropout_duration>, "s", 0.0, 3600.0, 0.0, true},
+    {"", "sensor_stuck", InjectKind::sensor_stuck, nullptr, "", 0.0, 1.0, 0.0, true},
 };
 
 } // namespace
 
 std::span<const Condition> conditions() { return condition_table; }
+
+std::string Condition::range_text() const {
+  return "[" + protocol::exact_text(lowest) + ", " + protocol::exact_text(highest) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+}
 
 const Condition* condition_named(std::string_view name) {
   for (const Condition& c : condition_table)
@@ -166,6 +180,10 @@ void Rig::apply_injection(RigState& state, const protocol::TestInject& inject) c
     return;
   }
   const bool enable = inject.inject_enable != 0.0;
+  if (enable && !entry->allows(inject.inject_parameter)) {
+    ++state.bad_frames[static_cast<size_t>(BadFrame::out_of_range)];
+    return;
+  }
   Faults& f = state.conditions.faults;
   if (entry->field == nullptr) { // sensor_stuck
     f.sensor_stuck = enable && inject.inject_parameter != 0.0;

@@ -128,8 +128,17 @@ struct Condition {
   std::string_view inject_name; ///< as an injection; empty: a condition only
   InjectKind kind;              ///< none: a condition only
   double& (*field)(RigConditions&); ///< nullptr: sensor_stuck, a flag
+  std::string_view unit;        ///< SI; empty: relative or a pure number
+  /// The values with physical sense, [lowest, highest], besides `disabled`: plant files, scenarios and TestInject
+  /// frames outside it are refused (a stiffness error of -3e38 would break the physics, not emulate a rig).
+  double lowest, highest;
   double disabled = 0.0;        ///< what a TestInject with InjectEnable 0 sets
   bool fault = false;           ///< a test-mode fault, never a property of the rig (not in a plant file's effects)
+  [[nodiscard]] bool allows(double value) const {
+    return value == disabled || (value >= lowest && value <= highest); // NaN: neither
+  }
+  /// "[lowest, highest] unit", for messages.
+  [[nodiscard]] std::string range_text() const;
 };
 [[nodiscard]] std::span<const Condition> conditions();
 /// The entry of that condition name, or nullptr.

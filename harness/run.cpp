@@ -45,6 +45,14 @@ RunSetup prepare(const Scenario& s) {
   model::Plant rig_plant = fs::equivalent(controller_file.model_path, s.plant_path, ignored)
                                ? controller_model
                                : file::load_plant(s.plant_path);
+  // The feedforward inverts the controller model's maps; beyond their data it extrapolates (a 0.8 mm error where the
+  // inversion tracks to 0.2 um), so a move must end where the model rests inside them.
+  for (size_t k = 0; k < s.moves.size(); ++k)
+    if (!controller_model.rest_pressure(s.moves[k].target))
+      throw std::runtime_error(s.file + ": moves[" + std::to_string(k) + "].target: " +
+                               emulator::exact_text(s.moves[k].target) + " m: the controller's model " +
+                               controller_file.model_path +
+                               " rests there at no pressure of its maps' range, where the feedforward extrapolates");
   emulator::RigDescription rig = describe_rig(s, rig_plant);
   const double control_period = controller_file.settings.control_period;
   if (control_period != rig.settings.period)

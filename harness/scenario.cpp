@@ -4,7 +4,10 @@
 
 #include "emulator/rig.hpp"
 #include "model/file/strict_yaml.hpp"
+#include "protocol/text_digits.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <set>
 
@@ -18,6 +21,18 @@ std::string resolve(file::YamlMap& map, const std::string& key, const std::strin
       (path.is_absolute() ? path : std::filesystem::path(folder) / path).lexically_normal().string();
   if (!std::filesystem::is_regular_file(resolved)) map.fail(key, "no file at " + resolved);
   return resolved;
+}
+
+/// The value of `key` as it goes into signal `signal` of a MotionCommand: refused unless the DBC's range holds it, as
+/// the codec would refuse to send it.
+double motion_signal(file::YamlMap& map, const std::string& key, std::string_view signal) {
+  const double value = map.number(key);
+  for (const protocol::SignalSpec& spec : protocol::Message<protocol::MotionCommand>::spec.signals)
+    if (spec.name == signal && !(value >= spec.minimum && value <= spec.maximum))
+      map.fail(key, "goes on the wire as MotionCommand." + std::string(signal) + ", whose range is [" +
+                        protocol::exact_text(spec.minimum) + ", " + protocol::exact_text(spec.maximum) + "] " +
+                        spec.unit + " (got " + protocol::exact_text(value) + ")");
+  return value;
 }
 
 /// A check of the `checks` list (per-move checks name one of `moves`) or of a sweep's `each_move` list (per-move
@@ -76,8 +91,9 @@ void read_sweep(file::YamlMap& root, Scenario& s) {
   sweep.durations = map.numbers("durations");
   if (sweep.durations.empty()) map.fail("durations", "must list at least one T");
   for (size_t k = 0; k < sweep.durations.size(); ++k)
-    if (!(sweep.durations[k] > 0.0) || (k > 0 && !(sweep.durations[k] < sweep.durations[k - 1])))
-      map.fail("durations", "must be positive and strictly shrinking (item " + std::to_string(k) + ")");
+    if (!(sweep.durations[k] >= 1e-3 && sweep.durations[k] <= 600.0) ||
+        (k > 0 && !(sweep.durations[k] < sweep.durations[k - 1])))
+      map.fail("durations", "must lie in [0.001, 600] s and shrink strictly (item " + std::to_string(k) + ")");
   const double start = map.within("start", 0.0, 60.0, 0.5);
   const double rest = map.within("rest", 0.0, 60.0, 1.0);
   const double return_duration = map.within("return_duration", 0.01, 60.0, 2.0);
@@ -127,6 +143,12 @@ Scenario load_scenario(const std::string& path) {
   Scenario s;
   s.file = path;
   s.name = root.text("name");
+  // The name is a folder of the output (out/NAME, a nightly's NAME/): one path component, nothing that climbs out.
+  const bool plain = !s.name.empty() && s.name != "." && s.name != ".." &&
+                     std::all_of(s.name.begin(), s.name.end(), [](unsigned char c) {
+                       return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+                     });
+  if (!plain) root.fail("name", "must be letters, digits, '_', '-' or '.' (a folder name; got '" + s.name + "')");
   s.description = root.text("description", "");
   s.plant_path = resolve(root, "plant", folder);
   s.controller_path = resolve(root, "controller", folder);
@@ -153,6 +175,10 @@ Scenario load_scenario(const std::string& path) {
     s.duration = root.positive("duration");
     s.initial_position = root.within("initial_position", 0.0, 0.2, 0.018);
   }
+  if (s.duration > max_duration)
+    root.fail(root.has("sweep") ? "sweep" : "duration",
+              "the run would last " + protocol::exact_text(s.duration) + " s; at most " +
+                  protocol::exact_text(max_duration) + " s (the recording is held in memory)");
 
   if (root.has("emulator")) {
     file::YamlMap emulator = root.map("emulator");
@@ -170,8 +196,8 @@ Scenario load_scenario(const std::string& path) {
     file::YamlMap move = root.item("moves", k);
     ScenarioMove m;
     m.at = move.not_negative("at");
-    m.target = move.within("target", 0.0, 0.2);
-    m.duration = move.positive("duration");
+    m.target = motion_signal(move, "target", "TargetPosition");
+    m.duration = motion_signal(move, "duration", "TransitionTime");
     move.finish();
     if (!s.moves.empty() && m.at < s.moves.back().at + s.moves.back().duration)
       move.fail("at", "starts before the previous move ends");
@@ -183,8 +209,12 @@ Scenario load_scenario(const std::string& path) {
     Injection i;
     i.at = injection.not_negative("at");
     i.kind = injection.text("kind");
-    if (!emulator::injection_named(i.kind)) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
+    const emulator::Condition* condition = emulator::injection_named(i.kind);
+    if (condition == nullptr) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
     i.value = injection.number("value");
+    if (!condition->allows(i.value))
+      injection.fail("value", i.kind + " must lie in " + condition->range_text() + " (got " +
+                                  protocol::exact_text(i.value) + ")");
     injection.finish();
     s.injections.push_back(i);
   }

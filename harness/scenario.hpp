@@ -51,6 +51,9 @@ struct Sweep {
   double shortest_at_least = 0.0; ///< s: the rig's limit (its supply) must show: a shorter T passing means it did not
 };
 
+/// s: the longest run (an hour at 1 kHz is 3.6 million rows of the recording, about 0.4 GB, held in memory).
+inline constexpr double max_duration = 3600.0;
+
 struct Scenario {
   std::string name;
   std::string file;

@@ -1,6 +1,7 @@
 #pragma once
 // Integrators see only "state, derivative": the plant does not know how it is integrated.
 
+#include "model/fma_clones.hpp"
 #include "model/plant.hpp"
 
 namespace pta::model {
@@ -18,8 +19,7 @@ State rk4_step(const State& x, double h, const Rate& rate) {
 /// `substeps` RK4 steps of h (s), compiled with fused multiply-add where the CPU has it and with the rate inlined:
 /// with a compiled map sampler (Plant::visit_maps) a whole step stays in registers.
 template <class State, class Rate>
-__attribute__((target_clones("arch=x86-64-v3", "default"), flatten)) State rk4_steps(State x, double h, int substeps,
-                                                                                      const Rate& rate) {
+PTA_FMA_CLONES __attribute__((flatten)) State rk4_steps(State x, double h, int substeps, const Rate& rate) {
   for (int k = 0; k < substeps; ++k) x = rk4_step(x, h, rate);
   return x;
 }

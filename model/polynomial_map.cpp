@@ -1,5 +1,7 @@
 #include "model/polynomial_map.hpp"
 
+#include "model/fma_clones.hpp"
+
 #include <algorithm>
 #include <array>
 #include <utility>
@@ -9,10 +11,9 @@ namespace pta::model {
 
 namespace {
 
-/// A clone with fused multiply-add is picked at load time where the CPU has it.
+/// A clone with fused multiply-add where the CPU has it (model/fma_clones.hpp).
 template <int degree_z, int degree_p>
-__attribute__((target_clones("arch=x86-64-v3", "default"))) MapSample horner_kernel(const double* c, double z,
-                                                                                      double p) {
+PTA_FMA_CLONES MapSample horner_kernel(const double* c, double z, double p) {
   return horner<degree_z, degree_p>(c, z, p);
 }
 

@@ -1,7 +1,7 @@
 # The wire: pta.dbc is the one definition of the frames; the build generates pta_frames.hpp from it.
 add_library(pta_dbc dbc.cpp)
 target_include_directories(pta_dbc PUBLIC ${PROJECT_SOURCE_DIR})
-if(PTA_SANITIZE)
+if(PTA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 under -fsanitize=address reports a false maybe-uninitialized inside std::regex (GCC bug 105562).
   set_source_files_properties(dbc.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()

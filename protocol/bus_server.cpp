@@ -145,7 +145,7 @@ void write_port_file(const std::string& path, std::uint16_t port) {
 
 BusServer::BusServer(asio::io_context& io, const std::string& address, std::uint16_t port,
                      std::vector<std::string> channels)
-    : io_(io), acceptor_(io, asio::ip::tcp::endpoint(asio::ip::make_address(address), port)),
+    : acceptor_(io, asio::ip::tcp::endpoint(asio::ip::make_address(address), port)),
       channels_(channels.begin(), channels.end()) {
   accept_next();
 }

@@ -52,7 +52,6 @@ private:
   /// To every client on `channel` but `from` (nullptr: the local node sent it), and to the local node.
   void deliver(const Session* from, const std::string& channel, const CanFrame& frame);
 
-  boost::asio::io_context& io_;
   boost::asio::ip::tcp::acceptor acceptor_;
   std::set<std::string> channels_;
   std::set<std::shared_ptr<Session>> sessions_;

@@ -35,6 +35,7 @@ constexpr size_t log_prefix_room = timestamp_room + 4;
 
 /// Whole seconds and microseconds of a timestamp, rounded to the microsecond.
 std::pair<long long, long long> split_timestamp(double time) {
+  time = time > 0.0 ? std::min(time, max_timestamp) : 0.0; // the conversions below are defined only in range
   const double seconds = std::floor(time);
   auto micros = static_cast<long long>(round_half_away_to_integer((time - seconds) * 1e6)); // in [0, 1e6]
   auto whole = static_cast<long long>(seconds);
@@ -111,6 +112,7 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
       whole < 0 || micros < 0)
     return refuse(error, "timestamp is not a number");
   entry.time = static_cast<double>(whole) + static_cast<double>(micros) * 1e-6;
+  if (entry.time > max_timestamp) return refuse(error, "timestamp beyond 1e10 s");
   std::string_view rest = line.substr(close + 1);
   if (rest.empty() || rest.front() != ' ') return refuse(error, "no interface after the timestamp");
   rest.remove_prefix(1);

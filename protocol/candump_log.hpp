@@ -25,7 +25,12 @@ struct LogEntry {
   bool remote = false;
 };
 
-/// SECONDS.MICROSECONDS with exactly 6 decimals, as candump and socketcand write times.
+/// s: the latest timestamp the log and socketcand formats carry here (the year 2286 as epoch time), the last whose
+/// microseconds a double still holds exactly. Readers refuse later ones.
+inline constexpr double max_timestamp = 1e10;
+
+/// SECONDS.MICROSECONDS with exactly 6 decimals, as candump and socketcand write times; a time outside
+/// [0, max_timestamp] (or NaN) is written as the nearer end (0 for NaN).
 [[nodiscard]] std::string format_timestamp(double time);
 
 /// One log line without the newline.

@@ -63,7 +63,8 @@ std::optional<CanFrame> parse_frame(std::string_view body, double* time) {
   const std::string_view stamp = next_word(body);
   double seconds = 0.0;
   const auto [end, error] = std::from_chars(stamp.data(), stamp.data() + stamp.size(), seconds);
-  if (error != std::errc() || end != stamp.data() + stamp.size()) return std::nullopt;
+  if (error != std::errc() || end != stamp.data() + stamp.size() || !(seconds >= 0.0 && seconds <= max_timestamp))
+    return std::nullopt;
   const std::string_view data = next_word(body);
   if (data.size() % 2 != 0 || data.size() > 16 || !next_word(body).empty()) return std::nullopt;
   for (size_t k = 0; k < data.size(); k += 2) {

@@ -6,8 +6,15 @@
 #include <charconv>
 #include <cstdint>
 #include <cstring>
+#include <string>
 
 namespace pta::protocol {
+
+/// The shortest text that reads back as exactly `value` (std::to_chars): for numbers that cross a process boundary.
+[[nodiscard]] inline std::string exact_text(double value) {
+  char text[32];
+  return {text, std::to_chars(text, text + sizeof text, value).ptr};
+}
 
 inline constexpr char hex_digits[] = "0123456789ABCDEF";
 

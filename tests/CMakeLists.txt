@@ -2,6 +2,9 @@ add_subdirectory(unit)
 add_subdirectory(protocol)
 add_subdirectory(integration)
 add_subdirectory(vcan)
+if(PTA_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Every executable also runs as a smoke test, and refuses bad input with a clear message and a non-zero exit.
 set(PTA_HARNESS $<TARGET_FILE:pta-harness>)
@@ -41,6 +44,11 @@ set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate
 # A bad scenario stops before anything starts, naming the file, the field and the rule; a rig needs --rig and never
 # takes faults or hidden effects.
 set(CLI_SCENARIOS ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenarios)
+# Values the wire cannot carry or that make no physical sense: refused with file, field and range (one case each).
+add_test(NAME cli.run_refuses_values_out_of_range
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/range_discipline.py ${PTA_HARNESS}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-range)
+set_tests_properties(cli.run_refuses_values_out_of_range PROPERTIES LABELS "unit;cli")
 add_test(NAME cli.run_refuses_overlapping_moves
          COMMAND ${EXPECT_FAILURE} "overlapping-moves.yaml: moves\\[1\\].at: starts before the previous move ends"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/overlapping-moves.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-1)
@@ -55,7 +63,7 @@ add_test(NAME cli.run_refuses_another_bus_for_a_rig
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/rig.yaml --rig --bus socketcan:vcan0
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-4)
 add_test(NAME cli.run_refuses_a_sweep_that_does_not_shrink
-         COMMAND ${EXPECT_FAILURE} "sweep-growing.yaml: sweep.durations: must be positive and strictly shrinking \\(item 2\\)"
+         COMMAND ${EXPECT_FAILURE} "sweep-growing.yaml: sweep.durations: must lie in \\[0.001, 600\\] s and shrink strictly \\(item 2\\)"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/sweep-growing.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-5)
 add_test(NAME cli.run_refuses_a_whole_run_check_as_sweep_probe
          COMMAND ${EXPECT_FAILURE} "sweep-whole-run-probe.yaml: sweep.each_move\\[0\\].check: a sweep's each_move checks look at one move"

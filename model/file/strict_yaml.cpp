@@ -62,7 +62,7 @@ bool is_null(const yaml_event_t& scalar) {
 size_t tree_size(const YamlNode& node) {
   size_t size = 1;
   for (const YamlNode& item : node.items) size += tree_size(item);
-  for (const auto& [key, value] : node.fields) size += tree_size(value);
+  for (const YamlNode& value : node.values) size += tree_size(value);
   return size;
 }
 
@@ -107,7 +107,8 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
         refuse("the key '" + node.text + "' appears twice, at line " + std::to_string(node.line));
       parent.key = std::move(node.text);
     } else {
-      parent.node.fields.emplace_back(std::move(*parent.key), std::move(node));
+      parent.node.keys.push_back(std::move(*parent.key));
+      parent.node.values.push_back(std::move(node));
       parent.key.reset();
     }
   };
@@ -193,8 +194,8 @@ bool parse_number(const std::string& text, double& value) {
 } // namespace
 
 const YamlNode* YamlNode::field(const std::string& key) const {
-  const auto found = std::find_if(fields.begin(), fields.end(), [&](const auto& entry) { return entry.first == key; });
-  return found == fields.end() ? nullptr : &found->second;
+  const auto found = std::find(keys.begin(), keys.end(), key);
+  return found == keys.end() ? nullptr : &values[static_cast<size_t>(found - keys.begin())];
 }
 
 bool YamlMap::has_item(const std::string& key, int k) {
@@ -366,7 +367,7 @@ std::pair<double, double> YamlMap::interval(const std::string& key) {
 }
 
 void YamlMap::finish() const {
-  for (const auto& [key, value] : node_->fields)
+  for (const std::string& key : node_->keys)
     if (!used_.contains(key)) fail(key, "unknown field");
 }
 

@@ -3,6 +3,7 @@
 #include "protocol/candump_log.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/dbc.hpp"
+#include "protocol/socketcand.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -287,11 +288,21 @@ TEST(CandumpLog, WriterLinesAreTheFormattedLines) {
 TEST(CandumpLog, MalformedLinesAreRefusedWithAReason) {
   for (const char* bad : {"", "garbage", "(1.5) vcan0 123#00", "(1.000000) vcan0 12#00", "(1.000000) vcan0 123#0",
                           "(1.000000) vcan0 123#GG", "(1.000000) vcan0 800#", "(1.000000) vcan0 123#001122334455667788",
-                          "(1.000000)vcan0 123#00", "(x.000000) vcan0 123#00"}) {
+                          "(1.000000)vcan0 123#00", "(x.000000) vcan0 123#00",
+                          "(9223372036854775807.000000) vcan0 123#00"}) {
     std::string why;
     EXPECT_FALSE(parse_log_line(bad, &why)) << bad;
     EXPECT_FALSE(why.empty()) << bad;
   }
+}
+
+TEST(Timestamps, OutsideTheFormatsRangeAreRefusedByReadersAndBoundedByTheWriter) {
+  // A socketcand frame with a time of 1.1e21 s once reached the writer's conversion to a 64-bit integer (the fuzzer).
+  EXPECT_FALSE(socketcand::parse_frame("frame 100 1100000000000000000000.5 00"));
+  EXPECT_TRUE(socketcand::parse_frame("frame 100 1436509053.249713 00"));
+  EXPECT_EQ(format_timestamp(1e21), "10000000000.000000");
+  EXPECT_EQ(format_timestamp(-5.0), "0.000000");
+  EXPECT_EQ(format_timestamp(std::nan("")), "0.000000");
 }
 
 } // namespace
