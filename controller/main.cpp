@@ -6,6 +6,8 @@
 #include "model/file/plant_file.hpp"
 #include "protocol/transport.hpp"
 
+#include "protocol/exit_codes.hpp"
+
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -35,7 +37,12 @@ int main(int argc, char** argv) {
                  "s to poll the bus before blocking for a frame (socketcand or served bus): a faster lockstep where "
                  "every busy node has a core of its own, slower where they share one")
       ->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  app.footer(pta::exit_codes_help);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return pta::usage_exit(app, e);
+  }
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   try {
@@ -66,7 +73,7 @@ int main(int argc, char** argv) {
                  node.saturated_steps(), node.missed_sensor_frames(), node.bad_frames());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return pta::exit_bad_input;
   }
   return 0;
 }

@@ -8,6 +8,8 @@
 #include "protocol/bus_server.hpp"
 #include "protocol/transport.hpp"
 
+#include "protocol/exit_codes.hpp"
+
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -172,7 +174,12 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("pta-emulator"));
   CLI::App app{"pta-emulator: the PTA rig (valve driver, sensor node, plant) on a CAN bus"};
   const emulator::EmulatorOptions options(app);
-  CLI11_PARSE(app, argc, argv);
+  app.footer(pta::exit_codes_help);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return pta::usage_exit(app, e);
+  }
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   try {
@@ -210,7 +217,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return pta::exit_bad_input;
   }
   return 0;
 }

@@ -10,7 +10,4 @@ void catch_interrupts();
 /// The signal that asked the run to stop (SIGINT, SIGTERM), 0 while none did.
 [[nodiscard]] int interrupt_signal();
 
-/// The exit code of an interrupted command, as a shell reports SIGINT (128 + 2).
-inline constexpr int exit_interrupted = 130;
-
 } // namespace pta::harness

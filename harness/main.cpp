@@ -1,6 +1,7 @@
 // pta-harness: the PTA test harness's command line.
 
 #include "harness/commands.hpp"
+#include "protocol/exit_codes.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -27,13 +28,14 @@ int main(int argc, char** argv) {
   pta::harness::add_nightly_command(app);
   pta::harness::add_qualify_command(app);
   pta::harness::add_diagnose_command(app);
+  app.footer(pta::exit_codes_help);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return pta::usage_exit(app, e);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return pta::exit_bad_input;
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 #include "harness/child_process.hpp"
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
+#include "protocol/exit_codes.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario.hpp"
 #include "model/file/strict_yaml.hpp"
@@ -222,7 +223,7 @@ void add_nightly_command(CLI::App& app) {
                 entries.size() - static_cast<size_t>(failed), entries.size(), shard, shards, seconds,
                 options->out.c_str());
     if (interrupted) throw CLI::RuntimeError(exit_interrupted);
-    if (failed > 0) throw CLI::RuntimeError(1);
+    if (failed > 0) throw CLI::RuntimeError(exit_check_failed);
   });
 }
 

@@ -2,6 +2,7 @@
 
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
+#include "protocol/exit_codes.hpp"
 #include "harness/report.hpp"
 #include "harness/run.hpp"
 
@@ -82,7 +83,7 @@ void add_run_command(CLI::App& app) {
                 verdict.c_str(), checks, result.trace.empty() ? 0.0 : result.trace.back().t, result.wall_seconds,
                 run.out_dir.c_str());
     if (result.interrupted_by != 0) throw CLI::RuntimeError(exit_interrupted);
-    if (!result.passed()) throw CLI::RuntimeError(1);
+    if (!result.passed()) throw CLI::RuntimeError(exit_check_failed);
   });
 }
 

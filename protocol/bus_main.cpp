@@ -2,6 +2,8 @@
 
 #include "protocol/bus_server.hpp"
 
+#include "protocol/exit_codes.hpp"
+
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -19,7 +21,12 @@ int main(int argc, char** argv) {
   app.add_option("--port", port, "TCP port; 0 picks a free one")->capture_default_str();
   app.add_option("--channel", channels, "bus names clients may open")->capture_default_str();
   app.add_option("--port-file", port_file, "write the port listened on to this file once listening");
-  CLI11_PARSE(app, argc, argv);
+  app.footer(pta::exit_codes_help);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return pta::usage_exit(app, e);
+  }
   try {
     boost::asio::io_context io;
     pta::protocol::BusServer server(io, address, port, channels);
@@ -49,7 +56,7 @@ int main(int argc, char** argv) {
                  c.garbage_bytes.load(), c.dropped.load());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return pta::exit_bad_input;
   }
   return 0;
 }

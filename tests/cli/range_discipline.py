@@ -72,8 +72,8 @@ for k, (what, old, new, pattern) in enumerate(CASES):
     path, out, result = run(BASE.replace(old, new, 1), f"case{k}")
     message = result.stderr.strip().splitlines()[-1] if result.stderr.strip() else ""
     problems = []
-    if result.returncode == 0 or result.returncode >= 128:
-        problems.append(f"exit {result.returncode}")
+    if result.returncode != 2:
+        problems.append(f"exit {result.returncode}, not 2")
     if not re.search(re.escape(path) + ": " + pattern, result.stderr):
         problems.append("message does not match")
     if os.path.exists(os.path.join(out, "signals.csv")):
@@ -88,7 +88,7 @@ with open(os.path.join(PLANTS, "pta200.yaml")) as f:
 with open(plant, "w") as f:
     f.write(text + "\neffects: {coulomb_friction: -5}\n")
 _, _, result = run(BASE.replace(f"{PLANTS}/pta200.yaml", plant, 1), "plant-effects")
-ok = result.returncode not in (0,) and result.returncode < 128 and re.search(
+ok = result.returncode == 2 and re.search(
     re.escape(plant) + r": effects\.coulomb_friction: must lie in \[0, 5000\] N \(got -5\)", result.stderr)
 print(("ok  " if ok else "FAIL") + " an effect out of range in a plant file: " + result.stderr.strip()[-200:])
 failures += not ok

@@ -65,9 +65,9 @@ for what, recording, extra, pattern in cases:
     plant = [] if "--plant" in extra else ["--plant", PLANT]
     run = subprocess.run([HARNESS, "diagnose", recording, *plant, *extra, "--out", f"{out}/diagnosis"],
                          capture_output=True, text=True, timeout=300)
-    ok = run.returncode == 1 and re.search(pattern, run.stderr)
+    ok = run.returncode == 2 and re.search(pattern, run.stderr)
     print(f"{what}: exit {run.returncode}: {run.stderr.strip().splitlines()[-1] if run.stderr.strip() else ''}")
     if not ok:
         failures += 1
-        print(f"FAILED: expected exit 1 and stderr matching {pattern!r}")
+        print(f"FAILED: expected exit 2 and stderr matching {pattern!r}")
 sys.exit(1 if failures else 0)
