@@ -41,10 +41,11 @@ int main(int argc, char** argv) {
       report.async_wait([&](const boost::system::error_code& error) {
         if (error) return;
         const auto& c = server.counters();
-        const std::uint64_t bad = c.malformed + c.garbage_bytes + c.dropped;
+        const std::uint64_t bad = c.malformed + c.garbage_bytes + c.dropped + c.disconnected;
         if (bad != reported_bad) // at most one line a second, only when something went wrong
-          spdlog::warn("malformed messages {}, garbage bytes {}, frames dropped for slow clients {}",
-                       c.malformed.load(), c.garbage_bytes.load(), c.dropped.load());
+          spdlog::warn("malformed messages {}, garbage bytes {}, messages dropped for slow clients {}, clients "
+                       "disconnected for not reading {}", c.malformed.load(), c.garbage_bytes.load(),
+                       c.dropped.load(), c.disconnected.load());
         reported_bad = bad;
         schedule();
       });
@@ -52,8 +53,8 @@ int main(int argc, char** argv) {
     schedule();
     io.run();
     const auto& c = server.counters();
-    spdlog::info("frames {}, malformed {}, garbage bytes {}, dropped {}", c.frames.load(), c.malformed.load(),
-                 c.garbage_bytes.load(), c.dropped.load());
+    spdlog::info("frames {}, malformed {}, garbage bytes {}, dropped {}, disconnected {}", c.frames.load(),
+                 c.malformed.load(), c.garbage_bytes.load(), c.dropped.load(), c.disconnected.load());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return pta::exit_bad_input;

@@ -14,10 +14,15 @@ namespace asio = boost::asio;
 
 class BusServer::Session : public std::enable_shared_from_this<Session> {
 public:
-  /// Frames waiting for a client beyond this are dropped, so that one slow client cannot stall the bus.
+  /// Messages waiting for a client beyond this are dropped and counted, so that one slow client cannot stall the bus
+  /// or grow it without bound (a client sending `< echo >` without reading grew pta-bus to 6.7 GB in 60 s) ...
   static constexpr std::size_t max_pending = 4096;
+  /// ... and when its queue, once full, has not emptied within this time, the client is disconnected (a client that
+  /// reads empties it within milliseconds; one that does not may still take a few bytes now and then).
+  static constexpr std::chrono::seconds max_stall{2};
 
-  Session(BusServer& server, asio::ip::tcp::socket socket) : server_(server), socket_(std::move(socket)) {}
+  Session(BusServer& server, asio::ip::tcp::socket socket)
+      : server_(server), socket_(std::move(socket)), stall_timer_(socket_.get_executor()) {}
 
   void start() {
     boost::system::error_code ignored;
@@ -26,10 +31,6 @@ public:
     read_next();
   }
   void deliver(const CanFrame& frame, double time) {
-    if (pending_.size() >= max_pending) {
-      ++server_.counters_.dropped;
-      return;
-    }
     // The leading space is whitespace between messages to any parser; python-can 4.1.0 drops one character after
     // the last complete message of each read, and without it that character is the '<' of a split frame.
     write(" " + socketcand::format_frame(frame, time));
@@ -96,8 +97,27 @@ private:
   }
 
   void write(std::string message) {
+    if (closed_) return;
+    if (pending_.size() >= max_pending) {
+      ++server_.counters_.dropped;
+      if (!stall_timer_armed_) watch_stall();
+      return;
+    }
     pending_.push_back(std::move(message));
     if (pending_.size() == 1) write_next();
+  }
+  /// A client whose full queue does not empty within max_stall does not read: closed (from the timer, never from
+  /// inside the server's loop over its sessions, which closing would change under it).
+  void watch_stall() {
+    stall_timer_armed_ = true;
+    const std::uint64_t emptied = times_emptied_;
+    stall_timer_.expires_after(max_stall);
+    stall_timer_.async_wait([self = shared_from_this(), emptied](const boost::system::error_code& error) {
+      self->stall_timer_armed_ = false;
+      if (error || self->closed_ || self->times_emptied_ != emptied) return;
+      ++self->server_.counters_.disconnected;
+      self->close();
+    });
   }
   void write_next() {
     asio::async_write(socket_, asio::buffer(pending_.front()),
@@ -107,14 +127,19 @@ private:
                           return;
                         }
                         self->pending_.pop_front();
-                        if (!self->pending_.empty()) self->write_next();
-                        else if (self->closing_) self->close();
+                        if (!self->pending_.empty()) {
+                          self->write_next();
+                          return;
+                        }
+                        ++self->times_emptied_;
+                        if (self->closing_) self->close();
                       });
   }
   void close() {
     if (closed_) return;
     closed_ = true;
     boost::system::error_code ignored;
+    stall_timer_.cancel();
     socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
     socket_.close(ignored);
     --server_.counters_.clients;
@@ -126,6 +151,9 @@ private:
   std::array<char, 4096> buffer_{};
   socketcand::MessageSplitter splitter_;
   std::deque<std::string> pending_;
+  asio::steady_timer stall_timer_;
+  bool stall_timer_armed_ = false;
+  std::uint64_t times_emptied_ = 0;
   std::string channel_;
   bool raw_ = false;
   std::chrono::steady_clock::time_point raw_since_{};

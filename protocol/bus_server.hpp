@@ -23,7 +23,8 @@ struct BusCounters {
   std::atomic<std::uint64_t> frames{0};          ///< frames received from clients
   std::atomic<std::uint64_t> malformed{0};       ///< messages that were not a valid command or frame
   std::atomic<std::uint64_t> garbage_bytes{0};   ///< bytes outside `< ... >`
-  std::atomic<std::uint64_t> dropped{0};         ///< frames not delivered to a client that stopped reading
+  std::atomic<std::uint64_t> dropped{0};         ///< messages not delivered to a client that stopped reading
+  std::atomic<std::uint64_t> disconnected{0};    ///< clients closed for not reading (a full queue, drop after drop)
   std::atomic<std::uint64_t> clients{0};         ///< clients connected now
 };
 

@@ -15,6 +15,7 @@ pta_integration_test(served_bus)
 pta_integration_test(inproc_matches_processes TIMEOUT 600)
 pta_integration_test(nightly_shards)
 pta_integration_test(qualify_report)
+pta_integration_test(bus_never_reading_client)
 
 # The scenario library: each scenario runs end to end against the emulator, reports checked, HTML rendered by Chromium.
 function(pta_scenario_test name)
