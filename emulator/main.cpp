@@ -165,6 +165,9 @@ std::unique_ptr<protocol::Transport> serve_here(const std::string& address_port,
   auto bus = std::make_unique<protocol::HostedBus>(address_port.substr(0, colon), static_cast<std::uint16_t>(port),
                                                    "vcan0", options);
   if (!port_file.empty()) protocol::write_port_file(port_file, bus->port());
+  if (!bus->loopback_only())
+    spdlog::warn("--serve-bus {} is reachable from other hosts: anyone there can send any frame on this bus, the "
+                 "valve's included (docs/wire-protocol.md)", address_port);
   return bus;
 }
 

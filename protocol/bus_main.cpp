@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
     pta::protocol::BusServer server(io, address, port, channels);
     if (!port_file.empty()) pta::protocol::write_port_file(port_file, server.port());
     spdlog::info("listening on {}:{}", address, server.port());
+    if (!server.loopback_only())
+      spdlog::warn("{} is reachable from other hosts: anyone there can send any frame on this bus, the valve's "
+                   "included (docs/wire-protocol.md)", address);
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
     boost::asio::steady_timer report(io);

@@ -185,6 +185,8 @@ BusServer::~BusServer() {
 
 std::uint16_t BusServer::port() const { return acceptor_.local_endpoint().port(); }
 
+bool BusServer::loopback_only() const { return acceptor_.local_endpoint().address().is_loopback(); }
+
 void BusServer::accept_next() {
   acceptor_.async_accept([this](const boost::system::error_code& error, asio::ip::tcp::socket socket) {
     if (error) return; // closed

@@ -38,6 +38,9 @@ public:
             std::vector<std::string> channels);
   ~BusServer();
   [[nodiscard]] std::uint16_t port() const;
+  /// Whether only this host can reach the bus. Any client may send any frame, the valve's included
+  /// (docs/wire-protocol.md), so the programs warn when it is not.
+  [[nodiscard]] bool loopback_only() const;
   [[nodiscard]] const BusCounters& counters() const { return counters_; }
   /// A node in the server's own process on `channel`: `receive` gets every client's frame on it.
   void attach_local(std::string channel, std::function<void(const CanFrame&)> receive);
@@ -81,6 +84,7 @@ public:
   [[nodiscard]] std::string error() const override { return {}; }
   [[nodiscard]] std::uint64_t malformed_input() const override;
   [[nodiscard]] std::string describe() const override;
+  [[nodiscard]] bool loopback_only() const { return server_.loopback_only(); }
 
 private:
   boost::asio::io_context io_;

@@ -44,6 +44,10 @@ set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate
 # A bad scenario stops before anything starts, naming the file, the field and the rule; a rig needs --rig and never
 # takes faults or hidden effects.
 set(CLI_SCENARIOS ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenarios)
+add_test(NAME cli.buses_warn_beyond_loopback
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/warns_beyond_loopback $<TARGET_FILE:pta-bus>
+                 $<TARGET_FILE:pta-emulator> ${PLANT})
+set_tests_properties(cli.buses_warn_beyond_loopback PROPERTIES LABELS "unit;cli")
 # Values the wire cannot carry or that make no physical sense: refused with file, field and range (one case each).
 add_test(NAME cli.run_refuses_values_out_of_range
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/range_discipline.py ${PTA_HARNESS}
