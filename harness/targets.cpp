@@ -259,7 +259,7 @@ public:
       result.processes.push_back({child.name(), "stopped at the end of the run (" + child.how_it_ended() + ")",
                                   false, recorder.now(), log_of(child)});
     }
-    ::kill(-group_, SIGKILL); // nothing of the run's process group outlives it
+    if (group_ > 0) ::kill(-group_, SIGKILL); // nothing of the run's process group outlives it (-0 is our own)
     if (emulator_ != nullptr && result.error.empty()) {
       try {
         result.overruns = read_overruns(out_ + "/emulator.json");
