@@ -16,6 +16,12 @@ public:
     ++total_;
     if (seconds > max_) max_ = seconds;
   }
+  /// Adds another histogram's samples.
+  void merge(const LatencyHistogram& other) {
+    for (std::size_t k = 0; k < counts_.size(); ++k) counts_[k] += other.counts_[k];
+    total_ += other.total_;
+    if (other.max_ > max_) max_ = other.max_;
+  }
   /// The q-quantile in s, to the bin's upper edge.
   [[nodiscard]] double quantile(double q) const {
     if (total_ == 0) return 0.0;

@@ -155,6 +155,7 @@ void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::
 
 /// The bus served from this process on "ADDRESS:PORT", its port written to `port_file` (if given) once listening.
 std::unique_ptr<protocol::Transport> serve_here(const std::string& address_port, const std::string& port_file,
+                                               protocol::HostedBus::Serving serving,
                                                const protocol::TransportOptions& options) {
   const size_t colon = address_port.rfind(':');
   char* end = nullptr;
@@ -163,7 +164,7 @@ std::unique_ptr<protocol::Transport> serve_here(const std::string& address_port,
       port > 65535)
     throw std::invalid_argument("--serve-bus " + address_port + ": expected ADDRESS:PORT, PORT in 0..65535");
   auto bus = std::make_unique<protocol::HostedBus>(address_port.substr(0, colon), static_cast<std::uint16_t>(port),
-                                                   "vcan0", options);
+                                                   "vcan0", serving, options);
   if (!port_file.empty()) protocol::write_port_file(port_file, bus->port());
   if (!bus->loopback_only())
     spdlog::warn("--serve-bus {} is reachable from other hosts: anyone there can send any frame on this bus, the "
@@ -193,7 +194,10 @@ int main(int argc, char** argv) {
     emulator::RigState state = rig.start(line.rig.initial_pressure);
     const std::unique_ptr<protocol::Transport> bus =
         line.serve_bus.empty() ? protocol::open_transport(line.transport, line.transport_options)
-                               : serve_here(line.serve_bus, line.port_file, line.transport_options);
+                               : serve_here(line.serve_bus, line.port_file,
+                                            line.lockstep ? protocol::HostedBus::Serving::callers_thread
+                                                          : protocol::HostedBus::Serving::own_thread,
+                                            line.transport_options);
     spdlog::info("{} on {}{}{}", line.rig.plant_path, bus->describe(), line.lockstep ? ", lockstep" : ", real time",
                  settings.test_mode ? ", test mode" : "");
     emulator::LatencyHistogram latency;
@@ -202,6 +206,9 @@ int main(int argc, char** argv) {
     else overruns = run_real_time(*bus, rig, state, line.duration, latency);
     spdlog::info("ran {:.3f} s emulated; valve commands {}; bad frames {}; malformed transport input {}", state.time,
                  state.valve_commands, total_bad(state), bus->malformed_input());
+    if (const auto* served = dynamic_cast<const protocol::HostedBus*>(bus.get()))
+      if (const std::string trouble = protocol::describe_trouble(served->counters()); !trouble.empty())
+        spdlog::warn("served bus: {}", trouble);
     if (!line.lockstep)
       spdlog::info("wake-up latency p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us; overruns {}",
                    latency.quantile(0.5) * 1e6, latency.quantile(0.99) * 1e6, latency.max() * 1e6, overruns);

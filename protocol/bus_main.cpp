@@ -17,10 +17,13 @@ int main(int argc, char** argv) {
   std::uint16_t port = pta::protocol::socketcand::default_port;
   std::vector<std::string> channels{"vcan0"};
   std::string port_file;
+  pta::protocol::BusLimits limits;
   app.add_option("--bind", address, "address to listen on (default 127.0.0.1: this host only)");
   app.add_option("--port", port, "TCP port; 0 picks a free one")->capture_default_str();
   app.add_option("--channel", channels, "bus names clients may open")->capture_default_str();
   app.add_option("--port-file", port_file, "write the port listened on to this file once listening");
+  app.add_option("--max-clients", limits.max_clients, "clients at once; more are refused")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
   app.footer(pta::exit_codes_help);
   try {
     app.parse(argc, argv);
@@ -29,7 +32,7 @@ int main(int argc, char** argv) {
   }
   try {
     boost::asio::io_context io;
-    pta::protocol::BusServer server(io, address, port, channels);
+    pta::protocol::BusServer server(io, address, port, channels, limits);
     if (!port_file.empty()) pta::protocol::write_port_file(port_file, server.port());
     spdlog::info("listening on {}:{}", address, server.port());
     if (!server.loopback_only())
@@ -38,26 +41,21 @@ int main(int argc, char** argv) {
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
     boost::asio::steady_timer report(io);
-    std::uint64_t reported_bad = 0;
+    std::string reported;
     std::function<void()> schedule = [&] {
       report.expires_after(std::chrono::seconds(1));
       report.async_wait([&](const boost::system::error_code& error) {
         if (error) return;
-        const auto& c = server.counters();
-        const std::uint64_t bad = c.malformed + c.garbage_bytes + c.dropped + c.disconnected;
-        if (bad != reported_bad) // at most one line a second, only when something went wrong
-          spdlog::warn("malformed messages {}, garbage bytes {}, messages dropped for slow clients {}, clients "
-                       "disconnected for not reading {}", c.malformed.load(), c.garbage_bytes.load(),
-                       c.dropped.load(), c.disconnected.load());
-        reported_bad = bad;
+        const std::string trouble = pta::protocol::describe_trouble(server.counters());
+        if (trouble != reported) spdlog::warn("{}", trouble); // at most a line a second, only when it changed
+        reported = trouble;
         schedule();
       });
     };
     schedule();
     io.run();
-    const auto& c = server.counters();
-    spdlog::info("frames {}, malformed {}, garbage bytes {}, dropped {}, disconnected {}", c.frames.load(),
-                 c.malformed.load(), c.garbage_bytes.load(), c.dropped.load(), c.disconnected.load());
+    const std::string trouble = pta::protocol::describe_trouble(server.counters());
+    spdlog::info("frames {}{}{}", server.counters().frames.load(), trouble.empty() ? "" : "; ", trouble);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return pta::exit_bad_input;

@@ -3,6 +3,7 @@
 // other client on the same channel, as on a CAN bus. Tolerates python-can 4.1.0's quirks (NOTES.md section 6):
 // each handshake reply is its own write, TCP_NODELAY, no frames before rawmode is answered, one frame per write.
 
+#include "protocol/frame_queue.hpp"
 #include "protocol/socketcand.hpp"
 #include "protocol/transport.hpp"
 
@@ -15,6 +16,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace pta::protocol {
@@ -26,7 +28,22 @@ struct BusCounters {
   std::atomic<std::uint64_t> dropped{0};         ///< messages not delivered to a client that stopped reading
   std::atomic<std::uint64_t> disconnected{0};    ///< clients closed for not reading (a full queue, drop after drop)
   std::atomic<std::uint64_t> clients{0};         ///< clients connected now
+  std::atomic<std::uint64_t> throttled{0};       ///< pauses in reading a client that sent faster than max_rate
+  std::atomic<std::uint64_t> refused{0};         ///< clients turned away: the bus had max_clients already
+  std::atomic<std::uint64_t> timed_out{0};       ///< clients closed for no handshake in time or a dead connection
+  std::atomic<std::uint64_t> accept_failures{0}; ///< failed accepts (e.g. out of descriptors), each retried later
+  std::atomic<int> last_accept_error{0};         ///< errno of the last failed accept
 };
+
+/// What no client may exceed (docs/wire-protocol.md, "Limits").
+struct BusLimits {
+  /// Clients at once; one more is answered `< error too many clients >` and closed. Every client costs every frame
+  /// one write: 1000 idle clients in raw mode took a served bus from 997 to 14 sensor frames a second.
+  std::size_t max_clients = 64;
+};
+
+/// The counters that show trouble, as one line ("" when there is none).
+[[nodiscard]] std::string describe_trouble(const BusCounters& counters);
 
 /// Writes `port` to `path` in one rename, so that a reader never sees half a number.
 void write_port_file(const std::string& path, std::uint16_t port);
@@ -35,7 +52,7 @@ class BusServer {
 public:
   /// Listens on address:port (port 0: any free port, see port()); `channels` are the bus names clients may open.
   BusServer(boost::asio::io_context& io, const std::string& address, std::uint16_t port,
-            std::vector<std::string> channels);
+            std::vector<std::string> channels, BusLimits limits = {});
   ~BusServer();
   [[nodiscard]] std::uint16_t port() const;
   /// Whether only this host can reach the bus. Any client may send any frame, the valve's included
@@ -53,11 +70,17 @@ public:
 
 private:
   void accept_next();
+  /// Accepted beyond max_clients: told so and closed.
+  void refuse(boost::asio::ip::tcp::socket socket);
+  /// The writes one client's frame costs: one to each other client and to the local node.
+  [[nodiscard]] std::size_t recipients_per_frame() const;
   /// To every client on `channel` but `from` (nullptr: the local node sent it), and to the local node.
   void deliver(const Session* from, const std::string& channel, const CanFrame& frame);
 
   boost::asio::ip::tcp::acceptor acceptor_;
+  boost::asio::steady_timer accept_retry_;
   std::set<std::string> channels_;
+  BusLimits limits_;
   std::set<std::shared_ptr<Session>> sessions_;
   BusCounters counters_;
   std::string local_channel_;
@@ -66,17 +89,24 @@ private:
 };
 
 /// A bus served from this process with the process as one of its nodes (`pta-emulator --serve-bus`): the node's
-/// frames go straight into the clients' sockets and theirs straight to it, half the socket hops of a separate
-/// pta-bus. The node's thread runs the server: the server serves while the node sends or receives, so a node must
-/// keep calling receive (with a zero timeout, if need be) as every node here does each period.
+/// frames go straight to the clients' sockets and theirs straight to it, half the socket hops of a separate pta-bus.
 class HostedBus final : public Transport {
 public:
-  HostedBus(const std::string& address, std::uint16_t port, const std::string& channel,
-            const TransportOptions& options = {});
+  enum class Serving {
+    /// The server runs in a thread of its own, so that no client (a thousand idle ones, a flood) can hold up the
+    /// node's real-time step: the node's sends are handed to that thread, its frames come back through a queue.
+    own_thread,
+    /// The server runs in the node's thread whenever the node sends or receives (so the node must keep calling
+    /// receive, with a zero timeout if need be). For lockstep, which has no deadline to miss and where a hand-over
+    /// between threads per frame costs a third of the speed (25x -> 17x real time, 33x -> 10x busy-polling).
+    callers_thread,
+  };
+  HostedBus(const std::string& address, std::uint16_t port, const std::string& channel, Serving serving,
+            const TransportOptions& options = {}, BusLimits limits = {});
   ~HostedBus() override;
   HostedBus(const HostedBus&) = delete;
   HostedBus& operator=(const HostedBus&) = delete;
-  [[nodiscard]] std::uint16_t port() const { return server_.port(); }
+  [[nodiscard]] std::uint16_t port() const { return port_; }
   [[nodiscard]] const BusCounters& counters() const { return server_.counters(); }
 
   bool send(const CanFrame& frame) override;
@@ -84,15 +114,22 @@ public:
   [[nodiscard]] std::string error() const override { return {}; }
   [[nodiscard]] std::uint64_t malformed_input() const override;
   [[nodiscard]] std::string describe() const override;
-  [[nodiscard]] bool loopback_only() const { return server_.loopback_only(); }
+  [[nodiscard]] bool loopback_only() const { return loopback_only_; }
 
 private:
+  /// Lets the node's last frames reach slow clients (up to 500 ms), then ends the server's thread.
+  void drain_then_stop(std::chrono::steady_clock::time_point give_up);
+
   boost::asio::io_context io_;
+  boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_;
   BusServer server_;
+  boost::asio::steady_timer drain_timer_;
   std::string address_, channel_;
+  std::uint16_t port_;
+  bool loopback_only_;
   TransportOptions options_;
-  std::deque<CanFrame> received_;
-  std::uint64_t overflowed_ = 0; ///< clients' frames dropped because the node stopped reading
+  FrameQueue received_; ///< the clients' frames for the node; beyond its capacity dropped and counted
+  std::thread thread_;  ///< the server's, when it has its own
 };
 
 } // namespace pta::protocol

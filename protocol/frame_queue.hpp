@@ -50,6 +50,10 @@ public:
     const std::lock_guard lock(mutex_);
     return closed_;
   }
+  [[nodiscard]] std::uint64_t overflowed() const {
+    const std::lock_guard lock(mutex_);
+    return overflowed_;
+  }
   [[nodiscard]] std::string error() const {
     const std::lock_guard lock(mutex_);
     return error_;

@@ -102,12 +102,16 @@ public:
   std::optional<CanFrame> receive(std::chrono::nanoseconds timeout) override {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (frames_.empty() && error_.empty()) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       pollfd ready{socket_.native_handle(), POLLIN, 0};
       int n = 0;
       const bool polled = options_.busy_poll.count() > 0.0 &&
                           busy_wait(options_.busy_poll, deadline, [&] { return (n = ::poll(&ready, 1, 0)) != 0; });
-      if (!polled) n = ::poll(&ready, 1, static_cast<int>(std::max<long long>(left.count(), 0)));
+      if (!polled) {
+        // ppoll, not poll: a timeout in whole milliseconds would round a wait under 1 ms down to 0 and spin.
+        const auto left = std::max(std::chrono::nanoseconds(0), std::chrono::nanoseconds(deadline - std::chrono::steady_clock::now()));
+        const timespec wait{static_cast<time_t>(left.count() / 1000000000), static_cast<long>(left.count() % 1000000000)};
+        n = ::ppoll(&ready, 1, &wait, nullptr);
+      }
       if (n < 0 && errno != EINTR) error_ = description_ + ": poll failed";
       if (n <= 0) {
         if (std::chrono::steady_clock::now() >= deadline) break;

@@ -12,10 +12,13 @@ pta_integration_test(controller_tracks_over_bus RUN_SERIAL TRUE)
 pta_integration_test(malformed_input RUN_SERIAL TRUE)
 pta_integration_test(lockstep_determinism)
 pta_integration_test(served_bus)
+pta_integration_test(served_bus_under_load RUN_SERIAL TRUE)
 pta_integration_test(inproc_matches_processes TIMEOUT 600)
 pta_integration_test(nightly_shards)
 pta_integration_test(qualify_report)
 pta_integration_test(bus_never_reading_client)
+pta_integration_test(bus_load RUN_SERIAL TRUE TIMEOUT 200)
+pta_integration_test(bus_limits)
 
 # The scenario library: each scenario runs end to end against the emulator, reports checked, HTML rendered by Chromium.
 function(pta_scenario_test name)

@@ -2,6 +2,7 @@
 after 60 s): its queue is bounded, the drops are counted, and it is disconnected, while a well-behaved pair of
 clients on the same bus goes on exchanging frames with none lost.
 """
+import re
 import socket
 import sys
 import threading
@@ -9,20 +10,12 @@ import time
 
 import can
 
-from rig_processes import Rig
+from rig_processes import Rig, rss_mb
 
 
 def fail(message):
     print("FAIL:", message)
     sys.exit(1)
-
-
-def rss_mb(pid):
-    with open(f"/proc/{pid}/status") as status:
-        for line in status:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024
-    return 0.0
 
 
 with Rig() as rig:
@@ -74,5 +67,6 @@ with Rig() as rig:
         fail(f"{lost} frames lost between the well-behaved clients")
     bus.terminate()
     bus.wait(5)
-    if "disconnected 1" not in rig.log("bus"):
+    # Closed by the bus (its queue stayed full for 2 s) or by TCP (10 s without taking data, TCP_USER_TIMEOUT).
+    if not re.search(r"\b1 clients (disconnected for not reading|timed out)", rig.log("bus")):
         fail("pta-bus does not report the disconnected client: " + rig.log("bus")[-400:])

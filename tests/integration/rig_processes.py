@@ -110,6 +110,15 @@ class Rig:
         return can.Bus(interface="socketcand", host="127.0.0.1", port=self.port, channel="vcan0")
 
 
+def rss_mb(pid):
+    """The resident memory of process `pid` in MB."""
+    with open(f"/proc/{pid}/status") as status:
+        for line in status:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    return 0.0
+
+
 def sensor_stream(client, count, within_s=10.0):
     """The next `count` Sensor frames `client` receives; fails if they take longer than `within_s`."""
     frames, deadline = [], time.monotonic() + within_s
