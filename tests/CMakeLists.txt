@@ -31,6 +31,12 @@ add_test(NAME cli.emulator_refuses_a_bad_served_bus_address
          COMMAND ${EXPECT_FAILURE} "--serve-bus 127.0.0.1:http: expected ADDRESS:PORT, PORT in 0..65535"
                  $<TARGET_FILE:pta-emulator> ${PROJECT_SOURCE_DIR}/scenarios/plants/pta200.yaml
                  --serve-bus 127.0.0.1:http)
+# A host name serves (it was "Invalid argument"); a port in use is refused naming it.
+add_test(NAME cli.emulator_serves_a_bus_on_a_host_name
+         COMMAND $<TARGET_FILE:pta-emulator> ${PLANT} --serve-bus localhost:0 --duration 0.05)
+add_test(NAME cli.bus_refuses_a_port_in_use
+         COMMAND sh -c "\"$0\" --port 0 --port-file \"$2\" & bus=$!; sleep 0.5; \"$1\" \"cannot listen: Address already in use\" \"$0\" --port \"$(cat \"$2\")\"; status=$?; kill $bus; exit $status"
+                 $<TARGET_FILE:pta-bus> ${EXPECT_FAILURE} ${CMAKE_CURRENT_BINARY_DIR}/port-in-use.port)
 add_test(NAME cli.nightly_refuses_a_folder_without_scenarios
          COMMAND sh -c "mkdir -p \"$3\" && exec \"$0\" \"$1\" \"$2\" nightly --scenarios \"$3\" --out \"$3/out\""
                  ${EXPECT_FAILURE} "no scenario files \\(\\*\\.yaml\\) to run" ${PTA_HARNESS}
@@ -38,7 +44,8 @@ add_test(NAME cli.nightly_refuses_a_folder_without_scenarios
 set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate_refuses_bad_valve_csv
                      cli.simulate_refuses_valve_outside_range cli.simulate_refuses_bad_plant
                      cli.fit_maps_refuses_ragged_grid cli.emulator_refuses_a_bad_served_bus_address
-                     cli.nightly_refuses_a_folder_without_scenarios
+                     cli.nightly_refuses_a_folder_without_scenarios cli.emulator_serves_a_bus_on_a_host_name
+                     cli.bus_refuses_a_port_in_use
                      PROPERTIES LABELS "unit;cli")
 
 # A bad scenario stops before anything starts, naming the file, the field and the rule; a rig needs --rig and never
