@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
                  "s to poll the bus before blocking for a frame (socketcand or served bus): a faster lockstep where "
                  "every busy node has a core of its own, slower where they share one")
       ->check(CLI::NonNegativeNumber);
+  bool test_mode = false;
+  app.add_flag("--test-mode", test_mode,
+               "obey TestControl frames (the emulator's lockstep); without it they are counted and ignored, as on a rig");
   app.footer(pta::exit_codes_help);
   try {
     app.parse(argc, argv);
@@ -51,7 +54,19 @@ int main(int argc, char** argv) {
     const controller::Controller controller(model, config.settings);
     const auto bus = protocol::open_transport(transport, transport_options);
     spdlog::info("{} (model {}) on {}", controller_path, config.model_path, bus->describe());
-    controller::ControllerNode node(controller, *bus);
+    controller::ControllerNode node(controller, *bus, test_mode);
+    // Frames of its own ids from someone else and refused test frames: logged at most once a second, when they grew.
+    std::uint64_t reported_foreign = 0, reported_refused = 0;
+    auto reported_at = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    const auto report_intruders = [&] {
+      if (node.foreign_own_id_frames() == reported_foreign && node.test_frames_refused() == reported_refused) return;
+      if (std::chrono::steady_clock::now() - reported_at < std::chrono::seconds(1)) return;
+      spdlog::warn("frames of the controller's own ids from another sender {} (ignored); test frames outside test "
+                   "mode {} (ignored)", node.foreign_own_id_frames(), node.test_frames_refused());
+      reported_foreign = node.foreign_own_id_frames();
+      reported_refused = node.test_frames_refused();
+      reported_at = std::chrono::steady_clock::now();
+    };
     const auto timeout = std::chrono::duration<double>(config.settings.limits.sensor_timeout);
     auto last_frame = std::chrono::steady_clock::now();
     while (!stop_requested) {
@@ -60,6 +75,7 @@ int main(int argc, char** argv) {
       if (frame) {
         if (frame->id == protocol::Message<protocol::Sensor>::spec.id) last_frame = std::chrono::steady_clock::now();
         node.handle(*frame);
+        report_intruders();
       } else if (node.should_announce()) {
         node.announce();
       } else if (!node.in_lockstep()) {
@@ -69,8 +85,10 @@ int main(int argc, char** argv) {
       }
     }
     node.close_valve();
-    spdlog::info("stopped: valve closed; steps {}, saturated {}, missed sensor frames {}, bad frames {}", node.steps(),
-                 node.saturated_steps(), node.missed_sensor_frames(), node.bad_frames());
+    spdlog::info("stopped: valve closed; steps {}, saturated {}, missed sensor frames {}, bad frames {}, frames of the "
+                 "controller's own ids from another sender {}, test frames outside test mode {}", node.steps(),
+                 node.saturated_steps(), node.missed_sensor_frames(), node.bad_frames(), node.foreign_own_id_frames(),
+                 node.test_frames_refused());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return pta::exit_bad_input;

@@ -9,12 +9,14 @@
 
 namespace pta::controller {
 
-ControllerNode::ControllerNode(const Controller& controller, protocol::Transport& bus)
-    : controller_(controller), bus_(bus), plan_(0.0) {}
+ControllerNode::ControllerNode(const Controller& controller, protocol::Transport& bus, bool test_mode)
+    : controller_(controller), bus_(bus), plan_(0.0), test_mode_(test_mode) {}
 
 void ControllerNode::handle(const protocol::CanFrame& frame) {
   using namespace protocol;
-  if (frame.id == Message<Sensor>::spec.id) {
+  if (sent_by(frame.id, "Controller")) {
+    ++foreign_own_id_frames_;
+  } else if (frame.id == Message<Sensor>::spec.id) {
     Sensor sensor;
     if (decode(frame, sensor) != DecodeStatus::ok) {
       ++bad_frames_;
@@ -46,7 +48,8 @@ void ControllerNode::handle(const protocol::CanFrame& frame) {
     // An emulator's lockstep run (test mode): sensor frames come when every participant has answered, so a pause of
     // the bus is the run waiting, not a lost sensor.
     TestControl control;
-    if (decode(frame, control) == DecodeStatus::ok &&
+    if (!test_mode_) ++test_frames_refused_;
+    else if (decode(frame, control) == DecodeStatus::ok &&
         static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_start)
       lockstep_ = true;
   } else if (find_message(frame.id) == nullptr) {

@@ -13,7 +13,9 @@ namespace pta::controller {
 
 class ControllerNode {
 public:
-  ControllerNode(const Controller& controller, protocol::Transport& bus);
+  /// `test_mode`: TestControl frames (lockstep) are obeyed; without it, as against a rig, they are counted and ignored,
+  /// so that no one on the bus can turn off the wall-clock sensor timeout.
+  ControllerNode(const Controller& controller, protocol::Transport& bus, bool test_mode);
 
   /// Handles one frame from the bus; frames it cannot use are counted in bad_frames().
   void handle(const protocol::CanFrame& frame);
@@ -35,6 +37,11 @@ public:
   [[nodiscard]] bool in_lockstep() const { return lockstep_; }
 
   [[nodiscard]] std::uint64_t bad_frames() const { return bad_frames_; }
+  /// Frames of the controller's own ids (ValveCommand, status, ...) sent by someone else: a second controller, or a
+  /// client faking valve commands. Ignored and counted.
+  [[nodiscard]] std::uint64_t foreign_own_id_frames() const { return foreign_own_id_frames_; }
+  /// TestControl frames outside test mode: ignored and counted.
+  [[nodiscard]] std::uint64_t test_frames_refused() const { return test_frames_refused_; }
   [[nodiscard]] std::uint64_t steps() const { return steps_; }
   [[nodiscard]] std::uint64_t missed_sensor_frames() const { return missed_sensor_frames_; }
   [[nodiscard]] std::uint64_t saturated_steps() const { return saturated_steps_; }
@@ -53,6 +60,7 @@ private:
   double time_ = 0.0; ///< s, sensor time: periods counted from the sensor counter
   bool started_ = false;
   bool emergency_stop_ = false;
+  bool test_mode_;
   bool lockstep_ = false;
   std::uint8_t last_sensor_counter_ = 0;
   std::uint8_t valve_counter_ = 0;
@@ -60,6 +68,7 @@ private:
   bool announced_ = false;
   std::uint64_t status_counter_ = 0;
   std::uint64_t steps_ = 0, saturated_steps_ = 0, bad_frames_ = 0, missed_sensor_frames_ = 0;
+  std::uint64_t foreign_own_id_frames_ = 0, test_frames_refused_ = 0;
 };
 
 } // namespace pta::controller

@@ -35,7 +35,9 @@ std::atomic<bool> stop_requested{false};
 void request_stop(int) { stop_requested = true; }
 
 constexpr const char* bad_frame_names[] = {"unknown id", "wrong length", "value out of range", "counter jump",
-                                           "test frame outside test mode"};
+                                           "test frame outside test mode",
+                                           "frame of the rig's own ids from another sender"};
+static_assert(std::size(bad_frame_names) == static_cast<size_t>(emulator::BadFrame::count));
 
 /// Logs the bad-frame counts at most once a second, and only when they changed.
 struct BadFrameLog {

@@ -121,6 +121,7 @@ bool Rig::receive(RigState& state, const protocol::CanFrame& frame) const {
   const MessageSpec* spec = find_message(frame.id);
   if (spec == nullptr || frame.extended) return refuse(state, BadFrame::unknown_id);
   if (frame.dlc != spec->dlc) return refuse(state, BadFrame::wrong_length);
+  if (protocol::sent_by(frame.id, "Rig")) return refuse(state, BadFrame::own_id_from_another_sender);
   if (frame.id == Message<ValveCommand>::spec.id) {
     ValveCommand command;
     if (decode(frame, command) != DecodeStatus::ok) return refuse(state, BadFrame::out_of_range);

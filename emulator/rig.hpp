@@ -56,7 +56,15 @@ struct RigSettings {
 };
 
 /// Why a received frame was refused; each is counted.
-enum class BadFrame : std::uint8_t { unknown_id, wrong_length, out_of_range, counter_jump, test_frame_refused, count };
+enum class BadFrame : std::uint8_t {
+  unknown_id,
+  wrong_length,
+  out_of_range,
+  counter_jump,
+  test_frame_refused,
+  own_id_from_another_sender, ///< a Sensor, EmulatorStatus or HeartbeatRig frame the rig did not send: ignored
+  count
+};
 
 struct RigState {
   RigConditions conditions;

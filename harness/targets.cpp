@@ -37,7 +37,7 @@ public:
         controller_(setup.controller_model, setup.controller_file.settings), bus_name_(unique_bus_name()),
         emulator_bus_(open_transport(bus_name_)), controller_bus_(open_transport(bus_name_)),
         harness_bus_(open_transport(bus_name_)), rig_node_(rig_, state_, *emulator_bus_, false),
-        controller_node_(controller_, *controller_bus_) {}
+        controller_node_(controller_, *controller_bus_, true) {}
 
   Transport& bus() override { return *harness_bus_; }
   bool answers_lockstep() const override { return false; }
@@ -118,6 +118,14 @@ double read_overruns(const std::string& path) {
   return stats["overruns"].get<double>();
 }
 
+/// The controller build's command line: CONTROLLER_FILE --transport SPEC, and --test-mode against the emulator (whose
+/// lockstep the build must follow); never against a rig, where no test frame is sent.
+std::vector<std::string> controller_arguments(const std::string& build, const Scenario& s, const std::string& transport) {
+  std::vector<std::string> args = {build, s.controller_path, "--transport", transport};
+  if (s.target == Target::emulator) args.emplace_back("--test-mode");
+  return args;
+}
+
 /// The emulator and rig targets: the controller build as a process, with pta-bus and pta-emulator against the
 /// emulator (or on the bus given with --bus), on the rig's own bus against a rig. Supervises them: a process that
 /// ends before the run is over fails it, a silent bus hangs it, and at the end they stop controller first. They
@@ -159,8 +167,8 @@ public:
       if (group_ == 0) group_ = emulator_->pid();
     }
     children_.push_back(std::make_unique<ChildProcess>(
-        "controller build", std::vector<std::string>{controller_build, s.controller_path, "--transport", transport},
-        out_ + "/controller.log", group_, SIGTERM)); // SIGTERM: it closes the valve as it ends
+        "controller build", controller_arguments(controller_build, s, transport), out_ + "/controller.log", group_,
+        SIGTERM)); // SIGTERM: it closes the valve as it ends
     controller_ = children_.back().get();
     if (group_ == 0) group_ = controller_->pid();
     bus_ = open_transport(transport);

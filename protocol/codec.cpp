@@ -36,6 +36,11 @@ const MessageSpec* find_message(std::uint32_t id) {
   return nullptr;
 }
 
+bool sent_by(std::uint32_t id, std::string_view node) {
+  const MessageSpec* spec = find_message(id);
+  return spec != nullptr && node == spec->sender;
+}
+
 CounterStatus CounterCheck::check(std::uint8_t counter) {
   const int previous = last;
   last = counter;

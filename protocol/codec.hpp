@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <string_view>
 #include <utility>
 
 namespace pta::protocol {
@@ -132,6 +133,9 @@ inline void set_payload(const MessageSpec& spec, std::uint64_t bits, CanFrame& f
 [[nodiscard]] DecodeStatus unpack(const MessageSpec& spec, const CanFrame& frame, double* values);
 /// The DBC's message with this id, or nullptr.
 [[nodiscard]] const MessageSpec* find_message(std::uint32_t id);
+/// Whether pta.dbc names `node` ("Rig", "Controller", "Harness") as the sender of frame `id`. A node that receives a
+/// frame of its own ids has someone else on the bus sending them (docs/wire-protocol.md, "Senders").
+[[nodiscard]] bool sent_by(std::uint32_t id, std::string_view node);
 
 /// Encodes a message; false (frame untouched) when a value is not finite or outside its DBC range. The same as pack
 /// over the message's spec, unrolled at compile time: each signal's factor, offset, place and limits are constants.

@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
         out << "  double " << snake_case(s.name) << " = 0.0; ///< " << (s.unit.empty() ? "" : s.unit + ", ") << "["
             << number(s.minimum) << ", " << number(s.maximum) << "]\n";
       out << "};\n\ntemplate <>\nstruct Message<" << m.name << "> {\n  static constexpr MessageSpec spec{0x" << std::hex
-          << m.id << std::dec << ", \"" << m.name << "\", " << m.dlc << ", " << base << "_signals};\n"
+          << m.id << std::dec << ", \"" << m.name << "\", " << m.dlc << ", " << base << "_signals, \"" << m.sender
+          << "\"};\n"
           << "  static constexpr std::array<double " << m.name << "::*, " << m.signals.size() << "> fields{";
       for (size_t k = 0; k < m.signals.size(); ++k)
         out << (k ? ", " : "") << "&" << m.name << "::" << snake_case(m.signals[k].name);

@@ -22,6 +22,7 @@ struct MessageSpec {
   const char* name;
   int dlc;
   std::span<const SignalSpec> signals;
+  const char* sender; ///< the DBC's transmitter: Rig, Controller or Harness; no other node sends this frame
 };
 
 /// Specialised for every message struct in pta_frames.hpp: `spec` and `fields` (member pointers in signal order).

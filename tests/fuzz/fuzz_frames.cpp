@@ -36,7 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   settings.test_mode = true;
   const emulator::Rig rig(nodes.plant, settings);
   emulator::RigState state = rig.start(*nodes.plant.rest_pressure(0.018));
-  controller::ControllerNode node(nodes.controller, *nodes.controller_bus);
+  controller::ControllerNode node(nodes.controller, *nodes.controller_bus, true);
   for (std::size_t at = 0; at + 11 <= size; at += 11) {
     protocol::CanFrame frame;
     frame.id = (data[at] | data[at + 1] << 8) & 0x7FF;

@@ -19,6 +19,7 @@ pta_integration_test(qualify_report)
 pta_integration_test(bus_never_reading_client)
 pta_integration_test(bus_load RUN_SERIAL TRUE TIMEOUT 200)
 pta_integration_test(bus_limits)
+pta_integration_test(sender_discipline)
 
 # The scenario library: each scenario runs end to end against the emulator, reports checked, HTML rendered by Chromium.
 function(pta_scenario_test name)

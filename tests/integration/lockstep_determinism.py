@@ -9,7 +9,7 @@ import os
 import sys
 import time
 
-from rig_processes import SENSOR, TEST_CONTROL, Rig, fail, motion_command, quiet_python_can
+from rig_processes import CONTROLLER, SENSOR, TEST_CONTROL, Rig, fail, motion_command, quiet_python_can
 
 import can
 
@@ -35,7 +35,7 @@ def run(log_path, stall):
         rig.bus()
         rig.emulator("--test-mode", "--lockstep", "--lockstep-harness", "--duration", str(STEPS / 1000),
                      "--pressure-noise", "30", "--position-noise", "3e-6", "--seed", "5")
-        rig.controller()
+        rig.controller(CONTROLLER, "--test-mode")
         client = rig.client()
         sensors = 0
         with open(log_path, "w") as log:
@@ -72,7 +72,7 @@ def late_emulator():
     begin, and no controller heartbeat may follow the first sensor frame (it would depend on wall time)."""
     with Rig() as rig:
         rig.bus()
-        rig.controller()
+        rig.controller(CONTROLLER, "--test-mode")
         client = rig.client()
         heard = set()
         quiet_since = time.monotonic()

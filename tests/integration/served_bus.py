@@ -11,7 +11,7 @@ from rig_processes import CONTROLLER, SENSOR, STATUS_A, VALVE, Rig, counter_gaps
 with quiet_python_can(), Rig() as rig:
     emulator = rig.served_bus("--test-mode", "--lockstep", "--duration", "1", "--busy-poll", "5e-5")
     client = rig.client()
-    rig.controller(CONTROLLER, "--busy-poll", "5e-5")
+    rig.controller(CONTROLLER, "--test-mode", "--busy-poll", "5e-5")
     counts = {SENSOR: 0, STATUS_A: 0, VALVE: 0}
     sensors = []
     while True:

@@ -348,13 +348,13 @@ TEST(ControllerNode, ALockstepRunIsAnnouncedOnceAndThenWaitsSilently) {
   control.test_command = static_cast<double>(protocol::TestCommand::lockstep_start);
   ASSERT_TRUE(protocol::encode(control, start));
   // Started before it announced itself: it must still announce once, or the emulator's lockstep never begins.
-  controller::ControllerNode late(controller, *bus);
+  controller::ControllerNode late(controller, *bus, true);
   late.handle(start);
   EXPECT_TRUE(late.should_announce());
   late.announce();
   EXPECT_FALSE(late.should_announce());
   // Announced, then started: its silences until the first sensor frame send nothing more.
-  controller::ControllerNode early(controller, *bus);
+  controller::ControllerNode early(controller, *bus, true);
   early.announce();
   EXPECT_TRUE(early.should_announce()); // not in lockstep: it keeps saying it is there
   early.handle(start);
@@ -371,9 +371,35 @@ TEST(ControllerNode, ALockstepRunIsAnnouncedOnceAndThenWaitsSilently) {
   EXPECT_EQ(answer->id, protocol::Message<protocol::HeartbeatController>::spec.id);
   EXPECT_FALSE(other->receive(std::chrono::nanoseconds(0)).has_value());
   // Outside lockstep a rig's heartbeat (the real-time emulator sends one every 100 ms) asks for nothing.
-  controller::ControllerNode free_running(controller, *bus);
+  controller::ControllerNode free_running(controller, *bus, true);
   free_running.handle(roll_call);
   EXPECT_FALSE(other->receive(std::chrono::nanoseconds(0)).has_value());
+}
+
+TEST(ControllerNode, IgnoresAndCountsItsOwnIdsFromOthersAndTestFramesOutsideTestMode) {
+  const Controller controller(test::pta200(), ControllerSettings{});
+  const auto bus = protocol::open_transport("inproc:sender-test");
+  const auto other = protocol::open_transport("inproc:sender-test");
+  controller::ControllerNode node(controller, *bus, false);
+  // A fake valve command and a fake status frame: the controller's own ids from someone else.
+  protocol::CanFrame fake_valve, fake_status, start;
+  ASSERT_TRUE(protocol::encode(protocol::ValveCommand{}, fake_valve));
+  ASSERT_TRUE(protocol::encode(protocol::ControllerStatusA{}, fake_status));
+  node.handle(fake_valve);
+  node.handle(fake_status);
+  EXPECT_EQ(node.foreign_own_id_frames(), 2u);
+  EXPECT_EQ(node.bad_frames(), 0u);
+  // TestControl lockstep_start outside test mode: no lockstep (the sensor timeout stays on).
+  protocol::TestControl control;
+  control.test_command = static_cast<double>(protocol::TestCommand::lockstep_start);
+  ASSERT_TRUE(protocol::encode(control, start));
+  node.handle(start);
+  EXPECT_FALSE(node.in_lockstep());
+  EXPECT_EQ(node.test_frames_refused(), 1u);
+  controller::ControllerNode in_test_mode(controller, *bus, true);
+  in_test_mode.handle(start);
+  EXPECT_TRUE(in_test_mode.in_lockstep());
+  EXPECT_EQ(in_test_mode.test_frames_refused(), 0u);
 }
 
 } // namespace

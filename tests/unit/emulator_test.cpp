@@ -152,7 +152,10 @@ TEST(Rig, BadFramesAreCountedByReason) {
   out_of_range.data[0] = 0x00;
   out_of_range.data[1] = 0x80;
   protocol::CanFrame test_frame{0x7E1, 8, false, {7, 1}};
-  for (const auto& frame : {unknown, short_valve, out_of_range, test_frame, valve_frame(0.1, 1), valve_frame(0.1, 5)})
+  protocol::CanFrame fake_sensor; // the rig's own id from someone else
+  ASSERT_TRUE(protocol::encode(protocol::Sensor{}, fake_sensor));
+  for (const auto& frame :
+       {unknown, short_valve, out_of_range, test_frame, fake_sensor, valve_frame(0.1, 1), valve_frame(0.1, 5)})
     ASSERT_TRUE(sender->send(frame));
   while (const auto frame = receiver->receive(std::chrono::milliseconds(10))) (void)rig.receive(state, *frame);
   const auto count = [&](BadFrame why) { return state.bad_frames[static_cast<size_t>(why)]; };
@@ -161,6 +164,7 @@ TEST(Rig, BadFramesAreCountedByReason) {
   EXPECT_EQ(count(BadFrame::out_of_range), 1u);
   EXPECT_EQ(count(BadFrame::test_frame_refused), 1u);
   EXPECT_EQ(count(BadFrame::counter_jump), 1u);
+  EXPECT_EQ(count(BadFrame::own_id_from_another_sender), 1u);
   EXPECT_EQ(state.valve_commands, 2u) << "the good commands still act";
 }
 
