@@ -1,5 +1,7 @@
 #include "harness/csv.hpp"
 
+#include "model/file/input_file.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -41,6 +43,8 @@ std::vector<double> CsvTable::values(const std::string& name) const {
 }
 
 CsvTable read_csv(const std::string& path) {
+  if (const std::string problem = file::input_file_problem(path); !problem.empty())
+    throw std::runtime_error(path + ": " + problem);
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot be opened");
   CsvTable table{path, {}, {}};

@@ -104,6 +104,18 @@ void fit(const FitOptions& options) {
   const size_t cz = table.column("z"), cp = table.column("p_rel"), cf = table.column("F"), cv = table.column("V");
   std::vector<model::MapPoint> grid;
   for (const auto& row : table.rows) grid.push_back({row[cz], row[cp], row[cf], row[cv]});
+  // Bounds of physical sense (docs/plant-file.md): one value of 1e300 was fitted to "residual RMS inf".
+  const auto check = [&](size_t row, const char* column, double value, double lo, double hi, const char* unit) {
+    if (!(value >= lo && value <= hi))
+      throw std::runtime_error(fmt::format("{}: data row {}: {} = {} {} lies outside [{}, {}] {}", options.grid,
+                                           row + 1, column, value, unit, lo, hi, unit));
+  };
+  for (size_t k = 0; k < grid.size(); ++k) {
+    check(k, "z", grid[k].z, -1.0, 1.0, "m");
+    check(k, "p_rel", grid[k].p_rel, -1e5, 1e8, "Pa");
+    check(k, "F", grid[k].force, -1e7, 1e7, "N");
+    check(k, "V", grid[k].volume, 0.0, 10.0, "m^3");
+  }
   const auto [fz, fp] = parse_degrees(options.force_degrees, "--force-degrees");
   const auto [vz, vp] = parse_degrees(options.volume_degrees, "--volume-degrees");
   std::vector<model::MapRange> regions;

@@ -1,6 +1,7 @@
 #include "harness/recording_file.hpp"
 
 #include "harness/csv.hpp"
+#include "model/file/input_file.hpp"
 #include "protocol/candump_log.hpp"
 
 #include <algorithm>
@@ -74,6 +75,8 @@ diagnose::Recording read_candump_recording(const std::string& path, std::ifstrea
 } // namespace
 
 diagnose::Recording read_recording(const std::string& path) {
+  if (const std::string problem = file::input_file_problem(path); !problem.empty())
+    throw RecordingError(path + ": " + problem);
   std::ifstream in(path);
   if (!in) throw RecordingError(path + ": cannot be opened");
   const int first = in.peek();

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -25,6 +26,8 @@ struct SimulateOptions {
   double initial_pressure = 0.0;
   int substeps = 1;
 };
+
+constexpr double max_samples = 1e7; ///< beyond, the samples alone would take gigabytes
 
 void write_samples(std::ostream& out, const std::vector<OpenLoopSample>& samples) {
   out << "t,v,z,z_dot,p_rel,mdot,F,V\n";
@@ -59,8 +62,24 @@ void run(const SimulateOptions& options) {
   }
   const OpenLoopSettings settings{options.period, options.duration > 0.0 ? options.duration : profile->end_time(),
                                   options.substeps};
+  const double ambient = plant.gas().ambient_pressure, supply = plant.valve().supply_pressure;
+  if (!(options.initial_pressure > -ambient && options.initial_pressure <= supply - ambient))
+    throw std::invalid_argument(fmt::format("--initial-pressure {} Pa: must lie in (-{}, {}] Pa, above vacuum and at "
+                                            "most the supply (relative to ambient {} Pa)",
+                                            options.initial_pressure, ambient, supply - ambient, ambient));
+  if (!(settings.duration / settings.period <= max_samples))
+    throw std::invalid_argument(fmt::format("--duration {} s at --period {} s: more than {} samples",
+                                            settings.duration, settings.period, max_samples));
   const model::PlantState initial = plant.rest_state(options.initial_pressure);
+  const model::PlantOutputs at_rest = plant.outputs(initial, 0.0);
+  if (!(at_rest.volume > 0.0) || !std::isfinite(initial.z))
+    throw std::invalid_argument(fmt::format("--initial-pressure {} Pa: the plant's maps give no rest there (z = {} m, "
+                                            "volume = {} m^3)", options.initial_pressure, initial.z, at_rest.volume));
   const std::vector<OpenLoopSample> samples = simulate_open_loop(plant, *profile, initial, settings);
+  for (const OpenLoopSample& s : samples)
+    if (!std::isfinite(s.state.z) || !std::isfinite(s.state.z_dot) || !std::isfinite(s.state.p_rel))
+      throw std::runtime_error(fmt::format("{}: the simulation is not finite from t = {} s (z = {} m, p_rel = {} Pa): "
+                                           "check the plant's values", options.plant, s.t, s.state.z, s.state.p_rel));
   if (options.out.empty() || options.out == "-") {
     write_samples(std::cout, samples);
     print_summary(stderr, samples);

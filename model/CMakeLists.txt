@@ -5,5 +5,5 @@ target_include_directories(pta_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pta_model PUBLIC Eigen3::Eigen Boost::headers)
 
 # The plant file (YAML) around the model: the one part of model/ that reads files.
-add_library(pta_plant_file file/strict_yaml.cpp file/plant_file.cpp)
+add_library(pta_plant_file file/input_file.cpp file/strict_yaml.cpp file/plant_file.cpp)
 target_link_libraries(pta_plant_file PUBLIC pta_model PRIVATE PkgConfig::LIBYAML)

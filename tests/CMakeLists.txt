@@ -21,9 +21,35 @@ add_test(NAME cli.simulate_refuses_valve_outside_range
          COMMAND ${EXPECT_FAILURE} "valve-out-of-range.csv: valve profile: v must lie in \\[-1, 1\\] \\(row 2\\)"
                  ${PTA_HARNESS} simulate ${PLANT} --valve ${CMAKE_CURRENT_SOURCE_DIR}/cli/valve-out-of-range.csv)
 add_test(NAME cli.simulate_refuses_bad_plant
-         COMMAND ${EXPECT_FAILURE} "bad-plant.yaml: load.mass: must be positive"
+         COMMAND ${EXPECT_FAILURE} "bad-plant.yaml: load.mass: must lie in"
                  ${PTA_HARNESS} simulate ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad-plant.yaml
                  --valve ${PROJECT_SOURCE_DIR}/scenarios/valve/step.csv)
+# Values without physical sense (issue 15: each ran and exited 0).
+add_test(NAME cli.simulate_refuses_a_mass_beyond_physical_sense
+         COMMAND ${EXPECT_FAILURE} "heavy-plant.yaml: load.mass: must lie in \\[0.001, 100000\\] \\(got 1e\\+308\\)"
+                 ${PTA_HARNESS} simulate ${CMAKE_CURRENT_SOURCE_DIR}/cli/heavy-plant.yaml
+                 --valve ${PROJECT_SOURCE_DIR}/scenarios/valve/step.csv)
+add_test(NAME cli.simulate_refuses_an_initial_pressure_below_vacuum
+         COMMAND ${EXPECT_FAILURE} "--initial-pressure -200000 Pa: must lie in \\(-101325, 148675\\] Pa"
+                 ${PTA_HARNESS} simulate ${PLANT} --valve ${PROJECT_SOURCE_DIR}/scenarios/valve/step.csv
+                 --initial-pressure -2e5)
+add_test(NAME cli.simulate_refuses_a_duration_beyond_memory
+         COMMAND ${EXPECT_FAILURE} "--duration 1e\\+308 s at --period 0.001 s: more than 10000000 samples"
+                 ${PTA_HARNESS} simulate ${PLANT} --valve ${PROJECT_SOURCE_DIR}/scenarios/valve/step.csv
+                 --duration 1e308)
+add_test(NAME cli.fit_maps_refuses_a_value_beyond_physical_sense
+         COMMAND ${EXPECT_FAILURE} "huge-grid-value.csv: data row 1: F = 1e\\+300 N lies outside"
+                 ${PTA_HARNESS} fit-maps ${CMAKE_CURRENT_SOURCE_DIR}/cli/huge-grid-value.csv)
+# Inputs that are not files (issue 15: /dev/zero read until memory ran out, a FIFO hung).
+add_test(NAME cli.simulate_refuses_a_device_as_plant
+         COMMAND ${EXPECT_FAILURE} "/dev/zero: is not a regular file"
+                 ${PTA_HARNESS} simulate /dev/zero --valve ${PROJECT_SOURCE_DIR}/scenarios/valve/step.csv)
+add_test(NAME cli.simulate_refuses_a_fifo_as_valve_profile
+         COMMAND sh -c "rm -f \"$2\" && mkfifo \"$2\" && exec \"$0\" \"is a FIFO, not a file\" \"$1\" simulate \"$3\" --valve \"$2\""
+                 ${EXPECT_FAILURE} ${PTA_HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/valve.fifo ${PLANT})
+add_test(NAME cli.run_refuses_a_fifo_as_scenario
+         COMMAND sh -c "rm -f \"$2\" && mkfifo \"$2\" && exec \"$0\" \"is a FIFO, not a file\" \"$1\" run \"$2\" --out \"$2.out\""
+                 ${EXPECT_FAILURE} ${PTA_HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/scenario.fifo)
 add_test(NAME cli.fit_maps_refuses_ragged_grid
          COMMAND ${EXPECT_FAILURE} "ragged-grid.csv:3: 3 cells where the header has 4"
                  ${PTA_HARNESS} fit-maps ${CMAKE_CURRENT_SOURCE_DIR}/cli/ragged-grid.csv)
@@ -45,8 +71,11 @@ set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate
                      cli.simulate_refuses_valve_outside_range cli.simulate_refuses_bad_plant
                      cli.fit_maps_refuses_ragged_grid cli.emulator_refuses_a_bad_served_bus_address
                      cli.nightly_refuses_a_folder_without_scenarios cli.emulator_serves_a_bus_on_a_host_name
-                     cli.bus_refuses_a_port_in_use
-                     PROPERTIES LABELS "unit;cli")
+                     cli.bus_refuses_a_port_in_use cli.simulate_refuses_a_mass_beyond_physical_sense
+                     cli.simulate_refuses_an_initial_pressure_below_vacuum cli.simulate_refuses_a_duration_beyond_memory
+                     cli.fit_maps_refuses_a_value_beyond_physical_sense cli.simulate_refuses_a_device_as_plant
+                     cli.simulate_refuses_a_fifo_as_valve_profile cli.run_refuses_a_fifo_as_scenario
+                     PROPERTIES LABELS "unit;cli" TIMEOUT 20)
 
 # A bad scenario stops before anything starts, naming the file, the field and the rule; a rig needs --rig and never
 # takes faults or hidden effects.

@@ -69,9 +69,10 @@ std::shared_ptr<const model::ChamberMaps> read_maps(YamlMap& maps) {
 
 model::Load read_load(YamlMap& map) {
   model::Load load;
-  load.mass = map.positive("mass");
-  load.stiffness = map.not_negative("stiffness");
-  load.damping = map.not_negative("damping");
+  // Bounds of physical sense (docs/plant-file.md): a mass of 1e308 kg ran and wrote NaN.
+  load.mass = map.within("mass", 1e-3, 1e5);           // kg
+  load.stiffness = map.within("stiffness", 0.0, 1e9);  // N/m
+  load.damping = map.within("damping", 0.0, 1e8);      // N s/m
   map.finish();
   return load;
 }
@@ -79,9 +80,9 @@ model::Load read_load(YamlMap& map) {
 model::Gas read_gas(YamlMap& map) {
   model::Gas gas;
   gas.polytropic_exponent = map.within("polytropic_exponent", 1.0, 1.4); // isothermal to adiabatic
-  gas.temperature = map.positive("temperature");
-  gas.ambient_pressure = map.positive("ambient_pressure");
-  gas.ambient_density = map.positive("ambient_density");
+  gas.temperature = map.within("temperature", 100.0, 1000.0);          // K
+  gas.ambient_pressure = map.within("ambient_pressure", 1e3, 1e6);     // Pa, absolute
+  gas.ambient_density = map.within("ambient_density", 1e-2, 100.0);    // kg/m^3
   gas.gas_constant = map.number("gas_constant", model::air_gas_constant);
   if (!(gas.gas_constant > 0.0)) map.fail("gas_constant", "must be positive");
   map.finish();
@@ -98,9 +99,9 @@ model::Valve read_valve(YamlMap& map, const model::Gas& gas) {
   if (!(psi.laminar_ratio > psi.critical_ratio && psi.laminar_ratio <= 1.0))
     map.fail("laminar_ratio", "must lie in (critical_ratio, 1]");
   const double supply = map.number("supply_pressure");
-  if (!(supply > gas.ambient_pressure))
+  if (!(supply > gas.ambient_pressure && supply <= 1e8))
     map.fail("supply_pressure", "must be above gas.ambient_pressure (" + show_number(gas.ambient_pressure) +
-                                    " Pa): it is absolute");
+                                    " Pa: it is absolute) and at most 1e8 Pa (got " + show_number(supply) + ")");
   YamlMap table = map.map("conductance");
   std::vector<double> position = table.numbers("position");
   std::vector<double> value = table.numbers("value");

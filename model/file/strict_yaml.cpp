@@ -1,5 +1,7 @@
 #include "model/file/strict_yaml.hpp"
 
+#include "model/file/input_file.hpp"
+
 #include <yaml.h>
 
 #include <algorithm>
@@ -229,6 +231,7 @@ YamlMap YamlMap::load_text(const std::string& text, const std::string& name) {
 }
 
 YamlMap YamlMap::load_file(const std::string& path) {
+  if (const std::string problem = input_file_problem(path); !problem.empty()) throw FileError(path, "", problem);
   std::ifstream in(path);
   if (!in) throw FileError(path, "", "cannot be opened");
   std::stringstream text;

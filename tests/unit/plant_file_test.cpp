@@ -52,7 +52,14 @@ TEST(PlantFile, WrongTypeIsRefused) {
   expect_refused(edited("load:\n", "load: 3\nunused:\n"), "load", "must be a mapping");
 }
 
-TEST(PlantFile, NegativeMassIsRefused) { expect_refused(edited("mass: 10", "mass: -10"), "load.mass", "must be positive"); }
+TEST(PlantFile, NegativeMassIsRefused) {
+  expect_refused(edited("mass: 10", "mass: -10"), "load.mass", "must lie in [0.001, 100000] (got -10)");
+}
+
+TEST(PlantFile, ValuesBeyondPhysicalSenseAreRefused) {
+  expect_refused(edited("mass: 10", "mass: 1e308"), "load.mass", "(got 1e+308)");
+  expect_refused(edited("stiffness: 40000", "stiffness: 1e20"), "load.stiffness", "must lie in [0, 1e+09]");
+}
 
 TEST(PlantFile, NonMonotoneConductanceTableIsRefused) {
   expect_refused(edited("value: [-1.5e-8, 0, 1.5e-8]", "value: [-1.5e-8, 2e-8, 1.5e-8]"), "valve.conductance",
