@@ -31,11 +31,14 @@ void ControllerNode::handle(const protocol::CanFrame& frame) {
     step({sensor.position, sensor.pressure, sensor.sensor_fault == 0.0}, periods, counter);
   } else if (frame.id == Message<MotionCommand>::spec.id) {
     MotionCommand command;
-    if (decode(frame, command) != DecodeStatus::ok) {
-      ++bad_frames_;
+    const DecodeStatus status = decode(frame, command);
+    if (status == DecodeStatus::ok) {
+      accept_move(command);
       return;
     }
-    accept_move(command);
+    ++bad_frames_;
+    // The move id is readable whatever the other fields hold: the sender learns its move was refused.
+    if (status == DecodeStatus::out_of_range) refuse_move(command, "a value outside pta.dbc's range");
   } else if (frame.id == Message<EmergencyStop>::spec.id) {
     EmergencyStop stop;
     if (decode(frame, stop) == DecodeStatus::ok) emergency_stop_ = stop.stop_active != 0.0;
@@ -143,27 +146,36 @@ void ControllerNode::accept_move(const protocol::MotionCommand& command) {
   const double start = std::max(time_, plan_.end_time());
   const double from = plan_.at(start).y;
   const bool inside = command.target_position >= s.limits.z_min && command.target_position <= s.limits.z_max;
-  if (!started_ || !inside) {
-    spdlog::warn("move {} to {:.6f} m refused: {}", command.move_id, command.target_position,
-                 started_ ? "target outside limits.travel" : "no sensor frame yet");
-  } else {
-    const Feasibility f =
-        assess_move(controller_.model(), from, command.target_position, command.transition_time,
-                                s.feasibility_threshold);
-    plan_.add({start, command.target_position, command.transition_time, static_cast<int>(command.move_id)});
-    feedback.move_accepted = 1;
-    feedback.feasibility_warning = f.warning ? 1 : 0;
-    feedback.peak_flow_fraction = std::min(f.peak_fraction(), 65.535);
-    feedback.shortest_transition = std::isfinite(f.shortest_duration) ? std::min(f.shortest_duration, 1677.0) : 0.0;
-    if (f.warning)
-      spdlog::warn("move {} ({:.1f} -> {:.1f} mm in {:.3f} s) needs {:.0f} % of the valve's flow (limit {:.0f} %){};"
-                   " {}", command.move_id, from * 1e3, command.target_position * 1e3, command.transition_time,
-                   100 * feedback.peak_flow_fraction, 100 * s.feasibility_threshold,
-                   f.reference_in_range ? "" : " and leaves the maps' pressure range, where it has no feedforward",
-                   std::isfinite(f.shortest_duration)
-                       ? fmt::format("the shortest T that fits is {:.3f} s", f.shortest_duration)
-                       : std::string("no T up to 60 s fits"));
-  }
+  if (!started_ || !inside)
+    return refuse_move(command, started_ ? "target outside limits.travel" : "no sensor frame yet");
+  // The feedforward inverts the model's maps; beyond their data it would extrapolate (the harness refuses such a
+  // scenario before the run, harness/run.cpp).
+  if (!controller_.model().rest_pressure(command.target_position))
+    return refuse_move(command, "the model rests there at no pressure of its maps' range, where the feedforward "
+                                "extrapolates");
+  const Feasibility f = assess_move(controller_.model(), from, command.target_position, command.transition_time,
+                                    s.feasibility_threshold);
+  plan_.add({start, command.target_position, command.transition_time, static_cast<int>(command.move_id)});
+  feedback.move_accepted = 1;
+  feedback.feasibility_warning = f.warning ? 1 : 0;
+  feedback.peak_flow_fraction = std::min(f.peak_fraction(), 65.535);
+  feedback.shortest_transition = std::isfinite(f.shortest_duration) ? std::min(f.shortest_duration, 1677.0) : 0.0;
+  if (f.warning)
+    spdlog::warn("move {} ({:.1f} -> {:.1f} mm in {:.3f} s) needs {:.0f} % of the valve's flow (limit {:.0f} %){};"
+                 " {}", command.move_id, from * 1e3, command.target_position * 1e3, command.transition_time,
+                 100 * feedback.peak_flow_fraction, 100 * s.feasibility_threshold,
+                 f.reference_in_range ? "" : " and leaves the maps' pressure range, where it has no feedforward",
+                 std::isfinite(f.shortest_duration)
+                     ? fmt::format("the shortest T that fits is {:.3f} s", f.shortest_duration)
+                     : std::string("no T up to 60 s fits"));
+  pending_feedback_ = feedback; // sent with the next step's frames
+}
+
+void ControllerNode::refuse_move(const protocol::MotionCommand& command, const char* why) {
+  spdlog::warn("move {} to {:.6f} m refused: {}", command.move_id, command.target_position, why);
+  protocol::MoveFeedback feedback;
+  feedback.move_id_echo = command.move_id;
+  feedback.move_accepted = 0;
   pending_feedback_ = feedback; // sent with the next step's frames
 }
 

@@ -50,6 +50,8 @@ private:
   void step(const SensorSample& sample, int periods, std::uint8_t counter = 0, double extra_time = 0.0);
   void publish(const ControllerOutput& out, std::uint8_t sensor_counter);
   void accept_move(const protocol::MotionCommand& command);
+  /// A MoveFeedback with MoveAccepted 0 for `command`, sent with the next step's frames.
+  void refuse_move(const protocol::MotionCommand& command, const char* why);
 
   const Controller& controller_;
   protocol::Transport& bus_;

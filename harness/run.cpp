@@ -11,10 +11,13 @@
 #include "model/file/plant_file.hpp"
 #include "protocol/candump_log.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -94,6 +97,11 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   // safe_state_tail more, in emulated time (and at most a second more of wall time when its frames stop coming).
   double cut_at = -1.0;
   bool told_controller_gone = false;
+  const auto note_output_failure = [&] { // a full disk stops the run
+    if (log.error().empty() || result.output_failed) return;
+    result.output_failed = true;
+    if (result.error.empty()) result.error = log.error();
+  };
   auto tail_deadline = std::chrono::steady_clock::time_point::max();
   while (!recorder.finished()) {
     if (cut_at < 0.0 && (interrupt_signal() != 0 || !result.error.empty())) {
@@ -118,8 +126,13 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     const std::optional<protocol::CanFrame> frame = target->next_frame(recorder.now(), result);
     if (frame) recorder.on_frame(*frame);
     else if (cut_at >= 0.0 || result.error.empty()) break; // the end, or the tail's frames stopped coming
+    note_output_failure();
   }
   target->finish(recorder, result);
+  log.flush();
+  note_output_failure();
+  if (result.output_failed)
+    spdlog::error("{}: {} (the frames before it are in the file); the run stopped", s.name, log.error());
   write_signals(options.out_dir + "/signals.csv", result.trace);
   Scenario judged = s;
   const bool checks_safe_state = std::any_of(s.checks.begin(), s.checks.end(),
@@ -164,8 +177,28 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   if (s.target != Target::emulator && !options.bus.empty())
     throw std::runtime_error(s.file + ": a rig brings its own bus (rig_transport) and inproc has its own; --bus is "
                              "for the emulator");
-  fs::create_directories(options.out_dir);
-  return run_on(s, prepare(s), options);
+  const RunSetup setup = prepare(s);
+  check_output_folder(options.out_dir, s.duration / setup.rig.settings.period);
+  return run_on(s, setup, options);
+}
+
+void check_output_folder(const std::string& out_dir, double periods) {
+  std::error_code error;
+  fs::create_directories(out_dir, error);
+  if (error) throw std::runtime_error(out_dir + ": the output folder cannot be made: " + error.message());
+  const std::string probe = out_dir + "/.writable";
+  if (std::FILE* file = std::fopen(probe.c_str(), "w"); file == nullptr) {
+    throw std::runtime_error(out_dir + ": the output folder cannot be written: " + std::strerror(errno));
+  } else {
+    std::fclose(file);
+    fs::remove(probe, error);
+  }
+  // A run's files take about 460 bytes per sensor period, the report included (paper_fig7: 10,000 periods, 4.6 MB).
+  const double needed = periods * output_bytes_per_period + output_reserve_bytes;
+  const fs::space_info space = fs::space(out_dir, error);
+  if (!error && static_cast<double>(space.available) < needed)
+    throw std::runtime_error(fmt::format("{}: {:.1f} MB free, the run needs about {:.1f} MB", out_dir,
+                                         static_cast<double>(space.available) / 1e6, needed / 1e6));
 }
 
 } // namespace pta::harness

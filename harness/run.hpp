@@ -31,6 +31,12 @@ struct ProcessReport {
 /// s of emulated time recorded after a run is cut short (interrupted, a process ended, an error), so that the rig's
 /// safe state (valve watchdog, 50 ms) is in frames.log and checked.
 inline constexpr double safe_state_tail = 0.2;
+/// Room a run needs in its output folder: bytes per sensor period and a reserve (docs/scenario-file.md).
+inline constexpr double output_bytes_per_period = 500.0;
+inline constexpr double output_reserve_bytes = 4e6;
+/// Makes `out_dir` and checks that it can be written and has room for `periods` sensor periods of output; throws
+/// std::runtime_error naming the folder.
+void check_output_folder(const std::string& out_dir, double periods);
 /// s: the safe_state_within limit of a run cut short whose scenario sets none.
 inline constexpr double safe_state_default_limit = 0.1;
 
@@ -45,6 +51,7 @@ struct RunResult {
   std::uint64_t sensor_frames_lost = 0; ///< missing from the sensor counter's sequence
   bool cut_short = false;                 ///< ended before its duration: interrupted, a process ended, an error
   int interrupted_by = 0;                 ///< SIGINT or SIGTERM that stopped the run, 0 if none did
+  bool output_failed = false;             ///< an output file could not be written (a full disk): set-up, exit 2
   double controller_stopped_at = -1.0;    ///< emulated s when the controller stopped mid-run, negative if it did not
   [[nodiscard]] bool passed() const;
   /// "pass", "fail" or "interrupted".

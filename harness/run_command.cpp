@@ -83,6 +83,7 @@ void add_run_command(CLI::App& app) {
                 verdict.c_str(), checks, result.trace.empty() ? 0.0 : result.trace.back().t, result.wall_seconds,
                 run.out_dir.c_str());
     if (result.interrupted_by != 0) throw CLI::RuntimeError(exit_interrupted);
+    if (result.output_failed) throw CLI::RuntimeError(exit_bad_input);
     if (!result.passed()) throw CLI::RuntimeError(exit_check_failed);
   });
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cerrno>
 #include <cstring>
 #include <utility>
 #include <stdexcept>
@@ -49,7 +50,8 @@ std::pair<long long, long long> split_timestamp(double time) {
 /// "SECONDS.MICROS" at `out`; returns the end. Hand-formatted: the recorder writes several lines per emulated ms.
 char* put_timestamp(char* out, char* end, double time) {
   const auto [whole, micros] = split_timestamp(time);
-  out = whole >= 0 ? put_decimal(out, static_cast<std::uint64_t>(whole)) : std::to_chars(out, end, whole).ptr;
+  // The seconds end 7 characters before `end`, leaving room for ".MICROS" (GCC sees the bound under LTO).
+  out = whole >= 0 ? put_decimal(out, static_cast<std::uint64_t>(whole)) : std::to_chars(out, end - 7, whole).ptr;
   *out++ = '.';
   return put_decimal_digits<6>(out, static_cast<std::uint32_t>(micros));
 }
@@ -152,7 +154,7 @@ std::FILE* open_new_file(const std::string& path) {
 }
 
 LogWriter::LogWriter(const std::string& path, std::string_view interface)
-    : file_(open_new_file(path)), interface_(interface),
+    : file_(open_new_file(path)), path_(path), interface_(interface),
       prefix_(std::max(prefix_copy, log_prefix_room + interface.size())) {
   if (file_ == nullptr) throw std::runtime_error(path + ": cannot be opened for writing");
   // Room for the longest line, with a prefix copied whole.
@@ -165,8 +167,8 @@ LogWriter::~LogWriter() {
 }
 
 void LogWriter::flush() {
-  std::fwrite(buffer_.data(), 1, used_, file_);
-  std::fflush(file_);
+  if (error_.empty() && (std::fwrite(buffer_.data(), 1, used_, file_) != used_ || std::fflush(file_) != 0))
+    error_ = path_ + ": writing failed: " + std::strerror(errno);
   used_ = 0;
   last_flush_ = std::chrono::steady_clock::now();
 }

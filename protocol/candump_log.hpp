@@ -57,12 +57,18 @@ public:
   /// process that dies leaves at most that much unwritten, without one system call per frame.
   void write(double time, const CanFrame& frame);
   static constexpr std::chrono::milliseconds flush_interval{100};
+  /// "PATH: writing failed: REASON" once a write to the file failed (a full disk), "" before; the lines written
+  /// until then stay in the file, later ones are not written.
+  [[nodiscard]] const std::string& error() const { return error_; }
+  /// Hands the buffered lines to the file now.
+  void flush();
 
 private:
-  void flush();
   static constexpr size_t buffer_size = 1 << 16; ///< bytes gathered before a write
 
   std::FILE* file_;
+  std::string path_;
+  std::string error_;
   std::vector<char> buffer_; ///< lines not yet handed to the file, the first used_ bytes
   size_t used_ = 0;
   static constexpr size_t prefix_copy = 48; ///< bytes of the prefix copied at once when it is no longer

@@ -20,6 +20,11 @@ pta_integration_test(bus_never_reading_client)
 pta_integration_test(bus_load RUN_SERIAL TRUE TIMEOUT 200)
 pta_integration_test(bus_limits)
 pta_integration_test(sender_discipline)
+# Small output folders on tmpfs, mounted in a mount namespace of the test's own (root, as ci/test runs).
+add_test(NAME integration.disk_full
+         COMMAND unshare -m /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.py ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(integration.disk_full PROPERTIES LABELS integration TIMEOUT 180
+                     ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
 
 # The scenario library: each scenario runs end to end against the emulator, reports checked, HTML rendered by Chromium.
 function(pta_scenario_test name)

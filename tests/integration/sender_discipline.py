@@ -10,7 +10,7 @@ import time
 
 import can
 
-from rig_processes import CONTROLLER, SENSOR, STATUS_A, TEST_CONTROL, Rig, fail, quiet_python_can, sensor_stream, \
+from rig_processes import CONTROLLER, SENSOR, STATUS_A, TEST_CONTROL, VALVE, Rig, fail, quiet_python_can, sensor_stream, \
     valve_command
 
 LOCKSTEP_START = 1
@@ -22,6 +22,10 @@ with quiet_python_can(), Rig() as rig:
     controller = rig.controller(CONTROLLER)
     intruder = rig.client()
     sensor_stream(intruder, 1, within_s=5.0)
+    deadline = time.monotonic() + 5.0  # the controller on the bus: its first valve command
+    while (message := intruder.recv(0.5)) is None or message.arbitration_id != VALVE:
+        if time.monotonic() > deadline:
+            fail("the controller sent no valve command:\n" + rig.log("controller"))
     intruder.send(can.Message(arbitration_id=TEST_CONTROL, is_extended_id=False,
                               data=bytes([LOCKSTEP_START, 0, 0, 0, 0, 0, 0, 0])))
     for k in range(FAKES):

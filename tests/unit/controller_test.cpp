@@ -377,7 +377,8 @@ TEST(ControllerNode, ALockstepRunIsAnnouncedOnceAndThenWaitsSilently) {
 }
 
 TEST(ControllerNode, IgnoresAndCountsItsOwnIdsFromOthersAndTestFramesOutsideTestMode) {
-  const Controller controller(test::pta200(), ControllerSettings{});
+  const model::Plant plant = test::pta200();
+  const Controller controller(plant, ControllerSettings{});
   const auto bus = protocol::open_transport("inproc:sender-test");
   const auto other = protocol::open_transport("inproc:sender-test");
   controller::ControllerNode node(controller, *bus, false);
@@ -400,6 +401,59 @@ TEST(ControllerNode, IgnoresAndCountsItsOwnIdsFromOthersAndTestFramesOutsideTest
   in_test_mode.handle(start);
   EXPECT_TRUE(in_test_mode.in_lockstep());
   EXPECT_EQ(in_test_mode.test_frames_refused(), 0u);
+}
+
+TEST(ControllerNode, RefusesMovesOnTheWire) {
+  const model::Plant plant = test::pta200();
+  const Controller controller(plant, ControllerSettings{});
+  const auto bus = protocol::open_transport("inproc:refusal-test");
+  const auto harness = protocol::open_transport("inproc:refusal-test");
+  controller::ControllerNode node(controller, *bus, true);
+  protocol::Sensor sensor;
+  sensor.position = 0.02;
+  sensor.pressure = 30000;
+  protocol::CanFrame frame;
+  const auto step = [&] {
+    sensor.sensor_counter = static_cast<double>((static_cast<int>(sensor.sensor_counter) + 1) % 256);
+    ASSERT_TRUE(protocol::encode(sensor, frame));
+    node.handle(frame);
+  };
+  const auto feedback = [&]() -> std::optional<protocol::MoveFeedback> {
+    while (const auto got = harness->receive(std::chrono::nanoseconds(0))) {
+      protocol::MoveFeedback f;
+      if (protocol::decode(*got, f) == protocol::DecodeStatus::ok) return f;
+    }
+    return std::nullopt;
+  };
+  step();
+  (void)feedback();
+  // Inside limits.travel but where the model rests at no pressure of its maps: the feedforward would extrapolate.
+  ASSERT_FALSE(controller.model().rest_pressure(0.005).has_value());
+  protocol::MotionCommand outside_maps;
+  outside_maps.target_position = 0.005;
+  outside_maps.transition_time = 1.0;
+  outside_maps.move_id = 7;
+  ASSERT_TRUE(protocol::encode(outside_maps, frame));
+  node.handle(frame);
+  step();
+  auto answer = feedback();
+  ASSERT_TRUE(answer.has_value());
+  EXPECT_EQ(answer->move_id_echo, 7.0);
+  EXPECT_EQ(answer->move_accepted, 0.0);
+  // A transition time of 0, below the DBC's range: refused on the wire too, not only counted.
+  protocol::MotionCommand too_short = outside_maps;
+  too_short.target_position = 0.025;
+  too_short.transition_time = 0.001;
+  too_short.move_id = 8;
+  ASSERT_TRUE(protocol::encode(too_short, frame));
+  frame.data[3] = frame.data[4] = frame.data[5] = 0; // TransitionTime raw 0
+  node.handle(frame);
+  step();
+  answer = feedback();
+  ASSERT_TRUE(answer.has_value());
+  EXPECT_EQ(answer->move_id_echo, 8.0);
+  EXPECT_EQ(answer->move_accepted, 0.0);
+  EXPECT_EQ(node.bad_frames(), 1u);
 }
 
 } // namespace
