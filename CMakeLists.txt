@@ -21,6 +21,9 @@ if(PTA_SANITIZE)
 endif()
 # libFuzzer (clang): the code under test carries coverage counters; tests/fuzz links the fuzzer's main.
 option(PTA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; with PTA_SANITIZE)" OFF)
+# The asan and pgo presets run the unit, cli (and fuzz or bench) tests only: their builds skip the programs only the
+# integration tests use, and asan the benchmarks, which measure nothing under a sanitizer (ci/test's time).
+option(PTA_INTEGRATION_TESTS "Build the integration, scenario, diagnosis and vcan tests and their programs" ON)
 if(PTA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "PTA_FUZZ needs clang (libFuzzer); CMAKE_CXX_COMPILER is ${CMAKE_CXX_COMPILER_ID}")
@@ -59,4 +62,6 @@ add_subdirectory(emulator)
 add_subdirectory(diagnose)
 add_subdirectory(harness)
 add_subdirectory(tests)
-add_subdirectory(bench)
+if(NOT PTA_SANITIZE)
+  add_subdirectory(bench)
+endif()
