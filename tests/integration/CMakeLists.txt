@@ -20,6 +20,7 @@ pta_integration_test(bus_never_reading_client)
 pta_integration_test(bus_load RUN_SERIAL TRUE TIMEOUT 200)
 pta_integration_test(bus_limits)
 pta_integration_test(sender_discipline)
+pta_integration_test(forged_valve_after_kill RUN_SERIAL TRUE)
 # Small output folders on tmpfs, mounted in a mount namespace of the test's own (root, as ci/test runs).
 add_test(NAME integration.disk_full
          COMMAND unshare -m /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.py ${CMAKE_CURRENT_BINARY_DIR})
