@@ -68,8 +68,12 @@ void run(const SimulateOptions& options) {
                                             "most the supply (relative to ambient {} Pa)",
                                             options.initial_pressure, ambient, supply - ambient, ambient));
   if (!(settings.duration / settings.period <= max_samples))
-    throw std::invalid_argument(fmt::format("--duration {} s at --period {} s: more than {} samples",
-                                            settings.duration, settings.period, max_samples));
+    throw std::invalid_argument(
+        options.duration > 0.0
+            ? fmt::format("--duration {} s at --period {} s: more than {} samples", settings.duration,
+                          settings.period, max_samples)
+            : fmt::format("{}: the profile ends at t = {} s, more than {} samples at --period {} s", options.valve,
+                          settings.duration, max_samples, settings.period));
   const model::PlantState initial = plant.rest_state(options.initial_pressure);
   const model::PlantOutputs at_rest = plant.outputs(initial, 0.0);
   if (!(at_rest.volume > 0.0) || !std::isfinite(initial.z))

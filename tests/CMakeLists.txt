@@ -39,6 +39,9 @@ add_test(NAME cli.simulate_refuses_a_duration_beyond_memory
          COMMAND ${EXPECT_FAILURE} "--duration 1e\\+308 s at --period 0.001 s: more than 10000000 samples"
                  ${PTA_HARNESS} simulate ${PLANT} --valve ${PROJECT_SOURCE_DIR}/scenarios/valve/step.csv
                  --duration 1e308)
+add_test(NAME cli.simulate_refuses_a_valve_profile_beyond_memory
+         COMMAND ${EXPECT_FAILURE} "valve-far-future.csv: the profile ends at t = 1e\\+09 s, more than 10000000 samples"
+                 ${PTA_HARNESS} simulate ${PLANT} --valve ${CMAKE_CURRENT_SOURCE_DIR}/cli/valve-far-future.csv)
 add_test(NAME cli.fit_maps_refuses_a_value_beyond_physical_sense
          COMMAND ${EXPECT_FAILURE} "huge-grid-value.csv: data row 1: F = 1e\\+300 N lies outside"
                  ${PTA_HARNESS} fit-maps ${CMAKE_CURRENT_SOURCE_DIR}/cli/huge-grid-value.csv)
@@ -75,6 +78,7 @@ set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate
                      cli.nightly_refuses_a_folder_without_scenarios cli.emulator_serves_a_bus_on_a_host_name
                      cli.bus_refuses_a_port_in_use cli.simulate_refuses_a_mass_beyond_physical_sense
                      cli.simulate_refuses_an_initial_pressure_below_vacuum cli.simulate_refuses_a_duration_beyond_memory
+                     cli.simulate_refuses_a_valve_profile_beyond_memory
                      cli.fit_maps_refuses_a_value_beyond_physical_sense cli.simulate_refuses_a_device_as_plant
                      cli.simulate_refuses_a_fifo_as_valve_profile cli.run_refuses_a_fifo_as_scenario
                      PROPERTIES LABELS "unit;cli" TIMEOUT 20)

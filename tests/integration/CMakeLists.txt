@@ -21,6 +21,11 @@ pta_integration_test(bus_load RUN_SERIAL TRUE TIMEOUT 200)
 pta_integration_test(bus_limits)
 pta_integration_test(sender_discipline)
 pta_integration_test(forged_valve_after_kill RUN_SERIAL TRUE)
+# A client host that vanishes: a veth pair between two network namespaces (root, as ci/test runs).
+add_test(NAME integration.half_open_client
+         COMMAND unshare -n /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/half_open_client.py ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(integration.half_open_client PROPERTIES LABELS integration TIMEOUT 120
+                     ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
 # Small output folders on tmpfs, mounted in a mount namespace of the test's own (root, as ci/test runs).
 add_test(NAME integration.disk_full
          COMMAND unshare -m /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.py ${CMAKE_CURRENT_BINARY_DIR})
