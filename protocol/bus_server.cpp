@@ -45,18 +45,21 @@ asio::ip::tcp::acceptor listen_on(asio::io_context& io, const std::string& addre
 class BusServer::Session : public std::enable_shared_from_this<Session> {
 public:
   /// Messages waiting for a client beyond this are dropped and counted, so that one slow client cannot stall the bus
-  /// or grow it without bound (a client sending `< echo >` without reading grew pta-bus to 6.7 GB in 60 s) ...
-  static constexpr std::size_t max_pending = 4096;
+  /// or grow it without bound (a client sending `< echo >` without reading grew pta-bus to 6.7 GB in 60 s); at
+  /// about 50 bytes each, 750 kB a client. 4096 held 80 ms of a loaded bus's frames, and a client thread
+  /// descheduled for 120 ms on this 2-core VM lost frames (integration.bus_load) ...
+  static constexpr std::size_t max_pending = 16384;
   /// ... and when its queue, once full, has not emptied within this time, the client is disconnected (a client that
   /// reads empties it within milliseconds; one that does not may still take a few bytes now and then).
   static constexpr std::chrono::seconds max_stall{2};
   /// Deliveries a second the bus affords all its clients' senders together (one write to one client each): each
   /// client may send its share, delivery_budget / the clients its frames reach, frames and commands alike, in bursts
-  /// of up to a tenth of a second's worth. A flooder among 12 clients gets 36,000 messages/s, the controller in
-  /// lockstep with a served bus 400,000 (it needs 60,000 at 30x real time). Beyond its share the bus stops reading
-  /// that client for a while, so TCP slows the sender down; nothing is dropped. At 40,000 flood frames/s among 12
-  /// clients the bus delivered every other frame (integration.bus_load); at 100,000 it fell behind and dropped.
-  static constexpr double delivery_budget = 400000.0; ///< deliveries/s
+  /// of up to a tenth of a second's worth. A flooder among 12 clients gets 23,000 messages/s, the controller in
+  /// lockstep with a served bus 250,000 (it needs 60,000 at 30x real time), each of the three clients of a lockstep
+  /// run over pta-bus 125,000. Beyond its share the bus stops reading that client for a while, so TCP slows the
+  /// sender down; nothing is dropped. At 100,000 flood frames/s among 12 clients the bus fell behind and dropped; at
+  /// 40,000 it kept up, but left the clients' threads too little of the two cores (a 120 ms stall lost frames).
+  static constexpr double delivery_budget = 250000.0; ///< deliveries/s
   static constexpr double burst_time = 0.1;           ///< s
   /// A client must reach raw mode within this, or it is closed (a connection that never speaks holds a slot).
   static constexpr std::chrono::seconds handshake_timeout{5};

@@ -40,7 +40,7 @@ add_test(NAME cli.simulate_refuses_a_duration_beyond_memory
                  ${PTA_HARNESS} simulate ${PLANT} --valve ${PROJECT_SOURCE_DIR}/scenarios/valve/step.csv
                  --duration 1e308)
 add_test(NAME cli.simulate_refuses_a_valve_profile_beyond_memory
-         COMMAND ${EXPECT_FAILURE} "valve-far-future.csv: the profile ends at t = 1e\\+09 s, more than 10000000 samples"
+         COMMAND ${EXPECT_FAILURE} "valve-far-future.csv: the profile ends at t = 1000000000 s, more than 10000000 samples"
                  ${PTA_HARNESS} simulate ${PLANT} --valve ${CMAKE_CURRENT_SOURCE_DIR}/cli/valve-far-future.csv)
 add_test(NAME cli.fit_maps_refuses_a_value_beyond_physical_sense
          COMMAND ${EXPECT_FAILURE} "huge-grid-value.csv: data row 1: F = 1e\\+300 N lies outside"

@@ -29,9 +29,21 @@ def run(out):
                           text=True, timeout=120)
 
 
-def run_processes():
-    found = subprocess.run(["pgrep", "-f", f"{BUILD}/bin/pta-(bus|emulator|controller)"], capture_output=True, text=True)
-    return found.stdout.split()
+def run_processes(out):
+    """Pids of the run's processes still alive: their command line names its folder or its bus's port (other tests
+    run their own pta-bus, emulator and controller meanwhile)."""
+    port_file = os.path.join(out, "run", "bus.port")
+    port = open(port_file).read().strip() if os.path.exists(port_file) else None
+    found = []
+    for entry in os.listdir("/proc"):
+        try:
+            with open(f"/proc/{entry}/cmdline", "rb") as f:
+                command = f.read().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if "/bin/pta-" in command and (out in command or (port and f":{port}/" in command)):
+            found.append(entry)
+    return found
 
 
 if os.geteuid() != 0:
@@ -70,7 +82,7 @@ def fill():
 threading.Thread(target=fill, daemon=True).start()
 full = run(folder)
 time.sleep(1.0)
-left = run_processes()
+left = run_processes(folder)
 size = os.path.getsize(frames) if os.path.exists(frames) else 0
 print(f"disk filled during the run: exit {full.returncode}; frames.log kept {size} bytes; processes left {left}")
 print("\n".join(full.stderr.strip().splitlines()[-4:]))
