@@ -82,7 +82,7 @@ public:
     write("< hi >");
     read_next();
   }
-  /// `message`: a frame as deliver_text formats it.
+  /// `message`: a frame as BusServer::deliver formats it once for every client.
   void deliver(const std::string& message) { write(message); }
   /// In raw mode and past the handshake: python-can 4.1.0 reads the answer to rawmode with one recv that must hold
   /// exactly "< ok >", so frames wait until the client has sent one itself or 5 ms have passed since that answer
@@ -97,8 +97,9 @@ public:
 
 private:
   /// A peer that vanished without closing (power lost, cable pulled) leaves a half-open connection that would hold
-  /// its slot for ever: TCP keepalive probes an idle one after 5 s (three probes 1 s apart), and data unacknowledged
-  /// for 10 s ends a busy one. The read then fails with "timed out".
+  /// its slot for ever: TCP keepalive probes an idle one after 5 s, 1 s apart, and TCP_USER_TIMEOUT ends the
+  /// connection once probes or data have gone unacknowledged for 10 s (integration.half_open_client: 10.5 s). The
+  /// read or write then fails with "timed out".
   void detect_dead_peer() {
     const int fd = socket_.native_handle();
     const int on = 1, idle = 5, interval = 1, probes = 3;
