@@ -128,7 +128,8 @@ void ControllerNode::publish(const ControllerOutput& out, std::uint8_t sensor_co
   ++status_counter_;
   if (steps_ % 100 == 0) {
     HeartbeatController beat;
-    beat.controller_state = started_ ? 1 : 0;
+    beat.controller_state = static_cast<double>(started_ ? protocol::ControllerState::running
+                                                           : protocol::ControllerState::waiting);
     beat.controller_heartbeat_counter = heartbeat_counter_++;
     if (encode(beat, frame)) (void)bus_.send(frame);
   }

@@ -23,7 +23,8 @@ void RigNode::step() {
 
 void RigNode::send_heartbeat() {
   protocol::HeartbeatRig beat;
-  beat.rig_state = state_.watchdog_tripped ? 1 : 0;
+  beat.rig_state = static_cast<double>(state_.watchdog_tripped ? protocol::RigState::watchdog_tripped
+                                                               : protocol::RigState::running);
   beat.rig_heartbeat_counter = static_cast<double>(static_cast<std::uint8_t>(state_.time * 10));
   protocol::CanFrame frame;
   if (protocol::encode(beat, frame)) (void)bus_.send(frame);

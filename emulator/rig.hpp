@@ -121,12 +121,8 @@ private:
   RigSettings settings_;
 };
 
-/// TestInject kinds: which fault or effect the parameter sets (docs/wire-protocol.md lists them).
-enum class InjectKind : std::uint8_t {
-  none = 0, drop, duplicate, corrupt, sensor_stuck, sensor_dropout, supply_drop, leak,
-  coulomb_friction = 16, stribeck_friction, valve_dead_band, valve_delay, stiffness_error, force_gain,
-  polytropic_exponent, exhaust_conductance_error, supply_droop, position_offset, pressure_offset, heat_time_constant,
-};
+/// TestInject kinds: which fault or effect the parameter sets (pta.dbc's value table of InjectKind).
+using protocol::InjectKind;
 
 /// One fault or effect: its name as a condition (a scenario's emulator.effects, `pta-emulator --effect NAME=VALUE`),
 /// its name and kind as an injection (a scenario's injections, TestInject), and where it lives in RigConditions.

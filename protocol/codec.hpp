@@ -177,11 +177,4 @@ struct CounterCheck {
   CounterStatus check(std::uint8_t counter);
 };
 
-/// TestControl commands (test mode only): reset (argument: the relative pressure in Pa to rest at); in lockstep, the
-/// harness's answer to sensor frame `argument`, and its start signal (the run begins once the controller and the
-/// harness are there; a controller that sees it knows the sensor counter is the run's only clock); and that the
-/// controller has gone (stopped or died), so that lockstep steps on the harness's answer alone and the valve watchdog
-/// acts in emulated time.
-enum class TestCommand : std::uint8_t { reset = 1, lockstep_answer = 2, lockstep_start = 3, controller_gone = 4 };
-
 } // namespace pta::protocol

@@ -30,6 +30,10 @@ std::vector<Message> parse(const std::string& text, const std::string& name) {
   static const std::regex signal_line(
       R"re(^\s+SG_\s+(\w+)\s*:\s*(\d+)\|(\d+)@([01])([+-])\s*\(([^,]+),([^)]+)\)\s*\[([^|]+)\|([^\]]+)\]\s*"([^"]*)\"\s*(.*)$)re");
   static const std::regex comment_line(R"re(^CM_\s+BO_\s+(\d+)\s+"([^"]*)"\s*;\s*$)re");
+  static const std::regex signal_comment_line(R"re(^CM_\s+SG_\s+(\d+)\s+(\w+)\s+"([^"]*)"\s*;\s*$)re");
+  static const std::regex value_table_line(R"re(^VAL_\s+(\d+)\s+(\w+)((?:\s+\d+\s+"[^"]*")+)\s*;\s*$)re");
+  static const std::regex value_entry(R"re((\d+)\s+"([^"]*)")re");
+  static const std::regex cycle_time_line(R"re(^BA_\s+"GenMsgCycleTime"\s+BO_\s+(\d+)\s+(\d+)\s*;\s*$)re");
   static const std::regex valtype_line(R"re(^SIG_VALTYPE_\s+(\d+)\s+(\w+)\s*:\s*([12])\s*;\s*$)re");
   std::vector<Message> messages;
   std::map<std::uint32_t, size_t> by_id;
@@ -42,6 +46,14 @@ std::vector<Message> parse(const std::string& text, const std::string& name) {
     if (it == by_id.end()) fail(name, number, "no message with id " + std::to_string(id));
     return messages[it->second];
   };
+  const auto find_signal = [&](Message& message, const std::string& signal) -> Signal& {
+    for (Signal& s : message.signals)
+      if (s.name == signal) return s;
+    fail(name, number, "no signal " + signal + " in " + message.name);
+  };
+  // Lines of these kinds that do not match their pattern are errors, not skipped: a value table or cycle time lost
+  // to a typo would go unnoticed until a tool showed raw numbers.
+  const auto starts = [&](const char* keyword) { return line.rfind(keyword, 0) == 0; };
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -80,6 +92,25 @@ std::vector<Message> parse(const std::string& text, const std::string& name) {
         messages.back().signals.push_back(s);
       } else if (std::regex_match(line, m, comment_line)) {
         find(static_cast<std::uint32_t>(std::stoul(m[1]))).comment = m[2];
+      } else if (std::regex_match(line, m, signal_comment_line)) {
+        find_signal(find(static_cast<std::uint32_t>(std::stoul(m[1]))), m[2]).comment = m[3];
+      } else if (std::regex_match(line, m, value_table_line)) {
+        Signal& s = find_signal(find(static_cast<std::uint32_t>(std::stoul(m[1]))), m[2]);
+        if (!s.values.empty()) fail(name, number, "second value table for " + s.name);
+        if (s.is_signed || s.is_float) fail(name, number, "value tables are supported on unsigned signals only");
+        const std::string entries = m[3];
+        for (std::sregex_iterator e(entries.begin(), entries.end(), value_entry), end; e != end; ++e) {
+          const std::int64_t raw = std::stoll((*e)[1]);
+          if (s.length < 63 && raw >= (std::int64_t{1} << s.length))
+            fail(name, number, "value " + std::to_string(raw) + " does not fit in " + s.name);
+          for (const auto& [other, label] : s.values)
+            if (other == raw || label == (*e)[2]) fail(name, number, "value " + std::string((*e)[0]) + " repeated");
+          s.values.emplace_back(raw, (*e)[2]);
+        }
+      } else if (std::regex_match(line, m, cycle_time_line)) {
+        find(static_cast<std::uint32_t>(std::stoul(m[1]))).cycle_time_ms = std::stoi(m[2]);
+      } else if (starts("VAL_ ") || starts("CM_ SG_") || starts("BA_ \"GenMsgCycleTime\"")) {
+        fail(name, number, "malformed line: " + line);
       } else if (std::regex_match(line, m, valtype_line)) {
         Message& message = find(static_cast<std::uint32_t>(std::stoul(m[1])));
         bool found = false;

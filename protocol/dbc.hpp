@@ -1,11 +1,13 @@
 #pragma once
 // A reader for the subset of the DBC format that protocol/pta.dbc uses (NOTES.md section 6): messages (BO_), signals
-// (SG_, little-endian only), comments (CM_ BO_) and float signals (SIG_VALTYPE_). The build turns pta.dbc into
+// (SG_, little-endian only), comments (CM_ BO_, CM_ SG_), value tables (VAL_), cycle times (BA_ "GenMsgCycleTime")
+// and float signals (SIG_VALTYPE_). The build turns pta.dbc into
 // pta_frames.hpp with it, so the codec's constants come from the DBC.
 
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pta::protocol::dbc {
@@ -19,6 +21,9 @@ struct Signal {
   double factor = 1.0, offset = 0.0;
   double minimum = 0.0, maximum = 0.0; ///< physical range
   std::string unit;
+  std::string comment;
+  /// VAL_: the named raw values, in the DBC's order; empty for a signal that is a number.
+  std::vector<std::pair<std::int64_t, std::string>> values;
 };
 
 struct Message {
@@ -27,6 +32,7 @@ struct Message {
   int dlc = 8;
   std::string sender;
   std::string comment;
+  int cycle_time_ms = 0; ///< GenMsgCycleTime, ms; 0: sent on events
   std::vector<Signal> signals;
 };
 

@@ -1,4 +1,6 @@
 // pta-dbc-header DBC: writes the C++ header of the DBC's messages to stdout (see frame_spec.hpp). Run by the build.
+// An enumerated signal wider than one bit (a VAL_ table) also becomes an enum class of its name, so that the code's
+// values and the names a CAN tool shows come from the one table.
 
 #include "protocol/dbc.hpp"
 
@@ -17,6 +19,15 @@ std::string snake_case(const std::string& camel) {
     out += static_cast<char>(std::tolower(c));
   }
   return out;
+}
+
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
 }
 
 std::string number(double value) {
@@ -38,22 +49,34 @@ int main(int argc, char** argv) {
     const auto messages = pta::protocol::dbc::load(argv[1]);
     std::ostringstream out;
     out << "#pragma once\n// Generated from " << argv[1] << " by pta-dbc-header: edit the DBC, not this.\n\n"
-        << "#include \"protocol/frame_spec.hpp\"\n\n#include <array>\n\nnamespace pta::protocol {\n";
+        << "#include \"protocol/frame_spec.hpp\"\n\n#include <array>\n#include <cstdint>\n\nnamespace pta::protocol {\n";
     for (const auto& m : messages) {
       const std::string base = snake_case(m.name);
+      for (const auto& s : m.signals) {
+        if (s.values.empty()) continue;
+        out << "\ninline constexpr ValueName " << snake_case(s.name) << "_values[] = {";
+        for (const auto& [raw, label] : s.values) out << "{" << raw << ", " << quoted(label) << "}, ";
+        out << "};\n";
+        if (s.length == 1) continue;
+        out << "/// " << s.comment << "\nenum class " << s.name << " : std::uint8_t {";
+        for (const auto& [raw, label] : s.values) out << " " << label << " = " << raw << ",";
+        out << " };\n";
+      }
       out << "\ninline constexpr SignalSpec " << base << "_signals[] = {\n";
       for (const auto& s : m.signals)
         out << "    {\"" << s.name << "\", " << s.start_bit << ", " << s.length << ", " << (s.is_signed ? "true" : "false")
             << ", " << (s.is_float ? "true" : "false") << ", " << number(s.factor) << ", " << number(s.offset) << ", "
-            << number(s.minimum) << ", " << number(s.maximum) << ", \"" << s.unit << "\"},\n";
-      out << "};\n\n/// " << (m.comment.empty() ? m.name : m.comment) << " Sender: " << m.sender << ".\nstruct " << m.name
-          << " {\n";
+            << number(s.minimum) << ", " << number(s.maximum) << ", " << quoted(s.unit) << ", "
+            << (s.values.empty() ? std::string("{}") : snake_case(s.name) + "_values") << "},\n";
+      out << "};\n\n/// " << (m.comment.empty() ? m.name : m.comment) << " Sender: " << m.sender << "; "
+          << (m.cycle_time_ms ? "every " + std::to_string(m.cycle_time_ms) + " ms" : std::string("on events"))
+          << ".\nstruct " << m.name << " {\n";
       for (const auto& s : m.signals)
-        out << "  double " << snake_case(s.name) << " = 0.0; ///< " << (s.unit.empty() ? "" : s.unit + ", ") << "["
-            << number(s.minimum) << ", " << number(s.maximum) << "]\n";
+        out << "  double " << snake_case(s.name) << " = 0.0; ///< " << (s.comment.empty() ? "" : s.comment + " ")
+            << (s.unit.empty() ? "" : s.unit + ", ") << "[" << number(s.minimum) << ", " << number(s.maximum) << "]\n";
       out << "};\n\ntemplate <>\nstruct Message<" << m.name << "> {\n  static constexpr MessageSpec spec{0x" << std::hex
           << m.id << std::dec << ", \"" << m.name << "\", " << m.dlc << ", " << base << "_signals, \"" << m.sender
-          << "\"};\n"
+          << "\", " << number(m.cycle_time_ms / 1000.0) << "};\n"
           << "  static constexpr std::array<double " << m.name << "::*, " << m.signals.size() << "> fields{";
       for (size_t k = 0; k < m.signals.size(); ++k)
         out << (k ? ", " : "") << "&" << m.name << "::" << snake_case(m.signals[k].name);

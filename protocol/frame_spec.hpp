@@ -6,6 +6,12 @@
 
 namespace pta::protocol {
 
+/// A named raw value of a signal (the DBC's VAL_ table).
+struct ValueName {
+  std::int64_t raw;
+  const char* name;
+};
+
 struct SignalSpec {
   const char* name;
   int start_bit;
@@ -15,6 +21,7 @@ struct SignalSpec {
   double factor, offset;
   double minimum, maximum; ///< physical range
   const char* unit;
+  std::span<const ValueName> values; ///< empty: the signal is a number, not an enumeration
 };
 
 struct MessageSpec {
@@ -23,6 +30,7 @@ struct MessageSpec {
   int dlc;
   std::span<const SignalSpec> signals;
   const char* sender; ///< the DBC's transmitter: Rig, Controller or Harness; no other node sends this frame
+  double cycle_time;  ///< s, the DBC's GenMsgCycleTime at the nominal 1 ms sensor period; 0: sent on events
 };
 
 /// Specialised for every message struct in pta_frames.hpp: `spec` and `fields` (member pointers in signal order).

@@ -217,5 +217,17 @@ TEST(Rig, SensorDelayOffsetAndNoiseShapeTheReading) {
   }
 }
 
+// One vocabulary: an injection's name in a scenario is the name a CAN tool shows for its TestInject kind (pta.dbc).
+TEST(Conditions, InjectionNamesAreTheValueNamesOfInjectKind) {
+  for (const emulator::Condition& c : emulator::conditions()) {
+    if (c.kind == emulator::InjectKind::none) continue;
+    const auto& table = protocol::inject_kind_values;
+    const auto entry = std::find_if(std::begin(table), std::end(table),
+                                    [&](const protocol::ValueName& v) { return v.raw == static_cast<std::int64_t>(c.kind); });
+    ASSERT_NE(entry, std::end(table)) << c.inject_name;
+    EXPECT_EQ(entry->name, c.inject_name);
+  }
+}
+
 } // namespace
 } // namespace pta

@@ -30,7 +30,11 @@ TEST(Dbc, GeneratedHeaderMatchesTheDbcFile) {
     for (size_t s = 0; s < spec.signals.size(); ++s) {
       EXPECT_EQ(spec.signals[s].start_bit, messages[k].signals[s].start_bit);
       EXPECT_EQ(spec.signals[s].factor, messages[k].signals[s].factor);
+      ASSERT_EQ(spec.signals[s].values.size(), messages[k].signals[s].values.size());
+      for (size_t v = 0; v < spec.signals[s].values.size(); ++v)
+        EXPECT_EQ(spec.signals[s].values[v].name, messages[k].signals[s].values[v].second);
     }
+    EXPECT_EQ(spec.cycle_time, messages[k].cycle_time_ms / 1000.0);
   }
 }
 
@@ -39,6 +43,24 @@ TEST(Dbc, ScalingsResolveOneMicronAndOnePascal) {
   EXPECT_LE(Message<Sensor>::spec.signals[1].factor, 1.0);
   EXPECT_LE(Message<MotionCommand>::spec.signals[0].factor, 1e-6);
   EXPECT_LE(Message<ControllerStatusA>::spec.signals[1].factor, 1.0);
+}
+
+// What CAN tools show (issue 16): a cycle time on each periodic frame, a name for each value of a flag or an
+// enumeration, and a comment on every signal.
+TEST(Dbc, PeriodicFramesHaveCycleTimesAndEverySignalIsDescribed) {
+  EXPECT_EQ(Message<Sensor>::spec.cycle_time, 0.001);
+  EXPECT_EQ(Message<ValveCommand>::spec.cycle_time, 0.001);
+  EXPECT_EQ(Message<ControllerStatusA>::spec.cycle_time, 0.002);
+  EXPECT_EQ(Message<HeartbeatRig>::spec.cycle_time, 0.1);
+  EXPECT_EQ(Message<MotionCommand>::spec.cycle_time, 0.0);
+  for (const auto& message : dbc::load(test::source_path("protocol/pta.dbc")))
+    for (const auto& signal : message.signals) {
+      EXPECT_FALSE(signal.comment.empty()) << message.name << "." << signal.name;
+      const bool counter = signal.name.find("Counter") != std::string::npos;
+      if (signal.length == 1 || (signal.length == 8 && !signal.is_signed && !counter && signal.maximum == 255)) {
+        EXPECT_FALSE(signal.values.empty()) << message.name << "." << signal.name << " is enumerated but has no VAL_";
+      }
+    }
 }
 
 TEST(Dbc, TestFramesUseIdsARigNeverUses) {
@@ -65,6 +87,13 @@ TEST(Dbc, BrokenDefinitionsAreRefusedWithTheLine) {
   expect_refused_dbc("BO_ 1 A: 2 X\n SG_ S : 8|16@1+ (1,0) [0|1] \"\" Y\n", "does not fit");
   expect_refused_dbc("BO_ 1 A: 8 X\nBO_ 1 B: 8 X\n", "duplicate message id");
   expect_refused_dbc("BO_ 1 A: 8 X\n SG_ S : 0|8@1+ (x,0) [0|1] \"\" Y\n", "malformed number");
+  const std::string flag = "BO_ 1 A: 8 X\n SG_ S : 0|1@1+ (1,0) [0|1] \"\" Y\n";
+  expect_refused_dbc(flag + "VAL_ 1 S 0 \"off\" 2 \"on\" ;\n", "does not fit");
+  expect_refused_dbc(flag + "VAL_ 1 S 0 \"off\" 1 off ;\n", "malformed line");
+  expect_refused_dbc(flag + "VAL_ 1 T 0 \"off\" ;\n", "no signal T");
+  expect_refused_dbc(flag + "VAL_ 1 S 0 \"off\" 0 \"on\" ;\n", "repeated");
+  expect_refused_dbc(flag + "BA_ \"GenMsgCycleTime\" BO_ 1 fast;\n", "malformed line");
+  expect_refused_dbc(flag + "CM_ SG_ 2 S \"why\";\n", "no message with id 2");
 }
 
 TEST(Codec, EveryMessageRoundTripsWithinHalfAStep) {
