@@ -29,7 +29,8 @@ diagnose::Recording read_csv_recording(const std::string& path) {
 
 /// The sensor samples in order, each with the valve command that answered it (SensorCounterEcho), or the one before
 /// when none did (the valve holds it). Time is the sample count times the median period of the log's time stamps,
-/// since a real-time log's stamps carry the host's jitter.
+/// since a real-time log's stamps carry the host's jitter, and counts from the first Sensor frame: a log's stamps are
+/// epoch times (candump -l, frames.log).
 diagnose::Recording read_candump_recording(const std::string& path, std::ifstream& in) {
   diagnose::Recording r;
   r.source = path;
@@ -68,7 +69,7 @@ diagnose::Recording read_candump_recording(const std::string& path, std::ifstrea
   if (stamps.size() < 3) throw RecordingError(path + ": fewer than 3 Sensor frames");
   const double period = diagnose::median_step(stamps);
   if (!(period > 0.0)) throw RecordingError(path + ": the Sensor frames' time stamps do not increase");
-  for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(stamps.front() + static_cast<double>(k) * period);
+  for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(static_cast<double>(k) * period);
   return r;
 }
 

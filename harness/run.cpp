@@ -71,7 +71,8 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   const auto wall_start = std::chrono::steady_clock::now();
   const std::unique_ptr<RunTarget> target = make_target(s, setup, options);
   RunResult result;
-  protocol::LogWriter log(options.out_dir + "/frames.log", "vcan0");
+  result.started_at = epoch_now();
+  protocol::LogWriter log(options.out_dir + "/frames.log", "vcan0", result.started_at);
   bool killed = false;
   auto last_progress = wall_start;
   Recorder recorder(s, setup.rig.settings.period, setup.controller_model, target->bus(), log, result,
@@ -169,6 +170,11 @@ emulator::RigDescription describe_rig(const Scenario& s, const model::Plant& rig
                              " m: the plant " + s.plant_path + " rests there at no pressure of its maps' range");
   rig.initial_pressure = *rest;
   return rig;
+}
+
+double epoch_now() {
+  const auto since = std::chrono::system_clock::now().time_since_epoch();
+  return static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(since).count()) * 1e-6;
 }
 
 RunResult run_scenario(const Scenario& s, const RunOptions& options) {

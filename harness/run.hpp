@@ -47,6 +47,7 @@ struct RunResult {
   std::string error; ///< why the run could not complete, empty when it did
   double overruns = 0.0;
   double wall_seconds = 0.0;
+  double started_at = 0.0; ///< s since the epoch (UTC), whole microseconds: the run's start, frames.log's time origin
   std::uint64_t frames = 0;
   std::uint64_t sensor_frames_lost = 0; ///< missing from the sensor counter's sequence
   bool cut_short = false;                 ///< ended before its duration: interrupted, a process ended, an error
@@ -61,6 +62,9 @@ struct RunResult {
 /// The rig the scenario asks for (plant, effects, faults and noise at the start, seed), at rest at its initial
 /// position: what every target runs. Injections reach it later, as TestInject frames on the bus.
 [[nodiscard]] emulator::RigDescription describe_rig(const Scenario& scenario, const model::Plant& rig_plant);
+
+/// s since the epoch (UTC) now, in whole microseconds (what a candump time stamp carries).
+[[nodiscard]] double epoch_now();
 
 /// Runs a scenario; files go to options.out_dir (frames.log, signals.csv, process logs). Throws std::runtime_error
 /// before anything starts when the scenario cannot run (rig without --rig, missing executables).

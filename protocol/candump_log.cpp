@@ -153,8 +153,8 @@ std::FILE* open_new_file(const std::string& path) {
   return std::fopen(path.c_str(), "w");
 }
 
-LogWriter::LogWriter(const std::string& path, std::string_view interface)
-    : file_(open_new_file(path)), path_(path), interface_(interface),
+LogWriter::LogWriter(const std::string& path, std::string_view interface, double time_origin)
+    : file_(open_new_file(path)), path_(path), interface_(interface), time_origin_(time_origin),
       prefix_(std::max(prefix_copy, log_prefix_room + interface.size())) {
   if (file_ == nullptr) throw std::runtime_error(path + ": cannot be opened for writing");
   // Room for the longest line, with a prefix copied whole.
@@ -176,7 +176,7 @@ void LogWriter::flush() {
 void LogWriter::write(double time, const CanFrame& frame) {
   if (time != prefix_time_) { // a period's frames share "(TIME) INTERFACE "
     prefix_time_ = time;
-    prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time, interface_) - prefix_.data());
+    prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time_origin_ + time, interface_) - prefix_.data());
   }
   if (used_ + prefix_.size() + frame_text_room > buffer_.size()) flush();
   char* out = buffer_.data() + used_;

@@ -47,9 +47,10 @@ inline constexpr double max_timestamp = 1e10;
 /// Writes lines to a new file, buffered and flushed often, so that a crash of the writer loses little.
 class LogWriter {
 public:
-  /// Lines of the bus `interface` (a recording is of one bus). Throws std::runtime_error naming the path when it
-  /// cannot be opened.
-  LogWriter(const std::string& path, std::string_view interface);
+  /// Lines of the bus `interface` (a recording is of one bus), each stamped `time_origin` + the time written: with the
+  /// run's start as epoch time (s) the stamps are absolute, as candump -l writes them and log2asc expects. Throws
+  /// std::runtime_error naming the path when it cannot be opened.
+  LogWriter(const std::string& path, std::string_view interface, double time_origin = 0.0);
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
@@ -74,6 +75,7 @@ private:
   static constexpr size_t prefix_copy = 48; ///< bytes of the prefix copied at once when it is no longer
   static constexpr size_t frame_text_room = 26; ///< "ID#DATA" at its longest (8 id digits, 16 data digits), newline
   std::string interface_;
+  double time_origin_; ///< s added to every time
   double prefix_time_ = -1.0; ///< s: the time whose "(TIME) INTERFACE " is in prefix_
   /// The first prefix_size_ bytes are "(TIME) INTERFACE ".
   std::vector<char> prefix_;

@@ -50,6 +50,11 @@ check(replayed is not None and replayed[1] == replayed[2], "canplayer replayed t
 ours = re.search(r"PTA-VCAN ours replayed (\d+) of (\d+)", text)
 check(ours is not None and ours[1] == ours[2] and int(ours[2]) > 0,
       "canplayer replayed the log our writer wrote: " + (f"{ours[1]} of {ours[2]}" if ours else "no result"))
+# frames.log (absolute time stamps, as candump -l writes them) through canplayer: every frame, the gaps kept.
+recorded = re.search(r"PTA-VCAN frames.log replayed (\d+) of (\d+), first stamp \((\d+)\.", text)
+check(recorded is not None and recorded[1] == recorded[2] and int(recorded[2]) > 0 and int(recorded[3]) > 1.7e9,
+      "canplayer replayed the harness's frames.log, its stamps epoch times: " +
+      (f"{recorded[1]} of {recorded[2]}, first stamp {recorded[3]} s" if recorded else "no result"))
 harness = re.search(r"PTA-VCAN harness exit (\d+)\n(.*?)PTA-VCAN harness recorded (\d+)", text, re.S)
 check(harness is not None and harness[1] == "0" and "paper_fig7: PASS" in harness[2],
       "pta-harness ran paper_fig7 on vcan0 in lockstep and every check passed")
