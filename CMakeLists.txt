@@ -65,3 +65,25 @@ add_subdirectory(tests)
 if(NOT PTA_SANITIZE)
   add_subdirectory(bench)
 endif()
+
+# cmake --install: the programs (side by side: the harness starts the others from beside itself), pta.dbc, the
+# example scenarios with their plants and controllers, the docs, and a bash completion script per program generated
+# from its own CLI11 definitions (PROGRAM --bash-completion).
+include(GNUInstallDirs)
+set(PTA_PROGRAMS pta-harness pta-bus pta-emulator pta-controller)
+install(TARGETS ${PTA_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES protocol/pta.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/pta-harness)
+install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/pta-harness)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+set(PTA_COMPLETIONS)
+foreach(program ${PTA_PROGRAMS})
+  set(script ${PROJECT_BINARY_DIR}/completions/${program})
+  add_custom_command(OUTPUT ${script}
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/completions
+                     COMMAND $<TARGET_FILE:${program}> --bash-completion > ${script}
+                     DEPENDS ${program} COMMENT "bash completion for ${program}")
+  list(APPEND PTA_COMPLETIONS ${script})
+endforeach()
+add_custom_target(pta_completions ALL DEPENDS ${PTA_COMPLETIONS})
+install(FILES ${PTA_COMPLETIONS} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)

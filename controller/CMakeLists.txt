@@ -12,5 +12,5 @@ target_link_libraries(pta_controller_node PUBLIC pta_controller pta_protocol PRI
 
 # pta-controller, the build under test: a thin process around the node.
 add_executable(pta-controller main.cpp)
-target_link_libraries(pta-controller PRIVATE pta_controller_node pta_controller_file pta_transport CLI11::CLI11
+target_link_libraries(pta-controller PRIVATE pta_controller_node pta_controller_file pta_transport pta_program
                       spdlog::spdlog)

@@ -6,10 +6,9 @@
 #include "model/file/plant_file.hpp"
 #include "protocol/transport.hpp"
 
-#include "protocol/exit_codes.hpp"
+#include "protocol/program.hpp"
 
 #include <CLI/CLI.hpp>
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -26,8 +25,8 @@ void request_stop(int) { stop_requested = true; }
 } // namespace
 
 int main(int argc, char** argv) {
-  spdlog::set_default_logger(spdlog::stderr_color_mt("pta-controller"));
   CLI::App app{"pta-controller: the paper's PTA controller with anti-windup, on a CAN bus"};
+  pta::program::set_up(app, "pta-controller");
   std::string controller_path, transport = "socketcand://127.0.0.1:29536/vcan0";
   app.add_option("controller", controller_path, "controller file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--transport", transport, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
@@ -40,7 +39,6 @@ int main(int argc, char** argv) {
   bool test_mode = false;
   app.add_flag("--test-mode", test_mode,
                "obey TestControl frames (the emulator's lockstep); without it they are counted and ignored, as on a rig");
-  app.footer(pta::exit_codes_help);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

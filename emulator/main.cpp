@@ -8,10 +8,9 @@
 #include "protocol/bus_server.hpp"
 #include "protocol/transport.hpp"
 
-#include "protocol/exit_codes.hpp"
+#include "protocol/program.hpp"
 
 #include <CLI/CLI.hpp>
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <sched.h>
@@ -177,10 +176,9 @@ std::unique_ptr<protocol::Transport> serve_here(const std::string& address_port,
 } // namespace
 
 int main(int argc, char** argv) {
-  spdlog::set_default_logger(spdlog::stderr_color_mt("pta-emulator"));
   CLI::App app{"pta-emulator: the PTA rig (valve driver, sensor node, plant) on a CAN bus"};
+  pta::program::set_up(app, "pta-emulator");
   const emulator::EmulatorOptions options(app);
-  app.footer(pta::exit_codes_help);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

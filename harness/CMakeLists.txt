@@ -6,4 +6,4 @@ target_link_libraries(pta_harness_lib PUBLIC pta_model pta_controller pta_contro
 
 add_executable(pta-harness main.cpp simulate_command.cpp map_commands.cpp run_command.cpp nightly_command.cpp
                qualify_command.cpp diagnose_command.cpp)
-target_link_libraries(pta-harness PRIVATE pta_harness_lib pta_plant_file CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(pta-harness PRIVATE pta_harness_lib pta_plant_file pta_program)

@@ -1,5 +1,7 @@
 #include "harness/child_process.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <csignal>
 #include <cstring>
@@ -35,6 +37,9 @@ ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& arg
   }
   ::setpgid(pid_, group == 0 ? pid_ : group); // also here, so that the group exists when the next child joins it
   ::close(log);
+  std::string command;
+  for (const auto& a : argv) command += (command.empty() ? "" : " ") + a;
+  spdlog::debug("started {} (pid {}, log {}): {}", name_, pid_, log_path, command);
 }
 
 ChildProcess::~ChildProcess() { stop(); }

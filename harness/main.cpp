@@ -1,9 +1,8 @@
 // pta-harness: the PTA test harness's command line.
 
 #include "harness/commands.hpp"
-#include "protocol/exit_codes.hpp"
+#include "protocol/program.hpp"
 
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <exception>
@@ -19,8 +18,8 @@ std::string pta::harness::own_executable() {
 }
 
 int main(int argc, char** argv) {
-  spdlog::set_default_logger(spdlog::stderr_color_mt("pta-harness")); // stdout carries data (CSV, YAML)
   CLI::App app{"pta-harness: test harness for pneumatic textile actuator controllers"};
+  pta::program::set_up(app, "pta-harness");
   app.require_subcommand(1);
   pta::harness::add_simulate_command(app);
   pta::harness::add_map_commands(app);
@@ -28,7 +27,6 @@ int main(int argc, char** argv) {
   pta::harness::add_nightly_command(app);
   pta::harness::add_qualify_command(app);
   pta::harness::add_diagnose_command(app);
-  app.footer(pta::exit_codes_help);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,7 @@
 #include "harness/recorder.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include "emulator/rig.hpp"
 
 namespace pta::harness {
@@ -58,6 +60,8 @@ void Recorder::send_due(double t) {
     command.target_position = s_.moves[next_move_].target;
     command.transition_time = s_.moves[next_move_].duration;
     command.move_id = static_cast<double>(++next_move_);
+    spdlog::debug("{}: t = {:.3f} s: move {} to {:.6f} m in {} s", s_.name, t, next_move_, command.target_position,
+                  command.transition_time);
     if (CanFrame out; encode(command, out)) send(out);
   }
   while (next_injection_ < s_.injections.size() && t + 0.5 * period_ >= s_.injections[next_injection_].at) {
@@ -66,6 +70,7 @@ void Recorder::send_due(double t) {
     inject.inject_kind = static_cast<double>(emulator::injection_named(injection.kind)->kind);
     inject.inject_enable = 1;
     inject.inject_parameter = injection.value;
+    spdlog::debug("{}: t = {:.3f} s: injection {} = {}", s_.name, t, injection.kind, injection.value);
     if (CanFrame out; encode(inject, out)) send(out);
   }
   on_period_(t);

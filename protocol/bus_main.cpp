@@ -2,17 +2,16 @@
 
 #include "protocol/bus_server.hpp"
 
-#include "protocol/exit_codes.hpp"
+#include "protocol/program.hpp"
 
 #include <CLI/CLI.hpp>
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <csignal>
 
 int main(int argc, char** argv) {
-  spdlog::set_default_logger(spdlog::stderr_color_mt("pta-bus"));
   CLI::App app{"pta-bus: virtual CAN bus speaking the socketcand protocol (every frame reaches every other client)"};
+  pta::program::set_up(app, "pta-bus");
   std::string address = "127.0.0.1";
   std::uint16_t port = pta::protocol::socketcand::default_port;
   std::vector<std::string> channels{"vcan0"};
@@ -24,7 +23,6 @@ int main(int argc, char** argv) {
   app.add_option("--port-file", port_file, "write the port listened on to this file once listening");
   app.add_option("--max-clients", limits.max_clients, "clients at once; more are refused")
       ->capture_default_str()->check(CLI::Range(1, 100000));
-  app.footer(pta::exit_codes_help);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -130,3 +130,8 @@ set_tests_properties(cli.run_refuses_overlapping_moves cli.run_refuses_a_rig_wit
                      cli.qualify_refuses_a_move_beyond_the_travel_limit
                      cli.run_refuses_a_controller_period_the_rig_does_not_have
                      cli.run_without_faults_refuses_a_scenario_without_faults PROPERTIES LABELS "unit;cli")
+
+# --version, exit codes, log levels and bash completion on every program (docs/conventions.md).
+add_test(NAME cli.conventions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/conventions ${PROJECT_BINARY_DIR}/bin
+                                      ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.installed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/installed ${PROJECT_BINARY_DIR})

@@ -51,8 +51,7 @@ pta_scenario_test(saturation_deflation)
 add_executable(pta-controller-wrong-sign ${PROJECT_SOURCE_DIR}/controller/main.cpp
                ${PROJECT_SOURCE_DIR}/controller/controller.cpp)
 target_compile_definitions(pta-controller-wrong-sign PRIVATE PTA_FEEDBACK_SIGN=-1)
-target_link_libraries(pta-controller-wrong-sign PRIVATE pta_controller_node pta_controller_file pta_transport CLI11::CLI11
-                      spdlog::spdlog)
+target_link_libraries(pta-controller-wrong-sign PRIVATE pta_controller_node pta_controller_file pta_transport pta_program)
 add_test(NAME scenario.paper_fig7_rejects_a_wrong_controller_build
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_reports.py
                  ${PROJECT_SOURCE_DIR}/scenarios/paper_fig7.yaml ${CMAKE_CURRENT_BINARY_DIR}/scenario-wrong-sign

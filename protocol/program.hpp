@@ -1,0 +1,27 @@
+#pragma once
+// The conventions every program of the project follows (docs/conventions.md): its name on stderr's log lines,
+// --version (version and git commit of the build), -v / -q / --log-level and SPDLOG_LEVEL, the exit codes in --help,
+// and a bash completion script generated from its CLI11 definitions.
+
+#include "protocol/exit_codes.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace pta::program {
+
+/// "0.1.0 (commit 0123456789ab)": the version and the git commit the build was made from.
+[[nodiscard]] std::string version();
+
+/// Sets up `app` as the program `name`: the default logger writes to stderr under that name (stdout carries data),
+/// at the level SPDLOG_LEVEL gives (spdlog's syntax: "debug", "warn", ...; info without it) unless -v (debug),
+/// -q (warnings and errors only) or --log-level LEVEL says otherwise, in any position after the program's name;
+/// --version prints "NAME VERSION (commit C)"; --bash-completion prints the bash completion script; the footer
+/// lists the exit codes. Call before adding the program's own options: subcommands take these options too.
+void set_up(CLI::App& app, const std::string& name);
+
+/// A bash completion script of `app` (its subcommands and options; files elsewhere), for `complete -F`.
+[[nodiscard]] std::string bash_completion(const CLI::App& app, const std::string& name);
+
+} // namespace pta::program
