@@ -157,6 +157,22 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
 
 } // namespace
 
+CheckSpan check_span(const Scenario& scenario, const Check& check) {
+  if (check.move <= 0) return {0.0, scenario.duration};
+  const Window w = window_of(scenario, check.move);
+  return {w.start, w.end};
+}
+
+void skip_checks_after(const Scenario& scenario, double cut_at, const std::string& cause,
+                       std::vector<CheckResult>& checks) {
+  for (CheckResult& c : checks) {
+    const double end = check_span(scenario, c.check).to;
+    if (c.check.kind == "safe_state_within" || end <= cut_at) continue;
+    c.skipped = format("not judged: the run stopped at t = %.3f s, before the span this check looks at ended (t = "
+                       "%.3f s): ", cut_at, end) + cause;
+  }
+}
+
 std::vector<CheckResult> evaluate_finished_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
                                                  double now) {
   std::vector<CheckResult> results;

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
+#include <fstream>
 #include <stdexcept>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -43,6 +44,19 @@ ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& arg
 }
 
 ChildProcess::~ChildProcess() { stop(); }
+
+std::string read_port_file(const std::string& path, ChildProcess& bus) {
+  for (int k = 0; k < 200; ++k) {
+    if (std::ifstream in(path); in) {
+      int port = 0;
+      if (in >> port && port > 0) return std::to_string(port);
+    }
+    if (!bus.running()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("pta-bus did not start (" + bus.how_it_ended() + ")");
+}
+
 
 bool ChildProcess::running() {
   if (ended_ || pid_ <= 0) return false;

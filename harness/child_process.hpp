@@ -45,4 +45,8 @@ private:
   int signal_ = 0;
 };
 
+/// The TCP port a server child (pta-bus --port-file) wrote to `path` once listening, waited for up to 4 s; throws
+/// std::runtime_error when it ended or never wrote one.
+[[nodiscard]] std::string read_port_file(const std::string& path, ChildProcess& server);
+
 } // namespace pta::harness

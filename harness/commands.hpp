@@ -13,6 +13,7 @@ void add_run_command(CLI::App& app);
 void add_nightly_command(CLI::App& app);
 void add_qualify_command(CLI::App& app);
 void add_diagnose_command(CLI::App& app);
+void add_replay_command(CLI::App& app); // a recorded log against a controller build
 
 /// The running pta-harness executable's path (/proc/self/exe): pta-bus, pta-emulator and pta-controller are beside it.
 [[nodiscard]] std::string own_executable();

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   pta::harness::add_nightly_command(app);
   pta::harness::add_qualify_command(app);
   pta::harness::add_diagnose_command(app);
+  pta::harness::add_replay_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

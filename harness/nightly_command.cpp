@@ -7,8 +7,8 @@
 #include "protocol/exit_codes.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario.hpp"
-#include "model/file/strict_yaml.hpp"
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -40,7 +40,8 @@ struct Entry {
   std::string file;
   std::string name;           ///< the scenario's name (its output folder), or the file's stem when it did not load
   std::string expect_failure;
-  std::string refused;        ///< why the scenario did not load, or why it is not run
+  std::string refused;        ///< why the scenario did not load: an error
+  std::string not_run;        ///< why a scenario that loaded is not run here (a rig's): skipped
   std::unique_ptr<ChildProcess> process;
   JunitSuite suite;
   bool judged = false;
@@ -49,29 +50,32 @@ struct Entry {
   double seconds = 0.0;
 };
 
-/// The run's testcases from its summary.json (YAML reads JSON), with its expected failure counted as passing.
+/// The run's testcases as its summary.json has them, with its expected failure counted as passing.
 void judge(Entry& e, const std::string& folder) {
   e.judged = true;
   e.suite.name = e.name;
   const std::string summary_path = folder + "/summary.json";
   try {
-    file::YamlMap summary = file::YamlMap::load_file(summary_path);
-    e.suite.seconds = summary.number("wall_s", 0.0); // null when the run had no clock
-    const std::string error = summary.text("error");
-    const bool interrupted = summary.text("verdict") == "interrupted";
-    e.suite.cases.push_back({"run completes", !error.empty() || interrupted,
-                             error.empty() && interrupted ? std::string("interrupted") : error});
-    for (int k = 0; summary.has_item("processes", k); ++k) {
-      file::YamlMap p = summary.item("processes", k);
-      const std::string name = p.text("name");
-      e.suite.cases.push_back({"process " + name, p.boolean("failed"), name + " " + p.text("ended")});
+    std::ifstream in(summary_path);
+    if (!in) throw std::runtime_error("cannot be read");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    e.suite.seconds = summary.at("wall_s").is_number() ? summary.at("wall_s").get<double>() : 0.0;
+    e.suite.started_at = summary.at("started_at").get<double>();
+    e.suite.host = summary.at("host").get<std::string>();
+    for (const nlohmann::json& c : summary.at("testcases")) {
+      const std::string status = c.at("status").get<std::string>();
+      const CaseStatus statuses[] = {CaseStatus::passed, CaseStatus::failed, CaseStatus::error, CaseStatus::skipped};
+      const auto found = std::find_if(std::begin(statuses), std::end(statuses),
+                                      [&](CaseStatus s) { return status == to_string(s); });
+      if (found == std::end(statuses)) throw std::runtime_error("testcase status '" + status + "'");
+      e.suite.cases.push_back({c.at("name").get<std::string>(), *found, c.at("message").get<std::string>(),
+                               c.at("time_s").get<double>()});
     }
-    for (int k = 0; summary.has_item("checks", k); ++k)
-      if (file::YamlMap c = summary.item("checks", k); !c.boolean("probe"))
-        e.suite.cases.push_back({c.text("name"), !c.boolean("passed"), c.text("message")});
   } catch (const std::exception& error) {
-    e.suite.cases = {{"run completes", true, "pta-harness run " + e.process->how_it_ended() + " without a readable " +
-                                                 summary_path + " (" + error.what() + "; see " + folder + ".log)"}};
+    e.suite.cases = {{"run completes", CaseStatus::error,
+                      "pta-harness run " + e.process->how_it_ended() + " without a readable " + summary_path + " (" +
+                          error.what() + "; see " + folder + ".log)",
+                      0.0}};
     e.outcome = "no summary: pta-harness run " + e.process->how_it_ended();
     return;
   }
@@ -79,16 +83,16 @@ void judge(Entry& e, const std::string& folder) {
   std::vector<std::string> failing;
   bool expected_seen = e.expect_failure.empty();
   for (JunitCase& c : e.suite.cases)
-    if (c.failed && c.name == e.expect_failure) {
-      c.failed = false;
+    if (c.status == CaseStatus::failed && c.name == e.expect_failure) {
+      c.status = CaseStatus::passed;
       c.message = "failed as the scenario expects: " + c.message;
       expected_seen = true;
-    } else if (c.failed) {
-      failing.push_back(c.name);
+    } else if (c.status == CaseStatus::failed || c.status == CaseStatus::error) {
+      failing.push_back(c.name + (c.status == CaseStatus::error ? " (error)" : ""));
     }
   if (!expected_seen) {
-    e.suite.cases.push_back({"expected failure: " + e.expect_failure, true,
-                             "the scenario expects '" + e.expect_failure + "' to fail; it did not"});
+    e.suite.cases.push_back({"expected failure: " + e.expect_failure, CaseStatus::failed,
+                             "the scenario expects '" + e.expect_failure + "' to fail; it did not", 0.0});
     failing.push_back(e.suite.cases.back().name);
   }
   e.passed = failing.empty();
@@ -160,7 +164,7 @@ void add_nightly_command(CLI::App& app) {
         const Scenario s = load_scenario(files[k]);
         e.name = s.name;
         e.expect_failure = s.expect_failure;
-        if (s.target == Target::rig) e.refused = "a rig scenario: run it with pta-harness run --rig";
+        if (s.target == Target::rig) e.not_run = "a rig scenario: run it with pta-harness run --rig";
       } catch (const std::exception& error) {
         e.refused = error.what();
         spdlog::error("nightly: {}", e.refused);
@@ -185,15 +189,23 @@ void add_nightly_command(CLI::App& app) {
           if (e.process) e.process->terminate();
         for (; next < entries.size(); ++next, ++done) {
           Entry& e = entries[next];
-          e.suite = {e.name, 0.0, {{"run completes", true, "not run: the nightly was interrupted"}}};
+          e.suite = {e.name, 0.0, epoch_now(), host_name(),
+                     {{"run completes", CaseStatus::skipped, "not run: the nightly was interrupted", 0.0}}};
           e.outcome = "not run: the nightly was interrupted";
         }
       }
       while (running < static_cast<size_t>(options->jobs) && next < entries.size()) {
         Entry& e = entries[next++];
         if (!e.refused.empty()) {
-          e.suite = {e.name, 0.0, {{"scenario loads", true, e.refused}}};
-          e.outcome = "FAIL: " + e.refused;
+          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"scenario loads", CaseStatus::error, e.refused, 0.0}}};
+          e.outcome = "ERROR: " + e.refused;
+          ++done;
+          continue;
+        }
+        if (!e.not_run.empty()) {
+          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"run completes", CaseStatus::skipped, e.not_run, 0.0}}};
+          e.outcome = "skipped: " + e.not_run;
+          e.passed = true;
           ++done;
           continue;
         }

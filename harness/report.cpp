@@ -1,10 +1,18 @@
 #include "harness/report.hpp"
 
+#include "protocol/text_digits.hpp"
+#include "pta_version.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -39,59 +47,111 @@ std::string plot_svg(const std::string& script, const std::string& svg_path) {
 
 std::string plot_every(size_t rows) { return " every " + std::to_string(std::max<size_t>(1, rows / 5000)); }
 
-namespace {
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
+const char* to_string(CaseStatus status) {
+  switch (status) {
+  case CaseStatus::passed: return "passed";
+  case CaseStatus::failed: return "failed";
+  case CaseStatus::error: return "error";
+  case CaseStatus::skipped: return "skipped";
   }
-  return out + "\"";
+  return "?";
 }
 
-std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+
+std::string utc_text(double epoch_seconds) {
+  const auto seconds = static_cast<std::time_t>(std::floor(epoch_seconds));
+  std::tm utc{};
+  ::gmtime_r(&seconds, &utc);
   char text[32];
-  std::snprintf(text, sizeof text, "%.9g", value);
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return text;
 }
 
-} // namespace
-
 JunitSuite junit_suite(const Scenario& s, const RunResult& r) {
-  JunitSuite suite{s.name, r.wall_seconds, {}};
-  const std::string interrupted =
-      r.interrupted_by != 0 ? std::string("interrupted by ") + strsignal(r.interrupted_by) : std::string();
-  suite.cases.push_back({"run completes", !r.error.empty() || r.interrupted_by != 0,
-                         r.error.empty() ? interrupted : r.error});
-  for (const auto& p : r.processes) suite.cases.push_back({"process " + p.name, p.failed, p.name + " " + p.ended});
-  for (const auto& c : r.checks)
-    if (!c.check.probe) suite.cases.push_back({c.name, !c.passed, c.message});
+  JunitSuite suite{s.name, r.wall_seconds, r.started_at, host_name(), {}};
+  // The root cause of a run cut short: the first process that failed, or the run's own error or interrupt.
+  const ProcessReport* root = nullptr;
+  for (const ProcessReport& p : r.processes)
+    if (p.failed && (root == nullptr || p.at < root->at)) root = &p;
+  JunitCase run{"run completes", CaseStatus::passed, "", r.wall_seconds};
+  if (r.interrupted_by != 0) {
+    run.status = CaseStatus::error;
+    run.message = r.stop_cause() + (r.cut_at >= 0.0 ? fmt::format(" at t = {:.3f} s", r.cut_at) : "");
+  } else if (r.cut_short && root != nullptr) {
+    run.status = CaseStatus::skipped;
+    run.message = "cut short by its root cause, testcase 'process " + root->name + "': " + r.stop_cause();
+  } else if (!r.error.empty()) {
+    run.status = CaseStatus::error;
+    run.message = r.error;
+  }
+  suite.cases.push_back(run);
+  for (const ProcessReport& p : r.processes) {
+    JunitCase c{"process " + p.name, CaseStatus::passed, p.name + " " + p.ended, r.wall_between(0.0, p.at)};
+    if (p.failed && r.cut_short && &p != root) {
+      c.status = CaseStatus::skipped;
+      c.message = "ended after the root cause (" + r.stop_cause() + "): " + c.message;
+    } else if (p.failed) {
+      // The build under test failing is a failure; the harness's own processes failing keep it from judging.
+      c.status = p.name == controller_process_name ? CaseStatus::failed : CaseStatus::error;
+    }
+    suite.cases.push_back(c);
+  }
+  for (const CheckResult& c : r.checks) {
+    if (c.check.probe) continue;
+    const CheckSpan span = check_span(s, c.check);
+    const CaseStatus status = !c.skipped.empty() ? CaseStatus::skipped
+                              : c.passed         ? CaseStatus::passed
+                                                 : CaseStatus::failed;
+    suite.cases.push_back({c.name, status, c.skipped.empty() ? c.message : c.skipped,
+                           status == CaseStatus::skipped ? 0.0 : r.wall_between(span.from, span.to)});
+  }
   return suite;
 }
 
+JunitSuite start_error_suite(const std::string& name, double started_at, const std::string& cause) {
+  return {name, 0.0, started_at, host_name(), {{"run starts", CaseStatus::error, cause, 0.0}}};
+}
+
 void write_junit(const std::string& path, const std::vector<JunitSuite>& suites) {
-  std::ofstream out(path);
-  size_t tests = 0, failed = 0;
+  const auto count = [](const JunitSuite& suite, CaseStatus status) {
+    return std::count_if(suite.cases.begin(), suite.cases.end(), [status](const JunitCase& c) { return c.status == status; });
+  };
+  std::ptrdiff_t tests = 0, failures = 0, errors = 0, skipped = 0;
   double seconds = 0.0;
   for (const JunitSuite& suite : suites) {
-    tests += suite.cases.size();
+    tests += static_cast<std::ptrdiff_t>(suite.cases.size());
+    failures += count(suite, CaseStatus::failed);
+    errors += count(suite, CaseStatus::error);
+    skipped += count(suite, CaseStatus::skipped);
     seconds += suite.seconds;
-    for (const JunitCase& c : suite.cases) failed += c.failed ? 1 : 0;
   }
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"" << tests << "\" failures=\"" << failed
-      << "\" time=\"" << seconds << "\">\n";
+  std::ofstream out(path);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << fmt::format("<testsuites name=\"pta-harness\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" "
+                     "time=\"{}\">\n", tests, failures, errors, skipped, protocol::exact_text(seconds));
   for (const JunitSuite& suite : suites) {
-    size_t suite_failed = 0;
-    for (const JunitCase& c : suite.cases) suite_failed += c.failed ? 1 : 0;
-    out << "  <testsuite name=\"" << escape(suite.name) << "\" tests=\"" << suite.cases.size() << "\" failures=\""
-        << suite_failed << "\" errors=\"0\" time=\"" << suite.seconds << "\">\n";
+    out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" "
+                       "time=\"{}\" timestamp=\"{}\" hostname=\"{}\">\n",
+                       escape(suite.name), suite.cases.size(), count(suite, CaseStatus::failed),
+                       count(suite, CaseStatus::error), count(suite, CaseStatus::skipped),
+                       protocol::exact_text(suite.seconds), utc_text(suite.started_at), escape(suite.host));
     for (const JunitCase& c : suite.cases) {
-      out << "    <testcase classname=\"" << escape(suite.name) << "\" name=\"" << escape(c.name) << "\" time=\"0\">";
-      if (c.failed) out << "<failure message=\"" << escape(c.message) << "\"/>";
-      else if (!c.message.empty()) out << "<system-out>" << escape(c.message) << "</system-out>";
+      out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{}\">", escape(suite.name), escape(c.name),
+                         protocol::exact_text(c.seconds));
+      const std::string message = escape(c.message);
+      switch (c.status) {
+      case CaseStatus::failed: out << "<failure message=\"" << message << "\">" << message << "</failure>"; break;
+      case CaseStatus::error: out << "<error message=\"" << message << "\">" << message << "</error>"; break;
+      case CaseStatus::skipped: out << "<skipped message=\"" << message << "\"/>"; break;
+      case CaseStatus::passed:
+        if (!c.message.empty()) out << "<system-out>" << message << "</system-out>";
+        break;
+      }
       out << "</testcase>\n";
     }
     out << "  </testsuite>\n";
@@ -99,33 +159,43 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
   out << "</testsuites>\n";
 }
 
-void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r) {
-  std::ofstream out(path);
-  out << "{\n  \"scenario\": " << json_string(s.name) << ",\n  \"file\": " << json_string(s.file)
-      << ",\n  \"verdict\": " << json_string(r.verdict())
-      << ",\n  \"expect_failure\": " << json_string(s.expect_failure) << ",\n  \"error\": " << json_string(r.error)
-      << ",\n  \"emulated_s\": " << json_number(r.trace.empty() ? 0.0 : r.trace.back().t)
-      << ",\n  \"wall_s\": " << json_number(r.wall_seconds) << ",\n  \"frames\": " << r.frames
-      << ",\n  \"emulator_overruns\": " << json_number(r.overruns) << ",\n  \"processes\": [";
-  for (size_t k = 0; k < r.processes.size(); ++k) {
-    const auto& p = r.processes[k];
-    out << (k ? "," : "") << "\n    {\"name\": " << json_string(p.name) << ", \"ended\": " << json_string(p.ended)
-        << ", \"failed\": " << (p.failed ? "true" : "false") << ", \"at_s\": " << json_number(p.at) << "}";
-  }
-  out << "\n  ],\n  \"checks\": [";
-  for (size_t k = 0; k < r.checks.size(); ++k) {
-    const auto& c = r.checks[k];
-    out << (k ? "," : "") << "\n    {\"name\": " << json_string(c.name) << ", \"move\": " << c.check.move
-        << ", \"value\": " << json_number(c.value) << ", \"passed\": " << (c.passed ? "true" : "false")
-        << ", \"probe\": " << (c.check.probe ? "true" : "false") << ", \"message\": " << json_string(c.message) << "}";
-  }
-  out << "\n  ],\n  \"sweep\": [";
-  const std::vector<SweepStep> steps = sweep_steps(s, r.checks, r.trace);
-  for (size_t k = 0; k < steps.size(); ++k)
-    out << (k ? "," : "") << "\n    {\"duration_s\": " << json_number(steps[k].duration) << ", \"move\": "
-        << steps[k].move << ", \"passed\": " << (steps[k].passed ? "true" : "false") << ", \"saturated_fraction\": "
-        << json_number(steps[k].saturated_fraction) << ", \"why\": " << json_string(steps[k].why) << "}";
-  out << "\n  ]\n}\n";
+void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r, const JunitSuite& suite,
+                        const std::string& verdict) {
+  using json = nlohmann::ordered_json;
+  json summary = {{"program", "pta-harness"},
+                  {"version", PTA_VERSION},
+                  {"commit", PTA_GIT_COMMIT},
+                  {"host", suite.host},
+                  {"started_utc", utc_text(r.started_at)},
+                  {"started_at", r.started_at},
+                  {"scenario", s.name},
+                  {"file", s.file},
+                  {"verdict", verdict},
+                  {"expect_failure", s.expect_failure},
+                  {"error", r.error},
+                  {"emulated_s", r.trace.empty() ? 0.0 : r.trace.back().t},
+                  {"wall_s", r.wall_seconds},
+                  {"frames", r.frames},
+                  {"emulator_overruns", r.overruns}};
+  json processes = json::array();
+  for (const ProcessReport& p : r.processes)
+    processes.push_back({{"name", p.name}, {"ended", p.ended}, {"failed", p.failed}, {"at_s", p.at}});
+  summary["processes"] = processes;
+  json checks = json::array();
+  for (const CheckResult& c : r.checks)
+    checks.push_back({{"name", c.name}, {"move", c.check.move}, {"value", c.value}, {"passed", c.passed},
+                      {"skipped", c.skipped}, {"probe", c.check.probe}, {"message", c.message}});
+  summary["checks"] = checks;
+  json sweep = json::array();
+  for (const SweepStep& step : sweep_steps(s, r.checks, r.trace))
+    sweep.push_back({{"duration_s", step.duration}, {"move", step.move}, {"passed", step.passed},
+                     {"saturated_fraction", step.saturated_fraction}, {"why", step.why}});
+  summary["sweep"] = sweep;
+  json cases = json::array();
+  for (const JunitCase& c : suite.cases)
+    cases.push_back({{"name", c.name}, {"status", to_string(c.status)}, {"message", c.message}, {"time_s", c.seconds}});
+  summary["testcases"] = cases;
+  std::ofstream(path) << summary.dump(2) << "\n";
 }
 
 void write_html_report(const std::string& folder, const Scenario& s, const RunResult& r) {
@@ -156,7 +226,7 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(s.name)
       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
          "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}"
-         "</style></head><body>\n<h1>" << escape(s.name) << ": <span class=\"" << (verdict == "pass" ? "pass\">PASS" : verdict == "fail" ? "fail\">FAIL" : "fail\">INTERRUPTED")
+         ".skip{color:#777}</style></head><body>\n<h1>" << escape(s.name) << ": <span class=\"" << (verdict == "pass" ? "pass\">PASS" : verdict == "fail" ? "fail\">FAIL" : "fail\">INTERRUPTED")
       << "</span></h1>\n<p>" << escape(s.description) << "</p>\n<p>Scenario <code>" << escape(s.file)
       << "</code>; " << (r.trace.empty() ? 0.0 : r.trace.back().t) << " s emulated in " << r.wall_seconds
       << " s; " << r.frames << " frames recorded (<a href=\"frames.log\">frames.log</a>, "
@@ -169,8 +239,9 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   out << "<h2>Checks</h2>\n<table><tr><th>check</th><th>result</th><th>measured</th></tr>\n";
   for (const auto& c : r.checks)
     if (!c.check.probe)
-      out << "<tr><td>" << escape(c.name) << "</td><td class=\"" << (c.passed ? "pass\">pass" : "fail\">FAIL")
-        << "</td><td>" << escape(c.message) << "</td></tr>\n";
+      out << "<tr><td>" << escape(c.name) << "</td><td class=\""
+          << (!c.skipped.empty() ? "skip\">skipped" : c.passed ? "pass\">pass" : "fail\">FAIL") << "</td><td>"
+          << escape(c.skipped.empty() ? c.message : c.skipped) << "</td></tr>\n";
   out << "</table>\n";
   if (const std::vector<SweepStep> steps = sweep_steps(s, r.checks, r.trace); !steps.empty()) {
     out << "<h2>Sweep</h2>\n<p>Each T is judged by the sweep's per-move checks; the verdict above is the shortest T "

@@ -30,8 +30,30 @@ bool RunResult::passed() const {
   for (const auto& p : processes)
     if (p.failed) return false;
   for (const auto& c : checks)
-    if (!c.passed && !c.check.probe) return false;
+    if (!c.passed && !c.check.probe && c.skipped.empty()) return false;
   return true;
+}
+
+std::string RunResult::stop_cause() const {
+  if (interrupted_by != 0) return std::string("interrupted by ") + strsignal(interrupted_by);
+  const ProcessReport* first = nullptr;
+  for (const ProcessReport& p : processes)
+    if (p.failed && (first == nullptr || p.at < first->at)) first = &p;
+  if (first != nullptr) return fmt::format("{} {} at t = {:.3f} s", first->name, first->ended, first->at);
+  return error;
+}
+
+double RunResult::wall_between(double from, double to) const {
+  const auto wall_at = [this](double t) {
+    if (wall_clock.empty()) return 0.0;
+    const auto after = std::lower_bound(wall_clock.begin(), wall_clock.end(), t,
+                                        [](const std::pair<double, double>& sample, double at) { return sample.first < at; });
+    if (after == wall_clock.begin()) return after->second * (after->first > 0.0 ? t / after->first : 0.0);
+    if (after == wall_clock.end()) return wall_clock.back().second;
+    const auto before = std::prev(after);
+    return before->second + (after->second - before->second) * (t - before->first) / (after->first - before->first);
+  };
+  return std::max(0.0, wall_at(to) - wall_at(from));
 }
 
 std::string RunResult::verdict() const { return interrupted_by != 0 ? "interrupted" : passed() ? "pass" : "fail"; }
@@ -82,6 +104,8 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
       target->kill_controller(now, result);
     }
     // The wall clock is read every 256 periods: an in-process period costs less than reading it.
+    if (result.trace.size() % 256 == 0)
+      result.wall_clock.emplace_back(now, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
     if (options.progress && result.trace.size() % 256 == 0 &&
         std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
       last_progress = std::chrono::steady_clock::now();
@@ -108,6 +132,7 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     if (cut_at < 0.0 && (interrupt_signal() != 0 || !result.error.empty())) {
       cut_at = recorder.now();
       result.cut_short = true;
+      result.cut_at = cut_at;
       result.interrupted_by = interrupt_signal();
       if (result.interrupted_by != 0)
         spdlog::warn("{}: {} at t = {:.3f} s: stopping the controller, recording the rig's safe state", s.name,
@@ -147,6 +172,7 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   result.checks = evaluate_checks(judged, result.trace,
                                   {result.overruns, static_cast<double>(result.sensor_frames_lost),
                                    result.controller_stopped_at});
+  if (result.cut_short) skip_checks_after(judged, cut_at, result.stop_cause(), result.checks);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

@@ -8,6 +8,7 @@
 #include "harness/trace.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pta::harness {
@@ -19,6 +20,9 @@ struct RunOptions {
   std::string bus;          ///< emulator target: a bus to share instead of starting pta-bus (socketcan:vcan0, ...)
   bool progress = true;     ///< progress lines on stderr for runs longer than a few seconds
 };
+
+/// The process name of the build under test in reports (ProcessReport::name), whatever its executable.
+inline constexpr const char* controller_process_name = "controller build";
 
 struct ProcessReport {
   std::string name;
@@ -54,8 +58,15 @@ struct RunResult {
   int interrupted_by = 0;                 ///< SIGINT or SIGTERM that stopped the run, 0 if none did
   bool output_failed = false;             ///< an output file could not be written (a full disk): set-up, exit 2
   double controller_stopped_at = -1.0;    ///< emulated s when the controller stopped mid-run, negative if it did not
+  double cut_at = -1.0;                   ///< emulated s when the run was cut short, negative if it was not
+  /// (emulated s, wall s since the start) every 256 periods: the wall time each testcase's span took.
+  std::vector<std::pair<double, double>> wall_clock;
+  /// The one root cause of a run cut short, in words: the interrupt, the first process that failed, or the error.
+  [[nodiscard]] std::string stop_cause() const;
+  /// Wall s the run took from emulated time `from` to `to` (interpolated in wall_clock).
+  [[nodiscard]] double wall_between(double from, double to) const;
   [[nodiscard]] bool passed() const;
-  /// "pass", "fail" or "interrupted".
+  /// "pass", "fail" or "interrupted"; the reports say "error" for a run that could not start.
   [[nodiscard]] std::string verdict() const;
 };
 

@@ -13,7 +13,54 @@
 #include <filesystem>
 
 namespace pta::harness {
+namespace {
 
+/// The scenario as the command line changes it: without its faults, another controller build, or in process.
+template <class Options>
+Scenario as_requested(Scenario scenario, const Options& options) {
+  if (options.without_faults) {
+    if (scenario.effects.empty() && scenario.injections.empty() && scenario.kill_controller_at < 0.0)
+      throw std::runtime_error(options.scenario + ": --without-faults: the scenario has no fault or hidden effect");
+    scenario = without_faults(std::move(scenario));
+  }
+  if (!options.controller_build.empty()) scenario.controller_build = options.controller_build;
+  if (options.inproc) {
+    if (scenario.target == Target::rig) throw std::runtime_error(options.scenario + ": a rig cannot run inproc");
+    if (!scenario.controller_build.empty())
+      throw std::runtime_error(options.scenario + ": --inproc links the project's controller in, not " +
+                               scenario.controller_build);
+    if (scenario.clock == Clock::real_time)
+      throw std::runtime_error(options.scenario + ": a real-time scenario (clock: real_time) cannot run inproc");
+    scenario.target = Target::inproc;
+  }
+  return scenario;
+}
+
+/// The log lines of what went wrong, then the one-line verdict on stdout.
+void report_to_terminal(const Scenario& scenario, const RunResult& result, const JunitSuite& suite,
+                        const std::string& out_dir) {
+  if (!result.error.empty()) spdlog::error("{}: run failed: {}", scenario.name, result.error);
+  for (const auto& p : result.processes)
+    if (p.failed) spdlog::error("{}: {} {} at t = {:.3f} s (log {})", scenario.name, p.name, p.ended, p.at, p.log);
+  for (const auto& c : result.checks)
+    if (c.check.kind == "sweep_shortest_duration" && c.skipped.empty())
+      spdlog::info("{}: {}: {}", scenario.name, c.name, c.message);
+  for (const auto& c : result.checks)
+    if (!c.passed && !c.check.probe && c.skipped.empty())
+      spdlog::error("{}: FAILED {}: {}", scenario.name, c.name, c.message);
+  const auto checks = std::count_if(result.checks.begin(), result.checks.end(),
+                                    [](const CheckResult& c) { return !c.check.probe; });
+  const auto skipped = std::count_if(suite.cases.begin(), suite.cases.end(),
+                                     [](const JunitCase& c) { return c.status == CaseStatus::skipped; });
+  if (skipped > 0) spdlog::warn("{}: {} testcases skipped: {}", scenario.name, skipped, result.stop_cause());
+  std::string verdict = result.verdict();
+  std::transform(verdict.begin(), verdict.end(), verdict.begin(), [](unsigned char c) { return std::toupper(c); });
+  std::printf("%s: %s (%td checks, %.1f s emulated in %.1f s); report %s/report.html\n", scenario.name.c_str(),
+              verdict.c_str(), checks, result.trace.empty() ? 0.0 : result.trace.back().t, result.wall_seconds,
+              out_dir.c_str());
+}
+
+} // namespace
 
 void add_run_command(CLI::App& app) {
   struct Options {
@@ -37,51 +84,45 @@ void add_run_command(CLI::App& app) {
                     "run the scenario with its faults and hidden effects removed (emulator.effects, injections, "
                     "kill_controller_at): a scenario that still passes tests nothing");
   command->callback([options] {
-    Scenario scenario = load_scenario(options->scenario);
-    if (options->without_faults) {
-      if (scenario.effects.empty() && scenario.injections.empty() && scenario.kill_controller_at < 0.0)
-        throw std::runtime_error(options->scenario + ": --without-faults: the scenario has no fault or hidden effect");
-      scenario = without_faults(std::move(scenario));
-    }
-    if (!options->controller_build.empty()) scenario.controller_build = options->controller_build;
-    if (options->inproc) {
-      if (scenario.target == Target::rig) throw std::runtime_error(options->scenario + ": a rig cannot run inproc");
-      if (!scenario.controller_build.empty())
-        throw std::runtime_error(options->scenario + ": --inproc links the project's controller in, not " +
-                                 scenario.controller_build);
-      if (scenario.clock == Clock::real_time)
-        throw std::runtime_error(options->scenario + ": a real-time scenario (clock: real_time) cannot run inproc");
-      scenario.target = Target::inproc;
-    }
+    const double started_at = epoch_now();
+    // A run that cannot start still leaves junit.xml and summary.json (an `error` testcase naming the cause), so a CI
+    // server shows why; the cause is logged and the exit code is 2 as for any bad input.
+    Scenario scenario;
+    scenario.name = std::filesystem::path(options->scenario).stem().string();
+    scenario.file = options->scenario;
+    std::string out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
+    RunResult result;
     RunOptions run;
-    run.out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
-    run.bin_dir = std::filesystem::path(own_executable()).parent_path().string();
-    run.rig_allowed = options->rig;
-    run.bus = options->bus;
-    spdlog::info("{}: {:.1f} s against the {} ({})", scenario.name, scenario.duration,
-                 scenario.target == Target::rig      ? "rig"
-                 : scenario.target == Target::inproc ? "emulator in this process"
-                                                     : "emulator",
-                 scenario.clock == Clock::lockstep ? "lockstep" : "real time");
-    catch_interrupts();
-    const RunResult result = run_scenario(scenario, run);
-    write_junit(run.out_dir + "/junit.xml", {junit_suite(scenario, result)});
-    write_summary_json(run.out_dir + "/summary.json", scenario, result);
+    try {
+      scenario = load_scenario(options->scenario);
+      out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
+      scenario = as_requested(std::move(scenario), *options);
+      run.out_dir = out_dir;
+      run.bin_dir = std::filesystem::path(own_executable()).parent_path().string();
+      run.rig_allowed = options->rig;
+      run.bus = options->bus;
+      spdlog::info("{}: {:.1f} s against the {} ({})", scenario.name, scenario.duration,
+                   scenario.target == Target::rig      ? "rig"
+                   : scenario.target == Target::inproc ? "emulator in this process"
+                                                       : "emulator",
+                   scenario.clock == Clock::lockstep ? "lockstep" : "real time");
+      catch_interrupts();
+      result = run_scenario(scenario, run);
+    } catch (const std::exception& error) {
+      result.error = error.what();
+      result.started_at = started_at;
+      std::error_code ignored;
+      std::filesystem::create_directories(out_dir, ignored);
+      const JunitSuite suite = start_error_suite(scenario.name, started_at, result.error);
+      write_junit(out_dir + "/junit.xml", {suite});
+      write_summary_json(out_dir + "/summary.json", scenario, result, suite, "error");
+      throw;
+    }
+    const JunitSuite suite = junit_suite(scenario, result);
+    write_junit(run.out_dir + "/junit.xml", {suite});
+    write_summary_json(run.out_dir + "/summary.json", scenario, result, suite, result.verdict());
     write_html_report(run.out_dir, scenario, result);
-    if (!result.error.empty()) spdlog::error("{}: run failed: {}", scenario.name, result.error);
-    for (const auto& p : result.processes)
-      if (p.failed) spdlog::error("{}: {} {} at t = {:.3f} s (log {})", scenario.name, p.name, p.ended, p.at, p.log);
-    for (const auto& c : result.checks)
-      if (c.check.kind == "sweep_shortest_duration") spdlog::info("{}: {}: {}", scenario.name, c.name, c.message);
-    for (const auto& c : result.checks)
-      if (!c.passed && !c.check.probe) spdlog::error("{}: FAILED {}: {}", scenario.name, c.name, c.message);
-    const auto checks = std::count_if(result.checks.begin(), result.checks.end(),
-                                      [](const CheckResult& c) { return !c.check.probe; });
-    std::string verdict = result.verdict();
-    std::transform(verdict.begin(), verdict.end(), verdict.begin(), [](unsigned char c) { return std::toupper(c); });
-    std::printf("%s: %s (%td checks, %.1f s emulated in %.1f s); report %s/report.html\n", scenario.name.c_str(),
-                verdict.c_str(), checks, result.trace.empty() ? 0.0 : result.trace.back().t, result.wall_seconds,
-                run.out_dir.c_str());
+    report_to_terminal(scenario, result, suite, run.out_dir);
     if (result.interrupted_by != 0) throw CLI::RuntimeError(exit_interrupted);
     if (result.output_failed) throw CLI::RuntimeError(exit_bad_input);
     if (!result.passed()) throw CLI::RuntimeError(exit_check_failed);

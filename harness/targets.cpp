@@ -62,7 +62,7 @@ public:
   void kill_controller(double now, RunResult& result) override {
     controller_killed_ = true;
     result.controller_stopped_at = now;
-    result.processes.push_back({"controller build", "killed mid-run by the scenario (in-process: stopped)", true,
+    result.processes.push_back({controller_process_name, "killed mid-run by the scenario (in-process: stopped)", true,
                                 now, out_ + "/frames.log"});
   }
 
@@ -71,7 +71,7 @@ public:
     controller_node_.close_valve();
     controller_killed_ = true;
     result.controller_stopped_at = now;
-    result.processes.push_back({"controller build", "stopped: the run was cut short (valve closed)", false, now,
+    result.processes.push_back({controller_process_name, "stopped: the run was cut short (valve closed)", false, now,
                                 out_ + "/frames.log"});
   }
 
@@ -96,18 +96,6 @@ private:
   controller::ControllerNode controller_node_;
   bool controller_killed_ = false;
 };
-
-std::string read_port(const std::string& path, ChildProcess& bus) {
-  for (int k = 0; k < 200; ++k) {
-    if (std::ifstream in(path); in) {
-      int port = 0;
-      if (in >> port && port > 0) return std::to_string(port);
-    }
-    if (!bus.running()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  throw std::runtime_error("pta-bus did not start (" + bus.how_it_ended() + ")");
-}
 
 /// The emulator's missed deadlines from its statistics file; an error when the file is missing or not its JSON.
 double read_overruns(const std::string& path) {
@@ -153,7 +141,7 @@ public:
           "pta-bus", std::vector<std::string>{bin + "/pta-bus", "--port", "0", "--port-file", out_ + "/bus.port"},
           out_ + "/bus.log");
       group_ = bus->pid();
-      transport = "socketcand://127.0.0.1:" + read_port(out_ + "/bus.port", *bus) + "/vcan0";
+      transport = "socketcand://127.0.0.1:" + read_port_file(out_ + "/bus.port", *bus) + "/vcan0";
       children_.push_back(std::move(bus));
     }
     if (s.target == Target::emulator) {
@@ -167,7 +155,7 @@ public:
       if (group_ == 0) group_ = emulator_->pid();
     }
     children_.push_back(std::make_unique<ChildProcess>(
-        "controller build", controller_arguments(controller_build, s, transport), out_ + "/controller.log", group_,
+        controller_process_name, controller_arguments(controller_build, s, transport), out_ + "/controller.log", group_,
         SIGTERM)); // SIGTERM: it closes the valve as it ends
     controller_ = children_.back().get();
     if (group_ == 0) group_ = controller_->pid();
@@ -211,7 +199,12 @@ public:
           if (result.processes.back().failed && result.error.empty())
             result.error = child->name() + " " + child->how_it_ended() + " at t = " + std::to_string(now) + " s";
         }
-      if (!result.error.empty() && !tail) return std::nullopt; // the run is cut short: its tail comes next
+      if (!result.error.empty() && !tail) {
+        // The run is cut short: its tail comes next, starting with this frame. Dropped, a sensor frame went
+        // unanswered and lockstep stopped there, without the valve watchdog's frame (one run in three).
+        first_frame_ = frame;
+        return std::nullopt;
+      }
       if (!frame && (tail || (emulator_ != nullptr && !emulator_->running()))) return std::nullopt;
       if (!frame) {
         if (WallClock::now() - last_sensor_ > std::chrono::duration<double>(silence_limit)) {

@@ -33,6 +33,9 @@ struct CheckResult {
   double value = 0.0;    ///< measured, SI
   bool passed = false;
   std::string message;   ///< measured value and threshold in words
+  /// Why the check was not judged: the run stopped before the span it looks at ended, and what stopped it. Empty: it
+  /// was judged. A skipped check neither passes nor fails; the one root cause fails once, where it is reported.
+  std::string skipped;
 };
 
 /// One judged move of a sweep: its T, whether every probe of it passed, and why not.
@@ -51,6 +54,17 @@ struct RunCounts {
   double controller_stopped_at = -1.0; ///< emulated s when the controller stopped mid-run (killed, died, or the run
                                        ///< was cut short); negative when it ran to the end
 };
+
+/// s of emulated time a check looks at: its move's window (from the move's start to the next move's) or the whole run.
+struct CheckSpan {
+  double from = 0.0, to = 0.0;
+};
+[[nodiscard]] CheckSpan check_span(const Scenario& scenario, const Check& check);
+
+/// Marks skipped each check whose span reaches past `cut_at` (emulated s where a run was cut short), with `cause`
+/// (what cut it) in the reason; safe_state_within, which judges what follows the cut, stays judged.
+void skip_checks_after(const Scenario& scenario, double cut_at, const std::string& cause,
+                       std::vector<CheckResult>& checks);
 
 /// Evaluates every check of the scenario on the trace, and a sweep's verdict after its probes.
 [[nodiscard]] std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,

@@ -14,9 +14,11 @@
 namespace pta::program {
 namespace {
 
-/// The level for this process and, through SPDLOG_LEVEL, for the processes it starts (a harness's children).
+/// The level for this process; a more verbose one than info also for the processes it starts (a harness's
+/// children, through SPDLOG_LEVEL), whose logs are files: -q quietens the terminal, not the record of a run.
 void use_level(spdlog::level::level_enum level) {
   spdlog::set_level(level);
+  if (level >= spdlog::level::info) return;
   const auto name = spdlog::level::to_string_view(level);
   ::setenv("SPDLOG_LEVEL", std::string(name.data(), name.size()).c_str(), 1);
 }

@@ -22,6 +22,8 @@ pta_integration_test(bus_limits)
 pta_integration_test(sender_discipline)
 pta_integration_test(value_names RUN_SERIAL TRUE)
 pta_integration_test(log2asc_reads_frames_log)
+pta_integration_test(root_cause)
+pta_integration_test(log_replay)
 pta_integration_test(forged_valve_after_kill RUN_SERIAL TRUE)
 # A client host that vanishes: a veth pair between two network namespaces (root, as ci/test runs).
 add_test(NAME integration.half_open_client

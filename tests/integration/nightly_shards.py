@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """pta-harness nightly on a small scenario folder (tests/nightly: one passing, one failing, one failing as it expects,
-one that does not load): the verdict and exit code, the merged JUnit XML, the index page's links, and GoogleTest's
+one that does not load, one that loads but cannot start): the verdict and exit code, the merged JUnit XML (valid
+against tests/junit/junit.xsd by xmllint; failures and errors apart, as a CI server shows them; counts that add up;
+testcase times; timestamp and hostname), the index page's links, and GoogleTest's
 sharding (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX, GTEST_SHARD_STATUS_FILE): the shards split the scenarios without
 overlap or gap, and a bad shard index is refused.
 
@@ -30,18 +32,30 @@ def nightly(out, **shards):
     return run
 
 
-def suites(out):
-    root = ElementTree.parse(os.path.join(out, "junit.xml")).getroot()
+def suites(out, outcome="failure"):
+    """Each suite's testcases with that outcome (failure, error or skipped), after checking the whole file."""
+    junit = os.path.join(out, "junit.xml")
+    valid = subprocess.run(["xmllint", "--noout", "--schema", os.path.join(SOURCE, "tests/junit/junit.xsd"), junit],
+                           capture_output=True, text=True)
+    check(valid.returncode == 0, f"{out}: junit.xml is valid JUnit (xmllint): {valid.stderr.strip()}")
+    root = ElementTree.parse(junit).getroot()
     result = {}
     for suite in root.findall("testsuite"):
         cases = suite.findall("testcase")
-        failed = [c.get("name") for c in cases if c.find("failure") is not None]
-        check(int(suite.get("tests")) == len(cases) and int(suite.get("failures")) == len(failed),
-              f"{out}: suite {suite.get('name')} counts its {len(cases)} testcases and {len(failed)} failures")
+        for kind, attribute in (("failure", "failures"), ("error", "errors"), ("skipped", "skipped")):
+            named = [c.get("name") for c in cases if c.find(kind) is not None]
+            check(int(suite.get(attribute)) == len(named),
+                  f"{out}: suite {suite.get('name')} counts its {len(named)} {attribute}")
+            if kind == outcome:
+                result[suite.get("name")] = named
+        check(int(suite.get("tests")) == len(cases), f"{out}: suite {suite.get('name')} counts its {len(cases)} testcases")
         check(all(c.get("classname") == suite.get("name") for c in cases), f"{out}: classname = scenario")
-        result[suite.get("name")] = failed
+        check(suite.get("timestamp", "").startswith("20") and bool(suite.get("hostname")), f"{out}: timestamp and hostname")
     total = sum(len(s.findall("testcase")) for s in root.findall("testsuite"))
     check(int(root.get("tests")) == total, f"{out}: testsuites counts {total} testcases")
+    for attribute, kind in (("failures", "failure"), ("errors", "error")):
+        count = sum(1 for c in root.iter("testcase") if c.find(kind) is not None)
+        check(int(root.get(attribute)) == count, f"{out}: testsuites counts {count} {attribute}")
     return result
 
 
@@ -50,13 +64,21 @@ run = nightly(whole)
 print(run.stdout.strip())
 check(run.returncode == 1, f"a failing scenario fails the nightly (exit {run.returncode})")
 found = suites(whole)
-check(set(found) == {"quick_pass", "quick_fail", "quick_expected_failure", "quick_broken"},
+errors = suites(whole, "error")
+check(set(found) == {"quick_pass", "quick_fail", "quick_expected_failure", "quick_broken", "quick_cannot_start"},
       f"one suite per scenario: {sorted(found)}")
 check(found.get("quick_pass") == [] and found.get("quick_expected_failure") == [],
       "the passing scenario and the one failing as it expects have no failures")
 check(found.get("quick_fail") == ["move 1: max_tracking_error"], f"quick_fail fails its check: {found.get('quick_fail')}")
-check(found.get("quick_broken") == ["scenario loads"], "the scenario that does not load is a failure, not a crash")
-check("2 of 4 scenarios pass" in run.stdout, "the terminal gives the count")
+check(errors.get("quick_broken") == ["scenario loads"] and found.get("quick_broken") == [],
+      f"the scenario that does not load is an error, not a failure or a crash: {errors.get('quick_broken')}")
+check(errors.get("quick_cannot_start") == ["run starts"] and found.get("quick_cannot_start") == [],
+      f"the scenario that cannot start is an error naming why: {errors.get('quick_cannot_start')}")
+check(errors.get("quick_fail") == [] and errors.get("quick_pass") == [], "a failing run has no error")
+root = ElementTree.parse(os.path.join(whole, "junit.xml")).getroot()
+timed = [c for s in root.findall("testsuite") if s.get("name") == "quick_pass" for c in s.findall("testcase")]
+check(all(float(c.get("time")) > 0 for c in timed), "the passing run's testcases have their wall times")
+check("2 of 5 scenarios pass" in run.stdout, "the terminal gives the count")
 index = open(os.path.join(whole, "index.html")).read()
 links = set(re.findall(r'href="([^"]+)/report.html"', index))
 check(links == {"quick_pass", "quick_fail", "quick_expected_failure"}, f"the index links each run's report: {links}")
@@ -71,7 +93,7 @@ for index_ in range(3):
     run = nightly(out, GTEST_TOTAL_SHARDS=3, GTEST_SHARD_INDEX=index_, GTEST_SHARD_STATUS_FILE=status)
     shard = suites(out)
     check(os.path.exists(status), f"shard {index_} touched GTEST_SHARD_STATUS_FILE")
-    expected_code = 1 if {"quick_fail", "quick_broken"} & set(shard) else 0
+    expected_code = 1 if {"quick_fail", "quick_broken", "quick_cannot_start"} & set(shard) else 0
     check(run.returncode == expected_code, f"shard {index_}: {sorted(shard)}, exit {run.returncode}")
     seen += list(shard)
 check(sorted(seen) == sorted(found), f"the shards together run every scenario once: {sorted(seen)}")

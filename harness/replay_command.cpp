@@ -1,0 +1,182 @@
+// pta-harness replay FRAMES.log: a recorded rig log fed to a controller build (or the project's controller in this
+// process) in lockstep; where its valve commands differ from the recorded ones, as a table, a plot and an exit code.
+
+#include "controller/file/controller_file.hpp"
+#include "controller/node.hpp"
+#include "harness/child_process.hpp"
+#include "harness/commands.hpp"
+#include "harness/log_replay.hpp"
+#include "harness/report.hpp"
+#include "harness/scenario.hpp"
+#include "model/file/plant_file.hpp"
+#include "protocol/exit_codes.hpp"
+#include "protocol/text_digits.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+namespace pta::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using protocol::exact_text;
+
+constexpr double answer_timeout = 5.0; // s of wall time for the controller's answer to one sensor frame
+constexpr int table_rows = 20;         // differences listed in the report
+
+/// The controller file of the run that recorded `log_path`: its summary.json names the scenario, which names it.
+std::string controller_of_recording(const std::string& log_path) {
+  const std::string summary_path = (fs::path(log_path).parent_path() / "summary.json").string();
+  std::ifstream in(summary_path);
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+  if (!in || summary.is_discarded() || !summary.contains("file"))
+    throw std::runtime_error(log_path + ": no summary.json of a pta-harness run beside it names the controller: give "
+                             "--controller FILE");
+  return load_scenario(summary["file"].get<std::string>()).controller_path;
+}
+
+void write_csv(const std::string& path, const ReplayResult& r) {
+  std::ofstream out(path);
+  out << "t_s,sensor_counter,z_m,p_rel_Pa,v_recorded,v_replayed,v_difference\n";
+  for (const ReplayedSample& s : r.samples)
+    out << exact_text(s.t) << ',' << s.sensor_counter << ',' << exact_text(s.z) << ',' << exact_text(s.p_rel) << ','
+        << (s.recorded ? exact_text(*s.recorded) : "") << ',' << (s.replayed ? exact_text(*s.replayed) : "") << ','
+        << (s.recorded && s.replayed ? exact_text(*s.replayed - *s.recorded) : "") << '\n';
+}
+
+std::string verdict_text(const ReplayResult& r, const std::string& build) {
+  if (!r.first_divergence)
+    return fmt::format("{}: no difference in {} valve commands (of {} sensor frames)", build, r.compared,
+                       r.samples.size());
+  const ReplayedSample& first = r.samples[*r.first_divergence];
+  return fmt::format("{}: first divergence at t = {:.3f} s (sensor frame {}, counter {}): recorded v = {:.6f}, "
+                     "replayed v = {:.6f}; {} of {} valve commands differ, max |dv| = {:.6f}",
+                     build, first.t, *r.first_divergence + 1, first.sensor_counter, *first.recorded, *first.replayed,
+                     r.differing, r.compared, r.max_difference);
+}
+
+void write_report(const std::string& out_dir, const RecordedLog& log, const ReplayResult& r, const std::string& verdict,
+                  double tolerance) {
+  const std::string script = out_dir + "/plots.gp";
+  std::ofstream(script) << "set terminal svg size 1000,500 dynamic font 'sans,11'\nset output '" << out_dir
+                        << "/plots.svg'\nset datafile separator ','\nset key top left\nset grid\nset xlabel 't [s]'\n"
+                        << "set ylabel 'valve v'\nplot '" << out_dir << "/replay.csv'" << plot_every(r.samples.size())
+                        << " using 1:5 with lines lw 2 title 'recorded', ''" << plot_every(r.samples.size())
+                        << " using 1:6 with lines dt 2 lw 2 title 'replayed'\n";
+  const std::string svg = plot_svg(script, out_dir + "/plots.svg");
+  std::ofstream out(out_dir + "/report.html");
+  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>replay</title><style>"
+         "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
+         "padding:4px 8px}.fail{color:#b00;font-weight:bold}.pass{color:#070}</style></head><body>\n<h1>Replay of "
+      << escape(log.path) << "</h1>\n<p class=\"" << (r.first_divergence || !r.error.empty() ? "fail" : "pass") << "\">"
+      << escape(verdict) << "</p>\n";
+  if (!r.error.empty()) out << "<p class=\"fail\">Stopped: " << escape(r.error) << "</p>\n";
+  out << "<p>Tolerance " << tolerance << " (spool position); <a href=\"replay.csv\">replay.csv</a>.</p>\n";
+  if (r.first_divergence) {
+    out << "<h2>First differences</h2>\n<table><tr><th>t [s]</th><th>sensor counter</th><th>z [mm]</th>"
+           "<th>p_rel [Pa]</th><th>v recorded</th><th>v replayed</th></tr>\n";
+    int rows = 0;
+    for (size_t k = *r.first_divergence; k < r.samples.size() && rows < table_rows; ++k) {
+      const ReplayedSample& s = r.samples[k];
+      if (!s.recorded || !s.replayed || std::abs(*s.replayed - *s.recorded) <= tolerance) continue;
+      out << fmt::format("<tr><td>{:.3f}</td><td>{}</td><td>{:.3f}</td><td>{:.0f}</td><td>{:.6f}</td><td>{:.6f}</td>"
+                         "</tr>\n", s.t, s.sensor_counter, s.z * 1e3, s.p_rel, *s.recorded, *s.replayed);
+      ++rows;
+    }
+    out << "</table>\n";
+  }
+  out << (svg.empty() ? "<p>No plot: gnuplot failed or is not installed (see gnuplot.log).</p>" : svg)
+      << "\n</body></html>\n";
+}
+
+} // namespace
+
+void add_replay_command(CLI::App& app) {
+  struct Options {
+    std::string log, controller_build, controller, out;
+    bool inproc = false;
+    double tolerance = 1.5e-5; // half of SpoolPosition's step (1/32767): the raw values differ
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* command = app.add_subcommand(
+      "replay", "feed a recorded rig log (frames.log) to a controller build in lockstep and compare its valve "
+                "commands with the recorded ones: exit 0 when none differ");
+  command->add_option("log", options->log, "candump log of the rig's bus (a run's frames.log)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--controller-build", options->controller_build,
+                      "the controller executable to replay (default: pta-controller beside pta-harness)")
+      ->check(CLI::ExistingFile);
+  command->add_flag("--inproc", options->inproc, "replay to the project's controller in this process");
+  command->add_option("--controller", options->controller,
+                      "controller file (default: the one of the run whose summary.json is beside the log)")
+      ->check(CLI::ExistingFile);
+  command->add_option("--out", options->out, "output folder (default: replay/ beside the log)");
+  command->add_option("--tolerance", options->tolerance, "largest difference of spool position that is no difference")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  command->callback([options] {
+    if (options->inproc && !options->controller_build.empty())
+      throw std::runtime_error("--inproc replays the project's controller, not " + options->controller_build);
+    const RecordedLog log = read_recorded_log(options->log);
+    const std::string controller_file =
+        options->controller.empty() ? controller_of_recording(options->log) : options->controller;
+    const std::string out_dir =
+        options->out.empty() ? (fs::path(options->log).parent_path() / "replay").string() : options->out;
+    fs::create_directories(out_dir);
+    const std::string bin = fs::path(own_executable()).parent_path().string();
+    const std::string build = options->inproc ? std::string("the project's controller (in process)")
+                              : options->controller_build.empty() ? bin + "/pta-controller"
+                                                                  : fs::absolute(options->controller_build).string();
+    spdlog::info("replay: {} sensor frames of {} to {} ({})", log.sensor_inputs.size(), options->log, build,
+                 controller_file);
+    ReplayResult result;
+    if (options->inproc) {
+      const file::ControllerFile file = file::load_controller(controller_file);
+      const model::Plant model = file::load_plant(file.model_path);
+      const controller::Controller controller(model, file.settings);
+      const std::string bus_name = "inproc:replay-" + std::to_string(::getpid());
+      const auto harness_bus = protocol::open_transport(bus_name);
+      const auto controller_bus = protocol::open_transport(bus_name);
+      controller::ControllerNode node(controller, *controller_bus, true);
+      result = replay_log(log, *harness_bus, [&] {
+        if (node.should_announce()) node.announce();
+        while (const auto frame = controller_bus->receive(std::chrono::nanoseconds(0))) node.handle(*frame);
+      }, options->tolerance, answer_timeout);
+    } else {
+      fs::remove(out_dir + "/bus.port"); // a previous replay's port is not this bus's
+      ChildProcess bus_process("pta-bus", {bin + "/pta-bus", "--port", "0", "--port-file", out_dir + "/bus.port"},
+                               out_dir + "/bus.log");
+      const std::string transport = "socketcand://127.0.0.1:" + read_port_file(out_dir + "/bus.port", bus_process) +
+                                    "/vcan0";
+      // The build follows the replay's lockstep (TestControl), as against the emulator: --test-mode.
+      ChildProcess controller_process(controller_process_name,
+                                      {build, controller_file, "--transport", transport, "--test-mode"},
+                                      out_dir + "/controller.log", bus_process.pid(), SIGTERM);
+      const auto bus = protocol::open_transport(transport);
+      try {
+        result = replay_log(log, *bus, [&] {
+          if (!controller_process.running())
+            throw std::runtime_error(std::string(controller_process_name) + " " + controller_process.how_it_ended() +
+                                     " (log " + out_dir + "/controller.log)");
+        }, options->tolerance, answer_timeout);
+      } catch (const std::runtime_error& error) {
+        result.error = error.what();
+      }
+    }
+    write_csv(out_dir + "/replay.csv", result);
+    const std::string verdict = verdict_text(result, build);
+    write_report(out_dir, log, result, verdict, options->tolerance);
+    if (!result.error.empty()) spdlog::error("replay stopped after {} sensor frames: {}", result.samples.size(), result.error);
+    std::printf("replay: %s; report %s/report.html\n", verdict.c_str(), out_dir.c_str());
+    if (!result.error.empty()) throw CLI::RuntimeError(exit_bad_input);
+    if (result.first_divergence) throw CLI::RuntimeError(exit_check_failed);
+  });
+}
+
+} // namespace pta::harness
