@@ -22,6 +22,7 @@ RecordedLog read_recorded_log(const std::string& path) {
   log.path = path;
   std::string line, error;
   double first_stamp = 0.0;
+  double last_sensor_counter = -1.0; // of the last Sensor frame read, which a recorded answer echoes
   for (size_t number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     const auto where = [&] { return path + ":" + std::to_string(number) + ": "; };
@@ -30,8 +31,10 @@ RecordedLog read_recorded_log(const std::string& path) {
     if (entry->remote) continue;
     const CanFrame& frame = entry->frame;
     if (frame.id == Message<Sensor>::spec.id) {
-      if (Sensor sensor; decode(frame, sensor) != DecodeStatus::ok)
+      Sensor sensor;
+      if (decode(frame, sensor) != DecodeStatus::ok)
         throw std::runtime_error(where() + "a Sensor frame that does not decode");
+      last_sensor_counter = sensor.sensor_counter;
       if (log.sensor_time.empty()) first_stamp = entry->time;
       log.sensor_inputs.push_back(log.inputs.size());
       log.sensor_time.push_back(entry->time - first_stamp);
@@ -41,11 +44,9 @@ RecordedLog read_recorded_log(const std::string& path) {
       log.inputs.push_back(frame); // the controller judges these itself, as it did on the rig
     } else if (ValveCommand command; frame.id == Message<ValveCommand>::spec.id && !log.sensor_inputs.empty() &&
                                      decode(frame, command) == DecodeStatus::ok) {
-      Sensor last;
-      (void)decode(log.inputs[log.sensor_inputs.back()], last);
       // The first answer to the last Sensor frame; a later one (the closing command of a controller that stopped)
       // is not what the step commanded.
-      if (command.sensor_counter_echo == last.sensor_counter && !log.recorded_valve.back())
+      if (command.sensor_counter_echo == last_sensor_counter && !log.recorded_valve.back())
         log.recorded_valve.back() = command.spool_position;
     }
   }
