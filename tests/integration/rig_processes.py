@@ -4,6 +4,7 @@ Every test gets its own bus on a free port. Frames are read with Debian's python
 """
 import contextlib
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -108,6 +109,33 @@ class Rig:
 
     def client(self):
         return can.Bus(interface="socketcand", host="127.0.0.1", port=self.port, channel="vcan0")
+
+
+class HostJitter:
+    """cyclictest (rt-tests) beside a real-time process, one priority above the emulator's loop (80) when the host
+    grants real-time priorities, so that the loop cannot delay it: the periods a thread that only sleeps misses in the
+    same window are the host's share of the misses."""
+
+    def __init__(self, rig, duration_s, period_s=1e-3):
+        self.period_us = round(period_s * 1e6)
+        self.output = os.path.join(rig.folder, "cyclictest.txt")
+        priority = ["-p", "81"] if subprocess.run(["chrt", "-f", "81", "true"]).returncode == 0 else []
+        self.process = subprocess.Popen(["cyclictest", "-q", "-m", *priority, "-i", str(self.period_us), "-h", "100000",
+                                         "-D", str(duration_s)], stdout=open(self.output, "w"), stderr=subprocess.STDOUT)
+
+    def missed_periods(self):
+        """Periods missed as the emulator counts them: each wake-up late by k whole periods misses k."""
+        if self.process.wait(30) != 0:
+            fail("cyclictest failed: " + open(self.output).read()[-600:])
+        missed, text = 0, open(self.output).read()
+        for line in text.splitlines():
+            bucket = re.match(r"(\d+) (\d+)$", line)
+            if bucket:
+                missed += int(bucket[2]) * (int(bucket[1]) // self.period_us)
+        overflows = re.search(r"# Histogram Overflows: (\d+)", text)
+        if not overflows or int(overflows[1]):
+            fail("cyclictest's histogram overflowed (a wake-up more than 0.1 s late) or did not print: " + text[-600:])
+        return missed
 
 
 def rss_mb(pid):

@@ -3,7 +3,8 @@
 another floods it with requests (issue 15: 1000 idle clients took it from 997 to 14 sensor frames a second, a flood stopped its
 loop for 10 s). The server runs in its own thread; beyond 64 clients a client is refused with
 `< error too many clients >`; one that connects and never completes the handshake is closed after 5 s; the flooder
-is slowed to the per-client rate limit. A python-can client counts the sensor frames throughout.
+is slowed to the per-client rate limit. A python-can client counts the sensor frames throughout. The loop's overruns
+are judged against those of cyclictest in the same 14 s: on two shared cores the host itself stalls for milliseconds.
 """
 import json
 import os
@@ -12,7 +13,7 @@ import socket
 import threading
 import time
 
-from rig_processes import SENSOR, Rig, check_sensor_stream, fail, quiet_python_can, sensor_stream
+from rig_processes import SENSOR, HostJitter, Rig, check_sensor_stream, fail, quiet_python_can, sensor_stream
 
 CROWD = 1000
 HANDSHAKE = b"< open vcan0 >< rawmode >"
@@ -20,6 +21,7 @@ HANDSHAKE = b"< open vcan0 >< rawmode >"
 with quiet_python_can(), Rig() as rig:
     stats_path = os.path.join(rig.folder, "stats.json")
     emulator = rig.served_bus("--duration", "14", "--stats", stats_path)  # real time, as against a rig
+    host = HostJitter(rig, 14)
     reader = rig.client()
     check_sensor_stream(sensor_stream(reader, 1000), "before the load")
 
@@ -77,9 +79,11 @@ with quiet_python_can(), Rig() as rig:
         client.close()
     log = rig.log("emulator")
     stats = json.load(open(stats_path))
+    host_missed = host.missed_periods()
     print(f"crowd of {CROWD}: {answers['hi']} accepted ({silent_accepted} of them silent), {answers['refused']} "
           f"refused, {answers['none']} without an answer; flooder sent {flood_sent[0]} requests; emulator overruns "
-          f"{stats['overruns']}, wake-up latency p99 {stats['latency_p99_s'] * 1e6:.0f} us")
+          f"{stats['overruns']}, wake-up latency p99 {stats['latency_p99_s'] * 1e6:.0f} us; cyclictest beside it missed "
+          f"{host_missed} periods")
     print("emulator:", [line for line in log.splitlines() if "served bus" in line])
     if emulator.returncode != 0:
         fail(f"pta-emulator exited with {emulator.returncode}: {log[-600:]}")
@@ -93,6 +97,9 @@ with quiet_python_can(), Rig() as rig:
         fail(f"{silent_accepted} silent clients were accepted and not all timed out: {log[-600:]}")
     if not re.search(r"\d+ pauses for clients sending too fast", log):
         fail("the flooder was not slowed down: " + log[-600:])
-    if stats["overruns"] > 14:  # 0.1 % of the 14,000 periods
-        fail(f"{stats['overruns']} overruns in the emulator's loop")
+    # 0.1 % of the 14,000 periods beyond twice what the host took from a thread that only sleeps (the loop also
+    # works in each period, so a stall of the host hits it in a wider window); a host that stalls alone is not the
+    # emulator's fault, a served bus that holds the loop is.
+    if stats["overruns"] > 14 + 2 * host_missed:
+        fail(f"{stats['overruns']} overruns in the emulator's loop, cyclictest missed {host_missed} periods beside it")
 print("PASSED")
