@@ -107,9 +107,12 @@ std::uint64_t run_real_time(protocol::Transport& bus, const emulator::Rig& rig, 
     const double now = monotonic_now();
     latency.record(now - deadline);
     if (now - deadline > period) {
-      // Missed whole periods: count them and start again from now rather than bursting to catch up.
-      overruns += static_cast<std::uint64_t>((now - deadline) / period);
-      deadline = now;
+      // Missed whole periods: count them and go on from the last one missed, on the sampling grid, rather than
+      // bursting to catch up. Restarting from `now` shifted the grid by the fraction of a period each time, so the
+      // sensor rate fell below 1000 Hz by more than the overruns said.
+      const auto missed = static_cast<std::uint64_t>((now - deadline) / period);
+      overruns += missed;
+      deadline += static_cast<double>(missed) * period;
     }
     node.receive_pending();
     node.step();

@@ -13,6 +13,8 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ElementTree
 
+from rig_processes import junit_problem
+
 BUILD, SOURCE, WORK = os.environ["PTA_BUILD"], os.environ["PTA_SOURCE"], sys.argv[1]
 SCENARIOS = os.path.join(SOURCE, "tests", "nightly")
 ok = True
@@ -35,9 +37,8 @@ def nightly(out, **shards):
 def suites(out, outcome="failure"):
     """Each suite's testcases with that outcome (failure, error or skipped), after checking the whole file."""
     junit = os.path.join(out, "junit.xml")
-    valid = subprocess.run(["xmllint", "--noout", "--schema", os.path.join(SOURCE, "tests/junit/junit.xsd"), junit],
-                           capture_output=True, text=True)
-    check(valid.returncode == 0, f"{out}: junit.xml is valid JUnit (xmllint): {valid.stderr.strip()}")
+    problem = junit_problem(junit)
+    check(not problem, f"{out}: junit.xml is valid JUnit (xmllint): {problem}")
     root = ElementTree.parse(junit).getroot()
     result = {}
     for suite in root.findall("testsuite"):

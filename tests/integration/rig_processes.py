@@ -10,6 +10,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import xml.etree.ElementTree as ElementTree
 
 import can
 
@@ -19,6 +20,7 @@ PLANT = os.path.join(SOURCE, "scenarios/plants/pta200.yaml")
 CONTROLLER = os.path.join(SOURCE, "scenarios/controllers/paper.yaml")
 
 SENSOR, VALVE, MOTION, FEEDBACK, STATUS_A, STATUS_B = 0x100, 0x110, 0x200, 0x201, 0x300, 0x301
+EMULATOR_STATUS = 0x320
 TEST_CONTROL, TEST_INJECT = 0x7E0, 0x7E1
 
 
@@ -147,15 +149,24 @@ def rss_mb(pid):
     return 0.0
 
 
+class SensorStream(list):
+    """Sensor frames in order, and the periods the emulator's loop missed itself meanwhile: the change of its
+    EmulatorStatus Overruns (16 bits from byte 4, every 100 periods) between the first and the last it sent."""
+    missed_periods = 0
+
+
 def sensor_stream(client, count, within_s=10.0):
     """The next `count` Sensor frames `client` receives; fails if they take longer than `within_s`."""
-    frames, deadline = [], time.monotonic() + within_s
+    frames, deadline, overruns = SensorStream(), time.monotonic() + within_s, []
     while len(frames) < count:
         if time.monotonic() > deadline:
             fail(f"{len(frames)} of {count} sensor frames within {within_s} s")
         message = client.recv(0.5)
         if message is not None and message.arbitration_id == SENSOR:
             frames.append(message)
+        elif message is not None and message.arbitration_id == EMULATOR_STATUS:
+            overruns.append(int.from_bytes(message.data[4:6], "little"))
+    frames.missed_periods = overruns[-1] - overruns[0] if overruns else 0
     return frames
 
 
@@ -166,14 +177,38 @@ def counter_gaps(frames):
 
 def check_sensor_stream(frames, label):
     """Every frame the emulator sent reached the client (its counter steps by one), at 1 kHz within 5 % in the bus's
-    time stamps: a client that reads late on a loaded machine still sees the rate the bus passed the frames on."""
+    time stamps: a client that reads late on a loaded machine still sees the rate the bus passed the frames on. The
+    periods the emulator's loop missed itself (the host stalled it; it starts again from the late wake-up rather than
+    bursting) are not the bus's doing: their time is taken off the span. Whether the loop missed too many is judged
+    against cyclictest (HostJitter, integration.served_bus_under_load)."""
     gaps = counter_gaps(frames)
-    rate = (len(frames) - 1) / (frames[-1].timestamp - frames[0].timestamp)
-    print(f"{label}: {len(frames)} sensor frames, {gaps} gaps in their counter, {rate:.1f} per second in bus time")
+    missed = getattr(frames, "missed_periods", 0)
+    rate = (len(frames) - 1) / (frames[-1].timestamp - frames[0].timestamp - missed * 1e-3)
+    print(f"{label}: {len(frames)} sensor frames, {gaps} gaps in their counter, {rate:.1f} per second in bus time"
+          f" ({missed} periods the emulator missed itself taken off)")
     if gaps:
         fail(f"{label}: {gaps} sensor frames lost on the way to the client")
     if not 950 <= rate <= 1050:
         fail(f"{label}: sensor rate {rate:.1f} Hz in bus time, expected 1000 Hz within 5 %")
+
+
+def junit_problem(junit):
+    """Why `junit` is not valid JUnit by tests/junit/junit.xsd (xmllint), or "" when it is."""
+    valid = subprocess.run(["xmllint", "--noout", "--schema", os.path.join(SOURCE, "tests/junit/junit.xsd"), junit],
+                           capture_output=True, text=True)
+    return "" if valid.returncode == 0 else valid.stderr.strip() or f"xmllint exited {valid.returncode}"
+
+
+def junit_outcomes(out):
+    """The testcases of `out`/junit.xml by name: (passed|failure|error|skipped, message); fails on invalid JUnit."""
+    junit = os.path.join(out, "junit.xml")
+    if junit_problem(junit):
+        fail(f"{junit} is not valid JUnit: {junit_problem(junit)}")
+    cases = {}
+    for case in ElementTree.parse(junit).getroot().iter("testcase"):
+        kind = next((k for k in ("failure", "error", "skipped") if case.find(k) is not None), "passed")
+        cases[case.get("name")] = (kind, case.find(kind).get("message") if kind != "passed" else "")
+    return cases
 
 
 def fail(message):

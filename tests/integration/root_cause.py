@@ -11,27 +11,13 @@ import re
 import stat
 import subprocess
 import sys
-import xml.etree.ElementTree as ElementTree
 
-from rig_processes import BUILD, SOURCE, fail
+from rig_processes import BUILD, SOURCE, fail, junit_outcomes
 
 work = os.path.join(sys.argv[1], "root-cause")
 os.makedirs(work, exist_ok=True)
 harness = os.path.join(BUILD, "bin/pta-harness")
 fig7 = os.path.join(SOURCE, "scenarios/paper_fig7.yaml")
-
-
-def outcomes(out):
-    junit = os.path.join(out, "junit.xml")
-    valid = subprocess.run(["xmllint", "--noout", "--schema", os.path.join(SOURCE, "tests/junit/junit.xsd"), junit],
-                           capture_output=True, text=True)
-    if valid.returncode != 0:
-        fail(f"{junit} is not valid JUnit: {valid.stderr}")
-    cases = {}
-    for case in ElementTree.parse(junit).getroot().iter("testcase"):
-        kind = next((k for k in ("failure", "error", "skipped") if case.find(k) is not None), "passed")
-        cases[case.get("name")] = (kind, case.find(kind).get("message") if kind != "passed" else "")
-    return cases
 
 
 dies = os.path.join(work, "controller-that-exits")
@@ -43,7 +29,7 @@ run = subprocess.run([harness, "run", fig7, "--out", out, "--controller-build", 
                      timeout=120)
 if run.returncode != 1:
     fail(f"exit {run.returncode}, 1 expected:\n{run.stderr}")
-cases = outcomes(out)
+cases = junit_outcomes(out)
 failures = [name for name, (kind, _) in cases.items() if kind in ("failure", "error")]
 if failures != ["process controller build"]:
     fail(f"one root cause, one failure expected; failing: {failures}")
@@ -77,7 +63,7 @@ run = subprocess.run([harness, "run", fig7, "--out", out, "--bus", "socketcan:pt
                      text=True, timeout=60)
 if run.returncode != 2:
     fail(f"a run that cannot start: exit {run.returncode}, 2 expected:\n{run.stderr}")
-cases = outcomes(out)
+cases = junit_outcomes(out)
 if list(cases) != ["run starts"] or cases["run starts"][0] != "error" or "pta-none0" not in cases["run starts"][1]:
     fail(f"a run that cannot start: testcases {cases}")
 summary = json.load(open(os.path.join(out, "summary.json")))
