@@ -42,6 +42,23 @@ std::vector<double> CsvTable::values(const std::string& name) const {
   return out;
 }
 
+std::optional<size_t> CsvTable::find_quantity(const std::string& name, const std::string& unit) const {
+  for (const std::string& candidate : {unit.empty() ? name : name + "_" + unit, name})
+    for (size_t k = 0; k < header.size(); ++k)
+      if (header[k] == candidate) return k;
+  return std::nullopt;
+}
+
+std::vector<double> CsvTable::quantity(const std::string& name, const std::string& unit) const {
+  if (!find_quantity(name, unit))
+    throw std::runtime_error(source + ": no column " + quantity_names(name, unit) + " in the header");
+  return values(header[*find_quantity(name, unit)]);
+}
+
+std::string quantity_names(const std::string& name, const std::string& unit) {
+  return unit.empty() ? "'" + name + "'" : "'" + name + "_" + unit + "' or '" + name + "'";
+}
+
 CsvTable read_csv(const std::string& path) {
   if (const std::string problem = file::input_file_problem(path); !problem.empty())
     throw std::runtime_error(path + ": " + problem);

@@ -1,6 +1,7 @@
 #pragma once
 // Numeric CSV with a header row: the format of valve profiles, map grids and recorded signals.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,15 @@ struct CsvTable {
   /// Index of a named column; throws std::runtime_error naming the file and the column.
   [[nodiscard]] size_t column(const std::string& name) const;
   [[nodiscard]] std::vector<double> values(const std::string& name) const;
+  /// The column of a quantity: named with its SI unit as the harness writes it (`z_m`, `mdot_kg_per_s`) or bare
+  /// (`z`), as older files and other tools do; `unit` empty for a dimensionless one (its bare name only).
+  [[nodiscard]] std::optional<size_t> find_quantity(const std::string& name, const std::string& unit) const;
+  /// The values of find_quantity's column; throws std::runtime_error naming the file and the names looked for.
+  [[nodiscard]] std::vector<double> quantity(const std::string& name, const std::string& unit) const;
 };
+
+/// "'z_m' or 'z'": the names a quantity's column may have, for messages.
+[[nodiscard]] std::string quantity_names(const std::string& name, const std::string& unit);
 
 /// Reads a CSV whose first line names the columns and whose other lines hold finite numbers.
 /// Throws std::runtime_error "FILE:LINE: rule" on the first bad line; blank lines and '#' comments are skipped.

@@ -4,6 +4,7 @@
 #include "harness/csv.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/map_fit.hpp"
+#include "protocol/text_digits.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -57,13 +58,14 @@ void sample(const SampleOptions& options) {
   std::ostream& out = options.out.empty() ? std::cout : file;
   out << "# sampled from " << options.plant << " by pta-harness sample-map --z " << options.z_axis << " --p "
       << options.p_axis << "\n";
-  out << "z,p_rel,F,V\n";
+  out << "z_m,p_rel_Pa,F_N,V_m3\n";
   int outside = 0;
   for (int i = 0; i < z.count; ++i)
     for (int j = 0; j < p.count; ++j) {
       const model::ChamberSample s = plant.maps().evaluate(z.at(i), p.at(j));
       outside += s.force.in_range ? 0 : 1;
-      out << fmt::format("{:.9g},{:.9g},{:.12g},{:.12g}\n", z.at(i), p.at(j), s.force.value, s.volume.value);
+      out << protocol::exact_text(z.at(i)) << ',' << protocol::exact_text(p.at(j)) << ','
+          << protocol::exact_text(s.force.value) << ',' << protocol::exact_text(s.volume.value) << '\n';
     }
   if (outside > 0) spdlog::warn("{} of {} grid points lie outside the maps' range", outside, z.count * p.count);
 }
@@ -101,9 +103,10 @@ std::string describe_region(const model::MapRange& r) {
 
 void fit(const FitOptions& options) {
   const CsvTable table = read_csv(options.grid);
-  const size_t cz = table.column("z"), cp = table.column("p_rel"), cf = table.column("F"), cv = table.column("V");
+  const std::vector<double> z = table.quantity("z", "m"), p = table.quantity("p_rel", "Pa"),
+                            force = table.quantity("F", "N"), volume = table.quantity("V", "m3");
   std::vector<model::MapPoint> grid;
-  for (const auto& row : table.rows) grid.push_back({row[cz], row[cp], row[cf], row[cv]});
+  for (size_t k = 0; k < z.size(); ++k) grid.push_back({z[k], p[k], force[k], volume[k]});
   // Bounds of physical sense (docs/plant-file.md): one value of 1e300 was fitted to "residual RMS inf".
   const auto check = [&](size_t row, const char* column, double value, double lo, double hi, const char* unit) {
     if (!(value >= lo && value <= hi))
@@ -169,11 +172,11 @@ void add_map_commands(CLI::App& app) {
   sample_command->add_option("plant", sample_options->plant, "plant file (YAML)")->required()->check(CLI::ExistingFile);
   sample_command->add_option("--z", sample_options->z_axis, "travel axis MIN,MAX,COUNT in m")->required();
   sample_command->add_option("--p", sample_options->p_axis, "relative pressure axis MIN,MAX,COUNT in Pa")->required();
-  sample_command->add_option("--out", sample_options->out, "CSV of z, p_rel, F, V (default stdout)");
+  sample_command->add_option("--out", sample_options->out, "CSV of z_m, p_rel_Pa, F_N, V_m3 (default stdout)");
   sample_command->callback([sample_options] { sample(*sample_options); });
 
   auto fit_options = std::make_shared<FitOptions>();
-  CLI::App* fit_command = app.add_subcommand("fit-maps", "fit the polynomial maps of eq (1) to a grid of z, p_rel, F, V");
+  CLI::App* fit_command = app.add_subcommand("fit-maps", "fit the polynomial maps of eq (1) to a grid of z_m, p_rel_Pa, F_N, V_m3 (or bare z, p_rel, F, V)");
   fit_command->add_option("grid", fit_options->grid, "CSV with columns z (m), p_rel (Pa), F (N), V (m^3)")
       ->required()->check(CLI::ExistingFile);
   fit_command->add_option("--force-degrees", fit_options->force_degrees, "degrees in z and p of F (paper: 4,2)");

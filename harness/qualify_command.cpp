@@ -6,6 +6,7 @@
 #include "harness/report.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/file/strict_yaml.hpp"
+#include "protocol/text_digits.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -80,13 +81,16 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
                   const std::vector<Qualification>& results) {
   {
     std::ofstream csv(out + "/qualification.csv");
-    csv << "geometry,width_m,length_m,chambers,travel_limit_m,peak_force_N,shortest_inflation_s,shortest_deflation_s";
-    for (const double p : file.request.pressures) csv << ",static_travel_m_at_" << p << "_Pa";
+    csv << "geometry,chambers,width_m,length_m,travel_limit_m,peak_force_N,shortest_inflation_s,shortest_deflation_s";
+    // The pressure in a name as 100000, not exact_text's 1e+05.
+    for (const double p : file.request.pressures) csv << fmt::format(",static_travel_at_{}_Pa_m", p);
     csv << "\n";
     for (const Qualification& q : results) {
-      csv << q.name << "," << q.geometry.width << "," << q.geometry.length << "," << q.geometry.chambers << ","
-          << q.travel_limit << "," << q.peak_force << "," << q.shortest_inflation << "," << q.shortest_deflation;
-      for (const double z : q.static_travel) csv << "," << z;
+      csv << q.name << "," << q.geometry.chambers;
+      for (const double value : {q.geometry.width, q.geometry.length, q.travel_limit, q.peak_force,
+                                 q.shortest_inflation, q.shortest_deflation})
+        csv << "," << protocol::exact_text(value);
+      for (const double z : q.static_travel) csv << "," << protocol::exact_text(z);
       csv << "\n";
     }
     // Plot data: one file per geometry (envelope: z, F; static travel: p, z) plus the load line.

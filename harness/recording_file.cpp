@@ -15,15 +15,18 @@ using diagnose::RecordingError;
 
 diagnose::Recording read_csv_recording(const std::string& path) {
   const CsvTable table = read_csv(path);
+  const auto column = [&](const std::string& name, const std::string& unit, const char* what) {
+    if (!table.find_quantity(name, unit))
+      throw RecordingError(path + ": no column " + quantity_names(name, unit) + " (" + what +
+                           "; a recording needs t_s, v, z_m and p_rel_Pa)");
+    return table.quantity(name, unit);
+  };
   diagnose::Recording r;
   r.source = path;
-  for (const char* name : {"t", "v", "z", "p_rel"})
-    if (std::find(table.header.begin(), table.header.end(), name) == table.header.end())
-      throw RecordingError(path + ": no column '" + name + "' (a recording needs t [s], v [-1..1], z [m], p_rel [Pa])");
-  r.t = table.values("t");
-  r.v = table.values("v");
-  r.z = table.values("z");
-  r.p_rel = table.values("p_rel");
+  r.t = column("t", "s", "time in s");
+  r.v = column("v", "", "valve command in [-1, 1]");
+  r.z = column("z", "m", "travel in m");
+  r.p_rel = column("p_rel", "Pa", "pressure above ambient in Pa");
   return r;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Recordings from files (docs/recording-file.md): a CSV with a header naming t, v, z and p_rel (signals.csv is one),
+// Recordings from files (docs/recording-file.md): a CSV with a header naming t_s, v, z_m and p_rel_Pa (signals.csv is one; bare t, z, p_rel too),
 // or a candump log of the rig's bus (frames.log), its Sensor and ValveCommand frames decoded through pta.dbc.
 
 #include "diagnose/recording.hpp"

@@ -82,7 +82,8 @@ private:
 } // namespace
 
 void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
-  constexpr std::string_view header = "t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog\n";
+  constexpr std::string_view header = "t_s,y_d_m,z_m,x3_d_Pa,p_rel_Pa,u_ff_kg_per_s,u_fb_kg_per_s,u_kg_per_s,"
+                                      "u_min_kg_per_s,u_max_kg_per_s,v,integrator_Pa,saturated,watchdog\n";
   constexpr std::ptrdiff_t longest_row = 14 * 64; // room for any row
   std::vector<char> buffer(1 << 16); // rows are formatted here and written a buffer at a time
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(open_new_file(path), &std::fclose);

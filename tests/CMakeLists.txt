@@ -95,6 +95,11 @@ add_test(NAME cli.run_refuses_values_out_of_range
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/range_discipline.py ${PTA_HARNESS}
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-range)
 set_tests_properties(cli.run_refuses_values_out_of_range PROPERTIES LABELS "unit;cli")
+# Units in every CSV header the harness writes, and its readers taking them (docs/conventions.md, "CSV columns").
+add_test(NAME cli.csv_headers_name_units
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/csv_units.py ${PTA_HARNESS} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli-csv-units)
+set_tests_properties(cli.csv_headers_name_units PROPERTIES LABELS "cli")
 add_test(NAME cli.run_refuses_overlapping_moves
          COMMAND ${EXPECT_FAILURE} "overlapping-moves.yaml: moves\\[1\\].at: starts before the previous move ends"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/overlapping-moves.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-1)

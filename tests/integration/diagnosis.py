@@ -209,10 +209,10 @@ def extended(out):
     # As the emulator's plant (no hidden effect left in the scenario), the same run again, pta-emulator and
     # pta-controller as processes: the same recording.
     rerun = record(f"{out}/rerun", {}, plant=f"{out}/diagnosis/plant.yaml", inproc=False)
-    z, p = rms_difference(recording, rerun, "z"), rms_difference(recording, rerun, "p_rel")
+    z, p = rms_difference(recording, rerun, "z_m"), rms_difference(recording, rerun, "p_rel_Pa")
     print(f"emulator on plant.yaml against the recording: RMS difference z {z:.3g} m, p_rel {p:.3g} Pa")
     nominal = record(f"{out}/nominal", {})
-    z_nominal = rms_difference(recording, nominal, "z")
+    z_nominal = rms_difference(recording, nominal, "z_m")
     print(f"emulator on the nominal plant against the recording: RMS difference z {z_nominal:.3g} m")
     if not (z < POSITION_NOISE and p < PRESSURE_NOISE):
         failures.append("the emulator on plant.yaml does not reproduce the recording within the sensor noise")

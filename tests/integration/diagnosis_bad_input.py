@@ -23,7 +23,7 @@ subprocess.run([HARNESS, "run", "--inproc", f"{out}/scenario.yaml", "--out", f"{
                capture_output=True)
 header, *rows = open(f"{out}/run/signals.csv").read().splitlines()
 columns = header.split(",")
-T, V = columns.index("t"), columns.index("v")
+T, V = columns.index("t_s"), columns.index("v")
 
 
 def write(name, header_line, body):
@@ -48,7 +48,7 @@ cases = [
     ("a gap", write("gap", header, rows[:3000] + rows[3050:]), [],
      r"gap.csv: sample 3001 \(t = 3.051 s\): a step of 0.051 s where the recording's period is 0.001 s"),
     ("under 2 s", write("short", header, rows[:1500]), [], r"short.csv: 1.499 s recorded; the analysis needs at least 2 s"),
-    ("outside the maps", write("outside", header, [edit(r, columns.index("p_rel"), "5000") for r in rows]), [],
+    ("outside the maps", write("outside", header, [edit(r, columns.index("p_rel_Pa"), "5000") for r in rows]), [],
      r"outside.csv: sample 1 \(t = 0.001 s\): 8000 of 8000 samples lie outside the plant's maps"),
     ("not excited", write("never-filling", header, [edit(r, V, str(min(float(r.split(",")[V]), 0.0))) for r in rows]),
      ["--candidates", "supply_droop"], r"never-filling.csv: supply_droop is not excited: .* it needs filling at large"),

@@ -55,7 +55,7 @@ for path in sorted(glob.glob(f"{SOURCE}/scenarios/*.yaml")):
     if name == "paper_fig7":
         # Steps of 1 um and 1 Pa: six decimals and none, each value the frame's to the digit.
         header = signals_i[0].split(",")
-        z, p = header.index("z"), header.index("p_rel")
+        z, p = header.index("z_m"), header.index("p_rel_Pa")
         texts = [(row.split(",")[z], row.split(",")[p]) for row in signals_i[1:]]
         frames = [(f"{position / 1e6:.6f}", str(pressure)) for position, pressure in sensor_readings(out_i)]
         differing = [(a, b) for a, b in zip(texts, frames) if a != b]
