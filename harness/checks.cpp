@@ -177,8 +177,30 @@ std::vector<CheckResult> evaluate_finished_checks(const Scenario& scenario, cons
                                                  double now) {
   std::vector<CheckResult> results;
   for (const Check& c : scenario.checks)
-    if (c.move > 0 && !c.probe && window_of(scenario, c.move).end <= now) results.push_back(evaluate(scenario, c, trace, {}));
+    if (c.move > 0 && window_of(scenario, c.move).end <= now) results.push_back(evaluate(scenario, c, trace, {}));
   return results;
+}
+
+std::string checks_so_far(const Scenario& scenario, const std::vector<TraceRow>& trace, double now) {
+  const std::vector<CheckResult> finished = evaluate_finished_checks(scenario, trace, now);
+  if (scenario.sweep) {
+    // The steps whose judged move has ended, in the order they ran (longest T first); the first failure ends the search.
+    std::vector<SweepStep> steps = sweep_steps(scenario, finished, trace);
+    const auto ended = std::count_if(scenario.sweep->judged_moves.begin(), scenario.sweep->judged_moves.end(),
+                                     [&](int move) { return window_of(scenario, move).end <= now; });
+    steps.resize(static_cast<size_t>(ended));
+    std::string text = format("sweep: %.0f of %.0f T run", static_cast<double>(ended),
+                              static_cast<double>(scenario.sweep->durations.size()));
+    const auto failure = std::find_if(steps.begin(), steps.end(), [](const SweepStep& s) { return !s.passed; });
+    if (failure != steps.begin()) text += format(", T = %.3f s passes", std::prev(failure)->duration, 0);
+    if (failure != steps.end()) text += format(", T = %.3f s fails (", failure->duration, 0) + failure->why + ")";
+    return text;
+  }
+  if (finished.empty()) return "no per-move check has ended yet";
+  const auto failed = std::find_if(finished.begin(), finished.end(), [](const CheckResult& c) { return !c.passed; });
+  const auto passing = std::count_if(finished.begin(), finished.end(), [](const CheckResult& c) { return c.passed; });
+  return format("checks so far: %.0f of %.0f pass", static_cast<double>(passing), static_cast<double>(finished.size())) +
+         (failed == finished.end() ? "" : " (" + failed->name + ": " + failed->message + ")");
 }
 
 std::vector<SweepStep> sweep_steps(const Scenario& scenario, const std::vector<CheckResult>& checks,

@@ -170,6 +170,8 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                   {"started_at", r.started_at},
                   {"scenario", s.name},
                   {"file", s.file},
+                  {"target", to_string(s.target)},
+                  {"clock", to_string(s.clock)},
                   {"verdict", verdict},
                   {"expect_failure", s.expect_failure},
                   {"error", r.error},
@@ -198,8 +200,42 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
   std::ofstream(path) << summary.dump(2) << "\n";
 }
 
+namespace {
+
+/// gnuplot lines that fit the position panel to the travel and the reference (mm, 5 % margin, at least 0.5 mm): from
+/// 0 the paper's 18-26 mm moves filled a third of it.
+std::string position_range(const std::vector<TraceRow>& trace) {
+  double low = INFINITY, high = -INFINITY;
+  for (const TraceRow& row : trace) {
+    low = std::min(low, row.z);
+    high = std::max(high, row.z);
+    if (row.has_status) {
+      low = std::min(low, row.y_d);
+      high = std::max(high, row.y_d);
+    }
+  }
+  if (!(low <= high)) return {};
+  const double margin = std::max(0.05 * (high - low), 0.5e-3);
+  return fmt::format("set yrange [{}:{}]\n", (low - margin) * 1e3, (high + margin) * 1e3);
+}
+
+/// Each move's transition (from its start for its T) shaded behind every panel and numbered in the first.
+std::string move_windows(const Scenario& s) {
+  std::string lines;
+  for (size_t k = 0; k < s.moves.size(); ++k) {
+    const ScenarioMove& m = s.moves[k];
+    lines += fmt::format("set object {} rect from first {}, graph 0 to first {}, graph 1 behind fc rgb '#e6ecfa' "
+                         "fs solid noborder\nset label {} '{}' at first {}, graph 0.06 offset 0.2,0 font ',9' "
+                         "tc rgb '#556'\n", k + 1, m.at, m.at + m.duration, k + 1, k + 1, m.at);
+  }
+  return lines;
+}
+
+} // namespace
+
 void write_html_report(const std::string& folder, const Scenario& s, const RunResult& r) {
-  // gnuplot reads signals.csv: t,y_d,z,x3_d,p_rel,u_ff,u_fb,u,u_min,u_max,v,integrator,saturated,watchdog
+  // gnuplot reads signals.csv by column number: t_s, y_d_m, z_m, x3_d_Pa, p_rel_Pa, u_ff, u_fb, u, u_min, u_max (kg/s),
+  // v, integrator_Pa, saturated, watchdog
   const std::string script = folder + "/plots.gp";
   {
     const std::string every = plot_every(r.trace.size());
@@ -208,9 +244,9 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
        << "set datafile separator ','\nset key autotitle columnhead top left\nset grid\n"
        << "set multiplot layout 4,1\nset lmargin 12\n"
        << "sat(c) = (column(13) > 0 ? c : 1/0)\n"
-       << "set ylabel 'position [mm]'\nplot '" << folder << "/signals.csv'" << every << " using 1:(sat(1e3*$3)) with impulses lc rgb '#ffd0d0' title 'saturated', "
+       << move_windows(s) << position_range(r.trace) << "set ylabel 'position [mm]'\nplot '" << folder << "/signals.csv'" << every << " using 1:(sat(1e3*$3)) with impulses lc rgb '#ffd0d0' title 'saturated', "
        << "''" << every << " using 1:(1e3*$3) with lines lw 2 title 'z', ''" << every << " using 1:(1e3*$2) with lines dt 2 lw 2 title 'y_d'\n"
-       << "set ylabel 'pressure [bar]'\nplot ''" << every << " using 1:($5/1e5) with lines lw 2 title 'p_{rel}', "
+       << "unset label\nset autoscale y\nset ylabel 'pressure [bar]'\nplot ''" << every << " using 1:($5/1e5) with lines lw 2 title 'p_{rel}', "
        << "''" << every << " using 1:(($4+$12)/1e5) with lines dt 2 lw 2 title 'p reference (x_{3,d} + k_I integral)', "
        << "''" << every << " using 1:($4/1e5) with lines dt 3 title 'x_{3,d}'\n"
        << "set ylabel 'mass flow [g/s]'\nplot ''" << every << " using 1:(1e3*$8) with lines lw 2 title 'u = u_{ff} + u_{fb}', "
@@ -258,7 +294,9 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
     out << "<tr><td>" << escape(p.name) << "</td><td class=\"" << (p.failed ? "fail\">" : "pass\">") << escape(p.ended)
         << " (t = " << p.at << " s)</td></tr>\n";
   out << "</table>\n<h2>Signals</h2>\n";
-  if (plotted) out << "<p>Saturated periods shaded red in the position plot.</p>\n" << svg << "\n";
+  if (plotted)
+    out << "<p>Each move's transition shaded blue and numbered; saturated periods red in the position plot.</p>\n"
+        << svg << "\n";
   else out << "<p class=\"fail\">No plots: gnuplot failed or is not installed (see gnuplot.log).</p>\n";
   out << "</body></html>\n";
 }

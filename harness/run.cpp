@@ -109,12 +109,9 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     if (options.progress && result.trace.size() % 256 == 0 &&
         std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
       last_progress = std::chrono::steady_clock::now();
-      const std::vector<CheckResult> so_far = evaluate_finished_checks(s, result.trace, now);
-      const auto failed = std::find_if(so_far.begin(), so_far.end(), [](const CheckResult& c) { return !c.passed; });
-      const auto passing = std::count_if(so_far.begin(), so_far.end(), [](const CheckResult& c) { return c.passed; });
-      spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall; checks so far: {} of {} pass{}", s.name, now,
-                   s.duration, std::chrono::duration<double>(last_progress - wall_start).count(), passing,
-                   so_far.size(), failed == so_far.end() ? "" : " (" + failed->name + ": " + failed->message + ")");
+      spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall; {}", s.name, now, s.duration,
+                   std::chrono::duration<double>(last_progress - wall_start).count(),
+                   checks_so_far(s, result.trace, now));
     }
   });
   target->start(result);

@@ -70,10 +70,14 @@ void skip_checks_after(const Scenario& scenario, double cut_at, const std::strin
 [[nodiscard]] std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
                                                        const RunCounts& counts);
 
-/// The per-move checks (a sweep's probes aside) whose move's window has ended by emulated time `now`, evaluated on the trace
-/// so far: the "checks so far" of the progress lines.
+/// The per-move checks (a sweep's probes too) whose move's window has ended by emulated time `now`, evaluated on the
+/// trace so far.
 [[nodiscard]] std::vector<CheckResult> evaluate_finished_checks(const Scenario& scenario,
                                                                 const std::vector<TraceRow>& trace, double now);
+
+/// The progress line's account of the checks by emulated time `now`: "checks so far: 5 of 5 pass" (the first failing
+/// one named; "no per-move check has ended yet" before), or for a sweep "sweep: 4 of 10 T run, T = 0.700 s passes" (and the first T that fails, with why).
+[[nodiscard]] std::string checks_so_far(const Scenario& scenario, const std::vector<TraceRow>& trace, double now);
 
 /// The sweep's judged moves, longest T first, from the evaluated checks; empty without a sweep.
 [[nodiscard]] std::vector<SweepStep> sweep_steps(const Scenario& scenario, const std::vector<CheckResult>& checks,

@@ -9,6 +9,7 @@ usage: scenario_reports.py SCENARIO OUT [--expect-fail CHECK] [--controller-buil
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ElementTree
@@ -87,8 +88,34 @@ if summary["sweep"]:
     if verdict["message"] not in run.stderr or "<h2>Sweep</h2>" not in html:
         fail("the sweep verdict is missing from the terminal or the HTML report")
     print(f"sweep: {verdict['message']}")
+    # Its progress lines count the T run so far (they read "checks so far: 0 of 0 pass": probes were left out).
+    progress = [line for line in run.stderr.splitlines() if " s emulated, " in line]
+    if not progress or not all(re.search(r"; sweep: \d+ of \d+ T run", line) for line in progress):
+        fail(f"the sweep's progress lines do not count its steps: {progress}")
+    for line in progress:  # and agree with the verdict: a line past the first failing T names it
+        run_so_far = int(re.search(r"; sweep: (\d+) of", line)[1])
+        if run_so_far > first_failure and f"T = {steps[first_failure]['duration_s']:.3f} s fails" not in line:
+            fail(f"a progress line past the first failing T does not name it: {line}")
+    print("last progress line:", progress[-1].split("] ")[-1])
 if "<svg" not in html:
     fail("report.html has no inline plot")
+# The position panel fitted to the travel and the reference (it started at 0), each move's transition shaded in all
+# four panels: one shaded polygon per panel for each MotionCommand the run sent.
+rows = [line.split(",") for line in open(os.path.join(args.out, "signals.csv")).read().splitlines()]
+z, y_d = rows[0].index("z_m"), rows[0].index("y_d_m")
+positions = [float(r[z]) * 1e3 for r in rows[1:]] + [float(r[y_d]) * 1e3 for r in rows[1:] if float(r[y_d]) != 0]
+fitted = re.search(r"set yrange \[([-0-9.e]+):([-0-9.e]+)\]\nset ylabel 'position", open(
+    os.path.join(args.out, "plots.gp")).read())
+span = max(positions) - min(positions)
+if not fitted or not (min(positions) - 0.1 * span - 0.6 <= float(fitted[1]) <= min(positions) <= max(positions)
+                      <= float(fitted[2]) <= max(positions) + 0.1 * span + 0.6):
+    fail(f"the position axis is not fitted to the data ({min(positions):.3f} to {max(positions):.3f} mm): "
+         f"{fitted[0] if fitted else 'no yrange'}")
+moves = sum(1 for line in open(os.path.join(args.out, "frames.log")) if " 200#" in line)
+shaded = html.count("fill = 'rgb(230, 236, 250)'")
+if moves == 0 or shaded != 4 * moves:
+    fail(f"{shaded} shaded move windows in the plots for {moves} moves in 4 panels")
+print(f"plots: position axis {float(fitted[1]):.2f} to {float(fitted[2]):.2f} mm, {moves} move windows shaded")
 screenshot = os.path.join(args.out, "report.png")
 chromium = subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
                            "--window-size=1200,2400", f"--screenshot={screenshot}", "file://" + report],

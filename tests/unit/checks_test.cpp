@@ -1,5 +1,5 @@
-// Checks on a recorded trace (harness/checks): the progress lines' "checks so far" look only at moves that have
-// ended, and a sweep's verdict is the shortest T before the first failing one.
+// Checks on a recorded trace (harness/checks): the progress lines' "checks so far" (a sweep's T run so far) look only
+// at moves that have ended, and a sweep's verdict is the shortest T before the first failing one.
 
 #include "harness/trace.hpp"
 
@@ -60,6 +60,21 @@ TEST(Checks, SweepVerdictIsTheShortestTBeforeTheFirstFailure) {
   EXPECT_FALSE(verdict.passed);          // 1.0 s is above the 0.9 s required
   EXPECT_NE(verdict.message.find("T = 0.800 s fails"), std::string::npos) << verdict.message;
   EXPECT_NE(verdict.message.find("max |e| 1.000 mm"), std::string::npos) << verdict.message;
+}
+
+TEST(Checks, ProgressCountsTheChecksOrTheSweepsSteps) {
+  TwoMoves run;
+  EXPECT_EQ(checks_so_far(run.scenario, run.trace, 1.9), "no per-move check has ended yet"); // it read "0 of 0 pass"
+  EXPECT_EQ(checks_so_far(run.scenario, run.trace, 2.5), "checks so far: 1 of 1 pass");
+  EXPECT_NE(checks_so_far(run.scenario, run.trace, 4.0).find("checks so far: 1 of 2 pass (move 2: max_tracking_error"),
+            std::string::npos);
+  // As a sweep the checks are probes: the line counts the T run so far (it read "checks so far: 0 of 0 pass").
+  for (Check& c : run.scenario.checks) c.probe = true;
+  run.scenario.sweep = Sweep{true, 0.018, 0.026, {1.0, 0.8}, {1, 2}, 0.9};
+  EXPECT_EQ(checks_so_far(run.scenario, run.trace, 1.9), "sweep: 0 of 2 T run");
+  EXPECT_EQ(checks_so_far(run.scenario, run.trace, 2.5), "sweep: 1 of 2 T run, T = 1.000 s passes");
+  const std::string done = checks_so_far(run.scenario, run.trace, 4.0);
+  EXPECT_EQ(done.rfind("sweep: 2 of 2 T run, T = 1.000 s passes, T = 0.800 s fails (max_tracking_error: ", 0), 0U) << done;
 }
 
 /// One move of 1 s at 0.5 s from 18 to 26 mm in a 3 s run, traced at 1 kHz as the recorder does: the reference of
