@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <initializer_list>
+#include <optional>
 #include <set>
 
 namespace pta::harness {
@@ -128,7 +130,26 @@ void read_sweep(file::YamlMap& root, Scenario& s) {
   s.sweep = sweep;
 }
 
+/// The value of `values` whose name is `name`.
+template <typename Enum>
+std::optional<Enum> named_value(const std::string& name, std::initializer_list<Enum> values) {
+  for (const Enum value : values)
+    if (name == to_string(value)) return value;
+  return std::nullopt;
+}
+
 } // namespace
+
+const char* to_string(Target target) {
+  switch (target) {
+  case Target::emulator: return "emulator";
+  case Target::inproc: return "inproc";
+  case Target::rig: return "rig";
+  }
+  return "?";
+}
+
+const char* to_string(Clock clock) { return clock == Clock::lockstep ? "lockstep" : "real_time"; }
 
 Scenario without_faults(Scenario scenario) {
   scenario.effects.clear();
@@ -155,14 +176,11 @@ Scenario load_scenario(const std::string& path) {
   s.controller_build = root.text("controller_build", "");
   s.expect_failure = root.text("expect_failure", "");
   const std::string target = root.text("target", "emulator");
-  if (target == "emulator") s.target = Target::emulator;
-  else if (target == "inproc") s.target = Target::inproc;
-  else if (target == "rig") s.target = Target::rig;
+  if (const auto named = named_value(target, {Target::emulator, Target::inproc, Target::rig})) s.target = *named;
   else root.fail("target", "must be emulator, inproc or rig (got '" + target + "')");
   if (s.target == Target::rig) s.rig_transport = root.text("rig_transport");
   const std::string clock = root.text("clock", "lockstep");
-  if (clock == "lockstep") s.clock = Clock::lockstep;
-  else if (clock == "real_time") s.clock = Clock::real_time;
+  if (const auto named = named_value(clock, {Clock::lockstep, Clock::real_time})) s.clock = *named;
   else root.fail("clock", "must be lockstep or real_time (got '" + clock + "')");
   if (s.target == Target::rig && s.clock == Clock::lockstep && root.has("clock"))
     root.fail("clock", "a rig runs in real time only");

@@ -13,6 +13,9 @@ namespace pta::harness {
 /// (lockstep, same codec and frames, for fast sweeps); rig: real hardware.
 enum class Target { emulator, inproc, rig };
 enum class Clock { lockstep, real_time };
+/// The names a scenario file gives them (target: emulator, inproc, rig; clock: lockstep, real_time), summary.json too.
+[[nodiscard]] const char* to_string(Target target);
+[[nodiscard]] const char* to_string(Clock clock);
 
 struct ScenarioMove {
   double at = 0.0;       ///< s after the run's start

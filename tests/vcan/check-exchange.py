@@ -70,4 +70,26 @@ if harness is not None and (harness[1] != "0" or "paper_fig7: PASS" not in harne
     print(harness[2])
 check(harness is not None and int(harness[3]) == 10000,
       f"the harness recorded {harness[3] if harness else 'no'} sensor frames (10 s at 1 kHz: 10000)")
+# The rig path: `pta-harness run --rig` against pta-emulator without --test-mode on vcan0.
+rig = re.search(r"PTA-VCAN rig harness exit (\d+)\n(.*?)PTA-VCAN rig emulator\n(.*?)PTA-VCAN rig frames (\d+), test frames "
+                r"(\d+), motion commands (\d+)\nPTA-VCAN rig outputs ([^\n]*)", text, re.S)
+check(rig is not None, "the rig run's markers are on the console")
+if rig is not None:
+    exit_code, harness_log, rig_log, frames, test_frames, motions, outputs = rig.groups()
+    verdict = re.search(r"rig_slow_moves: (PASS|FAIL)[^\n]*", harness_log)
+    check(exit_code == "0" and verdict is not None and verdict[1] == "PASS",
+          f"pta-harness run --rig on vcan0: exit {exit_code}, " + (verdict[0] if verdict else "no verdict line"))
+    if exit_code != "0":
+        print(harness_log[-2000:])
+    for message in dict.fromkeys(re.findall(r'"message": "([^"]+)"', harness_log)):  # checks and testcases alike
+        print("     rig run under qemu: " + message)
+    check(int(test_frames) == 0 and int(motions) == 2 and int(frames) > 5000,
+          f"on the rig's bus {frames} frames, {motions} motion commands, {test_frames} test frames")
+    check("test frame outside test mode" not in rig_log, "the stand-in rig refused no test frame")
+    started = [line for line in harness_log.splitlines() if "started " in line]
+    check(len(started) == 1 and "pta-controller" in started[0] and "--test-mode" not in started[0],
+          "the harness started the controller alone, without --test-mode: " + "; ".join(
+              line.split("] ")[-1] for line in started))
+    check(all(name in outputs.split() for name in ("report.html", "junit.xml", "summary.json", "signals.csv",
+                                                    "frames.log")), f"the rig run's outputs: {outputs}")
 sys.exit(0 if ok else 1)
