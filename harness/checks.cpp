@@ -184,7 +184,8 @@ std::vector<CheckResult> evaluate_finished_checks(const Scenario& scenario, cons
 std::string checks_so_far(const Scenario& scenario, const std::vector<TraceRow>& trace, double now) {
   const std::vector<CheckResult> finished = evaluate_finished_checks(scenario, trace, now);
   if (scenario.sweep) {
-    // The steps whose judged move has ended, in the order they ran (longest T first); the first failure ends the search.
+    // The steps whose judged move has ended, in the order they ran (longest T first); the first failure ends the
+    // search.
     std::vector<SweepStep> steps = sweep_steps(scenario, finished, trace);
     const auto ended = std::count_if(scenario.sweep->judged_moves.begin(), scenario.sweep->judged_moves.end(),
                                      [&](int move) { return window_of(scenario, move).end <= now; });
@@ -199,7 +200,8 @@ std::string checks_so_far(const Scenario& scenario, const std::vector<TraceRow>&
   if (finished.empty()) return "no per-move check has ended yet";
   const auto failed = std::find_if(finished.begin(), finished.end(), [](const CheckResult& c) { return !c.passed; });
   const auto passing = std::count_if(finished.begin(), finished.end(), [](const CheckResult& c) { return c.passed; });
-  return format("checks so far: %.0f of %.0f pass", static_cast<double>(passing), static_cast<double>(finished.size())) +
+  return format("checks so far: %.0f of %.0f pass", static_cast<double>(passing),
+                static_cast<double>(finished.size())) +
          (failed == finished.end() ? "" : " (" + failed->name + ": " + failed->message + ")");
 }
 

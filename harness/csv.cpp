@@ -50,9 +50,9 @@ std::optional<size_t> CsvTable::find_quantity(const std::string& name, const std
 }
 
 std::vector<double> CsvTable::quantity(const std::string& name, const std::string& unit) const {
-  if (!find_quantity(name, unit))
-    throw std::runtime_error(source + ": no column " + quantity_names(name, unit) + " in the header");
-  return values(header[*find_quantity(name, unit)]);
+  const std::optional<size_t> k = find_quantity(name, unit);
+  if (!k) throw std::runtime_error(source + ": no column " + quantity_names(name, unit) + " in the header");
+  return values(header[*k]);
 }
 
 std::string quantity_names(const std::string& name, const std::string& unit) {

@@ -245,7 +245,8 @@ void add_diagnose_command(CLI::App& app) {
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand(
       "diagnose", "what the model gets wrong in a recording of the rig: the cause, the extended plant file, the gain");
-  command->add_option("recording", options->recording, "CSV with t_s, v, z_m, p_rel_Pa (signals.csv; bare t, z, p_rel too) or a candump log")
+  command->add_option("recording", options->recording,
+                      "CSV with t_s, v, z_m, p_rel_Pa (signals.csv; bare t, z, p_rel too) or a candump log")
       ->required()
       ->check(CLI::ExistingFile);
   command->add_option("--plant", options->plant, "the nominal plant file")->required()->check(CLI::ExistingFile);

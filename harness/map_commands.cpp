@@ -176,8 +176,10 @@ void add_map_commands(CLI::App& app) {
   sample_command->callback([sample_options] { sample(*sample_options); });
 
   auto fit_options = std::make_shared<FitOptions>();
-  CLI::App* fit_command = app.add_subcommand("fit-maps", "fit the polynomial maps of eq (1) to a grid of z_m, p_rel_Pa, F_N, V_m3 (or bare z, p_rel, F, V)");
-  fit_command->add_option("grid", fit_options->grid, "CSV with columns z (m), p_rel (Pa), F (N), V (m^3)")
+  CLI::App* fit_command = app.add_subcommand("fit-maps", "fit the polynomial maps of eq (1) to a grid of z, p_rel, F, V");
+  fit_command->add_option("grid", fit_options->grid,
+                          "CSV with columns z_m, p_rel_Pa, F_N, V_m3 (as sample-map writes them; bare z, p_rel, F, V "
+                          "too)")
       ->required()->check(CLI::ExistingFile);
   fit_command->add_option("--force-degrees", fit_options->force_degrees, "degrees in z and p of F (paper: 4,2)");
   fit_command->add_option("--volume-degrees", fit_options->volume_degrees, "degrees in z and p of V (paper: 2,1)");

@@ -1,6 +1,7 @@
 #pragma once
-// Recordings from files (docs/recording-file.md): a CSV with a header naming t_s, v, z_m and p_rel_Pa (signals.csv is one; bare t, z, p_rel too),
-// or a candump log of the rig's bus (frames.log), its Sensor and ValveCommand frames decoded through pta.dbc.
+// Recordings from files (docs/recording-file.md): a CSV with a header naming t_s, v, z_m and p_rel_Pa (signals.csv
+// is one; bare t, z, p_rel too), or a candump log of the rig's bus (frames.log), its Sensor and ValveCommand frames
+// decoded through pta.dbc.
 
 #include "diagnose/recording.hpp"
 

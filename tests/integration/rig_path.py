@@ -54,7 +54,7 @@ def outputs(out):
 
 with quiet_python_can(), Rig() as rig:
     stats = os.path.join(work, "rig-stats.json")
-    rig.served_bus("--stats", stats)  # real time, no test mode, until stopped: a rig
+    stand_in = rig.served_bus("--stats", stats)  # real time, no test mode, until stopped: a rig
     sniffer = rig.client()
     seen, stop = [], threading.Event()
 
@@ -73,8 +73,8 @@ with quiet_python_can(), Rig() as rig:
     stop.set()
     listening.join()
     sniffer.shutdown()
-    rig.processes[0][1].terminate()
-    rig.processes[0][1].wait(10)
+    stand_in.terminate()
+    stand_in.wait(10)
     rig_log = rig.log("emulator")
 
 print(run.stdout.strip().splitlines()[-1] if run.stdout.strip() else run.stderr[-800:])

@@ -178,11 +178,11 @@ def counter_gaps(frames):
 def check_sensor_stream(frames, label):
     """Every frame the emulator sent reached the client (its counter steps by one), at 1 kHz within 5 % in the bus's
     time stamps: a client that reads late on a loaded machine still sees the rate the bus passed the frames on. The
-    periods the emulator's loop missed itself (the host stalled it; it starts again from the late wake-up rather than
-    bursting) are not the bus's doing: their time is taken off the span. Whether the loop missed too many is judged
-    against cyclictest (HostJitter, integration.served_bus_under_load)."""
+    periods the emulator's loop missed itself (the host stalled it; it skips them and keeps its sampling grid) are not
+    the bus's doing: their time is taken off the span. Whether the loop missed too many is judged against cyclictest
+    (HostJitter, integration.served_bus_under_load)."""
     gaps = counter_gaps(frames)
-    missed = getattr(frames, "missed_periods", 0)
+    missed = frames.missed_periods
     rate = (len(frames) - 1) / (frames[-1].timestamp - frames[0].timestamp - missed * 1e-3)
     print(f"{label}: {len(frames)} sensor frames, {gaps} gaps in their counter, {rate:.1f} per second in bus time"
           f" ({missed} periods the emulator missed itself taken off)")
@@ -202,8 +202,9 @@ def junit_problem(junit):
 def junit_outcomes(out):
     """The testcases of `out`/junit.xml by name: (passed|failure|error|skipped, message); fails on invalid JUnit."""
     junit = os.path.join(out, "junit.xml")
-    if junit_problem(junit):
-        fail(f"{junit} is not valid JUnit: {junit_problem(junit)}")
+    problem = junit_problem(junit)
+    if problem:
+        fail(f"{junit} is not valid JUnit: {problem}")
     cases = {}
     for case in ElementTree.parse(junit).getroot().iter("testcase"):
         kind = next((k for k in ("failure", "error", "skipped") if case.find(k) is not None), "passed")
