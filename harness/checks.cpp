@@ -1,5 +1,7 @@
 #include "harness/trace.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +66,16 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
     r.value = counts.overruns;
     r.passed = counts.overruns <= c.threshold;
     r.message = format("%.0f missed deadlines; at most %.0f allowed", counts.overruns, c.threshold);
+    return r;
+  }
+  if (c.kind == "rig_responsive") {
+    r.value = counts.longest_sensor_gap;
+    r.passed = r.value < c.threshold;
+    r.message = r.passed ? fmt::format("longest wait for a sensor frame {:.1f} ms; limit {:.0f} ms", r.value * 1e3,
+                                       c.threshold * 1e3)
+                         : fmt::format("the rig stalled: no sensor frame for {:.3f} s of wall time before t = {:.3f} s "
+                                       "(limit {:.3f} s); the checks of that span judge a stalled rig, not the "
+                                       "controller", r.value, counts.longest_sensor_gap_at, c.threshold);
     return r;
   }
   if (c.kind == "sensor_frames_lost") {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 namespace pta::harness {
 namespace {
@@ -25,6 +26,19 @@ std::vector<std::string> split(const std::string& line) {
   if (!line.empty() && line.back() == ',') cells.emplace_back();
   return cells;
 }
+
+/// A header cell as spreadsheets and pandas write it: "t_s" quoted, its quotes doubled, is the name t_s.
+std::string header_name(const std::string& cell) {
+  if (cell.size() < 2 || cell.front() != '"' || cell.back() != '"') return cell;
+  std::string name;
+  for (size_t k = 1; k + 1 < cell.size(); ++k) {
+    name += cell[k];
+    if (cell[k] == '"' && cell[k + 1] == '"') ++k;
+  }
+  return name;
+}
+
+constexpr std::string_view byte_order_mark = "\xEF\xBB\xBF"; // UTF-8's, which spreadsheets put first
 
 } // namespace
 
@@ -69,12 +83,22 @@ CsvTable read_csv(const std::string& path) {
   int line_number = 0;
   while (std::getline(in, line)) {
     ++line_number;
+    if (line_number == 1 && line.starts_with(byte_order_mark)) line.erase(0, byte_order_mark.size());
     const std::string content = trim(line);
     if (content.empty() || content.front() == '#') continue;
     const std::vector<std::string> cells = split(content);
     const std::string where = path + ":" + std::to_string(line_number) + ": ";
     if (table.header.empty()) {
-      table.header = cells;
+      for (const std::string& cell : cells) {
+        const std::string name = header_name(cell);
+        if (name.empty())
+          throw std::runtime_error(where + "header column " + std::to_string(table.header.size() + 1) + " has no name");
+        for (size_t k = 0; k < table.header.size(); ++k)
+          if (table.header[k] == name)
+            throw std::runtime_error(where + "header names column '" + name + "' twice (columns " +
+                                     std::to_string(k + 1) + " and " + std::to_string(table.header.size() + 1) + ")");
+        table.header.push_back(name);
+      }
       continue;
     }
     if (cells.size() != table.header.size())

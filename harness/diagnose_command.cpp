@@ -6,13 +6,16 @@
 #include "emulator/command_line.hpp"
 #include "emulator/plant_effects.hpp"
 #include "harness/commands.hpp"
+#include "harness/output_folder.hpp"
 #include "harness/recording_file.hpp"
 #include "harness/report.hpp"
+#include "harness/svg_plot.hpp"
 #include "model/file/plant_file.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -120,7 +123,7 @@ void write_replay_csv(const std::string& path, const diagnose::Recording& r, con
     out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ',' << exact_text(r.p_rel[k]) << ','
         << value(d.nominal_prediction.z[k]) << ',' << value(d.nominal_prediction.p_rel[k]) << ','
         << value(d.extended_prediction.z[k]) << ',' << value(d.extended_prediction.p_rel[k]) << '\n';
-  if (!out.flush()) throw std::runtime_error(path + ": writing failed (disk full?)");
+  expect_written(out, path);
 }
 
 /// The nominal model's equation errors beside the signals they follow (the report's signature plots).
@@ -134,43 +137,73 @@ void write_evidence_csv(const std::string& path, const diagnose::Recording& r, c
         << exact_text(r.p_rel[k]) << ',' << exact_text(e.velocity[i]) << ',' << exact_text(e.mechanical_error[i]) << ','
         << exact_text(e.pneumatic_error[i]) << '\n';
   }
-  if (!out.flush()) throw std::runtime_error(path + ": writing failed (disk full?)");
+  expect_written(out, path);
 }
 
-void write_report(const std::string& folder, const std::string& recording, const diagnose::Diagnosis& d,
-                  size_t samples) {
-  const std::string script = folder + "/diagnosis.gp";
-  {
-    const std::string every = plot_every(samples);
-    std::ofstream gp(script);
-    gp << "set terminal svg size 1000,1000 dynamic font 'sans,11'\nset output '" << folder << "/diagnosis.svg'\n"
-       << "set datafile separator ','\nset datafile missing ''\nset key top left\nset grid\n"
-       << "set multiplot layout 4,1\nset lmargin 12\n"
-       << "set ylabel 'position [mm]'\nplot '" << folder << "/replay.csv'" << every << " using 1:(1e3*$3) with lines lw 2 title 'measured', "
-       << "''" << every << " using 1:(1e3*$5) with lines title 'nominal model', ''" << every << " using 1:(1e3*$7) with lines dt 2 title 'extended model'\n"
-       << "set ylabel 'pressure [bar]'\nplot ''" << every << " using 1:($4/1e5) with lines lw 2 title 'measured', "
-       << "''" << every << " using 1:($6/1e5) with lines title 'nominal model', ''" << every << " using 1:($8/1e5) with lines dt 2 title 'extended model'\n"
-       << "set ylabel 'z residual [um]'\nplot ''" << every << " using 1:(1e6*($5-$3)) with lines title 'nominal', "
-       << "''" << every << " using 1:(1e6*($7-$3)) with lines title 'extended'\n"
-       << "set ylabel 'p residual [Pa]'\nset xlabel 't [s]'\nplot ''" << every << " using 1:($6-$4) with lines title 'nominal', "
-       << "''" << every << " using 1:($8-$4) with lines title 'extended'\nunset multiplot\n";
+/// The recording against the nominal and the extended model, and their residuals, over time.
+std::string replay_plots(const diagnose::Recording& r, const diagnose::Diagnosis& d) {
+  const auto scaled = [](const std::vector<double>& values, double factor) {
+    std::vector<double> out(values.size());
+    std::transform(values.begin(), values.end(), out.begin(), [factor](double x) { return factor * x; });
+    return out;
+  };
+  const auto residual = [](const std::vector<double>& model, const std::vector<double>& measured, double factor) {
+    std::vector<double> out(measured.size(), NAN);
+    for (size_t k = 0; k < measured.size() && k < model.size(); ++k) out[k] = factor * (model[k] - measured[k]);
+    return out;
+  };
+  const diagnose::Prediction& nominal = d.nominal_prediction;
+  const diagnose::Prediction& extended = d.extended_prediction;
+  plot::Figure figure;
+  figure.panel_height = 250.0;
+  figure.panels.push_back({"", "position [mm]",
+                           {{"measured", r.t, scaled(r.z, 1e3), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
+                            {"nominal model", r.t, scaled(nominal.z, 1e3), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
+                            {"extended model", r.t, scaled(extended.z, 1e3), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
+                           std::nullopt, {}, {}});
+  figure.panels.push_back({"", "pressure [bar]",
+                           {{"measured", r.t, scaled(r.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
+                            {"nominal model", r.t, scaled(nominal.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
+                            {"extended model", r.t, scaled(extended.p_rel, 1e-5), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
+                           std::nullopt, {}, {}});
+  figure.panels.push_back({"", "z residual [um]",
+                           {{"nominal", r.t, residual(nominal.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
+                            {"extended", r.t, residual(extended.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
+                           std::nullopt, {}, {}});
+  figure.panels.push_back({"t [s]", "p residual [Pa]",
+                           {{"nominal", r.t, residual(nominal.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
+                            {"extended", r.t, residual(extended.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
+                           std::nullopt, {}, {}});
+  return plot::svg(figure);
+}
+
+/// Signatures: the nominal model's equation errors against the signals the candidates' errors follow.
+std::string signature_plots(const diagnose::Recording& r, const diagnose::Evidence& e) {
+  std::vector<double> travel, pressure, velocity, mechanical, pneumatic;
+  for (size_t i = 0; i < e.mechanical_error.size(); ++i) {
+    const size_t k = e.first_sample + i;
+    travel.push_back(1e3 * r.z[k]);
+    pressure.push_back(r.p_rel[k] / 1e3);
+    velocity.push_back(1e3 * e.velocity[i]);
+    mechanical.push_back(e.mechanical_error[i]);
+    pneumatic.push_back(e.pneumatic_error[i] / 1e3);
   }
-  const std::string svg = plot_svg(script, folder + "/diagnosis.svg");
-  // Signatures: the equation errors against the signals the candidates' errors follow, velocity from the travel.
-  const std::string signature_script = folder + "/signatures.gp";
-  {
-    const std::string every = plot_every(samples);
-    std::ofstream gp(signature_script);
-    gp << "set terminal svg size 1000,360 dynamic font 'sans,11'\nset output '" << folder << "/signatures.svg'\n"
-       << "set datafile separator ','\nset key off\nset grid\nset multiplot layout 1,3\n"
-       << "set xlabel 'velocity [mm/s]'\nset ylabel 'mechanical error [N]'\nplot '" << folder << "/evidence.csv'"
-       << every << " using (1e3*$5):6 with dots lw 2\n"
-       << "set xlabel 'travel [mm]'\nplot ''" << every << " using (1e3*$3):6 with dots lw 2\n"
-       << "set xlabel 'pressure [kPa]'\nset ylabel 'pneumatic error [kPa/s]'\nplot ''" << every
-       << " using ($4/1e3):($7/1e3) with dots lw 2\n"
-       << "unset multiplot\n";
-  }
-  const std::string signatures = plot_svg(signature_script, folder + "/signatures.svg");
+  const auto dots = [](std::vector<double> x, std::vector<double> y) {
+    return plot::Series{"", std::move(x), std::move(y), plot::Stroke::solid, plot::Mark::dots, 1.0, ""};
+  };
+  plot::Figure figure;
+  figure.columns = 3;
+  figure.panel_height = 340.0;
+  figure.panels.push_back({"velocity [mm/s]", "mechanical error [N]", {dots(velocity, mechanical)}, std::nullopt, {}, {}});
+  figure.panels.push_back({"travel [mm]", "mechanical error [N]", {dots(travel, mechanical)}, std::nullopt, {}, {}});
+  figure.panels.push_back({"pressure [kPa]", "pneumatic error [kPa/s]", {dots(pressure, pneumatic)}, std::nullopt, {}, {}});
+  return plot::svg(figure);
+}
+
+void write_report(const std::string& folder, const std::string& recording, const diagnose::Recording& samples,
+                  const diagnose::Diagnosis& d) {
+  const std::string svg = replay_plots(samples, d);
+  const std::string signatures = signature_plots(samples, d.evidence);
   std::ofstream out(folder + "/report.html");
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis of " << escape(recording)
       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
@@ -195,7 +228,7 @@ void write_report(const std::string& folder, const std::string& recording, const
         << " um</td><td>" << a.rms_p << " Pa</td></tr>\n";
   out << "</table>\n<h2>Replay</h2>\n<p>Multiple shooting: every " << "segment starts from the measured state; "
          "one in three is held out for validation.</p>\n";
-  out << (svg.empty() ? "<p>No plots: gnuplot failed or is not installed (see gnuplot.log).</p>\n" : svg + "\n");
+  out << svg << "\n";
   out << "<h3>Nominal model by phase (all segments)</h3>\n<table><tr><th>phase</th><th>samples</th><th>fit z</th>"
          "<th>RMS z</th><th>max z</th><th>fit p_rel</th><th>RMS p_rel</th><th>max p_rel</th></tr>\n";
   for (const diagnose::PhaseAgreement& p : d.phases) {
@@ -232,7 +265,7 @@ void write_report(const std::string& folder, const std::string& recording, const
     out << "</table>\n";
   }
   out << "</body></html>\n";
-  if (!out.flush()) throw std::runtime_error(folder + "/report.html: writing failed (disk full?)");
+  expect_written(out, folder + "/report.html");
 }
 
 } // namespace
@@ -260,6 +293,7 @@ void add_diagnose_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   command->callback([options] {
+    const OutputFolder folder(options->out);
     const model::Plant plant = file::load_plant(options->plant);
     diagnose::Model nominal{&plant, {}, {}};
     const std::map<std::string, double> plant_effects = emulator::plant_effects(options->plant);
@@ -269,20 +303,19 @@ void add_diagnose_command(CLI::App& app) {
                  options->fit.candidates.empty() ? "every candidate" : "the candidates asked for");
     const diagnose::Diagnosis d =
         diagnose::diagnose(nominal, recording, options->fit, [](const std::string& line) { spdlog::info("{}", line); });
-    std::filesystem::create_directories(options->out);
     {
       std::ofstream json(options->out + "/diagnosis.json");
       json << diagnosis_json(d, options->recording, options->plant).dump(2) << '\n';
-      if (!json.flush()) throw std::runtime_error(options->out + "/diagnosis.json: writing failed (disk full?)");
+      expect_written(json, options->out + "/diagnosis.json");
     }
     {
       std::ofstream yaml(options->out + "/plant.yaml");
       yaml << extended_plant_text(options->plant, plant_effects, d);
-      if (!yaml.flush()) throw std::runtime_error(options->out + "/plant.yaml: writing failed (disk full?)");
+      expect_written(yaml, options->out + "/plant.yaml");
     }
     write_replay_csv(options->out + "/replay.csv", recording, d);
     write_evidence_csv(options->out + "/evidence.csv", recording, d);
-    write_report(options->out, options->recording, d, recording.size());
+    write_report(options->out, options->recording, recording, d);
     std::printf("verdict: %s\n", d.verdict.c_str());
     for (const diagnose::Cause& c : d.causes)
       std::printf("cause: %s = %.6g +- %.2g %s\n", c.effect.c_str(), c.value, c.uncertainty, unit_of(c.effect).c_str());

@@ -2,6 +2,7 @@
 // (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX); one merged JUnit XML and an index page linking each run's report.
 
 #include "harness/child_process.hpp"
+#include "harness/output_folder.hpp"
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
 #include "protocol/exit_codes.hpp"
@@ -17,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <thread>
 
@@ -119,6 +121,7 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
         << e.seconds << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
   }
   out << "</table>\n</body></html>\n";
+  expect_written(out, path);
 }
 
 } // namespace
@@ -154,9 +157,11 @@ void add_nightly_command(CLI::App& app) {
     std::sort(files.begin(), files.end());
     // A nightly of nothing would pass and show a CI server nothing: no scenario is an error, not "0 of 0 pass".
     if (files.empty()) throw std::runtime_error(options->scenarios + ": no scenario files (*.yaml) to run");
+    // Every shard loads every file: two scenarios of one name would share an output folder, whichever shards run
+    // them, and the nightly is refused before anything runs.
     std::vector<Entry> entries;
+    std::map<std::string, std::string> file_of_name;
     for (size_t k = 0; k < files.size(); ++k) {
-      if (static_cast<int>(k % static_cast<size_t>(shards)) != shard) continue; // test k goes to shard k % total
       Entry e;
       e.file = files[k];
       e.name = fs::path(files[k]).stem().string();
@@ -167,11 +172,15 @@ void add_nightly_command(CLI::App& app) {
         if (s.target == Target::rig) e.not_run = "a rig scenario: run it with pta-harness run --rig";
       } catch (const std::exception& error) {
         e.refused = error.what();
-        spdlog::error("nightly: {}", e.refused);
       }
+      if (const auto [named, fresh] = file_of_name.emplace(e.name, e.file); !fresh)
+        throw std::runtime_error("nightly: " + named->second + " and " + e.file + " are both named '" + e.name +
+                                 "' (each scenario's output folder is its name): rename one");
+      if (static_cast<int>(k % static_cast<size_t>(shards)) != shard) continue; // test k goes to shard k % total
+      if (!e.refused.empty()) spdlog::error("nightly: {}", e.refused);
       entries.push_back(std::move(e));
     }
-    fs::create_directories(options->out);
+    const OutputFolder folder(options->out);
     const std::string self = own_executable();
     spdlog::info("nightly: {} scenarios (shard {} of {}), {} at once, into {}", entries.size(), shard, shards,
                  options->jobs, options->out);

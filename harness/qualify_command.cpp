@@ -2,8 +2,10 @@
 // envelope, static travel per pressure, fastest feasible T of a move; a table and plots in an HTML report.
 
 #include "harness/commands.hpp"
+#include "harness/output_folder.hpp"
 #include "harness/qualify.hpp"
 #include "harness/report.hpp"
+#include "harness/svg_plot.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/file/strict_yaml.hpp"
 #include "protocol/text_digits.hpp"
@@ -33,6 +35,8 @@ QualifyFile load_qualify_file(const std::string& path) {
   file::YamlMap root = file::YamlMap::load_file(path);
   QualifyFile q;
   q.name = root.text("name");
+  // The name is the default output folder (out/qualify/NAME) and a geometry's name a field of qualification.csv.
+  if (!is_plain_name(q.name)) root.fail("name", plain_name_rule(q.name));
   const fs::path plant = root.text("plant");
   q.plant_path = (plant.is_absolute() ? plant : fs::path(path).parent_path() / plant).lexically_normal().string();
   if (!fs::is_regular_file(q.plant_path)) root.fail("plant", "no file at " + q.plant_path);
@@ -51,6 +55,7 @@ QualifyFile load_qualify_file(const std::string& path) {
     file::YamlMap item = root.item("geometries", k);
     model::ChamberGeometry g = base_geometry != nullptr ? base_geometry->geometry() : model::ChamberGeometry{};
     const std::string name = item.text("name");
+    if (!is_plain_name(name)) item.fail("name", plain_name_rule(name));
     g.width = item.positive("width");
     g.length = item.positive("length");
     g.chambers = item.integer("chambers", 1);
@@ -77,6 +82,45 @@ std::string number(double value, const char* format) {
   return text;
 }
 
+/// The force-travel envelope at the top pressure with the load line, and the static travel over pressure.
+std::string qualification_plots(const QualifyFile& file, const model::Plant& base,
+                                const std::vector<Qualification>& results) {
+  plot::Panel envelope{"travel z [mm]", "force at the top pressure [kN]", {}, std::nullopt, {}, {}};
+  plot::Panel travel{"pressure p_rel [bar]", "static travel [mm]", {}, std::nullopt, {}, {}};
+  double z_low = INFINITY, z_high = -INFINITY;
+  for (const Qualification& q : results) {
+    plot::Series& force = envelope.series.emplace_back();
+    force.title = q.name;
+    force.width = 2.0;
+    for (const EnvelopePoint& point : q.envelope) {
+      force.x.push_back(1e3 * point.z);
+      force.y.push_back(point.force / 1e3);
+      z_low = std::min(z_low, point.z);
+      z_high = std::max(z_high, point.z);
+    }
+    plot::Series& statics = travel.series.emplace_back();
+    statics.title = q.name;
+    statics.width = 2.0;
+    statics.mark = plot::Mark::line_and_points;
+    for (size_t j = 0; j < file.request.pressures.size(); ++j) {
+      statics.x.push_back(file.request.pressures[j] / 1e5);
+      statics.y.push_back(1e3 * q.static_travel[j]);
+    }
+  }
+  if (z_low < z_high) {
+    const auto load_force = [&base](double z) {
+      return (base.load().stiffness * z - base.load().mass * model::standard_gravity) / 1e3;
+    };
+    envelope.series.push_back({"load line k1 z - m1 g", {1e3 * z_low, 1e3 * z_high},
+                               {load_force(z_low), load_force(z_high)}, plot::Stroke::dashed, plot::Mark::line, 1.5,
+                               "#000"});
+  }
+  plot::Figure figure;
+  figure.panel_height = 400.0;
+  figure.panels = {envelope, travel};
+  return plot::svg(figure);
+}
+
 void write_report(const std::string& out, const QualifyFile& file, const model::Plant& base,
                   const std::vector<Qualification>& results) {
   {
@@ -86,41 +130,16 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
     for (const double p : file.request.pressures) csv << fmt::format(",static_travel_at_{}_Pa_m", p);
     csv << "\n";
     for (const Qualification& q : results) {
-      csv << q.name << "," << q.geometry.chambers;
+      csv << csv_field(q.name) << "," << q.geometry.chambers;
       for (const double value : {q.geometry.width, q.geometry.length, q.travel_limit, q.peak_force,
                                  q.shortest_inflation, q.shortest_deflation})
         csv << "," << protocol::exact_text(value);
       for (const double z : q.static_travel) csv << "," << protocol::exact_text(z);
       csv << "\n";
     }
-    // Plot data: one file per geometry (envelope: z, F; static travel: p, z) plus the load line.
-    for (size_t k = 0; k < results.size(); ++k) {
-      std::ofstream envelope(out + "/envelope-" + std::to_string(k) + ".dat");
-      for (const EnvelopePoint& point : results[k].envelope) envelope << point.z << " " << point.force << "\n";
-      std::ofstream travel(out + "/static-" + std::to_string(k) + ".dat");
-      for (size_t j = 0; j < file.request.pressures.size(); ++j)
-        if (std::isfinite(results[k].static_travel[j]))
-          travel << file.request.pressures[j] << " " << results[k].static_travel[j] << "\n";
-    }
+    expect_written(csv, out + "/qualification.csv");
   }
-  const std::string script = out + "/plots.gp";
-  {
-    std::ofstream gp(script);
-    gp << "set terminal svg size 1000,800 dynamic font 'sans,11'\nset output '" << out << "/plots.svg'\n"
-       << "set multiplot layout 2,1\nset grid\nset key top right\nset lmargin 12\n"
-       << "set xlabel 'travel z [mm]'\nset ylabel 'force at the top pressure [kN]'\nplot ";
-    for (size_t k = 0; k < results.size(); ++k)
-      gp << "'" << out << "/envelope-" << k << ".dat' using (1e3*$1):($2/1e3) with lines lw 2 title '"
-         << results[k].name << "', ";
-    gp << "(x/1e3*" << base.load().stiffness << " - " << base.load().mass * model::standard_gravity
-       << ")/1e3 with lines dt 2 lc rgb 'black' title 'load line k_1 z - m_1 g'\n"
-       << "set xlabel 'pressure p_{rel} [bar]'\nset ylabel 'static travel [mm]'\nset key top left\nplot ";
-    for (size_t k = 0; k < results.size(); ++k)
-      gp << (k ? ", " : "") << "'" << out << "/static-" << k << ".dat' using ($1/1e5):(1e3*$2) with linespoints lw 2 "
-         << "title '" << results[k].name << "'";
-    gp << "\nunset multiplot\n";
-  }
-  const std::string svg = plot_svg(script, out + "/plots.svg");
+  const std::string svg = qualification_plots(file, base, results);
   std::ofstream html(out + "/report.html");
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(file.name)
        << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
@@ -146,8 +165,9 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
   }
   html << "</table>\n<p>\"none\": no T up to 60 s fits, or the load line does not meet the map at that pressure.</p>\n"
        << "<h2>Force-travel envelope and static travel</h2>\n"
-       << (svg.empty() ? "<p>No plots: gnuplot failed or is not installed (see gnuplot.log).</p>" : svg)
+       << svg
        << "\n</body></html>\n";
+  expect_written(html, out + "/report.html");
 }
 
 } // namespace
@@ -166,7 +186,7 @@ void add_qualify_command(CLI::App& app) {
   command->callback([options] {
     const QualifyFile file = load_qualify_file(options->file);
     const std::string out = options->out.empty() ? "out/qualify/" + file.name : options->out;
-    fs::create_directories(out);
+    const OutputFolder folder(out);
     const model::Plant& base = *file.base;
     std::vector<Qualification> results;
     for (const auto& [name, geometry] : file.geometries) {

@@ -37,6 +37,17 @@ void Recorder::on_frame(const CanFrame& frame) {
   sensors_ += counter == CounterStatus::jumped ? 1 + static_cast<std::uint64_t>(sensor_counter_.missed) : 1;
   const double t = now();
   log_.write(t, frame);
+  if (s_.clock == Clock::real_time) {
+    const auto arrived = std::chrono::steady_clock::now();
+    if (last_sensor_) {
+      const double gap = std::chrono::duration<double>(arrived - *last_sensor_).count();
+      if (gap > result_.longest_sensor_gap) {
+        result_.longest_sensor_gap = gap;
+        result_.longest_sensor_gap_at = t;
+      }
+    }
+    last_sensor_ = arrived;
+  }
   // The new period starts from the last one's controller status (it updates at 500 Hz per frame kind).
   TraceRow row = result_.trace.empty() ? TraceRow{} : result_.trace.back();
   row.t = t;

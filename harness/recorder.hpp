@@ -10,7 +10,9 @@
 
 #include <cstdint>
 #include <cmath>
+#include <chrono>
 #include <functional>
+#include <optional>
 
 namespace pta::harness {
 
@@ -67,6 +69,7 @@ private:
   std::uint64_t sensors_ = 0;
   size_t next_move_ = 0, next_injection_ = 0;
   protocol::CounterCheck sensor_counter_;
+  std::optional<std::chrono::steady_clock::time_point> last_sensor_; ///< real time: when the last one arrived
 };
 
 } // namespace pta::harness

@@ -4,9 +4,11 @@
 #include "controller/file/controller_file.hpp"
 #include "controller/node.hpp"
 #include "harness/child_process.hpp"
+#include "harness/output_folder.hpp"
 #include "harness/commands.hpp"
 #include "harness/log_replay.hpp"
 #include "harness/report.hpp"
+#include "harness/svg_plot.hpp"
 #include "harness/scenario.hpp"
 #include "model/file/plant_file.hpp"
 #include "protocol/exit_codes.hpp"
@@ -16,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -37,7 +40,14 @@ std::string controller_of_recording(const std::string& log_path) {
   if (!in || summary.is_discarded() || !summary.contains("file"))
     throw std::runtime_error(log_path + ": no summary.json of a pta-harness run beside it names the controller: give "
                              "--controller FILE");
-  return load_scenario(summary["file"].get<std::string>()).controller_path;
+  // The scenario's path as the run was given it, relative to the folder the run was started in (its "cwd").
+  const fs::path scenario = summary["file"].get<std::string>();
+  if (scenario.is_relative() && !summary.contains("cwd"))
+    throw std::runtime_error(summary_path + ": names the scenario " + scenario.string() + " relative to a folder it "
+                             "does not name (a run before \"cwd\" was recorded): give --controller FILE");
+  return load_scenario(scenario.is_relative() ? (fs::path(summary["cwd"].get<std::string>()) / scenario).string()
+                                              : scenario.string())
+      .controller_path;
 }
 
 void write_csv(const std::string& path, const ReplayResult& r) {
@@ -47,6 +57,7 @@ void write_csv(const std::string& path, const ReplayResult& r) {
     out << exact_text(s.t) << ',' << s.sensor_counter << ',' << exact_text(s.z) << ',' << exact_text(s.p_rel) << ','
         << (s.recorded ? exact_text(*s.recorded) : "") << ',' << (s.replayed ? exact_text(*s.replayed) : "") << ','
         << (s.recorded && s.replayed ? exact_text(*s.replayed - *s.recorded) : "") << '\n';
+  expect_written(out, path);
 }
 
 std::string verdict_text(const ReplayResult& r, const std::string& build) {
@@ -62,13 +73,18 @@ std::string verdict_text(const ReplayResult& r, const std::string& build) {
 
 void write_report(const std::string& out_dir, const RecordedLog& log, const ReplayResult& r, const std::string& verdict,
                   double tolerance) {
-  const std::string script = out_dir + "/plots.gp";
-  std::ofstream(script) << "set terminal svg size 1000,500 dynamic font 'sans,11'\nset output '" << out_dir
-                        << "/plots.svg'\nset datafile separator ','\nset key top left\nset grid\nset xlabel 't [s]'\n"
-                        << "set ylabel 'valve v'\nplot '" << out_dir << "/replay.csv'" << plot_every(r.samples.size())
-                        << " using 1:5 with lines lw 2 title 'recorded', ''" << plot_every(r.samples.size())
-                        << " using 1:6 with lines dt 2 lw 2 title 'replayed'\n";
-  const std::string svg = plot_svg(script, out_dir + "/plots.svg");
+  plot::Series recorded{"recorded", {}, {}, plot::Stroke::solid, plot::Mark::line, 2.0, ""};
+  plot::Series replayed{"replayed", {}, {}, plot::Stroke::dashed, plot::Mark::line, 2.0, ""};
+  for (const ReplayedSample& sample : r.samples) {
+    recorded.x.push_back(sample.t);
+    recorded.y.push_back(sample.recorded.value_or(NAN));
+    replayed.x.push_back(sample.t);
+    replayed.y.push_back(sample.replayed.value_or(NAN));
+  }
+  plot::Figure figure;
+  figure.panel_height = 420.0;
+  figure.panels.push_back({"t [s]", "valve v", {recorded, replayed}, std::nullopt, {}, {}});
+  const std::string svg = plot::svg(figure);
   std::ofstream out(out_dir + "/report.html");
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>replay</title><style>"
          "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
@@ -90,8 +106,8 @@ void write_report(const std::string& out_dir, const RecordedLog& log, const Repl
     }
     out << "</table>\n";
   }
-  out << (svg.empty() ? "<p>No plot: gnuplot failed or is not installed (see gnuplot.log).</p>" : svg)
-      << "\n</body></html>\n";
+  out << svg << "\n</body></html>\n";
+  expect_written(out, out_dir + "/report.html");
 }
 
 } // namespace
@@ -124,11 +140,16 @@ void add_replay_command(CLI::App& app) {
     if (options->inproc && !options->controller_build.empty())
       throw std::runtime_error("--inproc replays the project's controller, not " + options->controller_build);
     const RecordedLog log = read_recorded_log(options->log);
+    const auto recorded = std::count_if(log.recorded_valve.begin(), log.recorded_valve.end(),
+                                        [](const std::optional<double>& v) { return v.has_value(); });
+    if (recorded == 0)
+      throw std::runtime_error(options->log + ": no ValveCommand frame answers a Sensor frame: nothing to compare a "
+                               "replay with");
     const std::string controller_file =
         options->controller.empty() ? controller_of_recording(options->log) : options->controller;
     const std::string out_dir =
         options->out.empty() ? (fs::path(options->log).parent_path() / "replay").string() : options->out;
-    fs::create_directories(out_dir);
+    const OutputFolder folder(out_dir);
     const std::string bin = fs::path(own_executable()).parent_path().string();
     const std::string build = options->inproc ? std::string("the project's controller (in process)")
                               : options->controller_build.empty() ? bin + "/pta-controller"
@@ -169,6 +190,9 @@ void add_replay_command(CLI::App& app) {
         result.error = error.what();
       }
     }
+    if (result.error.empty() && result.compared == 0)
+      result.error = "no valve command was compared: the build answered none of the " +
+                     std::to_string(result.samples.size()) + " sensor frames with one the log also holds";
     write_csv(out_dir + "/replay.csv", result);
     const std::string verdict = verdict_text(result, build);
     write_report(out_dir, log, result, verdict, options->tolerance);

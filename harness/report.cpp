@@ -1,4 +1,7 @@
 #include "harness/report.hpp"
+#include "harness/output_folder.hpp"
+
+#include "harness/svg_plot.hpp"
 
 #include "protocol/text_digits.hpp"
 #include "pta_version.hpp"
@@ -10,42 +13,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <optional>
 
 namespace pta::harness {
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-    case '&': out += "&amp;"; break;
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '"': out += "&quot;"; break;
-    default: out += c;
-    }
-  }
-  return out;
-}
-
-std::string plot_svg(const std::string& script, const std::string& svg_path) {
-  const std::string log = (std::filesystem::path(script).parent_path() / "gnuplot.log").string();
-  const std::string command = "gnuplot '" + script + "' 2> '" + log + "'";
-  if (std::system(command.c_str()) != 0) return {};
-  std::ifstream in(svg_path);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string svg = text.str();
-  const size_t start = svg.find("<svg");
-  return start == std::string::npos ? std::string() : svg.substr(start);
-}
-
-std::string plot_every(size_t rows) { return " every " + std::to_string(std::max<size_t>(1, rows / 5000)); }
 
 const char* to_string(CaseStatus status) {
   switch (status) {
@@ -157,6 +131,7 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
     out << "  </testsuite>\n";
   }
   out << "</testsuites>\n";
+  expect_written(out, path);
 }
 
 void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r, const JunitSuite& suite,
@@ -170,6 +145,7 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                   {"started_at", r.started_at},
                   {"scenario", s.name},
                   {"file", s.file},
+                  {"cwd", std::filesystem::current_path().string()},
                   {"target", to_string(s.target)},
                   {"clock", to_string(s.clock)},
                   {"verdict", verdict},
@@ -197,14 +173,16 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
   for (const JunitCase& c : suite.cases)
     cases.push_back({{"name", c.name}, {"status", to_string(c.status)}, {"message", c.message}, {"time_s", c.seconds}});
   summary["testcases"] = cases;
-  std::ofstream(path) << summary.dump(2) << "\n";
+  std::ofstream out(path);
+  out << summary.dump(2) << "\n";
+  expect_written(out, path);
 }
 
 namespace {
 
-/// gnuplot lines that fit the position panel to the travel and the reference (mm, 5 % margin, at least 0.5 mm): from
-/// 0 the paper's 18-26 mm moves filled a third of it.
-std::string position_range(const std::vector<TraceRow>& trace) {
+/// The position axis fitted to the travel and the reference (5 % margin, at least 0.5 mm; m): from 0 the paper's
+/// 18-26 mm moves filled a third of it.
+std::optional<std::pair<double, double>> position_range(const std::vector<TraceRow>& trace) {
   double low = INFINITY, high = -INFINITY;
   for (const TraceRow& row : trace) {
     low = std::min(low, row.z);
@@ -214,49 +192,87 @@ std::string position_range(const std::vector<TraceRow>& trace) {
       high = std::max(high, row.y_d);
     }
   }
-  if (!(low <= high)) return {};
+  if (!(low <= high)) return std::nullopt;
   const double margin = std::max(0.05 * (high - low), 0.5e-3);
-  return fmt::format("set yrange [{}:{}]\n", (low - margin) * 1e3, (high + margin) * 1e3);
+  return std::pair{low - margin, high + margin};
 }
 
-/// Each move's transition (from its start for its T) shaded behind every panel and numbered in the first.
-std::string move_windows(const Scenario& s) {
-  std::string lines;
-  for (size_t k = 0; k < s.moves.size(); ++k) {
-    const ScenarioMove& m = s.moves[k];
-    lines += fmt::format("set object {} rect from first {}, graph 0 to first {}, graph 1 behind fc rgb '#e6ecfa' "
-                         "fs solid noborder\nset label {} '{}' at first {}, graph 0.06 offset 0.2,0 font ',9' "
-                         "tc rgb '#556'\n", k + 1, m.at, m.at + m.duration, k + 1, k + 1, m.at);
+/// Each move's transition (from its start for its T), numbered when `numbered`.
+std::vector<plot::Span> move_windows(const Scenario& s, bool numbered) {
+  std::vector<plot::Span> spans;
+  for (size_t k = 0; k < s.moves.size(); ++k)
+    spans.push_back({s.moves[k].at, s.moves[k].at + s.moves[k].duration, numbered ? std::to_string(k + 1) : ""});
+  return spans;
+}
+
+/// The saturated periods as spans of emulated time (s).
+std::vector<plot::Span> saturated_spans(const std::vector<TraceRow>& trace) {
+  std::vector<plot::Span> spans;
+  for (size_t k = 0; k < trace.size(); ++k) {
+    if (!trace[k].saturated) continue;
+    const double to = k + 1 < trace.size() ? trace[k + 1].t : trace[k].t;
+    if (!spans.empty() && spans.back().to >= trace[k].t) spans.back().to = to;
+    else spans.push_back({trace[k].t, to, ""});
   }
-  return lines;
+  return spans;
+}
+
+/// Plots like the paper's Fig. 7: position, pressure, mass flow and valve over emulated time.
+std::string run_plots(const Scenario& s, const std::vector<TraceRow>& trace) {
+  const auto column = [&trace](auto value) {
+    std::vector<double> out;
+    out.reserve(trace.size());
+    for (const TraceRow& row : trace) out.push_back(value(row));
+    return out;
+  };
+  const std::vector<double> t = column([](const TraceRow& r) { return r.t; });
+  const auto held = [](const TraceRow& r, double value) { return r.has_status ? value : NAN; };
+  plot::Figure figure;
+  figure.panel_height = 225.0;
+  plot::Panel& position = figure.panels.emplace_back();
+  position.y_label = "position [mm]";
+  position.moves = move_windows(s, true);
+  position.alerts = saturated_spans(trace);
+  if (const auto range = position_range(trace)) position.y_range = std::pair{range->first * 1e3, range->second * 1e3};
+  position.series.push_back({"z", t, column([](const TraceRow& r) { return 1e3 * r.z; }), plot::Stroke::solid,
+                             plot::Mark::line, 2.0, ""});
+  position.series.push_back({"y_d", t, column([&](const TraceRow& r) { return held(r, 1e3 * r.y_d); }),
+                             plot::Stroke::dashed, plot::Mark::line, 2.0, ""});
+  plot::Panel& pressure = figure.panels.emplace_back();
+  pressure.y_label = "pressure [bar]";
+  pressure.moves = move_windows(s, false);
+  pressure.series.push_back({"p_rel", t, column([](const TraceRow& r) { return r.p_rel / 1e5; }),
+                             plot::Stroke::solid, plot::Mark::line, 2.0, ""});
+  pressure.series.push_back({"p reference (x3_d + k_I integral)", t,
+                             column([&](const TraceRow& r) { return held(r, (r.x3_d + r.integrator) / 1e5); }),
+                             plot::Stroke::dashed, plot::Mark::line, 2.0, ""});
+  pressure.series.push_back({"x3_d", t, column([&](const TraceRow& r) { return held(r, r.x3_d / 1e5); }),
+                             plot::Stroke::dotted, plot::Mark::line, 1.5, ""});
+  plot::Panel& flow = figure.panels.emplace_back();
+  flow.y_label = "mass flow [g/s]";
+  flow.moves = move_windows(s, false);
+  flow.series.push_back({"u = u_ff + u_fb", t, column([&](const TraceRow& r) { return held(r, 1e3 * (r.u_ff + r.u_fb)); }),
+                         plot::Stroke::solid, plot::Mark::line, 2.0, ""});
+  flow.series.push_back({"u_ff", t, column([&](const TraceRow& r) { return held(r, 1e3 * r.u_ff); }),
+                         plot::Stroke::solid, plot::Mark::line, 1.2, ""});
+  flow.series.push_back({"u_min", t, column([&](const TraceRow& r) { return held(r, 1e3 * r.u_min); }),
+                         plot::Stroke::dashed, plot::Mark::line, 1.2, ""});
+  flow.series.push_back({"u_max", t, column([&](const TraceRow& r) { return held(r, 1e3 * r.u_max); }),
+                         plot::Stroke::dashed, plot::Mark::line, 1.2, ""});
+  plot::Panel& valve = figure.panels.emplace_back();
+  valve.y_label = "valve v";
+  valve.x_label = "t [s]";
+  valve.moves = move_windows(s, false);
+  valve.y_range = std::pair{-1.1, 1.1};
+  valve.series.push_back({"v", t, column([](const TraceRow& r) { return r.v; }), plot::Stroke::solid,
+                          plot::Mark::line, 2.0, ""});
+  return plot::svg(figure);
 }
 
 } // namespace
 
 void write_html_report(const std::string& folder, const Scenario& s, const RunResult& r) {
-  // gnuplot reads signals.csv by column number: t_s, y_d_m, z_m, x3_d_Pa, p_rel_Pa, u_ff, u_fb, u, u_min, u_max (kg/s),
-  // v, integrator_Pa, saturated, watchdog
-  const std::string script = folder + "/plots.gp";
-  {
-    const std::string every = plot_every(r.trace.size());
-    std::ofstream gp(script);
-    gp << "set terminal svg size 1000,900 dynamic font 'sans,11'\nset output '" << folder << "/plots.svg'\n"
-       << "set datafile separator ','\nset key autotitle columnhead top left\nset grid\n"
-       << "set multiplot layout 4,1\nset lmargin 12\n"
-       << "sat(c) = (column(13) > 0 ? c : 1/0)\n"
-       << move_windows(s) << position_range(r.trace) << "set ylabel 'position [mm]'\nplot '" << folder << "/signals.csv'" << every << " using 1:(sat(1e3*$3)) with impulses lc rgb '#ffd0d0' title 'saturated', "
-       << "''" << every << " using 1:(1e3*$3) with lines lw 2 title 'z', ''" << every << " using 1:(1e3*$2) with lines dt 2 lw 2 title 'y_d'\n"
-       << "unset label\nset autoscale y\nset ylabel 'pressure [bar]'\nplot ''" << every << " using 1:($5/1e5) with lines lw 2 title 'p_{rel}', "
-       << "''" << every << " using 1:(($4+$12)/1e5) with lines dt 2 lw 2 title 'p reference (x_{3,d} + k_I integral)', "
-       << "''" << every << " using 1:($4/1e5) with lines dt 3 title 'x_{3,d}'\n"
-       << "set ylabel 'mass flow [g/s]'\nplot ''" << every << " using 1:(1e3*$8) with lines lw 2 title 'u = u_{ff} + u_{fb}', "
-       << "''" << every << " using 1:(1e3*$6) with lines title 'u_{ff}', ''" << every << " using 1:(1e3*$9) with lines dt 2 title 'u_{min}', "
-       << "''" << every << " using 1:(1e3*$10) with lines dt 2 title 'u_{max}'\n"
-       << "set ylabel 'valve v'\nset xlabel 't [s]'\nset yrange [-1.1:1.1]\nplot ''" << every << " using 1:11 with lines lw 2 title 'v'\n"
-       << "unset multiplot\n";
-  }
-  const std::string svg = plot_svg(script, folder + "/plots.svg");
-  const bool plotted = !svg.empty();
+  const std::string svg = run_plots(s, r.trace);
   std::ofstream out(folder + "/report.html");
   const std::string verdict = r.verdict();
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(s.name)
@@ -294,11 +310,10 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
     out << "<tr><td>" << escape(p.name) << "</td><td class=\"" << (p.failed ? "fail\">" : "pass\">") << escape(p.ended)
         << " (t = " << p.at << " s)</td></tr>\n";
   out << "</table>\n<h2>Signals</h2>\n";
-  if (plotted)
-    out << "<p>Each move's transition shaded blue and numbered; saturated periods red in the position plot.</p>\n"
-        << svg << "\n";
-  else out << "<p class=\"fail\">No plots: gnuplot failed or is not installed (see gnuplot.log).</p>\n";
+  out << "<p>Each move's transition shaded blue and numbered; saturated periods red in the position plot.</p>\n"
+      << svg << "\n";
   out << "</body></html>\n";
+  expect_written(out, folder + "/report.html");
 }
 
 } // namespace pta::harness

@@ -1,7 +1,8 @@
 #pragma once
 // Reports of one run in its output folder: junit.xml (one testcase per check, classname = scenario), summary.json,
-// and report.html (plots like the paper's Fig. 7 as inline SVG from gnuplot, the check table, the processes).
+// and report.html (plots like the paper's Fig. 7 as inline SVG, the check table, the processes).
 
+#include "harness/escape.hpp"
 #include "harness/run.hpp"
 
 #include <string>
@@ -9,14 +10,6 @@
 
 namespace pta::harness {
 
-/// Text for HTML and XML: &, <, > and " escaped.
-[[nodiscard]] std::string escape(const std::string& text);
-/// Runs gnuplot on `script`, its errors to gnuplot.log beside it; the SVG it wrote (from its <svg tag on), or empty
-/// when gnuplot failed or is not installed.
-[[nodiscard]] std::string plot_svg(const std::string& script, const std::string& svg_path);
-/// gnuplot's " every N" that plots at most about 5000 of `rows` points a line: a minute at 1 kHz in full is a page of
-/// megabytes that takes gnuplot seconds, more than the run it shows.
-[[nodiscard]] std::string plot_every(size_t rows);
 
 /// A testcase's outcome as CI servers show it. A failure is the build under test failing (a check, the controller
 /// build ending); an error is a run that could not judge it (it could not start, the harness's own processes or the
@@ -53,7 +46,7 @@ void write_summary_json(const std::string& path, const Scenario& scenario, const
 [[nodiscard]] std::string host_name();
 /// "2026-12-17T06:55:17Z" of s since the epoch.
 [[nodiscard]] std::string utc_text(double epoch_seconds);
-/// Needs gnuplot for the plots; without it the report says so and still lists the checks.
+/// report.html: the verdict, the checks, a sweep's steps, the processes and the plots (harness/svg_plot).
 void write_html_report(const std::string& folder, const Scenario& scenario, const RunResult& result);
 
 } // namespace pta::harness

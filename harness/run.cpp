@@ -166,9 +166,18 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     safe.threshold = safe_state_default_limit;
     judged.checks.push_back(safe);
   }
+  const bool checks_stalls = std::any_of(s.checks.begin(), s.checks.end(),
+                                         [](const Check& c) { return c.kind == "rig_responsive"; });
+  if (s.clock == Clock::real_time && !checks_stalls) {
+    Check responsive;
+    responsive.kind = "rig_responsive";
+    responsive.threshold = rig_responsive_default_limit;
+    judged.checks.push_back(responsive);
+  }
   result.checks = evaluate_checks(judged, result.trace,
                                   {result.overruns, static_cast<double>(result.sensor_frames_lost),
-                                   result.controller_stopped_at});
+                                   result.controller_stopped_at, result.longest_sensor_gap,
+                                   result.longest_sensor_gap_at});
   if (result.cut_short) skip_checks_after(judged, cut_at, result.stop_cause(), result.checks);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

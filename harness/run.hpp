@@ -43,6 +43,9 @@ inline constexpr double output_reserve_bytes = 4e6;
 void check_output_folder(const std::string& out_dir, double periods);
 /// s: the safe_state_within limit of a run cut short whose scenario sets none.
 inline constexpr double safe_state_default_limit = 0.1;
+/// s of wall time: the rig_responsive limit of a real-time run whose scenario sets none. 250 periods: a loaded
+/// 2-core host delays a frame by tens of ms (cyclictest), a stalled rig by more.
+inline constexpr double rig_responsive_default_limit = 0.25;
 
 struct RunResult {
   std::vector<TraceRow> trace;
@@ -59,6 +62,10 @@ struct RunResult {
   bool output_failed = false;             ///< an output file could not be written (a full disk): set-up, exit 2
   double controller_stopped_at = -1.0;    ///< emulated s when the controller stopped mid-run, negative if it did not
   double cut_at = -1.0;                   ///< emulated s when the run was cut short, negative if it was not
+  /// Real time: the longest wall time between two sensor frames reaching the harness (s), and the emulated time of
+  /// the frame that ended it (s, negative before a second frame): a rig that stalls shows here, not in frames.log,
+  /// whose stamps are the sensor periods.
+  double longest_sensor_gap = 0.0, longest_sensor_gap_at = -1.0;
   /// (emulated s, wall s since the start) every 256 periods: the wall time each testcase's span took.
   std::vector<std::pair<double, double>> wall_clock;
   /// The one root cause of a run cut short, in words: the interrupt, the first process that failed, or the error.

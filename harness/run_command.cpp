@@ -2,6 +2,7 @@
 
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
+#include "harness/output_folder.hpp"
 #include "protocol/exit_codes.hpp"
 #include "harness/report.hpp"
 #include "harness/run.hpp"
@@ -11,6 +12,8 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <exception>
+#include <optional>
 
 namespace pta::harness {
 namespace {
@@ -93,9 +96,11 @@ void add_run_command(CLI::App& app) {
     std::string out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
     RunResult result;
     RunOptions run;
+    std::optional<OutputFolder> folder;
     try {
       scenario = load_scenario(options->scenario);
       out_dir = options->out.empty() ? "out/" + scenario.name : options->out;
+      folder.emplace(out_dir);
       scenario = as_requested(std::move(scenario), *options);
       run.out_dir = out_dir;
       run.bin_dir = std::filesystem::path(own_executable()).parent_path().string();
@@ -108,11 +113,19 @@ void add_run_command(CLI::App& app) {
                    scenario.clock == Clock::lockstep ? "lockstep" : "real time");
       catch_interrupts();
       result = run_scenario(scenario, run);
+    } catch (const FolderBusy&) {
+      throw; // the folder and its files are the holder's
     } catch (const std::exception& error) {
+      const std::exception_ptr cause = std::current_exception();
       result.error = error.what();
       result.started_at = started_at;
-      std::error_code ignored;
-      std::filesystem::create_directories(out_dir, ignored);
+      if (!folder) {
+        try {
+          folder.emplace(out_dir);
+        } catch (const std::exception&) {
+          std::rethrow_exception(cause); // nowhere of its own to write: the cause alone
+        }
+      }
       const JunitSuite suite = start_error_suite(scenario.name, started_at, result.error);
       write_junit(out_dir + "/junit.xml", {suite});
       write_summary_json(out_dir + "/summary.json", scenario, result, suite, "error");

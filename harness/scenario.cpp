@@ -1,5 +1,7 @@
 #include "harness/scenario.hpp"
 
+#include "harness/escape.hpp"
+
 #include "emulator/plant_effects.hpp"
 
 #include "emulator/rig.hpp"
@@ -46,7 +48,7 @@ Check read_check(file::YamlMap& map, size_t moves, CheckList list) {
                                                  "integrator_mean"};
   static const std::set<std::string> whole_run = {"travel_within", "pressure_below",
                                                   "safe_state_within", "deadline_misses",
-                                                 "sensor_frames_lost"};
+                                                 "sensor_frames_lost", "rig_responsive"};
   Check c;
   c.kind = map.text("check");
   if (per_move.contains(c.kind) && list == CheckList::checks) {
@@ -165,11 +167,7 @@ Scenario load_scenario(const std::string& path) {
   s.file = path;
   s.name = root.text("name");
   // The name is a folder of the output (out/NAME, a nightly's NAME/): one path component, nothing that climbs out.
-  const bool plain = !s.name.empty() && s.name != "." && s.name != ".." &&
-                     std::all_of(s.name.begin(), s.name.end(), [](unsigned char c) {
-                       return std::isalnum(c) || c == '_' || c == '-' || c == '.';
-                     });
-  if (!plain) root.fail("name", "must be letters, digits, '_', '-' or '.' (a folder name; got '" + s.name + "')");
+  if (!is_plain_name(s.name)) root.fail("name", plain_name_rule(s.name));
   s.description = root.text("description", "");
   s.plant_path = resolve(root, "plant", folder);
   s.controller_path = resolve(root, "controller", folder);

@@ -33,7 +33,7 @@ struct Injection {
 struct Check {
   std::string kind;    ///< max_tracking_error, rms_tracking_error, max_pressure_error, saturated, overshoot,
                        ///< settle_time, integrator_mean, travel_within, pressure_below,
-                       ///< safe_state_within, deadline_misses, sensor_frames_lost
+                       ///< safe_state_within, deadline_misses, sensor_frames_lost, rig_responsive
   int move = 0;        ///< 1-based move the check looks at; 0 for whole-run checks
   double threshold = 0.0;
   double lower = 0.0;  ///< travel_within, integrator_mean, sensor_frames_lost: [lower, threshold]

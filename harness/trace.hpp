@@ -53,6 +53,8 @@ struct RunCounts {
   double sensor_frames_lost = 0.0; ///< sensor frames the counter shows missing (dropped, dropout)
   double controller_stopped_at = -1.0; ///< emulated s when the controller stopped mid-run (killed, died, or the run
                                        ///< was cut short); negative when it ran to the end
+  double longest_sensor_gap = 0.0;     ///< wall s between two sensor frames (real time; 0 in lockstep)
+  double longest_sensor_gap_at = -1.0; ///< emulated s of the frame that ended it
 };
 
 /// s of emulated time a check looks at: its move's window (from the move's start to the next move's) or the whole run.

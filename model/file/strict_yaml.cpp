@@ -68,7 +68,7 @@ size_t tree_size(const YamlNode& node) {
   return size;
 }
 
-/// The first document of `text` as a tree; throws FileError naming `name` when it is not valid YAML.
+/// The one document of `text` as a tree; throws FileError naming `name` when it is not valid YAML.
 YamlNode parse_document(const std::string& text, const std::string& name) {
   constexpr size_t max_depth = 64, max_nodes = 100'000;
   struct Open { // a sequence or mapping being read, and the key whose value comes next
@@ -84,6 +84,7 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
   std::map<std::string, Anchored, std::less<>> anchors;
   YamlNode root;
   bool done = false;
+  int documents = 0;
   size_t nodes = 0; // read so far, aliases counted with their whole tree
   const auto refuse = [&](const std::string& problem) { throw FileError(name, "", "not valid YAML: " + problem); };
   // Aliases of aliases double a tree at each step ("billion laughs"); no set-up file comes near this.
@@ -161,11 +162,13 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
       place(found->second.node, "");
       break;
     }
-    case YAML_DOCUMENT_END_EVENT: // the first document is the file
+    case YAML_DOCUMENT_START_EVENT: // a file is one document: a second one would be ignored silently
+      if (++documents > 1) refuse("a second document (---) at line " + std::to_string(line) + ": a file holds one");
+      break;
     case YAML_STREAM_END_EVENT:
       done = true;
       break;
-    default: // stream and document starts
+    default: // the stream's start, a document's end
       break;
     }
   }

@@ -9,4 +9,4 @@ geometries:
   - {name: 200x200, width: 0.2, length: 0.2}
   - {name: 300x200, width: 0.3, length: 0.2}
   - {name: 200x400, width: 0.2, length: 0.4}
-  - {name: 2 x 200x200, width: 0.2, length: 0.2, chambers: 2}
+  - {name: 2x200x200, width: 0.2, length: 0.2, chambers: 2}

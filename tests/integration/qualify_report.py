@@ -14,7 +14,7 @@ run = subprocess.run([f"{BUILD}/bin/pta-harness", "qualify", f"{SOURCE}/scenario
                      capture_output=True, text=True, timeout=120)
 print(run.stdout.strip())
 ok = run.returncode == 0
-names = ["200x200", "300x200", "200x400", "2 x 200x200"]
+names = ["200x200", "300x200", "200x400", "2x200x200"]
 rows = list(csv.DictReader(open(os.path.join(out, "qualification.csv")))) if ok else []
 ok &= [r["geometry"] for r in rows] == names
 ok &= all(float(r["shortest_inflation_s"]) > 0 and float(r["shortest_deflation_s"]) > 0 for r in rows)

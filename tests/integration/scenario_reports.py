@@ -104,18 +104,28 @@ if "<svg" not in html:
 rows = [line.split(",") for line in open(os.path.join(args.out, "signals.csv")).read().splitlines()]
 z, y_d = rows[0].index("z_m"), rows[0].index("y_d_m")
 positions = [float(r[z]) * 1e3 for r in rows[1:]] + [float(r[y_d]) * 1e3 for r in rows[1:] if float(r[y_d]) != 0]
-fitted = re.search(r"set yrange \[([-0-9.e]+):([-0-9.e]+)\]\nset ylabel 'position", open(
-    os.path.join(args.out, "plots.gp")).read())
+panels = re.findall(r'<g class="panel" data-x-from="[^"]*" data-x-to="[^"]*" data-y-from="([^"]*)" '
+                    r'data-y-to="([^"]*)" data-y-label="([^"]*)">(.*?)</g>', html)
+position_axis = [(float(low), float(high)) for low, high, label, _ in panels if label == "position [mm]"]
 span = max(positions) - min(positions)
-if not fitted or not (min(positions) - 0.1 * span - 0.6 <= float(fitted[1]) <= min(positions) <= max(positions)
-                      <= float(fitted[2]) <= max(positions) + 0.1 * span + 0.6):
+if len(position_axis) != 1 or not (min(positions) - 0.1 * span - 0.6 <= position_axis[0][0] <= min(positions)
+                                   <= max(positions) <= position_axis[0][1] <= max(positions) + 0.1 * span + 0.6):
     fail(f"the position axis is not fitted to the data ({min(positions):.3f} to {max(positions):.3f} mm): "
-         f"{fitted[0] if fitted else 'no yrange'}")
+         f"{position_axis or 'no position panel'}")
 moves = sum(1 for line in open(os.path.join(args.out, "frames.log")) if " 200#" in line)
-shaded = html.count("fill = 'rgb(230, 236, 250)'")
-if moves == 0 or shaded != 4 * moves:
-    fail(f"{shaded} shaded move windows in the plots for {moves} moves in 4 panels")
-print(f"plots: position axis {float(fitted[1]):.2f} to {float(fitted[2]):.2f} mm, {moves} move windows shaded")
+shaded = [body.count('<rect class="move"') for _, _, _, body in panels]
+if moves == 0 or len(panels) != 4 or shaded != [moves] * 4:
+    fail(f"{shaded} shaded move windows in the plots' panels for {moves} moves in 4 panels")
+# Every saturated span of signals.csv shaded red in the position panel: the plot keeps what the full rate shows.
+saturated = [r[rows[0].index("saturated")] == "1" for r in rows[1:]]
+runs = sum(1 for k, s in enumerate(saturated) if s and (k == 0 or not saturated[k - 1]))
+alerts = [body.count('<rect class="alert"') for _, _, label, body in panels if label == "position [mm]"][0]
+if alerts != runs:
+    fail(f"{alerts} saturated spans shaded in the position panel; signals.csv has {runs}")
+if os.path.getsize(report) > 400_000:
+    fail(f"report.html is {os.path.getsize(report)} bytes, more than 400 kB")
+print(f"plots: position axis {position_axis[0][0]:.2f} to {position_axis[0][1]:.2f} mm, {moves} move windows and "
+      f"{runs} saturated spans shaded; report {os.path.getsize(report)} bytes")
 screenshot = os.path.join(args.out, "report.png")
 chromium = subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
                            "--window-size=1200,2400", f"--screenshot={screenshot}", "file://" + report],

@@ -221,6 +221,19 @@ TEST(Checks, CountsOfTheRunAgainstTheirLimits) {
   EXPECT_FALSE(run.evaluate(lost, {0.0, 900.0}).passed);  // far more than it should
 }
 
+TEST(Checks, RigResponsiveNamesTheStallsLengthAndTime) {
+  OneMove run;
+  RunCounts counts;
+  counts.longest_sensor_gap = 0.004;
+  counts.longest_sensor_gap_at = 2.5;
+  EXPECT_TRUE(run.evaluate(check("rig_responsive", 0.25, 0), counts).passed);
+  counts.longest_sensor_gap = 2.013;
+  const CheckResult stalled = run.evaluate(check("rig_responsive", 0.25, 0), counts);
+  EXPECT_FALSE(stalled.passed);
+  EXPECT_NE(stalled.message.find("no sensor frame for 2.013 s of wall time before t = 2.500 s"), std::string::npos)
+      << stalled.message;
+}
+
 TEST(Checks, SafeStateWithinMeasuresTheWatchdogFromTheControllersStop) {
   OneMove run;
   const Check safe = check("safe_state_within", 0.06, 0);
