@@ -93,6 +93,14 @@ public:
     return takes_frames_;
   }
   [[nodiscard]] bool writing() const { return !pending_.empty(); }
+  /// Since the client last sent a message or took one.
+  [[nodiscard]] std::chrono::steady_clock::duration idle_for(std::chrono::steady_clock::time_point now) const {
+    return now - active_at_;
+  }
+  void evict() {
+    ++server_.counters_.evicted;
+    close();
+  }
   [[nodiscard]] const std::string& channel() const { return channel_; }
 
 private:
@@ -118,6 +126,7 @@ private:
         self->close_after(error);
         return;
       }
+      self->active_at_ = std::chrono::steady_clock::now();
       const std::uint64_t garbage_before = self->splitter_.garbage_bytes();
       std::size_t messages = 0;
       self->splitter_.feed(std::string_view(self->buffer_.data(), n), [&](std::string_view body) {
@@ -223,6 +232,7 @@ private:
                         }
                         self->pending_.erase(self->pending_.begin(),
                                              self->pending_.begin() + static_cast<std::ptrdiff_t>(self->batch_.size()));
+                        self->active_at_ = std::chrono::steady_clock::now();
                         if (!self->pending_.empty()) {
                           self->write_next();
                           return;
@@ -262,6 +272,7 @@ private:
   asio::steady_timer throttle_timer_;
   double allowance_ = 0.0; ///< messages the client may still send at once (none before its first refill)
   std::chrono::steady_clock::time_point refilled_at_;
+  std::chrono::steady_clock::time_point active_at_ = std::chrono::steady_clock::now();
   bool stall_timer_armed_ = false;
   std::uint64_t times_emptied_ = 0;
   std::string channel_;
@@ -293,6 +304,7 @@ std::string describe_trouble(const BusCounters& c) {
   add(c.disconnected, "clients disconnected for not reading");
   add(c.throttled, "pauses for clients sending too fast");
   add(c.refused, "clients refused (too many)");
+  add(c.evicted, "idle clients closed for a new one (bus full)");
   add(c.timed_out, "clients timed out (no handshake or a dead connection)");
   if (c.accept_failures != 0)
     text += (text.empty() ? "" : ", ") + std::to_string(c.accept_failures) +
@@ -331,6 +343,7 @@ void BusServer::accept_next() {
       });
       return;
     }
+    if (sessions_.size() >= limits_.max_clients) evict_idlest();
     if (sessions_.size() >= limits_.max_clients) {
       refuse(std::move(socket));
     } else {
@@ -341,6 +354,14 @@ void BusServer::accept_next() {
     }
     accept_next();
   });
+}
+
+void BusServer::evict_idlest() {
+  const auto now = std::chrono::steady_clock::now();
+  std::shared_ptr<Session> idlest;
+  for (const auto& session : sessions_)
+    if (!idlest || session->idle_for(now) > idlest->idle_for(now)) idlest = session;
+  if (idlest && idlest->idle_for(now) >= limits_.idle_eviction) idlest->evict();
 }
 
 void BusServer::refuse(asio::ip::tcp::socket socket) {

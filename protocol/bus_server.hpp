@@ -10,6 +10,7 @@
 #include "protocol/asio.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -30,6 +31,7 @@ struct BusCounters {
   std::atomic<std::uint64_t> clients{0};         ///< clients connected now
   std::atomic<std::uint64_t> throttled{0};       ///< pauses in reading a client that sent faster than max_rate
   std::atomic<std::uint64_t> refused{0};         ///< clients turned away: the bus had max_clients already
+  std::atomic<std::uint64_t> evicted{0};         ///< idle clients closed to give a new client their slot
   std::atomic<std::uint64_t> timed_out{0};       ///< clients closed for no handshake in time or a dead connection
   std::atomic<std::uint64_t> accept_failures{0}; ///< failed accepts (e.g. out of descriptors), each retried later
   std::atomic<int> last_accept_error{0};         ///< errno of the last failed accept
@@ -40,6 +42,9 @@ struct BusLimits {
   /// Clients at once; one more is answered `< error too many clients >` and closed. Every client costs every frame
   /// one write: 1000 idle clients in raw mode took a served bus from 997 to 14 sensor frames a second.
   std::size_t max_clients = 64;
+  /// When the bus is full, the client that has neither sent a message nor taken one for longest is closed to make
+  /// room for a new one, if that is at least this long: 64 silent connections cannot lock everyone else out.
+  std::chrono::seconds idle_eviction{5};
 };
 
 /// The counters that show trouble, as one line ("" when there is none).
@@ -72,6 +77,8 @@ private:
   void accept_next();
   /// Accepted beyond max_clients: told so and closed.
   void refuse(boost::asio::ip::tcp::socket socket);
+  /// Closes the client idle longest when that is at least limits_.idle_eviction (the bus is full).
+  void evict_idlest();
   /// The writes one client's frame costs: one to each other client and to the local node.
   [[nodiscard]] std::size_t recipients_per_frame() const;
   /// To every client on `channel` but `from` (nullptr: the local node sent it), and to the local node.

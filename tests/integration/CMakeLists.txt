@@ -26,6 +26,8 @@ pta_integration_test(root_cause)
 pta_integration_test(log_replay)
 pta_integration_test(forged_valve_after_kill RUN_SERIAL TRUE)
 pta_integration_test(rig_path RUN_SERIAL TRUE)
+pta_integration_test(untrusted_input TIMEOUT 300)
+pta_integration_test(stalled_rig RUN_SERIAL TRUE)
 # A client host that vanishes: a veth pair between two network namespaces (root, as ci/test runs).
 add_test(NAME integration.half_open_client
          COMMAND unshare -n /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/half_open_client.py ${CMAKE_CURRENT_BINARY_DIR})

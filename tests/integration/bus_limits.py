@@ -1,7 +1,8 @@
 """pta-bus's client limits (issue 15): beyond --max-clients a client is told `< error too many clients >` and closed,
 and a slot freed is taken again; out of file descriptors (EMFILE) the bus logs it, keeps the waiting clients in the
 backlog and accepts them once descriptors are free again, where it used to stop accepting for good; a client that
-never completes the handshake is closed after 5 s.
+never completes the handshake is closed after 5 s; 64 clients in raw mode that stay silent on a quiet bus (the default
+limit) keep no one out for longer than 5 s: the next client gets the slot of the one idle longest.
 """
 import os
 import re
@@ -32,16 +33,34 @@ def first_answer(client, within_s=1.0):
     return "hi" if data.startswith(b"< hi >") else "refused" if b"too many clients" in data else "closed"
 
 
+def is_closed(client):
+    """Whether the bus closed `client` (what it sent before is read and dropped)."""
+    client.settimeout(0.1)
+    try:
+        while client.recv(4096):
+            pass
+        return True
+    except socket.timeout:
+        return False
+    except OSError:
+        return True
+
+
+def serve(rig, *command):
+    """pta-bus started by `command` (with --port 0 and a port file added), once it listens; its process."""
+    port_file = os.path.join(rig.folder, "bus.port")
+    rig.start("bus", *command, "--port", "0", "--port-file", port_file)
+    rig._serving("bus", port_file)
+    return rig.processes[-1][1]
+
+
 def stop(bus):
     bus.terminate()
     bus.wait(5)
 
 
 with Rig() as rig:
-    port_file = os.path.join(rig.folder, "bus.port")
-    rig.start("bus", f"{BUILD}/bin/pta-bus", "--port", "0", "--port-file", port_file, "--max-clients", "3")
-    rig._serving("bus", port_file)
-    bus = rig.processes[-1][1]
+    bus = serve(rig, f"{BUILD}/bin/pta-bus", "--max-clients", "3")
     three = [connect(rig.port) for _ in range(3)]
     answers = [first_answer(c) for c in three]
     fourth = connect(rig.port)
@@ -59,10 +78,7 @@ with Rig() as rig:
 
 with Rig() as rig:
     # Few descriptors: pta-bus itself needs about ten, so only a few clients fit.
-    port_file = os.path.join(rig.folder, "bus.port")
-    rig.start("bus", "prlimit", "--nofile=16", f"{BUILD}/bin/pta-bus", "--port", "0", "--port-file", port_file)
-    rig._serving("bus", port_file)
-    bus = rig.processes[-1][1]
+    bus = serve(rig, "prlimit", "--nofile=16", f"{BUILD}/bin/pta-bus")
     clients = [connect(rig.port) for _ in range(12)]
     answers = [first_answer(c, 0.5) for c in clients]
     accepted = [c for c, a in zip(clients, answers) if a == "hi"]
@@ -100,4 +116,23 @@ with Rig() as rig:
     stop(bus)
     if not re.search(r"\b1 clients timed out", rig.log("bus")):
         fail("pta-bus does not count the client that timed out: " + rig.log("bus")[-300:])
+with Rig() as rig:
+    bus = serve(rig, f"{BUILD}/bin/pta-bus")
+    idle = [connect(rig.port) for _ in range(64)]
+    answers = [first_answer(c) for c in idle]
+    at_once = connect(rig.port)
+    turned_away = first_answer(at_once)
+    time.sleep(5.5)
+    newcomer = connect(rig.port)
+    admitted = first_answer(newcomer)
+    newcomer.settimeout(1.0)
+    newcomer.recv(64)  # its answer to rawmode
+    closed = sum(1 for c in idle if is_closed(c))
+    print(f"64 idle clients: {answers.count('hi')} accepted; one more at once: {turned_away}; after 5.5 s of "
+          f"silence a newcomer: {admitted}, {closed} idle client closed for it")
+    if answers != ["hi"] * 64 or turned_away != "refused" or admitted != "hi" or closed != 1:
+        fail("silent clients lock the bus")
+    stop(bus)
+    if not re.search(r"\b1 idle clients closed for a new one", rig.log("bus")):
+        fail("pta-bus does not count the idle client it closed: " + rig.log("bus")[-300:])
 print("PASSED")
