@@ -74,8 +74,7 @@ CheckResult evaluate(const Scenario& s, const Check& c, const std::vector<TraceR
     r.message = r.passed ? fmt::format("longest wait for a sensor frame {:.1f} ms; limit {:.0f} ms", r.value * 1e3,
                                        c.threshold * 1e3)
                          : fmt::format("the rig stalled: no sensor frame for {:.3f} s of wall time before t = {:.3f} s "
-                                       "(limit {:.3f} s); the checks of that span judge a stalled rig, not the "
-                                       "controller", r.value, counts.longest_sensor_gap_at, c.threshold);
+                                       "(limit {:.3f} s)", r.value, counts.longest_sensor_gap_at, c.threshold);
     return r;
   }
   if (c.kind == "sensor_frames_lost") {
@@ -182,6 +181,19 @@ void skip_checks_after(const Scenario& scenario, double cut_at, const std::strin
     if (c.check.kind == "safe_state_within" || end <= cut_at) continue;
     c.skipped = format("not judged: the run stopped at t = %.3f s, before the span this check looks at ended (t = "
                        "%.3f s): ", cut_at, end) + cause;
+  }
+}
+
+void skip_checks_during_stall(const Scenario& scenario, double stall_at, std::vector<CheckResult>& checks) {
+  const auto stall = std::find_if(checks.begin(), checks.end(), [](const CheckResult& c) {
+    return c.check.kind == "rig_responsive" && !c.passed;
+  });
+  if (stall == checks.end()) return;
+  for (CheckResult& c : checks) {
+    const CheckSpan span = check_span(scenario, c.check);
+    if (c.check.move == 0 || !c.skipped.empty() || stall_at < span.from || stall_at > span.to) continue;
+    c.skipped = "not judged: the rig stalled during the span this check looks at (testcase 'rig_responsive'): " +
+                stall->message;
   }
 }
 

@@ -179,6 +179,7 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
                                    result.controller_stopped_at, result.longest_sensor_gap,
                                    result.longest_sensor_gap_at});
   if (result.cut_short) skip_checks_after(judged, cut_at, result.stop_cause(), result.checks);
+  skip_checks_during_stall(judged, result.longest_sensor_gap_at, result.checks);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

@@ -67,6 +67,9 @@ struct CheckSpan {
 /// (what cut it) in the reason; safe_state_within, which judges what follows the cut, stays judged.
 void skip_checks_after(const Scenario& scenario, double cut_at, const std::string& cause,
                        std::vector<CheckResult>& checks);
+/// When the rig_responsive check failed, the per-move checks whose span holds the stall's end (emulated s) are
+/// skipped: they would judge a stalled rig, and the stall fails once, as rig_responsive.
+void skip_checks_during_stall(const Scenario& scenario, double stall_at, std::vector<CheckResult>& checks);
 
 /// Evaluates every check of the scenario on the trace, and a sweep's verdict after its probes.
 [[nodiscard]] std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,

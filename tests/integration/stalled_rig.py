@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """A real-time run whose emulator stops for 2 s (SIGSTOP, then SIGCONT) fails, naming the stall: frames.log's stamps
 count sensor periods and show no gap, so only the wall time between sensor frames reaching the harness tells
-(the default rig_responsive check of a real-time run). The same scenario undisturbed passes it.
+(the default rig_responsive check of a real-time run). Stopped during a move, that move's checks are skipped naming
+the stall rather than failed against the controller. The same scenario undisturbed passes.
 
 usage: stalled_rig.py WORK_DIR"""
 import json
@@ -54,7 +55,7 @@ harness = subprocess.Popen([f"{BUILD}/bin/pta-harness", "run", SCENARIO, "--out"
 deadline = time.time() + 30
 while time.time() < deadline and not os.path.exists(os.path.join(stalled, "frames.log")):
     time.sleep(0.05)
-time.sleep(0.5)
+time.sleep(1.0)  # into move 1 (0.5 to 2.5 s)
 emulator = emulator_of(stalled)
 if emulator is None:
     fail("no pta-emulator of the run found")
@@ -67,5 +68,12 @@ if harness.returncode != 1 or check is None or check["passed"]:
     fail(f"stalled 2 s: exit {harness.returncode}, rig_responsive {check}\n{out}\n{err[-2000:]}")
 if not 1.9 <= check["value"] <= 3.0 or "the rig stalled: no sensor frame for" not in err:
     fail(f"the stall's length or the terminal's words: {check['value']} s, {check['message']}")
-print(f"stalled 2 s: exit 1, {check['message']}")
+summary = json.load(open(os.path.join(stalled, "summary.json")))
+move_checks = [c for c in summary["checks"] if c["move"] == 1]
+if not move_checks or any("the rig stalled during the span" not in c["skipped"] for c in move_checks):
+    fail(f"move 1's checks are not skipped naming the stall: {[(c['name'], c['skipped']) for c in move_checks]}")
+failed = [c["name"] for c in summary["testcases"] if c["status"] == "failed"]
+if failed != ["rig_responsive"]:
+    fail(f"the stall should fail once, as rig_responsive: failed testcases {failed}")
+print(f"stalled 2 s: exit 1, {check['message']}; {len(move_checks)} checks of move 1 skipped")
 print("PASSED")

@@ -234,6 +234,25 @@ TEST(Checks, RigResponsiveNamesTheStallsLengthAndTime) {
       << stalled.message;
 }
 
+TEST(Checks, AStallSkipsTheChecksOfTheMoveItHitAndFailsOnce) {
+  OneMove run(1e-3); // misses by 1 mm: the tracking check fails whenever it is judged
+  run.scenario.checks = {check("max_tracking_error", 2e-4), check("rig_responsive", 0.25, 0)};
+  RunCounts counts;
+  counts.longest_sensor_gap = 2.0;
+  counts.longest_sensor_gap_at = run.scenario.moves[0].at + 0.1;
+  std::vector<CheckResult> results = evaluate_checks(run.scenario, run.trace, counts);
+  skip_checks_during_stall(run.scenario, counts.longest_sensor_gap_at, results);
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_NE(results[0].skipped.find("the rig stalled during the span"), std::string::npos) << results[0].skipped;
+  EXPECT_TRUE(results[1].skipped.empty());
+  EXPECT_FALSE(results[1].passed);
+  counts.longest_sensor_gap = 0.01; // no stall: the tracking check is judged, and fails
+  results = evaluate_checks(run.scenario, run.trace, counts);
+  skip_checks_during_stall(run.scenario, counts.longest_sensor_gap_at, results);
+  EXPECT_TRUE(results[0].skipped.empty());
+  EXPECT_FALSE(results[0].passed);
+}
+
 TEST(Checks, SafeStateWithinMeasuresTheWatchdogFromTheControllersStop) {
   OneMove run;
   const Check safe = check("safe_state_within", 0.06, 0);
