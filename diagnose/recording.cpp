@@ -43,6 +43,12 @@ double check_recording(const Recording& r, const model::Plant& plant) {
   for (size_t k = 1; k < n; ++k)
     if (!(r.t[k] > r.t[k - 1])) refuse(r, k, "t does not increase");
   const double period = median_step(r.t);
+  if (period < shortest_period || period > longest_period) {
+    std::ostringstream rule;
+    rule << "the time column's period is " << period << " s, not plausibly seconds (a sensor period lies in ["
+         << shortest_period << ", " << longest_period << "] s; milliseconds?)";
+    refuse(r, 1, rule.str());
+  }
   for (size_t k = 1; k < n; ++k) {
     const double step = r.t[k] - r.t[k - 1];
     if (step > 1.5 * period || step < 0.5 * period) {
@@ -59,8 +65,39 @@ double check_recording(const Recording& r, const model::Plant& plant) {
          << shortest_recording << " s";
     throw RecordingError(rule.str());
   }
-  // The maps are fitted over a range; a model replayed outside it extrapolates polynomials and says nothing.
+  // Values and steps no plant of this kind can have: a spike of the sensor or of the file, whatever the maps say.
   const model::MapRange& range = plant.map_range();
+  const double ambient = plant.gas().ambient_pressure;
+  const double supply = plant.valve().supply_pressure - ambient;
+  const double travel_span = range.z_max - range.z_min;
+  for (size_t k = 0; k < n; ++k) {
+    std::ostringstream rule;
+    rule.precision(6);
+    if (r.p_rel[k] < -ambient) {
+      rule << "p_rel = " << r.p_rel[k] << " Pa lies below vacuum (" << -ambient << " Pa)";
+    } else if (r.p_rel[k] > 1.1 * supply + 1e4) {
+      rule << "p_rel = " << r.p_rel[k] << " Pa lies above what the supply (" << supply
+           << " Pa relative) can give a chamber, with its margin (10 % + 10 kPa)";
+    } else if (r.z[k] < range.z_min - travel_span || r.z[k] > range.z_max + travel_span) {
+      rule << "z = " << r.z[k] << " m lies further outside the maps' travel [" << range.z_min << ", "
+           << range.z_max << "] m than the maps span";
+    } else if (k > 0 && std::abs(r.z[k] - r.z[k - 1]) > fastest_travel * period) {
+      rule << "z jumps by " << r.z[k] - r.z[k - 1] << " m in one period: " << std::abs(r.z[k] - r.z[k - 1]) / period
+           << " m/s, beyond the " << fastest_travel << " m/s no PTA moves its load at (a spike)";
+    } else {
+      continue;
+    }
+    refuse(r, k, rule.str());
+  }
+  const auto [v_low, v_high] = std::minmax_element(r.v.begin(), r.v.end());
+  const auto [z_low, z_high] = std::minmax_element(r.z.begin(), r.z.end());
+  if (*v_low == *v_high && *z_high - *z_low > travel_without_valve) {
+    std::ostringstream rule;
+    rule << "the valve command is " << *v_low << " in every sample while z moves by " << (*z_high - *z_low) * 1e3
+         << " mm: the valve command is missing (a candump log without ValveCommand frames, a wrong column)";
+    refuse(r, static_cast<size_t>(z_high - r.z.begin()), rule.str());
+  }
+  // The maps are fitted over a range; a model replayed outside it extrapolates polynomials and says nothing.
   size_t outside = 0, first_outside = n;
   for (size_t k = 0; k < n; ++k)
     if (r.z[k] < range.z_min || r.z[k] > range.z_max || r.p_rel[k] < range.p_min || r.p_rel[k] > range.p_max) {

@@ -26,13 +26,21 @@ public:
 };
 
 inline constexpr double shortest_recording = 2.0; ///< s
+/// s: the periods a time column in seconds can have; outside, it is in other units (milliseconds) or no sensor period.
+inline constexpr double shortest_period = 1e-4, longest_period = 0.1;
+/// m/s: no PTA moves its load this fast (the fastest feasible moves reach 0.5 m/s); a sample that jumps further in
+/// one period than this allows is a spike of the sensor or the file, not travel.
+inline constexpr double fastest_travel = 2.0;
+/// m: travel beyond which a recording whose valve command never changes cannot be explained by noise.
+inline constexpr double travel_without_valve = 1e-3;
 
 /// The median of the steps between successive times (s): a recording's period, whatever a few late samples did.
 /// Needs at least two times.
 [[nodiscard]] double median_step(const std::vector<double>& times);
 
 /// Checks the recording against the rules of docs/recording-file.md (finite values, time increasing at one period
-/// without gaps, at least 2 s, v in [-1, 1], inside the plant's maps) and returns its period in s.
+/// without gaps and in seconds, at least 2 s, v in [-1, 1] and changing when z does, values the plant can have and
+/// steps it can make, inside the plant's maps) and returns its period in s.
 double check_recording(const Recording& recording, const model::Plant& plant);
 
 } // namespace pta::diagnose

@@ -4,7 +4,10 @@
 #include "model/file/input_file.hpp"
 #include "protocol/candump_log.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <optional>
 
@@ -12,6 +15,10 @@ namespace pta::harness {
 namespace {
 
 using diagnose::RecordingError;
+
+/// Periods between two Sensor frames' stamps beyond which frames are missing: half the counter's wrap, and far more
+/// than a loaded host delays a frame (tens of ms).
+constexpr double stamp_gap_periods = 128.0;
 
 diagnose::Recording read_csv_recording(const std::string& path) {
   const CsvTable table = read_csv(path);
@@ -39,6 +46,7 @@ diagnose::Recording read_candump_recording(const std::string& path, std::ifstrea
   r.source = path;
   std::vector<double> stamps;
   std::vector<int> counters;
+  std::vector<size_t> lines; // of each Sensor frame, for messages
   std::string line, error;
   double valve = 0.0;
   for (size_t number = 1; std::getline(in, line); ++number) {
@@ -58,6 +66,7 @@ diagnose::Recording read_candump_recording(const std::string& path, std::ifstrea
                              ": samples are missing (a gap)");
       counters.push_back(counter);
       stamps.push_back(entry->time);
+      lines.push_back(number);
       r.z.push_back(sensor.position);
       r.p_rel.push_back(sensor.pressure);
       r.v.push_back(valve);
@@ -72,6 +81,13 @@ diagnose::Recording read_candump_recording(const std::string& path, std::ifstrea
   if (stamps.size() < 3) throw RecordingError(path + ": fewer than 3 Sensor frames");
   const double period = diagnose::median_step(stamps);
   if (!(period > 0.0)) throw RecordingError(path + ": the Sensor frames' time stamps do not increase");
+  // The 8-bit counter hides a gap of 256 frames: the stamps show it, beyond what a host's jitter delays a frame.
+  for (size_t k = 1; k < stamps.size(); ++k)
+    if (stamps[k] - stamps[k - 1] > stamp_gap_periods * period)
+      throw RecordingError(fmt::format("{}:{}: the Sensor frames' time stamps step by {:.4g} s where the period is "
+                                       "{:.4g} s: about {} frames are missing (a gap the counter, which wraps at "
+                                       "256, does not show)", path, lines[k], stamps[k] - stamps[k - 1], period,
+                                       std::lround((stamps[k] - stamps[k - 1]) / period) - 1));
   for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(static_cast<double>(k) * period);
   return r;
 }

@@ -2,7 +2,10 @@
 """`pta-harness diagnose` refuses what it cannot use, with a message naming the file, the sample or line and the
 rule, a non-zero exit and no crash: a missing column, a value that is not a number, time not increasing, a gap, under
 2 s, a recording outside the plant's maps, a candidate the recording does not excite, an unknown candidate, a plant
-file whose effects section names no effect. Each bad file is derived from one good recording.
+file whose effects section names no effect; values the plant cannot have (one z sample of 1e200, a spike of 0.199 m
+inside the travel allowance, a pressure below vacuum or above the supply), time in milliseconds, a valve command that
+never moves while the travel does (in a CSV, and a candump log without ValveCommand frames), a candump log missing
+exactly 256 sensor frames (the 8-bit counter wraps over the gap). Each bad file is derived from one good recording.
 
 usage: diagnosis_bad_input.py OUT"""
 import os
@@ -24,6 +27,7 @@ subprocess.run([HARNESS, "run", "--inproc", f"{out}/scenario.yaml", "--out", f"{
 header, *rows = open(f"{out}/run/signals.csv").read().splitlines()
 columns = header.split(",")
 T, V = columns.index("t_s"), columns.index("v")
+Z, P = columns.index("z_m"), columns.index("p_rel_Pa")
 
 
 def write(name, header_line, body):
@@ -55,6 +59,31 @@ cases = [
     ("unknown candidate", f"{out}/run/signals.csv", ["--candidates", "coulomb_friction,stiction"],
      r"--candidates: unknown effect 'stiction' \(known: heat_time_constant, coulomb_friction, "),
 ]
+cases += [
+    ("one z sample of 1e200", write("huge-z", header, rows[:4000] + [edit(rows[4000], Z, "1e200")] + rows[4001:]), [],
+     r"huge-z.csv: sample 4001 \(t = 4.001 s\): z = 1e\+200 m lies further outside the maps' travel"),
+    ("a spike of 0.199 m", write("spike", header, rows[:4000] + [edit(rows[4000], Z, "0.199")] + rows[4001:]), [],
+     r"spike.csv: sample 4001 \(t = 4.001 s\): z = 0.199 m lies further outside the maps' travel"),
+    ("a spike inside the travel allowance", write("jump", header, rows[:4000] + [edit(rows[4000], Z, "0.06")] + rows[4001:]),
+     [], r"jump.csv: sample 4001 \(t = 4.001 s\): z jumps by 0.03\d* m in one period: .* m/s, beyond the 2 m/s"),
+    ("a pressure below vacuum", write("vacuum", header, rows[:10] + [edit(rows[10], P, "-2e5")] + rows[11:]), [],
+     r"vacuum.csv: sample 11 \(t = 0.011 s\): p_rel = -200000 Pa lies below vacuum"),
+    ("a pressure above the supply", write("above", header, rows[:10] + [edit(rows[10], P, "5e6")] + rows[11:]), [],
+     r"above.csv: sample 11 \(t = 0.011 s\): p_rel = 5e\+06 Pa lies above what the supply"),
+    ("time in milliseconds", write("ms", header, [edit(r, T, repr(float(r.split(",")[T]) * 1000)) for r in rows]), [],
+     r"ms.csv: sample 2 \(t = 2 s\): the time column's period is 1 s, not plausibly seconds"),
+    ("a valve command that never moves", write("still-valve", header, [edit(r, V, "0") for r in rows]), [],
+     r"still-valve.csv: sample \d+ .*: the valve command is 0 in every sample while z moves by [0-9.]+ mm"),
+]
+log = open(f"{out}/run/frames.log").read().splitlines(keepends=True)
+open(f"{out}/no-valve.log", "w").writelines(line for line in log if " 110#" not in line)
+cases.append(("a candump log without ValveCommand frames", f"{out}/no-valve.log", [],
+              r"no-valve.log: sample \d+ .*: the valve command is 0 in every sample while z moves"))
+sensor_lines = [k for k, line in enumerate(log) if " 100#" in line]
+open(f"{out}/wrapped.log", "w").writelines(log[:sensor_lines[3000]] + log[sensor_lines[3256]:])
+cases.append(("a candump log missing 256 sensor frames", f"{out}/wrapped.log", [],
+              r"wrapped.log:\d+: the Sensor frames' time stamps step by 0.257 s where the period is 0.00(1|09999) s: about 256 "
+              r"frames are missing"))
 bad_plant = f"{out}/bad-effects.yaml"
 open(bad_plant, "w").write(open(PLANT).read() + "effects:\n  drop_probability: 0.1\n")
 cases.append(("a fault in a plant file", f"{out}/run/signals.csv", ["--plant", bad_plant],
