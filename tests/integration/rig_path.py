@@ -111,7 +111,10 @@ process_logs = {"bus.log", "bus.port", "emulator.log", "emulator.json"}  # the e
 if rig_files != emulator_files - process_logs:
     fail(f"files differ: rig {sorted(rig_files)}, emulator {sorted(emulator_files)}")
 checks = lambda cases: {name: kind for name, kind in cases.items() if not name.startswith("process ")}
-if checks(rig_cases) != checks(emulator_cases) or set(checks(rig_cases).values()) != {"passed"}:
+# A rig runs in real time, so it also gets the default rig_responsive check, which a lockstep run has no use for.
+if (rig_cases.get("rig_responsive") != "passed" or "rig_responsive" in emulator_cases
+        or {**checks(emulator_cases), "rig_responsive": "passed"} != checks(rig_cases)
+        or set(checks(rig_cases).values()) != {"passed"}):
     fail(f"testcases differ or fail: rig {rig_cases}, emulator {emulator_cases}")
 if rig_summary.keys() != emulator_summary.keys() or rig_summary["target"] != "rig":
     fail(f"summary.json keys differ: rig {sorted(rig_summary)}, emulator {sorted(emulator_summary)}")
