@@ -236,6 +236,70 @@ std::string describe(const CandidateFit& f) {
   return out.str();
 }
 
+/// Pearson's correlation of a and b over the samples where both are finite.
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  for (size_t k = 0; k < a.size() && k < b.size(); ++k) {
+    if (!std::isfinite(a[k]) || !std::isfinite(b[k])) continue;
+    n += 1;
+    sa += a[k];
+    sb += b[k];
+    saa += a[k] * a[k];
+    sbb += b[k] * b[k];
+    sab += a[k] * b[k];
+  }
+  const double var_a = saa - sa * sa / n, var_b = sbb - sb * sb / n;
+  return n < 3 || var_a <= 0 || var_b <= 0 ? 0.0 : (sab - sa * sb / n) / std::sqrt(var_a * var_b);
+}
+
+/// Where the extended model's misfit beyond the floor remains, per channel that misses: the phase it is largest in,
+/// and the signal its residual follows most (velocity, travel, pressure, time), in words.
+std::string where_it_remains(const Recording& r, const ReplayData& data, const Diagnosis& d, double multiple) {
+  const auto& v = r.v;
+  const auto& rate = data.z.rate;
+  const std::pair<const char*, std::function<bool(size_t)>> phases[] = {
+      {"filling", [&](size_t k) { return v[k] > 0.05; }},
+      {"venting", [&](size_t k) { return v[k] < -0.05; }},
+      {"holding", [&](size_t k) { return std::abs(rate[k]) < 1e-3; }},
+      {"moving", [&](size_t k) { return std::abs(rate[k]) >= 1e-3; }},
+  };
+  std::ostringstream out;
+  out.precision(3);
+  const struct {
+    const char* name;
+    const std::vector<double>& measured;
+    const std::vector<double>& predicted;
+    double rms, floor, unit;
+    const char* unit_name;
+    bool z;
+  } channels[] = {{"z", r.z, d.extended_prediction.z, d.after.rms_z, d.floor_z, 1e6, "um", true},
+                  {"p_rel", r.p_rel, d.extended_prediction.p_rel, d.after.rms_p, d.floor_p, 1.0, "Pa", false}};
+  for (const auto& c : channels) {
+    if (c.rms <= multiple * c.floor) continue;
+    std::vector<double> residual(c.measured.size(), NAN);
+    for (size_t k = 0; k < residual.size() && k < c.predicted.size(); ++k) residual[k] = c.predicted[k] - c.measured[k];
+    const char* worst_phase = "";
+    double worst_rms = -1.0;
+    for (const auto& [name, include] : phases) {
+      const Agreement a = agreement(r, d.extended_prediction, include);
+      const double rms = c.z ? a.rms_z : a.rms_p;
+      if (a.samples > 0 && rms > worst_rms) worst_rms = rms, worst_phase = name;
+    }
+    const std::pair<const char*, const std::vector<double>*> signals[] = {
+        {"velocity", &rate}, {"travel", &r.z}, {"pressure", &r.p_rel}, {"time", &r.t}};
+    const char* follows = "";
+    double strongest = 0.0;
+    for (const auto& [name, signal] : signals)
+      if (const double rho = correlation(residual, *signal); std::abs(rho) > std::abs(strongest)) strongest = rho, follows = name;
+    if (!out.str().empty()) out << "; ";
+    out << c.name << " misses by " << c.rms * c.unit << " " << c.unit_name << " RMS, " << c.rms / c.floor
+        << " times its noise floor of " << c.floor * c.unit << " " << c.unit_name << ": most while " << worst_phase
+        << " (" << worst_rms * c.unit << " " << c.unit_name << " RMS), and the residual follows " << follows
+        << " (correlation " << strongest << ")";
+  }
+  return out.str();
+}
+
 } // namespace
 
 Diagnosis diagnose(const Model& nominal, const Recording& recording, const Options& options,
@@ -271,6 +335,8 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
   d.scale_p = data.scale_p;
 
   Reference ref = make_reference(nominal, data, {}, {});
+  const double nominal_cost = ref.validation_cost;
+  std::vector<double> shares; // of the nominal misfit, each round's cause
   for (int round = 0; round < options.max_causes; ++round) {
     Round r;
     for (const Candidate* c : ref.causes) r.reference.emplace_back(c->effect);
@@ -321,6 +387,7 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
       break;
     }
     r.chosen = best->effect;
+    shares.push_back(nominal_cost > 0.0 ? (r.reference_cost - best->validation_cost) / nominal_cost : 0.0);
     // Ambiguous: another candidate that counts comes within 20 % of the chosen one's validation RMS.
     for (const CandidateFit& f : r.fits)
       if (f.counts && &f != &*best && f.validation_cost <= 1.44 * best->validation_cost)
@@ -339,9 +406,10 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
     d.rounds.push_back(std::move(r));
     ref = make_reference(nominal, data, causes, chosen.values);
     d.causes.clear();
-    for (size_t i = 0; i < causes.size(); ++i) d.causes.push_back({chosen.effects[i], chosen.values[i], chosen.uncertainties[i]});
+    for (size_t i = 0; i < causes.size(); ++i)
+      d.causes.push_back({chosen.effects[i], chosen.values[i], chosen.uncertainties[i],
+                          i < shares.size() ? shares[i] : 0.0});
   }
-  d.verdict = d.causes.empty() ? "none" : d.ambiguous.empty() ? "cause" : "ambiguous";
   d.extended = ref.model;
 
   d.nominal_prediction = predict_all(nominal, data);
@@ -364,6 +432,12 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
   };
   for (const auto& [name, include] : phases) d.phases.push_back({name, agreement(recording, d.nominal_prediction, include)});
   d.evidence = gather_evidence(nominal, data, d.nominal_prediction);
+  d.floor_z = std::max(noise_floor(recording.z), 1e-6 / std::sqrt(12.0)); // at least the wire's 1 um step
+  d.floor_p = std::max(noise_floor(recording.p_rel), 1.0 / std::sqrt(12.0)); // and its 1 Pa step
+  const bool fits = d.after.rms_z <= options.floor_multiple * d.floor_z &&
+                    d.after.rms_p <= options.floor_multiple * d.floor_p;
+  d.verdict = !fits ? "unexplained" : d.causes.empty() ? "none" : d.ambiguous.empty() ? "cause" : "ambiguous";
+  if (!fits) d.remains = where_it_remains(recording, data, d, options.floor_multiple);
   return d;
 }
 

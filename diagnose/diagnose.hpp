@@ -22,6 +22,9 @@ struct Options {
   double significance = 3.0;           ///< standard errors between the fitted value and the reference model's
   int max_causes = 3;
   int threads = 2;
+  /// The extended model fits when its validation RMS is at most this many times each channel's noise floor
+  /// (noise_floor): a perfect model's replay misses by 1-2 floors (the segments start from noisy states).
+  double floor_multiple = 3.0;
 };
 
 /// One candidate fitted in one round: its parameters are the earlier causes' and its own, all fitted again.
@@ -53,6 +56,7 @@ struct Round {
 struct Cause {
   std::string effect;
   double value = 0.0, uncertainty = 0.0; ///< the effect's unit
+  double share = 0.0; ///< of the nominal model's misfit (validation cost, both channels scaled) it explains
 };
 
 struct PhaseAgreement {
@@ -61,7 +65,11 @@ struct PhaseAgreement {
 };
 
 struct Diagnosis {
-  std::string verdict;                ///< cause, ambiguous or none
+  /// none: the nominal model fits to the noise floor; cause or ambiguous: the extended model does; unexplained: even
+  /// the extended model misses by more than floor_multiple floors (what it found is still listed, with its share).
+  std::string verdict;
+  double floor_z = 0.0, floor_p = 0.0; ///< m, Pa: each channel's noise, estimated from the recording
+  std::string remains;                ///< unexplained: where the misfit remains (phase, what it follows)
   std::vector<Cause> causes;          ///< in the order found
   std::vector<std::string> ambiguous; ///< the chosen cause and those the data cannot tell from it
   std::string separation;             ///< the excitation that would tell them apart

@@ -26,6 +26,19 @@ double median_step(const std::vector<double>& times) {
   return steps[steps.size() / 2];
 }
 
+double noise_floor(const std::vector<double>& values) {
+  if (values.size() < 8) return 0.0;
+  std::vector<double> third(values.size() - 3);
+  for (size_t k = 0; k + 3 < values.size(); ++k)
+    third[k] = values[k + 3] - 3.0 * values[k + 2] + 3.0 * values[k + 1] - values[k];
+  const auto middle = third.begin() + static_cast<std::ptrdiff_t>(third.size() / 2);
+  std::nth_element(third.begin(), middle, third.end());
+  const double median = *middle;
+  for (double& d : third) d = std::abs(d - median);
+  std::nth_element(third.begin(), middle, third.end());
+  return 1.4826 * *middle / std::sqrt(20.0);
+}
+
 double check_recording(const Recording& r, const model::Plant& plant) {
   const size_t n = r.size();
   if (r.v.size() != n || r.z.size() != n || r.p_rel.size() != n)

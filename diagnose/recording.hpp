@@ -38,6 +38,11 @@ inline constexpr double travel_without_valve = 1e-3;
 /// Needs at least two times.
 [[nodiscard]] double median_step(const std::vector<double>& times);
 
+/// The standard deviation of the white noise on `values` (a sensor channel sampled fast against its signal): from
+/// the third differences, which cancel a signal smooth over four samples and hold 20 times the noise's variance,
+/// through their median absolute deviation, so that the moves' few fast samples do not count.
+[[nodiscard]] double noise_floor(const std::vector<double>& values);
+
 /// Checks the recording against the rules of docs/recording-file.md (finite values, time increasing at one period
 /// without gaps and in seconds, at least 2 s, v in [-1, 1] and changing when z does, values the plant can have and
 /// steps it can make, inside the plant's maps) and returns its period in s.

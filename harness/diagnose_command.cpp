@@ -36,10 +36,12 @@ std::string unit_of(const std::string& effect) {
   return c == nullptr ? "" : std::string(c->unit);
 }
 
-nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const std::string& recording, const std::string& plant) {
+nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Options& options,
+                              const std::string& recording, const std::string& plant) {
   nlohmann::json causes = nlohmann::json::array(), rounds = nlohmann::json::array(), ranking = nlohmann::json::array();
   for (const diagnose::Cause& c : d.causes)
-    causes.push_back({{"effect", c.effect}, {"value", c.value}, {"uncertainty", c.uncertainty}, {"unit", unit_of(c.effect)}});
+    causes.push_back({{"effect", c.effect}, {"value", c.value}, {"uncertainty", c.uncertainty}, {"unit", unit_of(c.effect)},
+                      {"share_of_nominal_misfit", c.share}});
   for (const diagnose::Round& r : d.rounds) {
     nlohmann::json fits = nlohmann::json::array();
     for (const diagnose::CandidateFit& f : r.fits)
@@ -75,6 +77,9 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const std::string& r
           {"plant", plant},
           {"period_s", d.period},
           {"verdict", d.verdict},
+          {"noise_floor", {{"z_m", d.floor_z}, {"p_rel_Pa", d.floor_p}}},
+          {"floor_multiple", options.floor_multiple},
+          {"remains", d.remains},
           {"causes", causes},
           {"ambiguous", d.ambiguous},
           {"separation", d.separation},
@@ -201,7 +206,7 @@ std::string signature_plots(const diagnose::Recording& r, const diagnose::Eviden
 }
 
 void write_report(const std::string& folder, const std::string& recording, const diagnose::Recording& samples,
-                  const diagnose::Diagnosis& d) {
+                  const diagnose::Diagnosis& d, double floor_multiple) {
   const std::string svg = replay_plots(samples, d);
   const std::string signatures = signature_plots(samples, d.evidence);
   std::ofstream out(folder + "/report.html");
@@ -213,9 +218,11 @@ void write_report(const std::string& folder, const std::string& recording, const
       << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n<ul>\n";
   for (const diagnose::Cause& c : d.causes)
     out << "<li><b>" << escape(c.effect) << "</b> = " << c.value << " &plusmn; " << c.uncertainty << " "
-        << escape(unit_of(c.effect)) << "</li>\n";
-  if (d.causes.empty()) out << "<li>No significant discrepancy: no candidate clears the margin.</li>\n";
-  out << "</ul>\n";
+        << escape(unit_of(c.effect)) << ": explains " << std::lround(100 * c.share) << " % of the nominal misfit</li>\n";
+  if (d.causes.empty() && d.remains.empty()) out << "<li>No discrepancy: the nominal model fits to the noise floor.</li>\n";
+  out << "</ul>\n<p>Noise floor, from the recording: z " << d.floor_z * 1e6 << " um, p_rel " << d.floor_p
+      << " Pa; a model fits when its validation RMS is within " << floor_multiple << " floors.</p>\n";
+  if (!d.remains.empty()) out << "<p><b>Unexplained</b>: " << escape(d.remains) << "</p>\n";
   if (!d.ambiguous.empty()) {
     out << "<p>The data cannot tell these apart: ";
     for (const std::string& a : d.ambiguous) out << "<code>" << escape(a) << "</code> ";
@@ -305,7 +312,7 @@ void add_diagnose_command(CLI::App& app) {
         diagnose::diagnose(nominal, recording, options->fit, [](const std::string& line) { spdlog::info("{}", line); });
     {
       std::ofstream json(options->out + "/diagnosis.json");
-      json << diagnosis_json(d, options->recording, options->plant).dump(2) << '\n';
+      json << diagnosis_json(d, options->fit, options->recording, options->plant).dump(2) << '\n';
       expect_written(json, options->out + "/diagnosis.json");
     }
     {
@@ -315,10 +322,14 @@ void add_diagnose_command(CLI::App& app) {
     }
     write_replay_csv(options->out + "/replay.csv", recording, d);
     write_evidence_csv(options->out + "/evidence.csv", recording, d);
-    write_report(options->out, options->recording, recording, d);
+    write_report(options->out, options->recording, recording, d, options->fit.floor_multiple);
     std::printf("verdict: %s\n", d.verdict.c_str());
     for (const diagnose::Cause& c : d.causes)
-      std::printf("cause: %s = %.6g +- %.2g %s\n", c.effect.c_str(), c.value, c.uncertainty, unit_of(c.effect).c_str());
+      std::printf("cause: %s = %.6g +- %.2g %s (explains %.0f %% of the nominal misfit)\n", c.effect.c_str(), c.value,
+                  c.uncertainty, unit_of(c.effect).c_str(), 100 * c.share);
+    if (!d.remains.empty()) std::printf("unexplained: %s\n", d.remains.c_str());
+    std::printf("noise floor (from the recording): z %.3g um, p_rel %.3g Pa; a model fits within %.3g floors\n",
+                d.floor_z * 1e6, d.floor_p, options->fit.floor_multiple);
     if (!d.ambiguous.empty()) std::printf("cannot tell apart: %s\n", d.separation.c_str());
     std::printf("validation RMS z %.3g um -> %.3g um, p_rel %.3g Pa -> %.3g Pa; fit z %.2f %% -> %.2f %%\n",
                 d.before.rms_z * 1e6, d.after.rms_z * 1e6, d.before.rms_p, d.after.rms_p, d.before.fit_z, d.after.fit_z);

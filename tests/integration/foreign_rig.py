@@ -3,9 +3,10 @@
 model/ and emulator/ (the paper's eqs 1, 2, 7, 9 from the plant file's numbers; RK4 at 4 substeps per period; its own
 friction law, leak law, fractional valve delay and controller), written as a CSV recording. The diagnosis must hold
 up against these small model-form differences: no cause where nothing is hidden, and the effect's candidate where one
-is.
+is. Two effects no candidate holds (friction that grows with the travel, a position sensor with 30 um of backlash)
+must give the verdict unexplained, saying where the misfit remains: never none, never a cause that fits.
 
-usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay"""
+usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay, position_friction, sensor_backlash"""
 import json
 import math
 import os
@@ -59,6 +60,8 @@ def valve_flow(v, p):
 
 def simulate(effects, seed, duration=30.0):
     coulomb, leak, delay = effects.get("friction", 0.0), effects.get("leak", 0.0), effects.get("delay", 0.0)
+    growing = effects.get("position_friction", 0.0)  # N at the maps' top travel, 0 at their bottom (12 mm)
+    backlash = effects.get("backlash", 0.0)  # m: the sensor's reading moves only once the travel pulls it
 
     def rate(x, v):
         z, zd, p_rel = x
@@ -66,7 +69,7 @@ def simulate(effects, seed, duration=30.0):
         h = 1e-7
         vz = (volume(z + h, p_rel) - volume(z - h, p_rel)) / (2 * h)
         vp = (volume(z, p_rel + 100.0) - volume(z, p_rel - 100.0)) / 200.0
-        friction = -coulomb * zd / math.sqrt(zd * zd + 4e-8)  # a smooth sign of its own, 0.2 mm/s wide
+        friction = -(coulomb + growing * max(z - 0.012, 0.0) / 0.038) * zd / math.sqrt(zd * zd + 4e-8)  # its own smooth sign
         zdd = (force(z, p_rel) - stiffness * z - damping * zd + friction) / mass + G
         flow = valve_flow(v, p) - leak * p_rel  # the leak laminar: in proportion to the pressure above ambient
         pd = chi * (flow * R * temperature - zd * p * vz) / (volume(z, p_rel) + chi * p * vp)
@@ -102,9 +105,11 @@ def simulate(effects, seed, duration=30.0):
     z0 = 0.018
     x = [z0, 0.0, rest_pressure(z0)]
     integral, commands, rows = 0.0, [], []
+    reading = x[0]
     for k in range(int(duration / PERIOD) + 1):
         t = k * PERIOD
-        z_meas = round((x[0] + rng.gauss(0, 1e-6)) / 1e-6) * 1e-6
+        reading = min(max(reading, x[0] - backlash / 2), x[0] + backlash / 2)
+        z_meas = round((reading + rng.gauss(0, 1e-6)) / 1e-6) * 1e-6
         p_meas = round((x[2] + rng.gauss(0, 20.0)) / 2.0) * 2.0
         z_ref = reference(t)
         integral += (z_ref - z_meas) * PERIOD
@@ -127,7 +132,8 @@ def simulate(effects, seed, duration=30.0):
 case, out = sys.argv[1], sys.argv[2]
 os.makedirs(out, exist_ok=True)
 effects = {"none": {}, "friction": {"friction": 40.0}, "leak": {"leak": 7.5e-10},  # kg/(s Pa): about an orifice of 2e-10 m^3/(s Pa) at 40 kPa
-           "delay": {"delay": 0.0065}}[case]
+           "delay": {"delay": 0.0065}, "position_friction": {"position_friction": 60.0},
+           "sensor_backlash": {"backlash": 30e-6}}[case]
 rows = simulate(effects, seed=5)
 with open(f"{out}/recording.csv", "w") as f:
     f.write("t,v,z,p_rel\n")
@@ -140,9 +146,13 @@ if run.returncode != 0:
     sys.exit(f"FAILED: diagnose exit {run.returncode}: {run.stderr[-2000:]}")
 d = json.load(open(f"{out}/diagnosis/diagnosis.json"))
 causes = [c["effect"] for c in d["causes"]]
-expected = {"none": None, "friction": "coulomb_friction", "leak": "leak_conductance", "delay": "valve_delay"}[case]
+expected = {"none": None, "friction": "coulomb_friction", "leak": "leak_conductance", "delay": "valve_delay",
+            "position_friction": "unexplained", "sensor_backlash": "unexplained"}[case]
 if expected is None:
     ok = d["verdict"] == "none"
+elif expected == "unexplained":
+    ok = d["verdict"] == "unexplained" and re.search(r"misses by .* times its noise floor .*: most while \w+", d.get("remains", ""))
+    print(f"{case}: {d.get('remains')}")
 else:
     ok = bool(causes) and causes[0] == expected
     top = d["causes"][0] if causes else {}

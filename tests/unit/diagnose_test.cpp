@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace pta::diagnose {
 namespace {
@@ -74,6 +75,20 @@ TEST(Replay, AHiddenLeakShowsAsAPressureMisfitThatTheLeakRemoves) {
   const double with_leak = agreement(r, predict_all(m, data), all).rms_p;
   EXPECT_GT(nominal, 20.0); // Pa
   EXPECT_LT(with_leak, 0.5);
+}
+
+TEST(NoiseFloor, IsTheWhiteNoiseUnderASmoothSignalWithFastMoves) {
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 2e-6); // m
+  std::vector<double> z;
+  for (int k = 0; k < 60000; ++k) {
+    const double t = k * 1e-3;
+    const double step = (k / 3000) % 2 == 0 ? 0.018 : 0.026; // moves of 8 mm in one sample: a few outliers
+    z.push_back(step + 1e-3 * std::sin(2.0 * t) + noise(random));
+  }
+  EXPECT_NEAR(diagnose::noise_floor(z), 2e-6, 0.1e-6);
+  std::vector<double> quiet(z.size(), 0.02);
+  EXPECT_EQ(diagnose::noise_floor(quiet), 0.0);
 }
 
 TEST(CheckRecording, AGapIsRefusedNamingTheSampleAndItsTime) {
