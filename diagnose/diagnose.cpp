@@ -252,17 +252,25 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
   return n < 3 || var_a <= 0 || var_b <= 0 ? 0.0 : (sab - sa * sb / n) / std::sqrt(var_a * var_b);
 }
 
+/// A phase of the recording by name, and which samples belong to it.
+using Phase = std::pair<const char*, std::function<bool(size_t)>>;
+
+/// Filling and venting by the valve command, holding and moving by the smoothed travel's rate (1 mm/s apart); the
+/// predicates refer to `r` and `data`, which must outlive them.
+std::vector<Phase> phases_of(const Recording& r, const ReplayData& data) {
+  const auto& v = r.v;
+  const auto& rate = data.z.rate;
+  return {{"filling", [&v](size_t k) { return v[k] > 0.05; }},
+          {"venting", [&v](size_t k) { return v[k] < -0.05; }},
+          {"holding", [&rate](size_t k) { return std::abs(rate[k]) < 1e-3; }},
+          {"moving", [&rate](size_t k) { return std::abs(rate[k]) >= 1e-3; }}};
+}
+
 /// Where the extended model's misfit beyond the floor remains, per channel that misses: the phase it is largest in,
 /// and the signal its residual follows most (velocity, travel, pressure, time), in words.
 std::string where_it_remains(const Recording& r, const ReplayData& data, const Diagnosis& d, double multiple) {
-  const auto& v = r.v;
+  const std::vector<Phase> phases = phases_of(r, data);
   const auto& rate = data.z.rate;
-  const std::pair<const char*, std::function<bool(size_t)>> phases[] = {
-      {"filling", [&](size_t k) { return v[k] > 0.05; }},
-      {"venting", [&](size_t k) { return v[k] < -0.05; }},
-      {"holding", [&](size_t k) { return std::abs(rate[k]) < 1e-3; }},
-      {"moving", [&](size_t k) { return std::abs(rate[k]) >= 1e-3; }},
-  };
   std::ostringstream out;
   out.precision(3);
   const struct {
@@ -421,15 +429,8 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
   const auto on_validation = [&](size_t k) { return held_out[k]; };
   d.before = agreement(recording, d.nominal_prediction, on_validation);
   d.after = agreement(recording, d.extended_prediction, on_validation);
-  const auto& v = recording.v;
-  const auto& rate = data.z.rate;
-  const std::pair<const char*, std::function<bool(size_t)>> phases[] = {
-      {"all", [](size_t) { return true; }},
-      {"filling", [&](size_t k) { return v[k] > 0.05; }},
-      {"venting", [&](size_t k) { return v[k] < -0.05; }},
-      {"holding", [&](size_t k) { return std::abs(rate[k]) < 1e-3; }},
-      {"moving", [&](size_t k) { return std::abs(rate[k]) >= 1e-3; }},
-  };
+  std::vector<Phase> phases = phases_of(recording, data);
+  phases.insert(phases.begin(), {"all", [](size_t) { return true; }});
   for (const auto& [name, include] : phases) d.phases.push_back({name, agreement(recording, d.nominal_prediction, include)});
   d.evidence = gather_evidence(nominal, data, d.nominal_prediction);
   d.floor_z = std::max(noise_floor(recording.z), 1e-6 / std::sqrt(12.0)); // at least the wire's 1 um step

@@ -15,7 +15,6 @@ std::string escape(std::string_view text) {
     case '>': out += "&gt;"; break;
     case '"': out += "&quot;"; break;
     case '\'': out += "&#39;"; break;
-
     default: out += c;
     }
   }

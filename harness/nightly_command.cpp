@@ -2,9 +2,9 @@
 // (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX); one merged JUnit XML and an index page linking each run's report.
 
 #include "harness/child_process.hpp"
-#include "harness/output_folder.hpp"
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
+#include "harness/output_folder.hpp"
 #include "protocol/exit_codes.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario.hpp"

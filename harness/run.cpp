@@ -158,22 +158,17 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     spdlog::error("{}: {} (the frames before it are in the file); the run stopped", s.name, log.error());
   write_signals(options.out_dir + "/signals.csv", result.trace);
   Scenario judged = s;
-  const bool checks_safe_state = std::any_of(s.checks.begin(), s.checks.end(),
-                                             [](const Check& c) { return c.kind == "safe_state_within"; });
-  if (result.cut_short && !checks_safe_state) {
-    Check safe;
-    safe.kind = "safe_state_within";
-    safe.threshold = safe_state_default_limit;
-    judged.checks.push_back(safe);
-  }
-  const bool checks_stalls = std::any_of(s.checks.begin(), s.checks.end(),
-                                         [](const Check& c) { return c.kind == "rig_responsive"; });
-  if (s.clock == Clock::real_time && !checks_stalls) {
-    Check responsive;
-    responsive.kind = "rig_responsive";
-    responsive.threshold = rig_responsive_default_limit;
-    judged.checks.push_back(responsive);
-  }
+  // A check the run needs whatever the scenario lists, with its default limit unless the scenario sets its own.
+  const auto add_default_check = [&judged](const char* kind, double limit) {
+    if (std::any_of(judged.checks.begin(), judged.checks.end(), [kind](const Check& c) { return c.kind == kind; }))
+      return;
+    Check c;
+    c.kind = kind;
+    c.threshold = limit;
+    judged.checks.push_back(c);
+  };
+  if (result.cut_short) add_default_check("safe_state_within", safe_state_default_limit);
+  if (s.clock == Clock::real_time) add_default_check("rig_responsive", rig_responsive_default_limit);
   result.checks = evaluate_checks(judged, result.trace,
                                   {result.overruns, static_cast<double>(result.sensor_frames_lost),
                                    result.controller_stopped_at, result.longest_sensor_gap,
