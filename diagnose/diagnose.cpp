@@ -129,44 +129,88 @@ double nominal_value(const Model& m, const Candidate& c) {
   return value;
 }
 
-CandidateFit fit_candidate(const Reference& ref, const ReplayData& data, const Candidate& candidate,
-                           const Options& options) {
+/// What the cheap look at a candidate finds: the best of a coarse scan over its range and the cost a Gauss-Newton step
+/// from there predicts, which ranks the candidates before the full fits.
+struct Screen {
+  Eigen::VectorXd theta;       ///< every parameter; the candidate's at the scan's best
+  double lowest = 0.0, highest = 0.0; ///< of the scan's costs
+  double predicted = 0.0;      ///< cost after one Gauss-Newton step in the candidate alone
+  bool excited = true;
+};
+
+Screen screen_candidate(const Reference& ref, const ReplayData& data, const Candidate& candidate,
+                        const Options& options) {
   Parametrised problem{ref.model, data, ref.causes};
   problem.parameters.push_back(&candidate);
   const auto k = static_cast<Eigen::Index>(problem.parameters.size());
-  Eigen::VectorXd theta(k);
-  for (size_t i = 0; i < ref.causes.size(); ++i) theta[static_cast<Eigen::Index>(i)] = theta_of(*ref.causes[i], ref.values[i]);
+  Screen screen;
+  screen.theta.resize(k);
+  for (size_t i = 0; i < ref.causes.size(); ++i)
+    screen.theta[static_cast<Eigen::Index>(i)] = theta_of(*ref.causes[i], ref.values[i]);
 
   // A coarse scan first: several effects (dead band, delay, a time constant) have more than one dip.
-  constexpr int scan_points = 9;
-  double best_cost = INFINITY, lowest = INFINITY, highest = 0.0;
+  double best_cost = INFINITY;
   double best_theta = 0.0;
-  for (int s = 0; s < scan_points; ++s) {
-    theta[k - 1] = static_cast<double>(s) / (scan_points - 1);
-    const double cost = problem.evaluate(theta, false).cost();
-    lowest = std::min(lowest, cost);
-    highest = std::max(highest, cost);
+  screen.lowest = INFINITY;
+  std::vector<double> best_residuals;
+  for (int s = 0; s < options.scan_points; ++s) {
+    screen.theta[k - 1] = static_cast<double>(s) / (options.scan_points - 1);
+    Evaluation e = problem.evaluate(screen.theta, false);
+    const double cost = e.cost();
+    screen.lowest = std::min(screen.lowest, cost);
+    screen.highest = std::max(screen.highest, cost);
     if (cost < best_cost) {
       best_cost = cost;
-      best_theta = theta[k - 1];
+      best_theta = screen.theta[k - 1];
+      best_residuals = std::move(e.residuals);
     }
   }
-  theta[k - 1] = best_theta;
+  screen.theta[k - 1] = best_theta;
+  // Over its whole range the candidate moves the replay by less than 0.1 % of the misfit: nothing in the recording
+  // shows it.
+  screen.excited = screen.highest - screen.lowest > 1e-3 * screen.lowest;
+  // The step a linearisation in the candidate takes from the scan's best: a small effect between two scan points (a
+  // leak of a fifth of the first point) shows here though the scan's own points miss it.
+  const double step = 0.5 / (options.scan_points - 1);
+  Eigen::VectorXd high = screen.theta, low = screen.theta;
+  high[k - 1] = std::min(best_theta + step, 1.0);
+  low[k - 1] = std::max(best_theta - step, 0.0);
+  const Evaluation up = problem.evaluate(high, false), down = problem.evaluate(low, false);
+  double gradient = 0.0, curvature = 0.0;
+  for (size_t row = 0; row < best_residuals.size() && row < up.residuals.size() && row < down.residuals.size(); ++row) {
+    const double slope = (up.residuals[row] - down.residuals[row]) / (high[k - 1] - low[k - 1]);
+    gradient += slope * best_residuals[row];
+    curvature += slope * slope;
+  }
+  const double rows = std::max<double>(1.0, static_cast<double>(best_residuals.size()));
+  screen.predicted = curvature > 0.0 ? std::max(0.0, best_cost - gradient * gradient / curvature / rows) : best_cost;
+  return screen;
+}
+
+/// The candidate fitted from its screen: with `full`, by Levenberg-Marquardt with its uncertainty; without, it stays
+/// at the scan's best and is judged there (screened out: it cannot count).
+CandidateFit fit_candidate(const Reference& ref, const ReplayData& data, const Candidate& candidate,
+                           const Screen& screen, bool full, const Options& options) {
+  Parametrised problem{ref.model, data, ref.causes};
+  problem.parameters.push_back(&candidate);
+  const auto k = static_cast<Eigen::Index>(problem.parameters.size());
+  Eigen::VectorXd theta = screen.theta;
 
   CandidateFit fit;
   fit.effect = std::string(candidate.effect);
   for (const Candidate* p : problem.parameters) fit.effects.emplace_back(p->effect);
-  // Over its whole range the candidate moves the replay by less than 0.1 % of the misfit: nothing in the recording
-  // shows it.
-  fit.excited = highest - lowest > 1e-3 * lowest;
+  fit.excited = screen.excited;
+  fit.fitted = full && screen.excited;
 
   const Evaluation start = problem.evaluate(theta, false);
   OutputError functor{problem, static_cast<int>(start.residuals.size())};
-  Eigen::LevenbergMarquardt<OutputError> lm(functor);
-  lm.parameters.maxfev = 40 * static_cast<int>(k);
-  lm.parameters.xtol = 1e-6;
-  lm.parameters.ftol = 1e-8;
-  if (fit.excited) (void)lm.minimize(theta);
+  if (fit.fitted) {
+    Eigen::LevenbergMarquardt<OutputError> lm(functor);
+    lm.parameters.maxfev = 40 * static_cast<int>(k);
+    lm.parameters.xtol = 1e-6;
+    lm.parameters.ftol = 1e-8;
+    (void)lm.minimize(theta);
+  }
   for (Eigen::Index i = 0; i < k; ++i) theta[i] = std::clamp(theta[i], 0.0, 1.0);
 
   const Evaluation estimation = problem.evaluate(theta, false);
@@ -176,9 +220,10 @@ CandidateFit fit_candidate(const Reference& ref, const ReplayData& data, const C
   fit.bic = c.bic;
 
   // Uncertainty: the sandwich (H^-1 B H^-1) with the segments as clusters, since the residuals within a segment are
-  // far from independent and (J^T J)^-1 s^2 would claim a precision the data does not have.
-  Eigen::MatrixXd jacobian;
-  functor.df(theta, jacobian);
+  // far from independent and (J^T J)^-1 s^2 would claim a precision the data does not have. A candidate screened
+  // out is not differentiated: its values stand without one.
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(estimation.residuals.size()), k);
+  if (fit.fitted) functor.df(theta, jacobian);
   const Eigen::MatrixXd h = jacobian.transpose() * jacobian;
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(k, k);
   size_t begin = 0;
@@ -208,11 +253,22 @@ CandidateFit fit_candidate(const Reference& ref, const ReplayData& data, const C
   // model has (validation is judged by the margin; with tens of thousands of samples a t test of the residuals would
   // find any difference significant, and one of per-segment costs none where only the moves show the effect).
   const double reference_value = nominal_value(ref.model, candidate);
-  fit.significance = fit.uncertainties.back() > 0.0
+  fit.significance = !fit.fitted ? 0.0
+                     : fit.uncertainties.back() > 0.0
                          ? std::abs(fit.values.back() - reference_value) / fit.uncertainties.back()
                          : (fit.values.back() != reference_value ? INFINITY : 0.0);
-  fit.counts = fit.excited && fit.rms_ratio <= 1.0 - options.margin && fit.significance >= options.significance;
+  fit.counts = fit.fitted && fit.rms_ratio <= 1.0 - options.margin && fit.significance >= options.significance;
   return fit;
+}
+
+/// work(i) for i in [0, count) on `threads` threads, the costliest (lowest i) first.
+void in_parallel(size_t count, int threads, const std::function<void(size_t)>& work) {
+  std::atomic<size_t> next{0};
+  std::vector<std::jthread> workers;
+  for (int w = 0; w < std::max(1, threads); ++w)
+    workers.emplace_back([&] {
+      for (size_t i = next++; i < count; i = next++) work(i);
+    });
 }
 
 Reference make_reference(const Model& nominal, const ReplayData& data, std::vector<const Candidate*> causes,
@@ -230,6 +286,8 @@ std::string describe(const CandidateFit& f) {
   out.precision(4);
   out << f.effect << " = " << f.values.back();
   if (!f.excited) out << ": not excited by the recording";
+  else if (!f.fitted)
+    out << ": screened out (validation RMS z " << f.rms_z * 1e6 << " um, p_rel " << f.rms_p << " Pa at its scan's best)";
   else
     out << ": validation RMS z " << f.rms_z * 1e6 << " um, p_rel " << f.rms_p << " Pa (" << f.rms_ratio * 100
         << " % of the reference; " << f.significance << " standard errors from the reference's value)" << (f.counts ? " counts" : "");
@@ -364,20 +422,24 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
       if (!is_cause && base_present) tried.push_back(c);
     }
     if (tried.empty()) break;
+    // Every candidate screened, then the most promising fitted in full: more candidates cost scans, not fits.
+    std::vector<Screen> screens(tried.size());
+    in_parallel(tried.size(), options.threads,
+                [&](size_t i) { screens[i] = screen_candidate(ref, data, *tried[i], options); });
+    std::vector<size_t> order(tried.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return screens[a].predicted < screens[b].predicted; });
+    std::vector<int> rank(tried.size());
+    for (size_t position = 0; position < order.size(); ++position) rank[order[position]] = static_cast<int>(position) + 1;
     r.fits.resize(tried.size());
-    std::atomic<size_t> next{0};
     std::mutex report;
-    {
-      std::vector<std::jthread> workers;
-      for (int w = 0; w < std::max(1, options.threads); ++w)
-        workers.emplace_back([&] {
-          for (size_t i = next++; i < tried.size(); i = next++) {
-            r.fits[i] = fit_candidate(ref, data, *tried[i], options);
-            const std::lock_guard lock(report);
-            progress("round " + std::to_string(round + 1) + ": " + describe(r.fits[i]));
-          }
-        });
-    }
+    in_parallel(tried.size(), options.threads, [&](size_t i) {
+      r.fits[i] = fit_candidate(ref, data, *tried[i], screens[i], rank[i] <= options.full_fits, options);
+      r.fits[i].screen_rank = rank[i];
+      const std::lock_guard lock(report);
+      progress("round " + std::to_string(round + 1) + ": " + describe(r.fits[i]));
+    });
     for (size_t i = 0; i < tried.size(); ++i)
       if (!r.fits[i].excited && !options.candidates.empty())
       {

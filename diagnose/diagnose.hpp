@@ -25,6 +25,13 @@ struct Options {
   /// The extended model fits when its validation RMS is at most this many times each channel's noise floor
   /// (noise_floor): a perfect model's replay misses by 1-2 floors (the segments start from noisy states).
   double floor_multiple = 3.0;
+  /// Values of each candidate's coarse scan over its range before any fit: several effects (dead band, delay, a time
+  /// constant) have more than one dip, and the scan's best is where the fit starts.
+  int scan_points = 9;
+  /// Candidates fitted in full each round, those whose screen (the scan's best and one Gauss-Newton step from it)
+  /// predicts the lowest cost; the rest are screened out. A round of every candidate fitted in full cost 23 fits;
+  /// the cause of the round was the screen's first or second in every test.
+  int full_fits = 6;
 };
 
 /// One candidate fitted in one round: its parameters are the earlier causes' and its own, all fitted again.
@@ -34,6 +41,8 @@ struct CandidateFit {
   std::vector<double> values;        ///< in each effect's unit
   std::vector<double> uncertainties; ///< standard errors, robust to correlated residuals within a segment
   bool excited = true;               ///< the recording moves the replay when the value moves over its range
+  bool fitted = true;                ///< fitted in full; false: screened out, at its scan's best, never counting
+  int screen_rank = 0;               ///< 1: the screen predicted it the lowest cost of the round
   double estimation_cost = 0.0;      ///< mean square of the scaled residuals on the estimation segments
   double validation_cost = 0.0;      ///< the same on the validation segments
   double aic = 0.0, bic = 0.0;       ///< on the estimation segments (NOTES.md section 4)

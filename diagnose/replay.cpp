@@ -15,20 +15,38 @@ namespace {
 class Stepper {
 public:
   Stepper(const Model& m, const model::RigPhysics& physics, const ReplayData& data)
-      : m_(m), physics_(physics), data_(data), wall_(m.plant->gas().temperature) {
+      : m_(m), physics_(physics), data_(data), wall_(physics.wall_temperature()), spool_(data.recording->v) {
     // The valve and its tube delay the command by `lag` periods, a fraction of one included: over the first part of
     // a period the spool still holds the command before.
     const double lag = std::max(m.conditions.valve_delay, 0.0) / data.period;
     whole_ = static_cast<std::ptrdiff_t>(std::floor(lag));
     fraction_ = lag - static_cast<double>(whole_);
+    // The spool's lag follows the commands alone: it is run over the whole recording once (before the delay, with
+    // which it commutes), from rest at the first command.
+    for (size_t k = 1; k < spool_.size(); ++k)
+      spool_[k] = model::lag_step(spool_[k - 1], data.recording->v[k], data.period, m.conditions.spool_lag);
   }
-  /// The measured state at sample k with the gas at `temperature` (K).
+  /// The state at sample k with the gas at `temperature` (K): the measured one, less the sensors' offsets, and
+  /// ahead of the reading by what the sensors' lags hold back. A lag tau reads y = x - tau x' + ..., so x(t) is
+  /// about y(t + tau): read ahead in the smoothed signal, which keeps the noise of a value, not of a rate times tau.
   [[nodiscard]] model::RigPhysicsState measured(size_t k, double temperature) const {
     const emulator::SensorSettings& sensor = m_.conditions.sensor;
-    model::RigPhysicsState x = physics_.at({data_.z.value[k] - sensor.position_offset, data_.z.rate[k],
-                                            data_.p_rel.value[k] - sensor.pressure_offset});
+    model::RigPhysicsState x = physics_.at({ahead(data_.z.value, k, sensor.position_lag) - sensor.position_offset,
+                                            ahead(data_.z.rate, k, sensor.position_lag),
+                                            ahead(data_.p_rel.value, k, sensor.pressure_lag) - sensor.pressure_offset});
     x.gas_mass *= wall_ / temperature;
     return x;
+  }
+  /// What the sensors hold at sample k, offsets removed: the smoothed readings.
+  [[nodiscard]] model::PlantState sensed(size_t k) const {
+    const emulator::SensorSettings& sensor = m_.conditions.sensor;
+    return {data_.z.value[k] - sensor.position_offset, 0.0, data_.p_rel.value[k] - sensor.pressure_offset};
+  }
+  /// One period of the sensors' lags towards the plant's state x.
+  [[nodiscard]] model::PlantState sense(const model::PlantState& held, const model::PlantState& x) const {
+    const emulator::SensorSettings& sensor = m_.conditions.sensor;
+    return {model::lag_step(held.z, x.z, data_.period, sensor.position_lag), 0.0,
+            model::lag_step(held.p_rel, x.p_rel, data_.period, sensor.pressure_lag)};
   }
   /// From sample k to k + 1.
   [[nodiscard]] model::RigPhysicsState advance(const model::RigPhysicsState& x, size_t k) const {
@@ -51,13 +69,21 @@ public:
   }
 
 private:
-  [[nodiscard]] double command(std::ptrdiff_t k) const {
-    return data_.recording->v[static_cast<size_t>(std::max<std::ptrdiff_t>(k, 0))];
+  /// signal at sample k + lag / period, linear between samples, held at the end.
+  [[nodiscard]] double ahead(const std::vector<double>& signal, size_t k, double lag) const {
+    const double position = static_cast<double>(k) + std::max(lag, 0.0) / data_.period;
+    const double last = static_cast<double>(signal.size() - 1);
+    if (position >= last) return signal.back();
+    const auto i = static_cast<size_t>(position);
+    const double fraction = position - static_cast<double>(i);
+    return signal[i] + fraction * (signal[i + 1] - signal[i]);
   }
+  [[nodiscard]] double command(std::ptrdiff_t k) const { return spool_[static_cast<size_t>(std::max<std::ptrdiff_t>(k, 0))]; }
   const Model& m_;
   const model::RigPhysics& physics_;
   const ReplayData& data_;
   double wall_;               ///< K
+  std::vector<double> spool_; ///< the spool at every sample, before the delay
   std::ptrdiff_t whole_ = 0;  ///< periods of valve delay
   double fraction_ = 0.0;     ///< and the fraction of one
 };
@@ -74,9 +100,11 @@ void replay_part(const Model& m, const ReplayData& data, bool validation, const 
   for (const Segment& s : data.segments) {
     if (s.validation != validation) continue;
     model::RigPhysicsState x = stepper.measured(s.begin, temperatures[s.begin]);
+    model::PlantState sensed = stepper.sensed(s.begin);
     for (size_t k = s.begin; k < s.end; ++k) {
       x = stepper.advance(x, k);
-      emit(k + 1, x.plant.z + sensor.position_offset, x.plant.p_rel + sensor.pressure_offset);
+      sensed = stepper.sense(sensed, x.plant);
+      emit(k + 1, sensed.z + sensor.position_offset, sensed.p_rel + sensor.pressure_offset);
     }
     end_segment();
   }

@@ -1,5 +1,6 @@
 #include "emulator/rig.hpp"
 
+#include "model/quantities.hpp"
 #include "protocol/text_digits.hpp"
 
 #include <boost/random/normal_distribution.hpp>
@@ -21,41 +22,69 @@ constexpr double& fault(RigConditions& c) { return c.faults.*member; }
 template <auto member>
 constexpr double& sensor(RigConditions& c) { return c.sensor.*member; }
 constexpr double& valve_delay(RigConditions& c) { return c.valve_delay; }
+constexpr double& spool_lag(RigConditions& c) { return c.spool_lag; }
+
+/// The entry of a declared quantity: as a condition (`as_condition`) under its name, as an injection under
+/// `inject_name` (empty: none).
+constexpr Condition declared(const model::Quantity& q, bool as_condition, std::string_view inject_name,
+                             InjectKind kind, double& (*field)(RigConditions&)) {
+  return {as_condition ? q.name : std::string_view{}, inject_name, kind, field, q.unit, q.lowest, q.highest,
+          q.nominal, q.fault};
+}
+constexpr Condition declared(const model::Quantity& q, std::string_view inject_name, InjectKind kind,
+                             double& (*field)(RigConditions&)) {
+  return declared(q, true, inject_name, kind, field);
+}
+/// A condition that no TestInject kind sets.
+constexpr Condition declared(const model::Quantity& q, double& (*field)(RigConditions&)) {
+  return declared(q, true, "", InjectKind::none, field);
+}
 
 using model::Effects;
 using model::Friction;
+using model::quantity;
 constexpr Condition condition_table[] = {
-    {"coulomb_friction", "coulomb_friction", InjectKind::coulomb_friction, friction<&Friction::coulomb>, "N", 0.0,
-     5000.0},
-    {"stribeck_friction", "stribeck_friction", InjectKind::stribeck_friction, friction<&Friction::stribeck>, "N", 0.0,
-     5000.0},
-    {"stribeck_velocity", "", InjectKind::none, friction<&Friction::stribeck_velocity>, "m/s", 1e-6, 1.0, 1e-3},
-    {"leak_conductance", "leak", InjectKind::leak, effect<&Effects::leak_conductance>, "m^3/(s Pa)", 0.0, 1e-7},
-    {"valve_dead_band", "valve_dead_band", InjectKind::valve_dead_band, effect<&Effects::valve_dead_band>, "", 0.0,
-     0.99},
-    {"stiffness_error", "stiffness_error", InjectKind::stiffness_error, effect<&Effects::stiffness_error>, "", -0.9,
-     10.0},
-    {"force_gain", "force_gain", InjectKind::force_gain, effect<&Effects::force_gain>, "", 0.1, 10.0, 1.0},
-    {"polytropic_exponent", "polytropic_exponent", InjectKind::polytropic_exponent,
-     effect<&Effects::polytropic_exponent>, "", 1.0, 1.67},
-    {"exhaust_conductance_error", "exhaust_conductance_error", InjectKind::exhaust_conductance_error,
-     effect<&Effects::exhaust_conductance_error>, "", -0.99, 10.0},
-    {"supply_droop", "supply_droop", InjectKind::supply_droop, effect<&Effects::supply_droop>, "", 0.0, 0.99},
-    {"supply_loss", "supply_drop", InjectKind::supply_drop, effect<&Effects::supply_loss>, "", 0.0, 1.0, 0.0, true},
-    {"heat_time_constant", "heat_time_constant", InjectKind::heat_time_constant,
-     effect<&Effects::heat_time_constant>, "s", 1e-3, 1e4},
-    {"valve_delay", "valve_delay", InjectKind::valve_delay, valve_delay, "s", 0.0, 0.25},
-    {"position_offset", "position_offset", InjectKind::position_offset, sensor<&SensorSettings::position_offset>, "m",
-     -0.01, 0.01},
-    {"pressure_offset", "pressure_offset", InjectKind::pressure_offset, sensor<&SensorSettings::pressure_offset>, "Pa",
-     -1e5, 1e5},
-    {"drop_probability", "drop", InjectKind::drop, fault<&Faults::drop_probability>, "", 0.0, 1.0, 0.0, true},
-    {"duplicate_probability", "duplicate", InjectKind::duplicate, fault<&Faults::duplicate_probability>, "", 0.0, 1.0,
-     0.0, true},
-    {"corrupt_probability", "corrupt", InjectKind::corrupt, fault<&Faults::corrupt_probability>, "", 0.0, 1.0, 0.0,
-     true},
-    {"", "sensor_dropout", InjectKind::sensor_dropout, fault<&Faults::dropout_duration>, "s", 0.0, 3600.0, 0.0, true},
-    {"", "sensor_stuck", InjectKind::sensor_stuck, nullptr, "", 0.0, 1.0, 0.0, true},
+    declared(quantity("coulomb_friction"), "coulomb_friction", InjectKind::coulomb_friction,
+             friction<&Friction::coulomb>),
+    declared(quantity("stribeck_friction"), "stribeck_friction", InjectKind::stribeck_friction,
+             friction<&Friction::stribeck>),
+    declared(quantity("stribeck_velocity"), friction<&Friction::stribeck_velocity>),
+    declared(quantity("mass_error"), effect<&Effects::mass_error>),
+    declared(quantity("stiffness_error"), "stiffness_error", InjectKind::stiffness_error,
+             effect<&Effects::stiffness_error>),
+    declared(quantity("damping_error"), effect<&Effects::damping_error>),
+    declared(quantity("force_gain"), "force_gain", InjectKind::force_gain, effect<&Effects::force_gain>),
+    declared(quantity("volume_error"), effect<&Effects::volume_error>),
+    declared(quantity("dead_volume"), effect<&Effects::dead_volume>),
+    declared(quantity("polytropic_exponent"), "polytropic_exponent", InjectKind::polytropic_exponent,
+             effect<&Effects::polytropic_exponent>),
+    declared(quantity("temperature_offset"), effect<&Effects::temperature_offset>),
+    declared(quantity("heat_time_constant"), "heat_time_constant", InjectKind::heat_time_constant,
+             effect<&Effects::heat_time_constant>),
+    declared(quantity("leak_conductance"), "leak", InjectKind::leak, effect<&Effects::leak_conductance>),
+    declared(quantity("inflow_conductance_error"), effect<&Effects::inflow_conductance_error>),
+    declared(quantity("exhaust_conductance_error"), "exhaust_conductance_error",
+             InjectKind::exhaust_conductance_error, effect<&Effects::exhaust_conductance_error>),
+    declared(quantity("valve_dead_band"), "valve_dead_band", InjectKind::valve_dead_band,
+             effect<&Effects::valve_dead_band>),
+    declared(quantity("valve_delay"), "valve_delay", InjectKind::valve_delay, valve_delay),
+    declared(quantity("spool_lag"), spool_lag),
+    declared(quantity("supply_pressure_offset"), effect<&Effects::supply_pressure_offset>),
+    declared(quantity("supply_droop"), "supply_droop", InjectKind::supply_droop, effect<&Effects::supply_droop>),
+    declared(quantity("supply_loss"), "supply_drop", InjectKind::supply_drop, effect<&Effects::supply_loss>),
+    declared(quantity("position_offset"), "position_offset", InjectKind::position_offset,
+             sensor<&SensorSettings::position_offset>),
+    declared(quantity("pressure_offset"), "pressure_offset", InjectKind::pressure_offset,
+             sensor<&SensorSettings::pressure_offset>),
+    declared(quantity("position_sensor_lag"), sensor<&SensorSettings::position_lag>),
+    declared(quantity("pressure_sensor_lag"), sensor<&SensorSettings::pressure_lag>),
+    declared(quantity("drop_probability"), "drop", InjectKind::drop, fault<&Faults::drop_probability>),
+    declared(quantity("duplicate_probability"), "duplicate", InjectKind::duplicate,
+             fault<&Faults::duplicate_probability>),
+    declared(quantity("corrupt_probability"), "corrupt", InjectKind::corrupt, fault<&Faults::corrupt_probability>),
+    declared(quantity("sensor_dropout"), false, "sensor_dropout", InjectKind::sensor_dropout,
+             fault<&Faults::dropout_duration>),
+    declared(quantity("sensor_stuck"), false, "sensor_stuck", InjectKind::sensor_stuck, nullptr),
 };
 
 } // namespace
@@ -107,6 +136,7 @@ RigState Rig::start(double p_rel) const {
   state.conditions = settings_.conditions;
   state.physics = physics(state).at(plant_.rest_state(p_rel));
   state.state_history.fill(state.physics.plant);
+  state.sensed = state.physics.plant;
   state.random.seed(settings_.seed);
   return state;
 }
@@ -207,13 +237,19 @@ SensorOutput Rig::step(RigState& state) const {
   const double command = state.watchdog_tripped || state.emergency_stop ? 0.0 : state.commanded_valve;
   state.history_index = (state.history_index + 1) % 256;
   state.valve_history[state.history_index] = command;
-  const auto lag = static_cast<std::uint32_t>(protocol::round_half_away(state.conditions.valve_delay / period));
-  state.applied_valve = state.valve_history[(state.history_index + 256 - lag) % 256];
+  const auto delay = static_cast<std::uint32_t>(protocol::round_half_away(state.conditions.valve_delay / period));
+  state.applied_valve = model::lag_step(state.applied_valve, state.valve_history[(state.history_index + 256 - delay) % 256],
+                                        period, state.conditions.spool_lag);
 
   model::RigPhysicsState& x = state.physics;
   x = physics(state).advance(x, state.applied_valve, period, settings_.substeps);
   state.time += period;
   state.state_history[state.history_index % 64] = x.plant;
+  // The transducers follow the (delayed) plant whether or not their frame goes out.
+  const model::PlantState& seen =
+      state.state_history[(state.history_index + 64 - static_cast<std::uint32_t>(sensor.delay_periods)) % 64];
+  state.sensed.z = model::lag_step(state.sensed.z, seen.z, period, sensor.position_lag);
+  state.sensed.p_rel = model::lag_step(state.sensed.p_rel, seen.p_rel, period, sensor.pressure_lag);
 
   SensorOutput out;
   // The sensor node counts every sample, sent or not: a lost frame shows as a counter jump to whoever listens.
@@ -226,15 +262,13 @@ SensorOutput Rig::step(RigState& state) const {
   };
   if (settings_.test_mode && (dropout || happens(faults.drop_probability))) return out;
 
-  const model::PlantState& seen =
-      state.state_history[(state.history_index + 64 - static_cast<std::uint32_t>(sensor.delay_periods)) % 64];
   protocol::Sensor reading;
   if (settings_.test_mode && faults.sensor_stuck) {
     reading = state.last_reading;
   } else {
     boost::random::normal_distribution<double> normal(0.0, 1.0); // ziggurat: one draw per value, mostly
-    reading.position = seen.z + sensor.position_offset + sensor.position_noise * normal(state.random);
-    reading.pressure = seen.p_rel + sensor.pressure_offset + sensor.pressure_noise * normal(state.random);
+    reading.position = state.sensed.z + sensor.position_offset + sensor.position_noise * normal(state.random);
+    reading.pressure = state.sensed.p_rel + sensor.pressure_offset + sensor.pressure_noise * normal(state.random);
   }
   reading.sensor_counter = counter;
   reading.valve_watchdog = state.watchdog_tripped ? 1.0 : 0.0;

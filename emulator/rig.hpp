@@ -20,6 +20,8 @@ struct SensorSettings {
   double pressure_noise = 0.0;   ///< Pa, standard deviation
   double position_offset = 0.0;  ///< m
   double pressure_offset = 0.0;  ///< Pa
+  double position_lag = 0.0;     ///< s: time constant of the position reading (first order, per period)
+  double pressure_lag = 0.0;     ///< s: time constant of the pressure reading
   int delay_periods = 0;         ///< samples the reading lags behind the plant (< 64)
   bool operator==(const SensorSettings&) const = default;
 };
@@ -40,6 +42,7 @@ struct RigConditions {
   SensorSettings sensor;
   model::Effects effects;
   double valve_delay = 0.0; ///< s from command to spool (valve and tube); hidden effect; below 255 periods
+  double spool_lag = 0.0;   ///< s: time constant of the spool following the delayed command (first order, per period)
   Faults faults;
   bool operator==(const RigConditions&) const = default;
 };
@@ -71,7 +74,7 @@ struct RigState {
   model::RigPhysicsState physics;
   double time = 0.0;              ///< s, emulated
   double commanded_valve = 0.0;   ///< last valve command
-  double applied_valve = 0.0;     ///< what the spool does now (watchdog, delay)
+  double applied_valve = 0.0;     ///< what the spool does now (watchdog, delay, lag)
   double last_command_time = 0.0; ///< s
   bool watchdog_tripped = false;
   bool emergency_stop = false;
@@ -87,6 +90,7 @@ struct RigState {
   std::array<double, 256> valve_history{};           ///< commands of the last periods, for the valve delay
   std::array<model::PlantState, 64> state_history{}; ///< plant states of the last periods, for the sensor delay
   std::uint32_t history_index = 0;
+  model::PlantState sensed;              ///< what the sensors' first-order lags hold (z and p_rel)
   protocol::Sensor last_reading;
   std::mt19937_64 random;
 };
@@ -126,7 +130,7 @@ using protocol::InjectKind;
 
 /// One fault or effect: its name as a condition (a scenario's emulator.effects, `pta-emulator --effect NAME=VALUE`),
 /// its name and kind as an injection (a scenario's injections, TestInject), and where it lives in RigConditions.
-/// conditions() is the one table of these names.
+/// Name, unit, range and "off" value are its declaration's (model/quantities.hpp). conditions() is the one table.
 struct Condition {
   std::string_view name;        ///< as a condition; empty: injection only
   std::string_view inject_name; ///< as an injection; empty: a condition only

@@ -52,6 +52,8 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
                       {"fitted_with", f.effects},
                       {"values", f.values},
                       {"excited", f.excited},
+                      {"fitted", f.fitted},
+                      {"screen_rank", f.screen_rank},
                       {"aic", f.aic},
                       {"bic", f.bic},
                       {"validation_rms_z_m", f.rms_z},
@@ -206,7 +208,7 @@ std::string signature_plots(const diagnose::Recording& r, const diagnose::Eviden
 }
 
 void write_report(const std::string& folder, const std::string& recording, const diagnose::Recording& samples,
-                  const diagnose::Diagnosis& d, double floor_multiple) {
+                  const diagnose::Diagnosis& d, const diagnose::Options& options) {
   const std::string svg = replay_plots(samples, d);
   const std::string signatures = signature_plots(samples, d.evidence);
   std::ofstream out(folder + "/report.html");
@@ -221,7 +223,7 @@ void write_report(const std::string& folder, const std::string& recording, const
         << escape(unit_of(c.effect)) << ": explains " << std::lround(100 * c.share) << " % of the nominal misfit</li>\n";
   if (d.causes.empty() && d.remains.empty()) out << "<li>No discrepancy: the nominal model fits to the noise floor.</li>\n";
   out << "</ul>\n<p>Noise floor, from the recording: z " << d.floor_z * 1e6 << " um, p_rel " << d.floor_p
-      << " Pa; a model fits when its validation RMS is within " << floor_multiple << " floors.</p>\n";
+      << " Pa; a model fits when its validation RMS is within " << options.floor_multiple << " floors.</p>\n";
   if (!d.remains.empty()) out << "<p><b>Unexplained</b>: " << escape(d.remains) << "</p>\n";
   if (!d.ambiguous.empty()) {
     out << "<p>The data cannot tell these apart: ";
@@ -261,14 +263,18 @@ void write_report(const std::string& folder, const std::string& recording, const
     out << "<h2>Round " << k + 1 << ": candidates added to the " << (r.reference.empty() ? "nominal model" : "model with ");
     for (const std::string& e : r.reference) out << escape(e) << " ";
     out << "</h2>\n<p>Reference: AIC " << r.reference_aic << ", BIC " << r.reference_bic << ". A candidate counts when "
-           "its validation RMS (both channels, scaled) is at most 80 % of the reference's and its value stands at least 3 standard errors from the reference's.</p>\n"
+           "its validation RMS (both channels, scaled) is at most " << std::lround(100 * (1.0 - options.margin))
+        << " % of the reference's and its value stands at least " << options.significance
+        << " standard errors from the reference's. The " << options.full_fits
+        << " candidates its screen ranks first are fitted in full; the rest stay at their scan's best.</p>\n"
            "<table><tr><th>candidate</th><th>value</th><th>&plusmn;</th><th>BIC</th><th>validation RMS z</th>"
            "<th>validation RMS p_rel</th><th>ratio</th><th>standard errors from reference</th><th>counts</th></tr>\n";
     for (const diagnose::CandidateFit& f : r.fits)
       out << "<tr><td>" << escape(f.effect) << "</td><td>" << f.values.back() << " " << escape(unit_of(f.effect))
           << "</td><td>" << f.uncertainties.back() << "</td><td>" << f.bic << "</td><td>" << f.rms_z * 1e6
           << " um</td><td>" << f.rms_p << " Pa</td><td>" << f.rms_ratio << "</td><td>" << f.significance << "</td><td"
-          << (f.counts ? " class=\"yes\">yes" : (f.excited ? ">no" : ">not excited")) << "</td></tr>\n";
+          << (f.counts ? " class=\"yes\">yes" : !f.excited ? ">not excited" : !f.fitted ? ">screened out" : ">no")
+          << "</td></tr>\n";
     out << "</table>\n";
   }
   out << "</body></html>\n";
@@ -322,7 +328,7 @@ void add_diagnose_command(CLI::App& app) {
     }
     write_replay_csv(options->out + "/replay.csv", recording, d);
     write_evidence_csv(options->out + "/evidence.csv", recording, d);
-    write_report(options->out, options->recording, recording, d, options->fit.floor_multiple);
+    write_report(options->out, options->recording, recording, d, options->fit);
     std::printf("verdict: %s\n", d.verdict.c_str());
     for (const diagnose::Cause& c : d.causes)
       std::printf("cause: %s = %.6g +- %.2g %s (explains %.0f %% of the nominal misfit)\n", c.effect.c_str(), c.value,

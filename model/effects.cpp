@@ -13,18 +13,20 @@ RigPhysicsState operator+(const RigPhysicsState& a, const RigPhysicsState& b) {
 RigPhysicsState operator*(double factor, const RigPhysicsState& x) { return {factor * x.plant, factor * x.gas_mass}; }
 
 RigPhysics::RigPhysics(const Plant& nominal, const Effects& effects, const Relief& relief)
-    : nominal_(nominal), effects_(effects), relief_(relief) {}
+    : nominal_(nominal), effects_(effects), relief_(relief),
+      wall_temperature_(nominal.gas().temperature + effects.temperature_offset),
+      inverse_mass_(nominal.inverse_mass() / (1.0 + effects.mass_error)) {}
 
 RigPhysicsState RigPhysics::at(const PlantState& x) const {
   const Gas& gas = nominal_.gas();
-  const double volume = nominal_.maps().evaluate(x.z, x.p_rel).volume.value;
-  return {x, (x.p_rel + gas.ambient_pressure) * volume / (gas.gas_constant * gas.temperature)};
+  const double v = volume(nominal_.maps().evaluate(x.z, x.p_rel).volume).value;
+  return {x, (x.p_rel + gas.ambient_pressure) * v / (gas.gas_constant * wall_temperature_)};
 }
 
 double RigPhysics::gas_temperature(const RigPhysicsState& x) const {
   const Gas& gas = nominal_.gas();
-  const double volume = nominal_.maps().evaluate(x.plant.z, x.plant.p_rel).volume.value;
-  return (x.plant.p_rel + gas.ambient_pressure) * volume / (x.gas_mass * gas.gas_constant);
+  const double v = volume(nominal_.maps().evaluate(x.plant.z, x.plant.p_rel).volume).value;
+  return (x.plant.p_rel + gas.ambient_pressure) * v / (x.gas_mass * gas.gas_constant);
 }
 
 RigPhysics::Opening RigPhysics::opening(double valve) const {
@@ -33,8 +35,9 @@ RigPhysics::Opening RigPhysics::opening(double valve) const {
   const double magnitude = std::abs(valve) <= band ? 0.0 : (std::abs(valve) - band) / (1.0 - band);
   const double spool = std::copysign(magnitude, valve);
   Opening out{nominal.conductance(spool), 0.0};
-  if (out.conductance < 0.0) out.conductance *= 1.0 + effects_.exhaust_conductance_error;
-  const double supply = nominal.supply_pressure * (1.0 - effects_.supply_loss) *
+  out.conductance *= 1.0 + (out.conductance < 0.0 ? effects_.exhaust_conductance_error
+                                                  : effects_.inflow_conductance_error);
+  const double supply = (nominal.supply_pressure + effects_.supply_pressure_offset) * (1.0 - effects_.supply_loss) *
                         (1.0 - effects_.supply_droop * std::max(spool, 0.0));
   out.supply = std::max(supply, nominal_.gas().ambient_pressure);
   return out;
@@ -67,7 +70,9 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valv
 bool RigPhysics::derivative_is_nominal() const {
   const Effects& e = effects_;
   return e.friction.coulomb == 0.0 && e.friction.stribeck == 0.0 && e.leak_conductance == 0.0 &&
-         e.stiffness_error == 0.0 && e.force_gain == 1.0 && e.polytropic_exponent == 0.0 && e.heat_time_constant == 0.0;
+         e.mass_error == 0.0 && e.stiffness_error == 0.0 && e.damping_error == 0.0 && e.force_gain == 1.0 &&
+         e.volume_error == 0.0 && e.dead_volume == 0.0 && e.polytropic_exponent == 0.0 &&
+         e.temperature_offset == 0.0 && e.heat_time_constant == 0.0;
 }
 
 template <bool only_relief>
@@ -83,29 +88,31 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
           : -(f.coulomb + f.stribeck * std::exp(-std::pow(x.z_dot / f.stribeck_velocity, 2))) *
                 std::tanh(x.z_dot / f.smoothing_velocity);
   const double stiffness = only_relief ? load.stiffness : load.stiffness * (1.0 + effects_.stiffness_error);
+  const double damping = only_relief ? load.damping : load.damping * (1.0 + effects_.damping_error);
   const double force = only_relief ? chamber.force.value : effects_.force_gain * chamber.force.value;
+  const double inverse_mass = only_relief ? nominal_.inverse_mass() : inverse_mass_;
   const double acceleration =
-      (force - stiffness * x.z - load.damping * x.z_dot + friction) * nominal_.inverse_mass() + standard_gravity;
+      (force - stiffness * x.z - damping * x.z_dot + friction) * inverse_mass + standard_gravity;
 
   const double inflow = valve_mass_flow(x, opening);
   const double loss = loss_mass_flow(x);
   const double p = x.p_rel + gas.ambient_pressure;
-  const double volume = chamber.volume.value;
+  const MapSample v = only_relief ? chamber.volume : volume(chamber.volume);
+  const double wall = only_relief ? gas.temperature : wall_temperature_;
   double p_dot = 0.0;
   if (!only_relief && effects_.heat_time_constant > 0.0) {
     // Energy balance of an ideal gas: (V + kappa p V_p) p' = kappa R (T_in mdot_in + T mdot_out) - kappa p V_z z'
     //   + (kappa - 1) Q, with the wall heat (kappa - 1) Q = p V (T_wall - T) / (T tau).
     constexpr double kappa = 1.4;
-    const double temperature = p * volume / (state.gas_mass * gas.gas_constant);
-    const double enthalpy_flow = gas.temperature * std::max(inflow, 0.0) + temperature * (std::min(inflow, 0.0) + loss);
-    const double heat = p * volume * (gas.temperature - temperature) / (temperature * effects_.heat_time_constant);
-    p_dot = (kappa * gas.gas_constant * enthalpy_flow - kappa * p * chamber.volume.d_dz * x.z_dot + heat) /
-            (volume + kappa * p * chamber.volume.d_dp);
+    const double temperature = p * v.value / (state.gas_mass * gas.gas_constant);
+    const double enthalpy_flow = wall * std::max(inflow, 0.0) + temperature * (std::min(inflow, 0.0) + loss);
+    const double heat = p * v.value * (wall - temperature) / (temperature * effects_.heat_time_constant);
+    p_dot = (kappa * gas.gas_constant * enthalpy_flow - kappa * p * v.d_dz * x.z_dot + heat) /
+            (v.value + kappa * p * v.d_dp);
   } else {
     const double chi = !only_relief && effects_.polytropic_exponent > 0.0 ? effects_.polytropic_exponent
                                                                           : gas.polytropic_exponent;
-    p_dot = chi * ((inflow + loss) * gas.gas_constant * gas.temperature - x.z_dot * p * chamber.volume.d_dz) /
-            (volume + chi * p * chamber.volume.d_dp);
+    p_dot = chi * ((inflow + loss) * gas.gas_constant * wall - x.z_dot * p * v.d_dz) / (v.value + chi * p * v.d_dp);
   }
   return {{x.z_dot, acceleration, p_dot}, inflow + loss};
 }

@@ -4,6 +4,8 @@
 
 #include "model/plant.hpp"
 
+#include <cmath>
+
 namespace pta::model {
 
 /// Coulomb friction with a Stribeck peak: F = -(F_c + F_s exp(-(z'/v_s)^2)) tanh(z'/v_smooth).
@@ -15,14 +17,22 @@ struct Friction {
   bool operator==(const Friction&) const = default;
 };
 
+/// The rig's departures from the plant file, each declared in model/quantities.hpp under the name of its field.
 struct Effects {
   Friction friction;
+  double mass_error = 0.0;                ///< relative: the true m1 is m1 (1 + error)
+  double stiffness_error = 0.0;           ///< relative: the true k1 is k1 (1 + error)
+  double damping_error = 0.0;             ///< relative: the true d1 is d1 (1 + error)
+  double force_gain = 1.0;                ///< the true force is gain F(z, p)
+  double volume_error = 0.0;              ///< relative: the true volume is V(z, p) (1 + error) + dead_volume
+  double dead_volume = 0.0;               ///< m^3 of hoses and fittings beyond the volume map
+  double polytropic_exponent = 0.0;       ///< the true chi; 0 keeps the plant file's
+  double temperature_offset = 0.0;        ///< K: the true gas (supply and wall) temperature is T + offset
   double leak_conductance = 0.0;          ///< m^3/(s Pa): orifice from the chamber to ambient
   double valve_dead_band = 0.0;           ///< |v| below which the spool passes no air; C is stretched over the rest
-  double stiffness_error = 0.0;           ///< relative: the true k1 is k1 (1 + error)
-  double force_gain = 1.0;                ///< the true force is gain F(z, p)
-  double polytropic_exponent = 0.0;       ///< the true chi; 0 keeps the plant file's
+  double inflow_conductance_error = 0.0;  ///< relative: the true C(v > 0) is C(v) (1 + error)
   double exhaust_conductance_error = 0.0; ///< relative: the true C(v < 0) is C(v) (1 + error)
+  double supply_pressure_offset = 0.0;    ///< Pa: the true p_s is p_s + offset
   double supply_droop = 0.0;              ///< relative drop of the supply pressure at full inflow: p_s (1 - droop v)
   double supply_loss = 0.0;               ///< relative supply pressure lost at any opening (a fault: a failing supply)
   /// s; > 0 makes the gas adiabatic (kappa 1.4) exchanging heat with the wall at the gas temperature T of the plant
@@ -37,6 +47,12 @@ struct Relief {
   double conductance = 0.0; ///< m^3/(s Pa) when open
   bool operator==(const Relief&) const = default;
 };
+
+/// One period dt (s) of a first-order lag of time constant tau (s) from `held` towards a `target` held over the
+/// period; tau 0: the target. The emulator's sensors and spool and the diagnosis's replay of them step alike.
+[[nodiscard]] inline double lag_step(double held, double target, double dt, double tau) {
+  return tau > 0.0 ? target + (held - target) * std::exp(-dt / tau) : target;
+}
 
 /// The physical state with the gas mass, which heat transfer needs (T = p V / (m R)).
 struct RigPhysicsState {
@@ -58,10 +74,13 @@ public:
   [[nodiscard]] double loss_mass_flow(const PlantState& x) const;
   /// Gas temperature in K.
   [[nodiscard]] double gas_temperature(const RigPhysicsState& x) const;
+  /// K: of the supplied air and of the wall, the plant file's T with the temperature offset.
+  [[nodiscard]] double wall_temperature() const { return wall_temperature_; }
   /// RK4 over dt (s) in `substeps` steps with the valve held.
   [[nodiscard]] RigPhysicsState advance(const RigPhysicsState& x, double valve, double dt, int substeps) const;
 
-  /// Whether every effect that acts in the derivative is off: friction, leak, stiffness and force errors, chi, heat.
+  /// Whether every effect that acts in the derivative is off: friction, leak, load, force and volume errors, chi,
+  /// temperature, heat.
   [[nodiscard]] bool derivative_is_nominal() const;
   [[nodiscard]] const Plant& nominal() const { return nominal_; }
   [[nodiscard]] const Effects& effects() const { return effects_; }
@@ -73,6 +92,11 @@ private:
     double supply = 0.0;      ///< Pa absolute, after loss and droop
   };
   [[nodiscard]] Opening opening(double valve) const;
+  /// The chamber's volume with its error and dead volume.
+  [[nodiscard]] MapSample volume(const MapSample& map) const {
+    const double gain = 1.0 + effects_.volume_error;
+    return {gain * map.value + effects_.dead_volume, gain * map.d_dz, gain * map.d_dp, map.in_range};
+  }
   [[nodiscard]] double valve_mass_flow(const PlantState& x, const Opening& opening) const;
   /// With `only_relief`, the effects that act in the derivative are known to be off (the usual case: faults and
   /// hidden effects mostly act on the valve's opening), and their terms are not computed.
@@ -83,6 +107,8 @@ private:
   const Plant& nominal_;
   Effects effects_;
   Relief relief_;
+  double wall_temperature_;  ///< K
+  double inverse_mass_;      ///< 1/kg: of the true mass
 };
 
 } // namespace pta::model

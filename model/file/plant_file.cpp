@@ -2,6 +2,7 @@
 
 #include "model/geometry_map.hpp"
 #include "model/polynomial_map.hpp"
+#include "model/quantities.hpp"
 
 namespace pta::file {
 namespace {
@@ -67,41 +68,46 @@ std::shared_ptr<const model::ChamberMaps> read_maps(YamlMap& maps) {
   maps.fail("kind", "must be polynomial or geometry (got '" + kind + "')");
 }
 
+/// A plant file quantity (model/quantities.hpp) from its section: "load.mass" is `mass` of `load`, required.
+double read(YamlMap& section, const model::Quantity& q) {
+  return section.within(std::string(q.name.substr(q.name.find('.') + 1)), q.lowest, q.highest);
+}
+/// The same where the key may be left out: its nominal value then.
+double read_optional(YamlMap& section, const model::Quantity& q) {
+  return section.within(std::string(q.name.substr(q.name.find('.') + 1)), q.lowest, q.highest, q.nominal);
+}
+
 model::Load read_load(YamlMap& map) {
   model::Load load;
-  // Bounds of physical sense (docs/plant-file.md): a mass of 1e308 kg ran and wrote NaN.
-  load.mass = map.within("mass", 1e-3, 1e5);           // kg
-  load.stiffness = map.within("stiffness", 0.0, 1e9);  // N/m
-  load.damping = map.within("damping", 0.0, 1e8);      // N s/m
+  // Bounds of physical sense: a mass of 1e308 kg ran and wrote NaN.
+  load.mass = read(map, model::quantity("load.mass"));
+  load.stiffness = read(map, model::quantity("load.stiffness"));
+  load.damping = read(map, model::quantity("load.damping"));
   map.finish();
   return load;
 }
 
 model::Gas read_gas(YamlMap& map) {
   model::Gas gas;
-  gas.polytropic_exponent = map.within("polytropic_exponent", 1.0, 1.4); // isothermal to adiabatic
-  gas.temperature = map.within("temperature", 100.0, 1000.0);          // K
-  gas.ambient_pressure = map.within("ambient_pressure", 1e3, 1e6);     // Pa, absolute
-  gas.ambient_density = map.within("ambient_density", 1e-2, 100.0);    // kg/m^3
-  gas.gas_constant = map.number("gas_constant", model::air_gas_constant);
-  if (!(gas.gas_constant > 0.0)) map.fail("gas_constant", "must be positive");
+  gas.polytropic_exponent = read(map, model::quantity("gas.polytropic_exponent"));
+  gas.temperature = read(map, model::quantity("gas.temperature"));
+  gas.ambient_pressure = read(map, model::quantity("gas.ambient_pressure"));
+  gas.ambient_density = read(map, model::quantity("gas.ambient_density"));
+  gas.gas_constant = read_optional(map, model::quantity("gas.gas_constant"));
   map.finish();
   return gas;
 }
 
 model::Valve read_valve(YamlMap& map, const model::Gas& gas) {
   model::FlowFunction psi;
-  psi.critical_ratio = map.number("critical_ratio");
-  if (!(psi.critical_ratio > 0.0 && psi.critical_ratio < 1.0)) map.fail("critical_ratio", "must lie in (0, 1)");
-  psi.subsonic_index = map.number("subsonic_index", 0.5);
-  if (!(psi.subsonic_index > 0.0)) map.fail("subsonic_index", "must be positive");
-  psi.laminar_ratio = map.number("laminar_ratio", 0.999);
-  if (!(psi.laminar_ratio > psi.critical_ratio && psi.laminar_ratio <= 1.0))
-    map.fail("laminar_ratio", "must lie in (critical_ratio, 1]");
-  const double supply = map.number("supply_pressure");
-  if (!(supply > gas.ambient_pressure && supply <= 1e8))
+  psi.critical_ratio = read(map, model::quantity("valve.critical_ratio"));
+  psi.subsonic_index = read_optional(map, model::quantity("valve.subsonic_index"));
+  psi.laminar_ratio = read_optional(map, model::quantity("valve.laminar_ratio"));
+  if (!(psi.laminar_ratio > psi.critical_ratio)) map.fail("laminar_ratio", "must lie above critical_ratio");
+  const double supply = read(map, model::quantity("valve.supply_pressure"));
+  if (!(supply > gas.ambient_pressure))
     map.fail("supply_pressure", "must be above gas.ambient_pressure (" + show_number(gas.ambient_pressure) +
-                                    " Pa: it is absolute) and at most 1e8 Pa (got " + show_number(supply) + ")");
+                                    " Pa: it is absolute; got " + show_number(supply) + ")");
   YamlMap table = map.map("conductance");
   std::vector<double> position = table.numbers("position");
   std::vector<double> value = table.numbers("value");

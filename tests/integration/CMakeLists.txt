@@ -97,7 +97,9 @@ function(pta_diagnosis_test name)
                        ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
 endfunction()
 foreach(effect coulomb_friction leak_conductance valve_dead_band valve_delay stiffness_error force_gain
-        polytropic_exponent exhaust_conductance_error supply_droop position_offset pressure_offset heat_time_constant)
+        polytropic_exponent exhaust_conductance_error supply_droop position_offset pressure_offset heat_time_constant
+        mass_error damping_error volume_error dead_volume temperature_offset inflow_conductance_error
+        supply_pressure_offset spool_lag position_sensor_lag pressure_sensor_lag)
   pta_diagnosis_test(finds_${effect} effect ${effect})
 endforeach()
 pta_diagnosis_test(names_coulomb_behind_stribeck_friction stribeck)

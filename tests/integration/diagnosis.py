@@ -6,7 +6,7 @@ nominal plant.
 
 usage: diagnosis.py effect NAME OUT      the hidden effect is the top cause (or in a documented confounded pair of
                                          at most 2), its value within 25 % (offsets: or 1 noise sigma), validation
-                                         RMS z down at least 50 %
+                                         RMS z down at least 50 % and, but for BEYOND_THE_FLOOR, at the floor
        diagnosis.py stribeck OUT         Coulomb and Stribeck friction hidden: coulomb_friction named
        diagnosis.py none OUT             no effect, 10 noise seeds: verdict none in at least 9
        diagnosis.py two OUT              a leak and Coulomb friction at once: both named, from signals.csv and
@@ -41,7 +41,20 @@ RANGES = {
     "position_offset": (2e-4, 1e-3, True),
     "pressure_offset": (500.0, 2000.0, True),
     "heat_time_constant": (0.5, 3.0, False),
+    "mass_error": (0.2, 0.6, True),
+    "damping_error": (0.4, 1.0, True),
+    "volume_error": (0.10, 0.30, True),
+    "dead_volume": (2e-4, 6e-4, False),
+    "temperature_offset": (15.0, 40.0, True),
+    "inflow_conductance_error": (0.10, 0.30, True),
+    "supply_pressure_offset": (1e4, 3e4, True),
+    "spool_lag": (0.005, 0.020, False),
+    "position_sensor_lag": (0.005, 0.020, False),
+    "pressure_sensor_lag": (0.005, 0.020, False),
 }
+# Whose replay from noisy states the extended model cannot bring to the floor (docs/diagnosis.md): the breakaway of
+# Coulomb friction. Every other hidden effect must leave the extended model within floor_multiple floors.
+BEYOND_THE_FLOOR = {"coulomb_friction"}
 
 
 def seed_for(name):
@@ -133,6 +146,8 @@ def effect(name, out):
     print(f"validation RMS z {before:.4g} m -> {after:.4g} m")
     if not after <= 0.5 * before:
         failures.append(f"validation RMS z only down to {after / before:.0%} of the nominal model's")
+    if d["verdict"] == "unexplained" and name not in BEYOND_THE_FLOOR:
+        failures.append(f"the extended model is not at the noise floor: {d['remains']}")
     return failures
 
 

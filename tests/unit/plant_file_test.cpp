@@ -67,8 +67,8 @@ TEST(PlantFile, NonMonotoneConductanceTableIsRefused) {
 }
 
 TEST(PlantFile, CriticalRatioOutsideZeroToOneIsRefused) {
-  expect_refused(edited("critical_ratio: 0.528", "critical_ratio: 1.2"), "valve.critical_ratio", "(0, 1)");
-  expect_refused(edited("critical_ratio: 0.528", "critical_ratio: 0"), "valve.critical_ratio", "(0, 1)");
+  expect_refused(edited("critical_ratio: 0.528", "critical_ratio: 1.2"), "valve.critical_ratio", "[0.001, 0.999]");
+  expect_refused(edited("critical_ratio: 0.528", "critical_ratio: 0"), "valve.critical_ratio", "[0.001, 0.999]");
 }
 
 TEST(PlantFile, SupplyNotAboveAmbientIsRefused) {
