@@ -4,70 +4,32 @@
 #include "protocol/text_digits.hpp"
 
 #include <algorithm>
+#include <array>
 
 namespace pta::diagnose {
 namespace {
 
-/// A candidate of a declared quantity, searched over [lower, upper] (inside its physical range, or no build).
-consteval Candidate searched(const model::Quantity& q, double lower, double upper, bool logarithmic,
-                             std::string_view refines, std::string_view signature, std::string_view excited_by) {
-  if (!(q.lowest <= lower && lower < upper && upper <= q.highest))
+/// The candidate of a declared quantity with a search; candidate_table is built at compile time, where a throw is
+/// a build error.
+constexpr Candidate candidate_of(const model::Quantity& q) {
+  const model::Search& s = q.search;
+  if (!(q.lowest <= s.lower && s.upper <= q.highest))
     throw "diagnose::candidates: the search range must lie inside the quantity's physical range";
+  if (s.logarithmic && !(s.lower > 0.0)) throw "diagnose::candidates: a logarithmic search starts above 0";
   if (q.fault) throw "diagnose::candidates: a test-mode fault is not a property of a rig";
-  return {q.name, q.unit, lower, upper, logarithmic, refines, signature, excited_by, q.doc};
+  return {q.name, q.unit, s.lower, s.upper, s.logarithmic, s.refines, s.signature, s.excited_by, q.doc};
 }
 
-using model::quantity;
-// The costliest fit first (the gas temperature is followed over the whole recording), so that the threads that fit
-// candidates side by side finish together.
-constexpr Candidate candidate_table[] = {
-    searched(quantity("heat_time_constant"), 0.02, 30.0, true, "",
-             "pressure relaxes for seconds after a fast fill or vent", "fast fills or vents followed by holds"),
-    searched(quantity("coulomb_friction"), 0.0, 300.0, false, "",
-             "mechanical equation error follows the sign of the velocity; moves stop short",
-             "moves in both directions"),
-    searched(quantity("stribeck_friction"), 0.0, 300.0, false, "coulomb_friction",
-             "extra force at breakaway, near zero velocity", "starts from rest"),
-    searched(quantity("mass_error"), -0.5, 1.0, false, "",
-             "rest travel shifted by the weight; acceleration error in proportion to z''", "holds and fast moves"),
-    searched(quantity("damping_error"), -0.8, 2.0, false, "", "mechanical equation error proportional to the velocity",
-             "moves at several speeds"),
-    searched(quantity("leak_conductance"), 0.0, 5e-9, false, "",
-             "pressure falls while the valve is closed above ambient", "holds at pressure"),
-    searched(quantity("valve_dead_band"), 0.0, 0.4, false, "", "no flow at small valve commands",
-             "small valve commands (fine corrections, slow moves)"),
-    searched(quantity("valve_delay"), 0.0, 0.08, false, "",
-             "pressure error proportional to its rate; residual lags the input", "fast changes of the valve command"),
-    searched(quantity("spool_lag"), 0.0, 0.05, false, "", "pressure responds to a valve step smoothly, not at once",
-             "steps of the valve command"),
-    searched(quantity("stiffness_error"), -0.5, 0.5, false, "", "mechanical equation error proportional to the travel",
-             "holds at several travels"),
-    searched(quantity("force_gain"), 0.5, 1.5, false, "", "mechanical equation error proportional to the PTA force",
-             "holds at several pressures"),
-    searched(quantity("volume_error"), -0.4, 0.6, false, "",
-             "pressure rate wrong in proportion to the volume, and to the volume's change with travel",
-             "fills and vents over the travel"),
-    searched(quantity("dead_volume"), 0.0, 1e-3, false, "", "pressure rate wrong most where the chamber is small",
-             "fills and vents at short travel"),
-    searched(quantity("polytropic_exponent"), 1.0, 1.4, false, "", "pressure rate wrong in proportion to the flow",
-             "fast fills and vents"),
-    searched(quantity("temperature_offset"), -40.0, 60.0, false, "",
-             "pressure rate wrong in proportion to the flow, not to the travel's rate", "fills and vents"),
-    searched(quantity("inflow_conductance_error"), -0.6, 0.6, false, "", "pressure error only while filling",
-             "filling"),
-    searched(quantity("exhaust_conductance_error"), -0.6, 0.6, false, "", "pressure error only while venting",
-             "venting"),
-    searched(quantity("supply_pressure_offset"), -5e4, 5e4, false, "",
-             "filling rate wrong, most near the supply pressure", "fills to high pressure"),
-    searched(quantity("supply_droop"), 0.0, 0.6, false, "", "pressure error only while filling, growing with the opening",
-             "filling at large openings"),
-    searched(quantity("position_offset"), -5e-3, 5e-3, false, "", "constant travel residual at rest", "any recording"),
-    searched(quantity("pressure_offset"), -1e4, 1e4, false, "", "constant pressure residual at rest", "any recording"),
-    searched(quantity("position_sensor_lag"), 0.0, 0.05, false, "", "travel residual proportional to the velocity",
-             "fast moves"),
-    searched(quantity("pressure_sensor_lag"), 0.0, 0.05, false, "",
-             "pressure residual proportional to the pressure's rate, the travel unaffected", "fast fills and vents"),
-};
+/// Every declared quantity with a search, in the declarations' order.
+constexpr auto candidate_table = [] {
+  constexpr auto count = static_cast<size_t>(
+      std::ranges::count_if(model::quantity_table, [](const model::Quantity& q) { return q.is_candidate(); }));
+  std::array<Candidate, count> out{};
+  size_t i = 0;
+  for (const model::Quantity& q : model::quantity_table)
+    if (q.is_candidate()) out[i++] = candidate_of(q);
+  return out;
+}();
 
 constexpr ConfoundedPair pair_table[] = {
     {"stiffness_error", "force_gain",
@@ -103,9 +65,9 @@ constexpr ConfoundedPair pair_table[] = {
 std::span<const Candidate> candidates() { return candidate_table; }
 
 const Candidate* candidate_named(std::string_view effect) {
-  const auto* found = std::find_if(std::begin(candidate_table), std::end(candidate_table),
+  const auto* found = std::find_if(candidate_table.begin(), candidate_table.end(),
                                    [&](const Candidate& c) { return c.effect == effect; });
-  return found == std::end(candidate_table) ? nullptr : found;
+  return found == candidate_table.end() ? nullptr : found;
 }
 
 std::string candidate_list() {

@@ -261,7 +261,7 @@ CandidateFit fit_candidate(const Reference& ref, const ReplayData& data, const C
   return fit;
 }
 
-/// work(i) for i in [0, count) on `threads` threads, the costliest (lowest i) first.
+/// work(i) for i in [0, count) on `threads` threads, in that order.
 void in_parallel(size_t count, int threads, const std::function<void(size_t)>& work) {
   std::atomic<size_t> next{0};
   std::vector<std::jthread> workers;
@@ -434,7 +434,8 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
     for (size_t position = 0; position < order.size(); ++position) rank[order[position]] = static_cast<int>(position) + 1;
     r.fits.resize(tried.size());
     std::mutex report;
-    in_parallel(tried.size(), options.threads, [&](size_t i) {
+    in_parallel(tried.size(), options.threads, [&](size_t position) { // the full fits first
+      const size_t i = order[position];
       r.fits[i] = fit_candidate(ref, data, *tried[i], screens[i], rank[i] <= options.full_fits, options);
       r.fits[i].screen_rank = rank[i];
       const std::lock_guard lock(report);
