@@ -39,6 +39,25 @@ double noise_floor(const std::vector<double>& values) {
   return 1.4826 * *middle / std::sqrt(20.0);
 }
 
+double fastest_pressure_rate(const model::Plant& plant) {
+  // The valve's largest mass flow, choked, into or out of the smallest volume of the maps' range, at the
+  // plant's polytropic exponent; the volume change of a move adds less than this at any feasible speed.
+  const model::Gas& gas = plant.gas();
+  const model::Valve& valve = plant.valve();
+  const model::MapRange& range = plant.map_range();
+  const double flow = gas.ambient_density * std::max(valve.conductance.max() * valve.supply_pressure,
+                                                     -valve.conductance.min() * (range.p_max + gas.ambient_pressure));
+  double smallest = INFINITY;
+  constexpr int steps = 16;
+  for (int i = 0; i <= steps; ++i)
+    for (int j = 0; j <= steps; ++j)
+      smallest = std::min(smallest, plant.maps()
+                                        .evaluate(range.z_min + (range.z_max - range.z_min) * i / steps,
+                                                  range.p_min + (range.p_max - range.p_min) * j / steps)
+                                        .volume.value);
+  return gas.polytropic_exponent * flow * gas.gas_constant * gas.temperature / smallest;
+}
+
 double check_recording(const Recording& r, const model::Plant& plant) {
   const size_t n = r.size();
   if (r.v.size() != n || r.z.size() != n || r.p_rel.size() != n)
@@ -80,6 +99,7 @@ double check_recording(const Recording& r, const model::Plant& plant) {
   }
   // Values and steps no plant of this kind can have: a spike of the sensor or of the file, whatever the maps say.
   const model::MapRange& range = plant.map_range();
+  const double pressure_step = spike_margin * fastest_pressure_rate(plant) * period + 10.0 * noise_floor(r.p_rel);
   const double ambient = plant.gas().ambient_pressure;
   const double supply = plant.valve().supply_pressure - ambient;
   const double travel_span = range.z_max - range.z_min;
@@ -97,6 +117,10 @@ double check_recording(const Recording& r, const model::Plant& plant) {
     } else if (k > 0 && std::abs(r.z[k] - r.z[k - 1]) > fastest_travel * period) {
       rule << "z jumps by " << r.z[k] - r.z[k - 1] << " m in one period: " << std::abs(r.z[k] - r.z[k - 1]) / period
            << " m/s, beyond the " << fastest_travel << " m/s no PTA moves its load at (a spike)";
+    } else if (k > 0 && std::abs(r.p_rel[k] - r.p_rel[k - 1]) > pressure_step) {
+      rule << "p_rel jumps by " << r.p_rel[k] - r.p_rel[k - 1] << " Pa in one period, beyond the " << pressure_step
+           << " Pa that " << spike_margin << " times the fastest fill or vent of the plant's valve and chamber ("
+           << fastest_pressure_rate(plant) << " Pa/s) and 10 noise floors allow (a spike)";
     } else {
       continue;
     }

@@ -31,8 +31,14 @@ inline constexpr double shortest_period = 1e-4, longest_period = 0.1;
 /// m/s: no PTA moves its load this fast (the fastest feasible moves reach 0.5 m/s); a sample that jumps further in
 /// one period than this allows is a spike of the sensor or the file, not travel.
 inline constexpr double fastest_travel = 2.0;
+/// How many times the fastest pressure rate of the plant (fastest_pressure_rate) a sample may step by before it is
+/// a spike: room for a chamber that is smaller or a valve that is larger than the plant file says.
+inline constexpr double spike_margin = 4.0;
 /// m: travel beyond which a recording whose valve command never changes cannot be explained by noise.
 inline constexpr double travel_without_valve = 1e-3;
+
+/// Pa/s: the fastest the plant's valve can fill or vent its chamber (choked flow into the maps' smallest volume).
+[[nodiscard]] double fastest_pressure_rate(const model::Plant& plant);
 
 /// The median of the steps between successive times (s): a recording's period, whatever a few late samples did.
 /// Needs at least two times.

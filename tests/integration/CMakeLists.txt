@@ -114,7 +114,8 @@ set_tests_properties(diagnosis.refuses_bad_input PROPERTIES LABELS "integration;
                      ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
 # A rig simulated independently in Python (its own integration, friction and leak laws, fractional valve delay and
 # controller): diagnosis must not be tuned to its own emulator.
-foreach(case none friction leak delay position_friction sensor_backlash)
+foreach(case none friction leak delay position_friction sensor_backlash heavy_load small_inflow dead_volume
+        pressure_sensor_lag)
   add_test(NAME diagnosis.foreign_rig_${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/foreign_rig.py ${case}
                    ${CMAKE_CURRENT_BINARY_DIR}/diagnosis-foreign-${case})

@@ -3,7 +3,7 @@
 rule, a non-zero exit and no crash: a missing column, a value that is not a number, time not increasing, a gap, under
 2 s, a recording outside the plant's maps, a candidate the recording does not excite, an unknown candidate, a plant
 file whose effects section names no effect; values the plant cannot have (one z sample of 1e200, a spike of 0.199 m
-inside the travel allowance, a pressure below vacuum or above the supply), time in milliseconds, a valve command that
+inside the travel allowance, a pressure step of 20 kPa in one period, a pressure below vacuum or above the supply), time in milliseconds, a valve command that
 never moves while the travel does (in a CSV, and a candump log without ValveCommand frames), a candump log missing
 exactly 256 sensor frames (the 8-bit counter wraps over the gap). Each bad file is derived from one good recording.
 
@@ -57,7 +57,7 @@ cases = [
     ("not excited", write("never-filling", header, [edit(r, V, str(min(float(r.split(",")[V]), 0.0))) for r in rows]),
      ["--candidates", "supply_droop"], r"never-filling.csv: supply_droop is not excited: .* it needs filling at large"),
     ("unknown candidate", f"{out}/run/signals.csv", ["--candidates", "coulomb_friction,stiction"],
-     r"--candidates: unknown effect 'stiction' \(known: heat_time_constant, coulomb_friction, "),
+     r"--candidates: unknown effect 'stiction' \(known: coulomb_friction, stribeck_friction, "),
 ]
 cases += [
     ("one z sample of 1e200", write("huge-z", header, rows[:4000] + [edit(rows[4000], Z, "1e200")] + rows[4001:]), [],
@@ -66,6 +66,9 @@ cases += [
      r"spike.csv: sample 4001 \(t = 4.001 s\): z = 0.199 m lies further outside the maps' travel"),
     ("a spike inside the travel allowance", write("jump", header, rows[:4000] + [edit(rows[4000], Z, "0.06")] + rows[4001:]),
      [], r"jump.csv: sample 4001 \(t = 4.001 s\): z jumps by 0.03\d* m in one period: .* m/s, beyond the 2 m/s"),
+    ("a pressure spike inside the supply's range", write("p-jump", header, rows[:4000] +
+     [edit(rows[4000], P, repr(float(rows[4000].split(",")[P]) + 2e4))] + rows[4001:]), [],
+     r"p-jump.csv: sample 4001 \(t = 4.001 s\): p_rel jumps by \d+ Pa in one period, beyond the [\d.]+ Pa that 4 times"),
     ("a pressure below vacuum", write("vacuum", header, rows[:10] + [edit(rows[10], P, "-2e5")] + rows[11:]), [],
      r"vacuum.csv: sample 11 \(t = 0.011 s\): p_rel = -200000 Pa lies below vacuum"),
     ("a pressure above the supply", write("above", header, rows[:10] + [edit(rows[10], P, "5e6")] + rows[11:]), [],

@@ -6,7 +6,12 @@ up against these small model-form differences: no cause where nothing is hidden,
 is. Two effects no candidate holds (friction that grows with the travel, a position sensor with 30 um of backlash)
 must give the verdict unexplained, saying where the misfit remains: never none, never a cause that fits.
 
-usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay, position_friction, sensor_backlash"""
+Four quantities of the plant file and the sensors, hidden their own way (a heavier load, a smaller inflow
+conductance, hoses' dead volume, a pressure transducer's lag integrated in substeps), must be named with their value
+within 25 % and the extended model at the noise floor.
+
+usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay, position_friction, sensor_backlash,
+                                         heavy_load, small_inflow, dead_volume, pressure_sensor_lag"""
 import json
 import math
 import os
@@ -62,6 +67,10 @@ def simulate(effects, seed, duration=30.0):
     coulomb, leak, delay = effects.get("friction", 0.0), effects.get("leak", 0.0), effects.get("delay", 0.0)
     growing = effects.get("position_friction", 0.0)  # N at the maps' top travel, 0 at their bottom (12 mm)
     backlash = effects.get("backlash", 0.0)  # m: the sensor's reading moves only once the travel pulls it
+    true_mass = mass * (1.0 + effects.get("mass", 0.0))  # kg: a heavier load than the plant file's
+    inflow_gain = 1.0 + effects.get("inflow", 0.0)  # of the supply path's conductance
+    hoses = effects.get("dead_volume", 0.0)  # m^3 beyond the volume map
+    pressure_lag = effects.get("pressure_lag", 0.0)  # s: the transducer's time constant, integrated in substeps
 
     def rate(x, v):
         z, zd, p_rel = x
@@ -70,9 +79,9 @@ def simulate(effects, seed, duration=30.0):
         vz = (volume(z + h, p_rel) - volume(z - h, p_rel)) / (2 * h)
         vp = (volume(z, p_rel + 100.0) - volume(z, p_rel - 100.0)) / 200.0
         friction = -(coulomb + growing * max(z - 0.012, 0.0) / 0.038) * zd / math.sqrt(zd * zd + 4e-8)  # its own smooth sign
-        zdd = (force(z, p_rel) - stiffness * z - damping * zd + friction) / mass + G
-        flow = valve_flow(v, p) - leak * p_rel  # the leak laminar: in proportion to the pressure above ambient
-        pd = chi * (flow * R * temperature - zd * p * vz) / (volume(z, p_rel) + chi * p * vp)
+        zdd = (force(z, p_rel) - stiffness * z - damping * zd + friction) / true_mass + G
+        flow = valve_flow(v, p) * (inflow_gain if v > 0 else 1.0) - leak * p_rel  # the leak laminar: in proportion to p_rel
+        pd = chi * (flow * R * temperature - zd * p * vz) / (volume(z, p_rel) + hoses + chi * p * vp)
         return (zd, zdd, pd)
 
     def rk4(x, v, h):
@@ -105,12 +114,12 @@ def simulate(effects, seed, duration=30.0):
     z0 = 0.018
     x = [z0, 0.0, rest_pressure(z0)]
     integral, commands, rows = 0.0, [], []
-    reading = x[0]
+    reading, sensed_p = x[0], x[2]
     for k in range(int(duration / PERIOD) + 1):
         t = k * PERIOD
         reading = min(max(reading, x[0] - backlash / 2), x[0] + backlash / 2)
         z_meas = round((reading + rng.gauss(0, 1e-6)) / 1e-6) * 1e-6
-        p_meas = round((x[2] + rng.gauss(0, 20.0)) / 2.0) * 2.0
+        p_meas = round((sensed_p + rng.gauss(0, 20.0)) / 2.0) * 2.0
         z_ref = reference(t)
         integral += (z_ref - z_meas) * PERIOD
         p_ref = rest_pressure(z_ref) + 4e5 * (z_ref - z_meas) + 4e6 * integral
@@ -126,6 +135,10 @@ def simulate(effects, seed, duration=30.0):
         h = PERIOD / SUBSTEPS
         for s in range(SUBSTEPS):
             x = rk4(x, older if (s + 0.5) * h < fraction * PERIOD else newer, h)
+            if pressure_lag > 0.0:  # explicit Euler of p_sensed' = (p - p_sensed) / tau at each substep
+                sensed_p += h / pressure_lag * (x[2] - sensed_p)
+        if pressure_lag == 0.0:
+            sensed_p = x[2]
     return rows
 
 
@@ -133,7 +146,8 @@ case, out = sys.argv[1], sys.argv[2]
 os.makedirs(out, exist_ok=True)
 effects = {"none": {}, "friction": {"friction": 40.0}, "leak": {"leak": 7.5e-10},  # kg/(s Pa): about an orifice of 2e-10 m^3/(s Pa) at 40 kPa
            "delay": {"delay": 0.0065}, "position_friction": {"position_friction": 60.0},
-           "sensor_backlash": {"backlash": 30e-6}}[case]
+           "sensor_backlash": {"backlash": 30e-6}, "heavy_load": {"mass": 0.2}, "small_inflow": {"inflow": -0.23},
+           "dead_volume": {"dead_volume": 4e-4}, "pressure_sensor_lag": {"pressure_lag": 0.008}}[case]
 rows = simulate(effects, seed=5)
 with open(f"{out}/recording.csv", "w") as f:
     f.write("t,v,z,p_rel\n")
@@ -147,7 +161,17 @@ if run.returncode != 0:
 d = json.load(open(f"{out}/diagnosis/diagnosis.json"))
 causes = [c["effect"] for c in d["causes"]]
 expected = {"none": None, "friction": "coulomb_friction", "leak": "leak_conductance", "delay": "valve_delay",
-            "position_friction": "unexplained", "sensor_backlash": "unexplained"}[case]
+            "position_friction": "unexplained", "sensor_backlash": "unexplained", "heavy_load": "mass_error",
+            "small_inflow": "inflow_conductance_error", "dead_volume": "dead_volume",
+            "pressure_sensor_lag": "pressure_sensor_lag"}[case]
+# Hidden quantities of the plant file's and the sensors' whose value the diagnosis must find within 25 %.
+HIDDEN = {"heavy_load": 0.2, "small_inflow": -0.23, "dead_volume": 4e-4, "pressure_sensor_lag": 0.008}
+
+
+def documented_pair(a, b):
+    return any(line.startswith("|") and f"`{a}`" in line and f"`{b}`" in line
+               for line in open(f"{SOURCE}/docs/diagnosis.md"))
+
 if expected is None:
     ok = d["verdict"] == "none"
 elif expected == "unexplained":
@@ -160,5 +184,12 @@ else:
         ok = abs(top["value"] - 40.0) <= 10.0
     if ok and case == "delay":
         ok = abs(top["value"] - 0.0065) <= 0.25 * 0.0065
+    if case in HIDDEN:
+        # Named first, or ambiguous with a documented partner (then its fit of the first round is the value).
+        ambiguous = d["verdict"] == "ambiguous" and expected in d["ambiguous"] and len(d["ambiguous"]) <= 2 and all(
+            documented_pair(expected, other) for other in d["ambiguous"] if other != expected)
+        fit = top if ok else next((f for f in d["ranking"] if f["effect"] == expected), {}) if ambiguous else {}
+        ok = bool(fit) and abs(fit["value"] - HIDDEN[case]) <= 0.25 * abs(HIDDEN[case]) and d["verdict"] != "unexplained"
+        print(f"{case}: {expected} hidden {HIDDEN[case]}, found {fit.get('value')}")
 print(f"{case}: verdict {d['verdict']}, causes {d['causes']}: {'ok' if ok else 'FAILED'}")
 sys.exit(0 if ok else 1)
