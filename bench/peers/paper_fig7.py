@@ -153,7 +153,7 @@ for k in range(int(round(DURATION / PERIOD)) + 1):
         v = 0.0
     v = round(min(max(v, -1.0), 1.0) * 32767) / 32767
     rows.append((t, z_read, p_read, v))
-    x = solve_ivp(rig, (t, t + PERIOD), x, args=(v,), rtol=1e-9, atol=[1e-12, 1e-10, 1e-4]).y[:, -1]
+    x = solve_ivp(rig, (t, t + PERIOD), x, args=(v,), rtol=1e-6, atol=[1e-9, 1e-7, 1e-2]).y[:, -1]
 
 with open(sys.argv[2], "w") as out:
     out.write("t_s,z_m,p_rel_Pa,v\n")
