@@ -14,7 +14,7 @@ struct FeedbackGains {
 enum class AntiWindupMode {
   none,             ///< the paper's baseline: the position integrator always integrates
   conditional,      ///< hold the integrator while the valve saturates and the error drives further into saturation
-  back_calculation, ///< feed the unrealisable part of the pressure reference back to the integrator (NOTES section 5)
+  back_calculation, ///< feed the unrealisable part of the pressure reference back to the integrator (docs/background.md section 5)
 };
 
 struct AntiWindup {

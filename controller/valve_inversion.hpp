@@ -1,5 +1,5 @@
 #pragma once
-// Valve inversion, eqs (21)-(23), with the erratum of NOTES.md section 1: psi and rho_a take the absolute pressure
+// Valve inversion, eqs (21)-(23), with the erratum of docs/background.md section 1: psi and rho_a take the absolute pressure
 // p = x3 + p_a, not x3.
 
 #include "model/plant.hpp"

@@ -45,7 +45,7 @@ struct CandidateFit {
   int screen_rank = 0;               ///< 1: the screen predicted it the lowest cost of the round
   double estimation_cost = 0.0;      ///< mean square of the scaled residuals on the estimation segments
   double validation_cost = 0.0;      ///< the same on the validation segments
-  double aic = 0.0, bic = 0.0;       ///< on the estimation segments (NOTES.md section 4)
+  double aic = 0.0, bic = 0.0;       ///< on the estimation segments (docs/background.md section 4)
   double rms_z = 0.0, rms_p = 0.0;   ///< m, Pa: validation
   double rms_ratio = 1.0;            ///< sqrt(validation cost / the reference model's)
   double significance = 0.0;         ///< |value - the reference model's value| / uncertainty

@@ -26,7 +26,7 @@ struct Evidence {
   double mechanical_rms = 0.0;          ///< N
   double pneumatic_rms = 0.0;           ///< Pa/s
   std::vector<SignatureCorrelation> correlations;
-  /// Fraction of the replay residual's autocorrelations at lags 1..50 outside the 99 % band +-2.58/sqrt(N) (NOTES
+  /// Fraction of the replay residual's autocorrelations at lags 1..50 outside the 99 % band +-2.58/sqrt(N) (docs/background.md
   /// section 4): 0.01 for white residuals.
   double whiteness_z = 0.0, whiteness_p = 0.0;
 };

@@ -1,6 +1,6 @@
 #pragma once
 // Effects the nominal model of eqs (2), (7), (9) lacks, for the emulator's hidden effects and for diagnosing measured
-// data (NOTES.md section 4). With every effect off, RigPhysics is the nominal Plant to rounding.
+// data (docs/background.md section 4). With every effect off, RigPhysics is the nominal Plant to rounding.
 
 #include "model/plant.hpp"
 

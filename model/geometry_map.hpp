@@ -1,6 +1,6 @@
 #pragma once
 // Maps of a rectangular chamber from its geometry: both layers bulge into circular arcs (pouch-motor model,
-// Niiyama et al. 2015) with the fabric's strain correction; n equal chambers in series. NOTES.md section 3.
+// Niiyama et al. 2015) with the fabric's strain correction; n equal chambers in series. docs/background.md section 3.
 
 #include "model/maps.hpp"
 

@@ -1,5 +1,5 @@
 #pragma once
-// The PTA rig in state space: eqs (2), (7), (12) of the paper, with the gravity sign of eq (2) (NOTES.md section 1:
+// The PTA rig in state space: eqs (2), (7), (12) of the paper, with the gravity sign of eq (2) (docs/background.md section 1:
 // eq (12a) misprints -g). State x = [z, z_dot, p - p_a], input u = mdot.
 
 #include "model/maps.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The socketcand TCP protocol's raw mode (NOTES.md section 6): ASCII messages `< ... >` without separators.
+// The socketcand TCP protocol's raw mode (docs/background.md section 6): ASCII messages `< ... >` without separators.
 //
 //   server -> client   < hi >   < ok >   < frame 123 1436509053.249713 DEADBEEF >   < frame 123 0.000000  >
 //   client -> server   < open vcan0 >   < rawmode >   < send 123 4 DE AD BE EF >   < echo >

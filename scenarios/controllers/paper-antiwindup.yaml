@@ -1,5 +1,5 @@
 # The paper's controller (section 5) on the reference rig: flatness-based feedforward, P on pressure, I on position,
-# with back-calculation anti-windup through the realisable pressure reference (NOTES section 5). Fields: docs/controller-file.md. Units: SI.
+# with back-calculation anti-windup through the realisable pressure reference (docs/background.md section 5). Fields: docs/controller-file.md. Units: SI.
 model: ../plants/pta200.yaml   # plant file the feedforward and the valve inversion use
 control_period: 0.001          # s: one step per sensor frame at 1 kHz
 gains:

@@ -1,5 +1,5 @@
 # pta200, geometry model: a 200 x 200 mm single-chamber PTA on the paper's rig, with maps computed from the chamber's
-# geometry (circular arcs with fabric strain, NOTES.md section 3). This is the reference rig's "truth": the grid that
+# geometry (circular arcs with fabric strain, docs/background.md section 3). This is the reference rig's "truth": the grid that
 # pta200.yaml's polynomial maps are fitted to is sampled from it. Where each number comes from: docs/reference-rig.md.
 # Units: SI (m, Pa absolute unless named p_rel, kg, N, s, K).
 maps:

@@ -46,7 +46,7 @@ R = 287.058
 
 
 def psi(r):
-    """ISO 6358 with a laminar branch above r = 0.999, as NOTES.md section 2 describes it."""
+    """ISO 6358 with a laminar branch above r = 0.999, as docs/background.md section 2 describes it."""
     if r <= b:
         return 1.0
     lam = 0.999

@@ -1,4 +1,4 @@
-// The geometry map: the pouch-motor relations of NOTES.md section 3.
+// The geometry map: the pouch-motor relations of docs/background.md section 3.
 
 #include "model/geometry_map.hpp"
 #include "model/polynomial_map.hpp"

@@ -1,4 +1,4 @@
-// Valve flow: eqs (8)-(9) with the ISO 6358 options of NOTES.md section 2.
+// Valve flow: eqs (8)-(9) with the ISO 6358 options of docs/background.md section 2.
 
 #include "model/valve.hpp"
 
