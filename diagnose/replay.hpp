@@ -16,8 +16,8 @@ namespace pta::diagnose {
 struct Smoothed {
   std::vector<double> value, rate, acceleration; ///< unit, unit/s, unit/s^2
 };
-/// Fits a quadratic (cubic for the acceleration) over 2 half_width + 1 samples around each one, shifted inward at
-/// the ends.
+/// Fits a cubic (value, rate and acceleration from the one fit) over 2 half_width + 1 samples around each one,
+/// shifted inward at the ends.
 [[nodiscard]] Smoothed smooth(std::span<const double> signal, double period, int half_width);
 
 /// Samples [begin, end]: the model starts from the measured state at begin and predicts begin + 1 .. end.
