@@ -124,9 +124,16 @@ with Rig() as rig:
     turned_away = first_answer(at_once)
     time.sleep(5.5)
     newcomer = connect(rig.port)
-    admitted = first_answer(newcomer)
-    newcomer.settimeout(1.0)
-    newcomer.recv(64)  # its answer to rawmode
+    # Its whole handshake (hi, then the answers to open and rawmode), however the bus's writes coalesced in TCP: on a
+    # busy host all three arrive in one read, and a second read waited for nothing.
+    newcomer.settimeout(5.0)
+    handshake = b""
+    while handshake.count(b"< ok >") < 2 and b"too many clients" not in handshake:
+        chunk = newcomer.recv(64)
+        if not chunk:
+            break
+        handshake += chunk
+    admitted = "hi" if handshake.startswith(b"< hi >") and handshake.count(b"< ok >") == 2 else repr(handshake)
     closed = sum(1 for c in idle if is_closed(c))
     print(f"64 idle clients: {answers.count('hi')} accepted; one more at once: {turned_away}; after 5.5 s of "
           f"silence a newcomer: {admitted}, {closed} idle client closed for it")
