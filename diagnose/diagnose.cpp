@@ -135,6 +135,7 @@ struct Screen {
   Eigen::VectorXd theta;       ///< every parameter; the candidate's at the scan's best
   double lowest = 0.0, highest = 0.0; ///< of the scan's costs
   double predicted = 0.0;      ///< cost after one Gauss-Newton step in the candidate alone
+  size_t rows = 0;             ///< residuals of the estimation segments: the fit's value count
   bool excited = true;
 };
 
@@ -182,6 +183,7 @@ Screen screen_candidate(const Reference& ref, const ReplayData& data, const Cand
     gradient += slope * best_residuals[row];
     curvature += slope * slope;
   }
+  screen.rows = best_residuals.size();
   const double rows = std::max<double>(1.0, static_cast<double>(best_residuals.size()));
   screen.predicted = curvature > 0.0 ? std::max(0.0, best_cost - gradient * gradient / curvature / rows) : best_cost;
   return screen;
@@ -202,8 +204,7 @@ CandidateFit fit_candidate(const Reference& ref, const ReplayData& data, const C
   fit.excited = screen.excited;
   fit.fitted = full && screen.excited;
 
-  const Evaluation start = problem.evaluate(theta, false);
-  OutputError functor{problem, static_cast<int>(start.residuals.size())};
+  OutputError functor{problem, static_cast<int>(screen.rows)};
   if (fit.fitted) {
     Eigen::LevenbergMarquardt<OutputError> lm(functor);
     lm.parameters.maxfev = 40 * static_cast<int>(k);
