@@ -92,17 +92,19 @@ void Recorder::decode_status(const CanFrame& frame, TraceRow& current) {
     current.y_d = a.reference_position;
     current.x3_d = a.pressure_reference;
     current.saturated = a.saturated != 0.0;
-    current.has_status = true;
     current.reference_fresh = true;
+    status_a_seen_ = true;
   } else if (ControllerStatusB b; decode(frame, b) == DecodeStatus::ok) {
     current.u_ff = b.feedforward_flow;
     current.u_fb = b.feedback_flow;
     current.integrator = b.integrator_pressure;
-    current.has_status = true;
+    status_b_seen_ = true;
   } else if (ValveCommand v; decode(frame, v) == DecodeStatus::ok) {
     current.v = v.spool_position;
     current.valve_answered = true;
   }
+  // Until both halves have come, one half's values would stand beside the other's zeros (a y_d of 0 m on the plot).
+  current.has_status = status_a_seen_ && status_b_seen_;
 }
 
 void Recorder::send(const CanFrame& frame) {

@@ -52,7 +52,7 @@ private:
   /// The moves and injections due at sensor time `t`, then the scenario's events of the period.
   void send_due(double t);
   /// The controller's status and valve command into the row of the period they answer.
-  static void decode_status(const protocol::CanFrame& frame, TraceRow& current);
+  void decode_status(const protocol::CanFrame& frame, TraceRow& current);
   /// The bus does not echo a node's own frames: what the harness sends is recorded here.
   void send(const protocol::CanFrame& frame);
 
@@ -68,6 +68,7 @@ private:
   std::uint64_t steps_;
   std::uint64_t sensors_ = 0;
   size_t next_move_ = 0, next_injection_ = 0;
+  bool status_a_seen_ = false, status_b_seen_ = false; ///< a row has a status once both halves have arrived
   protocol::CounterCheck sensor_counter_;
   std::optional<std::chrono::steady_clock::time_point> last_sensor_; ///< real time: when the last one arrived
 };

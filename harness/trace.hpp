@@ -21,7 +21,7 @@ struct TraceRow {
   bool saturated = false;
   bool watchdog = false;   ///< the rig's valve watchdog bit
   bool valve_answered = false; ///< a valve command answered this sensor frame
-  bool has_status = false;     ///< some controller status has arrived by this period (the values above are held)
+  bool has_status = false;     ///< both halves of the controller status (A, B) have arrived by now (values held)
   /// Status A arrived in this period: y_d, x3_d and saturated are this period's, not held from the one before (A
   /// and B alternate at 500 Hz each). Checks that compare the reference with the measurement use only these rows.
   bool reference_fresh = false;
