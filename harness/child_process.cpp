@@ -6,7 +6,6 @@
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
-#include <fstream>
 #include <stdexcept>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -32,6 +31,9 @@ ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& arg
     if (::prctl(PR_SET_PDEATHSIG, death_signal) != 0 || ::getppid() != parent) ::_exit(127);
     ::dup2(log, 1);
     ::dup2(log, 2);
+    // Nothing of the harness's but the log: a child holding the served bus's sockets would keep a connection of
+    // another child open after that one's end.
+    ::close_range(3, ~0U, 0);
     ::execv(args[0], args.data());
     std::fprintf(stderr, "cannot start %s: %s\n", args[0], std::strerror(errno));
     ::_exit(127);
@@ -45,18 +47,18 @@ ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& arg
 
 ChildProcess::~ChildProcess() { stop(); }
 
-std::string read_port_file(const std::string& path, ChildProcess& bus) {
-  for (int k = 0; k < 200; ++k) {
-    if (std::ifstream in(path); in) {
-      int port = 0;
-      if (in >> port && port > 0) return std::to_string(port);
-    }
-    if (!bus.running()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  throw std::runtime_error("pta-bus did not start (" + bus.how_it_ended() + ")");
+ServedBus serve_bus_for_children(const std::string& port_file, protocol::HostedBus::Serving serving) {
+  ServedBus served;
+  served.bus = std::make_unique<protocol::HostedBus>("127.0.0.1", 0, "vcan0", serving);
+  protocol::write_port_file(port_file, served.bus->port());
+  served.spec = "socketcand://127.0.0.1:" + std::to_string(served.bus->port()) + "/vcan0";
+  return served;
 }
 
+void ServedBus::report_trouble() const {
+  if (const std::string trouble = protocol::describe_trouble(bus->counters()); !trouble.empty())
+    spdlog::warn("the run's bus: {}", trouble);
+}
 
 bool ChildProcess::running() {
   if (ended_ || pid_ <= 0) return false;

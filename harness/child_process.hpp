@@ -3,7 +3,10 @@
 // child outlives the run, and sent its parent-death signal when the harness dies first (even by SIGKILL); how it
 // ended, in words.
 
+#include "protocol/bus_server.hpp"
+
 #include <csignal>
+#include <memory>
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -45,8 +48,17 @@ private:
   int signal_ = 0;
 };
 
-/// The TCP port a server child (pta-bus --port-file) wrote to `path` once listening, waited for up to 4 s; throws
-/// std::runtime_error when it ended or never wrote one.
-[[nodiscard]] std::string read_port_file(const std::string& path, ChildProcess& server);
+/// The bus a run's (or a replay's) child processes share, served from the harness's own process: the harness is one
+/// of its nodes without a socket hop of its own, which took paper_fig7 on processes from 1.9 to 1.1 s.
+struct ServedBus {
+  std::unique_ptr<protocol::HostedBus> bus;
+  std::string spec; ///< the transport the children are given (socketcand://127.0.0.1:PORT/vcan0)
+  /// Warns of what the bus counted going wrong (clients dropped, throttled, malformed input), if anything.
+  void report_trouble() const;
+};
+
+/// A bus on 127.0.0.1, any free port, its port written to `port_file` for other clients (python-can, candump) to join.
+/// Throws std::runtime_error when it cannot listen or the file cannot be written.
+[[nodiscard]] ServedBus serve_bus_for_children(const std::string& port_file, protocol::HostedBus::Serving serving);
 
 } // namespace pta::harness

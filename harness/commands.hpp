@@ -15,7 +15,7 @@ void add_qualify_command(CLI::App& app);
 void add_diagnose_command(CLI::App& app);
 void add_replay_command(CLI::App& app); // a recorded log against a controller build
 
-/// The running pta-harness executable's path (/proc/self/exe): pta-bus, pta-emulator and pta-controller are beside it.
+/// The running pta-harness executable's path (/proc/self/exe): pta-emulator and pta-controller are beside it.
 [[nodiscard]] std::string own_executable();
 
 } // namespace pta::harness

@@ -170,18 +170,14 @@ void add_replay_command(CLI::App& app) {
         while (const auto frame = controller_bus->receive(std::chrono::nanoseconds(0))) node.handle(*frame);
       }, options->tolerance, answer_timeout);
     } else {
-      fs::remove(out_dir + "/bus.port"); // a previous replay's port is not this bus's
-      ChildProcess bus_process("pta-bus", {bin + "/pta-bus", "--port", "0", "--port-file", out_dir + "/bus.port"},
-                               out_dir + "/bus.log");
-      const std::string transport = "socketcand://127.0.0.1:" + read_port_file(out_dir + "/bus.port", bus_process) +
-                                    "/vcan0";
+      const ServedBus served =
+          serve_bus_for_children(out_dir + "/bus.port", protocol::HostedBus::Serving::callers_thread);
       // The build follows the replay's lockstep (TestControl), as against the emulator: --test-mode.
       ChildProcess controller_process(controller_process_name,
-                                      {build, controller_file, "--transport", transport, "--test-mode"},
-                                      out_dir + "/controller.log", bus_process.pid(), SIGTERM);
-      const auto bus = protocol::open_transport(transport);
+                                      {build, controller_file, "--transport", served.spec, "--test-mode"},
+                                      out_dir + "/controller.log", 0, SIGTERM);
       try {
-        result = replay_log(log, *bus, [&] {
+        result = replay_log(log, *served.bus, [&] {
           if (!controller_process.running())
             throw std::runtime_error(std::string(controller_process_name) + " " + controller_process.how_it_ended() +
                                      " (log " + out_dir + "/controller.log)");

@@ -15,9 +15,9 @@ namespace pta::harness {
 
 struct RunOptions {
   std::string out_dir;
-  std::string bin_dir;      ///< where pta-bus, pta-emulator and pta-controller are
+  std::string bin_dir;      ///< where pta-emulator and pta-controller are
   bool rig_allowed = false; ///< --rig
-  std::string bus;          ///< emulator target: a bus to share instead of starting pta-bus (socketcan:vcan0, ...)
+  std::string bus;          ///< emulator target: a bus to share instead of serving one (socketcan:vcan0, ...)
   bool progress = true;     ///< progress lines on stderr for runs longer than a few seconds
 };
 

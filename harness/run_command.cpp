@@ -79,7 +79,7 @@ void add_run_command(CLI::App& app) {
                       "the controller executable to accept or reject (overrides the scenario's)")
       ->check(CLI::ExistingFile);
   command->add_option("--bus", options->bus,
-                      "emulator target: run on this bus instead of a pta-bus of its own (socketcan:vcan0, "
+                      "emulator target: run on this bus instead of the one the harness serves (socketcan:vcan0, "
                       "socketcand://HOST:PORT/CHANNEL)");
   command->add_flag("--inproc", options->inproc,
                     "run an emulator scenario in this process (lockstep, the project's controller): fast sweeps");

@@ -114,8 +114,8 @@ std::vector<std::string> controller_arguments(const std::string& build, const Sc
   return args;
 }
 
-/// The emulator and rig targets: the controller build as a process, with pta-bus and pta-emulator against the
-/// emulator (or on the bus given with --bus), on the rig's own bus against a rig. Supervises them: a process that
+/// The emulator and rig targets: the controller build as a process, with pta-emulator on a bus served by the harness
+/// against the emulator (or on the bus given with --bus), on the rig's own bus against a rig. Supervises them: a process that
 /// ends before the run is over fails it, a silent bus hangs it, and at the end they stop controller first. They
 /// share one process group, apart from the terminal's, so that Ctrl-C reaches the harness alone and it stops them in
 /// order; each has a parent-death signal for a harness that dies.
@@ -128,7 +128,6 @@ public:
         s.controller_build.empty() ? bin + "/pta-controller" : fs::absolute(s.controller_build).string();
     std::vector<std::string> programs = {controller_build};
     if (s.target == Target::emulator) programs.push_back(bin + "/pta-emulator");
-    if (s.target == Target::emulator && options.bus.empty()) programs.push_back(bin + "/pta-bus");
     for (const std::string& program : programs)
       if (!fs::exists(program))
         throw std::runtime_error("missing executable " + program + " (build the project first)");
@@ -136,13 +135,11 @@ public:
     if (s.target == Target::emulator && !options.bus.empty()) {
       transport = options.bus;
     } else if (s.target == Target::emulator) {
-      fs::remove(out_ + "/bus.port"); // a previous run's port is not this bus's
-      auto bus = std::make_unique<ChildProcess>(
-          "pta-bus", std::vector<std::string>{bin + "/pta-bus", "--port", "0", "--port-file", out_ + "/bus.port"},
-          out_ + "/bus.log");
-      group_ = bus->pid();
-      transport = "socketcand://127.0.0.1:" + read_port_file(out_ + "/bus.port", *bus) + "/vcan0";
-      children_.push_back(std::move(bus));
+      // Lockstep: the bus runs whenever the harness waits for a frame, which it always does; real time: in a thread
+      // of its own, so that writing the log never holds up a frame between emulator and controller.
+      served_ = serve_bus_for_children(out_ + "/bus.port", lockstep_ ? HostedBus::Serving::callers_thread
+                                                                     : HostedBus::Serving::own_thread);
+      transport = served_.spec;
     }
     if (s.target == Target::emulator) {
       std::vector<std::string> args = {bin + "/pta-emulator"};
@@ -159,7 +156,8 @@ public:
         SIGTERM)); // SIGTERM: it closes the valve as it ends
     controller_ = children_.back().get();
     if (group_ == 0) group_ = controller_->pid();
-    bus_ = open_transport(transport);
+    if (!served_.bus) joined_ = open_transport(transport);
+    bus_ = served_.bus ? served_.bus.get() : joined_.get();
   }
 
   Transport& bus() override { return *bus_; }
@@ -248,7 +246,7 @@ public:
           frame && frame->id != Message<Sensor>::spec.id)
         recorder.on_frame(*frame);
     if (emulator_ != nullptr && !result.cut_short) (void)emulator_->wait(5.0);
-    // The controller first and the bus last, so that no process sees the bus vanish under it.
+    // The controller first, then the emulator; the bus, ours, goes last.
     for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
       ChildProcess& child = **it;
       if (reported(result, child)) continue;
@@ -261,6 +259,7 @@ public:
                                   false, recorder.now(), log_of(child)});
     }
     if (group_ > 0) ::kill(-group_, SIGKILL); // nothing of the run's process group outlives it (-0 is our own)
+    if (served_.bus) served_.report_trouble();
     if (emulator_ != nullptr && result.error.empty()) {
       try {
         result.overruns = read_overruns(out_ + "/emulator.json");
@@ -272,7 +271,7 @@ public:
 
 private:
   std::string log_of(const ChildProcess& child) const {
-    return out_ + "/" + (&child == emulator_ ? "emulator" : &child == controller_ ? "controller" : "bus") + ".log";
+    return out_ + "/" + (&child == emulator_ ? "emulator" : "controller") + ".log";
   }
   static bool reported(const RunResult& result, const ChildProcess& child) {
     return std::any_of(result.processes.begin(), result.processes.end(),
@@ -290,10 +289,12 @@ private:
   std::string out_;
   bool lockstep_;
   WallClock::time_point wall_start_, last_sensor_;
-  std::vector<std::unique_ptr<ChildProcess>> children_; ///< in start order: bus, emulator, controller
+  ServedBus served_; ///< against the emulator without --bus: the bus of the run, in this process
+  std::unique_ptr<Transport> joined_; ///< or the bus given with --bus, or the rig's
+  Transport* bus_ = nullptr;
+  std::vector<std::unique_ptr<ChildProcess>> children_; ///< in start order: emulator, controller
   ChildProcess* emulator_ = nullptr;
   ChildProcess* controller_ = nullptr;
-  std::unique_ptr<Transport> bus_;
   std::optional<CanFrame> first_frame_;
   pid_t group_ = 0; ///< the run's process group, led by its first child
 };

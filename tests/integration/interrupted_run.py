@@ -68,15 +68,20 @@ def main():
     harness = subprocess.Popen([os.path.join(BUILD, "bin/pta-harness"), "run",
                                 os.path.join(SOURCE, "scenarios", scenario + ".yaml"), "--out", out],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    # Mid-run: the three children are up and the emulator's sensor frames are being recorded.
+    # Mid-run: both children (emulator, controller) are up and the emulator's sensor frames are being recorded.
     deadline = time.monotonic() + 20
     run = []
-    while len(run) < 3 and time.monotonic() < deadline:
+    while len(run) < 2 and time.monotonic() < deadline:
         run = children_of(harness.pid)
         time.sleep(0.05)
-    if len(run) < 3:
+    if len(run) < 2:
         fail(f"the run's processes did not start: {run}")
-    time.sleep(0.6 if case == "sigterm" else 1.0)  # real time: before the scenario's own kill at 1.5 s
+    if case == "sigterm":
+        time.sleep(0.6)  # real time: before the scenario's own kill at 1.5 s
+    else:  # lockstep runs 10 s in about 1 s: as soon as frames.log shows the run going (it is flushed every 0.1 s)
+        log = os.path.join(out, "frames.log")
+        while not (os.path.exists(log) and os.path.getsize(log) > 0) and time.monotonic() < deadline:
+            time.sleep(0.01)
     harness.send_signal(sent)
     output, _ = harness.communicate(timeout=30)
     ended = time.monotonic()
