@@ -20,6 +20,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <thread>
 
 namespace pta::harness {
@@ -44,6 +45,8 @@ struct Entry {
   std::string expect_failure;
   std::string refused;        ///< why the scenario did not load: an error
   std::string not_run;        ///< why a scenario that loaded is not run here (a rig's): skipped
+  bool real_time = false;     ///< paced by the clock, not by the cores: runs beside the --jobs lockstep ones
+  double emulated = 0.0;      ///< s of emulated time: a lockstep run's cost, to start the longest first
   std::unique_ptr<ChildProcess> process;
   JunitSuite suite;
   bool judged = false;
@@ -140,7 +143,7 @@ void add_nightly_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   command->add_option("--out", options->out, "output folder: one folder per scenario, junit.xml, index.html")
       ->capture_default_str();
-  command->add_option("--jobs", options->jobs, "scenarios at once")->capture_default_str()->check(CLI::PositiveNumber);
+  command->add_option("--jobs", options->jobs, "lockstep scenarios at once (the real-time ones run beside them)")->capture_default_str()->check(CLI::PositiveNumber);
   command->callback([options] {
     const int shards = shard_variable("GTEST_TOTAL_SHARDS", 1);
     const int shard = shard_variable("GTEST_SHARD_INDEX", 0);
@@ -169,6 +172,8 @@ void add_nightly_command(CLI::App& app) {
         const Scenario s = load_scenario(files[k]);
         e.name = s.name;
         e.expect_failure = s.expect_failure;
+        e.real_time = s.clock == Clock::real_time;
+        e.emulated = s.duration;
         if (s.target == Target::rig) e.not_run = "a rig scenario: run it with pta-harness run --rig";
       } catch (const std::exception& error) {
         e.refused = error.what();
@@ -185,7 +190,17 @@ void add_nightly_command(CLI::App& app) {
     spdlog::info("nightly: {} scenarios (shard {} of {}), {} at once, into {}", entries.size(), shard, shards,
                  options->jobs, options->out);
     const auto start = std::chrono::steady_clock::now();
-    size_t next = 0, running = 0, done = 0;
+    // Real-time scenarios wait on the clock, not on a core: they start first and run beside the lockstep ones, which
+    // take the --jobs slots, longest first so that no long one starts last (the saturation sweeps, 45 s emulated
+    // each, started last took the nightly from 10 to 11.3 s). `order` is the order of starting; the index and JUnit
+    // keep the files' order.
+    std::vector<size_t> order(entries.size());
+    std::iota(order.begin(), order.end(), size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      const Entry &x = entries[a], &y = entries[b];
+      return x.real_time != y.real_time ? x.real_time : !x.real_time && x.emulated > y.emulated;
+    });
+    size_t next = 0, running = 0, done = 0; // running: lockstep scenarios
     catch_interrupts();
     bool interrupted = false;
     while (done < entries.size()) {
@@ -197,14 +212,15 @@ void add_nightly_command(CLI::App& app) {
         for (Entry& e : entries)
           if (e.process) e.process->terminate();
         for (; next < entries.size(); ++next, ++done) {
-          Entry& e = entries[next];
+          Entry& e = entries[order[next]];
           e.suite = {e.name, 0.0, epoch_now(), host_name(),
                      {{"run completes", CaseStatus::skipped, "not run: the nightly was interrupted", 0.0}}};
           e.outcome = "not run: the nightly was interrupted";
         }
       }
-      while (running < static_cast<size_t>(options->jobs) && next < entries.size()) {
-        Entry& e = entries[next++];
+      while (next < entries.size() &&
+             (entries[order[next]].real_time || running < static_cast<size_t>(options->jobs))) {
+        Entry& e = entries[order[next++]];
         if (!e.refused.empty()) {
           e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"scenario loads", CaseStatus::error, e.refused, 0.0}}};
           e.outcome = "ERROR: " + e.refused;
@@ -223,13 +239,13 @@ void add_nightly_command(CLI::App& app) {
         e.process = std::make_unique<ChildProcess>(
             "scenario " + e.name, std::vector<std::string>{self, "run", e.file, "--out", folder}, folder + ".log", 0,
             SIGTERM);
-        ++running;
+        if (!e.real_time) ++running;
       }
       for (Entry& e : entries)
         if (e.process && !e.judged && !e.process->running()) {
           judge(e, options->out + "/" + e.name);
           spdlog::info("nightly: {}: {} ({:.1f} s)", e.name, e.outcome, e.seconds);
-          --running;
+          if (!e.real_time) --running;
           ++done;
         }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));

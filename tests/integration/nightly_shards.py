@@ -4,9 +4,11 @@ one that does not load, one that loads but cannot start): the verdict and exit c
 against tests/junit/junit.xsd by xmllint; failures and errors apart, as a CI server shows them; counts that add up;
 testcase times; timestamp and hostname), the index page's links, and GoogleTest's
 sharding (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX, GTEST_SHARD_STATUS_FILE): the shards split the scenarios without
-overlap or gap, and a bad shard index is refused.
+overlap or gap, and a bad shard index is refused. Then the order of starting: a real-time scenario runs beside the
+lockstep ones (it waits on the clock, not on a core), and the lockstep ones start longest first.
 
 usage: nightly_shards.py WORK_DIR"""
+import json
 import os
 import re
 import subprocess
@@ -105,4 +107,27 @@ check(run.returncode != 0 and "GTEST_SHARD_INDEX=3 must be below GTEST_TOTAL_SHA
 run = nightly(os.path.join(WORK, "nightly-bad"), GTEST_TOTAL_SHARDS="two")
 check(run.returncode != 0 and "GTEST_TOTAL_SHARDS=two: expected a non-negative integer" in run.stderr,
       "a malformed shard count is refused")
+
+# The order of starting, with one job: written in file order a short lockstep run, a long one, a real-time one.
+ordered = os.path.join(WORK, "nightly-order-scenarios")
+os.makedirs(ordered, exist_ok=True)
+for name, clock, target, duration in (("a_short", "lockstep", "inproc", 0.5), ("b_long", "lockstep", "emulator", 3.0),
+                                      ("c_real_time", "real_time", "emulator", 1.5)):
+    with open(os.path.join(ordered, name + ".yaml"), "w") as f:
+        f.write(f"name: {name}\nplant: {SOURCE}/scenarios/plants/pta200.yaml\n"
+                f"controller: {SOURCE}/scenarios/controllers/paper.yaml\ntarget: {target}\nclock: {clock}\n"
+                f"duration: {duration}\nchecks:\n  - {{check: travel_within, range: [0.01, 0.03]}}\n")
+out = os.path.join(WORK, "nightly-order")
+run = subprocess.run([f"{BUILD}/bin/pta-harness", "nightly", "--scenarios", ordered, "--out", out, "--jobs", "1"],
+                     capture_output=True, text=True, timeout=300)
+check(run.returncode == 0, f"the three scenarios pass (exit {run.returncode}) {run.stderr[-300:]}")
+started = {}
+for name in ("a_short", "b_long", "c_real_time"):
+    with open(os.path.join(out, name, "summary.json")) as f:
+        summary = json.load(f)
+    started[name] = (summary["started_at"], summary["started_at"] + summary["wall_s"])
+# One job: a_short waits for b_long's slot, and the real-time run does not wait for either.
+check(started["b_long"][1] <= started["a_short"][0], f"the longer lockstep scenario runs first (start, end: {started})")
+check(started["c_real_time"][0] < started["a_short"][0],
+      "the real-time scenario started beside the lockstep ones with --jobs 1, not after them")
 sys.exit(0 if ok else 1)
