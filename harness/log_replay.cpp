@@ -2,7 +2,7 @@
 
 #include "harness/recorder.hpp"
 #include "model/file/input_file.hpp"
-#include "protocol/candump_log.hpp"
+#include "protocol/frame_log.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -16,18 +16,15 @@ using namespace protocol;
 RecordedLog read_recorded_log(const std::string& path) {
   if (const std::string problem = file::input_file_problem(path); !problem.empty())
     throw std::runtime_error(path + ": " + problem);
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot be read");
   RecordedLog log;
   log.path = path;
-  std::string line, error;
   double first_stamp = 0.0;
   double last_sensor_counter = -1.0; // of the last Sensor frame read, which a recorded answer echoes
-  for (size_t number = 1; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const auto where = [&] { return path + ":" + std::to_string(number) + ": "; };
-    const std::optional<LogEntry> entry = parse_log_line(line, &error);
-    if (!entry) throw std::runtime_error(where() + "not a candump log line: " + error);
+  FrameLogReader frames(in, path);
+  while (const std::optional<LogEntry> entry = frames.next()) {
+    const auto where = [&] { return path + ":" + std::to_string(frames.line()) + ": "; };
     if (entry->remote) continue;
     const CanFrame& frame = entry->frame;
     if (frame.id == Message<Sensor>::spec.id) {

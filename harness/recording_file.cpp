@@ -2,7 +2,7 @@
 
 #include "harness/csv.hpp"
 #include "model/file/input_file.hpp"
-#include "protocol/candump_log.hpp"
+#include "protocol/frame_log.hpp"
 
 #include <fmt/format.h>
 
@@ -37,22 +37,32 @@ diagnose::Recording read_csv_recording(const std::string& path) {
   return r;
 }
 
-/// The sensor samples in order, each with the valve command that answered it (SensorCounterEcho), or the one before
+/// The sensor samples of a frame log (candump, ASC, TRC) in order, each with the valve command that answered it (SensorCounterEcho), or the one before
 /// when none did (the valve holds it). Time is the sample count times the median period of the log's time stamps,
 /// since a real-time log's stamps carry the host's jitter, and counts from the first Sensor frame: a log's stamps are
 /// epoch times (candump -l, frames.log).
-diagnose::Recording read_candump_recording(const std::string& path, std::ifstream& in) {
+diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstream& in) {
   diagnose::Recording r;
   r.source = path;
   std::vector<double> stamps;
   std::vector<int> counters;
   std::vector<size_t> lines; // of each Sensor frame, for messages
-  std::string line, error;
   double valve = 0.0;
-  for (size_t number = 1; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    const std::optional<protocol::LogEntry> entry = protocol::parse_log_line(line, &error);
-    if (!entry) throw RecordingError(path + ":" + std::to_string(number) + ": not a candump log line: " + error);
+  std::optional<protocol::FrameLogReader> log;
+  try {
+    log.emplace(in, path);
+  } catch (const std::runtime_error& e) {
+    throw RecordingError(e.what());
+  }
+  while (true) {
+    std::optional<protocol::LogEntry> entry;
+    try {
+      entry = log->next();
+    } catch (const std::runtime_error& e) {
+      throw RecordingError(e.what());
+    }
+    if (!entry) break;
+    const size_t number = log->line();
     const protocol::CanFrame& frame = entry->frame;
     if (frame.id == protocol::Message<protocol::Sensor>::spec.id && !entry->remote) {
       protocol::Sensor sensor;
@@ -97,10 +107,15 @@ diagnose::Recording read_candump_recording(const std::string& path, std::ifstrea
 diagnose::Recording read_recording(const std::string& path) {
   if (const std::string problem = file::input_file_problem(path); !problem.empty())
     throw RecordingError(path + ": " + problem);
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw RecordingError(path + ": cannot be opened");
-  const int first = in.peek();
-  if (first == '(') return read_candump_recording(path, in);
+  std::string first;
+  while (std::getline(in, first) && first.find_first_not_of(" \t\r") == std::string::npos) {
+  }
+  in.clear();
+  in.seekg(0);
+  // Told by content: a frame log of a tool this program reads, else the CSV of a run or a rig's own logger.
+  if (protocol::FrameLogReader::tell(first)) return read_frame_log_recording(path, in);
   in.close();
   return read_csv_recording(path);
 }

@@ -18,7 +18,7 @@ add_custom_command(
   COMMENT "Generating pta_frames.hpp from pta.dbc")
 add_custom_target(pta_frames DEPENDS ${PTA_GENERATED}/protocol/pta_frames.hpp)
 
-add_library(pta_protocol codec.cpp candump_log.cpp socketcand.cpp ${PTA_GENERATED}/protocol/pta_frames.hpp)
+add_library(pta_protocol codec.cpp candump_log.cpp frame_log.cpp socketcand.cpp ${PTA_GENERATED}/protocol/pta_frames.hpp)
 target_include_directories(pta_protocol PUBLIC ${PROJECT_SOURCE_DIR} ${PTA_GENERATED})
 
 # What every program shares: --version (the build's version and git commit, regenerated on every build), log levels,

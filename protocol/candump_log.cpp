@@ -122,6 +122,13 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
   if (space == 0 || space == std::string_view::npos) return refuse(error, "no frame after the interface");
   entry.interface = std::string(rest.substr(0, space));
   std::string_view frame = rest.substr(space + 1);
+  // can-utils' asc2log and python-can's writer end a line in the direction, " R" (received) or " T" (sent by the
+  // logging node): both are frames on the bus.
+  if (const size_t flag = frame.find(' '); flag != std::string_view::npos) {
+    if (const std::string_view direction = frame.substr(flag + 1); direction != "R" && direction != "T")
+      return refuse(error, "after the frame only a direction, R or T, may follow");
+    frame = frame.substr(0, flag);
+  }
   const size_t hash = frame.find('#');
   if (hash != 3 && hash != 8) return refuse(error, "id must have 3 (standard) or 8 (extended) hex digits before '#'");
   std::uint32_t id = 0;

@@ -1,12 +1,15 @@
 // The wire: DBC reader, codec with range and counter checks, candump log lines.
 
 #include "protocol/candump_log.hpp"
+#include "protocol/frame_log.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/dbc.hpp"
 #include "protocol/socketcand.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+
+#include <sstream>
 
 #include <algorithm>
 #include <array>
@@ -282,6 +285,87 @@ TEST(CandumpLog, LinesRoundTripInTheCandumpFormat) {
   EXPECT_EQ(format_log_line(0.0015, "can0", extended), "(0.001500) can0 01234567#");
   EXPECT_EQ(parse_log_line("(0.001500) can0 01234567#")->frame, extended);
   EXPECT_TRUE(parse_log_line("(0.002000) vcan0 123#R")->remote);
+}
+
+/// Every frame of `text` read as a frame log (nullopt-terminated), or the error's text.
+std::pair<std::vector<LogEntry>, std::string> read_frame_log(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<LogEntry> entries;
+  try {
+    FrameLogReader reader(in, "log");
+    while (auto entry = reader.next()) entries.push_back(*entry);
+  } catch (const std::runtime_error& e) {
+    return {entries, e.what()};
+  }
+  return {entries, ""};
+}
+
+// Vector ASC as CANalyzer and python-can write it: the header, events that are not frames, Rx and Tx, an extended
+// id; relative stamps add up; decimal bases read ids and bytes in decimal.
+TEST(FrameLog, VectorAscIsReadByItsContent) {
+  const auto [frames, error] = read_frame_log(
+      "date Fri Dec 18 10:00:00.000 am 2026\nbase hex  timestamps absolute\ninternal events logged\n"
+      "// version 9.0.0\nBegin Triggerblock Fri Dec 18 10:00:00.000 am 2026\n   0.000000 Start of measurement\n"
+      "   0.001000 1  100             Rx   d 2 50 46  Length = 0 BitCount = 0 ID = 256\n"
+      "   0.001200 1  110             Tx   d 1 7F\n   0.001300 1  ErrorFrame\n"
+      "   0.002000 1  1234567x        Rx   r\nEnd TriggerBlock\n");
+  ASSERT_EQ(error, "");
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].frame, (CanFrame{0x100, 2, false, {0x50, 0x46}}));
+  EXPECT_DOUBLE_EQ(frames[0].time, 0.001);
+  EXPECT_EQ(frames[1].frame, (CanFrame{0x110, 1, false, {0x7F}}));
+  EXPECT_TRUE(frames[2].remote && frames[2].frame.extended && frames[2].frame.id == 0x1234567);
+  const auto [relative, relative_error] = read_frame_log(
+      "base dec timestamps relative\n0.5 1 256 Rx d 1 80\n0.25 1 256 Rx d 1 81\n");
+  ASSERT_EQ(relative_error, "");
+  ASSERT_EQ(relative.size(), 2u);
+  EXPECT_DOUBLE_EQ(relative[1].time, 0.75);
+  EXPECT_EQ(relative[1].frame, (CanFrame{256, 1, false, {81}}));
+}
+
+// PEAK TRC 1.1 (offsets in ms, Rx/Tx) and 2.1 (its $COLUMNS, DT data, RR remote, errors skipped).
+TEST(FrameLog, PeakTrcVersionsOneAndTwoAreRead) {
+  const auto [one, one_error] = read_frame_log(
+      ";$FILEVERSION=1.1\n;$STARTTIME=46000.5\n;   Message Number\n     1)         1.5  Rx         0100  2  50 46\n"
+      "     2)         2.0  Error      0000  0\n     3)         3.0  Tx     00012345  1  01\n");
+  ASSERT_EQ(one_error, "");
+  ASSERT_EQ(one.size(), 2u);
+  EXPECT_DOUBLE_EQ(one[0].time, 1.5e-3);
+  EXPECT_EQ(one[0].frame, (CanFrame{0x100, 2, false, {0x50, 0x46}}));
+  EXPECT_TRUE(one[1].frame.extended);
+  const auto [two, two_error] = read_frame_log(
+      ";$FILEVERSION=2.1\n;$COLUMNS=N,O,T,B,I,d,R,L,D\n      1         1.100 DT 1      0100 Rx -  2    50 46\n"
+      "      2         1.200 ER 1      0000 Rx -  0\n      3         1.300 RR 1      0110 Tx -  1\n");
+  ASSERT_EQ(two_error, "");
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_DOUBLE_EQ(two[0].time, 1.1e-3);
+  EXPECT_EQ(two[0].frame, (CanFrame{0x100, 2, false, {0x50, 0x46}}));
+  EXPECT_TRUE(two[1].remote);
+}
+
+// What is none of them is refused by name and line: BLF, a text of another kind, a frame line that is not one.
+TEST(FrameLog, OtherFormatsAndBadLinesAreRefusedNamingWhy) {
+  EXPECT_NE(read_frame_log(std::string("LOGG\0\0\0", 7)).second.find("Vector BLF"), std::string::npos);
+  EXPECT_NE(read_frame_log("t_s,v\n").second.find("log:1: not a frame log this program reads"), std::string::npos);
+  EXPECT_NE(read_frame_log("base hex timestamps absolute\n0.1 1 100 Rx d 9 00\n").second.find("log:2: an ASC frame's DLC"),
+            std::string::npos);
+  EXPECT_NE(read_frame_log(";$FILEVERSION=3.0\n").second.find("version '3.0'"), std::string::npos);
+  EXPECT_NE(read_frame_log("(0.001000) vcan0 100#5046 X\n").second.find("log:1: not a candump log line"),
+            std::string::npos);
+}
+
+// asc2log's and python-can's lines end in the direction: the same frame as without it.
+TEST(CandumpLog, ATrailingDirectionIsRead) {
+  const CanFrame frame{0x100, 2, false, {0x50, 0x46}};
+  for (const char* line : {"(0.001000) vcan0 100#5046 R", "(0.001000) vcan0 100#5046 T"}) {
+    const auto entry = parse_log_line(line);
+    ASSERT_TRUE(entry) << line;
+    EXPECT_EQ(entry->frame, frame) << line;
+  }
+  std::string why;
+  EXPECT_FALSE(parse_log_line("(0.001000) vcan0 100#5046 X", &why));
+  EXPECT_NE(why.find("R or T"), std::string::npos) << why;
+  EXPECT_FALSE(parse_log_line("(0.001000) vcan0 100#5046 R extra", &why));
 }
 
 TEST(CandumpLog, WriterLinesAreTheFormattedLines) {
