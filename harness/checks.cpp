@@ -263,6 +263,7 @@ std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::ve
   const auto first_failure = std::find_if(steps.begin(), steps.end(), [](const SweepStep& s) { return !s.passed; });
   CheckResult verdict;
   verdict.check.kind = "sweep_shortest_duration";
+  verdict.check.lower = sweep.shortest_at_least;
   verdict.check.threshold = sweep.shortest_at_most;
   verdict.name = format(sweep.inflation ? "shortest T, inflation %.1f -> %.1f mm" : "shortest T, deflation %.1f -> %.1f mm",
                         (sweep.inflation ? sweep.low : sweep.high) * 1e3, (sweep.inflation ? sweep.high : sweep.low) * 1e3);

@@ -56,8 +56,8 @@ void sample(const SampleOptions& options) {
     if (!file) throw std::runtime_error(options.out + ": cannot be written");
   }
   std::ostream& out = options.out.empty() ? std::cout : file;
-  out << "# sampled from " << options.plant << " by pta-harness sample-map --z " << options.z_axis << " --p "
-      << options.p_axis << "\n";
+  // The header is the first line, where csv readers and pandas look for it; where the grid came from goes to the log.
+  spdlog::info("sampled from {} by pta-harness sample-map --z {} --p {}", options.plant, options.z_axis, options.p_axis);
   out << "z_m,p_rel_Pa,F_N,V_m3\n";
   int outside = 0;
   for (int i = 0; i < z.count; ++i)

@@ -67,6 +67,8 @@ void judge(Entry& e, const std::string& folder) {
     e.suite.seconds = summary.at("wall_s").is_number() ? summary.at("wall_s").get<double>() : 0.0;
     e.suite.started_at = summary.at("started_at").get<double>();
     e.suite.host = summary.at("host").get<std::string>();
+    for (const auto& [name, value] : summary.at("properties").items())
+      e.suite.properties.emplace_back(name, value.get<std::string>());
     for (const nlohmann::json& c : summary.at("testcases")) {
       const std::string status = c.at("status").get<std::string>();
       const CaseStatus statuses[] = {CaseStatus::passed, CaseStatus::failed, CaseStatus::error, CaseStatus::skipped};
@@ -127,19 +129,29 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
   expect_written(out, path);
 }
 
+/// --scenarios left out: the working directory's scenarios/ (a source tree), else the library `cmake --install` put
+/// beside the installed program.
+std::string default_scenarios() {
+  if (fs::is_directory("scenarios")) return "scenarios";
+  const fs::path installed = (fs::path(own_executable()).parent_path() / PTA_INSTALLED_SCENARIOS).lexically_normal();
+  if (fs::is_directory(installed)) return installed.string();
+  throw std::runtime_error("nightly: no scenarios/ folder here and no installed library at " + installed.string() +
+                           ": give --scenarios DIR");
+}
+
 } // namespace
 
 void add_nightly_command(CLI::App& app) {
   struct Options {
-    std::string scenarios = "scenarios", out = "out/nightly";
+    std::string scenarios, out = "out/nightly";
     int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand(
       "nightly", "run every scenario of a folder in parallel (sharded by GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX); "
                  "merged JUnit XML and an index page; exit 0 when every scenario passes");
-  command->add_option("--scenarios", options->scenarios, "folder of scenario files (*.yaml)")
-      ->capture_default_str()
+  command->add_option("--scenarios", options->scenarios,
+                      "folder of scenario files (*.yaml); default: scenarios/ here, else the installed library")
       ->check(CLI::ExistingDirectory);
   command->add_option("--out", options->out, "output folder: one folder per scenario, junit.xml, index.html")
       ->capture_default_str();
@@ -154,6 +166,7 @@ void add_nightly_command(CLI::App& app) {
     if (const char* status = std::getenv("GTEST_SHARD_STATUS_FILE"); status != nullptr && *status != '\0')
       std::ofstream{status};
 
+    if (options->scenarios.empty()) options->scenarios = default_scenarios();
     std::vector<std::string> files;
     for (const auto& item : fs::directory_iterator(options->scenarios))
       if (item.is_regular_file() && item.path().extension() == ".yaml") files.push_back(item.path().string());
@@ -214,7 +227,7 @@ void add_nightly_command(CLI::App& app) {
         for (; next < entries.size(); ++next, ++done) {
           Entry& e = entries[order[next]];
           e.suite = {e.name, 0.0, epoch_now(), host_name(),
-                     {{"run completes", CaseStatus::skipped, "not run: the nightly was interrupted", 0.0}}};
+                     {{"run completes", CaseStatus::skipped, "not run: the nightly was interrupted", 0.0}}, {}};
           e.outcome = "not run: the nightly was interrupted";
         }
       }
@@ -222,13 +235,13 @@ void add_nightly_command(CLI::App& app) {
              (entries[order[next]].real_time || running < static_cast<size_t>(options->jobs))) {
         Entry& e = entries[order[next++]];
         if (!e.refused.empty()) {
-          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"scenario loads", CaseStatus::error, e.refused, 0.0}}};
+          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"scenario loads", CaseStatus::error, e.refused, 0.0}}, {}};
           e.outcome = "ERROR: " + e.refused;
           ++done;
           continue;
         }
         if (!e.not_run.empty()) {
-          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"run completes", CaseStatus::skipped, e.not_run, 0.0}}};
+          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"run completes", CaseStatus::skipped, e.not_run, 0.0}}, {}};
           e.outcome = "skipped: " + e.not_run;
           e.passed = true;
           ++done;

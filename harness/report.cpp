@@ -1,4 +1,5 @@
 #include "harness/report.hpp"
+#include "harness/check_kinds.hpp"
 #include "harness/output_folder.hpp"
 
 #include "harness/svg_plot.hpp"
@@ -47,7 +48,10 @@ std::string utc_text(double epoch_seconds) {
 }
 
 JunitSuite junit_suite(const Scenario& s, const RunResult& r) {
-  JunitSuite suite{s.name, r.wall_seconds, r.started_at, host_name(), {}};
+  JunitSuite suite{s.name, r.wall_seconds, r.started_at, host_name(), {}, {}};
+  suite.properties = {{"version", PTA_VERSION},         {"commit", PTA_GIT_COMMIT},
+                      {"scenario_file", s.file},        {"target", to_string(s.target)},
+                      {"clock", to_string(s.clock)},    {"seed", std::to_string(s.seed)}};
   // The root cause of a run cut short: the first process that failed, or the run's own error or interrupt.
   const ProcessReport* root = nullptr;
   for (const ProcessReport& p : r.processes)
@@ -88,7 +92,7 @@ JunitSuite junit_suite(const Scenario& s, const RunResult& r) {
 }
 
 JunitSuite start_error_suite(const std::string& name, double started_at, const std::string& cause) {
-  return {name, 0.0, started_at, host_name(), {{"run starts", CaseStatus::error, cause, 0.0}}};
+  return {name, 0.0, started_at, host_name(), {{"run starts", CaseStatus::error, cause, 0.0}}, {}};
 }
 
 void write_junit(const std::string& path, const std::vector<JunitSuite>& suites) {
@@ -114,6 +118,12 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
                        escape(suite.name), suite.cases.size(), count(suite, CaseStatus::failed),
                        count(suite, CaseStatus::error), count(suite, CaseStatus::skipped),
                        protocol::exact_text(suite.seconds), utc_text(suite.started_at), escape(suite.host));
+    if (!suite.properties.empty()) {
+      out << "    <properties>\n";
+      for (const auto& [name, value] : suite.properties)
+        out << "      <property name=\"" << escape(name) << "\" value=\"" << escape(value) << "\"/>\n";
+      out << "    </properties>\n";
+    }
     for (const JunitCase& c : suite.cases) {
       out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{}\">", escape(suite.name), escape(c.name),
                          protocol::exact_text(c.seconds));
@@ -134,6 +144,24 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
   expect_written(out, path);
 }
 
+namespace {
+
+/// A check's limit as numbers, in the unit of its kind: {"below": X}, {"at_least": L, "at_most": H}, ...
+nlohmann::ordered_json limit_of(const Check& c) {
+  switch (check_kind(c.kind)->limit) {
+  case CheckLimit::below: return {{"below", c.threshold}};
+  case CheckLimit::at_most: return {{"at_most", c.threshold}};
+  case CheckLimit::range: return {{"at_least", c.lower}, {"at_most", c.threshold}};
+  case CheckLimit::expected: return {{"expected", c.expected}};
+  case CheckLimit::below_or_above:
+    return c.threshold >= 0.0 ? nlohmann::ordered_json{{"at_most", c.threshold}}
+                              : nlohmann::ordered_json{{"at_least", -c.threshold}};
+  }
+  return {};
+}
+
+} // namespace
+
 void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r, const JunitSuite& suite,
                         const std::string& verdict) {
   using json = nlohmann::ordered_json;
@@ -150,6 +178,7 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                   {"clock", to_string(s.clock)},
                   {"verdict", verdict},
                   {"expect_failure", s.expect_failure},
+                  {"properties", json::object()},
                   {"error", r.error},
                   {"emulated_s", r.trace.empty() ? 0.0 : r.trace.back().t},
                   {"wall_s", r.wall_seconds},
@@ -159,9 +188,11 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
   for (const ProcessReport& p : r.processes)
     processes.push_back({{"name", p.name}, {"ended", p.ended}, {"failed", p.failed}, {"at_s", p.at}});
   summary["processes"] = processes;
+  for (const auto& [name, value] : suite.properties) summary["properties"][name] = value;
   json checks = json::array();
   for (const CheckResult& c : r.checks)
-    checks.push_back({{"name", c.name}, {"move", c.check.move}, {"value", c.value}, {"passed", c.passed},
+    checks.push_back({{"name", c.name}, {"kind", c.check.kind}, {"move", c.check.move}, {"value", c.value},
+                      {"unit", check_kind(c.check.kind)->unit}, {"limit", limit_of(c.check)}, {"passed", c.passed},
                       {"skipped", c.skipped}, {"probe", c.check.probe}, {"message", c.message}});
   summary["checks"] = checks;
   json sweep = json::array();

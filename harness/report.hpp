@@ -30,6 +30,9 @@ struct JunitSuite {
   double started_at = 0.0; ///< s since the epoch (UTC)
   std::string host;
   std::vector<JunitCase> cases;
+  /// <properties> of the suite, for a CI server's filters: the build (version, commit) and the run (scenario file,
+  /// target, clock, seed), as summary.json's "properties" has them.
+  std::vector<std::pair<std::string, std::string>> properties;
 };
 /// The testcases of a run: "run completes", one per process, one per check (a sweep's probes stand behind its
 /// verdict). A run cut short fails once, at its root cause (RunResult::stop_cause): the failed process or, for an

@@ -1,5 +1,7 @@
 #include "harness/scenario.hpp"
 
+#include "harness/check_kinds.hpp"
+
 #include "harness/escape.hpp"
 
 #include "emulator/plant_effects.hpp"
@@ -43,41 +45,33 @@ double motion_signal(file::YamlMap& map, const std::string& key, std::string_vie
 /// checks only; the sweep assigns the moves).
 enum class CheckList { checks, each_move };
 Check read_check(file::YamlMap& map, size_t moves, CheckList list) {
-  static const std::set<std::string> per_move = {"max_tracking_error", "rms_tracking_error", "max_pressure_error",
-                                                 "saturated", "overshoot", "settle_time",
-                                                 "integrator_mean"};
-  static const std::set<std::string> whole_run = {"travel_within", "pressure_below",
-                                                  "safe_state_within", "deadline_misses",
-                                                 "sensor_frames_lost", "rig_responsive"};
   Check c;
   c.kind = map.text("check");
-  if (per_move.contains(c.kind) && list == CheckList::checks) {
+  const CheckKind* kind = check_kind(c.kind);
+  if (kind == nullptr || !kind->written) map.fail("check", "unknown check '" + c.kind + "'");
+  if (kind->scope == CheckScope::move && list == CheckList::checks) {
     c.move = map.integer("move");
     if (c.move < 1 || static_cast<size_t>(c.move) > moves)
       map.fail("move", "must name one of the " + std::to_string(moves) + " moves (1-based)");
-  } else if (whole_run.contains(c.kind) && list == CheckList::each_move) {
+  } else if (kind->scope == CheckScope::run && list == CheckList::each_move) {
     map.fail("check", "a sweep's each_move checks look at one move; '" + c.kind + "' looks at the whole run");
-  } else if (!per_move.contains(c.kind) && !whole_run.contains(c.kind)) {
-    map.fail("check", "unknown check '" + c.kind + "'");
   }
-  if (c.kind == "saturated") {
+  switch (kind->limit) {
+  case CheckLimit::expected: {
     const std::string expected = map.text("expected");
     if (expected != "true" && expected != "false") map.fail("expected", "must be true or false");
     c.expected = expected == "true";
-  } else if (c.kind == "overshoot") {
-    // Either at most (below) or at least (above) some overshoot; the sign of the threshold tells which.
+    break;
+  }
+  case CheckLimit::below_or_above: // the sign of the threshold tells which
     if (map.has("above")) c.threshold = -map.not_negative("above");
     else c.threshold = map.not_negative("below");
-  } else if (c.kind == "travel_within" || c.kind == "integrator_mean" || c.kind == "sensor_frames_lost") {
-    std::tie(c.lower, c.threshold) = map.interval("range");
-  } else if (c.kind == "settle_time") {
-    c.threshold = map.positive("below");
-    c.band = map.within("band", 1e-7, 1e-2, 20e-6);
-  } else if (c.kind == "deadline_misses") {
-    c.threshold = map.not_negative("below");
-  } else {
-    c.threshold = map.positive("below");
+    break;
+  case CheckLimit::range: std::tie(c.lower, c.threshold) = map.interval("range"); break;
+  case CheckLimit::at_most: c.threshold = map.not_negative("below"); break;
+  case CheckLimit::below: c.threshold = map.positive("below"); break;
   }
+  if (c.kind == "settle_time") c.band = map.within("band", 1e-7, 1e-2, 20e-6);
   map.finish();
   return c;
 }

@@ -1,4 +1,5 @@
-"""Every CSV the harness writes names the SI unit of each column in its header (docs/conventions.md, "CSV columns").
+"""Every CSV the harness writes starts with its header, which names the SI unit of each column (docs/conventions.md,
+"CSV columns").
 
 csv_units.py PTA_HARNESS SOURCE FOLDER: a run (signals.csv), its log replayed (replay.csv), a diagnosis (replay.csv,
 evidence.csv), a simulation, a sampled grid and a qualification; each header name must end in a unit of the list or
@@ -42,7 +43,7 @@ if missing:
 failures = []
 for path in files:
     with open(path) as f:
-        header = next(line for line in f if not line.startswith("#")).rstrip("\n").split(",")
+        header = f.readline().rstrip("\n").split(",")  # the first line, where csv readers and pandas take it
     for name in header:
         if name not in DIMENSIONLESS and not any(re.fullmatch(rf"[A-Za-z0-9_]+_{unit}", name) for unit in UNITS):
             failures.append(f"{os.path.relpath(path, folder)}: column '{name}' names no unit")

@@ -81,6 +81,10 @@ check(errors.get("quick_fail") == [] and errors.get("quick_pass") == [], "a fail
 root = ElementTree.parse(os.path.join(whole, "junit.xml")).getroot()
 timed = [c for s in root.findall("testsuite") if s.get("name") == "quick_pass" for c in s.findall("testcase")]
 check(all(float(c.get("time")) > 0 for c in timed), "the passing run's testcases have their wall times")
+merged = {p.get("name"): p.get("value") for s in root.findall("testsuite") if s.get("name") == "quick_pass"
+          for p in s.findall("properties/property")}
+check(merged.get("scenario_file", "").endswith("quick_pass.yaml") and merged.get("seed") == "1" and "commit" in merged,
+      f"the merged JUnit keeps each run's properties: {merged}")
 check("2 of 5 scenarios pass" in run.stdout, "the terminal gives the count")
 index = open(os.path.join(whole, "index.html")).read()
 links = set(re.findall(r'href="([^"]+)/report.html"', index))

@@ -51,6 +51,16 @@ if int(suite.get("failures")) != len(failed):
 if any(c.get("classname") != summary["scenario"] for c in cases):
     fail("junit.xml: classname must be the scenario")
 names = {c.get("name") for c in cases}
+# For dashboards: the suite's properties (the build and the run), and each check's limit as numbers in its unit.
+properties = {p.get("name"): p.get("value") for p in suite.findall("properties/property")}
+if set(properties) != {"version", "commit", "scenario_file", "target", "clock", "seed"} or \
+        properties != summary["properties"] or os.path.abspath(properties["scenario_file"]) != os.path.abspath(args.scenario):
+    fail(f"junit.xml's properties {properties} are not the build's and the run's (summary.json: {summary['properties']})")
+LIMITS = ({"below"}, {"at_most"}, {"at_least", "at_most"}, {"expected"}, {"at_least"})
+for check in summary["checks"]:
+    if check["unit"] not in ("m", "Pa", "s", "1") or set(check["limit"]) not in LIMITS or \
+            not all(isinstance(v, (int, float, bool)) for v in check["limit"].values()):
+        fail(f"summary.json: check {check['name']} has no unit or limit as numbers: {check}")
 for check in summary["checks"]:
     if check["probe"] == (check["name"] in names):
         fail(f"junit.xml: check {check['name']} {'is a sweep probe' if check['probe'] else 'has no testcase'}")

@@ -1,12 +1,16 @@
 // Checks on a recorded trace (harness/checks): the progress lines' "checks so far" (a sweep's T run so far) look only
 // at moves that have ended, and a sweep's verdict is the shortest T before the first failing one.
 
+#include "harness/check_kinds.hpp"
 #include "harness/trace.hpp"
+#include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <regex>
+#include <set>
 
 namespace pta::harness {
 namespace {
@@ -35,6 +39,25 @@ struct TwoMoves {
     }
   }
 };
+
+// docs/scenario-file.md's check tables list the kinds a scenario may write, each with the unit summary.json gives it.
+TEST(Checks, TheDocsTablesListEveryKindWithItsUnit) {
+  const std::string docs = test::source_text("docs/scenario-file.md");
+  const std::regex row(R"(\n\| `([a-z_]+)` \| ([^|]*) \|)");
+  std::set<std::string> documented;
+  for (auto it = std::sregex_iterator(docs.begin(), docs.end(), row); it != std::sregex_iterator(); ++it) {
+    const CheckKind* kind = check_kind((*it)[1].str());
+    if (kind == nullptr) continue; // another table's row (the scenario's fields)
+    documented.insert(std::string(kind->name));
+    const std::string fields = (*it)[2].str();
+    if (kind->unit != "1") {
+      EXPECT_NE(fields.find("(" + std::string(kind->unit)), std::string::npos)
+          << kind->name << ": its fields '" << fields << "' do not give its unit " << kind->unit;
+    }
+  }
+  for (const CheckKind& kind : check_kinds)
+    EXPECT_EQ(documented.contains(std::string(kind.name)), kind.written) << kind.name;
+}
 
 TEST(Checks, ChecksSoFarLookOnlyAtMovesThatHaveEnded) {
   const TwoMoves run;
