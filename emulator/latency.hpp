@@ -2,6 +2,7 @@
 // Wake-up latency of a periodic loop: a histogram in 1 us bins (no allocation while recording), p50/p99/max.
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -32,6 +33,12 @@ public:
       if (seen > rank) return (k + 1) * 1e-6;
     }
     return max_;
+  }
+  /// Wake-ups later than `seconds` (to the bin: a bin counts when its lower edge is at or beyond it).
+  [[nodiscard]] std::uint64_t later_than(double seconds) const {
+    std::uint64_t count = 0;
+    for (auto k = static_cast<long>(std::ceil(seconds * 1e6)); k < bins; ++k) count += counts_[static_cast<std::size_t>(k)];
+    return count;
   }
   [[nodiscard]] double max() const { return max_; }
   [[nodiscard]] std::uint64_t total() const { return total_; }

@@ -221,6 +221,8 @@ int main(int argc, char** argv) {
                                     {"bad_frames", total_bad(state)},
                                     {"latency_p50_s", latency.quantile(0.5)},
                                     {"latency_p99_s", latency.quantile(0.99)},
+                                    {"latency_p999_s", latency.quantile(0.999)},
+                                    {"late_ticks", latency.later_than(settings.period)},
                                     {"latency_max_s", latency.max()},
                                     {"overruns", overruns},
                                     {"watchdog_tripped", state.watchdog_tripped}};

@@ -1,5 +1,6 @@
 // The emulator's rig nodes and the hidden effects of model/effects, without processes.
 
+#include "emulator/latency.hpp"
 #include "emulator/rig.hpp"
 #include "harness/reference_moves.hpp"
 #include "model/effects.hpp"
@@ -227,6 +228,21 @@ TEST(Conditions, InjectionNamesAreTheValueNamesOfInjectKind) {
     ASSERT_NE(entry, std::end(table)) << c.inject_name;
     EXPECT_EQ(entry->name, c.inject_name);
   }
+}
+
+// bench/run-rt sets the loop beside cyclictest by these: the quantiles to the microsecond and the wake-ups later
+// than a period.
+TEST(LatencyHistogram, QuantilesAndLateTicksCountWhatWasRecorded) {
+  emulator::LatencyHistogram latency;
+  for (int k = 0; k < 998; ++k) latency.record(20e-6);
+  latency.record(1.5e-3);
+  latency.record(0.5); // beyond the last bin: counted there, and as the max
+  EXPECT_DOUBLE_EQ(latency.quantile(0.5), 21e-6);
+  EXPECT_DOUBLE_EQ(latency.quantile(0.999), 1.501e-3);
+  EXPECT_EQ(latency.later_than(1e-3), 2u);
+  EXPECT_EQ(latency.later_than(2e-3), 1u);
+  EXPECT_EQ(latency.later_than(25e-6), 2u);
+  EXPECT_DOUBLE_EQ(latency.max(), 0.5);
 }
 
 } // namespace
