@@ -18,6 +18,12 @@ work = os.path.join(sys.argv[1], "root-cause")
 os.makedirs(work, exist_ok=True)
 harness = os.path.join(BUILD, "bin/pta-harness")
 fig7 = os.path.join(SOURCE, "scenarios/paper_fig7.yaml")
+# paper_fig7 lasting 60 s: 10 s ran in about 1 s of wall time, so a controller stopped after 1 s could outlive the run.
+long_fig7 = os.path.join(work, "paper_fig7_60s.yaml")
+with open(fig7) as original, open(long_fig7, "w") as longer:
+    longer.write(re.sub(r"(?m)^duration: .*$", "duration: 60.0", original.read())
+                 .replace("plant: plants/", f"plant: {SOURCE}/scenarios/plants/")
+                 .replace("controller: controllers/", f"controller: {SOURCE}/scenarios/controllers/"))
 
 
 dies = os.path.join(work, "controller-that-exits")
@@ -25,8 +31,8 @@ with open(dies, "w") as script:
     script.write(f'#!/bin/sh\nexec timeout 1 {os.path.join(BUILD, "bin/pta-controller")} "$@"\n')
 os.chmod(dies, os.stat(dies).st_mode | stat.S_IXUSR)
 out = os.path.join(work, "exits")
-run = subprocess.run([harness, "run", fig7, "--out", out, "--controller-build", dies], capture_output=True, text=True,
-                     timeout=120)
+run = subprocess.run([harness, "run", long_fig7, "--out", out, "--controller-build", dies], capture_output=True,
+                     text=True, timeout=120)
 if run.returncode != 1:
     fail(f"exit {run.returncode}, 1 expected:\n{run.stderr}")
 cases = junit_outcomes(out)
