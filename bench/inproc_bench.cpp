@@ -23,7 +23,7 @@ void InprocPaperFig7(benchmark::State& state) {
   for (auto _ : state) {
     const harness::RunResult result = harness::run_scenario(scenario, options);
     if (!result.passed()) state.SkipWithError("paper_fig7 failed inproc");
-    emulated += result.trace.empty() ? 0.0 : result.trace.back().t;
+    emulated += result.emulated;
   }
   state.counters["x_real_time"] = benchmark::Counter(emulated, benchmark::Counter::kIsRate);
 }

@@ -21,7 +21,7 @@ void Recorder::on_frame(const CanFrame& frame) {
   ++result_.frames;
   if (frame.id != Message<Sensor>::spec.id) {
     log_.write(now(), frame);
-    if (!result_.trace.empty()) decode_status(frame, result_.trace.back());
+    if (rows_recorded_ > 0) decode_status(frame, current_);
     return;
   }
   Sensor sensor;
@@ -49,7 +49,9 @@ void Recorder::on_frame(const CanFrame& frame) {
     last_sensor_ = arrived;
   }
   // The new period starts from the last one's controller status (it updates at 500 Hz per frame kind).
-  TraceRow row = result_.trace.empty() ? TraceRow{} : result_.trace.back();
+  if (rows_recorded_ > 0) rows_.add(current_);
+  ++rows_recorded_;
+  TraceRow& row = current_;
   row.t = t;
   row.z = sensor.position;
   row.p_rel = sensor.pressure;
@@ -60,9 +62,14 @@ void Recorder::on_frame(const CanFrame& frame) {
   const model::Plant::FlowLimits limits = model_.valve_flow_limits(measured);
   row.u_max = limits.inflow;
   row.u_min = limits.outflow;
-  result_.trace.push_back(row);
+  result_.emulated = t;
   if (commanding_) send_due(t);
   if (lockstep_) send(test_control(TestCommand::lockstep_answer, static_cast<int>(sensor.sensor_counter)));
+}
+
+void Recorder::finish_rows() {
+  if (rows_recorded_ > 0 && !rows_finished_) rows_.add(current_);
+  rows_finished_ = true;
 }
 
 void Recorder::send_due(double t) {

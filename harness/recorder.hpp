@@ -24,16 +24,22 @@ namespace pta::harness {
 /// each sensor period in lockstep.
 class Recorder {
 public:
-  /// `on_period(now)` runs at each new sensor period after the moves and injections and before the lockstep answer.
+  /// `on_period(now)` runs at each new sensor period after the moves and injections and before the lockstep answer;
+  /// `rows` takes each period's row once the next period starts (or finish_rows() is called).
   Recorder(const Scenario& s, double period, const model::Plant& controller_model, protocol::Transport& bus, protocol::LogWriter& log,
-           RunResult& result, bool lockstep, std::function<void(double)> on_period)
-      : s_(s), period_(period), model_(controller_model), bus_(bus), log_(log), result_(result), lockstep_(lockstep),
-        on_period_(std::move(on_period)), steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {
-    result_.trace.reserve(steps_ + 1);
-  }
+           RunResult& result, TraceSink& rows, bool lockstep, std::function<void(double)> on_period)
+      : s_(s), period_(period), model_(controller_model), bus_(bus), log_(log), result_(result), rows_(rows),
+        lockstep_(lockstep), on_period_(std::move(on_period)),
+        steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {}
 
   [[nodiscard]] double now() const { return static_cast<double>(sensors_) * period_; }
   [[nodiscard]] bool finished() const { return sensors_ >= steps_; }
+  /// Rows recorded so far, the current one included.
+  [[nodiscard]] std::uint64_t rows() const { return rows_recorded_; }
+  /// The current period's row, still taking its status and valve command; nullptr before the first sensor frame.
+  [[nodiscard]] const TraceRow* current_row() const { return rows_recorded_ > 0 ? &current_ : nullptr; }
+  /// The run has ended: the current row is complete and goes to the sink.
+  void finish_rows();
 
   /// The run is cut short: no more moves, injections or scenario events (on_period), only recording and answers.
   void stop_commands() { commanding_ = false; }
@@ -62,6 +68,10 @@ private:
   protocol::Transport& bus_;
   protocol::LogWriter& log_;
   RunResult& result_;
+  TraceSink& rows_;
+  TraceRow current_;
+  std::uint64_t rows_recorded_ = 0;
+  bool rows_finished_ = false;
   bool lockstep_;
   bool commanding_ = true;
   std::function<void(double)> on_period_;

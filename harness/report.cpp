@@ -1,8 +1,7 @@
 #include "harness/report.hpp"
 #include "harness/check_kinds.hpp"
+#include "harness/checks.hpp"
 #include "harness/output_folder.hpp"
-
-#include "harness/svg_plot.hpp"
 
 #include "protocol/text_digits.hpp"
 #include "pta_version.hpp"
@@ -148,16 +147,12 @@ namespace {
 
 /// A check's limit as numbers, in the unit of its kind: {"below": X}, {"at_least": L, "at_most": H}, ...
 nlohmann::ordered_json limit_of(const Check& c) {
-  switch (check_kind(c.kind)->limit) {
-  case CheckLimit::below: return {{"below", c.threshold}};
-  case CheckLimit::at_most: return {{"at_most", c.threshold}};
-  case CheckLimit::range: return {{"at_least", c.lower}, {"at_most", c.threshold}};
-  case CheckLimit::expected: return {{"expected", c.expected}};
-  case CheckLimit::below_or_above:
-    return c.threshold >= 0.0 ? nlohmann::ordered_json{{"at_most", c.threshold}}
-                              : nlohmann::ordered_json{{"at_least", -c.threshold}};
-  }
-  return {};
+  nlohmann::ordered_json limit = nlohmann::ordered_json::object();
+  if (c.limits.below) limit["below"] = *c.limits.below;
+  if (c.limits.at_least) limit["at_least"] = *c.limits.at_least;
+  if (c.limits.at_most) limit["at_most"] = *c.limits.at_most;
+  if (c.limits.expected) limit["expected"] = *c.limits.expected;
+  return limit;
 }
 
 } // namespace
@@ -180,7 +175,7 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                   {"expect_failure", s.expect_failure},
                   {"properties", json::object()},
                   {"error", r.error},
-                  {"emulated_s", r.trace.empty() ? 0.0 : r.trace.back().t},
+                  {"emulated_s", r.emulated},
                   {"wall_s", r.wall_seconds},
                   {"frames", r.frames},
                   {"emulator_overruns", r.overruns}};
@@ -196,7 +191,7 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                       {"skipped", c.skipped}, {"probe", c.check.probe}, {"message", c.message}});
   summary["checks"] = checks;
   json sweep = json::array();
-  for (const SweepStep& step : sweep_steps(s, r.checks, r.trace))
+  for (const SweepStep& step : r.sweep)
     sweep.push_back({{"duration_s", step.duration}, {"move", step.move}, {"passed", step.passed},
                      {"saturated_fraction", step.saturated_fraction}, {"why", step.why}});
   summary["sweep"] = sweep;
@@ -209,101 +204,8 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
   expect_written(out, path);
 }
 
-namespace {
-
-/// The position axis fitted to the travel and the reference (5 % margin, at least 0.5 mm; m): from 0 the paper's
-/// 18-26 mm moves filled a third of it.
-std::optional<std::pair<double, double>> position_range(const std::vector<TraceRow>& trace) {
-  double low = INFINITY, high = -INFINITY;
-  for (const TraceRow& row : trace) {
-    low = std::min(low, row.z);
-    high = std::max(high, row.z);
-    if (row.has_status) {
-      low = std::min(low, row.y_d);
-      high = std::max(high, row.y_d);
-    }
-  }
-  if (!(low <= high)) return std::nullopt;
-  const double margin = std::max(0.05 * (high - low), 0.5e-3);
-  return std::pair{low - margin, high + margin};
-}
-
-/// Each move's transition (from its start for its T), numbered when `numbered`.
-std::vector<plot::Span> move_windows(const Scenario& s, bool numbered) {
-  std::vector<plot::Span> spans;
-  for (size_t k = 0; k < s.moves.size(); ++k)
-    spans.push_back({s.moves[k].at, s.moves[k].at + s.moves[k].duration, numbered ? std::to_string(k + 1) : ""});
-  return spans;
-}
-
-/// The saturated periods as spans of emulated time (s).
-std::vector<plot::Span> saturated_spans(const std::vector<TraceRow>& trace) {
-  std::vector<plot::Span> spans;
-  for (size_t k = 0; k < trace.size(); ++k) {
-    if (!trace[k].saturated) continue;
-    const double to = k + 1 < trace.size() ? trace[k + 1].t : trace[k].t;
-    if (!spans.empty() && spans.back().to >= trace[k].t) spans.back().to = to;
-    else spans.push_back({trace[k].t, to, ""});
-  }
-  return spans;
-}
-
-/// Plots like the paper's Fig. 7: position, pressure, mass flow and valve over emulated time.
-std::string run_plots(const Scenario& s, const std::vector<TraceRow>& trace) {
-  const auto column = [&trace](auto value) {
-    std::vector<double> out;
-    out.reserve(trace.size());
-    for (const TraceRow& row : trace) out.push_back(value(row));
-    return out;
-  };
-  const std::vector<double> t = column([](const TraceRow& r) { return r.t; });
-  const auto held = [](const TraceRow& r, double value) { return r.has_status ? value : NAN; };
-  plot::Figure figure;
-  figure.panel_height = 225.0;
-  plot::Panel& position = figure.panels.emplace_back();
-  position.y_label = "position [mm]";
-  position.moves = move_windows(s, true);
-  position.alerts = saturated_spans(trace);
-  if (const auto range = position_range(trace)) position.y_range = std::pair{range->first * 1e3, range->second * 1e3};
-  position.series.push_back({"z", t, column([](const TraceRow& r) { return 1e3 * r.z; }), plot::Stroke::solid,
-                             plot::Mark::line, 2.0, ""});
-  position.series.push_back({"y_d", t, column([&](const TraceRow& r) { return held(r, 1e3 * r.y_d); }),
-                             plot::Stroke::dashed, plot::Mark::line, 2.0, ""});
-  plot::Panel& pressure = figure.panels.emplace_back();
-  pressure.y_label = "pressure [bar]";
-  pressure.moves = move_windows(s, false);
-  pressure.series.push_back({"p_rel", t, column([](const TraceRow& r) { return r.p_rel / 1e5; }),
-                             plot::Stroke::solid, plot::Mark::line, 2.0, ""});
-  pressure.series.push_back({"p reference (x3_d + k_I integral)", t,
-                             column([&](const TraceRow& r) { return held(r, (r.x3_d + r.integrator) / 1e5); }),
-                             plot::Stroke::dashed, plot::Mark::line, 2.0, ""});
-  pressure.series.push_back({"x3_d", t, column([&](const TraceRow& r) { return held(r, r.x3_d / 1e5); }),
-                             plot::Stroke::dotted, plot::Mark::line, 1.5, ""});
-  plot::Panel& flow = figure.panels.emplace_back();
-  flow.y_label = "mass flow [g/s]";
-  flow.moves = move_windows(s, false);
-  flow.series.push_back({"u = u_ff + u_fb", t, column([&](const TraceRow& r) { return held(r, 1e3 * (r.u_ff + r.u_fb)); }),
-                         plot::Stroke::solid, plot::Mark::line, 2.0, ""});
-  flow.series.push_back({"u_ff", t, column([&](const TraceRow& r) { return held(r, 1e3 * r.u_ff); }),
-                         plot::Stroke::solid, plot::Mark::line, 1.2, ""});
-  flow.series.push_back({"u_min", t, column([&](const TraceRow& r) { return held(r, 1e3 * r.u_min); }),
-                         plot::Stroke::dashed, plot::Mark::line, 1.2, ""});
-  flow.series.push_back({"u_max", t, column([&](const TraceRow& r) { return held(r, 1e3 * r.u_max); }),
-                         plot::Stroke::dashed, plot::Mark::line, 1.2, ""});
-  plot::Panel& valve = figure.panels.emplace_back();
-  valve.y_label = "valve v";
-  valve.x_label = "t [s]";
-  valve.moves = move_windows(s, false);
-  valve.y_range = std::pair{-1.1, 1.1};
-  valve.series.push_back({"v", t, column([](const TraceRow& r) { return r.v; }), plot::Stroke::solid,
-                          plot::Mark::line, 2.0, ""});
-  return plot::svg(figure);
-}
-
-} // namespace
-
 void write_html_report(const std::string& folder, const Scenario& s, const RunResult& r) {
-  const std::string svg = run_plots(s, r.trace);
+  const std::string svg = r.report_trace.svg(s);
   std::ofstream out(folder + "/report.html");
   const std::string verdict = r.verdict();
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(s.name)
@@ -311,7 +213,7 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
          "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}"
          ".skip{color:#777}</style></head><body>\n<h1>" << escape(s.name) << ": <span class=\"" << (verdict == "pass" ? "pass\">PASS" : verdict == "fail" ? "fail\">FAIL" : "fail\">INTERRUPTED")
       << "</span></h1>\n<p>" << escape(s.description) << "</p>\n<p>Scenario <code>" << escape(s.file)
-      << "</code>; " << (r.trace.empty() ? 0.0 : r.trace.back().t) << " s emulated in " << r.wall_seconds
+      << "</code>; " << r.emulated << " s emulated in " << r.wall_seconds
       << " s; " << r.frames << " frames recorded (<a href=\"frames.log\">frames.log</a>, "
       << "<a href=\"signals.csv\">signals.csv</a>).</p>\n";
   if (r.interrupted_by != 0)
@@ -326,7 +228,7 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
           << (!c.skipped.empty() ? "skip\">skipped" : c.passed ? "pass\">pass" : "fail\">FAIL") << "</td><td>"
           << escape(c.skipped.empty() ? c.message : c.skipped) << "</td></tr>\n";
   out << "</table>\n";
-  if (const std::vector<SweepStep> steps = sweep_steps(s, r.checks, r.trace); !steps.empty()) {
+  if (const std::vector<SweepStep>& steps = r.sweep; !steps.empty()) {
     out << "<h2>Sweep</h2>\n<p>Each T is judged by the sweep's per-move checks; the verdict above is the shortest T "
            "before the first failure.</p>\n<table><tr><th>T [s]</th><th>move</th><th>result</th><th>saturated</th>"
            "<th>why it fails</th></tr>\n";

@@ -4,6 +4,7 @@
 
 #include "controller/file/controller_file.hpp"
 #include "emulator/rig.hpp"
+#include "harness/checks.hpp"
 #include "harness/interrupt.hpp"
 #include "harness/recorder.hpp"
 #include "harness/signals_csv.hpp"
@@ -87,6 +88,20 @@ RunSetup prepare(const Scenario& s) {
   return {std::move(controller_file), std::move(controller_model), std::move(rig_plant), std::move(rig)};
 }
 
+/// Where each complete row of the trace goes as the run records it: signals.csv, the checks, the report's rows.
+struct TraceOutputs final : TraceSink {
+  TraceOutputs(const Scenario& s, const std::string& signals_path, const std::vector<DefaultCheck>& defaults)
+      : signals(signals_path), checks(s, defaults), report(s.duration) {}
+  void add(const TraceRow& row) override {
+    signals.add(row);
+    checks.add(row);
+    report.add(row);
+  }
+  SignalsCsv signals;
+  CheckRunner checks;
+  ReportTrace report;
+};
+
 /// One run on a target: the recorder takes every frame it brings, sends the moves and injections at their times and
 /// kills the controller when the scenario says; then the checks and the files every run leaves.
 RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& options) {
@@ -95,23 +110,34 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   RunResult result;
   result.started_at = epoch_now();
   protocol::LogWriter log(options.out_dir + "/frames.log", "vcan0", result.started_at);
+  // The checks the run needs whatever the scenario lists, with their default limits unless it sets its own.
+  std::vector<DefaultCheck> defaults;
+  const auto default_check = [&defaults](std::string_view kind, double limit, bool only_if_cut_short) {
+    Check c;
+    c.kind = kind;
+    c.limits.below = limit;
+    defaults.push_back({c, only_if_cut_short});
+  };
+  default_check(SafeStateWithin::kind.name, safe_state_default_limit, true);
+  if (s.clock == Clock::real_time) default_check(RigResponsive::kind.name, rig_responsive_default_limit, false);
+  TraceOutputs outputs(s, options.out_dir + "/signals.csv", defaults);
   bool killed = false;
   auto last_progress = wall_start;
-  Recorder recorder(s, setup.rig.settings.period, setup.controller_model, target->bus(), log, result,
+  Recorder recorder(s, setup.rig.settings.period, setup.controller_model, target->bus(), log, result, outputs,
                     target->answers_lockstep(), [&](double now) {
     if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
       killed = true;
       target->kill_controller(now, result);
     }
     // The wall clock is read every 256 periods: an in-process period costs less than reading it.
-    if (result.trace.size() % 256 == 0)
+    if (recorder.rows() % 256 == 0)
       result.wall_clock.emplace_back(now, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
-    if (options.progress && result.trace.size() % 256 == 0 &&
+    if (options.progress && recorder.rows() % 256 == 0 &&
         std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
       last_progress = std::chrono::steady_clock::now();
       spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall; {}", s.name, now, s.duration,
                    std::chrono::duration<double>(last_progress - wall_start).count(),
-                   checks_so_far(s, result.trace, now));
+                   outputs.checks.so_far(now));
     }
   });
   target->start(result);
@@ -120,9 +146,10 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   double cut_at = -1.0;
   bool told_controller_gone = false;
   const auto note_output_failure = [&] { // a full disk stops the run
-    if (log.error().empty() || result.output_failed) return;
+    const std::string& failed = !log.error().empty() ? log.error() : outputs.signals.error();
+    if (failed.empty() || result.output_failed) return;
     result.output_failed = true;
-    if (result.error.empty()) result.error = log.error();
+    if (result.error.empty()) result.error = failed;
   };
   auto tail_deadline = std::chrono::steady_clock::time_point::max();
   while (!recorder.finished()) {
@@ -152,29 +179,20 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     note_output_failure();
   }
   target->finish(recorder, result);
+  recorder.finish_rows();
   log.flush();
+  outputs.signals.flush();
   note_output_failure();
   if (result.output_failed)
-    spdlog::error("{}: {} (the frames before it are in the file); the run stopped", s.name, log.error());
-  write_signals(options.out_dir + "/signals.csv", result.trace);
-  Scenario judged = s;
-  // A check the run needs whatever the scenario lists, with its default limit unless the scenario sets its own.
-  const auto add_default_check = [&judged](const char* kind, double limit) {
-    if (std::any_of(judged.checks.begin(), judged.checks.end(), [kind](const Check& c) { return c.kind == kind; }))
-      return;
-    Check c;
-    c.kind = kind;
-    c.threshold = limit;
-    judged.checks.push_back(c);
-  };
-  if (result.cut_short) add_default_check("safe_state_within", safe_state_default_limit);
-  if (s.clock == Clock::real_time) add_default_check("rig_responsive", rig_responsive_default_limit);
-  result.checks = evaluate_checks(judged, result.trace,
-                                  {result.overruns, static_cast<double>(result.sensor_frames_lost),
-                                   result.controller_stopped_at, result.longest_sensor_gap,
-                                   result.longest_sensor_gap_at});
-  if (result.cut_short) skip_checks_after(judged, cut_at, result.stop_cause(), result.checks);
-  skip_checks_during_stall(judged, result.longest_sensor_gap_at, result.checks);
+    spdlog::error("{}: {} (what was recorded before it is in the file); the run stopped", s.name, result.error);
+  result.checks = outputs.checks.results({result.overruns, static_cast<double>(result.sensor_frames_lost),
+                                          result.controller_stopped_at, result.longest_sensor_gap,
+                                          result.longest_sensor_gap_at},
+                                         result.cut_short);
+  if (result.cut_short) skip_checks_after(s, cut_at, result.stop_cause(), result.checks);
+  skip_checks_during_stall(s, result.longest_sensor_gap_at, result.checks);
+  result.sweep = outputs.checks.sweep_steps(result.checks);
+  result.report_trace = std::move(outputs.report);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

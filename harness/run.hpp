@@ -4,6 +4,7 @@
 // checks.
 
 #include "emulator/command_line.hpp"
+#include "harness/report_trace.hpp"
 #include "harness/scenario.hpp"
 #include "harness/trace.hpp"
 
@@ -48,8 +49,10 @@ inline constexpr double safe_state_default_limit = 0.1;
 inline constexpr double rig_responsive_default_limit = 0.25;
 
 struct RunResult {
-  std::vector<TraceRow> trace;
+  double emulated = 0.0;   ///< s: the time of the last period recorded
+  ReportTrace report_trace; ///< the rows the report draws (the full trace went to signals.csv as it came)
   std::vector<CheckResult> checks;
+  std::vector<SweepStep> sweep; ///< a sweep's judged moves, longest T first; empty without a sweep
   std::vector<ProcessReport> processes;
   std::string error; ///< why the run could not complete, empty when it did
   double overruns = 0.0;

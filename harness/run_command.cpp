@@ -1,5 +1,6 @@
 // pta-harness run SCENARIO: one scenario against the emulator or the rig, with its reports.
 
+#include "harness/check_kinds.hpp"
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
 #include "harness/output_folder.hpp"
@@ -46,7 +47,7 @@ void report_to_terminal(const Scenario& scenario, const RunResult& result, const
   for (const auto& p : result.processes)
     if (p.failed) spdlog::error("{}: {} {} at t = {:.3f} s (log {})", scenario.name, p.name, p.ended, p.at, p.log);
   for (const auto& c : result.checks)
-    if (c.check.kind == "sweep_shortest_duration" && c.skipped.empty())
+    if (c.check.kind == SweepShortestDuration::kind.name && c.skipped.empty())
       spdlog::info("{}: {}: {}", scenario.name, c.name, c.message);
   for (const auto& c : result.checks)
     if (!c.passed && !c.check.probe && c.skipped.empty())
@@ -59,7 +60,7 @@ void report_to_terminal(const Scenario& scenario, const RunResult& result, const
   std::string verdict = result.verdict();
   std::transform(verdict.begin(), verdict.end(), verdict.begin(), [](unsigned char c) { return std::toupper(c); });
   std::printf("%s: %s (%td checks, %.1f s emulated in %.1f s); report %s/report.html\n", scenario.name.c_str(),
-              verdict.c_str(), checks, result.trace.empty() ? 0.0 : result.trace.back().t, result.wall_seconds,
+              verdict.c_str(), checks, result.emulated, result.wall_seconds,
               out_dir.c_str());
 }
 

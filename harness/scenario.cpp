@@ -60,18 +60,18 @@ Check read_check(file::YamlMap& map, size_t moves, CheckList list) {
   case CheckLimit::expected: {
     const std::string expected = map.text("expected");
     if (expected != "true" && expected != "false") map.fail("expected", "must be true or false");
-    c.expected = expected == "true";
+    c.limits.expected = expected == "true";
     break;
   }
-  case CheckLimit::below_or_above: // the sign of the threshold tells which
-    if (map.has("above")) c.threshold = -map.not_negative("above");
-    else c.threshold = map.not_negative("below");
+  case CheckLimit::below_or_above:
+    if (map.has("above")) c.limits.at_least = map.not_negative("above");
+    else c.limits.at_most = map.not_negative("below");
     break;
-  case CheckLimit::range: std::tie(c.lower, c.threshold) = map.interval("range"); break;
-  case CheckLimit::at_most: c.threshold = map.not_negative("below"); break;
-  case CheckLimit::below: c.threshold = map.positive("below"); break;
+  case CheckLimit::range: std::tie(c.limits.at_least, c.limits.at_most) = map.interval("range"); break;
+  case CheckLimit::at_most: c.limits.at_most = map.not_negative("below"); break;
+  case CheckLimit::below: c.limits.below = map.positive("below"); break;
   }
-  if (c.kind == "settle_time") c.band = map.within("band", 1e-7, 1e-2, 20e-6);
+  read_check_parameters(map, c);
   map.finish();
   return c;
 }
@@ -188,7 +188,7 @@ Scenario load_scenario(const std::string& path) {
   if (s.duration > max_duration)
     root.fail(root.has("sweep") ? "sweep" : "duration",
               "the run would last " + protocol::exact_text(s.duration) + " s; at most " +
-                  protocol::exact_text(max_duration) + " s (the recording is held in memory)");
+                  protocol::exact_text(max_duration) + " s");
 
   if (root.has("emulator")) {
     file::YamlMap emulator = root.map("emulator");

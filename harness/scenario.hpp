@@ -30,16 +30,24 @@ struct Injection {
   double value = 0.0;
 };
 
+/// A check's limit as its kind writes it (harness/check_kinds.hpp), in the kind's SI unit: every bound set must hold.
+struct CheckLimits {
+  std::optional<double> below;    ///< value < below
+  std::optional<double> at_least; ///< value >= at_least
+  std::optional<double> at_most;  ///< value <= at_most
+  std::optional<bool> expected;   ///< whether it happens: (value > 0) == expected
+  [[nodiscard]] bool hold(double value) const {
+    return (!below || value < *below) && (!at_least || value >= *at_least) && (!at_most || value <= *at_most) &&
+           (!expected || (value > 0.0) == *expected);
+  }
+};
+
 struct Check {
-  std::string kind;    ///< max_tracking_error, rms_tracking_error, max_pressure_error, saturated, overshoot,
-                       ///< settle_time, integrator_mean, travel_within, pressure_below,
-                       ///< safe_state_within, deadline_misses, sensor_frames_lost, rig_responsive
+  std::string kind;    ///< one of check_kinds (harness/check_kinds.hpp)
   int move = 0;        ///< 1-based move the check looks at; 0 for whole-run checks
-  double threshold = 0.0;
-  double lower = 0.0;  ///< travel_within, integrator_mean, sensor_frames_lost: [lower, threshold]
-  bool expected = true; ///< saturated: whether saturation is expected
-  double band = 20e-6;  ///< settle_time: m
-  bool probe = false;   ///< a sweep's per-move check: it finds the limit, the sweep's verdict judges it
+  CheckLimits limits;
+  double band = 20e-6; ///< settle_time: m
+  bool probe = false;  ///< a sweep's per-move check: it finds the limit, the sweep's verdict judges it
 };
 
 /// Moves of shrinking T in one direction, each followed by a slow move back: finds the shortest T the controller
@@ -54,7 +62,7 @@ struct Sweep {
   double shortest_at_least = 0.0; ///< s: the rig's limit (its supply) must show: a shorter T passing means it did not
 };
 
-/// s: the longest run (an hour at 1 kHz is 3.6 million rows of the recording, about 0.4 GB, held in memory).
+/// s: the longest run (an hour at 1 kHz: 3.6 million rows streamed to signals.csv, about 0.5 GB of frames.log).
 inline constexpr double max_duration = 3600.0;
 
 struct Scenario {

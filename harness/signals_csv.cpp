@@ -79,23 +79,16 @@ private:
   size_t size_ = 0;
 };
 
+constexpr std::string_view header = "t_s,y_d_m,z_m,x3_d_Pa,p_rel_Pa,u_ff_kg_per_s,u_fb_kg_per_s,u_kg_per_s,"
+                                    "u_min_kg_per_s,u_max_kg_per_s,v,integrator_Pa,saturated,watchdog\n";
+constexpr size_t longest_row = 14 * 64; // room for any row
+constexpr size_t buffer_size = 1 << 16; // rows are formatted here and written a buffer at a time
+
 } // namespace
 
-void write_signals(const std::string& path, const std::vector<TraceRow>& trace) {
-  constexpr std::string_view header = "t_s,y_d_m,z_m,x3_d_Pa,p_rel_Pa,u_ff_kg_per_s,u_fb_kg_per_s,u_kg_per_s,"
-                                      "u_min_kg_per_s,u_max_kg_per_s,v,integrator_Pa,saturated,watchdog\n";
-  constexpr std::ptrdiff_t longest_row = 14 * 64; // room for any row
-  std::vector<char> buffer(1 << 16); // rows are formatted here and written a buffer at a time
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(open_new_file(path), &std::fclose);
-  if (!file) throw std::runtime_error(path + ": cannot be opened for writing");
-  bool written = true;
-  const auto write = [&](const char* end) {
-    const auto size = static_cast<size_t>(end - buffer.data());
-    written = written && std::fwrite(buffer.data(), 1, size, file.get()) == size;
-  };
-  char* out = std::copy(header.begin(), header.end(), buffer.data());
-  // The decoded columns as exact as their frames carry them, no digit more; t to the period; u as exact as u_ff and
-  // u_fb; u_min and u_max, computed on the controller's model, to 1e-8 kg/s.
+/// The decoded columns as exact as their frames carry them, no digit more; t to the period; u as exact as u_ff and
+/// u_fb; u_min and u_max, computed on the controller's model, to 1e-8 kg/s.
+struct SignalsCsv::Columns {
   ColumnText<3> t;
   ColumnText<csv_decimals(&ControllerStatusA::reference_position)> y_d;
   ColumnText<csv_decimals(&Sensor::position)> z;
@@ -106,34 +99,48 @@ void write_signals(const std::string& path, const std::vector<TraceRow>& trace) 
   ColumnText<8> u_min, u_max;
   ColumnText<csv_decimals(&ValveCommand::spool_position)> v;
   ColumnText<csv_decimals(&ControllerStatusB::integrator_pressure)> integrator;
-  for (const TraceRow& r : trace) {
-    if (buffer.data() + buffer.size() - out < longest_row) {
-      write(out);
-      out = buffer.data();
-    }
-    const auto field = [&out](auto& column, double value) {
-      out = column.put(out, value);
-      *out++ = ',';
-    };
-    field(t, r.t);
-    field(y_d, r.y_d);
-    field(z, r.z);
-    field(x3_d, r.x3_d);
-    field(p_rel, r.p_rel);
-    field(u_ff, r.u_ff);
-    field(u_fb, r.u_fb);
-    field(u, r.u_ff + r.u_fb);
-    field(u_min, r.u_min);
-    field(u_max, r.u_max);
-    field(v, r.v);
-    field(integrator, r.integrator);
-    *out++ = r.saturated ? '1' : '0';
+};
+
+SignalsCsv::SignalsCsv(const std::string& path)
+    : path_(path), file_(open_new_file(path), &std::fclose), columns_(std::make_unique<Columns>()),
+      buffer_(buffer_size) {
+  if (!file_) throw std::runtime_error(path + ": cannot be opened for writing");
+  used_ = static_cast<size_t>(std::copy(header.begin(), header.end(), buffer_.data()) - buffer_.data());
+}
+
+SignalsCsv::~SignalsCsv() { flush(); }
+
+void SignalsCsv::add(const TraceRow& r) {
+  if (buffer_.size() - used_ < longest_row) flush();
+  char* out = buffer_.data() + used_;
+  const auto field = [&out](auto& column, double value) {
+    out = column.put(out, value);
     *out++ = ',';
-    *out++ = r.watchdog ? '1' : '0';
-    *out++ = '\n';
-  }
-  write(out);
-  if (!written || std::fflush(file.get()) != 0) throw std::runtime_error(path + ": writing failed (disk full?)");
+  };
+  Columns& c = *columns_;
+  field(c.t, r.t);
+  field(c.y_d, r.y_d);
+  field(c.z, r.z);
+  field(c.x3_d, r.x3_d);
+  field(c.p_rel, r.p_rel);
+  field(c.u_ff, r.u_ff);
+  field(c.u_fb, r.u_fb);
+  field(c.u, r.u_ff + r.u_fb);
+  field(c.u_min, r.u_min);
+  field(c.u_max, r.u_max);
+  field(c.v, r.v);
+  field(c.integrator, r.integrator);
+  *out++ = r.saturated ? '1' : '0';
+  *out++ = ',';
+  *out++ = r.watchdog ? '1' : '0';
+  *out++ = '\n';
+  used_ = static_cast<size_t>(out - buffer_.data());
+}
+
+void SignalsCsv::flush() {
+  if (error_.empty() && (std::fwrite(buffer_.data(), 1, used_, file_.get()) != used_ || std::fflush(file_.get()) != 0))
+    error_ = path_ + ": writing failed: " + std::strerror(errno);
+  used_ = 0;
 }
 
 } // namespace pta::harness

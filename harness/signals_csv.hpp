@@ -1,15 +1,38 @@
 #pragma once
 // signals.csv: one row per control period of a run's trace, each decoded column with the decimals that write its DBC
-// step exactly and no more (docs/scenario-file.md).
+// step exactly and no more (docs/scenario-file.md). Written as the run goes: the trace is never held whole.
 
 #include "harness/trace.hpp"
 
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace pta::harness {
 
-/// Writes the trace to `path` as a new file; throws std::runtime_error naming the file when it cannot be written.
-void write_signals(const std::string& path, const std::vector<TraceRow>& trace);
+class SignalsCsv {
+public:
+  /// Creates `path` and writes the header; throws std::runtime_error naming the file when it cannot be opened.
+  explicit SignalsCsv(const std::string& path);
+  ~SignalsCsv();
+  SignalsCsv(const SignalsCsv&) = delete;
+  SignalsCsv& operator=(const SignalsCsv&) = delete;
+  /// Buffered; a buffer's worth of rows at a time goes to the file.
+  void add(const TraceRow& row);
+  /// Hands the buffered rows to the file now.
+  void flush();
+  /// "PATH: writing failed: REASON" once a write failed (a full disk), "" before; the rows written until then stay.
+  [[nodiscard]] const std::string& error() const { return error_; }
+
+private:
+  struct Columns;
+  std::string path_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  std::unique_ptr<Columns> columns_;
+  std::vector<char> buffer_;
+  size_t used_ = 0;
+  std::string error_;
+};
 
 } // namespace pta::harness

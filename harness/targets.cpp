@@ -240,7 +240,7 @@ public:
     // The last period's controller status and valve command follow its sensor frame; wait briefly for them so that
     // the last row is as complete as the others (and as the inproc target's).
     const auto tail_end = WallClock::now() + std::chrono::milliseconds(200);
-    while (!result.cut_short && !result.trace.empty() && !result.trace.back().valve_answered &&
+    while (!result.cut_short && recorder.current_row() != nullptr && !recorder.current_row()->valve_answered &&
            result.controller_stopped_at < 0.0 && WallClock::now() < tail_end)
       if (const auto frame = bus_->receive(std::chrono::milliseconds(10));
           frame && frame->id != Message<Sensor>::spec.id)

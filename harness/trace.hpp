@@ -1,5 +1,5 @@
 #pragma once
-// What a run recorded, one row per control period (sensor frame), and the checks evaluated on it.
+// What a run recorded, one row per control period (sensor frame), and what its checks found.
 
 #include "harness/scenario.hpp"
 
@@ -25,6 +25,13 @@ struct TraceRow {
   /// Status A arrived in this period: y_d, x3_d and saturated are this period's, not held from the one before (A
   /// and B alternate at 500 Hz each). Checks that compare the reference with the measurement use only these rows.
   bool reference_fresh = false;
+};
+
+/// Where the recorder hands each period's row once it is complete (its controller status and valve command in).
+class TraceSink {
+public:
+  virtual ~TraceSink() = default;
+  virtual void add(const TraceRow& row) = 0;
 };
 
 struct CheckResult {
@@ -56,36 +63,5 @@ struct RunCounts {
   double longest_sensor_gap = 0.0;     ///< wall s between two sensor frames (real time; 0 in lockstep)
   double longest_sensor_gap_at = -1.0; ///< emulated s of the frame that ended it
 };
-
-/// s of emulated time a check looks at: its move's window (from the move's start to the next move's) or the whole run.
-struct CheckSpan {
-  double from = 0.0, to = 0.0;
-};
-[[nodiscard]] CheckSpan check_span(const Scenario& scenario, const Check& check);
-
-/// Marks skipped each check whose span reaches past `cut_at` (emulated s where a run was cut short), with `cause`
-/// (what cut it) in the reason; safe_state_within, which judges what follows the cut, stays judged.
-void skip_checks_after(const Scenario& scenario, double cut_at, const std::string& cause,
-                       std::vector<CheckResult>& checks);
-/// When the rig_responsive check failed, the per-move checks whose span holds the stall's end (emulated s) are
-/// skipped: they would judge a stalled rig, and the stall fails once, as rig_responsive.
-void skip_checks_during_stall(const Scenario& scenario, double stall_at, std::vector<CheckResult>& checks);
-
-/// Evaluates every check of the scenario on the trace, and a sweep's verdict after its probes.
-[[nodiscard]] std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
-                                                       const RunCounts& counts);
-
-/// The per-move checks (a sweep's probes too) whose move's window has ended by emulated time `now`, evaluated on the
-/// trace so far.
-[[nodiscard]] std::vector<CheckResult> evaluate_finished_checks(const Scenario& scenario,
-                                                                const std::vector<TraceRow>& trace, double now);
-
-/// The progress line's account of the checks by emulated time `now`: "checks so far: 5 of 5 pass" (the first failing
-/// one named; "no per-move check has ended yet" before), or for a sweep "sweep: 4 of 10 T run, T = 0.700 s passes" (and the first T that fails, with why).
-[[nodiscard]] std::string checks_so_far(const Scenario& scenario, const std::vector<TraceRow>& trace, double now);
-
-/// The sweep's judged moves, longest T first, from the evaluated checks; empty without a sweep.
-[[nodiscard]] std::vector<SweepStep> sweep_steps(const Scenario& scenario, const std::vector<CheckResult>& checks,
-                                                 const std::vector<TraceRow>& trace);
 
 } // namespace pta::harness

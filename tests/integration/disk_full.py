@@ -6,6 +6,7 @@ a mount namespace of its own (`unshare -m`, tests/integration/CMakeLists.txt) wi
   until then stays in it, exit 2, and no process of the run is left.
 """
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -90,8 +91,9 @@ if not filled.is_set():
     fail("the test did not fill the disk")
 if full.returncode != 2:
     fail(f"exit {full.returncode}, not 2: {full.stderr[-800:]}")
-if "frames.log: writing failed: No space left on device" not in full.stderr:
-    fail("the error does not name frames.log and the full disk: " + full.stderr[-800:])
+# frames.log and signals.csv are both written as the run goes: whichever the disk refuses first is named.
+if not re.search(r"(frames\.log|signals\.csv): writing failed: No space left on device", full.stderr):
+    fail("the error does not name the file and the full disk: " + full.stderr[-800:])
 if size == 0:
     fail("nothing recorded before the disk filled was kept")
 if left:

@@ -126,12 +126,34 @@ moves = sum(1 for line in open(os.path.join(args.out, "frames.log")) if " 200#" 
 shaded = [body.count('<rect class="move"') for _, _, _, body in panels]
 if moves == 0 or len(panels) != 4 or shaded != [moves] * 4:
     fail(f"{shaded} shaded move windows in the plots' panels for {moves} moves in 4 panels")
-# Every saturated span of signals.csv shaded red in the position panel: the plot keeps what the full rate shows.
+# Every saturated span of signals.csv shaded red in the position panel, and nothing else: the plot keeps what the
+# full rate shows (spans closer than a fraction of a pixel are shaded as one).
 saturated = [r[rows[0].index("saturated")] == "1" for r in rows[1:]]
-runs = sum(1 for k, s in enumerate(saturated) if s and (k == 0 or not saturated[k - 1]))
-alerts = [body.count('<rect class="alert"') for _, _, label, body in panels if label == "position [mm]"][0]
-if alerts != runs:
-    fail(f"{alerts} saturated spans shaded in the position panel; signals.csv has {runs}")
+times = [float(r[0]) for r in rows[1:]]
+starts = [times[k] for k, s in enumerate(saturated) if s and (k == 0 or not saturated[k - 1])]
+runs = len(starts)
+x_from, x_to = [(float(a), float(b)) for a, b, label in re.findall(
+    r'<g class="panel" data-x-from="([^"]*)" data-x-to="([^"]*)" data-y-from="[^"]*" data-y-to="[^"]*" '
+    r'data-y-label="([^"]*)">', html) if label == "position [mm]"][0]
+body = [body for _, _, label, body in panels if label == "position [mm]"][0]
+alerts = [(float(x), float(x) + float(w)) for x, w in re.findall(r'<rect class="alert" x="([^"]*)" y="[^"]*" '
+                                                                    r'width="([^"]*)"', body)]
+left, width = 72.0, 1000.0 - 72.0 - 16.0  # harness/svg_plot.cpp's margins of a 1000 px figure
+
+
+def pixel(t):
+    return left + (t - x_from) / (x_to - x_from) * width
+
+
+unshaded = [t for t in starts if not any(a - 0.1 <= pixel(t) <= b + 0.1 for a, b in alerts)]
+idle = [(a, b) for a, b in alerts if not any(a - 0.1 <= pixel(t) <= b + 0.1 for t in starts)]
+# A saturated period lasts until the next row; the shading's width is theirs (a rect is at least 0.5 px wide).
+saturated_px = sum(pixel(times[min(k + 1, len(times) - 1)]) - pixel(times[k]) for k, s in enumerate(saturated) if s)
+shaded_px = sum(b - a for a, b in alerts)
+if unshaded or idle or len(alerts) > runs or not saturated_px - 0.1 <= shaded_px <= saturated_px + 0.6 * runs:
+    fail(f"{len(alerts)} saturated spans shaded in the position panel for {runs} in signals.csv, {shaded_px:.1f} px "
+         f"wide for {saturated_px:.1f} px saturated: not shaded at t = {unshaded[:5]} s; shaded without a saturated "
+         f"start at {idle[:5]} px")
 if os.path.getsize(report) > 400_000:
     fail(f"report.html is {os.path.getsize(report)} bytes, more than 400 kB")
 print(f"plots: position axis {position_axis[0][0]:.2f} to {position_axis[0][1]:.2f} mm, {moves} move windows and "

@@ -2,7 +2,7 @@
 // at moves that have ended, and a sweep's verdict is the shortest T before the first failing one.
 
 #include "harness/check_kinds.hpp"
-#include "harness/trace.hpp"
+#include "harness/checks.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -26,7 +26,7 @@ struct TwoMoves {
       Check c;
       c.kind = "max_tracking_error";
       c.move = move;
-      c.threshold = 2e-4;
+      c.limits.below = 2e-4;
       scenario.checks.push_back(c);
     }
     for (int k = 1; k <= 4000; ++k) {
@@ -39,6 +39,23 @@ struct TwoMoves {
     }
   }
 };
+
+/// The checks of `scenario` on the rows of `trace` up to `now` (s), fed one by one as a run feeds them.
+CheckRunner runner_on(const Scenario& scenario, const std::vector<TraceRow>& trace, double now = INFINITY) {
+  CheckRunner runner(scenario);
+  for (const TraceRow& row : trace)
+    if (row.t <= now) runner.add(row);
+  return runner;
+}
+
+std::vector<CheckResult> evaluate_checks(const Scenario& scenario, const std::vector<TraceRow>& trace,
+                                         const RunCounts& counts) {
+  return runner_on(scenario, trace).results(counts, false);
+}
+
+std::string checks_so_far(const Scenario& scenario, const std::vector<TraceRow>& trace, double now) {
+  return runner_on(scenario, trace, now).so_far(now);
+}
 
 // docs/scenario-file.md's check tables list the kinds a scenario may write, each with the unit summary.json gives it.
 TEST(Checks, TheDocsTablesListEveryKindWithItsUnit) {
@@ -61,11 +78,11 @@ TEST(Checks, TheDocsTablesListEveryKindWithItsUnit) {
 
 TEST(Checks, ChecksSoFarLookOnlyAtMovesThatHaveEnded) {
   const TwoMoves run;
-  EXPECT_TRUE(evaluate_finished_checks(run.scenario, run.trace, 1.9).empty()); // move 1's window ends at 2.0 s
-  const auto after_first = evaluate_finished_checks(run.scenario, run.trace, 2.5);
+  EXPECT_TRUE(runner_on(run.scenario, run.trace, 1.9).finished(1.9).empty()); // move 1's window ends at 2.0 s
+  const auto after_first = runner_on(run.scenario, run.trace, 2.5).finished(2.5);
   ASSERT_EQ(after_first.size(), 1U);
   EXPECT_TRUE(after_first[0].passed);
-  const auto all = evaluate_finished_checks(run.scenario, run.trace, 4.0);
+  const auto all = runner_on(run.scenario, run.trace, 4.0).finished(4.0);
   ASSERT_EQ(all.size(), 2U);
   EXPECT_FALSE(all[1].passed);
   EXPECT_NEAR(all[1].value, 1e-3, 1e-12);
@@ -130,17 +147,24 @@ struct OneMove {
   }
 };
 
-Check check(const std::string& kind, double threshold, int move = 1) {
+/// A check of `kind` whose limit is `limit` as its kind writes `below: X` (or the upper end of its range).
+Check check(const std::string& kind, double limit, int move = 1) {
   Check c;
   c.kind = kind;
-  c.threshold = threshold;
   c.move = move;
+  switch (check_kind(kind)->limit) {
+  case CheckLimit::below: c.limits.below = limit; break;
+  case CheckLimit::at_most:
+  case CheckLimit::range:
+  case CheckLimit::below_or_above: c.limits.at_most = limit; break;
+  case CheckLimit::expected: c.limits.expected = true; break;
+  }
   return c;
 }
 
 Check range(const std::string& kind, double lower, double upper, int move = 0) {
   Check c = check(kind, upper, move);
-  c.lower = lower;
+  c.limits.at_least = lower;
   return c;
 }
 
@@ -176,9 +200,8 @@ TEST(Checks, MaxPressureErrorComparesTheReferenceWithItsIntegrator) {
 TEST(Checks, SaturatedCountsTheTransitionsSaturatedPeriods) {
   OneMove run;
   Check expected = check("saturated", 0.0);
-  expected.expected = true;
   Check not_expected = expected;
-  not_expected.expected = false;
+  not_expected.limits.expected = false;
   EXPECT_FALSE(run.evaluate(expected).passed);
   EXPECT_TRUE(run.evaluate(not_expected).passed);
   for (TraceRow& row : run.trace) row.saturated = row.t > 1.0 && row.t <= 1.25;
@@ -192,7 +215,9 @@ TEST(Checks, OvershootBelowAndAbove) {
   OneMove run;
   for (TraceRow& row : run.trace)
     if (row.t > 1.6 && row.t < 1.8) row.z = 0.0263; // 0.3 mm beyond the target after the transition
-  Check below = check("overshoot", 1e-4), above = check("overshoot", -2e-4);
+  Check below = check("overshoot", 1e-4), above = check("overshoot", 0.0);
+  above.limits = CheckLimits{};
+  above.limits.at_least = 2e-4;
   EXPECT_FALSE(run.evaluate(below).passed);
   EXPECT_TRUE(run.evaluate(above).passed);
   EXPECT_NEAR(run.evaluate(below).value, 3e-4, 1e-12);

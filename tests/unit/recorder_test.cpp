@@ -10,6 +10,12 @@
 namespace pta::harness {
 namespace {
 
+/// Keeps every row the recorder hands on.
+struct Rows final : TraceSink {
+  void add(const TraceRow& row) override { rows.push_back(row); }
+  std::vector<TraceRow> rows;
+};
+
 /// A bus that takes every frame and delivers none: the test hands the recorder its frames itself.
 class Sink final : public protocol::Transport {
 public:
@@ -30,9 +36,10 @@ TEST(Recorder, ARowHasAStatusOnlyOnceBothHalvesHaveArrived) {
   Sink bus;
   const std::string log_path = (std::filesystem::temp_directory_path() / "recorder_test_frames.log").string();
   RunResult result;
+  Rows trace;
   {
     protocol::LogWriter log(log_path, "vcan0");
-    Recorder recorder(scenario, 1e-3, plant, bus, log, result, false, [](double) {});
+    Recorder recorder(scenario, 1e-3, plant, bus, log, result, trace, false, [](double) {});
     protocol::Sensor sensor;
     sensor.position = 0.018;
     sensor.pressure = 18100;
@@ -51,16 +58,17 @@ TEST(Recorder, ARowHasAStatusOnlyOnceBothHalvesHaveArrived) {
       if (k == 0) deliver(b);
       if (k == 1) deliver(a);
     }
+    recorder.finish_rows();
   }
   std::filesystem::remove(log_path);
-  ASSERT_EQ(result.trace.size(), 3u);
-  EXPECT_FALSE(result.trace[0].has_status) << "status B alone: y_d would be drawn at 0 m";
-  EXPECT_TRUE(result.trace[1].has_status);
-  EXPECT_TRUE(result.trace[1].reference_fresh);
-  EXPECT_DOUBLE_EQ(result.trace[1].y_d, 0.018);
-  EXPECT_DOUBLE_EQ(result.trace[1].integrator, 12.0);
-  EXPECT_TRUE(result.trace[2].has_status) << "held from the period before";
-  EXPECT_FALSE(result.trace[2].reference_fresh);
+  ASSERT_EQ(trace.rows.size(), 3u);
+  EXPECT_FALSE(trace.rows[0].has_status) << "status B alone: y_d would be drawn at 0 m";
+  EXPECT_TRUE(trace.rows[1].has_status);
+  EXPECT_TRUE(trace.rows[1].reference_fresh);
+  EXPECT_DOUBLE_EQ(trace.rows[1].y_d, 0.018);
+  EXPECT_DOUBLE_EQ(trace.rows[1].integrator, 12.0);
+  EXPECT_TRUE(trace.rows[2].has_status) << "held from the period before";
+  EXPECT_FALSE(trace.rows[2].reference_fresh);
 }
 
 } // namespace

@@ -1,0 +1,50 @@
+#pragma once
+// The trace as the HTML report draws it, reduced as the rows come: of each of a few thousand slices of the run it
+// keeps the first and the last row, the row where the controller status first appears, and the rows holding each
+// plotted quantity's lowest and highest value; every saturated span is kept (gaps narrower than a slice merged). A
+// plot's pixel column spans about two slices, so every peak and saturation shows as in full, and an hour's run
+// holds as few rows as a minute's. The full-rate data is in signals.csv.
+
+#include "harness/scenario.hpp"
+#include "harness/svg_plot.hpp"
+#include "harness/trace.hpp"
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pta::harness {
+
+class ReportTrace final : public TraceSink {
+public:
+  static constexpr double slices = 4096.0; ///< over the scenario's duration
+
+  ReportTrace() = default;
+  explicit ReportTrace(double duration) : slice_(duration / slices) {}
+  void add(const TraceRow& row) override;
+  /// Plots like the paper's Fig. 7 (position, pressure, mass flow and valve over emulated time) as one <svg>.
+  [[nodiscard]] std::string svg(const Scenario& scenario) const;
+  /// The kept rows, in time order (the slice being gathered included).
+  [[nodiscard]] std::vector<TraceRow> rows() const;
+
+  static constexpr size_t quantities = 10; ///< the lines of the four panels
+
+private:
+  /// The slice being gathered: its first and last row, the row where the status appeared, each quantity's extremes.
+  struct Slice {
+    long index = -1;
+    TraceRow first, last;
+    std::optional<TraceRow> status_appeared;
+    std::array<std::optional<TraceRow>, quantities> lowest, highest;
+  };
+  void append(const Slice& slice, std::vector<TraceRow>& out) const;
+
+  double slice_ = 1.0; ///< s of emulated time per slice
+  std::vector<TraceRow> kept_; ///< of the closed slices, in time order
+  Slice slice_now_;
+  std::vector<plot::Span> saturated_;
+  bool previous_saturated_ = false, previous_status_ = false;
+};
+
+} // namespace pta::harness
