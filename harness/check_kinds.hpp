@@ -189,6 +189,22 @@ struct IntegratorMean {
   }
 };
 
+struct SteadyStateError {
+  static constexpr CheckKind kind{"steady_state_error", CheckScope::move, CheckLimit::below, "m",
+                                  "|target - mean z| once the reference rests", CheckRows::status_after_transition};
+  double sum = 0.0, rows = 0.0; ///< m
+  void add(const Check&, const CheckWindow& w, const TraceRow& row) {
+    sum += w.target - row.z;
+    rows += 1.0;
+  }
+  [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
+    const double error = rows == 0.0 ? NAN : std::abs(sum / rows);
+    return {error, c.limits.hold(error),
+            check_message("steady-state error %.4f mm after the move; limit %.4f mm", error * 1e3,
+                          *c.limits.below * 1e3)};
+  }
+};
+
 struct TravelWithin {
   static constexpr CheckKind kind{"travel_within", CheckScope::run, CheckLimit::range, "m",
                                   "lowest and highest z of the run", CheckRows::all};
@@ -309,7 +325,7 @@ struct SweepShortestDuration {
 
 /// Every kind, in the order of the docs' table.
 using AnyCheckKind = std::variant<MaxTrackingError, RmsTrackingError, MaxPressureError, Saturated, Overshoot,
-                                  SettleTime, IntegratorMean, TravelWithin, PressureBelow, SafeStateWithin,
+                                  SettleTime, IntegratorMean, SteadyStateError, TravelWithin, PressureBelow, SafeStateWithin,
                                   DeadlineMisses, SensorFramesLost, RigResponsive, SweepShortestDuration>;
 
 /// A kind that takes rows adds them to its state.

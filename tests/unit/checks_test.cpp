@@ -249,6 +249,17 @@ TEST(Checks, IntegratorMeanAfterTheMoveLiesInItsRange) {
   EXPECT_FALSE(run.evaluate(holds).passed);
 }
 
+TEST(Checks, SteadyStateErrorIsTheOffsetLeftAtRest) {
+  EXPECT_TRUE(OneMove().evaluate(check("steady_state_error", 1e-6)).passed);
+  OneMove low(-3e-5); // rests 30 um short of the target
+  const CheckResult offset = low.evaluate(check("steady_state_error", 1e-5));
+  EXPECT_FALSE(offset.passed);
+  EXPECT_NEAR(offset.value, 3e-5, 1e-12);
+  for (TraceRow& row : low.trace) // 1 mm beyond for 0.1 s of the 1.5 s rest weighs in by its share: 67 um
+    if (row.t > 1.5 && row.t <= 1.6) row.z += 1e-3;
+  EXPECT_NEAR(low.evaluate(check("steady_state_error", 1e-5)).value, std::abs(-3e-5 + 1e-3 * 0.1 / 1.5), 1e-7);
+}
+
 TEST(Checks, TravelWithinAndPressureBelowLookAtEveryReading) {
   OneMove run;
   EXPECT_TRUE(run.evaluate(range("travel_within", 0.0179, 0.0261)).passed);
