@@ -7,6 +7,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Every program in one folder: the harness starts the bus, the emulator and the controller from beside itself.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The libraries link into the Python module (python/) as well as into the programs; without interposition, which
+# neither uses, -fPIC code is as fast as the -fPIE it replaces.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 option(PTA_WERROR "Treat warnings as errors" OFF)
 option(PTA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -64,6 +68,10 @@ add_subdirectory(harness)
 add_subdirectory(tests)
 if(NOT PTA_SANITIZE)
   add_subdirectory(bench)
+  add_subdirectory(python) # a sanitized module would need a sanitized interpreter
+  if(PTA_INTEGRATION_TESTS)
+    add_subdirectory(tests/python)
+  endif()
 endif()
 
 # cmake --install: the programs (side by side: the harness starts the others from beside itself), pta.dbc, the
@@ -87,3 +95,17 @@ foreach(program ${PTA_PROGRAMS})
 endforeach()
 add_custom_target(pta_completions ALL DEPENDS ${PTA_COMPLETIONS})
 install(FILES ${PTA_COMPLETIONS} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+# A man page per program, made by help2man from its own --help and --version.
+find_program(HELP2MAN help2man REQUIRED)
+set(PTA_MAN_PAGES)
+foreach(program ${PTA_PROGRAMS})
+  set(page ${PROJECT_BINARY_DIR}/man/${program}.1)
+  add_custom_command(OUTPUT ${page}
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
+                     COMMAND ${HELP2MAN} --no-info --no-discard-stderr --section=1 --output=${page}
+                             $<TARGET_FILE:${program}>
+                     DEPENDS ${program} COMMENT "man page for ${program}")
+  list(APPEND PTA_MAN_PAGES ${page})
+endforeach()
+add_custom_target(pta_man_pages ALL DEPENDS ${PTA_MAN_PAGES})
+install(FILES ${PTA_MAN_PAGES} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

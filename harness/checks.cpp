@@ -52,7 +52,10 @@ CheckRunner::Slot CheckRunner::slot(const Check& check, bool only_if_cut_short) 
 void CheckRunner::add(const TraceRow& row) {
   for (std::vector<Slot>* slots : {&slots_, &sweep_saturation_})
     for (Slot& s : *slots) {
-      if (s.kind.scope == CheckScope::move && takes(CheckRows::fresh_in_window, s.window, row)) s.fresh_rows += 1.0;
+      if (s.kind.scope == CheckScope::move) {
+        if (row.t < s.window.start || row.t > s.window.end) continue; // outside the move's window: nothing to take
+        if (row.reference_fresh) s.fresh_rows += 1.0;
+      }
       if (!takes(s.kind.rows, s.window, row)) continue;
       std::visit([&]<class Kind>(Kind& kind) {
         if constexpr (TakesRows<Kind>) kind.add(s.check, s.window, row);

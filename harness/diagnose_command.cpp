@@ -2,344 +2,49 @@
 // extended plant file and the gain on held-out data (docs/diagnosis.md).
 
 #include "diagnose/candidates.hpp"
-#include "diagnose/diagnose.hpp"
-#include "emulator/command_line.hpp"
-#include "emulator/plant_effects.hpp"
 #include "harness/commands.hpp"
-#include "harness/output_folder.hpp"
-#include "harness/recording_file.hpp"
-#include "harness/report.hpp"
-#include "harness/svg_plot.hpp"
-#include "model/file/plant_file.hpp"
+#include "harness/diagnosis_files.hpp"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <map>
+#include <cstdio>
 
 namespace pta::harness {
-namespace {
-
-using emulator::exact_text;
-
-nlohmann::json agreement_json(const diagnose::Agreement& a) {
-  return {{"fit_z_percent", a.fit_z}, {"fit_p_rel_percent", a.fit_p}, {"rms_z_m", a.rms_z},   {"max_z_m", a.max_z},
-          {"rms_p_rel_Pa", a.rms_p},   {"max_p_rel_Pa", a.max_p},       {"samples", a.samples}};
-}
-
-std::string unit_of(const std::string& effect) {
-  const diagnose::Candidate* c = diagnose::candidate_named(effect);
-  return c == nullptr ? "" : std::string(c->unit);
-}
-
-nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Options& options,
-                              const std::string& recording, const std::string& plant) {
-  nlohmann::json causes = nlohmann::json::array(), rounds = nlohmann::json::array(), ranking = nlohmann::json::array();
-  for (const diagnose::Cause& c : d.causes)
-    causes.push_back({{"effect", c.effect}, {"value", c.value}, {"uncertainty", c.uncertainty}, {"unit", unit_of(c.effect)},
-                      {"share_of_nominal_misfit", c.share}});
-  for (const diagnose::Round& r : d.rounds) {
-    nlohmann::json fits = nlohmann::json::array();
-    for (const diagnose::CandidateFit& f : r.fits)
-      fits.push_back({{"effect", f.effect},
-                      {"value", f.values.back()},
-                      {"uncertainty", f.uncertainties.back()},
-                      {"unit", unit_of(f.effect)},
-                      {"fitted_with", f.effects},
-                      {"values", f.values},
-                      {"excited", f.excited},
-                      {"fitted", f.fitted},
-                      {"screen_rank", f.screen_rank},
-                      {"aic", f.aic},
-                      {"bic", f.bic},
-                      {"validation_rms_z_m", f.rms_z},
-                      {"validation_rms_p_rel_Pa", f.rms_p},
-                      {"validation_rms_ratio", f.rms_ratio},
-                      {"significance_standard_errors", f.significance},
-                      {"counts", f.counts}});
-    rounds.push_back({{"reference", r.reference},
-                      {"reference_aic", r.reference_aic},
-                      {"reference_bic", r.reference_bic},
-                      {"chosen", r.chosen},
-                      {"ambiguous_with", r.ambiguous},
-                      {"fits", fits}});
-  }
-  if (!d.rounds.empty()) ranking = rounds.front()["fits"];
-  nlohmann::json phases = nlohmann::json::object();
-  for (const diagnose::PhaseAgreement& p : d.phases) phases[p.phase] = agreement_json(p.agreement);
-  nlohmann::json correlations = nlohmann::json::array();
-  for (const diagnose::SignatureCorrelation& c : d.evidence.correlations)
-    correlations.push_back({{"signature", c.signature}, {"suggests", c.suggests}, {"mechanical", c.mechanical},
-                            {"pneumatic", c.pneumatic}});
-  return {{"recording", recording},
-          {"plant", plant},
-          {"period_s", d.period},
-          {"verdict", d.verdict},
-          {"noise_floor", {{"z_m", d.floor_z}, {"p_rel_Pa", d.floor_p}}},
-          {"floor_multiple", options.floor_multiple},
-          {"remains", d.remains},
-          {"causes", causes},
-          {"ambiguous", d.ambiguous},
-          {"separation", d.separation},
-          {"ranking", ranking},
-          {"rounds", rounds},
-          {"validation", {{"before", agreement_json(d.before)}, {"after", agreement_json(d.after)}}},
-          {"nominal_replay", phases},
-          {"evidence",
-           {{"mechanical_error_rms_N", d.evidence.mechanical_rms},
-            {"pneumatic_error_rms_Pa_per_s", d.evidence.pneumatic_rms},
-            {"whiteness_z", d.evidence.whiteness_z},
-            {"whiteness_p_rel", d.evidence.whiteness_p},
-            {"correlations", correlations}}},
-          {"residual_scale", {{"z_m", d.scale_z}, {"p_rel_Pa", d.scale_p}}}};
-}
-
-/// The nominal plant file's text with its effects section, if any, replaced by its effects and the diagnosis's causes.
-std::string extended_plant_text(const std::string& plant_path, std::map<std::string, double> effects,
-                                const diagnose::Diagnosis& d) {
-  std::ifstream in(plant_path);
-  std::string text, line;
-  bool in_effects = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("effects:", 0) == 0) in_effects = true;
-    else if (in_effects && !line.empty() && line[0] != ' ' && line[0] != '#') in_effects = false;
-    if (!in_effects) text += line + "\n";
-  }
-  for (const diagnose::Cause& c : d.causes) effects[c.effect] = c.value;
-  if (effects.empty()) return text;
-  text += "# Fitted by pta-harness diagnose (diagnosis.json): the rig's departures from the nominal model above, which\n"
-          "# pta-emulator runs; a controller's model ignores them. Units: docs/scenario-file.md, emulator.effects.\n"
-          "effects:\n";
-  for (const auto& [name, value] : effects) {
-    text += "  " + name + ": " + exact_text(value);
-    if (const std::string unit = unit_of(name); !unit.empty()) text += "  # " + unit;
-    text += "\n";
-  }
-  return text;
-}
-
-void write_replay_csv(const std::string& path, const diagnose::Recording& r, const diagnose::Diagnosis& d) {
-  std::ofstream out(path);
-  out << "t_s,v,z_m,p_rel_Pa,z_nominal_m,p_rel_nominal_Pa,z_extended_m,p_rel_extended_Pa\n";
-  const auto value = [](double x) { return std::isnan(x) ? std::string() : exact_text(x); };
-  for (size_t k = 0; k < r.size(); ++k)
-    out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ',' << exact_text(r.p_rel[k]) << ','
-        << value(d.nominal_prediction.z[k]) << ',' << value(d.nominal_prediction.p_rel[k]) << ','
-        << value(d.extended_prediction.z[k]) << ',' << value(d.extended_prediction.p_rel[k]) << '\n';
-  expect_written(out, path);
-}
-
-/// The nominal model's equation errors beside the signals they follow (the report's signature plots).
-void write_evidence_csv(const std::string& path, const diagnose::Recording& r, const diagnose::Diagnosis& d) {
-  std::ofstream out(path);
-  out << "t_s,v,z_m,p_rel_Pa,z_dot_m_per_s,mechanical_error_N,pneumatic_error_Pa_per_s\n";
-  const diagnose::Evidence& e = d.evidence;
-  for (size_t i = 0; i < e.mechanical_error.size(); ++i) {
-    const size_t k = e.first_sample + i;
-    out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ','
-        << exact_text(r.p_rel[k]) << ',' << exact_text(e.velocity[i]) << ',' << exact_text(e.mechanical_error[i]) << ','
-        << exact_text(e.pneumatic_error[i]) << '\n';
-  }
-  expect_written(out, path);
-}
-
-/// The recording against the nominal and the extended model, and their residuals, over time.
-std::string replay_plots(const diagnose::Recording& r, const diagnose::Diagnosis& d) {
-  const auto scaled = [](const std::vector<double>& values, double factor) {
-    std::vector<double> out(values.size());
-    std::transform(values.begin(), values.end(), out.begin(), [factor](double x) { return factor * x; });
-    return out;
-  };
-  const auto residual = [](const std::vector<double>& model, const std::vector<double>& measured, double factor) {
-    std::vector<double> out(measured.size(), NAN);
-    for (size_t k = 0; k < measured.size() && k < model.size(); ++k) out[k] = factor * (model[k] - measured[k]);
-    return out;
-  };
-  const diagnose::Prediction& nominal = d.nominal_prediction;
-  const diagnose::Prediction& extended = d.extended_prediction;
-  plot::Figure figure;
-  figure.panel_height = 250.0;
-  figure.panels.push_back({"", "position [mm]",
-                           {{"measured", r.t, scaled(r.z, 1e3), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
-                            {"nominal model", r.t, scaled(nominal.z, 1e3), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
-                            {"extended model", r.t, scaled(extended.z, 1e3), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
-                           std::nullopt, {}, {}});
-  figure.panels.push_back({"", "pressure [bar]",
-                           {{"measured", r.t, scaled(r.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
-                            {"nominal model", r.t, scaled(nominal.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
-                            {"extended model", r.t, scaled(extended.p_rel, 1e-5), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
-                           std::nullopt, {}, {}});
-  figure.panels.push_back({"", "z residual [um]",
-                           {{"nominal", r.t, residual(nominal.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
-                            {"extended", r.t, residual(extended.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
-                           std::nullopt, {}, {}});
-  figure.panels.push_back({"t [s]", "p residual [Pa]",
-                           {{"nominal", r.t, residual(nominal.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
-                            {"extended", r.t, residual(extended.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
-                           std::nullopt, {}, {}});
-  return plot::svg(figure);
-}
-
-/// Signatures: the nominal model's equation errors against the signals the candidates' errors follow.
-std::string signature_plots(const diagnose::Recording& r, const diagnose::Evidence& e) {
-  std::vector<double> travel, pressure, velocity, mechanical, pneumatic;
-  for (size_t i = 0; i < e.mechanical_error.size(); ++i) {
-    const size_t k = e.first_sample + i;
-    travel.push_back(1e3 * r.z[k]);
-    pressure.push_back(r.p_rel[k] / 1e3);
-    velocity.push_back(1e3 * e.velocity[i]);
-    mechanical.push_back(e.mechanical_error[i]);
-    pneumatic.push_back(e.pneumatic_error[i] / 1e3);
-  }
-  const auto dots = [](std::vector<double> x, std::vector<double> y) {
-    return plot::Series{"", std::move(x), std::move(y), plot::Stroke::solid, plot::Mark::dots, 1.0, ""};
-  };
-  plot::Figure figure;
-  figure.columns = 3;
-  figure.panel_height = 340.0;
-  figure.panels.push_back({"velocity [mm/s]", "mechanical error [N]", {dots(velocity, mechanical)}, std::nullopt, {}, {}});
-  figure.panels.push_back({"travel [mm]", "mechanical error [N]", {dots(travel, mechanical)}, std::nullopt, {}, {}});
-  figure.panels.push_back({"pressure [kPa]", "pneumatic error [kPa/s]", {dots(pressure, pneumatic)}, std::nullopt, {}, {}});
-  return plot::svg(figure);
-}
-
-void write_report(const std::string& folder, const std::string& recording, const diagnose::Recording& samples,
-                  const diagnose::Diagnosis& d, const diagnose::Options& options) {
-  const std::string svg = replay_plots(samples, d);
-  const std::string signatures = signature_plots(samples, d.evidence);
-  std::ofstream out(folder + "/report.html");
-  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis of " << escape(recording)
-      << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
-         "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.yes{color:#070;font-weight:bold}</style>"
-         "</head><body>\n<h1>Diagnosis: " << escape(d.verdict) << "</h1>\n<p>Recording <code>" << escape(recording)
-      << "</code>, period " << d.period << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
-      << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n<ul>\n";
-  for (const diagnose::Cause& c : d.causes)
-    out << "<li><b>" << escape(c.effect) << "</b> = " << c.value << " &plusmn; " << c.uncertainty << " "
-        << escape(unit_of(c.effect)) << ": explains " << std::lround(100 * c.share) << " % of the nominal misfit</li>\n";
-  if (d.causes.empty() && d.remains.empty()) out << "<li>No discrepancy: the nominal model fits to the noise floor.</li>\n";
-  out << "</ul>\n<p>Noise floor, from the recording: z " << d.floor_z * 1e6 << " um, p_rel " << d.floor_p
-      << " Pa; a model fits when its validation RMS is within " << options.floor_multiple << " floors.</p>\n";
-  if (!d.remains.empty()) out << "<p><b>Unexplained</b>: " << escape(d.remains) << "</p>\n";
-  if (!d.ambiguous.empty()) {
-    out << "<p>The data cannot tell these apart: ";
-    for (const std::string& a : d.ambiguous) out << "<code>" << escape(a) << "</code> ";
-    out << ". What would separate them: " << escape(d.separation) << "</p>\n";
-  }
-  out << "<h2>Gain on the validation segments</h2>\n<table><tr><th>model</th><th>fit z</th><th>fit p_rel</th>"
-         "<th>RMS z</th><th>RMS p_rel</th></tr>\n";
-  for (const auto& [name, a] : {std::pair{"nominal", d.before}, std::pair{"extended", d.after}})
-    out << "<tr><td>" << name << "</td><td>" << a.fit_z << " %</td><td>" << a.fit_p << " %</td><td>" << a.rms_z * 1e6
-        << " um</td><td>" << a.rms_p << " Pa</td></tr>\n";
-  out << "</table>\n<h2>Replay</h2>\n<p>Multiple shooting: every " << "segment starts from the measured state; "
-         "one in three is held out for validation.</p>\n";
-  out << svg << "\n";
-  out << "<h3>Nominal model by phase (all segments)</h3>\n<table><tr><th>phase</th><th>samples</th><th>fit z</th>"
-         "<th>RMS z</th><th>max z</th><th>fit p_rel</th><th>RMS p_rel</th><th>max p_rel</th></tr>\n";
-  for (const diagnose::PhaseAgreement& p : d.phases) {
-    const diagnose::Agreement& a = p.agreement;
-    out << "<tr><td>" << p.phase << "</td><td>" << a.samples << "</td><td>" << a.fit_z << " %</td><td>" << a.rms_z * 1e6
-        << " um</td><td>" << a.max_z * 1e6 << " um</td><td>" << a.fit_p << " %</td><td>" << a.rms_p << " Pa</td><td>"
-        << a.max_p << " Pa</td></tr>\n";
-  }
-  out << "</table>\n<h2>Evidence: equation errors of the nominal model</h2>\n<p>Mechanical (eq 2) RMS "
-      << d.evidence.mechanical_rms << " N, pneumatic (eq 7 with eq 9) RMS " << d.evidence.pneumatic_rms
-      << " Pa/s. Replay residual autocorrelations outside the 99 % band (lags 1-50): z " << 100 * d.evidence.whiteness_z
-      << " %, p_rel " << 100 * d.evidence.whiteness_p << " %. Friction shows as a step of the mechanical error at zero "
-         "velocity, a stiffness or force error as its slope over travel, a leak or a wrong exponent in the pneumatic "
-         "error over pressure.</p>\n"
-      << signatures << "\n<table><tr><th>signature</th><th>suggests</th>"
-         "<th>correlation, mechanical</th><th>correlation, pneumatic</th></tr>\n";
-  for (const diagnose::SignatureCorrelation& c : d.evidence.correlations)
-    out << "<tr><td>" << escape(c.signature) << "</td><td>" << escape(c.suggests) << "</td><td>" << c.mechanical
-        << "</td><td>" << c.pneumatic << "</td></tr>\n";
-  out << "</table>\n";
-  for (size_t k = 0; k < d.rounds.size(); ++k) {
-    const diagnose::Round& r = d.rounds[k];
-    out << "<h2>Round " << k + 1 << ": candidates added to the " << (r.reference.empty() ? "nominal model" : "model with ");
-    for (const std::string& e : r.reference) out << escape(e) << " ";
-    out << "</h2>\n<p>Reference: AIC " << r.reference_aic << ", BIC " << r.reference_bic << ". A candidate counts when "
-           "its validation RMS (both channels, scaled) is at most " << std::lround(100 * (1.0 - options.margin))
-        << " % of the reference's and its value stands at least " << options.significance
-        << " standard errors from the reference's. The " << options.full_fits
-        << " candidates its screen ranks first are fitted in full; the rest stay at their scan's best.</p>\n"
-           "<table><tr><th>candidate</th><th>value</th><th>&plusmn;</th><th>BIC</th><th>validation RMS z</th>"
-           "<th>validation RMS p_rel</th><th>ratio</th><th>standard errors from reference</th><th>counts</th></tr>\n";
-    for (const diagnose::CandidateFit& f : r.fits)
-      out << "<tr><td>" << escape(f.effect) << "</td><td>" << f.values.back() << " " << escape(unit_of(f.effect))
-          << "</td><td>" << f.uncertainties.back() << "</td><td>" << f.bic << "</td><td>" << f.rms_z * 1e6
-          << " um</td><td>" << f.rms_p << " Pa</td><td>" << f.rms_ratio << "</td><td>" << f.significance << "</td><td"
-          << (f.counts ? " class=\"yes\">yes" : !f.excited ? ">not excited" : !f.fitted ? ">screened out" : ">no")
-          << "</td></tr>\n";
-    out << "</table>\n";
-  }
-  out << "</body></html>\n";
-  expect_written(out, folder + "/report.html");
-}
-
-} // namespace
 
 void add_diagnose_command(CLI::App& app) {
-  struct Options {
-    std::string recording, plant, out = "out/diagnosis";
-    diagnose::Options fit;
-  };
-  auto options = std::make_shared<Options>();
+  auto request = std::make_shared<DiagnoseRequest>();
   CLI::App* command = app.add_subcommand(
       "diagnose", "what the model gets wrong in a recording of the rig: the cause, the extended plant file, the gain");
-  command->add_option("recording", options->recording,
-                      "CSV with t_s, v, z_m, p_rel_Pa (signals.csv; bare t, z, p_rel too) or a candump log")
+  command->add_option("recording", request->recording,
+                      "CSV with t_s, v, z_m, p_rel_Pa (signals.csv; bare t, z, p_rel too) or a frame log (candump, "
+                      "Vector ASC, PEAK TRC)")
       ->required()
       ->check(CLI::ExistingFile);
-  command->add_option("--plant", options->plant, "the nominal plant file")->required()->check(CLI::ExistingFile);
-  command->add_option("--out", options->out, "output folder")->capture_default_str();
-  command->add_option("--candidates", options->fit.candidates, "effects to try (default all): " + diagnose::candidate_list())
+  command->add_option("--plant", request->plant, "the nominal plant file")->required()->check(CLI::ExistingFile);
+  command->add_option("--out", request->out, "output folder")->capture_default_str();
+  command->add_option("--candidates", request->fit.candidates, "effects to try (default all): " + diagnose::candidate_list())
       ->delimiter(',');
-  command->add_option("--segment", options->fit.segment_duration, "s of each multiple-shooting segment")
+  command->add_option("--segment", request->fit.segment_duration, "s of each multiple-shooting segment")
       ->capture_default_str()
       ->check(CLI::Range(0.02, 10.0));
-  command->add_option("--threads", options->fit.threads, "candidates fitted at once")
+  command->add_option("--threads", request->fit.threads, "candidates fitted at once")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  command->callback([options] {
-    const OutputFolder folder(options->out);
-    const model::Plant plant = file::load_plant(options->plant);
-    diagnose::Model nominal{&plant, {}, {}};
-    const std::map<std::string, double> plant_effects = emulator::plant_effects(options->plant);
-    emulator::apply_effects(plant_effects, nominal.conditions);
-    const diagnose::Recording recording = read_recording(options->recording);
-    spdlog::info("{}: {} samples; fitting {}", options->recording, recording.size(),
-                 options->fit.candidates.empty() ? "every candidate" : "the candidates asked for");
-    const diagnose::Diagnosis d =
-        diagnose::diagnose(nominal, recording, options->fit, [](const std::string& line) { spdlog::info("{}", line); });
-    {
-      std::ofstream json(options->out + "/diagnosis.json");
-      json << diagnosis_json(d, options->fit, options->recording, options->plant).dump(2) << '\n';
-      expect_written(json, options->out + "/diagnosis.json");
-    }
-    {
-      std::ofstream yaml(options->out + "/plant.yaml");
-      yaml << extended_plant_text(options->plant, plant_effects, d);
-      expect_written(yaml, options->out + "/plant.yaml");
-    }
-    write_replay_csv(options->out + "/replay.csv", recording, d);
-    write_evidence_csv(options->out + "/evidence.csv", recording, d);
-    write_report(options->out, options->recording, recording, d, options->fit);
+  command->callback([request] {
+    const DiagnosisFiles files =
+        diagnose_into_folder(*request, [](const std::string& line) { spdlog::info("{}", line); });
+    const diagnose::Diagnosis& d = files.diagnosis;
     std::printf("verdict: %s\n", d.verdict.c_str());
     for (const diagnose::Cause& c : d.causes)
       std::printf("cause: %s = %.6g +- %.2g %s (explains %.0f %% of the nominal misfit)\n", c.effect.c_str(), c.value,
                   c.uncertainty, unit_of(c.effect).c_str(), 100 * c.share);
     if (!d.remains.empty()) std::printf("unexplained: %s\n", d.remains.c_str());
     std::printf("noise floor (from the recording): z %.3g um, p_rel %.3g Pa; a model fits within %.3g floors\n",
-                d.floor_z * 1e6, d.floor_p, options->fit.floor_multiple);
+                d.floor_z * 1e6, d.floor_p, request->fit.floor_multiple);
     if (!d.ambiguous.empty()) std::printf("cannot tell apart: %s\n", d.separation.c_str());
     std::printf("validation RMS z %.3g um -> %.3g um, p_rel %.3g Pa -> %.3g Pa; fit z %.2f %% -> %.2f %%\n",
                 d.before.rms_z * 1e6, d.after.rms_z * 1e6, d.before.rms_p, d.after.rms_p, d.before.fit_z, d.after.fit_z);
-    std::printf("report %s/report.html\n", options->out.c_str());
+    std::printf("report %s/report.html\n", request->out.c_str());
   });
 }
 

@@ -1,5 +1,12 @@
 #include "harness/open_loop.hpp"
 
+#include "harness/csv.hpp"
+#include "model/file/plant_file.hpp"
+
+#include <fmt/format.h>
+
+#include <memory>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -41,6 +48,49 @@ std::vector<OpenLoopSample> simulate_open_loop(const model::Plant& plant, const 
     x = settings.substeps > 0 ? rk4.advance(plant, x, v, settings.period)
                               : reference.advance(plant, x, v, settings.period);
   }
+  return samples;
+}
+
+namespace {
+constexpr double max_samples = 1e7; ///< beyond, the samples alone would take gigabytes
+
+} // namespace
+
+std::vector<OpenLoopSample> simulate_valve_file(const SimulateRequest& options) {
+  const model::Plant plant = file::load_plant(options.plant);
+  const CsvTable table = read_csv(options.valve);
+  const std::vector<double> t = table.quantity("t", "s"), v = table.quantity("v", "");
+  std::unique_ptr<ValveProfile> profile;
+  try {
+    profile = std::make_unique<ValveProfile>(t, v);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(options.valve + ": " + e.what());
+  }
+  const OpenLoopSettings settings{options.period, options.duration > 0.0 ? options.duration : profile->end_time(),
+                                  options.substeps};
+  const double ambient = plant.gas().ambient_pressure, supply = plant.valve().supply_pressure;
+  const double initial_pressure = options.initial_pressure.value_or(plant.map_range().p_min);
+  if (!(initial_pressure > -ambient && initial_pressure <= supply - ambient))
+    throw std::invalid_argument(fmt::format("--initial-pressure {} Pa: must lie in (-{}, {}] Pa, above vacuum and at "
+                                            "most the supply (relative to ambient {} Pa)",
+                                            initial_pressure, ambient, supply - ambient, ambient));
+  if (!(settings.duration / settings.period <= max_samples))
+    throw std::invalid_argument(
+        options.duration > 0.0
+            ? fmt::format("--duration {} s at --period {} s: more than {} samples", settings.duration,
+                          settings.period, max_samples)
+            : fmt::format("{}: the profile ends at t = {} s, more than {} samples at --period {} s", options.valve,
+                          settings.duration, max_samples, settings.period));
+  const model::PlantState initial = plant.rest_state(initial_pressure);
+  const model::PlantOutputs at_rest = plant.outputs(initial, 0.0);
+  if (!(at_rest.volume > 0.0) || !std::isfinite(initial.z))
+    throw std::invalid_argument(fmt::format("--initial-pressure {} Pa: the plant's maps give no rest there (z = {} m, "
+                                            "volume = {} m^3)", initial_pressure, initial.z, at_rest.volume));
+  const std::vector<OpenLoopSample> samples = simulate_open_loop(plant, *profile, initial, settings);
+  for (const OpenLoopSample& s : samples)
+    if (!std::isfinite(s.state.z) || !std::isfinite(s.state.z_dot) || !std::isfinite(s.state.p_rel))
+      throw std::runtime_error(fmt::format("{}: the simulation is not finite from t = {} s (z = {} m, p_rel = {} Pa): "
+                                           "check the plant's values", options.plant, s.t, s.state.z, s.state.p_rel));
   return samples;
 }
 

@@ -4,6 +4,8 @@
 #include "model/integrate.hpp"
 #include "model/plant.hpp"
 
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace pta::harness {
@@ -38,5 +40,18 @@ struct OpenLoopSettings {
 [[nodiscard]] std::vector<OpenLoopSample> simulate_open_loop(const model::Plant& plant, const ValveProfile& valve,
                                                             const model::PlantState& initial,
                                                             const OpenLoopSettings& settings);
+
+/// What `pta-harness simulate` (and pta.simulate, with the same names) asks for.
+struct SimulateRequest {
+  std::string plant; ///< plant file
+  std::string valve; ///< valve profile CSV: t_s (or t) and v
+  double period = 1e-3;   ///< s
+  double duration = 0.0;  ///< s; 0: the profile's last time
+  std::optional<double> initial_pressure; ///< Pa relative; none: the lowest pressure of the plant's maps
+  int substeps = 1;       ///< RK4 sub-steps per period; 0: adaptive Dormand-Prince
+};
+
+/// The plant file driven by the valve profile file from rest; throws naming the file or the option and the rule.
+[[nodiscard]] std::vector<OpenLoopSample> simulate_valve_file(const SimulateRequest& request);
 
 } // namespace pta::harness

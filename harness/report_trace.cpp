@@ -67,40 +67,42 @@ void ReportTrace::add(const TraceRow& row) {
   if (row.saturated && (saturated_.empty() || saturated_.back().to < row.t - slice_))
     saturated_.push_back({row.t, row.t, ""});
   previous_saturated_ = row.saturated;
-
-  const long index = std::lround(std::floor(row.t / slice_));
-  if (index != slice_now_.index) {
-    append(slice_now_, kept_);
-    slice_now_ = Slice{index, row, row, std::nullopt, {}, {}};
+  if (!(row.t < slice_end_)) { // the next slice
+    append_slice(kept_);
+    slice_rows_.clear();
+    slice_end_ = (std::floor(row.t / slice_) + 1.0) * slice_;
   }
-  slice_now_.last = row;
-  if (row.has_status && !previous_status_) slice_now_.status_appeared = row;
-  previous_status_ = row.has_status;
-  for (size_t q = 0; q < lines.size(); ++q) {
-    const double value = lines[q].value(row);
-    if (std::isnan(value)) continue;
-    std::optional<TraceRow>& lowest = slice_now_.lowest[q];
-    std::optional<TraceRow>& highest = slice_now_.highest[q];
-    if (!lowest || value < lines[q].value(*lowest)) lowest = row;
-    if (!highest || value > lines[q].value(*highest)) highest = row;
-  }
+  slice_rows_.push_back(row);
 }
 
-void ReportTrace::append(const Slice& slice, std::vector<TraceRow>& out) const {
-  if (slice.index < 0) return;
-  std::vector<TraceRow> rows = {slice.first, slice.last};
-  if (slice.status_appeared) rows.push_back(*slice.status_appeared);
-  for (size_t q = 0; q < lines.size(); ++q)
-    for (const std::optional<TraceRow>& extreme : {slice.lowest[q], slice.highest[q]})
-      if (extreme) rows.push_back(*extreme);
-  std::sort(rows.begin(), rows.end(), [](const TraceRow& a, const TraceRow& b) { return a.t < b.t; });
-  for (const TraceRow& row : rows)
-    if (out.empty() || row.t > out.back().t) out.push_back(row);
+void ReportTrace::append_slice(std::vector<TraceRow>& out) const {
+  if (slice_rows_.empty()) return;
+  if (slice_rows_.size() <= 3 + 2 * lines.size()) { // no more rows than it would keep: all of them (a short run)
+    out.insert(out.end(), slice_rows_.begin(), slice_rows_.end());
+    return;
+  }
+  std::vector<size_t> keep = {0, slice_rows_.size() - 1};
+  for (size_t k = 1; k < slice_rows_.size(); ++k)
+    if (slice_rows_[k].has_status != slice_rows_[k - 1].has_status) keep.push_back(k); // where a line starts
+  for (const Quantity& q : lines) {
+    size_t lowest = 0, highest = 0;
+    double low = INFINITY, high = -INFINITY;
+    for (size_t k = 0; k < slice_rows_.size(); ++k) {
+      const double value = q.value(slice_rows_[k]);
+      if (value < low) low = value, lowest = k;
+      if (value > high) high = value, highest = k;
+    }
+    keep.insert(keep.end(), {lowest, highest});
+  }
+  std::sort(keep.begin(), keep.end());
+  keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
+  for (const size_t k : keep)
+    if (out.empty() || slice_rows_[k].t > out.back().t) out.push_back(slice_rows_[k]);
 }
 
 std::vector<TraceRow> ReportTrace::rows() const {
   std::vector<TraceRow> rows = kept_;
-  append(slice_now_, rows);
+  append_slice(rows);
   return rows;
 }
 

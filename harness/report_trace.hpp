@@ -9,7 +9,7 @@
 #include "harness/svg_plot.hpp"
 #include "harness/trace.hpp"
 
-#include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,20 +31,15 @@ public:
   static constexpr size_t quantities = 10; ///< the lines of the four panels
 
 private:
-  /// The slice being gathered: its first and last row, the row where the status appeared, each quantity's extremes.
-  struct Slice {
-    long index = -1;
-    TraceRow first, last;
-    std::optional<TraceRow> status_appeared;
-    std::array<std::optional<TraceRow>, quantities> lowest, highest;
-  };
-  void append(const Slice& slice, std::vector<TraceRow>& out) const;
+  /// The kept rows of the slice gathered in slice_rows_, appended to `out` in time order.
+  void append_slice(std::vector<TraceRow>& out) const;
 
   double slice_ = 1.0; ///< s of emulated time per slice
-  std::vector<TraceRow> kept_; ///< of the closed slices, in time order
-  Slice slice_now_;
+  std::vector<TraceRow> kept_;       ///< of the closed slices, in time order
+  std::vector<TraceRow> slice_rows_; ///< every row of the slice being gathered (a second's at most for an hour)
+  double slice_end_ = -INFINITY; ///< s: where the slice being gathered ends
   std::vector<plot::Span> saturated_;
-  bool previous_saturated_ = false, previous_status_ = false;
+  bool previous_saturated_ = false;
 };
 
 } // namespace pta::harness

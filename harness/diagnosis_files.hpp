@@ -1,0 +1,32 @@
+#pragma once
+// What a diagnosis leaves in its folder (docs/diagnosis.md), for `pta-harness diagnose` and pta.diagnose alike.
+
+#include "diagnose/diagnose.hpp"
+
+#include <functional>
+#include <string>
+
+namespace pta::harness {
+
+struct DiagnoseRequest {
+  std::string recording; ///< signals.csv-like CSV or a frame log (candump, ASC, TRC)
+  std::string plant;     ///< the nominal plant file
+  std::string out = "out/diagnosis";
+  diagnose::Options fit;
+};
+
+struct DiagnosisFiles {
+  diagnose::Diagnosis diagnosis;
+  std::string json; ///< diagnosis.json's text
+};
+
+/// Diagnoses the recording against the plant and writes diagnosis.json, plant.yaml (the extended plant), replay.csv,
+/// evidence.csv and report.html into `request.out`, which this process holds meanwhile; `progress` takes each line
+/// of progress. Throws naming the file and the rule on bad input.
+[[nodiscard]] DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
+                                                 const std::function<void(const std::string&)>& progress);
+
+/// The SI unit of a candidate effect's value ("" for a relative one or an unknown name).
+[[nodiscard]] std::string unit_of(const std::string& effect);
+
+} // namespace pta::harness

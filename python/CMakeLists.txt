@@ -1,0 +1,14 @@
+# `import pta` (docs/python.md): the harness's library as a Python module for Debian's python3. In the build tree it
+# lies where `cmake --install` puts it, PREFIX/lib/python3.X/dist-packages, so it finds the programs in ../../../bin.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3) # Debian's, whose dist-packages the install serves
+endif()
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 REQUIRED CONFIG)
+set(PTA_PYTHON_DIR lib/python3.${Python_VERSION_MINOR}/dist-packages)
+pybind11_add_module(pta pta_module.cpp)
+target_link_libraries(pta PRIVATE pta_harness_lib pta_plant_file)
+set_target_properties(pta PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${PTA_PYTHON_DIR})
+install(TARGETS pta LIBRARY DESTINATION ${PTA_PYTHON_DIR})
+set(PTA_PYTHON_DIR ${PTA_PYTHON_DIR} PARENT_SCOPE) # tests/python imports it from the build tree
