@@ -4,9 +4,11 @@
 #include "harness/child_process.hpp"
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
+#include "harness/nightly_history.hpp"
 #include "harness/output_folder.hpp"
 #include "protocol/exit_codes.hpp"
 #include "harness/report.hpp"
+#include "harness/run.hpp"
 #include "harness/scenario.hpp"
 
 #include <nlohmann/json.hpp>
@@ -108,7 +110,8 @@ void judge(Entry& e, const std::string& folder) {
                              (failing.size() > 1 ? ", ..." : "");
 }
 
-void write_index(const std::string& path, const std::vector<Entry>& entries, int shard, int shards, double seconds) {
+void write_index(const std::string& path, const std::vector<Entry>& entries, int shard, int shards, double seconds,
+                 const std::string& history) {
   std::ofstream out(path);
   size_t passed = 0;
   for (const Entry& e : entries) passed += e.passed ? 1 : 0;
@@ -125,7 +128,7 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
         << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>"
         << e.seconds << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
   }
-  out << "</table>\n</body></html>\n";
+  out << "</table>\n" << history << "</body></html>\n";
   expect_written(out, path);
 }
 
@@ -143,7 +146,7 @@ std::string default_scenarios() {
 
 void add_nightly_command(CLI::App& app) {
   struct Options {
-    std::string scenarios, out = "out/nightly";
+    std::string scenarios, out = "out/nightly", history;
     int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   };
   auto options = std::make_shared<Options>();
@@ -155,6 +158,9 @@ void add_nightly_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   command->add_option("--out", options->out, "output folder: one folder per scenario, junit.xml, index.html")
       ->capture_default_str();
+  command->add_option("--history", options->history,
+                      "keep each night's summaries in this folder (an artifact or cache of the CI job), plot every "
+                      "check over the nights and warn of one that drifts beyond its own spread");
   command->add_option("--jobs", options->jobs, "lockstep scenarios at once (the real-time ones run beside them)")->capture_default_str()->check(CLI::PositiveNumber);
   command->callback([options] {
     const int shards = shard_variable("GTEST_TOTAL_SHARDS", 1);
@@ -203,6 +209,7 @@ void add_nightly_command(CLI::App& app) {
     spdlog::info("nightly: {} scenarios (shard {} of {}), {} at once, into {}", entries.size(), shard, shards,
                  options->jobs, options->out);
     const auto start = std::chrono::steady_clock::now();
+    const double started_at = epoch_now(); // s since the epoch: the night's name in --history
     // Real-time scenarios wait on the clock, not on a core: they start first and run beside the lockstep ones, which
     // take the --jobs slots, longest first so that no long one starts last (the saturation sweeps, 45 s emulated
     // each, started last took the nightly from 10 to 11.3 s). `order` is the order of starting; the index and JUnit
@@ -267,7 +274,16 @@ void add_nightly_command(CLI::App& app) {
     std::vector<JunitSuite> suites;
     for (const Entry& e : entries) suites.push_back(e.suite);
     write_junit(options->out + "/junit.xml", suites);
-    write_index(options->out + "/index.html", entries, shard, shards, seconds);
+    std::string history;
+    if (!options->history.empty()) {
+      std::vector<std::string> names;
+      for (const Entry& e : entries) names.push_back(e.name);
+      const std::vector<CheckHistory> checks = keep_night(options->history, started_at, options->out, names);
+      for (const CheckHistory& h : checks)
+        if (!h.drift.empty()) spdlog::warn("nightly: {}: {}: drift: {}", h.scenario, h.check, h.drift);
+      history = history_html(checks);
+    }
+    write_index(options->out + "/index.html", entries, shard, shards, seconds, history);
     const auto failed = std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return !e.passed; });
     std::printf("nightly: %zu of %zu scenarios pass (shard %d of %d, %.1f s); index %s/index.html\n",
                 entries.size() - static_cast<size_t>(failed), entries.size(), shard, shards, seconds,

@@ -1,0 +1,127 @@
+#include "harness/nightly_history.hpp"
+
+#include "harness/escape.hpp"
+#include "harness/output_folder.hpp"
+#include "harness/svg_plot.hpp"
+#include "protocol/text_digits.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+
+namespace pta::harness {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// "2026-12-18T162700Z": sorts as the nights ran.
+std::string night_name(double started_at) {
+  const std::time_t seconds = static_cast<std::time_t>(started_at);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H%M%SZ", &utc);
+  return text;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + ": cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& error) {
+    throw std::runtime_error(path.string() + ": not a summary.json: " + error.what());
+  }
+}
+
+} // namespace
+
+std::string drift_of(const std::vector<double>& before, double tonight, const std::string& unit) {
+  if (before.size() < nights_for_drift || !std::isfinite(tonight)) return "";
+  const double n = static_cast<double>(before.size());
+  const double mean = std::accumulate(before.begin(), before.end(), 0.0) / n;
+  double squares = 0.0;
+  for (const double v : before) squares += (v - mean) * (v - mean);
+  const double deviation = std::sqrt(squares / (n - 1.0));
+  const double allowed = 3.0 * deviation + 1e-9 * std::abs(mean);
+  if (!std::isfinite(mean) || std::abs(tonight - mean) <= allowed) return "";
+  return fmt::format("{} {} tonight, beyond {} +- {} {} (3 standard deviations of the {} nights before)",
+                     protocol::exact_text(tonight), unit, protocol::exact_text(mean), protocol::exact_text(allowed),
+                     unit, before.size());
+}
+
+std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, const std::string& out,
+                                     const std::vector<std::string>& scenarios) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) throw std::runtime_error(dir + ": the history folder cannot be made: " + error.message());
+  std::string night = night_name(started_at);
+  for (int k = 2; fs::exists(fs::path(dir) / night); ++k) night = night_name(started_at) + "-" + std::to_string(k);
+  const fs::path tonight = fs::path(dir) / night;
+  fs::create_directories(tonight, error);
+  if (error) throw std::runtime_error(tonight.string() + ": cannot be made: " + error.message());
+  for (const std::string& name : scenarios) {
+    const fs::path summary = fs::path(out) / name / "summary.json";
+    if (!fs::exists(summary)) continue; // a run that left none is an error testcase of tonight's JUnit already
+    fs::copy_file(summary, tonight / (name + ".json"), error);
+    if (error) throw std::runtime_error((tonight / (name + ".json")).string() + ": cannot be written: " + error.message());
+  }
+  std::vector<std::string> nights;
+  for (const auto& item : fs::directory_iterator(dir))
+    if (item.is_directory()) nights.push_back(item.path().filename().string());
+  std::sort(nights.begin(), nights.end());
+  std::map<std::pair<std::string, std::string>, CheckHistory> checks; // by scenario and check name
+  for (const std::string& n : nights)
+    for (const auto& item : fs::directory_iterator(fs::path(dir) / n)) {
+      if (item.path().extension() != ".json") continue;
+      const nlohmann::json summary = read_json(item.path());
+      const std::string scenario = item.path().stem().string();
+      for (const nlohmann::json& c : summary.value("checks", nlohmann::json::array())) {
+        if (!c.contains("value") || !c.at("value").is_number() || c.value("probe", false)) continue;
+        CheckHistory& h = checks[{scenario, c.at("name").get<std::string>()}];
+        h.scenario = scenario;
+        h.check = c.at("name").get<std::string>();
+        h.unit = c.value("unit", "");
+        h.nights.push_back(n);
+        h.values.push_back(c.at("value").get<double>());
+      }
+    }
+  std::vector<CheckHistory> history;
+  for (auto& [key, h] : checks) {
+    if (!h.nights.empty() && h.nights.back() == night)
+      h.drift = drift_of({h.values.begin(), h.values.end() - 1}, h.values.back(), h.unit);
+    history.push_back(std::move(h));
+  }
+  std::stable_partition(history.begin(), history.end(), [](const CheckHistory& h) { return !h.drift.empty(); });
+  return history;
+}
+
+std::string history_html(const std::vector<CheckHistory>& history) {
+  const auto drifting = std::count_if(history.begin(), history.end(), [](const CheckHistory& h) { return !h.drift.empty(); });
+  std::string html = fmt::format("<h2>History: {} of {} checks drifting</h2>\n<table><tr><th>scenario</th><th>check</th>"
+                                 "<th>value over the nights</th><th>tonight</th><th>drift</th></tr>\n",
+                                 drifting, history.size());
+  for (const CheckHistory& h : history) {
+    plot::Figure figure;
+    figure.width = 360.0;
+    figure.panel_height = 90.0;
+    plot::Panel& panel = figure.panels.emplace_back();
+    std::vector<double> x(h.values.size());
+    std::iota(x.begin(), x.end(), 1.0);
+    panel.x_label = "night";
+    panel.series.push_back({h.check, x, h.values, plot::Stroke::solid, plot::Mark::line_and_points, 1.5, ""});
+    html += "<tr><td>" + escape(h.scenario) + "</td><td>" + escape(h.check) + "</td><td>" + plot::svg(figure) +
+            "</td><td>" + escape(protocol::exact_text(h.values.back()) + " " + h.unit) + "</td><td class=\"" +
+            (h.drift.empty() ? "pass\">" : "fail\">drift: " + escape(h.drift)) + "</td></tr>\n";
+  }
+  return html + "</table>\n";
+}
+
+} // namespace pta::harness
