@@ -8,6 +8,8 @@ usage: scenario_reports.py SCENARIO OUT [--expect-fail CHECK] [--controller-buil
 """
 import argparse
 import json
+
+import jsonschema
 import os
 import re
 import subprocess
@@ -15,6 +17,7 @@ import sys
 import xml.etree.ElementTree as ElementTree
 
 BUILD = os.environ["PTA_BUILD"]
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 parser = argparse.ArgumentParser()
 parser.add_argument("scenario")
 parser.add_argument("out")
@@ -38,6 +41,11 @@ if run.returncode != expected_code:
     fail(f"exit code {run.returncode}, expected {expected_code}\n{run.stderr}")
 
 summary = json.load(open(os.path.join(args.out, "summary.json")))
+try:  # the schema dashboards can rely on (tests/junit/summary.schema.json)
+    jsonschema.validate(summary, json.load(open(os.path.join(SOURCE, "tests", "junit", "summary.schema.json"))))
+except jsonschema.ValidationError as error:
+    fail(f"summary.json does not follow tests/junit/summary.schema.json: {error.message} at "
+         f"{'/'.join(map(str, error.absolute_path))}")
 suite_root = ElementTree.parse(os.path.join(args.out, "junit.xml")).getroot()
 if suite_root.tag != "testsuites" or len(suite_root) != 1 or suite_root[0].tag != "testsuite":
     fail("junit.xml: expected <testsuites><testsuite>")
