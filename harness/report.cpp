@@ -49,7 +49,8 @@ std::string utc_text(double epoch_seconds) {
 JunitSuite junit_suite(const Scenario& s, const RunResult& r) {
   JunitSuite suite{s.name, r.wall_seconds, r.started_at, host_name(), {}, {}};
   suite.properties = {{"version", PTA_VERSION},         {"commit", PTA_GIT_COMMIT},
-                      {"scenario_file", s.file},        {"target", to_string(s.target)},
+                      {"scenario_file", s.file},        {"scenario_sha256", s.file_sha256},
+                      {"target", to_string(s.target)},
                       {"clock", to_string(s.clock)},    {"seed", std::to_string(s.seed)}};
   // The root cause of a run cut short: the first process that failed, or the run's own error or interrupt.
   const ProcessReport* root = nullptr;

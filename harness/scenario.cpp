@@ -3,6 +3,7 @@
 #include "harness/check_kinds.hpp"
 
 #include "harness/escape.hpp"
+#include "harness/file_digest.hpp"
 
 #include "emulator/plant_effects.hpp"
 
@@ -155,10 +156,12 @@ Scenario without_faults(Scenario scenario) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  file::YamlMap root = file::YamlMap::load_file(path);
+  const std::string text = file::read_file_text(path);
+  file::YamlMap root = file::YamlMap::load_text(text, path);
   const std::string folder = std::filesystem::path(path).parent_path().string();
   Scenario s;
   s.file = path;
+  s.file_sha256 = sha256_hex(text);
   s.name = root.text("name");
   // The name is a folder of the output (out/NAME, a nightly's NAME/): one path component, nothing that climbs out.
   if (!is_plain_name(s.name)) root.fail("name", plain_name_rule(s.name));

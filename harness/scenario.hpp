@@ -68,6 +68,7 @@ inline constexpr double max_duration = 3600.0;
 struct Scenario {
   std::string name;
   std::string file;
+  std::string file_sha256;     ///< of the bytes read: which text of the file this run is
   std::string description;
   std::string plant_path;      ///< the emulator's plant (resolved)
   std::string controller_path; ///< controller file (resolved)

@@ -233,14 +233,16 @@ YamlMap YamlMap::load_text(const std::string& text, const std::string& name) {
   return YamlMap(std::move(root), node, name, "");
 }
 
-YamlMap YamlMap::load_file(const std::string& path) {
+std::string read_file_text(const std::string& path) {
   if (const std::string problem = input_file_problem(path); !problem.empty()) throw FileError(path, "", problem);
   std::ifstream in(path);
   if (!in) throw FileError(path, "", "cannot be opened");
   std::stringstream text;
   text << in.rdbuf();
-  return load_text(text.str(), path);
+  return text.str();
 }
+
+YamlMap YamlMap::load_file(const std::string& path) { return load_text(read_file_text(path), path); }
 
 std::string YamlMap::path_of(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 

@@ -20,6 +20,9 @@ public:
   FileError(const std::string& file, const std::string& field, const std::string& rule);
 };
 
+/// A set-up file's whole text; throws FileError when it is not a readable regular file.
+[[nodiscard]] std::string read_file_text(const std::string& path);
+
 /// A node of a parsed YAML document (read with libyaml): a scalar's text, a list's items or a mapping's fields in file
 /// order. Aliases are copies of their anchor's node.
 struct YamlNode {

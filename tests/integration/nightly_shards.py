@@ -83,7 +83,8 @@ timed = [c for s in root.findall("testsuite") if s.get("name") == "quick_pass" f
 check(all(float(c.get("time")) > 0 for c in timed), "the passing run's testcases have their wall times")
 merged = {p.get("name"): p.get("value") for s in root.findall("testsuite") if s.get("name") == "quick_pass"
           for p in s.findall("properties/property")}
-check(merged.get("scenario_file", "").endswith("quick_pass.yaml") and merged.get("seed") == "1" and "commit" in merged,
+check(merged.get("scenario_file", "").endswith("quick_pass.yaml") and merged.get("seed") == "1" and "commit" in merged
+      and len(merged.get("scenario_sha256", "")) == 64,
       f"the merged JUnit keeps each run's properties: {merged}")
 check("2 of 5 scenarios pass" in run.stdout, "the terminal gives the count")
 index = open(os.path.join(whole, "index.html")).read()

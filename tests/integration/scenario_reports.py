@@ -7,6 +7,7 @@ headless Chromium to a screenshot.
 usage: scenario_reports.py SCENARIO OUT [--expect-fail CHECK] [--controller-build PATH]
 """
 import argparse
+import hashlib
 import json
 
 import jsonschema
@@ -61,9 +62,13 @@ if any(c.get("classname") != summary["scenario"] for c in cases):
 names = {c.get("name") for c in cases}
 # For dashboards: the suite's properties (the build and the run), and each check's limit as numbers in its unit.
 properties = {p.get("name"): p.get("value") for p in suite.findall("properties/property")}
-if set(properties) != {"version", "commit", "scenario_file", "target", "clock", "seed"} or \
+if set(properties) != {"version", "commit", "scenario_file", "scenario_sha256", "target", "clock", "seed"} or \
         properties != summary["properties"] or os.path.abspath(properties["scenario_file"]) != os.path.abspath(args.scenario):
     fail(f"junit.xml's properties {properties} are not the build's and the run's (summary.json: {summary['properties']})")
+with open(args.scenario, "rb") as scenario_bytes:
+    scenario_sha256 = hashlib.sha256(scenario_bytes.read()).hexdigest()
+if properties["scenario_sha256"] != scenario_sha256:
+    fail(f"scenario_sha256 {properties['scenario_sha256']} is not hashlib's {scenario_sha256} of {args.scenario}")
 LIMITS = ({"below"}, {"at_most"}, {"at_least", "at_most"}, {"expected"}, {"at_least"})
 for check in summary["checks"]:
     if check["unit"] not in ("m", "Pa", "s", "1") or set(check["limit"]) not in LIMITS or \

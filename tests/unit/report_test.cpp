@@ -1,7 +1,8 @@
-// The reports' building blocks (harness/escape, harness/svg_plot): text from files escaped wherever it lands, names
+// The reports' building blocks (harness/escape, harness/file_digest, harness/svg_plot): text from files escaped wherever it lands, names
 // that become folders held to one rule, and plots that keep what the full-rate data shows.
 
 #include "harness/escape.hpp"
+#include "harness/file_digest.hpp"
 #include "harness/svg_plot.hpp"
 
 #include <gtest/gtest.h>
@@ -72,6 +73,12 @@ TEST(SvgPlot, TicksAreRoundNumbersInsideTheRange) {
   const std::vector<double> small = plot::ticks(15.43, 26.55);
   EXPECT_EQ(small.front(), 16.0);
   EXPECT_EQ(small.back(), 26.0);
+}
+
+TEST(FileDigest, Sha256MatchesTheStandardsTestVectors) {
+  // FIPS 180-2's examples: "abc" and the empty message.
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
 } // namespace
