@@ -83,8 +83,7 @@ template <class... Numbers> std::string check_message(const char* pattern, Numbe
 }
 
 struct MaxTrackingError {
-  static constexpr CheckKind kind{"max_tracking_error", CheckScope::move, CheckLimit::below, "m",
-                                  "max |y_d - z| over the move's window", CheckRows::fresh_in_window};
+  static constexpr CheckKind kind{.name = "max_tracking_error", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "m", .what = "max |y_d - z| over the move's window", .rows = CheckRows::fresh_in_window};
   double worst = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) { worst = std::max(worst, std::abs(row.y_d - row.z)); }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
@@ -94,8 +93,7 @@ struct MaxTrackingError {
 };
 
 struct RmsTrackingError {
-  static constexpr CheckKind kind{"rms_tracking_error", CheckScope::move, CheckLimit::below, "m",
-                                  "RMS of y_d - z over the move's window", CheckRows::fresh_in_window};
+  static constexpr CheckKind kind{.name = "rms_tracking_error", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "m", .what = "RMS of y_d - z over the move's window", .rows = CheckRows::fresh_in_window};
   double sum = 0.0; ///< m^2
   double rows = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
@@ -110,8 +108,7 @@ struct RmsTrackingError {
 };
 
 struct MaxPressureError {
-  static constexpr CheckKind kind{"max_pressure_error", CheckScope::move, CheckLimit::below, "Pa",
-                                  "max |x3_d + integral - p_rel| over the move's window", CheckRows::fresh_in_window};
+  static constexpr CheckKind kind{.name = "max_pressure_error", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "Pa", .what = "max |x3_d + integral - p_rel| over the move's window", .rows = CheckRows::fresh_in_window};
   double worst = 0.0; ///< Pa
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
     worst = std::max(worst, std::abs(row.x3_d + row.integrator - row.p_rel));
@@ -122,8 +119,7 @@ struct MaxPressureError {
 };
 
 struct Saturated {
-  static constexpr CheckKind kind{"saturated", CheckScope::move, CheckLimit::expected, "1",
-                                  "fraction of the transition with the valve saturated", CheckRows::fresh_in_transition};
+  static constexpr CheckKind kind{.name = "saturated", .scope = CheckScope::move, .limit = CheckLimit::expected, .unit = "1", .what = "fraction of the transition with the valve saturated", .rows = CheckRows::fresh_in_transition};
   double saturated = 0.0, rows = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
     saturated += row.saturated ? 1.0 : 0.0;
@@ -138,8 +134,7 @@ struct Saturated {
 };
 
 struct Overshoot {
-  static constexpr CheckKind kind{"overshoot", CheckScope::move, CheckLimit::below_or_above, "m",
-                                  "beyond the target after the transition", CheckRows::status_after_transition};
+  static constexpr CheckKind kind{.name = "overshoot", .scope = CheckScope::move, .limit = CheckLimit::below_or_above, .unit = "m", .what = "beyond the target after the transition", .rows = CheckRows::status_after_transition};
   double worst = 0.0; ///< m beyond the target, in the move's direction
   void add(const Check&, const CheckWindow& w, const TraceRow& row) {
     const double direction = w.target >= w.from ? 1.0 : -1.0;
@@ -155,9 +150,7 @@ struct Overshoot {
 };
 
 struct SettleTime {
-  static constexpr CheckKind kind{"settle_time", CheckScope::move, CheckLimit::below, "s",
-                                  "from the transition's end until z stays within `band` of the target",
-                                  CheckRows::status_after_transition};
+  static constexpr CheckKind kind{.name = "settle_time", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "s", .what = "from the transition's end until z stays within `band` of the target", .rows = CheckRows::status_after_transition};
   static void read_parameters(file::YamlMap& map, Check& c) { c.band = map.within("band", 1e-7, 1e-2, 20e-6); }
   double last_outside = -1.0; ///< s: the last row outside the band, negative while none was
   void add(const Check& c, const CheckWindow& w, const TraceRow& row) {
@@ -172,9 +165,7 @@ struct SettleTime {
 };
 
 struct IntegratorMean {
-  static constexpr CheckKind kind{"integrator_mean", CheckScope::move, CheckLimit::range, "Pa",
-                                  "mean of the integral term once the reference rests",
-                                  CheckRows::status_after_transition};
+  static constexpr CheckKind kind{.name = "integrator_mean", .scope = CheckScope::move, .limit = CheckLimit::range, .unit = "Pa", .what = "mean of the integral term once the reference rests", .rows = CheckRows::status_after_transition};
   // After the transition the reference rests: what the integrator holds then is what the model lacks.
   double sum = 0.0, rows = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
@@ -190,8 +181,7 @@ struct IntegratorMean {
 };
 
 struct SteadyStateError {
-  static constexpr CheckKind kind{"steady_state_error", CheckScope::move, CheckLimit::below, "m",
-                                  "|target - mean z| once the reference rests", CheckRows::status_after_transition};
+  static constexpr CheckKind kind{.name = "steady_state_error", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "m", .what = "|target - mean z| once the reference rests", .rows = CheckRows::status_after_transition};
   double sum = 0.0, rows = 0.0; ///< m
   void add(const Check&, const CheckWindow& w, const TraceRow& row) {
     sum += w.target - row.z;
@@ -206,8 +196,7 @@ struct SteadyStateError {
 };
 
 struct TravelWithin {
-  static constexpr CheckKind kind{"travel_within", CheckScope::run, CheckLimit::range, "m",
-                                  "lowest and highest z of the run", CheckRows::all};
+  static constexpr CheckKind kind{.name = "travel_within", .scope = CheckScope::run, .limit = CheckLimit::range, .unit = "m", .what = "lowest and highest z of the run", .rows = CheckRows::all};
   double lowest = INFINITY, highest = -INFINITY; ///< m
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
     lowest = std::min(lowest, row.z);
@@ -221,8 +210,7 @@ struct TravelWithin {
 };
 
 struct PressureBelow {
-  static constexpr CheckKind kind{"pressure_below", CheckScope::run, CheckLimit::below, "Pa", "highest p_rel of the run",
-                                  CheckRows::all};
+  static constexpr CheckKind kind{.name = "pressure_below", .scope = CheckScope::run, .limit = CheckLimit::below, .unit = "Pa", .what = "highest p_rel of the run", .rows = CheckRows::all};
   double highest = -INFINITY; ///< Pa
   void add(const Check&, const CheckWindow&, const TraceRow& row) { highest = std::max(highest, row.p_rel); }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
@@ -232,9 +220,7 @@ struct PressureBelow {
 };
 
 struct SafeStateWithin {
-  static constexpr CheckKind kind{"safe_state_within", CheckScope::run, CheckLimit::below, "s",
-                                  "from the controller's stop until a sensor frame shows the valve closed",
-                                  CheckRows::all, true, true};
+  static constexpr CheckKind kind{.name = "safe_state_within", .scope = CheckScope::run, .limit = CheckLimit::below, .unit = "s", .what = "from the controller's stop until a sensor frame shows the valve closed", .rows = CheckRows::all, .written = true, .judged_after_cut = true};
   /// s: the first and last row of each run of rows whose sensor frame shows the watchdog's closed valve. The stop is
   /// a row's time, so the first closed row at or after it is the stop itself inside a span, or the next span's start.
   std::vector<std::pair<double, double>> closed;
@@ -265,8 +251,7 @@ struct SafeStateWithin {
 };
 
 struct DeadlineMisses {
-  static constexpr CheckKind kind{"deadline_misses", CheckScope::run, CheckLimit::at_most, "1",
-                                  "the emulator's missed real-time deadlines"};
+  static constexpr CheckKind kind{.name = "deadline_misses", .scope = CheckScope::run, .limit = CheckLimit::at_most, .unit = "1", .what = "the emulator's missed real-time deadlines"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double misses = evidence.counts.overruns;
     return {misses, c.limits.hold(misses),
@@ -275,8 +260,7 @@ struct DeadlineMisses {
 };
 
 struct SensorFramesLost {
-  static constexpr CheckKind kind{"sensor_frames_lost", CheckScope::run, CheckLimit::range, "1",
-                                  "sensor frames the counter shows missing"};
+  static constexpr CheckKind kind{.name = "sensor_frames_lost", .scope = CheckScope::run, .limit = CheckLimit::range, .unit = "1", .what = "sensor frames the counter shows missing"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double lost = evidence.counts.sensor_frames_lost;
     return {lost, c.limits.hold(lost),
@@ -286,8 +270,7 @@ struct SensorFramesLost {
 };
 
 struct RigResponsive {
-  static constexpr CheckKind kind{"rig_responsive", CheckScope::run, CheckLimit::below, "s",
-                                  "longest wall time between two sensor frames (real time)"};
+  static constexpr CheckKind kind{.name = "rig_responsive", .scope = CheckScope::run, .limit = CheckLimit::below, .unit = "s", .what = "longest wall time between two sensor frames (real time)"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double gap = evidence.counts.longest_sensor_gap;
     const bool passed = c.limits.hold(gap);
@@ -302,9 +285,7 @@ struct RigResponsive {
 /// The sweep's verdict: the shortest T before the first failure (a sweep finds where the build stops coping, not
 /// lucky passes below it).
 struct SweepShortestDuration {
-  static constexpr CheckKind kind{"sweep_shortest_duration", CheckScope::run, CheckLimit::range, "s",
-                                  "a sweep's verdict: the shortest T before the first failing one", CheckRows::none,
-                                  false};
+  static constexpr CheckKind kind{.name = "sweep_shortest_duration", .scope = CheckScope::run, .limit = CheckLimit::range, .unit = "s", .what = "a sweep's verdict: the shortest T before the first failing one", .rows = CheckRows::none, .written = false};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const std::span<const SweepStep> steps = evidence.sweep;
     const auto failure = std::find_if(steps.begin(), steps.end(), [](const SweepStep& s) { return !s.passed; });

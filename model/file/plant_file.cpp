@@ -4,6 +4,10 @@
 #include "model/polynomial_map.hpp"
 #include "model/quantities.hpp"
 
+#include <array>
+#include <string_view>
+#include <utility>
+
 namespace pta::file {
 namespace {
 
@@ -41,30 +45,38 @@ void require_on_range(YamlMap& maps, const std::string& key, const model::Polyno
     }
 }
 
+std::shared_ptr<const model::ChamberMaps> read_polynomial_maps(YamlMap& maps) {
+  YamlMap force_map = maps.map("force");
+  model::PolynomialSurface force = read_surface(force_map);
+  YamlMap volume_map = maps.map("volume");
+  model::PolynomialSurface volume = read_surface(volume_map);
+  require_on_range(maps, "force", force, false);
+  require_on_range(maps, "volume", volume, true);
+  maps.finish();
+  return std::make_shared<model::PolynomialMaps>(std::move(force), std::move(volume));
+}
+
+std::shared_ptr<const model::ChamberMaps> read_geometry_maps(YamlMap& maps) {
+  model::ChamberGeometry geometry;
+  geometry.width = maps.positive("width");
+  geometry.length = maps.positive("length");
+  geometry.chambers = maps.integer("chambers", 1);
+  if (geometry.chambers < 1) maps.fail("chambers", "must be at least 1");
+  geometry.strain = maps.not_negative("strain");
+  geometry.dead_volume = maps.positive("dead_volume");
+  geometry.max_pressure = maps.positive("max_pressure");
+  maps.finish();
+  return std::make_shared<model::GeometryMap>(geometry);
+}
+
+/// Each `maps.kind` with its reader: a fitted polynomial pair, or maps from the chamber's geometry.
+constexpr std::array<std::pair<std::string_view, std::shared_ptr<const model::ChamberMaps> (*)(YamlMap&)>, 2>
+    maps_readers{{{"polynomial", read_polynomial_maps}, {"geometry", read_geometry_maps}}};
+
 std::shared_ptr<const model::ChamberMaps> read_maps(YamlMap& maps) {
   const std::string kind = maps.text("kind");
-  if (kind == "polynomial") {
-    YamlMap force_map = maps.map("force");
-    model::PolynomialSurface force = read_surface(force_map);
-    YamlMap volume_map = maps.map("volume");
-    model::PolynomialSurface volume = read_surface(volume_map);
-    require_on_range(maps, "force", force, false);
-    require_on_range(maps, "volume", volume, true);
-    maps.finish();
-    return std::make_shared<model::PolynomialMaps>(std::move(force), std::move(volume));
-  }
-  if (kind == "geometry") {
-    model::ChamberGeometry geometry;
-    geometry.width = maps.positive("width");
-    geometry.length = maps.positive("length");
-    geometry.chambers = maps.integer("chambers", 1);
-    if (geometry.chambers < 1) maps.fail("chambers", "must be at least 1");
-    geometry.strain = maps.not_negative("strain");
-    geometry.dead_volume = maps.positive("dead_volume");
-    geometry.max_pressure = maps.positive("max_pressure");
-    maps.finish();
-    return std::make_shared<model::GeometryMap>(geometry);
-  }
+  for (const auto& [name, read] : maps_readers)
+    if (name == kind) return read(maps);
   maps.fail("kind", "must be polynomial or geometry (got '" + kind + "')");
 }
 
