@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   std::sort(round_trips.begin(), round_trips.end());
   const auto at = [&](double q) { return round_trips[static_cast<size_t>(q * (round_trips.size() - 1))]; };
   std::printf("round trip sensor -> controller -> valve over %s: %zu frames, p50 %.0f us, p99 %.0f us, max %.0f us, "
-              "unanswered %d\n", bus->describe().c_str(), round_trips.size(), at(0.5), at(0.99), round_trips.back(),
-              lost);
+              "unanswered %d\n",
+              bus->describe().c_str(), round_trips.size(), at(0.5), at(0.99), round_trips.back(), lost);
   return 0;
 }

@@ -63,7 +63,13 @@ void ControllerStep(benchmark::State& state) {
   state.counters["p99_ns"] = percentile(0.99);
   state.counters["max_ns"] = nanoseconds.back();
 }
-BENCHMARK(ControllerStep)->ArgName("anti_windup")->Arg(0)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kNanosecond);
+BENCHMARK(ControllerStep)
+    ->ArgName("anti_windup")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseManualTime()
+    ->Unit(benchmark::kNanosecond);
 
 } // namespace
 

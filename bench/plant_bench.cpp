@@ -27,7 +27,8 @@ const std::vector<double>& fig7_valve() {
     const harness::ValveProfile profile = harness::feedforward_valve_profile(
         reference_rig(), harness::paper_fig7_plan(), control_period, harness::paper_fig7_duration);
     std::vector<double> v;
-    for (int k = 0; k < std::lround(harness::paper_fig7_duration / control_period); ++k) v.push_back(profile.at(k * control_period));
+    for (int k = 0; k < std::lround(harness::paper_fig7_duration / control_period); ++k)
+      v.push_back(profile.at(k * control_period));
     return v;
   }();
   return valve;
@@ -79,8 +80,8 @@ void Fig7TenSecondsAtOneKilohertz(benchmark::State& state) {
   }
   state.counters["substeps"] = substeps;
   state.counters["max_dz_um"] = error * 1e6;
-  state.counters["simulated_s_per_wall_s"] =
-      benchmark::Counter(harness::paper_fig7_duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["simulated_s_per_wall_s"] = benchmark::Counter(
+      harness::paper_fig7_duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(Fig7TenSecondsAtOneKilohertz)->Unit(benchmark::kMicrosecond);
 

@@ -24,8 +24,7 @@ bool Controller::plausible(const SensorSample& sample) const {
 
 double Controller::integral_rate(double position_error, const ValveCommand& valve) const {
   switch (settings_.anti_windup.mode) {
-  case AntiWindupMode::none:
-    return position_error;
+  case AntiWindupMode::none: return position_error;
   case AntiWindupMode::conditional:
     // cut > 0: the valve cannot fill as fast as asked; a positive error would ask for still more.
     return valve.saturated && valve.cut * position_error > 0.0 ? 0.0 : position_error;
@@ -88,8 +87,8 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Refere
   if (!std::isfinite(out.valve.v)) out.valve.v = 0.0;
 
   const double integral_bound = gains.integral > 0.0 ? limits.integrator_pressure_limit / gains.integral : 0.0;
-  state.integral = std::clamp(state.integral + dt * integral_rate(position_error, out.valve), -integral_bound,
-                              integral_bound);
+  state.integral =
+      std::clamp(state.integral + dt * integral_rate(position_error, out.valve), -integral_bound, integral_bound);
   out.integral = state.integral;
 
   if (x.p_rel > limits.p_rel_max && out.valve.v > 0.0) {

@@ -21,10 +21,10 @@ struct SensorSample {
 
 /// Everything that persists between steps.
 struct ControllerState {
-  double integral = 0.0;        ///< m s: integral of (x1_d - x1), eq (20)
-  double last_step_time = 0.0;  ///< s
+  double integral = 0.0;         ///< m s: integral of (x1_d - x1), eq (20)
+  double last_step_time = 0.0;   ///< s
   double last_sample_time = 0.0; ///< s: time of the last accepted sample
-  model::PlantState measured;   ///< last accepted sample (z, p_rel; z_dot unused)
+  model::PlantState measured;    ///< last accepted sample (z, p_rel; z_dot unused)
   bool has_sample = false;
   bool has_stepped = false;
   std::uint64_t rejected_samples = 0;
@@ -52,12 +52,12 @@ enum class SafetyAction : std::uint8_t {
 
 /// What one step computed: the valve command and everything the status frame and the reports show.
 struct ControllerOutput {
-  Reference reference;              ///< y_d and derivatives
-  double x3_d = 0.0;                ///< Pa: pressure reference of eq (18)
-  double pressure_reference = 0.0;  ///< Pa: x3_d + k_I integral, what the pressure loop tracks
+  Reference reference;                    ///< y_d and derivatives
+  double x3_d = 0.0;                      ///< Pa: pressure reference of eq (18)
+  double pressure_reference = 0.0;        ///< Pa: x3_d + k_I integral, what the pressure loop tracks
   double u_ff = 0.0, u_fb = 0.0, u = 0.0; ///< kg/s
-  ValveCommand valve;               ///< v, u_min, u_max, saturation, cut
-  double integral = 0.0;            ///< m s, after the step
+  ValveCommand valve;                     ///< v, u_min, u_max, saturation, cut
+  double integral = 0.0;                  ///< m s, after the step
   InverseStatus inverse = InverseStatus::ok;
   SafetyAction safety = SafetyAction::none;
 };

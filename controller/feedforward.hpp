@@ -49,8 +49,7 @@ template <class Sampler>
   PressureSolution pressure;
   if constexpr (requires { sample.force_in_p(reference.y); })
     pressure = solve_quadratic_pressure(model, sample.force_in_p(reference.y), reference.y, force);
-  else
-    pressure = solve_pressure(model, reference.y, force);
+  else pressure = solve_pressure(model, reference.y, force);
   FeedforwardPoint out;
   out.status = pressure.status;
   out.x_d = {reference.y, reference.y_dot, pressure.p_rel};

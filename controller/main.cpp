@@ -37,8 +37,9 @@ int main(int argc, char** argv) {
                  "every busy node has a core of its own, slower where they share one")
       ->check(CLI::NonNegativeNumber);
   bool test_mode = false;
-  app.add_flag("--test-mode", test_mode,
-               "obey TestControl frames (the emulator's lockstep); without it they are counted and ignored, as on a rig");
+  app.add_flag(
+      "--test-mode", test_mode,
+      "obey TestControl frames (the emulator's lockstep); without it they are counted and ignored, as on a rig");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
       if (node.foreign_own_id_frames() == reported_foreign && node.test_frames_refused() == reported_refused) return;
       if (std::chrono::steady_clock::now() - reported_at < std::chrono::seconds(1)) return;
       spdlog::warn("frames of the controller's own ids from another sender {} (ignored); test frames outside test "
-                   "mode {} (ignored)", node.foreign_own_id_frames(), node.test_frames_refused());
+                   "mode {} (ignored)",
+                   node.foreign_own_id_frames(), node.test_frames_refused());
       reported_foreign = node.foreign_own_id_frames();
       reported_refused = node.test_frames_refused();
       reported_at = std::chrono::steady_clock::now();
@@ -84,9 +86,9 @@ int main(int argc, char** argv) {
     }
     node.close_valve();
     spdlog::info("stopped: valve closed; steps {}, saturated {}, missed sensor frames {}, bad frames {}, frames of the "
-                 "controller's own ids from another sender {}, test frames outside test mode {}", node.steps(),
-                 node.saturated_steps(), node.missed_sensor_frames(), node.bad_frames(), node.foreign_own_id_frames(),
-                 node.test_frames_refused());
+                 "controller's own ids from another sender {}, test frames outside test mode {}",
+                 node.steps(), node.saturated_steps(), node.missed_sensor_frames(), node.bad_frames(),
+                 node.foreign_own_id_frames(), node.test_frames_refused());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return pta::exit_bad_input;

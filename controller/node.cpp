@@ -53,7 +53,7 @@ void ControllerNode::handle(const protocol::CanFrame& frame) {
     TestControl control;
     if (!test_mode_) ++test_frames_refused_;
     else if (decode(frame, control) == DecodeStatus::ok &&
-        static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_start)
+             static_cast<TestCommand>(control.test_command) == TestCommand::lockstep_start)
       lockstep_ = true;
   } else if (find_message(frame.id) == nullptr) {
     ++bad_frames_;
@@ -111,8 +111,7 @@ void ControllerNode::publish(const ControllerOutput& out, std::uint8_t sensor_co
     a.status_counter = static_cast<std::uint8_t>(status_counter_ / 2);
     a.saturated = out.valve.saturated;
     a.move_active = plan_.move_at(time_) != nullptr && time_ < plan_.end_time();
-    a.safety_override = has(out.safety, SafetyAction::pressure_limit) ||
-                        has(out.safety, SafetyAction::travel_limit);
+    a.safety_override = has(out.safety, SafetyAction::pressure_limit) || has(out.safety, SafetyAction::travel_limit);
     a.sensor_timeout = has(out.safety, SafetyAction::sensor_timeout);
     a.emergency_stopped = has(out.safety, SafetyAction::emergency_stop);
     a.reference_out_of_maps = out.inverse != InverseStatus::ok;
@@ -128,8 +127,8 @@ void ControllerNode::publish(const ControllerOutput& out, std::uint8_t sensor_co
   ++status_counter_;
   if (steps_ % 100 == 0) {
     HeartbeatController beat;
-    beat.controller_state = static_cast<double>(started_ ? protocol::ControllerState::running
-                                                           : protocol::ControllerState::waiting);
+    beat.controller_state =
+        static_cast<double>(started_ ? protocol::ControllerState::running : protocol::ControllerState::waiting);
     beat.controller_heartbeat_counter = heartbeat_counter_++;
     if (encode(beat, frame)) (void)bus_.send(frame);
   }
@@ -154,8 +153,8 @@ void ControllerNode::accept_move(const protocol::MotionCommand& command) {
   if (!controller_.model().rest_pressure(command.target_position))
     return refuse_move(command, "the model rests there at no pressure of its maps' range, where the feedforward "
                                 "extrapolates");
-  const Feasibility f = assess_move(controller_.model(), from, command.target_position, command.transition_time,
-                                    s.feasibility_threshold);
+  const Feasibility f =
+      assess_move(controller_.model(), from, command.target_position, command.transition_time, s.feasibility_threshold);
   plan_.add({start, command.target_position, command.transition_time, static_cast<int>(command.move_id)});
   feedback.move_accepted = 1;
   feedback.feasibility_warning = f.warning ? 1 : 0;
@@ -163,7 +162,8 @@ void ControllerNode::accept_move(const protocol::MotionCommand& command) {
   feedback.shortest_transition = std::isfinite(f.shortest_duration) ? std::min(f.shortest_duration, 1677.0) : 0.0;
   if (f.warning)
     spdlog::warn("move {} ({:.1f} -> {:.1f} mm in {:.3f} s) needs {:.0f} % of the valve's flow (limit {:.0f} %){};"
-                 " {}", command.move_id, from * 1e3, command.target_position * 1e3, command.transition_time,
+                 " {}",
+                 command.move_id, from * 1e3, command.target_position * 1e3, command.transition_time,
                  100 * feedback.peak_flow_fraction, 100 * s.feasibility_threshold,
                  f.reference_in_range ? "" : " and leaves the maps' pressure range, where it has no feedforward",
                  std::isfinite(f.shortest_duration)

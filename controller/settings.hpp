@@ -14,7 +14,8 @@ struct FeedbackGains {
 enum class AntiWindupMode {
   none,             ///< the paper's baseline: the position integrator always integrates
   conditional,      ///< hold the integrator while the valve saturates and the error drives further into saturation
-  back_calculation, ///< feed the unrealisable part of the pressure reference back to the integrator (docs/background.md section 5)
+  back_calculation, ///< feed the unrealisable part of the pressure reference back to the integrator (docs/background.md
+                    ///< section 5)
 };
 
 struct AntiWindup {
@@ -25,11 +26,11 @@ struct AntiWindup {
 
 /// Safety limits. The valve positions are normalised spool positions in [-1, 1] (0 closed, -1 vent fully).
 struct SafetyLimits {
-  double p_rel_max = 9e4;     ///< Pa: above it the valve may not fill
-  double z_min = 0.0;         ///< m: below it the valve may not vent; motion targets below are refused
-  double z_max = 0.07;        ///< m: above it the valve may not fill; motion targets above are refused
-  double sensor_timeout = 0.02; ///< s without a valid sensor sample before the valve goes to timeout_valve
-  double timeout_valve = 0.0;   ///< spool position held while the sensor is silent
+  double p_rel_max = 9e4;        ///< Pa: above it the valve may not fill
+  double z_min = 0.0;            ///< m: below it the valve may not vent; motion targets below are refused
+  double z_max = 0.07;           ///< m: above it the valve may not fill; motion targets above are refused
+  double sensor_timeout = 0.02;  ///< s without a valid sensor sample before the valve goes to timeout_valve
+  double timeout_valve = 0.0;    ///< spool position held while the sensor is silent
   double emergency_valve = -1.0; ///< spool position while the emergency stop is active
   /// Readings outside these ranges (or not finite) are rejected as implausible, like a missing sample.
   double sensor_z_min = -0.01, sensor_z_max = 0.2;          ///< m
@@ -42,7 +43,7 @@ struct ControllerSettings {
   FeedbackGains gains;
   AntiWindup anti_windup;
   SafetyLimits limits;
-  double control_period = 1e-3;  ///< s: the sensor frame period the controller steps at
+  double control_period = 1e-3;       ///< s: the sensor frame period the controller steps at
   double feasibility_threshold = 0.8; ///< largest u_ff / u_limit along a planned move before a warning (paper: 80 %)
 };
 

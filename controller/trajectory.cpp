@@ -28,8 +28,8 @@ void MotionPlan::add(const Move& move) {
 }
 
 const Move* MotionPlan::move_at(double t) const {
-  const auto after = std::upper_bound(moves_.begin(), moves_.end(), t,
-                                      [](double time, const Move& m) { return time < m.start_time; });
+  const auto after =
+      std::upper_bound(moves_.begin(), moves_.end(), t, [](double time, const Move& m) { return time < m.start_time; });
   return after == moves_.begin() ? nullptr : &*(after - 1);
 }
 
@@ -42,8 +42,6 @@ Reference MotionPlan::at(double t) const {
   return move_reference(start_position(k), move->target, move->duration, t - move->start_time);
 }
 
-double MotionPlan::end_time() const {
-  return moves_.empty() ? 0.0 : moves_.back().start_time + moves_.back().duration;
-}
+double MotionPlan::end_time() const { return moves_.empty() ? 0.0 : moves_.back().start_time + moves_.back().duration; }
 
 } // namespace pta::controller

@@ -1,6 +1,6 @@
 #pragma once
-// Rest-to-rest reference moves of eq (25): y_d = y0 + (y1 - y0) sum_{i=4..7} p_i (t/T)^i with p4..p7 = 35, -84, 70, -20,
-// three times continuously differentiable, derivatives analytic.
+// Rest-to-rest reference moves of eq (25): y_d = y0 + (y1 - y0) sum_{i=4..7} p_i (t/T)^i with p4..p7 = 35, -84, 70,
+// -20, three times continuously differentiable, derivatives analytic.
 
 #include <array>
 #include <cstddef>

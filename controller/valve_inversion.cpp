@@ -21,7 +21,8 @@ ValveCommand invert_valve(const model::Plant& model, const model::PlantState& x,
   }
   if (u == 0.0) return out;
   // Inside the limits the flow is C(v) times the flow at unit conductance through the port that u's sign selects.
-  const double port = u > 0.0 ? out.u_max / model.valve().conductance.max() : out.u_min / model.valve().conductance.min();
+  const double port =
+      u > 0.0 ? out.u_max / model.valve().conductance.max() : out.u_min / model.valve().conductance.min();
   out.v = model.valve().conductance.inverse(u / port);
   return out;
 }

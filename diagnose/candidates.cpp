@@ -109,7 +109,8 @@ std::string candidates_markdown() {
   }
   out += "\n| pair | what separates them |\n|---|---|\n";
   for (const ConfoundedPair& p : pair_table)
-    out += "| `" + std::string(p.first) + "`, `" + std::string(p.second) + "` | " + std::string(p.separated_by) + " |\n";
+    out +=
+        "| `" + std::string(p.first) + "`, `" + std::string(p.second) + "` | " + std::string(p.separated_by) + " |\n";
   return out;
 }
 

@@ -9,14 +9,14 @@
 namespace pta::diagnose {
 
 struct Candidate {
-  std::string_view effect;     ///< its declaration's name: a condition, as in a plant file's effects
-  std::string_view unit;       ///< its declaration's unit
+  std::string_view effect;         ///< its declaration's name: a condition, as in a plant file's effects
+  std::string_view unit;           ///< its declaration's unit
   double lower = 0.0, upper = 0.0; ///< the range searched, in that unit
-  bool logarithmic = false;    ///< searched over log(value): a time constant
-  std::string_view refines;    ///< a candidate that must be a cause first (Stribeck behind Coulomb); empty: none
-  std::string_view signature;  ///< what gives it away in the residuals
-  std::string_view excited_by; ///< what a recording must contain to show it
-  std::string_view doc;        ///< its declaration's line
+  bool logarithmic = false;        ///< searched over log(value): a time constant
+  std::string_view refines;        ///< a candidate that must be a cause first (Stribeck behind Coulomb); empty: none
+  std::string_view signature;      ///< what gives it away in the residuals
+  std::string_view excited_by;     ///< what a recording must contain to show it
+  std::string_view doc;            ///< its declaration's line
 };
 
 [[nodiscard]] std::span<const Candidate> candidates();

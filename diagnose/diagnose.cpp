@@ -132,10 +132,10 @@ double nominal_value(const Model& m, const Candidate& c) {
 /// What the cheap look at a candidate finds: the best of a coarse scan over its range and the cost a Gauss-Newton step
 /// from there predicts, which ranks the candidates before the full fits.
 struct Screen {
-  Eigen::VectorXd theta;       ///< every parameter; the candidate's at the scan's best
+  Eigen::VectorXd theta;              ///< every parameter; the candidate's at the scan's best
   double lowest = 0.0, highest = 0.0; ///< of the scan's costs
-  double predicted = 0.0;      ///< cost after one Gauss-Newton step in the candidate alone
-  size_t rows = 0;             ///< residuals of the estimation segments: the fit's value count
+  double predicted = 0.0;             ///< cost after one Gauss-Newton step in the candidate alone
+  size_t rows = 0;                    ///< residuals of the estimation segments: the fit's value count
   bool excited = true;
 };
 
@@ -288,10 +288,12 @@ std::string describe(const CandidateFit& f) {
   out << f.effect << " = " << f.values.back();
   if (!f.excited) out << ": not excited by the recording";
   else if (!f.fitted)
-    out << ": screened out (validation RMS z " << f.rms_z * 1e6 << " um, p_rel " << f.rms_p << " Pa at its scan's best)";
+    out << ": screened out (validation RMS z " << f.rms_z * 1e6 << " um, p_rel " << f.rms_p
+        << " Pa at its scan's best)";
   else
     out << ": validation RMS z " << f.rms_z * 1e6 << " um, p_rel " << f.rms_p << " Pa (" << f.rms_ratio * 100
-        << " % of the reference; " << f.significance << " standard errors from the reference's value)" << (f.counts ? " counts" : "");
+        << " % of the reference; " << f.significance << " standard errors from the reference's value)"
+        << (f.counts ? " counts" : "");
   return out.str();
 }
 
@@ -357,7 +359,8 @@ std::string where_it_remains(const Recording& r, const ReplayData& data, const D
     const char* follows = "";
     double strongest = 0.0;
     for (const auto& [name, signal] : signals)
-      if (const double rho = correlation(residual, *signal); std::abs(rho) > std::abs(strongest)) strongest = rho, follows = name;
+      if (const double rho = correlation(residual, *signal); std::abs(rho) > std::abs(strongest))
+        strongest = rho, follows = name;
     if (!out.str().empty()) out << "; ";
     out << c.name << " misses by " << c.rms * c.unit << " " << c.unit_name << " RMS, " << c.rms / c.floor
         << " times its noise floor of " << c.floor * c.unit << " " << c.unit_name << ": most while " << worst_phase
@@ -383,7 +386,8 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
     for (const Candidate& c : candidates()) wanted.push_back(&c);
   for (const std::string& name : options.candidates) {
     const Candidate* c = candidate_named(name);
-    if (c == nullptr) throw DiagnosisError("--candidates: unknown effect '" + name + "' (known: " + candidate_list() + ")");
+    if (c == nullptr)
+      throw DiagnosisError("--candidates: unknown effect '" + name + "' (known: " + candidate_list() + ")");
     wanted.push_back(c);
   }
 
@@ -418,8 +422,9 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
     std::vector<const Candidate*> tried;
     for (const Candidate* c : wanted) {
       const bool is_cause = std::find(ref.causes.begin(), ref.causes.end(), c) != ref.causes.end();
-      const bool base_present = c->refines.empty() || std::any_of(ref.causes.begin(), ref.causes.end(),
-                                                                   [&](const Candidate* x) { return x->effect == c->refines; });
+      const bool base_present =
+          c->refines.empty() || std::any_of(ref.causes.begin(), ref.causes.end(),
+                                            [&](const Candidate* x) { return x->effect == c->refines; });
       if (!is_cause && base_present) tried.push_back(c);
     }
     if (tried.empty()) break;
@@ -432,7 +437,8 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
     std::stable_sort(order.begin(), order.end(),
                      [&](size_t a, size_t b) { return screens[a].predicted < screens[b].predicted; });
     std::vector<int> rank(tried.size());
-    for (size_t position = 0; position < order.size(); ++position) rank[order[position]] = static_cast<int>(position) + 1;
+    for (size_t position = 0; position < order.size(); ++position)
+      rank[order[position]] = static_cast<int>(position) + 1;
     r.fits.resize(tried.size());
     std::mutex report;
     in_parallel(tried.size(), options.threads, [&](size_t position) { // the full fits first
@@ -443,12 +449,11 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
       progress("round " + std::to_string(round + 1) + ": " + describe(r.fits[i]));
     });
     for (size_t i = 0; i < tried.size(); ++i)
-      if (!r.fits[i].excited && !options.candidates.empty())
-      {
+      if (!r.fits[i].excited && !options.candidates.empty()) {
         std::ostringstream message;
         message << recording.source << ": " << r.fits[i].effect << " is not excited: over its range ["
-                << tried[i]->lower << ", " << tried[i]->upper << "]"
-                << (tried[i]->unit.empty() ? "" : " ") << tried[i]->unit << " it changes the replay by less than 0.1 %; it needs " << tried[i]->excited_by;
+                << tried[i]->lower << ", " << tried[i]->upper << "]" << (tried[i]->unit.empty() ? "" : " ")
+                << tried[i]->unit << " it changes the replay by less than 0.1 %; it needs " << tried[i]->excited_by;
         throw DiagnosisError(message.str());
       }
     std::sort(r.fits.begin(), r.fits.end(),
@@ -479,8 +484,8 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
     ref = make_reference(nominal, data, causes, chosen.values);
     d.causes.clear();
     for (size_t i = 0; i < causes.size(); ++i)
-      d.causes.push_back({chosen.effects[i], chosen.values[i], chosen.uncertainties[i],
-                          i < shares.size() ? shares[i] : 0.0});
+      d.causes.push_back(
+          {chosen.effects[i], chosen.values[i], chosen.uncertainties[i], i < shares.size() ? shares[i] : 0.0});
   }
   d.extended = ref.model;
 
@@ -495,12 +500,13 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
   d.after = agreement(recording, d.extended_prediction, on_validation);
   std::vector<Phase> phases = phases_of(recording, data);
   phases.insert(phases.begin(), {"all", [](size_t) { return true; }});
-  for (const auto& [name, include] : phases) d.phases.push_back({name, agreement(recording, d.nominal_prediction, include)});
+  for (const auto& [name, include] : phases)
+    d.phases.push_back({name, agreement(recording, d.nominal_prediction, include)});
   d.evidence = gather_evidence(nominal, data, d.nominal_prediction);
-  d.floor_z = std::max(noise_floor(recording.z), 1e-6 / std::sqrt(12.0)); // at least the wire's 1 um step
+  d.floor_z = std::max(noise_floor(recording.z), 1e-6 / std::sqrt(12.0));    // at least the wire's 1 um step
   d.floor_p = std::max(noise_floor(recording.p_rel), 1.0 / std::sqrt(12.0)); // and its 1 Pa step
-  const bool fits = d.after.rms_z <= options.floor_multiple * d.floor_z &&
-                    d.after.rms_p <= options.floor_multiple * d.floor_p;
+  const bool fits =
+      d.after.rms_z <= options.floor_multiple * d.floor_z && d.after.rms_p <= options.floor_multiple * d.floor_p;
   d.verdict = !fits ? "unexplained" : d.causes.empty() ? "none" : d.ambiguous.empty() ? "cause" : "ambiguous";
   if (!fits) d.remains = where_it_remains(recording, data, d, options.floor_multiple);
   return d;

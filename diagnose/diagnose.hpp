@@ -19,7 +19,7 @@ struct Options {
   /// A cause counts only when it brings the validation RMS (both channels, each divided by the nominal misfit)
   /// down by this fraction of the reference model's, and significantly (see `significance`).
   double margin = 0.2;
-  double significance = 3.0;           ///< standard errors between the fitted value and the reference model's
+  double significance = 3.0; ///< standard errors between the fitted value and the reference model's
   int max_causes = 3;
   int threads = 2;
   /// The extended model fits when its validation RMS is at most this many times each channel's noise floor
@@ -78,18 +78,18 @@ struct Diagnosis {
   /// the extended model misses by more than floor_multiple floors (what it found is still listed, with its share).
   std::string verdict;
   double floor_z = 0.0, floor_p = 0.0; ///< m, Pa: each channel's noise, estimated from the recording
-  std::string remains;                ///< unexplained: where the misfit remains (phase, what it follows)
-  std::vector<Cause> causes;          ///< in the order found
-  std::vector<std::string> ambiguous; ///< the chosen cause and those the data cannot tell from it
-  std::string separation;             ///< the excitation that would tell them apart
+  std::string remains;                 ///< unexplained: where the misfit remains (phase, what it follows)
+  std::vector<Cause> causes;           ///< in the order found
+  std::vector<std::string> ambiguous;  ///< the chosen cause and those the data cannot tell from it
+  std::string separation;              ///< the excitation that would tell them apart
   std::vector<Round> rounds;
   Agreement before, after;            ///< validation segments: nominal and extended model
   std::vector<PhaseAgreement> phases; ///< the nominal replay over all segments, by phase
   Model extended;
   Prediction nominal_prediction, extended_prediction;
-  Evidence evidence;                  ///< of the nominal model
+  Evidence evidence;                   ///< of the nominal model
   double scale_z = 0.0, scale_p = 0.0; ///< m, Pa: the nominal misfit the residuals are divided by
-  double period = 0.0;                ///< s
+  double period = 0.0;                 ///< s
 };
 
 /// A candidate asked for by name that the recording does not excite, or an unknown name.

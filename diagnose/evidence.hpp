@@ -12,10 +12,10 @@ namespace pta::diagnose {
 
 /// One signature: a signal a candidate's error would follow, and how much each equation error follows it.
 struct SignatureCorrelation {
-  std::string signature;            ///< e.g. "sign of velocity"
-  std::string suggests;             ///< the candidates it points to
-  double mechanical = 0.0;          ///< Pearson correlation with the mechanical equation error
-  double pneumatic = 0.0;           ///< with the pneumatic one
+  std::string signature;   ///< e.g. "sign of velocity"
+  std::string suggests;    ///< the candidates it points to
+  double mechanical = 0.0; ///< Pearson correlation with the mechanical equation error
+  double pneumatic = 0.0;  ///< with the pneumatic one
 };
 
 struct Evidence {
@@ -26,8 +26,8 @@ struct Evidence {
   double mechanical_rms = 0.0;          ///< N
   double pneumatic_rms = 0.0;           ///< Pa/s
   std::vector<SignatureCorrelation> correlations;
-  /// Fraction of the replay residual's autocorrelations at lags 1..50 outside the 99 % band +-2.58/sqrt(N) (docs/background.md
-  /// section 4): 0.01 for white residuals.
+  /// Fraction of the replay residual's autocorrelations at lags 1..50 outside the 99 % band +-2.58/sqrt(N)
+  /// (docs/background.md section 4): 0.01 for white residuals.
   double whiteness_z = 0.0, whiteness_p = 0.0;
 };
 

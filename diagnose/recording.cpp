@@ -112,8 +112,8 @@ double check_recording(const Recording& r, const model::Plant& plant) {
       rule << "p_rel = " << r.p_rel[k] << " Pa lies above what the supply (" << supply
            << " Pa relative) can give a chamber, with its margin (10 % + 10 kPa)";
     } else if (r.z[k] < range.z_min - travel_span || r.z[k] > range.z_max + travel_span) {
-      rule << "z = " << r.z[k] << " m lies further outside the maps' travel [" << range.z_min << ", "
-           << range.z_max << "] m than the maps span";
+      rule << "z = " << r.z[k] << " m lies further outside the maps' travel [" << range.z_min << ", " << range.z_max
+           << "] m than the maps span";
     } else if (k > 0 && std::abs(r.z[k] - r.z[k - 1]) > fastest_travel * period) {
       rule << "z jumps by " << r.z[k] - r.z[k - 1] << " m in one period: " << std::abs(r.z[k] - r.z[k - 1]) / period
            << " m/s, beyond the " << fastest_travel << " m/s no PTA moves its load at (a spike)";

@@ -78,7 +78,9 @@ private:
     const double fraction = position - static_cast<double>(i);
     return signal[i] + fraction * (signal[i + 1] - signal[i]);
   }
-  [[nodiscard]] double command(std::ptrdiff_t k) const { return spool_[static_cast<size_t>(std::max<std::ptrdiff_t>(k, 0))]; }
+  [[nodiscard]] double command(std::ptrdiff_t k) const {
+    return spool_[static_cast<size_t>(std::max<std::ptrdiff_t>(k, 0))];
+  }
   const Model& m_;
   const model::RigPhysics& physics_;
   const ReplayData& data_;
@@ -135,7 +137,8 @@ Smoothed smooth(std::span<const double> signal, double period, int half_width) {
   out.rate.resize(signal.size());
   out.acceleration.resize(signal.size());
   for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const std::ptrdiff_t centre = std::clamp<std::ptrdiff_t>(k, half_width, std::max<std::ptrdiff_t>(n - 1 - half_width, half_width));
+    const std::ptrdiff_t centre =
+        std::clamp<std::ptrdiff_t>(k, half_width, std::max<std::ptrdiff_t>(n - 1 - half_width, half_width));
     const auto& w = weights[static_cast<size_t>(k - centre + half_width)];
     double estimate[3] = {0.0, 0.0, 0.0};
     for (int i = 0; i < width; ++i) {

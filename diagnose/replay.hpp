@@ -59,11 +59,12 @@ void predict(const Model& model, const ReplayData& data, bool validation, Predic
 void residuals(const Model& model, const ReplayData& data, bool validation, std::vector<double>& residuals,
                std::vector<size_t>& segment_ends);
 
-/// How well a prediction matches: fit% (docs/background.md section 4: 100 (1 - |y - yhat| / |y - mean y|)), RMS and max |error|.
+/// How well a prediction matches: fit% (docs/background.md section 4: 100 (1 - |y - yhat| / |y - mean y|)), RMS and max
+/// |error|.
 struct Agreement {
-  double fit_z = 0.0, fit_p = 0.0;   ///< %
-  double rms_z = 0.0, max_z = 0.0;   ///< m
-  double rms_p = 0.0, max_p = 0.0;   ///< Pa
+  double fit_z = 0.0, fit_p = 0.0; ///< %
+  double rms_z = 0.0, max_z = 0.0; ///< m
+  double rms_p = 0.0, max_p = 0.0; ///< Pa
   size_t samples = 0;
 };
 /// Over the samples where `include(k)` holds and the prediction has a value.

@@ -30,9 +30,9 @@ EmulatorOptions::EmulatorOptions(CLI::App& app) {
   RigDescription& rig = line_.rig;
   RigSettings& settings = rig.settings;
   app.add_option("plant", rig.plant_path, "plant file (YAML)")->required()->check(CLI::ExistingFile);
-  auto* transport = app.add_option("--transport", line_.transport,
-                                   "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
-                        ->capture_default_str();
+  auto* transport =
+      app.add_option("--transport", line_.transport, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME")
+          ->capture_default_str();
   app.add_option("--serve-bus", line_.serve_bus,
                  "ADDRESS:PORT: serve the bus here (socketcand protocol, channel vcan0, port 0: any free one) instead "
                  "of joining one: half the socket hops of a separate pta-bus")
@@ -74,8 +74,7 @@ EmulatorCommandLine EmulatorOptions::command_line() const {
     if (equals == std::string::npos) throw std::invalid_argument("--effect " + setting + ": expected NAME=NUMBER");
     const std::string name = setting.substr(0, equals);
     const Condition* condition = condition_named(name);
-    if (condition == nullptr)
-      throw std::invalid_argument("--effect " + name + ": unknown; known: " + condition_list());
+    if (condition == nullptr) throw std::invalid_argument("--effect " + name + ": unknown; known: " + condition_list());
     condition->field(line.rig.settings.conditions) = parse_exact("--effect " + name, setting.substr(equals + 1));
   }
   if ((line.lockstep || !effects_.empty()) && !line.rig.settings.test_mode)
@@ -87,16 +86,26 @@ std::vector<std::string> rig_arguments(const RigDescription& rig) {
   const RigSettings& s = rig.settings;
   const SensorSettings& sensor = s.conditions.sensor;
   std::vector<std::string> args = {rig.plant_path,
-                                   "--initial-pressure", exact_text(rig.initial_pressure),
-                                   "--period", exact_text(s.period),
-                                   "--substeps", std::to_string(s.substeps),
-                                   "--watchdog", exact_text(s.watchdog_timeout),
-                                   "--relief-pressure", exact_text(s.relief.pressure),
-                                   "--relief-conductance", exact_text(s.relief.conductance),
-                                   "--position-noise", exact_text(sensor.position_noise),
-                                   "--pressure-noise", exact_text(sensor.pressure_noise),
-                                   "--sensor-delay", std::to_string(sensor.delay_periods),
-                                   "--seed", std::to_string(s.seed)};
+                                   "--initial-pressure",
+                                   exact_text(rig.initial_pressure),
+                                   "--period",
+                                   exact_text(s.period),
+                                   "--substeps",
+                                   std::to_string(s.substeps),
+                                   "--watchdog",
+                                   exact_text(s.watchdog_timeout),
+                                   "--relief-pressure",
+                                   exact_text(s.relief.pressure),
+                                   "--relief-conductance",
+                                   exact_text(s.relief.conductance),
+                                   "--position-noise",
+                                   exact_text(sensor.position_noise),
+                                   "--pressure-noise",
+                                   exact_text(sensor.pressure_noise),
+                                   "--sensor-delay",
+                                   std::to_string(sensor.delay_periods),
+                                   "--seed",
+                                   std::to_string(s.seed)};
   if (s.test_mode) args.emplace_back("--test-mode");
   RigConditions defaults, carried = s.conditions;
   carried.sensor.position_noise = carried.sensor.pressure_noise = 0.0;

@@ -37,7 +37,8 @@ public:
   /// Wake-ups later than `seconds` (to the bin: a bin counts when its lower edge is at or beyond it).
   [[nodiscard]] std::uint64_t later_than(double seconds) const {
     std::uint64_t count = 0;
-    for (auto k = static_cast<long>(std::ceil(seconds * 1e6)); k < bins; ++k) count += counts_[static_cast<std::size_t>(k)];
+    for (auto k = static_cast<long>(std::ceil(seconds * 1e6)); k < bins; ++k)
+      count += counts_[static_cast<std::size_t>(k)];
     return count;
   }
   [[nodiscard]] double max() const { return max_; }

@@ -20,11 +20,11 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
-#include <fstream>
 #include <cerrno>
-#include <cstring>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 
 namespace {
 
@@ -33,7 +33,10 @@ using namespace pta;
 std::atomic<bool> stop_requested{false};
 void request_stop(int) { stop_requested = true; }
 
-constexpr const char* bad_frame_names[] = {"unknown id", "wrong length", "value out of range", "counter jump",
+constexpr const char* bad_frame_names[] = {"unknown id",
+                                           "wrong length",
+                                           "value out of range",
+                                           "counter jump",
                                            "test frame outside test mode",
                                            "frame of the rig's own ids from another sender"};
 static_assert(std::size(bad_frame_names) == static_cast<size_t>(emulator::BadFrame::count));
@@ -102,8 +105,7 @@ std::uint64_t run_real_time(protocol::Transport& bus, const emulator::Rig& rig, 
   for (std::uint64_t k = 1; !stop_requested && (duration <= 0.0 || state.time < duration - 0.5 * period); ++k) {
     deadline += period;
     const timespec wake = to_timespec(deadline);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR && !stop_requested) {
-    }
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) == EINTR && !stop_requested) {}
     const double now = monotonic_now();
     latency.record(now - deadline);
     if (now - deadline > period) {
@@ -138,8 +140,9 @@ void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::
     node.receive(std::chrono::milliseconds(10));
     if (stop_requested) return;
     if (monotonic_now() - start > silence_limit)
-      throw std::runtime_error(std::string("lockstep: ") + (state.controller_seen ? "no start from the harness" :
-                               "no controller heartbeat") + " within " + std::to_string(silence_limit) + " s");
+      throw std::runtime_error(std::string("lockstep: ") +
+                               (state.controller_seen ? "no start from the harness" : "no controller heartbeat") +
+                               " within " + std::to_string(silence_limit) + " s");
   }
   while (!stop_requested && (duration <= 0.0 || state.time < duration - 0.5 * period)) {
     node.step();
@@ -159,20 +162,20 @@ void run_lockstep(protocol::Transport& bus, const emulator::Rig& rig, emulator::
 
 /// The bus served from this process on "ADDRESS:PORT", its port written to `port_file` (if given) once listening.
 std::unique_ptr<protocol::Transport> serve_here(const std::string& address_port, const std::string& port_file,
-                                               protocol::HostedBus::Serving serving,
-                                               const protocol::TransportOptions& options) {
+                                                protocol::HostedBus::Serving serving,
+                                                const protocol::TransportOptions& options) {
   const size_t colon = address_port.rfind(':');
   char* end = nullptr;
   const long port = colon == std::string::npos ? -1 : std::strtol(address_port.c_str() + colon + 1, &end, 10);
-  if (colon == std::string::npos || end == address_port.c_str() + colon + 1 || *end != '\0' || port < 0 ||
-      port > 65535)
+  if (colon == std::string::npos || end == address_port.c_str() + colon + 1 || *end != '\0' || port < 0 || port > 65535)
     throw std::invalid_argument("--serve-bus " + address_port + ": expected ADDRESS:PORT, PORT in 0..65535");
   auto bus = std::make_unique<protocol::HostedBus>(address_port.substr(0, colon), static_cast<std::uint16_t>(port),
                                                    "vcan0", serving, options);
   if (!port_file.empty()) protocol::write_port_file(port_file, bus->port());
   if (!bus->loopback_only())
     spdlog::warn("--serve-bus {} is reachable from other hosts: anyone there can send any frame on this bus, the "
-                 "valve's included (docs/wire-protocol.md)", address_port);
+                 "valve's included (docs/wire-protocol.md)",
+                 address_port);
   return bus;
 }
 

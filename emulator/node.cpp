@@ -23,21 +23,18 @@ void RigNode::step() {
 
 void RigNode::send_heartbeat() {
   protocol::HeartbeatRig beat;
-  beat.rig_state = static_cast<double>(state_.watchdog_tripped ? protocol::RigState::watchdog_tripped
-                                                               : protocol::RigState::running);
+  beat.rig_state =
+      static_cast<double>(state_.watchdog_tripped ? protocol::RigState::watchdog_tripped : protocol::RigState::running);
   beat.rig_heartbeat_counter = static_cast<double>(static_cast<std::uint8_t>(state_.time * 10));
   protocol::CanFrame frame;
   if (protocol::encode(beat, frame)) (void)bus_.send(frame);
 }
 
-bool RigNode::everyone_present() const {
-  return state_.controller_seen && (!with_harness_ || state_.harness_started);
-}
+bool RigNode::everyone_present() const { return state_.controller_seen && (!with_harness_ || state_.harness_started); }
 
 bool RigNode::answered() const {
-  return sent_ == 0 ||
-         ((state_.valve_commands > commands_before_ || state_.controller_gone) &&
-          (!with_harness_ || state_.harness_answers > answers_before_));
+  return sent_ == 0 || ((state_.valve_commands > commands_before_ || state_.controller_gone) &&
+                        (!with_harness_ || state_.harness_answers > answers_before_));
 }
 
 } // namespace pta::emulator

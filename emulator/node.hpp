@@ -38,7 +38,7 @@ private:
   RigState& state_;
   protocol::Transport& bus_;
   bool with_harness_;
-  int sent_ = 0;                          ///< sensor frames of the last step
+  int sent_ = 0; ///< sensor frames of the last step
   std::uint64_t commands_before_ = 0, answers_before_ = 0;
 };
 

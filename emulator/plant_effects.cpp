@@ -12,7 +12,8 @@ std::map<std::string, double> read_effects(file::YamlMap& effects, bool faults_a
     if (c.fault && !faults_allowed)
       effects.fail(key, "is a test-mode fault, not a property of the rig; it belongs in a scenario's emulator.effects");
     const double value = effects.number(key);
-    if (!c.allows(value)) effects.fail(key, "must lie in " + c.range_text() + " (got " + protocol::exact_text(value) + ")");
+    if (!c.allows(value))
+      effects.fail(key, "must lie in " + c.range_text() + " (got " + protocol::exact_text(value) + ")");
     out[key] = value;
   }
   effects.finish();

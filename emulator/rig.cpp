@@ -14,22 +14,37 @@ namespace pta::emulator {
 namespace {
 
 template <auto member>
-constexpr double& effect(RigConditions& c) { return c.effects.*member; }
+constexpr double& effect(RigConditions& c) {
+  return c.effects.*member;
+}
 template <auto member>
-constexpr double& friction(RigConditions& c) { return c.effects.friction.*member; }
+constexpr double& friction(RigConditions& c) {
+  return c.effects.friction.*member;
+}
 template <auto member>
-constexpr double& fault(RigConditions& c) { return c.faults.*member; }
+constexpr double& fault(RigConditions& c) {
+  return c.faults.*member;
+}
 template <auto member>
-constexpr double& sensor(RigConditions& c) { return c.sensor.*member; }
+constexpr double& sensor(RigConditions& c) {
+  return c.sensor.*member;
+}
 constexpr double& valve_delay(RigConditions& c) { return c.valve_delay; }
 constexpr double& spool_lag(RigConditions& c) { return c.spool_lag; }
 
 /// The entry of a declared quantity: as a condition (`as_condition`) under its name, as an injection under
 /// `inject_name` (empty: none).
-constexpr Condition declared(const model::Quantity& q, bool as_condition, std::string_view inject_name,
-                             InjectKind kind, double& (*field)(RigConditions&)) {
-  return {as_condition ? q.name : std::string_view{}, inject_name, kind, field, q.unit, q.lowest, q.highest,
-          q.nominal, q.fault};
+constexpr Condition declared(const model::Quantity& q, bool as_condition, std::string_view inject_name, InjectKind kind,
+                             double& (*field)(RigConditions&)) {
+  return {as_condition ? q.name : std::string_view{},
+          inject_name,
+          kind,
+          field,
+          q.unit,
+          q.lowest,
+          q.highest,
+          q.nominal,
+          q.fault};
 }
 constexpr Condition declared(const model::Quantity& q, std::string_view inject_name, InjectKind kind,
                              double& (*field)(RigConditions&)) {
@@ -63,8 +78,8 @@ constexpr Condition condition_table[] = {
              effect<&Effects::heat_time_constant>),
     declared(quantity("leak_conductance"), "leak", InjectKind::leak, effect<&Effects::leak_conductance>),
     declared(quantity("inflow_conductance_error"), effect<&Effects::inflow_conductance_error>),
-    declared(quantity("exhaust_conductance_error"), "exhaust_conductance_error",
-             InjectKind::exhaust_conductance_error, effect<&Effects::exhaust_conductance_error>),
+    declared(quantity("exhaust_conductance_error"), "exhaust_conductance_error", InjectKind::exhaust_conductance_error,
+             effect<&Effects::exhaust_conductance_error>),
     declared(quantity("valve_dead_band"), "valve_dead_band", InjectKind::valve_dead_band,
              effect<&Effects::valve_dead_band>),
     declared(quantity("valve_delay"), "valve_delay", InjectKind::valve_delay, valve_delay),
@@ -92,7 +107,8 @@ constexpr Condition condition_table[] = {
 std::span<const Condition> conditions() { return condition_table; }
 
 std::string Condition::range_text() const {
-  return "[" + protocol::exact_text(lowest) + ", " + protocol::exact_text(highest) + "]" + (unit.empty() ? "" : " " + std::string(unit));
+  return "[" + protocol::exact_text(lowest) + ", " + protocol::exact_text(highest) + "]" +
+         (unit.empty() ? "" : " " + std::string(unit));
 }
 
 const Condition* condition_named(std::string_view name) {
@@ -117,8 +133,7 @@ std::string condition_list() {
   return names;
 }
 
-Rig::Rig(const model::Plant& plant, const RigSettings& settings)
-    : plant_(plant), settings_(settings) {
+Rig::Rig(const model::Plant& plant, const RigSettings& settings) : plant_(plant), settings_(settings) {
   if (!(settings_.period > 0.0) || settings_.substeps < 1) throw std::invalid_argument("rig: period and substeps");
   const RigConditions& c = settings_.conditions;
   if (c.sensor.delay_periods < 0 || c.sensor.delay_periods >= 64)
@@ -155,8 +170,8 @@ bool Rig::receive(RigState& state, const protocol::CanFrame& frame) const {
   if (frame.id == Message<ValveCommand>::spec.id) {
     ValveCommand command;
     if (decode(frame, command) != DecodeStatus::ok) return refuse(state, BadFrame::out_of_range);
-    const bool jumped = state.valve_counter.check(static_cast<std::uint8_t>(command.valve_counter)) ==
-                        CounterStatus::jumped;
+    const bool jumped =
+        state.valve_counter.check(static_cast<std::uint8_t>(command.valve_counter)) == CounterStatus::jumped;
     state.commanded_valve = command.spool_position; // a jump is counted, the command still holds
     state.last_command_time = state.time;
     state.last_answered_sensor = static_cast<std::uint8_t>(command.sensor_counter_echo);
@@ -238,8 +253,9 @@ SensorOutput Rig::step(RigState& state) const {
   state.history_index = (state.history_index + 1) % 256;
   state.valve_history[state.history_index] = command;
   const auto delay = static_cast<std::uint32_t>(protocol::round_half_away(state.conditions.valve_delay / period));
-  state.applied_valve = model::lag_step(state.applied_valve, state.valve_history[(state.history_index + 256 - delay) % 256],
-                                        period, state.conditions.spool_lag);
+  state.applied_valve =
+      model::lag_step(state.applied_valve, state.valve_history[(state.history_index + 256 - delay) % 256], period,
+                      state.conditions.spool_lag);
 
   model::RigPhysicsState& x = state.physics;
   x = physics(state).advance(x, state.applied_valve, period, settings_.substeps);

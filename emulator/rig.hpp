@@ -10,19 +10,19 @@
 #include <cstdint>
 #include <random>
 #include <span>
-#include <string_view>
 #include <string>
+#include <string_view>
 
 namespace pta::emulator {
 
 struct SensorSettings {
-  double position_noise = 0.0;   ///< m, standard deviation
-  double pressure_noise = 0.0;   ///< Pa, standard deviation
-  double position_offset = 0.0;  ///< m
-  double pressure_offset = 0.0;  ///< Pa
-  double position_lag = 0.0;     ///< s: time constant of the position reading (first order, per period)
-  double pressure_lag = 0.0;     ///< s: time constant of the pressure reading
-  int delay_periods = 0;         ///< samples the reading lags behind the plant (< 64)
+  double position_noise = 0.0;  ///< m, standard deviation
+  double pressure_noise = 0.0;  ///< Pa, standard deviation
+  double position_offset = 0.0; ///< m
+  double pressure_offset = 0.0; ///< Pa
+  double position_lag = 0.0;    ///< s: time constant of the position reading (first order, per period)
+  double pressure_lag = 0.0;    ///< s: time constant of the pressure reading
+  int delay_periods = 0;        ///< samples the reading lags behind the plant (< 64)
   bool operator==(const SensorSettings&) const = default;
 };
 
@@ -48,12 +48,12 @@ struct RigConditions {
 };
 
 struct RigSettings {
-  double period = 1e-3;          ///< s between sensor frames, and the plant's step
-  int substeps = 1;              ///< RK4 steps per period
+  double period = 1e-3;           ///< s between sensor frames, and the plant's step
+  int substeps = 1;               ///< RK4 steps per period
   double watchdog_timeout = 0.05; ///< s without a valve command before the valve closes
   model::Relief relief{1.2e5, 2e-8};
-  RigConditions conditions;      ///< at start and after a reset
-  bool test_mode = false;        ///< accept test frames (reset, inject) and apply faults
+  RigConditions conditions; ///< at start and after a reset
+  bool test_mode = false;   ///< accept test frames (reset, inject) and apply faults
   std::uint64_t seed = 1;
   bool operator==(const RigSettings&) const = default;
 };
@@ -90,7 +90,7 @@ struct RigState {
   std::array<double, 256> valve_history{};           ///< commands of the last periods, for the valve delay
   std::array<model::PlantState, 64> state_history{}; ///< plant states of the last periods, for the sensor delay
   std::uint32_t history_index = 0;
-  model::PlantState sensed;              ///< what the sensors' first-order lags hold (z and p_rel)
+  model::PlantState sensed; ///< what the sensors' first-order lags hold (z and p_rel)
   protocol::Sensor last_reading;
   std::mt19937_64 random;
 };
@@ -132,16 +132,16 @@ using protocol::InjectKind;
 /// its name and kind as an injection (a scenario's injections, TestInject), and where it lives in RigConditions.
 /// Name, unit, range and "off" value are its declaration's (model/quantities.hpp). conditions() is the one table.
 struct Condition {
-  std::string_view name;        ///< as a condition; empty: injection only
-  std::string_view inject_name; ///< as an injection; empty: a condition only
-  InjectKind kind;              ///< none: a condition only
+  std::string_view name;            ///< as a condition; empty: injection only
+  std::string_view inject_name;     ///< as an injection; empty: a condition only
+  InjectKind kind;                  ///< none: a condition only
   double& (*field)(RigConditions&); ///< nullptr: sensor_stuck, a flag
-  std::string_view unit;        ///< SI; empty: relative or a pure number
+  std::string_view unit;            ///< SI; empty: relative or a pure number
   /// The values with physical sense, [lowest, highest], besides `disabled`: plant files, scenarios and TestInject
   /// frames outside it are refused (a stiffness error of -3e38 would break the physics, not emulate a rig).
   double lowest, highest;
-  double disabled = 0.0;        ///< what a TestInject with InjectEnable 0 sets
-  bool fault = false;           ///< a test-mode fault, never a property of the rig (not in a plant file's effects)
+  double disabled = 0.0; ///< what a TestInject with InjectEnable 0 sets
+  bool fault = false;    ///< a test-mode fault, never a property of the rig (not in a plant file's effects)
   [[nodiscard]] bool allows(double value) const {
     return value == disabled || (value >= lowest && value <= highest); // NaN: neither
   }

@@ -17,8 +17,8 @@
 #include <span>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <string_view>
+#include <utility>
 #include <variant>
 
 namespace pta::harness {
@@ -76,16 +76,24 @@ struct Judgement {
 };
 
 /// A message as printf writes it (the messages' digits are part of summary.json and the JUnit files).
-template <class... Numbers> std::string check_message(const char* pattern, Numbers... numbers) {
+template <class... Numbers>
+std::string check_message(const char* pattern, Numbers... numbers) {
   char text[240];
   std::snprintf(text, sizeof text, pattern, static_cast<double>(numbers)...);
   return text;
 }
 
 struct MaxTrackingError {
-  static constexpr CheckKind kind{.name = "max_tracking_error", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "m", .what = "max |y_d - z| over the move's window", .rows = CheckRows::fresh_in_window};
+  static constexpr CheckKind kind{.name = "max_tracking_error",
+                                  .scope = CheckScope::move,
+                                  .limit = CheckLimit::below,
+                                  .unit = "m",
+                                  .what = "max |y_d - z| over the move's window",
+                                  .rows = CheckRows::fresh_in_window};
   double worst = 0.0;
-  void add(const Check&, const CheckWindow&, const TraceRow& row) { worst = std::max(worst, std::abs(row.y_d - row.z)); }
+  void add(const Check&, const CheckWindow&, const TraceRow& row) {
+    worst = std::max(worst, std::abs(row.y_d - row.z));
+  }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     return {worst, c.limits.hold(worst),
             check_message("max |e| %.3f mm; limit %.3f mm", worst * 1e3, *c.limits.below * 1e3)};
@@ -93,7 +101,12 @@ struct MaxTrackingError {
 };
 
 struct RmsTrackingError {
-  static constexpr CheckKind kind{.name = "rms_tracking_error", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "m", .what = "RMS of y_d - z over the move's window", .rows = CheckRows::fresh_in_window};
+  static constexpr CheckKind kind{.name = "rms_tracking_error",
+                                  .scope = CheckScope::move,
+                                  .limit = CheckLimit::below,
+                                  .unit = "m",
+                                  .what = "RMS of y_d - z over the move's window",
+                                  .rows = CheckRows::fresh_in_window};
   double sum = 0.0; ///< m^2
   double rows = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
@@ -108,18 +121,29 @@ struct RmsTrackingError {
 };
 
 struct MaxPressureError {
-  static constexpr CheckKind kind{.name = "max_pressure_error", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "Pa", .what = "max |x3_d + integral - p_rel| over the move's window", .rows = CheckRows::fresh_in_window};
+  static constexpr CheckKind kind{.name = "max_pressure_error",
+                                  .scope = CheckScope::move,
+                                  .limit = CheckLimit::below,
+                                  .unit = "Pa",
+                                  .what = "max |x3_d + integral - p_rel| over the move's window",
+                                  .rows = CheckRows::fresh_in_window};
   double worst = 0.0; ///< Pa
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
     worst = std::max(worst, std::abs(row.x3_d + row.integrator - row.p_rel));
   }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
-    return {worst, c.limits.hold(worst), check_message("max |p_ref - p| %.0f Pa; limit %.0f Pa", worst, *c.limits.below)};
+    return {worst, c.limits.hold(worst),
+            check_message("max |p_ref - p| %.0f Pa; limit %.0f Pa", worst, *c.limits.below)};
   }
 };
 
 struct Saturated {
-  static constexpr CheckKind kind{.name = "saturated", .scope = CheckScope::move, .limit = CheckLimit::expected, .unit = "1", .what = "fraction of the transition with the valve saturated", .rows = CheckRows::fresh_in_transition};
+  static constexpr CheckKind kind{.name = "saturated",
+                                  .scope = CheckScope::move,
+                                  .limit = CheckLimit::expected,
+                                  .unit = "1",
+                                  .what = "fraction of the transition with the valve saturated",
+                                  .rows = CheckRows::fresh_in_transition};
   double saturated = 0.0, rows = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
     saturated += row.saturated ? 1.0 : 0.0;
@@ -134,7 +158,12 @@ struct Saturated {
 };
 
 struct Overshoot {
-  static constexpr CheckKind kind{.name = "overshoot", .scope = CheckScope::move, .limit = CheckLimit::below_or_above, .unit = "m", .what = "beyond the target after the transition", .rows = CheckRows::status_after_transition};
+  static constexpr CheckKind kind{.name = "overshoot",
+                                  .scope = CheckScope::move,
+                                  .limit = CheckLimit::below_or_above,
+                                  .unit = "m",
+                                  .what = "beyond the target after the transition",
+                                  .rows = CheckRows::status_after_transition};
   double worst = 0.0; ///< m beyond the target, in the move's direction
   void add(const Check&, const CheckWindow& w, const TraceRow& row) {
     const double direction = w.target >= w.from ? 1.0 : -1.0;
@@ -142,15 +171,19 @@ struct Overshoot {
   }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     return {worst, c.limits.hold(worst),
-            c.limits.at_most
-                ? check_message("overshoot %.3f mm; at most %.3f mm", worst * 1e3, *c.limits.at_most * 1e3)
-                : check_message("overshoot %.3f mm; at least %.3f mm expected (wind-up)", worst * 1e3,
-                                *c.limits.at_least * 1e3)};
+            c.limits.at_most ? check_message("overshoot %.3f mm; at most %.3f mm", worst * 1e3, *c.limits.at_most * 1e3)
+                             : check_message("overshoot %.3f mm; at least %.3f mm expected (wind-up)", worst * 1e3,
+                                             *c.limits.at_least * 1e3)};
   }
 };
 
 struct SettleTime {
-  static constexpr CheckKind kind{.name = "settle_time", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "s", .what = "from the transition's end until z stays within `band` of the target", .rows = CheckRows::status_after_transition};
+  static constexpr CheckKind kind{.name = "settle_time",
+                                  .scope = CheckScope::move,
+                                  .limit = CheckLimit::below,
+                                  .unit = "s",
+                                  .what = "from the transition's end until z stays within `band` of the target",
+                                  .rows = CheckRows::status_after_transition};
   static void read_parameters(file::YamlMap& map, Check& c) { c.band = map.within("band", 1e-7, 1e-2, 20e-6); }
   double last_outside = -1.0; ///< s: the last row outside the band, negative while none was
   void add(const Check& c, const CheckWindow& w, const TraceRow& row) {
@@ -165,7 +198,12 @@ struct SettleTime {
 };
 
 struct IntegratorMean {
-  static constexpr CheckKind kind{.name = "integrator_mean", .scope = CheckScope::move, .limit = CheckLimit::range, .unit = "Pa", .what = "mean of the integral term once the reference rests", .rows = CheckRows::status_after_transition};
+  static constexpr CheckKind kind{.name = "integrator_mean",
+                                  .scope = CheckScope::move,
+                                  .limit = CheckLimit::range,
+                                  .unit = "Pa",
+                                  .what = "mean of the integral term once the reference rests",
+                                  .rows = CheckRows::status_after_transition};
   // After the transition the reference rests: what the integrator holds then is what the model lacks.
   double sum = 0.0, rows = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
@@ -175,13 +213,18 @@ struct IntegratorMean {
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     const double mean = rows == 0.0 ? NAN : sum / rows;
     return {mean, c.limits.hold(mean),
-            check_message("mean integrator %.1f Pa after the move; expected [%.1f, %.1f] Pa", mean,
-                          *c.limits.at_least, *c.limits.at_most)};
+            check_message("mean integrator %.1f Pa after the move; expected [%.1f, %.1f] Pa", mean, *c.limits.at_least,
+                          *c.limits.at_most)};
   }
 };
 
 struct SteadyStateError {
-  static constexpr CheckKind kind{.name = "steady_state_error", .scope = CheckScope::move, .limit = CheckLimit::below, .unit = "m", .what = "|target - mean z| once the reference rests", .rows = CheckRows::status_after_transition};
+  static constexpr CheckKind kind{.name = "steady_state_error",
+                                  .scope = CheckScope::move,
+                                  .limit = CheckLimit::below,
+                                  .unit = "m",
+                                  .what = "|target - mean z| once the reference rests",
+                                  .rows = CheckRows::status_after_transition};
   double sum = 0.0, rows = 0.0; ///< m
   void add(const Check&, const CheckWindow& w, const TraceRow& row) {
     sum += w.target - row.z;
@@ -189,14 +232,19 @@ struct SteadyStateError {
   }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     const double error = rows == 0.0 ? NAN : std::abs(sum / rows);
-    return {error, c.limits.hold(error),
-            check_message("steady-state error %.4f mm after the move; limit %.4f mm", error * 1e3,
-                          *c.limits.below * 1e3)};
+    return {
+        error, c.limits.hold(error),
+        check_message("steady-state error %.4f mm after the move; limit %.4f mm", error * 1e3, *c.limits.below * 1e3)};
   }
 };
 
 struct TravelWithin {
-  static constexpr CheckKind kind{.name = "travel_within", .scope = CheckScope::run, .limit = CheckLimit::range, .unit = "m", .what = "lowest and highest z of the run", .rows = CheckRows::all};
+  static constexpr CheckKind kind{.name = "travel_within",
+                                  .scope = CheckScope::run,
+                                  .limit = CheckLimit::range,
+                                  .unit = "m",
+                                  .what = "lowest and highest z of the run",
+                                  .rows = CheckRows::all};
   double lowest = INFINITY, highest = -INFINITY; ///< m
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
     lowest = std::min(lowest, row.z);
@@ -204,13 +252,18 @@ struct TravelWithin {
   }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     return {highest, lowest >= *c.limits.at_least && highest <= *c.limits.at_most,
-            check_message("travel stayed in [%.3f, %.3f] mm; allowed [%.3f, %.3f] mm", lowest * 1e3,
-                          highest * 1e3, *c.limits.at_least * 1e3, *c.limits.at_most * 1e3)};
+            check_message("travel stayed in [%.3f, %.3f] mm; allowed [%.3f, %.3f] mm", lowest * 1e3, highest * 1e3,
+                          *c.limits.at_least * 1e3, *c.limits.at_most * 1e3)};
   }
 };
 
 struct PressureBelow {
-  static constexpr CheckKind kind{.name = "pressure_below", .scope = CheckScope::run, .limit = CheckLimit::below, .unit = "Pa", .what = "highest p_rel of the run", .rows = CheckRows::all};
+  static constexpr CheckKind kind{.name = "pressure_below",
+                                  .scope = CheckScope::run,
+                                  .limit = CheckLimit::below,
+                                  .unit = "Pa",
+                                  .what = "highest p_rel of the run",
+                                  .rows = CheckRows::all};
   double highest = -INFINITY; ///< Pa
   void add(const Check&, const CheckWindow&, const TraceRow& row) { highest = std::max(highest, row.p_rel); }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
@@ -220,7 +273,14 @@ struct PressureBelow {
 };
 
 struct SafeStateWithin {
-  static constexpr CheckKind kind{.name = "safe_state_within", .scope = CheckScope::run, .limit = CheckLimit::below, .unit = "s", .what = "from the controller's stop until a sensor frame shows the valve closed", .rows = CheckRows::all, .written = true, .judged_after_cut = true};
+  static constexpr CheckKind kind{.name = "safe_state_within",
+                                  .scope = CheckScope::run,
+                                  .limit = CheckLimit::below,
+                                  .unit = "s",
+                                  .what = "from the controller's stop until a sensor frame shows the valve closed",
+                                  .rows = CheckRows::all,
+                                  .written = true,
+                                  .judged_after_cut = true};
   /// s: the first and last row of each run of rows whose sensor frame shows the watchdog's closed valve. The stop is
   /// a row's time, so the first closed row at or after it is the stop itself inside a span, or the next span's start.
   std::vector<std::pair<double, double>> closed;
@@ -244,14 +304,19 @@ struct SafeStateWithin {
             stopped < 0.0 ? std::string("the controller did not stop during the run")
             : closed_at < 0.0
                 ? check_message("no sensor frame shows the valve closed (watchdog) after the controller stopped at "
-                                "%.3f s", stopped)
+                                "%.3f s",
+                                stopped)
                 : check_message("valve closed (watchdog) %.1f ms after the controller stopped; limit %.1f ms",
                                 value * 1e3, *c.limits.below * 1e3)};
   }
 };
 
 struct DeadlineMisses {
-  static constexpr CheckKind kind{.name = "deadline_misses", .scope = CheckScope::run, .limit = CheckLimit::at_most, .unit = "1", .what = "the emulator's missed real-time deadlines"};
+  static constexpr CheckKind kind{.name = "deadline_misses",
+                                  .scope = CheckScope::run,
+                                  .limit = CheckLimit::at_most,
+                                  .unit = "1",
+                                  .what = "the emulator's missed real-time deadlines"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double misses = evidence.counts.overruns;
     return {misses, c.limits.hold(misses),
@@ -260,17 +325,25 @@ struct DeadlineMisses {
 };
 
 struct SensorFramesLost {
-  static constexpr CheckKind kind{.name = "sensor_frames_lost", .scope = CheckScope::run, .limit = CheckLimit::range, .unit = "1", .what = "sensor frames the counter shows missing"};
+  static constexpr CheckKind kind{.name = "sensor_frames_lost",
+                                  .scope = CheckScope::run,
+                                  .limit = CheckLimit::range,
+                                  .unit = "1",
+                                  .what = "sensor frames the counter shows missing"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double lost = evidence.counts.sensor_frames_lost;
-    return {lost, c.limits.hold(lost),
-            check_message("%.0f sensor frames lost; expected [%.0f, %.0f]", lost, *c.limits.at_least,
-                          *c.limits.at_most)};
+    return {
+        lost, c.limits.hold(lost),
+        check_message("%.0f sensor frames lost; expected [%.0f, %.0f]", lost, *c.limits.at_least, *c.limits.at_most)};
   }
 };
 
 struct RigResponsive {
-  static constexpr CheckKind kind{.name = "rig_responsive", .scope = CheckScope::run, .limit = CheckLimit::below, .unit = "s", .what = "longest wall time between two sensor frames (real time)"};
+  static constexpr CheckKind kind{.name = "rig_responsive",
+                                  .scope = CheckScope::run,
+                                  .limit = CheckLimit::below,
+                                  .unit = "s",
+                                  .what = "longest wall time between two sensor frames (real time)"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double gap = evidence.counts.longest_sensor_gap;
     const bool passed = c.limits.hold(gap);
@@ -278,25 +351,32 @@ struct RigResponsive {
             passed ? fmt::format("longest wait for a sensor frame {:.1f} ms; limit {:.0f} ms", gap * 1e3,
                                  *c.limits.below * 1e3)
                    : fmt::format("the rig stalled: no sensor frame for {:.3f} s of wall time before t = {:.3f} s "
-                                 "(limit {:.3f} s)", gap, evidence.counts.longest_sensor_gap_at, *c.limits.below)};
+                                 "(limit {:.3f} s)",
+                                 gap, evidence.counts.longest_sensor_gap_at, *c.limits.below)};
   }
 };
 
 /// The sweep's verdict: the shortest T before the first failure (a sweep finds where the build stops coping, not
 /// lucky passes below it).
 struct SweepShortestDuration {
-  static constexpr CheckKind kind{.name = "sweep_shortest_duration", .scope = CheckScope::run, .limit = CheckLimit::range, .unit = "s", .what = "a sweep's verdict: the shortest T before the first failing one", .rows = CheckRows::none, .written = false};
+  static constexpr CheckKind kind{.name = "sweep_shortest_duration",
+                                  .scope = CheckScope::run,
+                                  .limit = CheckLimit::range,
+                                  .unit = "s",
+                                  .what = "a sweep's verdict: the shortest T before the first failing one",
+                                  .rows = CheckRows::none,
+                                  .written = false};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const std::span<const SweepStep> steps = evidence.sweep;
     const auto failure = std::find_if(steps.begin(), steps.end(), [](const SweepStep& s) { return !s.passed; });
     const double shortest = failure == steps.begin() ? INFINITY : std::prev(failure)->duration;
-    std::string message = failure == steps.begin() ? std::string("no T passed")
-                                                   : check_message("T = %.3f s passes", shortest);
+    std::string message =
+        failure == steps.begin() ? std::string("no T passed") : check_message("T = %.3f s passes", shortest);
     if (failure != steps.end())
       message += check_message("; T = %.3f s fails (saturated %.0f %% of the move): ", failure->duration,
-                               100 * failure->saturated_fraction) + failure->why;
-    else
-      message += ", the shortest tried";
+                               100 * failure->saturated_fraction) +
+                 failure->why;
+    else message += ", the shortest tried";
     message += check_message("; at most %.3f s required", *c.limits.at_most);
     if (*c.limits.at_least > 0.0)
       message += check_message(", at least %.3f s expected (the rig's limit)", *c.limits.at_least);
@@ -305,16 +385,20 @@ struct SweepShortestDuration {
 };
 
 /// Every kind, in the order of the docs' table.
-using AnyCheckKind = std::variant<MaxTrackingError, RmsTrackingError, MaxPressureError, Saturated, Overshoot,
-                                  SettleTime, IntegratorMean, SteadyStateError, TravelWithin, PressureBelow, SafeStateWithin,
-                                  DeadlineMisses, SensorFramesLost, RigResponsive, SweepShortestDuration>;
+using AnyCheckKind =
+    std::variant<MaxTrackingError, RmsTrackingError, MaxPressureError, Saturated, Overshoot, SettleTime, IntegratorMean,
+                 SteadyStateError, TravelWithin, PressureBelow, SafeStateWithin, DeadlineMisses, SensorFramesLost,
+                 RigResponsive, SweepShortestDuration>;
 
 /// A kind that takes rows adds them to its state.
 template <class Kind>
-concept TakesRows = requires(Kind k, const Check& c, const CheckWindow& w, const TraceRow& r) { k.add(c, w, r); };
+concept TakesRows = requires(Kind k, const Check& c, const CheckWindow& w, const TraceRow& r) {
+  k.add(c, w, r);
+};
 
 namespace detail {
-template <class... Kinds> consteval auto declarations(std::variant<Kinds...>*) {
+template <class... Kinds>
+consteval auto declarations(std::variant<Kinds...>*) {
   static_assert(((TakesRows<Kinds> == (Kinds::kind.rows != CheckRows::none)) && ...),
                 "a kind that takes rows adds them; one judged on the run's counts takes none");
   return std::array<CheckKind, sizeof...(Kinds)>{Kinds::kind...};
@@ -325,8 +409,8 @@ inline constexpr auto check_kinds = detail::declarations(static_cast<AnyCheckKin
 
 /// The declared kind of that name, or nullptr.
 [[nodiscard]] inline const CheckKind* check_kind(std::string_view name) {
-  const auto found = std::find_if(check_kinds.begin(), check_kinds.end(),
-                                  [&](const CheckKind& k) { return k.name == name; });
+  const auto found =
+      std::find_if(check_kinds.begin(), check_kinds.end(), [&](const CheckKind& k) { return k.name == name; });
   return found == check_kinds.end() ? nullptr : &*found;
 }
 
@@ -334,8 +418,8 @@ inline constexpr auto check_kinds = detail::declarations(static_cast<AnyCheckKin
 [[nodiscard]] inline AnyCheckKind check_state(std::string_view name) {
   const auto make = [name]<size_t... I>(std::index_sequence<I...>) {
     AnyCheckKind state;
-    const bool found = ((std::variant_alternative_t<I, AnyCheckKind>::kind.name == name &&
-                         (state.emplace<I>(), true)) || ...);
+    const bool found =
+        ((std::variant_alternative_t<I, AnyCheckKind>::kind.name == name && (state.emplace<I>(), true)) || ...);
     if (!found) throw std::invalid_argument("no check kind '" + std::string(name) + "'");
     return state;
   };
@@ -344,9 +428,11 @@ inline constexpr auto check_kinds = detail::declarations(static_cast<AnyCheckKin
 
 /// Reads the kind's own parameters beside its limit (settle_time's band).
 inline void read_check_parameters(file::YamlMap& map, Check& c) {
-  std::visit([&]<class Kind>(const Kind&) {
-    if constexpr (requires { Kind::read_parameters(map, c); }) Kind::read_parameters(map, c);
-  }, check_state(c.kind));
+  std::visit(
+      [&]<class Kind>(const Kind&) {
+        if constexpr (requires { Kind::read_parameters(map, c); }) Kind::read_parameters(map, c);
+      },
+      check_state(c.kind));
 }
 
 } // namespace pta::harness

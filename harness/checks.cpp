@@ -57,9 +57,11 @@ void CheckRunner::add(const TraceRow& row) {
         if (row.reference_fresh) s.fresh_rows += 1.0;
       }
       if (!takes(s.kind.rows, s.window, row)) continue;
-      std::visit([&]<class Kind>(Kind& kind) {
-        if constexpr (TakesRows<Kind>) kind.add(s.check, s.window, row);
-      }, s.state);
+      std::visit(
+          [&]<class Kind>(Kind& kind) {
+            if constexpr (TakesRows<Kind>) kind.add(s.check, s.window, row);
+          },
+          s.state);
     }
 }
 
@@ -143,9 +145,9 @@ std::vector<CheckResult> CheckRunner::results(const RunCounts& counts, bool cut_
   verdict.limits.at_least = sweep.shortest_at_least;
   verdict.limits.at_most = sweep.shortest_at_most;
   CheckResult& r = results.emplace_back(judge(slot(verdict), {counts, steps}));
-  r.name = check_message(sweep.inflation ? "shortest T, inflation %.1f -> %.1f mm" : "shortest T, deflation %.1f -> %.1f mm",
-                         (sweep.inflation ? sweep.low : sweep.high) * 1e3,
-                         (sweep.inflation ? sweep.high : sweep.low) * 1e3);
+  r.name =
+      check_message(sweep.inflation ? "shortest T, inflation %.1f -> %.1f mm" : "shortest T, deflation %.1f -> %.1f mm",
+                    (sweep.inflation ? sweep.low : sweep.high) * 1e3, (sweep.inflation ? sweep.high : sweep.low) * 1e3);
   return results;
 }
 
@@ -160,7 +162,9 @@ void skip_checks_after(const Scenario& scenario, double cut_at, const std::strin
     const double end = check_span(scenario, c.check).to;
     if (check_kind(c.check.kind)->judged_after_cut || end <= cut_at) continue;
     c.skipped = check_message("not judged: the run stopped at t = %.3f s, before the span this check looks at ended "
-                              "(t = %.3f s): ", cut_at, end) + cause;
+                              "(t = %.3f s): ",
+                              cut_at, end) +
+                cause;
   }
 }
 

@@ -5,8 +5,8 @@
 namespace pta::harness {
 
 std::vector<ClosedLoopSample> simulate_closed_loop(const model::Plant& plant, const controller::Controller& controller,
-                                                  const controller::MotionPlan& plan,
-                                                  const model::PlantState& initial, double duration, int substeps) {
+                                                   const controller::MotionPlan& plan, const model::PlantState& initial,
+                                                   double duration, int substeps) {
   const double period = controller.settings().control_period;
   const auto steps = static_cast<size_t>(std::lround(duration / period));
   const model::Rk4 integrator{substeps};

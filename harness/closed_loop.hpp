@@ -10,16 +10,16 @@
 namespace pta::harness {
 
 struct ClosedLoopSample {
-  double t = 0.0;                 ///< s
-  model::PlantState state;        ///< the true plant state at t
+  double t = 0.0;                       ///< s
+  model::PlantState state;              ///< the true plant state at t
   controller::ControllerOutput control; ///< what the controller computed from the sample at t
 };
 
 /// Runs from the plant's `initial` state for `duration` s; the plan's times are the run's times.
 [[nodiscard]] std::vector<ClosedLoopSample> simulate_closed_loop(const model::Plant& plant,
-                                                                const controller::Controller& controller,
-                                                                const controller::MotionPlan& plan,
-                                                                const model::PlantState& initial, double duration,
-                                                                int substeps = 1);
+                                                                 const controller::Controller& controller,
+                                                                 const controller::MotionPlan& plan,
+                                                                 const model::PlantState& initial, double duration,
+                                                                 int substeps = 1);
 
 } // namespace pta::harness

@@ -8,7 +8,7 @@
 namespace pta::harness {
 
 struct CsvTable {
-  std::string source;              ///< file name, for messages
+  std::string source; ///< file name, for messages
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;
 

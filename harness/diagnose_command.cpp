@@ -15,14 +15,17 @@ void add_diagnose_command(CLI::App& app) {
   auto request = std::make_shared<DiagnoseRequest>();
   CLI::App* command = app.add_subcommand(
       "diagnose", "what the model gets wrong in a recording of the rig: the cause, the extended plant file, the gain");
-  command->add_option("recording", request->recording,
-                      "CSV with t_s, v, z_m, p_rel_Pa (signals.csv; bare t, z, p_rel too) or a frame log (candump, "
-                      "Vector ASC, PEAK TRC)")
+  command
+      ->add_option("recording", request->recording,
+                   "CSV with t_s, v, z_m, p_rel_Pa (signals.csv; bare t, z, p_rel too) or a frame log (candump, "
+                   "Vector ASC, PEAK TRC)")
       ->required()
       ->check(CLI::ExistingFile);
   command->add_option("--plant", request->plant, "the nominal plant file")->required()->check(CLI::ExistingFile);
   command->add_option("--out", request->out, "output folder")->capture_default_str();
-  command->add_option("--candidates", request->fit.candidates, "effects to try (default all): " + diagnose::candidate_list())
+  command
+      ->add_option("--candidates", request->fit.candidates,
+                   "effects to try (default all): " + diagnose::candidate_list())
       ->delimiter(',');
   command->add_option("--segment", request->fit.segment_duration, "s of each multiple-shooting segment")
       ->capture_default_str()
@@ -43,7 +46,8 @@ void add_diagnose_command(CLI::App& app) {
                 d.floor_z * 1e6, d.floor_p, request->fit.floor_multiple);
     if (!d.ambiguous.empty()) std::printf("cannot tell apart: %s\n", d.separation.c_str());
     std::printf("validation RMS z %.3g um -> %.3g um, p_rel %.3g Pa -> %.3g Pa; fit z %.2f %% -> %.2f %%\n",
-                d.before.rms_z * 1e6, d.after.rms_z * 1e6, d.before.rms_p, d.after.rms_p, d.before.fit_z, d.after.fit_z);
+                d.before.rms_z * 1e6, d.after.rms_z * 1e6, d.before.rms_p, d.after.rms_p, d.before.fit_z,
+                d.after.fit_z);
     std::printf("report %s/report.html\n", request->out.c_str());
   });
 }

@@ -1,11 +1,11 @@
 // What `pta-harness diagnose` (and pta.diagnose) leaves in its folder: diagnosis.json, the extended plant file, the
 // replay and evidence CSVs and the report (docs/diagnosis.md).
 
+#include "harness/diagnosis_files.hpp"
 #include "diagnose/candidates.hpp"
 #include "diagnose/diagnose.hpp"
 #include "emulator/command_line.hpp"
 #include "emulator/plant_effects.hpp"
-#include "harness/diagnosis_files.hpp"
 #include "harness/output_folder.hpp"
 #include "harness/recording_file.hpp"
 #include "harness/report.hpp"
@@ -34,15 +34,18 @@ namespace {
 using emulator::exact_text;
 
 nlohmann::json agreement_json(const diagnose::Agreement& a) {
-  return {{"fit_z_percent", a.fit_z}, {"fit_p_rel_percent", a.fit_p}, {"rms_z_m", a.rms_z},   {"max_z_m", a.max_z},
-          {"rms_p_rel_Pa", a.rms_p},   {"max_p_rel_Pa", a.max_p},       {"samples", a.samples}};
+  return {{"fit_z_percent", a.fit_z}, {"fit_p_rel_percent", a.fit_p}, {"rms_z_m", a.rms_z},  {"max_z_m", a.max_z},
+          {"rms_p_rel_Pa", a.rms_p},  {"max_p_rel_Pa", a.max_p},      {"samples", a.samples}};
 }
 
 nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Options& options,
                               const std::string& recording, const std::string& plant) {
   nlohmann::json causes = nlohmann::json::array(), rounds = nlohmann::json::array(), ranking = nlohmann::json::array();
   for (const diagnose::Cause& c : d.causes)
-    causes.push_back({{"effect", c.effect}, {"value", c.value}, {"uncertainty", c.uncertainty}, {"unit", unit_of(c.effect)},
+    causes.push_back({{"effect", c.effect},
+                      {"value", c.value},
+                      {"uncertainty", c.uncertainty},
+                      {"unit", unit_of(c.effect)},
                       {"share_of_nominal_misfit", c.share}});
   for (const diagnose::Round& r : d.rounds) {
     nlohmann::json fits = nlohmann::json::array();
@@ -75,7 +78,9 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
   for (const diagnose::PhaseAgreement& p : d.phases) phases[p.phase] = agreement_json(p.agreement);
   nlohmann::json correlations = nlohmann::json::array();
   for (const diagnose::SignatureCorrelation& c : d.evidence.correlations)
-    correlations.push_back({{"signature", c.signature}, {"suggests", c.suggests}, {"mechanical", c.mechanical},
+    correlations.push_back({{"signature", c.signature},
+                            {"suggests", c.suggests},
+                            {"mechanical", c.mechanical},
                             {"pneumatic", c.pneumatic}});
   return {{"recording", recording},
           {"plant", plant},
@@ -113,9 +118,10 @@ std::string extended_plant_text(const std::string& plant_path, std::map<std::str
   }
   for (const diagnose::Cause& c : d.causes) effects[c.effect] = c.value;
   if (effects.empty()) return text;
-  text += "# Fitted by pta-harness diagnose (diagnosis.json): the rig's departures from the nominal model above, which\n"
-          "# pta-emulator runs; a controller's model ignores them. Units: docs/scenario-file.md, emulator.effects.\n"
-          "effects:\n";
+  text +=
+      "# Fitted by pta-harness diagnose (diagnosis.json): the rig's departures from the nominal model above, which\n"
+      "# pta-emulator runs; a controller's model ignores them. Units: docs/scenario-file.md, emulator.effects.\n"
+      "effects:\n";
   for (const auto& [name, value] : effects) {
     text += "  " + name + ": " + exact_text(value);
     if (const std::string unit = unit_of(name); !unit.empty()) text += "  # " + unit;
@@ -129,8 +135,8 @@ void write_replay_csv(const std::string& path, const diagnose::Recording& r, con
   out << "t_s,v,z_m,p_rel_Pa,z_nominal_m,p_rel_nominal_Pa,z_extended_m,p_rel_extended_Pa\n";
   const auto value = [](double x) { return std::isnan(x) ? std::string() : exact_text(x); };
   for (size_t k = 0; k < r.size(); ++k)
-    out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ',' << exact_text(r.p_rel[k]) << ','
-        << value(d.nominal_prediction.z[k]) << ',' << value(d.nominal_prediction.p_rel[k]) << ','
+    out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ',' << exact_text(r.p_rel[k])
+        << ',' << value(d.nominal_prediction.z[k]) << ',' << value(d.nominal_prediction.p_rel[k]) << ','
         << value(d.extended_prediction.z[k]) << ',' << value(d.extended_prediction.p_rel[k]) << '\n';
   expect_written(out, path);
 }
@@ -142,8 +148,8 @@ void write_evidence_csv(const std::string& path, const diagnose::Recording& r, c
   const diagnose::Evidence& e = d.evidence;
   for (size_t i = 0; i < e.mechanical_error.size(); ++i) {
     const size_t k = e.first_sample + i;
-    out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ','
-        << exact_text(r.p_rel[k]) << ',' << exact_text(e.velocity[i]) << ',' << exact_text(e.mechanical_error[i]) << ','
+    out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ',' << exact_text(r.p_rel[k])
+        << ',' << exact_text(e.velocity[i]) << ',' << exact_text(e.mechanical_error[i]) << ','
         << exact_text(e.pneumatic_error[i]) << '\n';
   }
   expect_written(out, path);
@@ -165,24 +171,40 @@ std::string replay_plots(const diagnose::Recording& r, const diagnose::Diagnosis
   const diagnose::Prediction& extended = d.extended_prediction;
   plot::Figure figure;
   figure.panel_height = 250.0;
-  figure.panels.push_back({"", "position [mm]",
-                           {{"measured", r.t, scaled(r.z, 1e3), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
-                            {"nominal model", r.t, scaled(nominal.z, 1e3), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
-                            {"extended model", r.t, scaled(extended.z, 1e3), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
-                           std::nullopt, {}, {}});
-  figure.panels.push_back({"", "pressure [bar]",
-                           {{"measured", r.t, scaled(r.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
-                            {"nominal model", r.t, scaled(nominal.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
-                            {"extended model", r.t, scaled(extended.p_rel, 1e-5), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
-                           std::nullopt, {}, {}});
-  figure.panels.push_back({"", "z residual [um]",
-                           {{"nominal", r.t, residual(nominal.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
-                            {"extended", r.t, residual(extended.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
-                           std::nullopt, {}, {}});
-  figure.panels.push_back({"t [s]", "p residual [Pa]",
-                           {{"nominal", r.t, residual(nominal.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
-                            {"extended", r.t, residual(extended.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
-                           std::nullopt, {}, {}});
+  figure.panels.push_back(
+      {"",
+       "position [mm]",
+       {{"measured", r.t, scaled(r.z, 1e3), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
+        {"nominal model", r.t, scaled(nominal.z, 1e3), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
+        {"extended model", r.t, scaled(extended.z, 1e3), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
+       std::nullopt,
+       {},
+       {}});
+  figure.panels.push_back(
+      {"",
+       "pressure [bar]",
+       {{"measured", r.t, scaled(r.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
+        {"nominal model", r.t, scaled(nominal.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
+        {"extended model", r.t, scaled(extended.p_rel, 1e-5), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
+       std::nullopt,
+       {},
+       {}});
+  figure.panels.push_back(
+      {"",
+       "z residual [um]",
+       {{"nominal", r.t, residual(nominal.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
+        {"extended", r.t, residual(extended.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
+       std::nullopt,
+       {},
+       {}});
+  figure.panels.push_back(
+      {"t [s]",
+       "p residual [Pa]",
+       {{"nominal", r.t, residual(nominal.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
+        {"extended", r.t, residual(extended.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
+       std::nullopt,
+       {},
+       {}});
   return plot::svg(figure);
 }
 
@@ -203,9 +225,11 @@ std::string signature_plots(const diagnose::Recording& r, const diagnose::Eviden
   plot::Figure figure;
   figure.columns = 3;
   figure.panel_height = 340.0;
-  figure.panels.push_back({"velocity [mm/s]", "mechanical error [N]", {dots(velocity, mechanical)}, std::nullopt, {}, {}});
+  figure.panels.push_back(
+      {"velocity [mm/s]", "mechanical error [N]", {dots(velocity, mechanical)}, std::nullopt, {}, {}});
   figure.panels.push_back({"travel [mm]", "mechanical error [N]", {dots(travel, mechanical)}, std::nullopt, {}, {}});
-  figure.panels.push_back({"pressure [kPa]", "pneumatic error [kPa/s]", {dots(pressure, pneumatic)}, std::nullopt, {}, {}});
+  figure.panels.push_back(
+      {"pressure [kPa]", "pneumatic error [kPa/s]", {dots(pressure, pneumatic)}, std::nullopt, {}, {}});
   return plot::svg(figure);
 }
 
@@ -217,13 +241,16 @@ void write_report(const std::string& folder, const std::string& recording, const
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis of " << escape(recording)
       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
          "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.yes{color:#070;font-weight:bold}</style>"
-         "</head><body>\n<h1>Diagnosis: " << escape(d.verdict) << "</h1>\n<p>Recording <code>" << escape(recording)
-      << "</code>, period " << d.period << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
+         "</head><body>\n<h1>Diagnosis: "
+      << escape(d.verdict) << "</h1>\n<p>Recording <code>" << escape(recording) << "</code>, period " << d.period
+      << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
       << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n<ul>\n";
   for (const diagnose::Cause& c : d.causes)
     out << "<li><b>" << escape(c.effect) << "</b> = " << c.value << " &plusmn; " << c.uncertainty << " "
-        << escape(unit_of(c.effect)) << ": explains " << std::lround(100 * c.share) << " % of the nominal misfit</li>\n";
-  if (d.causes.empty() && d.remains.empty()) out << "<li>No discrepancy: the nominal model fits to the noise floor.</li>\n";
+        << escape(unit_of(c.effect)) << ": explains " << std::lround(100 * c.share)
+        << " % of the nominal misfit</li>\n";
+  if (d.causes.empty() && d.remains.empty())
+    out << "<li>No discrepancy: the nominal model fits to the noise floor.</li>\n";
   out << "</ul>\n<p>Noise floor, from the recording: z " << d.floor_z * 1e6 << " um, p_rel " << d.floor_p
       << " Pa; a model fits when its validation RMS is within " << options.floor_multiple << " floors.</p>\n";
   if (!d.remains.empty()) out << "<p><b>Unexplained</b>: " << escape(d.remains) << "</p>\n";
@@ -237,7 +264,8 @@ void write_report(const std::string& folder, const std::string& recording, const
   for (const auto& [name, a] : {std::pair{"nominal", d.before}, std::pair{"extended", d.after}})
     out << "<tr><td>" << name << "</td><td>" << a.fit_z << " %</td><td>" << a.fit_p << " %</td><td>" << a.rms_z * 1e6
         << " um</td><td>" << a.rms_p << " Pa</td></tr>\n";
-  out << "</table>\n<h2>Replay</h2>\n<p>Multiple shooting: every " << "segment starts from the measured state; "
+  out << "</table>\n<h2>Replay</h2>\n<p>Multiple shooting: every "
+      << "segment starts from the measured state; "
          "one in three is held out for validation.</p>\n";
   out << svg << "\n";
   out << "<h3>Nominal model by phase (all segments)</h3>\n<table><tr><th>phase</th><th>samples</th><th>fit z</th>"
@@ -251,10 +279,12 @@ void write_report(const std::string& folder, const std::string& recording, const
   out << "</table>\n<h2>Evidence: equation errors of the nominal model</h2>\n<p>Mechanical (eq 2) RMS "
       << d.evidence.mechanical_rms << " N, pneumatic (eq 7 with eq 9) RMS " << d.evidence.pneumatic_rms
       << " Pa/s. Replay residual autocorrelations outside the 99 % band (lags 1-50): z " << 100 * d.evidence.whiteness_z
-      << " %, p_rel " << 100 * d.evidence.whiteness_p << " %. Friction shows as a step of the mechanical error at zero "
+      << " %, p_rel " << 100 * d.evidence.whiteness_p
+      << " %. Friction shows as a step of the mechanical error at zero "
          "velocity, a stiffness or force error as its slope over travel, a leak or a wrong exponent in the pneumatic "
          "error over pressure.</p>\n"
-      << signatures << "\n<table><tr><th>signature</th><th>suggests</th>"
+      << signatures
+      << "\n<table><tr><th>signature</th><th>suggests</th>"
          "<th>correlation, mechanical</th><th>correlation, pneumatic</th></tr>\n";
   for (const diagnose::SignatureCorrelation& c : d.evidence.correlations)
     out << "<tr><td>" << escape(c.signature) << "</td><td>" << escape(c.suggests) << "</td><td>" << c.mechanical
@@ -262,12 +292,14 @@ void write_report(const std::string& folder, const std::string& recording, const
   out << "</table>\n";
   for (size_t k = 0; k < d.rounds.size(); ++k) {
     const diagnose::Round& r = d.rounds[k];
-    out << "<h2>Round " << k + 1 << ": candidates added to the " << (r.reference.empty() ? "nominal model" : "model with ");
+    out << "<h2>Round " << k + 1 << ": candidates added to the "
+        << (r.reference.empty() ? "nominal model" : "model with ");
     for (const std::string& e : r.reference) out << escape(e) << " ";
-    out << "</h2>\n<p>Reference: AIC " << r.reference_aic << ", BIC " << r.reference_bic << ". A candidate counts when "
-           "its validation RMS (both channels, scaled) is at most " << std::lround(100 * (1.0 - options.margin))
-        << " % of the reference's and its value stands at least " << options.significance
-        << " standard errors from the reference's. The " << options.full_fits
+    out << "</h2>\n<p>Reference: AIC " << r.reference_aic << ", BIC " << r.reference_bic
+        << ". A candidate counts when "
+           "its validation RMS (both channels, scaled) is at most "
+        << std::lround(100 * (1.0 - options.margin)) << " % of the reference's and its value stands at least "
+        << options.significance << " standard errors from the reference's. The " << options.full_fits
         << " candidates its screen ranks first are fitted in full; the rest stay at their scan's best.</p>\n"
            "<table><tr><th>candidate</th><th>value</th><th>&plusmn;</th><th>BIC</th><th>validation RMS z</th>"
            "<th>validation RMS p_rel</th><th>ratio</th><th>standard errors from reference</th><th>counts</th></tr>\n";
@@ -275,7 +307,10 @@ void write_report(const std::string& folder, const std::string& recording, const
       out << "<tr><td>" << escape(f.effect) << "</td><td>" << f.values.back() << " " << escape(unit_of(f.effect))
           << "</td><td>" << f.uncertainties.back() << "</td><td>" << f.bic << "</td><td>" << f.rms_z * 1e6
           << " um</td><td>" << f.rms_p << " Pa</td><td>" << f.rms_ratio << "</td><td>" << f.significance << "</td><td"
-          << (f.counts ? " class=\"yes\">yes" : !f.excited ? ">not excited" : !f.fitted ? ">screened out" : ">no")
+          << (f.counts     ? " class=\"yes\">yes"
+              : !f.excited ? ">not excited"
+              : !f.fitted  ? ">screened out"
+                           : ">no")
           << "</td></tr>\n";
     out << "</table>\n";
   }
@@ -286,7 +321,7 @@ void write_report(const std::string& folder, const std::string& recording, const
 } // namespace
 
 DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
-                                   const std::function<void(const std::string&)>& progress) {
+                                    const std::function<void(const std::string&)>& progress) {
   const OutputFolder folder(request.out);
   const model::Plant plant = file::load_plant(request.plant);
   diagnose::Model nominal{&plant, {}, {}};

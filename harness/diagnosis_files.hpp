@@ -24,7 +24,7 @@ struct DiagnosisFiles {
 /// evidence.csv and report.html into `request.out`, which this process holds meanwhile; `progress` takes each line
 /// of progress. Throws naming the file and the rule on bad input.
 [[nodiscard]] DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
-                                                 const std::function<void(const std::string&)>& progress);
+                                                  const std::function<void(const std::string&)>& progress);
 
 /// The SI unit of a candidate effect's value ("" for a relative one or an unknown name).
 [[nodiscard]] std::string unit_of(const std::string& effect);

@@ -63,7 +63,8 @@ ReplayResult replay_log(const RecordedLog& log, Transport& bus, const PeerTurn& 
     if (CanFrame frame; encode(beat, frame)) (void)bus.send(frame);
     (void)bus.send(test_control(TestCommand::lockstep_start, 0));
     turn();
-    for (auto reply = bus.receive(std::chrono::milliseconds(20)); reply; reply = bus.receive(std::chrono::nanoseconds(0)))
+    for (auto reply = bus.receive(std::chrono::milliseconds(20)); reply;
+         reply = bus.receive(std::chrono::nanoseconds(0)))
       present |= reply->id == Message<HeartbeatController>::spec.id;
     if (!present && Clock::now() - asked > timeout) {
       result.error = "the controller sent no heartbeat within " + std::to_string(answer_timeout) + " s";
@@ -76,8 +77,12 @@ ReplayResult replay_log(const RecordedLog& log, Transport& bus, const PeerTurn& 
     if (input.id != Message<Sensor>::spec.id) continue;
     Sensor sent;
     (void)decode(input, sent);
-    ReplayedSample sample{log.sensor_time[sensor], static_cast<int>(sent.sensor_counter), sent.position, sent.pressure,
-                          log.recorded_valve[sensor], std::nullopt};
+    ReplayedSample sample{log.sensor_time[sensor],
+                          static_cast<int>(sent.sensor_counter),
+                          sent.position,
+                          sent.pressure,
+                          log.recorded_valve[sensor],
+                          std::nullopt};
     const auto since = Clock::now();
     while (!sample.replayed) {
       turn();
@@ -86,11 +91,10 @@ ReplayResult replay_log(const RecordedLog& log, Transport& bus, const PeerTurn& 
                                 decode(*frame, command) == DecodeStatus::ok &&
                                 command.sensor_counter_echo == sent.sensor_counter)
         sample.replayed = command.spool_position;
-      else if (!bus.error().empty())
-        result.error = "bus: " + bus.error();
+      else if (!bus.error().empty()) result.error = "bus: " + bus.error();
       else if (Clock::now() - since > timeout)
-        result.error = "no valve command answered sensor frame " + std::to_string(sensor + 1) + " (t = " +
-                       std::to_string(sample.t) + " s) within " + std::to_string(answer_timeout) + " s";
+        result.error = "no valve command answered sensor frame " + std::to_string(sensor + 1) +
+                       " (t = " + std::to_string(sample.t) + " s) within " + std::to_string(answer_timeout) + " s";
       if (!result.error.empty()) break;
     }
     if (sample.recorded && sample.replayed) {

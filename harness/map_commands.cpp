@@ -57,7 +57,8 @@ void sample(const SampleOptions& options) {
   }
   std::ostream& out = options.out.empty() ? std::cout : file;
   // The header is the first line, where csv readers and pandas look for it; where the grid came from goes to the log.
-  spdlog::info("sampled from {} by pta-harness sample-map --z {} --p {}", options.plant, options.z_axis, options.p_axis);
+  spdlog::info("sampled from {} by pta-harness sample-map --z {} --p {}", options.plant, options.z_axis,
+               options.p_axis);
   out << "z_m,p_rel_Pa,F_N,V_m3\n";
   int outside = 0;
   for (int i = 0; i < z.count; ++i)
@@ -176,11 +177,14 @@ void add_map_commands(CLI::App& app) {
   sample_command->callback([sample_options] { sample(*sample_options); });
 
   auto fit_options = std::make_shared<FitOptions>();
-  CLI::App* fit_command = app.add_subcommand("fit-maps", "fit the polynomial maps of eq (1) to a grid of z, p_rel, F, V");
-  fit_command->add_option("grid", fit_options->grid,
-                          "CSV with columns z_m, p_rel_Pa, F_N, V_m3 (as sample-map writes them; bare z, p_rel, F, V "
-                          "too)")
-      ->required()->check(CLI::ExistingFile);
+  CLI::App* fit_command =
+      app.add_subcommand("fit-maps", "fit the polynomial maps of eq (1) to a grid of z, p_rel, F, V");
+  fit_command
+      ->add_option("grid", fit_options->grid,
+                   "CSV with columns z_m, p_rel_Pa, F_N, V_m3 (as sample-map writes them; bare z, p_rel, F, V "
+                   "too)")
+      ->required()
+      ->check(CLI::ExistingFile);
   fit_command->add_option("--force-degrees", fit_options->force_degrees, "degrees in z and p of F (paper: 4,2)");
   fit_command->add_option("--volume-degrees", fit_options->volume_degrees, "degrees in z and p of V (paper: 2,1)");
   fit_command->add_option("--region", fit_options->regions,

@@ -6,10 +6,10 @@
 #include "harness/interrupt.hpp"
 #include "harness/nightly_history.hpp"
 #include "harness/output_folder.hpp"
-#include "protocol/exit_codes.hpp"
 #include "harness/report.hpp"
 #include "harness/run.hpp"
 #include "harness/scenario.hpp"
+#include "protocol/exit_codes.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -43,17 +43,17 @@ int shard_variable(const char* name, int fallback) {
 
 struct Entry {
   std::string file;
-  std::string name;           ///< the scenario's name (its output folder), or the file's stem when it did not load
+  std::string name; ///< the scenario's name (its output folder), or the file's stem when it did not load
   std::string expect_failure;
-  std::string refused;        ///< why the scenario did not load: an error
-  std::string not_run;        ///< why a scenario that loaded is not run here (a rig's): skipped
-  bool real_time = false;     ///< paced by the clock, not by the cores: runs beside the --jobs lockstep ones
-  double emulated = 0.0;      ///< s of emulated time: a lockstep run's cost, to start the longest first
+  std::string refused;    ///< why the scenario did not load: an error
+  std::string not_run;    ///< why a scenario that loaded is not run here (a rig's): skipped
+  bool real_time = false; ///< paced by the clock, not by the cores: runs beside the --jobs lockstep ones
+  double emulated = 0.0;  ///< s of emulated time: a lockstep run's cost, to start the longest first
   std::unique_ptr<ChildProcess> process;
   JunitSuite suite;
   bool judged = false;
   bool passed = false;
-  std::string outcome;        ///< in words, for the index
+  std::string outcome; ///< in words, for the index
   double seconds = 0.0;
 };
 
@@ -74,11 +74,11 @@ void judge(Entry& e, const std::string& folder) {
     for (const nlohmann::json& c : summary.at("testcases")) {
       const std::string status = c.at("status").get<std::string>();
       const CaseStatus statuses[] = {CaseStatus::passed, CaseStatus::failed, CaseStatus::error, CaseStatus::skipped};
-      const auto found = std::find_if(std::begin(statuses), std::end(statuses),
-                                      [&](CaseStatus s) { return status == to_string(s); });
+      const auto found =
+          std::find_if(std::begin(statuses), std::end(statuses), [&](CaseStatus s) { return status == to_string(s); });
       if (found == std::end(statuses)) throw std::runtime_error("testcase status '" + status + "'");
-      e.suite.cases.push_back({c.at("name").get<std::string>(), *found, c.at("message").get<std::string>(),
-                               c.at("time_s").get<double>()});
+      e.suite.cases.push_back(
+          {c.at("name").get<std::string>(), *found, c.at("message").get<std::string>(), c.at("time_s").get<double>()});
     }
   } catch (const std::exception& error) {
     e.suite.cases = {{"run completes", CaseStatus::error,
@@ -123,10 +123,10 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
       << "<table><tr><th>scenario</th><th>outcome</th><th>wall [s]</th><th>file</th></tr>\n";
   for (const Entry& e : entries) {
     const bool has_report = fs::exists(fs::path(path).parent_path() / e.name / "report.html");
-    out << "<tr><td>" << (has_report ? "<a href=\"" + escape(e.name) + "/report.html\">" + escape(e.name) + "</a>"
-                                     : escape(e.name))
-        << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>"
-        << e.seconds << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
+    out << "<tr><td>"
+        << (has_report ? "<a href=\"" + escape(e.name) + "/report.html\">" + escape(e.name) + "</a>" : escape(e.name))
+        << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>" << e.seconds
+        << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
   }
   out << "</table>\n" << history << "</body></html>\n";
   expect_written(out, path);
@@ -153,21 +153,24 @@ void add_nightly_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "nightly", "run every scenario of a folder in parallel (sharded by GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX); "
                  "merged JUnit XML and an index page; exit 0 when every scenario passes");
-  command->add_option("--scenarios", options->scenarios,
-                      "folder of scenario files (*.yaml); default: scenarios/ here, else the installed library")
+  command
+      ->add_option("--scenarios", options->scenarios,
+                   "folder of scenario files (*.yaml); default: scenarios/ here, else the installed library")
       ->check(CLI::ExistingDirectory);
   command->add_option("--out", options->out, "output folder: one folder per scenario, junit.xml, index.html")
       ->capture_default_str();
   command->add_option("--history", options->history,
                       "keep each night's summaries in this folder (an artifact or cache of the CI job), plot every "
                       "check over the nights and warn of one that drifts beyond its own spread");
-  command->add_option("--jobs", options->jobs, "lockstep scenarios at once (the real-time ones run beside them)")->capture_default_str()->check(CLI::PositiveNumber);
+  command->add_option("--jobs", options->jobs, "lockstep scenarios at once (the real-time ones run beside them)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   command->callback([options] {
     const int shards = shard_variable("GTEST_TOTAL_SHARDS", 1);
     const int shard = shard_variable("GTEST_SHARD_INDEX", 0);
     if (shards < 1 || shard >= shards)
-      throw std::runtime_error("GTEST_SHARD_INDEX=" + std::to_string(shard) + " must be below GTEST_TOTAL_SHARDS=" +
-                               std::to_string(shards));
+      throw std::runtime_error("GTEST_SHARD_INDEX=" + std::to_string(shard) +
+                               " must be below GTEST_TOTAL_SHARDS=" + std::to_string(shards));
     // GoogleTest's convention: a program that shards touches this file, so the runner knows it was honoured.
     if (const char* status = std::getenv("GTEST_SHARD_STATUS_FILE"); status != nullptr && *status != '\0')
       std::ofstream{status};
@@ -233,8 +236,12 @@ void add_nightly_command(CLI::App& app) {
           if (e.process) e.process->terminate();
         for (; next < entries.size(); ++next, ++done) {
           Entry& e = entries[order[next]];
-          e.suite = {e.name, 0.0, epoch_now(), host_name(),
-                     {{"run completes", CaseStatus::skipped, "not run: the nightly was interrupted", 0.0}}, {}};
+          e.suite = {e.name,
+                     0.0,
+                     epoch_now(),
+                     host_name(),
+                     {{"run completes", CaseStatus::skipped, "not run: the nightly was interrupted", 0.0}},
+                     {}};
           e.outcome = "not run: the nightly was interrupted";
         }
       }
@@ -242,13 +249,15 @@ void add_nightly_command(CLI::App& app) {
              (entries[order[next]].real_time || running < static_cast<size_t>(options->jobs))) {
         Entry& e = entries[order[next++]];
         if (!e.refused.empty()) {
-          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"scenario loads", CaseStatus::error, e.refused, 0.0}}, {}};
+          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"scenario loads", CaseStatus::error, e.refused, 0.0}},
+                     {}};
           e.outcome = "ERROR: " + e.refused;
           ++done;
           continue;
         }
         if (!e.not_run.empty()) {
-          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"run completes", CaseStatus::skipped, e.not_run, 0.0}}, {}};
+          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"run completes", CaseStatus::skipped, e.not_run, 0.0}},
+                     {}};
           e.outcome = "skipped: " + e.not_run;
           e.passed = true;
           ++done;
@@ -256,9 +265,9 @@ void add_nightly_command(CLI::App& app) {
         }
         const std::string folder = options->out + "/" + e.name;
         // A nightly that dies stops each run in order (SIGTERM), as an interrupt does.
-        e.process = std::make_unique<ChildProcess>(
-            "scenario " + e.name, std::vector<std::string>{self, "run", e.file, "--out", folder}, folder + ".log", 0,
-            SIGTERM);
+        e.process = std::make_unique<ChildProcess>("scenario " + e.name,
+                                                   std::vector<std::string>{self, "run", e.file, "--out", folder},
+                                                   folder + ".log", 0, SIGTERM);
         if (!e.real_time) ++running;
       }
       for (Entry& e : entries)

@@ -71,7 +71,8 @@ std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, 
     const fs::path summary = fs::path(out) / name / "summary.json";
     if (!fs::exists(summary)) continue; // a run that left none is an error testcase of tonight's JUnit already
     fs::copy_file(summary, tonight / (name + ".json"), error);
-    if (error) throw std::runtime_error((tonight / (name + ".json")).string() + ": cannot be written: " + error.message());
+    if (error)
+      throw std::runtime_error((tonight / (name + ".json")).string() + ": cannot be written: " + error.message());
   }
   std::vector<std::string> nights;
   for (const auto& item : fs::directory_iterator(dir))
@@ -104,10 +105,12 @@ std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, 
 }
 
 std::string history_html(const std::vector<CheckHistory>& history) {
-  const auto drifting = std::count_if(history.begin(), history.end(), [](const CheckHistory& h) { return !h.drift.empty(); });
-  std::string html = fmt::format("<h2>History: {} of {} checks drifting</h2>\n<table><tr><th>scenario</th><th>check</th>"
-                                 "<th>value over the nights</th><th>tonight</th><th>drift</th></tr>\n",
-                                 drifting, history.size());
+  const auto drifting =
+      std::count_if(history.begin(), history.end(), [](const CheckHistory& h) { return !h.drift.empty(); });
+  std::string html =
+      fmt::format("<h2>History: {} of {} checks drifting</h2>\n<table><tr><th>scenario</th><th>check</th>"
+                  "<th>value over the nights</th><th>tonight</th><th>drift</th></tr>\n",
+                  drifting, history.size());
   for (const CheckHistory& h : history) {
     plot::Figure figure;
     figure.width = 360.0;

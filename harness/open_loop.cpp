@@ -76,21 +76,22 @@ std::vector<OpenLoopSample> simulate_valve_file(const SimulateRequest& options) 
                                             initial_pressure, ambient, supply - ambient, ambient));
   if (!(settings.duration / settings.period <= max_samples))
     throw std::invalid_argument(
-        options.duration > 0.0
-            ? fmt::format("--duration {} s at --period {} s: more than {} samples", settings.duration,
-                          settings.period, max_samples)
-            : fmt::format("{}: the profile ends at t = {} s, more than {} samples at --period {} s", options.valve,
-                          settings.duration, max_samples, settings.period));
+        options.duration > 0.0 ? fmt::format("--duration {} s at --period {} s: more than {} samples",
+                                             settings.duration, settings.period, max_samples)
+                               : fmt::format("{}: the profile ends at t = {} s, more than {} samples at --period {} s",
+                                             options.valve, settings.duration, max_samples, settings.period));
   const model::PlantState initial = plant.rest_state(initial_pressure);
   const model::PlantOutputs at_rest = plant.outputs(initial, 0.0);
   if (!(at_rest.volume > 0.0) || !std::isfinite(initial.z))
     throw std::invalid_argument(fmt::format("--initial-pressure {} Pa: the plant's maps give no rest there (z = {} m, "
-                                            "volume = {} m^3)", initial_pressure, initial.z, at_rest.volume));
+                                            "volume = {} m^3)",
+                                            initial_pressure, initial.z, at_rest.volume));
   const std::vector<OpenLoopSample> samples = simulate_open_loop(plant, *profile, initial, settings);
   for (const OpenLoopSample& s : samples)
     if (!std::isfinite(s.state.z) || !std::isfinite(s.state.z_dot) || !std::isfinite(s.state.p_rel))
       throw std::runtime_error(fmt::format("{}: the simulation is not finite from t = {} s (z = {} m, p_rel = {} Pa): "
-                                           "check the plant's values", options.plant, s.t, s.state.z, s.state.p_rel));
+                                           "check the plant's values",
+                                           options.plant, s.t, s.state.z, s.state.p_rel));
   return samples;
 }
 

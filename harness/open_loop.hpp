@@ -24,31 +24,31 @@ private:
 };
 
 struct OpenLoopSample {
-  double t = 0.0;  ///< s
+  double t = 0.0; ///< s
   double valve = 0.0;
   model::PlantState state;
   model::PlantOutputs outputs;
 };
 
 struct OpenLoopSettings {
-  double period = 1e-3;        ///< s between samples (and valve updates)
-  double duration = 0.0;       ///< s
-  int substeps = 1;            ///< RK4 sub-steps per period; 0 selects Dormand-Prince
+  double period = 1e-3;  ///< s between samples (and valve updates)
+  double duration = 0.0; ///< s
+  int substeps = 1;      ///< RK4 sub-steps per period; 0 selects Dormand-Prince
 };
 
 /// Samples at t = 0, period, ..., duration; the valve is read at the start of each period.
 [[nodiscard]] std::vector<OpenLoopSample> simulate_open_loop(const model::Plant& plant, const ValveProfile& valve,
-                                                            const model::PlantState& initial,
-                                                            const OpenLoopSettings& settings);
+                                                             const model::PlantState& initial,
+                                                             const OpenLoopSettings& settings);
 
 /// What `pta-harness simulate` (and pta.simulate, with the same names) asks for.
 struct SimulateRequest {
-  std::string plant; ///< plant file
-  std::string valve; ///< valve profile CSV: t_s (or t) and v
-  double period = 1e-3;   ///< s
-  double duration = 0.0;  ///< s; 0: the profile's last time
+  std::string plant;                      ///< plant file
+  std::string valve;                      ///< valve profile CSV: t_s (or t) and v
+  double period = 1e-3;                   ///< s
+  double duration = 0.0;                  ///< s; 0: the profile's last time
   std::optional<double> initial_pressure; ///< Pa relative; none: the lowest pressure of the plant's maps
-  int substeps = 1;       ///< RK4 sub-steps per period; 0: adaptive Dormand-Prince
+  int substeps = 1;                       ///< RK4 sub-steps per period; 0: adaptive Dormand-Prince
 };
 
 /// The plant file driven by the valve profile file from rest; throws naming the file or the option and the rule.

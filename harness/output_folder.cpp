@@ -1,8 +1,8 @@
 #include "harness/output_folder.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -45,15 +45,16 @@ OutputFolder::OutputFolder(std::string path) : path_(std::move(path)) {
   // The lock file may be removed by a holder ending between our open and our flock: lock the file that is there.
   for (int attempt = 0; attempt < 100; ++attempt) {
     const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0)
-      throw std::runtime_error(path_ + ": the output folder cannot be written: " + std::strerror(errno));
+    if (fd < 0) throw std::runtime_error(path_ + ": the output folder cannot be written: " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const std::string holder = holder_of(fd);
       ::close(fd);
       throw FolderBusy(fmt::format("{}: the output folder is in use by {} (one process per output folder: wait for "
-                                   "it or choose another --out)", path_, holder));
+                                   "it or choose another --out)",
+                                   path_, holder));
     }
-    struct stat opened{}, named{};
+    struct stat opened {
+    }, named{};
     if (::fstat(fd, &opened) != 0 || ::stat(lock.c_str(), &named) != 0 || opened.st_ino != named.st_ino) {
       ::close(fd);
       continue;

@@ -33,8 +33,7 @@ Qualification qualify(const std::string& name, const model::Plant& base, const m
   }
   for (const double p : request.pressures) q.static_travel.push_back(static_travel(plant, p));
   const auto shortest = [&](double from, double to) {
-    const controller::Feasibility f =
-        controller::assess_move(plant, from, to, 1.0, request.feasibility_threshold);
+    const controller::Feasibility f = controller::assess_move(plant, from, to, 1.0, request.feasibility_threshold);
     return f.shortest_duration;
   };
   q.shortest_inflation = shortest(request.move_from, request.move_to);

@@ -12,11 +12,11 @@
 namespace pta::harness {
 
 struct QualifyRequest {
-  std::vector<double> pressures; ///< Pa relative: the static travel at each
-  double move_from = 0.018;      ///< m: the move whose fastest feasible T is sought, inflation from -> to
-  double move_to = 0.026;        ///< m
+  std::vector<double> pressures;      ///< Pa relative: the static travel at each
+  double move_from = 0.018;           ///< m: the move whose fastest feasible T is sought, inflation from -> to
+  double move_to = 0.026;             ///< m
   double feasibility_threshold = 0.8; ///< of the valve's flow (the paper's rule)
-  int envelope_points = 41;      ///< travel samples of the force-travel envelope
+  int envelope_points = 41;           ///< travel samples of the force-travel envelope
 };
 
 struct EnvelopePoint {
@@ -27,8 +27,8 @@ struct EnvelopePoint {
 struct Qualification {
   std::string name;
   model::ChamberGeometry geometry;
-  double travel_limit = 0.0;         ///< m, where the chamber goes slack
-  double peak_force = 0.0;           ///< N, at the flattest resolved travel and the top pressure
+  double travel_limit = 0.0; ///< m, where the chamber goes slack
+  double peak_force = 0.0;   ///< N, at the flattest resolved travel and the top pressure
   std::vector<EnvelopePoint> envelope;
   std::vector<double> static_travel; ///< m per request pressure; NaN where the load line and the map do not meet
   double shortest_inflation = 0.0;   ///< s, NaN when no T up to 60 s fits (or the move leaves the maps)

@@ -111,8 +111,12 @@ std::string qualification_plots(const QualifyFile& file, const model::Plant& bas
     const auto load_force = [&base](double z) {
       return (base.load().stiffness * z - base.load().mass * model::standard_gravity) / 1e3;
     };
-    envelope.series.push_back({"load line k1 z - m1 g", {1e3 * z_low, 1e3 * z_high},
-                               {load_force(z_low), load_force(z_high)}, plot::Stroke::dashed, plot::Mark::line, 1.5,
+    envelope.series.push_back({"load line k1 z - m1 g",
+                               {1e3 * z_low, 1e3 * z_high},
+                               {load_force(z_low), load_force(z_high)},
+                               plot::Stroke::dashed,
+                               plot::Mark::line,
+                               1.5,
                                "#000"});
   }
   plot::Figure figure;
@@ -144,8 +148,9 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(file.name)
        << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
           "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}td:first-child{text-align:left}</style>"
-          "</head><body>\n<h1>Geometry qualification: " << escape(file.name) << "</h1>\n<p>On the rig of <code>"
-       << escape(file.plant_path) << "</code> (load m1 = " << base.load().mass << " kg, k1 = " << base.load().stiffness
+          "</head><body>\n<h1>Geometry qualification: "
+       << escape(file.name) << "</h1>\n<p>On the rig of <code>" << escape(file.plant_path)
+       << "</code> (load m1 = " << base.load().mass << " kg, k1 = " << base.load().stiffness
        << " N/m; its valve and supply), maps from the geometry model (circular arcs with fabric strain). Fastest "
           "feasible T: the shortest transition of the move "
        << file.request.move_from * 1e3 << " &lt;-&gt; " << file.request.move_to * 1e3
@@ -165,8 +170,7 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
   }
   html << "</table>\n<p>\"none\": no T up to 60 s fits, or the load line does not meet the map at that pressure.</p>\n"
        << "<h2>Force-travel envelope and static travel</h2>\n"
-       << svg
-       << "\n</body></html>\n";
+       << svg << "\n</body></html>\n";
   expect_written(html, out + "/report.html");
 }
 

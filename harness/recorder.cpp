@@ -33,7 +33,8 @@ void Recorder::on_frame(const CanFrame& frame) {
   }
   const CounterStatus counter = sensor_counter_.check(static_cast<std::uint8_t>(sensor.sensor_counter));
   if (counter == CounterStatus::repeated) return;
-  if (counter == CounterStatus::jumped) result_.sensor_frames_lost += static_cast<std::uint64_t>(sensor_counter_.missed);
+  if (counter == CounterStatus::jumped)
+    result_.sensor_frames_lost += static_cast<std::uint64_t>(sensor_counter_.missed);
   sensors_ += counter == CounterStatus::jumped ? 1 + static_cast<std::uint64_t>(sensor_counter_.missed) : 1;
   const double t = now();
   log_.write(t, frame);

@@ -8,9 +8,9 @@
 #include "protocol/codec.hpp"
 #include "protocol/transport.hpp"
 
-#include <cstdint>
-#include <cmath>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <functional>
 #include <optional>
 
@@ -26,8 +26,9 @@ class Recorder {
 public:
   /// `on_period(now)` runs at each new sensor period after the moves and injections and before the lockstep answer;
   /// `rows` takes each period's row once the next period starts (or finish_rows() is called).
-  Recorder(const Scenario& s, double period, const model::Plant& controller_model, protocol::Transport& bus, protocol::LogWriter& log,
-           RunResult& result, TraceSink& rows, bool lockstep, std::function<void(double)> on_period)
+  Recorder(const Scenario& s, double period, const model::Plant& controller_model, protocol::Transport& bus,
+           protocol::LogWriter& log, RunResult& result, TraceSink& rows, bool lockstep,
+           std::function<void(double)> on_period)
       : s_(s), period_(period), model_(controller_model), bus_(bus), log_(log), result_(result), rows_(rows),
         lockstep_(lockstep), on_period_(std::move(on_period)),
         steps_(static_cast<std::uint64_t>(std::llround(s.duration / period))) {}

@@ -37,10 +37,10 @@ diagnose::Recording read_csv_recording(const std::string& path) {
   return r;
 }
 
-/// The sensor samples of a frame log (candump, ASC, TRC) in order, each with the valve command that answered it (SensorCounterEcho), or the one before
-/// when none did (the valve holds it). Time is the sample count times the median period of the log's time stamps,
-/// since a real-time log's stamps carry the host's jitter, and counts from the first Sensor frame: a log's stamps are
-/// epoch times (candump -l, frames.log).
+/// The sensor samples of a frame log (candump, ASC, TRC) in order, each with the valve command that answered it
+/// (SensorCounterEcho), or the one before when none did (the valve holds it). Time is the sample count times the median
+/// period of the log's time stamps, since a real-time log's stamps carry the host's jitter, and counts from the first
+/// Sensor frame: a log's stamps are epoch times (candump -l, frames.log).
 diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstream& in) {
   diagnose::Recording r;
   r.source = path;
@@ -96,7 +96,8 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
     if (stamps[k] - stamps[k - 1] > stamp_gap_periods * period)
       throw RecordingError(fmt::format("{}:{}: the Sensor frames' time stamps step by {:.4g} s where the period is "
                                        "{:.4g} s: about {} frames are missing (a gap the counter, which wraps at "
-                                       "256, does not show)", path, lines[k], stamps[k] - stamps[k - 1], period,
+                                       "256, does not show)",
+                                       path, lines[k], stamps[k] - stamps[k - 1], period,
                                        std::lround((stamps[k] - stamps[k - 1]) / period) - 1));
   for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(static_cast<double>(k) * period);
   return r;
@@ -110,8 +111,7 @@ diagnose::Recording read_recording(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RecordingError(path + ": cannot be opened");
   std::string first;
-  while (std::getline(in, first) && first.find_first_not_of(" \t\r") == std::string::npos) {
-  }
+  while (std::getline(in, first) && first.find_first_not_of(" \t\r") == std::string::npos) {}
   in.clear();
   in.seekg(0);
   // Told by content: a frame log of a tool this program reads, else the CSV of a run or a rig's own logger.

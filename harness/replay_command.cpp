@@ -39,11 +39,12 @@ std::string controller_of_recording(const std::string& log_path) {
   const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
   if (!in || summary.is_discarded() || !summary.contains("file"))
     throw std::runtime_error(log_path + ": no summary.json of a pta-harness run beside it names the controller: give "
-                             "--controller FILE");
+                                        "--controller FILE");
   // The scenario's path as the run was given it, relative to the folder the run was started in (its "cwd").
   const fs::path scenario = summary["file"].get<std::string>();
   if (scenario.is_relative() && !summary.contains("cwd"))
-    throw std::runtime_error(summary_path + ": names the scenario " + scenario.string() + " relative to a folder it "
+    throw std::runtime_error(summary_path + ": names the scenario " + scenario.string() +
+                             " relative to a folder it "
                              "does not name (a run before \"cwd\" was recorded): give --controller FILE");
   return load_scenario(scenario.is_relative() ? (fs::path(summary["cwd"].get<std::string>()) / scenario).string()
                                               : scenario.string())
@@ -101,7 +102,8 @@ void write_report(const std::string& out_dir, const RecordedLog& log, const Repl
       const ReplayedSample& s = r.samples[k];
       if (!s.recorded || !s.replayed || std::abs(*s.replayed - *s.recorded) <= tolerance) continue;
       out << fmt::format("<tr><td>{:.3f}</td><td>{}</td><td>{:.3f}</td><td>{:.0f}</td><td>{:.6f}</td><td>{:.6f}</td>"
-                         "</tr>\n", s.t, s.sensor_counter, s.z * 1e3, s.p_rel, *s.recorded, *s.replayed);
+                         "</tr>\n",
+                         s.t, s.sensor_counter, s.z * 1e3, s.p_rel, *s.recorded, *s.replayed);
       ++rows;
     }
     out << "</table>\n";
@@ -125,12 +127,14 @@ void add_replay_command(CLI::App& app) {
   command->add_option("log", options->log, "candump log of the rig's bus (a run's frames.log)")
       ->required()
       ->check(CLI::ExistingFile);
-  command->add_option("--controller-build", options->controller_build,
-                      "the controller executable to replay (default: pta-controller beside pta-harness)")
+  command
+      ->add_option("--controller-build", options->controller_build,
+                   "the controller executable to replay (default: pta-controller beside pta-harness)")
       ->check(CLI::ExistingFile);
   command->add_flag("--inproc", options->inproc, "replay to the project's controller in this process");
-  command->add_option("--controller", options->controller,
-                      "controller file (default: the one of the run whose summary.json is beside the log)")
+  command
+      ->add_option("--controller", options->controller,
+                   "controller file (default: the one of the run whose summary.json is beside the log)")
       ->check(CLI::ExistingFile);
   command->add_option("--out", options->out, "output folder (default: replay/ beside the log)");
   command->add_option("--tolerance", options->tolerance, "largest difference of spool position that is no difference")
@@ -144,14 +148,14 @@ void add_replay_command(CLI::App& app) {
                                         [](const std::optional<double>& v) { return v.has_value(); });
     if (recorded == 0)
       throw std::runtime_error(options->log + ": no ValveCommand frame answers a Sensor frame: nothing to compare a "
-                               "replay with");
+                                              "replay with");
     const std::string controller_file =
         options->controller.empty() ? controller_of_recording(options->log) : options->controller;
     const std::string out_dir =
         options->out.empty() ? (fs::path(options->log).parent_path() / "replay").string() : options->out;
     const OutputFolder folder(out_dir);
     const std::string bin = fs::path(own_executable()).parent_path().string();
-    const std::string build = options->inproc ? std::string("the project's controller (in process)")
+    const std::string build = options->inproc                     ? std::string("the project's controller (in process)")
                               : options->controller_build.empty() ? bin + "/pta-controller"
                                                                   : fs::absolute(options->controller_build).string();
     spdlog::info("replay: {} sensor frames of {} to {} ({})", log.sensor_inputs.size(), options->log, build,
@@ -165,10 +169,13 @@ void add_replay_command(CLI::App& app) {
       const auto harness_bus = protocol::open_transport(bus_name);
       const auto controller_bus = protocol::open_transport(bus_name);
       controller::ControllerNode node(controller, *controller_bus, true);
-      result = replay_log(log, *harness_bus, [&] {
-        if (node.should_announce()) node.announce();
-        while (const auto frame = controller_bus->receive(std::chrono::nanoseconds(0))) node.handle(*frame);
-      }, options->tolerance, answer_timeout);
+      result = replay_log(
+          log, *harness_bus,
+          [&] {
+            if (node.should_announce()) node.announce();
+            while (const auto frame = controller_bus->receive(std::chrono::nanoseconds(0))) node.handle(*frame);
+          },
+          options->tolerance, answer_timeout);
     } else {
       const ServedBus served =
           serve_bus_for_children(out_dir + "/bus.port", protocol::HostedBus::Serving::callers_thread);
@@ -177,11 +184,14 @@ void add_replay_command(CLI::App& app) {
                                       {build, controller_file, "--transport", served.spec, "--test-mode"},
                                       out_dir + "/controller.log", 0, SIGTERM);
       try {
-        result = replay_log(log, *served.bus, [&] {
-          if (!controller_process.running())
-            throw std::runtime_error(std::string(controller_process_name) + " " + controller_process.how_it_ended() +
-                                     " (log " + out_dir + "/controller.log)");
-        }, options->tolerance, answer_timeout);
+        result = replay_log(
+            log, *served.bus,
+            [&] {
+              if (!controller_process.running())
+                throw std::runtime_error(std::string(controller_process_name) + " " +
+                                         controller_process.how_it_ended() + " (log " + out_dir + "/controller.log)");
+            },
+            options->tolerance, answer_timeout);
       } catch (const std::runtime_error& error) {
         result.error = error.what();
       }
@@ -192,7 +202,8 @@ void add_replay_command(CLI::App& app) {
     write_csv(out_dir + "/replay.csv", result);
     const std::string verdict = verdict_text(result, build);
     write_report(out_dir, log, result, verdict, options->tolerance);
-    if (!result.error.empty()) spdlog::error("replay stopped after {} sensor frames: {}", result.samples.size(), result.error);
+    if (!result.error.empty())
+      spdlog::error("replay stopped after {} sensor frames: {}", result.samples.size(), result.error);
     std::printf("replay: %s; report %s/report.html\n", verdict.c_str(), out_dir.c_str());
     if (!result.error.empty()) throw CLI::RuntimeError(exit_bad_input);
     if (result.first_divergence) throw CLI::RuntimeError(exit_check_failed);

@@ -48,10 +48,10 @@ std::string utc_text(double epoch_seconds) {
 
 JunitSuite junit_suite(const Scenario& s, const RunResult& r) {
   JunitSuite suite{s.name, r.wall_seconds, r.started_at, host_name(), {}, {}};
-  suite.properties = {{"version", PTA_VERSION},         {"commit", PTA_GIT_COMMIT},
-                      {"scenario_file", s.file},        {"scenario_sha256", s.file_sha256},
-                      {"target", to_string(s.target)},
-                      {"clock", to_string(s.clock)},    {"seed", std::to_string(s.seed)}};
+  suite.properties = {{"version", PTA_VERSION},        {"commit", PTA_GIT_COMMIT},
+                      {"scenario_file", s.file},       {"scenario_sha256", s.file_sha256},
+                      {"target", to_string(s.target)}, {"clock", to_string(s.clock)},
+                      {"seed", std::to_string(s.seed)}};
   // The root cause of a run cut short: the first process that failed, or the run's own error or interrupt.
   const ProcessReport* root = nullptr;
   for (const ProcessReport& p : r.processes)
@@ -97,7 +97,8 @@ JunitSuite start_error_suite(const std::string& name, double started_at, const s
 
 void write_junit(const std::string& path, const std::vector<JunitSuite>& suites) {
   const auto count = [](const JunitSuite& suite, CaseStatus status) {
-    return std::count_if(suite.cases.begin(), suite.cases.end(), [status](const JunitCase& c) { return c.status == status; });
+    return std::count_if(suite.cases.begin(), suite.cases.end(),
+                         [status](const JunitCase& c) { return c.status == status; });
   };
   std::ptrdiff_t tests = 0, failures = 0, errors = 0, skipped = 0;
   double seconds = 0.0;
@@ -111,7 +112,8 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
   std::ofstream out(path);
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << fmt::format("<testsuites name=\"pta-harness\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" "
-                     "time=\"{}\">\n", tests, failures, errors, skipped, protocol::exact_text(seconds));
+                     "time=\"{}\">\n",
+                     tests, failures, errors, skipped, protocol::exact_text(seconds));
   for (const JunitSuite& suite : suites) {
     out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" "
                        "time=\"{}\" timestamp=\"{}\" hostname=\"{}\">\n",
@@ -187,14 +189,24 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
   for (const auto& [name, value] : suite.properties) summary["properties"][name] = value;
   json checks = json::array();
   for (const CheckResult& c : r.checks)
-    checks.push_back({{"name", c.name}, {"kind", c.check.kind}, {"move", c.check.move}, {"value", c.value},
-                      {"unit", check_kind(c.check.kind)->unit}, {"limit", limit_of(c.check)}, {"passed", c.passed},
-                      {"skipped", c.skipped}, {"probe", c.check.probe}, {"message", c.message}});
+    checks.push_back({{"name", c.name},
+                      {"kind", c.check.kind},
+                      {"move", c.check.move},
+                      {"value", c.value},
+                      {"unit", check_kind(c.check.kind)->unit},
+                      {"limit", limit_of(c.check)},
+                      {"passed", c.passed},
+                      {"skipped", c.skipped},
+                      {"probe", c.check.probe},
+                      {"message", c.message}});
   summary["checks"] = checks;
   json sweep = json::array();
   for (const SweepStep& step : r.sweep)
-    sweep.push_back({{"duration_s", step.duration}, {"move", step.move}, {"passed", step.passed},
-                     {"saturated_fraction", step.saturated_fraction}, {"why", step.why}});
+    sweep.push_back({{"duration_s", step.duration},
+                     {"move", step.move},
+                     {"passed", step.passed},
+                     {"saturated_fraction", step.saturated_fraction},
+                     {"why", step.why}});
   summary["sweep"] = sweep;
   json cases = json::array();
   for (const JunitCase& c : suite.cases)
@@ -211,11 +223,16 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   const std::string verdict = r.verdict();
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(s.name)
       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
-         "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}"
-         ".skip{color:#777}</style></head><body>\n<h1>" << escape(s.name) << ": <span class=\"" << (verdict == "pass" ? "pass\">PASS" : verdict == "fail" ? "fail\">FAIL" : "fail\">INTERRUPTED")
-      << "</span></h1>\n<p>" << escape(s.description) << "</p>\n<p>Scenario <code>" << escape(s.file)
-      << "</code>; " << r.emulated << " s emulated in " << r.wall_seconds
-      << " s; " << r.frames << " frames recorded (<a href=\"frames.log\">frames.log</a>, "
+         "td,th{border:1px solid #ccc;padding:4px "
+         "8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}"
+         ".skip{color:#777}</style></head><body>\n<h1>"
+      << escape(s.name) << ": <span class=\""
+      << (verdict == "pass"   ? "pass\">PASS"
+          : verdict == "fail" ? "fail\">FAIL"
+                              : "fail\">INTERRUPTED")
+      << "</span></h1>\n<p>" << escape(s.description) << "</p>\n<p>Scenario <code>" << escape(s.file) << "</code>; "
+      << r.emulated << " s emulated in " << r.wall_seconds << " s; " << r.frames
+      << " frames recorded (<a href=\"frames.log\">frames.log</a>, "
       << "<a href=\"signals.csv\">signals.csv</a>).</p>\n";
   if (r.interrupted_by != 0)
     out << "<p class=\"fail\">Run interrupted by " << escape(strsignal(r.interrupted_by))
@@ -226,8 +243,10 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   for (const auto& c : r.checks)
     if (!c.check.probe)
       out << "<tr><td>" << escape(c.name) << "</td><td class=\""
-          << (!c.skipped.empty() ? "skip\">skipped" : c.passed ? "pass\">pass" : "fail\">FAIL") << "</td><td>"
-          << escape(c.skipped.empty() ? c.message : c.skipped) << "</td></tr>\n";
+          << (!c.skipped.empty() ? "skip\">skipped"
+              : c.passed         ? "pass\">pass"
+                                 : "fail\">FAIL")
+          << "</td><td>" << escape(c.skipped.empty() ? c.message : c.skipped) << "</td></tr>\n";
   out << "</table>\n";
   if (const std::vector<SweepStep>& steps = r.sweep; !steps.empty()) {
     out << "<h2>Sweep</h2>\n<p>Each T is judged by the sweep's per-move checks; the verdict above is the shortest T "

@@ -10,7 +10,6 @@
 
 namespace pta::harness {
 
-
 /// A testcase's outcome as CI servers show it. A failure is the build under test failing (a check, the controller
 /// build ending); an error is a run that could not judge it (it could not start, the harness's own processes or the
 /// machine failed, an interrupt); skipped is a check the one root cause made meaningless, with why.
@@ -21,7 +20,7 @@ enum class CaseStatus { passed, failed, error, skipped };
 struct JunitCase {
   std::string name;
   CaseStatus status = CaseStatus::passed;
-  std::string message; ///< why it failed, erred or was skipped, or what passed
+  std::string message;  ///< why it failed, erred or was skipped, or what passed
   double seconds = 0.0; ///< wall time of the span of the run it judges
 };
 struct JunitSuite {

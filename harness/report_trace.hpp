@@ -34,10 +34,10 @@ private:
   /// The kept rows of the slice gathered in slice_rows_, appended to `out` in time order.
   void append_slice(std::vector<TraceRow>& out) const;
 
-  double slice_ = 1.0; ///< s of emulated time per slice
+  double slice_ = 1.0;               ///< s of emulated time per slice
   std::vector<TraceRow> kept_;       ///< of the closed slices, in time order
   std::vector<TraceRow> slice_rows_; ///< every row of the slice being gathered (a second's at most for an hour)
-  double slice_end_ = -INFINITY; ///< s: where the slice being gathered ends
+  double slice_end_ = -INFINITY;     ///< s: where the slice being gathered ends
   std::vector<plot::Span> saturated_;
   bool previous_saturated_ = false;
 };

@@ -16,8 +16,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -47,8 +47,9 @@ std::string RunResult::stop_cause() const {
 double RunResult::wall_between(double from, double to) const {
   const auto wall_at = [this](double t) {
     if (wall_clock.empty()) return 0.0;
-    const auto after = std::lower_bound(wall_clock.begin(), wall_clock.end(), t,
-                                        [](const std::pair<double, double>& sample, double at) { return sample.first < at; });
+    const auto after =
+        std::lower_bound(wall_clock.begin(), wall_clock.end(), t,
+                         [](const std::pair<double, double>& sample, double at) { return sample.first < at; });
     if (after == wall_clock.begin()) return after->second * (after->first > 0.0 ? t / after->first : 0.0);
     if (after == wall_clock.end()) return wall_clock.back().second;
     const auto before = std::prev(after);
@@ -75,8 +76,8 @@ RunSetup prepare(const Scenario& s) {
   // inversion tracks to 0.2 um), so a move must end where the model rests inside them.
   for (size_t k = 0; k < s.moves.size(); ++k)
     if (!controller_model.rest_pressure(s.moves[k].target))
-      throw std::runtime_error(s.file + ": moves[" + std::to_string(k) + "].target: " +
-                               emulator::exact_text(s.moves[k].target) + " m: the controller's model " +
+      throw std::runtime_error(s.file + ": moves[" + std::to_string(k) +
+                               "].target: " + emulator::exact_text(s.moves[k].target) + " m: the controller's model " +
                                controller_file.model_path +
                                " rests there at no pressure of its maps' range, where the feedforward extrapolates");
   emulator::RigDescription rig = describe_rig(s, rig_plant);
@@ -125,21 +126,22 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   auto last_progress = wall_start;
   Recorder recorder(s, setup.rig.settings.period, setup.controller_model, target->bus(), log, result, outputs,
                     target->answers_lockstep(), [&](double now) {
-    if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
-      killed = true;
-      target->kill_controller(now, result);
-    }
-    // The wall clock is read every 256 periods: an in-process period costs less than reading it.
-    if (recorder.rows() % 256 == 0)
-      result.wall_clock.emplace_back(now, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
-    if (options.progress && recorder.rows() % 256 == 0 &&
-        std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
-      last_progress = std::chrono::steady_clock::now();
-      spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall; {}", s.name, now, s.duration,
-                   std::chrono::duration<double>(last_progress - wall_start).count(),
-                   outputs.checks.so_far(now));
-    }
-  });
+                      if (!killed && s.kill_controller_at >= 0.0 && now >= s.kill_controller_at) {
+                        killed = true;
+                        target->kill_controller(now, result);
+                      }
+                      // The wall clock is read every 256 periods: an in-process period costs less than reading it.
+                      if (recorder.rows() % 256 == 0)
+                        result.wall_clock.emplace_back(
+                            now, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+                      if (options.progress && recorder.rows() % 256 == 0 &&
+                          std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(2)) {
+                        last_progress = std::chrono::steady_clock::now();
+                        spdlog::info("{}: {:.1f} of {:.1f} s emulated, {:.1f} s wall; {}", s.name, now, s.duration,
+                                     std::chrono::duration<double>(last_progress - wall_start).count(),
+                                     outputs.checks.so_far(now));
+                      }
+                    });
   target->start(result);
   // A run cut short (interrupted, a process ended, an error) stops the controller first and records the rig for
   // safe_state_tail more, in emulated time (and at most a second more of wall time when its frames stop coming).
@@ -164,7 +166,7 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
       recorder.stop_commands();
       target->stop_controller(cut_at, result);
       tail_deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                                              std::chrono::duration<double>(safe_state_tail + 1.0));
+                                                             std::chrono::duration<double>(safe_state_tail + 1.0));
     }
     if (cut_at >= 0.0 &&
         (recorder.now() >= cut_at + safe_state_tail || std::chrono::steady_clock::now() > tail_deadline))
@@ -185,10 +187,10 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   note_output_failure();
   if (result.output_failed)
     spdlog::error("{}: {} (what was recorded before it is in the file); the run stopped", s.name, result.error);
-  result.checks = outputs.checks.results({result.overruns, static_cast<double>(result.sensor_frames_lost),
-                                          result.controller_stopped_at, result.longest_sensor_gap,
-                                          result.longest_sensor_gap_at},
-                                         result.cut_short);
+  result.checks =
+      outputs.checks.results({result.overruns, static_cast<double>(result.sensor_frames_lost),
+                              result.controller_stopped_at, result.longest_sensor_gap, result.longest_sensor_gap_at},
+                             result.cut_short);
   if (result.cut_short) skip_checks_after(s, cut_at, result.stop_cause(), result.checks);
   skip_checks_during_stall(s, result.longest_sensor_gap_at, result.checks);
   result.sweep = outputs.checks.sweep_steps(result.checks);
@@ -228,7 +230,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     throw std::runtime_error(s.file + ": target is a rig: run with --rig to drive real hardware");
   if (s.target != Target::emulator && !options.bus.empty())
     throw std::runtime_error(s.file + ": a rig brings its own bus (rig_transport) and inproc has its own; --bus is "
-                             "for the emulator");
+                                      "for the emulator");
   const RunSetup setup = prepare(s);
   check_output_folder(options.out_dir, s.duration / setup.rig.settings.period);
   return run_on(s, setup, options);

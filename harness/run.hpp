@@ -49,7 +49,7 @@ inline constexpr double safe_state_default_limit = 0.1;
 inline constexpr double rig_responsive_default_limit = 0.25;
 
 struct RunResult {
-  double emulated = 0.0;   ///< s: the time of the last period recorded
+  double emulated = 0.0;    ///< s: the time of the last period recorded
   ReportTrace report_trace; ///< the rows the report draws (the full trace went to signals.csv as it came)
   std::vector<CheckResult> checks;
   std::vector<SweepStep> sweep; ///< a sweep's judged moves, longest T first; empty without a sweep
@@ -60,11 +60,11 @@ struct RunResult {
   double started_at = 0.0; ///< s since the epoch (UTC), whole microseconds: the run's start, frames.log's time origin
   std::uint64_t frames = 0;
   std::uint64_t sensor_frames_lost = 0; ///< missing from the sensor counter's sequence
-  bool cut_short = false;                 ///< ended before its duration: interrupted, a process ended, an error
-  int interrupted_by = 0;                 ///< SIGINT or SIGTERM that stopped the run, 0 if none did
-  bool output_failed = false;             ///< an output file could not be written (a full disk): set-up, exit 2
-  double controller_stopped_at = -1.0;    ///< emulated s when the controller stopped mid-run, negative if it did not
-  double cut_at = -1.0;                   ///< emulated s when the run was cut short, negative if it was not
+  bool cut_short = false;               ///< ended before its duration: interrupted, a process ended, an error
+  int interrupted_by = 0;               ///< SIGINT or SIGTERM that stopped the run, 0 if none did
+  bool output_failed = false;           ///< an output file could not be written (a full disk): set-up, exit 2
+  double controller_stopped_at = -1.0;  ///< emulated s when the controller stopped mid-run, negative if it did not
+  double cut_at = -1.0;                 ///< emulated s when the run was cut short, negative if it was not
   /// Real time: the longest wall time between two sensor frames reaching the harness (s), and the emulated time of
   /// the frame that ended it (s, negative before a second frame): a rig that stalls shows here, not in frames.log,
   /// whose stamps are the sensor periods.

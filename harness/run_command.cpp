@@ -4,17 +4,17 @@
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
 #include "harness/output_folder.hpp"
-#include "protocol/exit_codes.hpp"
 #include "harness/report.hpp"
 #include "harness/run.hpp"
 #include "harness/scenario_run.hpp"
+#include "protocol/exit_codes.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cctype>
-#include <filesystem>
 #include <exception>
+#include <filesystem>
 #include <optional>
 
 namespace pta::harness {
@@ -32,16 +32,15 @@ void report_to_terminal(const Scenario& scenario, const RunResult& result, const
   for (const auto& c : result.checks)
     if (!c.passed && !c.check.probe && c.skipped.empty())
       spdlog::error("{}: FAILED {}: {}", scenario.name, c.name, c.message);
-  const auto checks = std::count_if(result.checks.begin(), result.checks.end(),
-                                    [](const CheckResult& c) { return !c.check.probe; });
+  const auto checks =
+      std::count_if(result.checks.begin(), result.checks.end(), [](const CheckResult& c) { return !c.check.probe; });
   const auto skipped = std::count_if(suite.cases.begin(), suite.cases.end(),
                                      [](const JunitCase& c) { return c.status == CaseStatus::skipped; });
   if (skipped > 0) spdlog::warn("{}: {} testcases skipped: {}", scenario.name, skipped, result.stop_cause());
   std::string verdict = result.verdict();
   std::transform(verdict.begin(), verdict.end(), verdict.begin(), [](unsigned char c) { return std::toupper(c); });
   std::printf("%s: %s (%td checks, %.1f s emulated in %.1f s); report %s/report.html\n", scenario.name.c_str(),
-              verdict.c_str(), checks, result.emulated, result.wall_seconds,
-              out_dir.c_str());
+              verdict.c_str(), checks, result.emulated, result.wall_seconds, out_dir.c_str());
 }
 
 } // namespace
@@ -52,8 +51,9 @@ void add_run_command(CLI::App& app) {
   command->add_option("scenario", options->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
   command->add_option("--out", options->out, "output folder (default out/SCENARIO-NAME)");
   command->add_flag("--rig", options->rig, "allow a rig target: drive real hardware");
-  command->add_option("--controller-build", options->controller_build,
-                      "the controller executable to accept or reject (overrides the scenario's)")
+  command
+      ->add_option("--controller-build", options->controller_build,
+                   "the controller executable to accept or reject (overrides the scenario's)")
       ->check(CLI::ExistingFile);
   command->add_option("--bus", options->bus,
                       "emulator target: run on this bus instead of the one the harness serves (socketcan:vcan0, "

@@ -179,8 +179,7 @@ Scenario load_scenario(const std::string& path) {
   else root.fail("clock", "must be lockstep or real_time (got '" + clock + "')");
   if (s.target == Target::rig && s.clock == Clock::lockstep && root.has("clock"))
     root.fail("clock", "a rig runs in real time only");
-  if (s.target == Target::inproc && s.clock == Clock::real_time)
-    root.fail("clock", "inproc runs in lockstep only");
+  if (s.target == Target::inproc && s.clock == Clock::real_time) root.fail("clock", "inproc runs in lockstep only");
   if (s.target == Target::rig) s.clock = Clock::real_time;
   if (root.has("sweep")) {
     read_sweep(root, s);
@@ -189,9 +188,8 @@ Scenario load_scenario(const std::string& path) {
     s.initial_position = root.within("initial_position", 0.0, 0.2, 0.018);
   }
   if (s.duration > max_duration)
-    root.fail(root.has("sweep") ? "sweep" : "duration",
-              "the run would last " + protocol::exact_text(s.duration) + " s; at most " +
-                  protocol::exact_text(max_duration) + " s");
+    root.fail(root.has("sweep") ? "sweep" : "duration", "the run would last " + protocol::exact_text(s.duration) +
+                                                            " s; at most " + protocol::exact_text(max_duration) + " s");
 
   if (root.has("emulator")) {
     file::YamlMap emulator = root.map("emulator");

@@ -43,8 +43,8 @@ struct CheckLimits {
 };
 
 struct Check {
-  std::string kind;    ///< one of check_kinds (harness/check_kinds.hpp)
-  int move = 0;        ///< 1-based move the check looks at; 0 for whole-run checks
+  std::string kind; ///< one of check_kinds (harness/check_kinds.hpp)
+  int move = 0;     ///< 1-based move the check looks at; 0 for whole-run checks
   CheckLimits limits;
   double band = 20e-6; ///< settle_time: m
   bool probe = false;  ///< a sweep's per-move check: it finds the limit, the sweep's verdict judges it
@@ -68,15 +68,15 @@ inline constexpr double max_duration = 3600.0;
 struct Scenario {
   std::string name;
   std::string file;
-  std::string file_sha256;     ///< of the bytes read: which text of the file this run is
+  std::string file_sha256; ///< of the bytes read: which text of the file this run is
   std::string description;
-  std::string plant_path;      ///< the emulator's plant (resolved)
-  std::string controller_path; ///< controller file (resolved)
+  std::string plant_path;       ///< the emulator's plant (resolved)
+  std::string controller_path;  ///< controller file (resolved)
   std::string controller_build; ///< executable; empty: the project's pta-controller
   Target target = Target::emulator;
   Clock clock = Clock::lockstep;
-  std::string rig_transport;   ///< target rig only
-  double initial_position = 0.018; ///< m: the emulated plant starts at rest there
+  std::string rig_transport;                         ///< target rig only
+  double initial_position = 0.018;                   ///< m: the emulated plant starts at rest there
   double position_noise = 0.0, pressure_noise = 0.0; ///< m, Pa
   unsigned seed = 1;
   std::map<std::string, double> effects; ///< from the start (pta-emulator --effect)

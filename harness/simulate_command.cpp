@@ -34,8 +34,8 @@ void write_samples(std::ostream& out, const std::vector<OpenLoopSample>& samples
 }
 
 void print_summary(std::FILE* out, const std::vector<OpenLoopSample>& samples) {
-  std::fprintf(out, "%8s %6s %10s %10s %12s %12s %9s\n", "t [s]", "v", "z [mm]", "p_rel [bar]", "mdot [g/s]",
-               "F [N]", "V [ml]");
+  std::fprintf(out, "%8s %6s %10s %10s %12s %12s %9s\n", "t [s]", "v", "z [mm]", "p_rel [bar]", "mdot [g/s]", "F [N]",
+               "V [ml]");
   const size_t stride = std::max<size_t>(1, (samples.size() - 1) / 10);
   for (size_t k = 0; k < samples.size(); k += stride) {
     const OpenLoopSample& s = samples[k];
@@ -67,12 +67,18 @@ void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* command = app.add_subcommand("simulate", "open-loop simulation of a plant driven by a valve profile");
   command->add_option("plant", options->request.plant, "plant file (YAML)")->required()->check(CLI::ExistingFile);
-  command->add_option("--valve", options->request.valve, "valve profile CSV with columns t_s (or t) and v (-1..1), held "
-                                                 "from each row to the next")->required()->check(CLI::ExistingFile);
-  command->add_option("--out", options->out, "CSV of t_s, v, z_m, z_dot_m_per_s, p_rel_Pa, mdot_kg_per_s, F_N, V_m3; "
-                                             "'-' or none: stdout");
+  command
+      ->add_option("--valve", options->request.valve,
+                   "valve profile CSV with columns t_s (or t) and v (-1..1), held "
+                   "from each row to the next")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--out", options->out,
+                      "CSV of t_s, v, z_m, z_dot_m_per_s, p_rel_Pa, mdot_kg_per_s, F_N, V_m3; "
+                      "'-' or none: stdout");
   command->add_option("--period", options->request.period, "sample and valve period in s")->check(CLI::PositiveNumber);
-  command->add_option("--duration", options->request.duration, "simulated time in s (default: the profile's last time)");
+  command->add_option("--duration", options->request.duration,
+                      "simulated time in s (default: the profile's last time)");
   command->add_option("--initial-pressure", options->request.initial_pressure,
                       "relative pressure in Pa at the start; the mass starts at rest there (default: the lowest "
                       "pressure of the plant's maps, where they begin to hold)");

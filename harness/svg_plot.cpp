@@ -13,7 +13,7 @@ namespace {
 
 constexpr const char* palette[] = {"#1f5fbf", "#d9534f", "#2e8b3e", "#8a5bbf", "#e08a1e", "#3aa6b9"};
 constexpr double margin_left = 72.0, margin_right = 16.0, margin_top = 24.0, margin_bottom = 38.0; // px
-constexpr double character_width = 6.8;                                                              // px at 11 px
+constexpr double character_width = 6.8;                                                            // px at 11 px
 
 struct Range {
   double low = INFINITY, high = -INFINITY;
@@ -128,8 +128,11 @@ void draw_panel(std::string& out, const Panel& panel, double left, double top, d
     for (const double value : s.x) x.add(value);
     for (const double value : s.y) y.add(value);
   }
-  Frame f{left + margin_left, top + margin_top, width - margin_left - margin_right,
-          height - margin_top - margin_bottom, x.low < x.high ? x : x.padded(0.05),
+  Frame f{left + margin_left,
+          top + margin_top,
+          width - margin_left - margin_right,
+          height - margin_top - margin_bottom,
+          x.low < x.high ? x : x.padded(0.05),
           panel.y_range ? Range{panel.y_range->first, panel.y_range->second} : y.padded(0.05)};
   out += fmt::format("<g class=\"panel\" data-x-from=\"{}\" data-x-to=\"{}\" data-y-from=\"{}\" data-y-to=\"{}\" "
                      "data-y-label=\"{}\">",
@@ -143,11 +146,13 @@ void draw_panel(std::string& out, const Panel& panel, double left, double top, d
   const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
   for (const double t : x_ticks)
     out += fmt::format("<path d=\"M{0} {1}V{2}\" stroke=\"#ddd\"/><text x=\"{0}\" y=\"{3}\" text-anchor=\"middle\">{4}"
-                       "</text>", number(f.px(t)), number(f.top), number(f.top + f.height),
-                       number(f.top + f.height + 14.0), tick_label(t, x_step));
+                       "</text>",
+                       number(f.px(t)), number(f.top), number(f.top + f.height), number(f.top + f.height + 14.0),
+                       tick_label(t, x_step));
   for (const double t : y_ticks)
     out += fmt::format("<path d=\"M{0} {1}H{2}\" stroke=\"#ddd\"/><text x=\"{3}\" y=\"{4}\" text-anchor=\"end\">{5}"
-                       "</text>", number(f.left), number(f.py(t)), number(f.left + f.width), number(f.left - 5.0),
+                       "</text>",
+                       number(f.left), number(f.py(t)), number(f.left + f.width), number(f.left - 5.0),
                        number(f.py(t) + 4.0), tick_label(t, y_step));
   if (!panel.x_label.empty())
     out += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", number(f.left + f.width / 2),
@@ -175,9 +180,9 @@ void draw_panel(std::string& out, const Panel& panel, double left, double top, d
     out += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"16\" fill=\"#fff\" fill-opacity=\"0.85\"/>"
                        "<path d=\"M{} {}h18\" stroke=\"{}\" stroke-width=\"{}\"{}/>"
                        "<text x=\"{}\" y=\"{}\">{}</text>",
-                       number(legend_x - 2.0), number(top + 2.0), number(entry), number(legend_x),
-                       number(top + 11.0), color, dots ? 3.0 : s.width, dash_array(s.stroke),
-                       number(legend_x + 22.0), number(top + 15.0), escape(s.title));
+                       number(legend_x - 2.0), number(top + 2.0), number(entry), number(legend_x), number(top + 11.0),
+                       color, dots ? 3.0 : s.width, dash_array(s.stroke), number(legend_x + 22.0), number(top + 15.0),
+                       escape(s.title));
     legend_x += entry + 6.0;
   }
   out += "</g>";
@@ -202,7 +207,8 @@ std::vector<double> ticks(double low, double high, int target) {
 
 std::string svg(const Figure& figure) {
   const int columns = std::max(figure.columns, 1);
-  const auto rows = static_cast<int>((figure.panels.size() + static_cast<size_t>(columns) - 1) / static_cast<size_t>(columns));
+  const auto rows =
+      static_cast<int>((figure.panels.size() + static_cast<size_t>(columns) - 1) / static_cast<size_t>(columns));
   const double panel_width = figure.width / columns, height = rows * figure.panel_height;
   std::string out = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" width=\"{0}\" "
                                 "height=\"{1}\" viewBox=\"0 0 {0} {1}\" font-family=\"sans-serif\" font-size=\"11\">",

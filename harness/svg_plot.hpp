@@ -19,8 +19,8 @@ struct Series {
   std::vector<double> x, y; ///< the same length; a NaN in either breaks the line there
   Stroke stroke = Stroke::solid;
   Mark mark = Mark::line;
-  double width = 1.5;       ///< px
-  std::string color;        ///< CSS colour; empty takes the palette's next
+  double width = 1.5; ///< px
+  std::string color;  ///< CSS colour; empty takes the palette's next
 };
 
 /// An interval of the x axis shaded behind the data.
@@ -33,8 +33,8 @@ struct Panel {
   std::string x_label, y_label;
   std::vector<Series> series;
   std::optional<std::pair<double, double>> y_range; ///< fixed; otherwise the data's range with a 5 % margin
-  std::vector<Span> moves;  ///< shaded blue (class "move")
-  std::vector<Span> alerts; ///< shaded red (class "alert"), e.g. saturated periods
+  std::vector<Span> moves;                          ///< shaded blue (class "move")
+  std::vector<Span> alerts;                         ///< shaded red (class "alert"), e.g. saturated periods
 };
 
 struct Figure {

@@ -12,8 +12,8 @@
 #include <fstream>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 #include <csignal>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 namespace pta::harness {
@@ -71,8 +71,8 @@ public:
     controller_node_.close_valve();
     controller_killed_ = true;
     result.controller_stopped_at = now;
-    result.processes.push_back({controller_process_name, "stopped: the run was cut short (valve closed)", false, now,
-                                out_ + "/frames.log"});
+    result.processes.push_back(
+        {controller_process_name, "stopped: the run was cut short (valve closed)", false, now, out_ + "/frames.log"});
   }
 
   void finish(Recorder& recorder, RunResult&) override {
@@ -108,17 +108,18 @@ double read_overruns(const std::string& path) {
 
 /// The controller build's command line: CONTROLLER_FILE --transport SPEC, and --test-mode against the emulator (whose
 /// lockstep the build must follow); never against a rig, where no test frame is sent.
-std::vector<std::string> controller_arguments(const std::string& build, const Scenario& s, const std::string& transport) {
+std::vector<std::string> controller_arguments(const std::string& build, const Scenario& s,
+                                              const std::string& transport) {
   std::vector<std::string> args = {build, s.controller_path, "--transport", transport};
   if (s.target == Target::emulator) args.emplace_back("--test-mode");
   return args;
 }
 
 /// The emulator and rig targets: the controller build as a process, with pta-emulator on a bus served by the harness
-/// against the emulator (or on the bus given with --bus), on the rig's own bus against a rig. Supervises them: a process that
-/// ends before the run is over fails it, a silent bus hangs it, and at the end they stop controller first. They
-/// share one process group, apart from the terminal's, so that Ctrl-C reaches the harness alone and it stops them in
-/// order; each has a parent-death signal for a harness that dies.
+/// against the emulator (or on the bus given with --bus), on the rig's own bus against a rig. Supervises them: a
+/// process that ends before the run is over fails it, a silent bus hangs it, and at the end they stop controller first.
+/// They share one process group, apart from the terminal's, so that Ctrl-C reaches the harness alone and it stops them
+/// in order; each has a parent-death signal for a harness that dies.
 class ProcessTarget final : public RunTarget {
 public:
   ProcessTarget(const Scenario& s, const RunSetup& setup, const RunOptions& options)
@@ -137,8 +138,8 @@ public:
     } else if (s.target == Target::emulator) {
       // Lockstep: the bus runs whenever the harness waits for a frame, which it always does; real time: in a thread
       // of its own, so that writing the log never holds up a frame between emulator and controller.
-      served_ = serve_bus_for_children(out_ + "/bus.port", lockstep_ ? HostedBus::Serving::callers_thread
-                                                                     : HostedBus::Serving::own_thread);
+      served_ = serve_bus_for_children(out_ + "/bus.port",
+                                       lockstep_ ? HostedBus::Serving::callers_thread : HostedBus::Serving::own_thread);
       transport = served_.spec;
     }
     if (s.target == Target::emulator) {
@@ -175,8 +176,8 @@ public:
         result.error = "the emulator sent no sensor frame within " + std::to_string(silence_limit) + " s";
       for (const auto& child : children_)
         if (result.error.empty() && !child->running())
-          result.error = child->name() + " " + child->how_it_ended() + " before the run started (see its log in " +
-                         out_ + ")";
+          result.error =
+              child->name() + " " + child->how_it_ended() + " before the run started (see its log in " + out_ + ")";
       if (result.error.empty() && interrupt_signal() != 0) result.error = "interrupted before the run started";
     }
   }
@@ -230,8 +231,9 @@ public:
     if (controller_->running()) {
       // SIGTERM: pta-controller sends a closed-valve command as it ends; SIGKILL after a second if it does not end.
       controller_->stop(1.0);
-      result.processes.push_back({controller_->name(), "stopped: the run was cut short (" +
-                                  controller_->how_it_ended() + ")", false, now, out_ + "/controller.log"});
+      result.processes.push_back({controller_->name(),
+                                  "stopped: the run was cut short (" + controller_->how_it_ended() + ")", false, now,
+                                  out_ + "/controller.log"});
     }
     controller_gone(now, result);
   }
@@ -255,8 +257,8 @@ public:
         continue;
       }
       child.stop();
-      result.processes.push_back({child.name(), "stopped at the end of the run (" + child.how_it_ended() + ")",
-                                  false, recorder.now(), log_of(child)});
+      result.processes.push_back({child.name(), "stopped at the end of the run (" + child.how_it_ended() + ")", false,
+                                  recorder.now(), log_of(child)});
     }
     if (group_ > 0) ::kill(-group_, SIGKILL); // nothing of the run's process group outlives it (-0 is our own)
     if (served_.bus) served_.report_trouble();
@@ -289,7 +291,7 @@ private:
   std::string out_;
   bool lockstep_;
   WallClock::time_point wall_start_, last_sensor_;
-  ServedBus served_; ///< against the emulator without --bus: the bus of the run, in this process
+  ServedBus served_;                  ///< against the emulator without --bus: the bus of the run, in this process
   std::unique_ptr<Transport> joined_; ///< or the bus given with --bus, or the rig's
   Transport* bus_ = nullptr;
   std::vector<std::unique_ptr<ChildProcess>> children_; ///< in start order: emulator, controller

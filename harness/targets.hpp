@@ -1,8 +1,7 @@
 #pragma once
 // The targets a scenario runs on, behind one interface: the recorder's loop (harness/run.cpp) takes frames from
-// whichever it is. Processes: pta-emulator and the controller build on a bus the harness serves, or a rig's bus with the
-// controller build;
-// in-process: the rig node and the controller node in the harness's thread, on an in-process bus.
+// whichever it is. Processes: pta-emulator and the controller build on a bus the harness serves, or a rig's bus with
+// the controller build; in-process: the rig node and the controller node in the harness's thread, on an in-process bus.
 
 #include "controller/file/controller_file.hpp"
 #include "emulator/command_line.hpp"

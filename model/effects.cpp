@@ -35,8 +35,8 @@ RigPhysics::Opening RigPhysics::opening(double valve) const {
   const double magnitude = std::abs(valve) <= band ? 0.0 : (std::abs(valve) - band) / (1.0 - band);
   const double spool = std::copysign(magnitude, valve);
   Opening out{nominal.conductance(spool), 0.0};
-  out.conductance *= 1.0 + (out.conductance < 0.0 ? effects_.exhaust_conductance_error
-                                                  : effects_.inflow_conductance_error);
+  out.conductance *=
+      1.0 + (out.conductance < 0.0 ? effects_.exhaust_conductance_error : effects_.inflow_conductance_error);
   const double supply = (nominal.supply_pressure + effects_.supply_pressure_offset) * (1.0 - effects_.supply_loss) *
                         (1.0 - effects_.supply_droop * std::max(spool, 0.0));
   out.supply = std::max(supply, nominal_.gas().ambient_pressure);
@@ -59,8 +59,7 @@ double RigPhysics::loss_mass_flow(const PlantState& x) const {
   double conductance = effects_.leak_conductance;
   if (relief_.pressure > 0.0 && x.p_rel > relief_.pressure) conductance += relief_.conductance;
   if (conductance == 0.0) return 0.0;
-  return -orifice_mass_flow(nominal_.valve().flow_function, conductance, p, gas.ambient_pressure,
-                            gas.ambient_density);
+  return -orifice_mass_flow(nominal_.valve().flow_function, conductance, p, gas.ambient_pressure, gas.ambient_density);
 }
 
 RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valve) const {
@@ -69,10 +68,10 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valv
 
 bool RigPhysics::derivative_is_nominal() const {
   const Effects& e = effects_;
-  return e.friction.coulomb == 0.0 && e.friction.stribeck == 0.0 && e.leak_conductance == 0.0 &&
-         e.mass_error == 0.0 && e.stiffness_error == 0.0 && e.damping_error == 0.0 && e.force_gain == 1.0 &&
-         e.volume_error == 0.0 && e.dead_volume == 0.0 && e.polytropic_exponent == 0.0 &&
-         e.temperature_offset == 0.0 && e.heat_time_constant == 0.0;
+  return e.friction.coulomb == 0.0 && e.friction.stribeck == 0.0 && e.leak_conductance == 0.0 && e.mass_error == 0.0 &&
+         e.stiffness_error == 0.0 && e.damping_error == 0.0 && e.force_gain == 1.0 && e.volume_error == 0.0 &&
+         e.dead_volume == 0.0 && e.polytropic_exponent == 0.0 && e.temperature_offset == 0.0 &&
+         e.heat_time_constant == 0.0;
 }
 
 template <bool only_relief>
@@ -82,11 +81,10 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
   const Load& load = nominal_.load();
   const Gas& gas = nominal_.gas();
   const Friction& f = effects_.friction;
-  const double friction =
-      only_relief || (f.coulomb == 0.0 && f.stribeck == 0.0)
-          ? 0.0
-          : -(f.coulomb + f.stribeck * std::exp(-std::pow(x.z_dot / f.stribeck_velocity, 2))) *
-                std::tanh(x.z_dot / f.smoothing_velocity);
+  const double friction = only_relief || (f.coulomb == 0.0 && f.stribeck == 0.0)
+                              ? 0.0
+                              : -(f.coulomb + f.stribeck * std::exp(-std::pow(x.z_dot / f.stribeck_velocity, 2))) *
+                                    std::tanh(x.z_dot / f.smoothing_velocity);
   const double stiffness = only_relief ? load.stiffness : load.stiffness * (1.0 + effects_.stiffness_error);
   const double damping = only_relief ? load.damping : load.damping * (1.0 + effects_.damping_error);
   const double force = only_relief ? chamber.force.value : effects_.force_gain * chamber.force.value;
@@ -110,8 +108,8 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
     p_dot = (kappa * gas.gas_constant * enthalpy_flow - kappa * p * v.d_dz * x.z_dot + heat) /
             (v.value + kappa * p * v.d_dp);
   } else {
-    const double chi = !only_relief && effects_.polytropic_exponent > 0.0 ? effects_.polytropic_exponent
-                                                                          : gas.polytropic_exponent;
+    const double chi =
+        !only_relief && effects_.polytropic_exponent > 0.0 ? effects_.polytropic_exponent : gas.polytropic_exponent;
     p_dot = chi * ((inflow + loss) * gas.gas_constant * wall - x.z_dot * p * v.d_dz) / (v.value + chi * p * v.d_dp);
   }
   return {{x.z_dot, acceleration, p_dot}, inflow + loss};

@@ -107,8 +107,8 @@ private:
   const Plant& nominal_;
   Effects effects_;
   Relief relief_;
-  double wall_temperature_;  ///< K
-  double inverse_mass_;      ///< 1/kg: of the true mass
+  double wall_temperature_; ///< K
+  double inverse_mass_;     ///< 1/kg: of the true mass
 };
 
 } // namespace pta::model

@@ -32,7 +32,8 @@ double solve_half_angle(double target, double lo) {
   for (int iteration = 0; iteration < 60; ++iteration) {
     const OneMinusSinc s = one_minus_sinc(t);
     const double residual = s.value - target;
-    if (residual > 0.0) hi = t; else lo = t;
+    if (residual > 0.0) hi = t;
+    else lo = t;
     double next = t - residual / s.slope;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (std::abs(next - t) <= 1e-15 * t) return next;
@@ -55,8 +56,7 @@ double GeometryMap::travel_limit() const {
 }
 
 MapRange GeometryMap::range() const {
-  const double flattest =
-      geometry_.chambers * geometry_.length * one_minus_sinc(min_half_angle).value;
+  const double flattest = geometry_.chambers * geometry_.length * one_minus_sinc(min_half_angle).value;
   return {flattest, travel_limit(), 0.0, geometry_.max_pressure};
 }
 
@@ -94,7 +94,7 @@ ChamberSample GeometryMap::evaluate(double z, double p_rel) const {
   sample.force.in_range = pressure_in_range && !flat;
 
   const double t2 = theta * theta;
-  const double g = (theta - s * c) / (2.0 * t2);   // volume per (n w L0^2)
+  const double g = (theta - s * c) / (2.0 * t2);         // volume per (n w L0^2)
   const double g_t = c * (s - theta * c) / (t2 * theta); // dg/dtheta
   const double v_scale = n * w * l0 * l0;
   sample.volume.value = v_scale * g + dead;

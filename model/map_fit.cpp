@@ -62,8 +62,8 @@ SurfaceFit fit_surface(const std::vector<MapPoint>& grid, int degree_z, int degr
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(design);
   if (qr.rank() < terms)
-    throw std::invalid_argument("the grid does not determine " + std::to_string(terms) +
-                                " coefficients (rank " + std::to_string(qr.rank()) + ")");
+    throw std::invalid_argument("the grid does not determine " + std::to_string(terms) + " coefficients (rank " +
+                                std::to_string(qr.rank()) + ")");
   const Eigen::VectorXd scaled = qr.solve(values);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(design);
   fit.condition_number = svd.singularValues()(0) / svd.singularValues()(svd.singularValues().size() - 1);
@@ -115,8 +115,8 @@ std::vector<MapRange> split_range(const MapRange& range, int nz, int np) {
   const double dz = (range.z_max - range.z_min) / nz, dp = (range.p_max - range.p_min) / np;
   for (int i = 0; i < nz; ++i)
     for (int j = 0; j < np; ++j)
-      out.push_back({range.z_min + i * dz, range.z_min + (i + 1) * dz, range.p_min + j * dp,
-                     range.p_min + (j + 1) * dp});
+      out.push_back(
+          {range.z_min + i * dz, range.z_min + (i + 1) * dz, range.p_min + j * dp, range.p_min + (j + 1) * dp});
   return out;
 }
 

@@ -17,15 +17,15 @@ struct MapPoint {
 struct RegionError {
   MapRange region;
   int points = 0;
-  double max_abs = 0.0;   ///< largest |fit - data| in the unit of the value
+  double max_abs = 0.0; ///< largest |fit - data| in the unit of the value
   double max_percent_of_full_scale = 0.0;
 };
 
 struct SurfaceFit {
   PolynomialSurface surface;
-  double residual_rms = 0.0;      ///< unit of the value
-  double full_scale = 0.0;        ///< largest |value| in the grid
-  double condition_number = 0.0;  ///< of the scaled design matrix
+  double residual_rms = 0.0;     ///< unit of the value
+  double full_scale = 0.0;       ///< largest |value| in the grid
+  double condition_number = 0.0; ///< of the scaled design matrix
   std::vector<std::string> warnings;
 };
 

@@ -10,12 +10,13 @@ Plant::Plant(std::shared_ptr<const ChamberMaps> maps, Load load, Gas gas, Valve 
   if (!maps_) throw std::invalid_argument("plant: no maps");
   map_range_ = maps_->range();
   if (const PolynomialMaps* polynomial = polynomial_maps_) {
-    const std::array degrees{polynomial->force().degree_z, polynomial->force().degree_p,
-                             polynomial->volume().degree_z, polynomial->volume().degree_p};
+    const std::array degrees{polynomial->force().degree_z, polynomial->force().degree_p, polynomial->volume().degree_z,
+                             polynomial->volume().degree_p};
     [&]<size_t... k>(std::index_sequence<k...>) {
       using Samplers = detail::CompiledSamplers;
       (void)((degrees == std::tuple_element_t<k, Samplers>::degrees && (compiled_sampler_ = k + 1) > 0) || ...);
-    }(std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
+    }
+    (std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
   }
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// The PTA rig in state space: eqs (2), (7), (12) of the paper, with the gravity sign of eq (2) (docs/background.md section 1:
-// eq (12a) misprints -g). State x = [z, z_dot, p - p_a], input u = mdot.
+// The PTA rig in state space: eqs (2), (7), (12) of the paper, with the gravity sign of eq (2) (docs/background.md
+// section 1: eq (12a) misprints -g). State x = [z, z_dot, p - p_a], input u = mdot.
 
 #include "model/maps.hpp"
 #include "model/polynomial_map.hpp"
@@ -14,8 +14,8 @@
 
 namespace pta::model {
 
-inline constexpr double standard_gravity = 9.80665;  ///< g in m/s^2, acting along +z (eq 2)
-inline constexpr double air_gas_constant = 287.058;  ///< R_s of dry air in J/(kg K)
+inline constexpr double standard_gravity = 9.80665; ///< g in m/s^2, acting along +z (eq 2)
+inline constexpr double air_gas_constant = 287.058; ///< R_s of dry air in J/(kg K)
 
 /// x of eq (10).
 struct PlantState {
@@ -32,16 +32,16 @@ inline PlantState operator*(double factor, const PlantState& x) {
 
 /// Mass-spring-damper of eq (2).
 struct Load {
-  double mass = 10.0;       ///< m1 in kg
-  double stiffness = 4e4;   ///< k1 in N/m
-  double damping = 400.0;   ///< d1 in N s/m
+  double mass = 10.0;     ///< m1 in kg
+  double stiffness = 4e4; ///< k1 in N/m
+  double damping = 400.0; ///< d1 in N s/m
 };
 
 struct Gas {
-  double polytropic_exponent = 1.2;     ///< chi in [1, 1.4]
-  double temperature = 293.15;          ///< T in K
-  double ambient_pressure = 101325.0;   ///< p_a in Pa absolute
-  double ambient_density = 1.204;       ///< rho_a in kg/m^3
+  double polytropic_exponent = 1.2;       ///< chi in [1, 1.4]
+  double temperature = 293.15;            ///< T in K
+  double ambient_pressure = 101325.0;     ///< p_a in Pa absolute
+  double ambient_density = 1.204;         ///< rho_a in kg/m^3
   double gas_constant = air_gas_constant; ///< R_s in J/(kg K)
 };
 
@@ -77,8 +77,8 @@ public:
     const double chi = gas_.polytropic_exponent;
     const double chi_over_capacity = chi / (chamber.volume.value + chi * p * chamber.volume.d_dp); // V + chi p V_p
     out.f[0] = x.z_dot;
-    out.f[1] = (chamber.force.value - load_.stiffness * x.z - load_.damping * x.z_dot) * inverse_mass_ +
-               standard_gravity;
+    out.f[1] =
+        (chamber.force.value - load_.stiffness * x.z - load_.damping * x.z_dot) * inverse_mass_ + standard_gravity;
     out.f[2] = -x.z_dot * p * chamber.volume.d_dz * chi_over_capacity;
     out.g[2] = gas_.gas_constant * gas_.temperature * chi_over_capacity;
     return out;
@@ -92,8 +92,9 @@ public:
   /// The same from the maps already sampled at x.
   [[nodiscard]] PlantState derivative_at_conductance(const PlantState& x, double conductance,
                                                      const ChamberSample& chamber) const {
-    return control_affine(x, chamber).derivative(valve_.mass_flow_at_conductance(
-        conductance, x.p_rel + gas_.ambient_pressure, gas_.ambient_pressure, gas_.ambient_density));
+    return control_affine(x, chamber)
+        .derivative(valve_.mass_flow_at_conductance(conductance, x.p_rel + gas_.ambient_pressure, gas_.ambient_pressure,
+                                                    gas_.ambient_density));
   }
   /// Calls visit(sample) with sample(z, p_rel) = maps().evaluate(z, p_rel), of a type fixed at compile time where
   /// the maps are polynomials of common degrees (PolynomialSampler): an integrator that inlines it evaluates the
@@ -157,9 +158,7 @@ struct PolynomialSampler {
                        horner<volume_z, volume_p>(maps.volume().coefficients.data(), z, p_rel), z, p_rel);
   }
   /// PolynomialSurface::coefficients_in_p of the force, where it is quadratic in p or less.
-  [[nodiscard]] std::array<double, 3> force_in_p(double z) const
-    requires(force_p <= 2)
-  {
+  [[nodiscard]] std::array<double, 3> force_in_p(double z) const requires(force_p <= 2) {
     return coefficients_in_p(maps.force().coefficients.data(), force_z, force_p, z);
   }
 };
@@ -173,9 +172,9 @@ struct InterfaceSampler {
 namespace detail {
 /// The degrees (force z, force p, volume z, volume p) with a sampler of their own: the paper's, and neighbours a
 /// fit might choose. Other degrees take the general path.
-using CompiledSamplers = std::tuple<PolynomialSampler<4, 2, 2, 1>, PolynomialSampler<3, 2, 2, 1>,
-                                    PolynomialSampler<5, 2, 2, 1>, PolynomialSampler<4, 3, 2, 2>,
-                                    PolynomialSampler<3, 2, 3, 2>>;
+using CompiledSamplers =
+    std::tuple<PolynomialSampler<4, 2, 2, 1>, PolynomialSampler<3, 2, 2, 1>, PolynomialSampler<5, 2, 2, 1>,
+               PolynomialSampler<4, 3, 2, 2>, PolynomialSampler<3, 2, 3, 2>>;
 } // namespace detail
 
 template <class Visitor>
@@ -189,7 +188,8 @@ decltype(auto) Plant::visit_maps(Visitor&& visit) const {
          ...);
     if (!compiled) result = visit(InterfaceSampler{*maps_});
     return result;
-  }(std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
+  }
+  (std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
 }
 
 } // namespace pta::model

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <array>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 namespace pta::model {
 
@@ -24,7 +24,7 @@ template <size_t... index>
 constexpr std::array<Kernel, sizeof...(index)> make_kernels(std::index_sequence<index...>) {
   return {&horner_kernel<static_cast<int>(index) / degrees, static_cast<int>(index) % degrees>...};
 }
-constexpr std::array<Kernel, degrees * degrees> kernels = make_kernels(std::make_index_sequence<degrees * degrees>{});
+constexpr std::array<Kernel, degrees* degrees> kernels = make_kernels(std::make_index_sequence<degrees * degrees>{});
 
 } // namespace
 

@@ -29,9 +29,9 @@ struct Quantity {
   double lowest, highest; ///< the values with physical sense
   double nominal;         ///< the plant file's default (the reference rig's where it has none), or an effect's "off"
   Acts acts;
-  std::string_view doc;   ///< one line
-  bool fault = false;     ///< a test-mode fault of the emulator, never a property of the rig
-  Search search{};        ///< as a diagnosis candidate
+  std::string_view doc; ///< one line
+  bool fault = false;   ///< a test-mode fault of the emulator, never a property of the rig
+  Search search{};      ///< as a diagnosis candidate
   [[nodiscard]] constexpr bool is_candidate() const { return search.lower < search.upper; }
 };
 

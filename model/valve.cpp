@@ -33,11 +33,11 @@ ConductanceTable::ConductanceTable(std::vector<double> position, std::vector<dou
     if (k > 0 && !(position_[k] > position_[k - 1]))
       throw std::invalid_argument("positions must be strictly increasing (point " + std::to_string(k) + ")");
     if (k > 0 && conductance_[k] < conductance_[k - 1])
-      throw std::invalid_argument("conductance must be non-decreasing in position (point " + std::to_string(k) +
-                                  ")");
+      throw std::invalid_argument("conductance must be non-decreasing in position (point " + std::to_string(k) + ")");
     if (position_[k] * conductance_[k] < 0.0)
       throw std::invalid_argument("conductance must be negative for deflation (v < 0) and positive for "
-                                  "inflation (v > 0) (point " + std::to_string(k) + ")");
+                                  "inflation (v > 0) (point " +
+                                  std::to_string(k) + ")");
   }
   if (!(conductance_.back() > 0.0 && conductance_.front() < 0.0))
     throw std::invalid_argument("C(1) must be positive and C(-1) negative");

@@ -1,5 +1,6 @@
 #pragma once
-// Valve flow of the paper's eqs (8)-(9) (ratio erratum of docs/background.md section 1) with ISO 6358 options (section 2).
+// Valve flow of the paper's eqs (8)-(9) (ratio erratum of docs/background.md section 1) with ISO 6358 options (section
+// 2).
 
 #include <cmath>
 #include <vector>

@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   app.add_option("--channel", channels, "bus names clients may open")->capture_default_str();
   app.add_option("--port-file", port_file, "write the port listened on to this file once listening");
   app.add_option("--max-clients", limits.max_clients, "clients at once; more are refused")
-      ->capture_default_str()->check(CLI::Range(1, 100000));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,7 +36,8 @@ int main(int argc, char** argv) {
     spdlog::info("listening on {}:{}", address, server.port());
     if (!server.loopback_only())
       spdlog::warn("{} is reachable from other hosts: anyone there can send any frame on this bus, the valve's "
-                   "included (docs/wire-protocol.md)", address);
+                   "included (docs/wire-protocol.md)",
+                   address);
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
     boost::asio::steady_timer report(io);

@@ -6,11 +6,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
-#include <sys/socket.h>
-#include <deque>
 #include <stdexcept>
+#include <sys/socket.h>
 
 namespace pta::protocol {
 
@@ -120,39 +120,40 @@ private:
   }
 
   void read_next() {
-    socket_.async_read_some(asio::buffer(buffer_), [self = shared_from_this()](const boost::system::error_code& error,
-                                                                              size_t n) {
-      if (error) {
-        self->close_after(error);
-        return;
-      }
-      self->active_at_ = std::chrono::steady_clock::now();
-      const std::uint64_t garbage_before = self->splitter_.garbage_bytes();
-      std::size_t messages = 0;
-      self->splitter_.feed(std::string_view(self->buffer_.data(), n), [&](std::string_view body) {
-        ++messages;
-        self->handle(body);
-      });
-      self->server_.counters_.garbage_bytes += self->splitter_.garbage_bytes() - garbage_before;
-      if (self->closing_ || self->closed_) return;
-      const auto pause = self->spend(messages);
-      if (pause <= std::chrono::nanoseconds(0)) {
-        self->read_next();
-        return;
-      }
-      ++self->server_.counters_.throttled;
-      self->throttle_timer_.expires_after(pause);
-      self->throttle_timer_.async_wait([self](const boost::system::error_code& wait_error) {
-        if (!wait_error && !self->closed_) self->read_next();
-      });
-    });
+    socket_.async_read_some(
+        asio::buffer(buffer_), [self = shared_from_this()](const boost::system::error_code& error, size_t n) {
+          if (error) {
+            self->close_after(error);
+            return;
+          }
+          self->active_at_ = std::chrono::steady_clock::now();
+          const std::uint64_t garbage_before = self->splitter_.garbage_bytes();
+          std::size_t messages = 0;
+          self->splitter_.feed(std::string_view(self->buffer_.data(), n), [&](std::string_view body) {
+            ++messages;
+            self->handle(body);
+          });
+          self->server_.counters_.garbage_bytes += self->splitter_.garbage_bytes() - garbage_before;
+          if (self->closing_ || self->closed_) return;
+          const auto pause = self->spend(messages);
+          if (pause <= std::chrono::nanoseconds(0)) {
+            self->read_next();
+            return;
+          }
+          ++self->server_.counters_.throttled;
+          self->throttle_timer_.expires_after(pause);
+          self->throttle_timer_.async_wait([self](const boost::system::error_code& wait_error) {
+            if (!wait_error && !self->closed_) self->read_next();
+          });
+        });
   }
   /// Takes `messages` from the client's allowance (its share of delivery_budget, refilled continuously up to
   /// burst_time's worth); how long to wait before reading more so that the allowance is positive again.
   std::chrono::nanoseconds spend(std::size_t messages) {
     const double rate = delivery_budget / static_cast<double>(std::max<std::size_t>(1, server_.recipients_per_frame()));
     const auto now = std::chrono::steady_clock::now();
-    allowance_ = std::min(rate * burst_time, allowance_ + rate * std::chrono::duration<double>(now - refilled_at_).count());
+    allowance_ =
+        std::min(rate * burst_time, allowance_ + rate * std::chrono::duration<double>(now - refilled_at_).count());
     refilled_at_ = now;
     allowance_ -= static_cast<double>(messages);
     if (allowance_ >= 0.0) return std::chrono::nanoseconds(0);
@@ -224,22 +225,21 @@ private:
   void write_next() {
     batch_.clear();
     for (std::size_t k = 0; k < pending_.size() && k < max_batch; ++k) batch_.emplace_back(asio::buffer(pending_[k]));
-    asio::async_write(socket_, batch_,
-                      [self = shared_from_this()](const boost::system::error_code& error, size_t) {
-                        if (error) {
-                          self->close_after(error);
-                          return;
-                        }
-                        self->pending_.erase(self->pending_.begin(),
-                                             self->pending_.begin() + static_cast<std::ptrdiff_t>(self->batch_.size()));
-                        self->active_at_ = std::chrono::steady_clock::now();
-                        if (!self->pending_.empty()) {
-                          self->write_next();
-                          return;
-                        }
-                        ++self->times_emptied_;
-                        if (self->closing_) self->close();
-                      });
+    asio::async_write(socket_, batch_, [self = shared_from_this()](const boost::system::error_code& error, size_t) {
+      if (error) {
+        self->close_after(error);
+        return;
+      }
+      self->pending_.erase(self->pending_.begin(),
+                           self->pending_.begin() + static_cast<std::ptrdiff_t>(self->batch_.size()));
+      self->active_at_ = std::chrono::steady_clock::now();
+      if (!self->pending_.empty()) {
+        self->write_next();
+        return;
+      }
+      ++self->times_emptied_;
+      if (self->closing_) self->close();
+    });
   }
   /// A read or write failed: the client left, or TCP gave up on it (a dead peer, or one that has not taken data for
   /// 10 s: TCP_USER_TIMEOUT covers a zero receive window too).
@@ -314,8 +314,8 @@ std::string describe_trouble(const BusCounters& c) {
 
 BusServer::BusServer(asio::io_context& io, const std::string& address, std::uint16_t port,
                      std::vector<std::string> channels, BusLimits limits)
-    : acceptor_(listen_on(io, address, port)), accept_retry_(io),
-      channels_(channels.begin(), channels.end()), limits_(limits) {
+    : acceptor_(listen_on(io, address, port)), accept_retry_(io), channels_(channels.begin(), channels.end()),
+      limits_(limits) {
   accept_next();
 }
 
@@ -388,8 +388,7 @@ bool BusServer::writing() const {
 }
 
 void BusServer::deliver(const Session* from, const std::string& channel, const CanFrame& frame) {
-  const double now =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   // The leading space is whitespace between messages to any parser; python-can 4.1.0 drops one character after the
   // last complete message of each read, and without it that character is the '<' of a split frame.
   const std::string message = " " + socketcand::format_frame(frame, now);

@@ -1,7 +1,7 @@
 #pragma once
 // A virtual CAN bus that speaks the socketcand protocol (socketcand.hpp): every frame one client sends reaches every
-// other client on the same channel, as on a CAN bus. Tolerates python-can 4.1.0's quirks (docs/background.md section 6):
-// each handshake reply is its own write, TCP_NODELAY, no frames before rawmode is answered, one frame per write.
+// other client on the same channel, as on a CAN bus. Tolerates python-can 4.1.0's quirks (docs/background.md section
+// 6): each handshake reply is its own write, TCP_NODELAY, no frames before rawmode is answered, one frame per write.
 
 #include "protocol/frame_queue.hpp"
 #include "protocol/socketcand.hpp"

@@ -3,12 +3,12 @@
 #include "protocol/text_digits.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cerrno>
 #include <cstring>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 namespace pta::protocol {
 namespace {
@@ -183,7 +183,8 @@ void LogWriter::flush() {
 void LogWriter::write(double time, const CanFrame& frame) {
   if (time != prefix_time_) { // a period's frames share "(TIME) INTERFACE "
     prefix_time_ = time;
-    prefix_size_ = static_cast<size_t>(put_log_prefix(prefix_.data(), time_origin_ + time, interface_) - prefix_.data());
+    prefix_size_ =
+        static_cast<size_t>(put_log_prefix(prefix_.data(), time_origin_ + time, interface_) - prefix_.data());
   }
   if (used_ + prefix_.size() + frame_text_room > buffer_.size()) flush();
   char* out = buffer_.data() + used_;

@@ -72,10 +72,10 @@ private:
   std::string error_;
   std::vector<char> buffer_; ///< lines not yet handed to the file, the first used_ bytes
   size_t used_ = 0;
-  static constexpr size_t prefix_copy = 48; ///< bytes of the prefix copied at once when it is no longer
+  static constexpr size_t prefix_copy = 48;     ///< bytes of the prefix copied at once when it is no longer
   static constexpr size_t frame_text_room = 26; ///< "ID#DATA" at its longest (8 id digits, 16 data digits), newline
   std::string interface_;
-  double time_origin_; ///< s added to every time
+  double time_origin_;        ///< s added to every time
   double prefix_time_ = -1.0; ///< s: the time whose "(TIME) INTERFACE " is in prefix_
   /// The first prefix_size_ bytes are "(TIME) INTERFACE ".
   std::vector<char> prefix_;

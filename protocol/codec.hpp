@@ -146,7 +146,8 @@ template <class M>
   std::uint64_t bits = 0;
   const bool fits = [&]<size_t... k>(std::index_sequence<k...>) {
     return (detail::pack_signal(spec.signals[k], message.*fields[k], bits) && ...);
-  }(std::make_index_sequence<fields.size()>{});
+  }
+  (std::make_index_sequence<fields.size()>{});
   if (fits) detail::set_payload(spec, bits, frame);
   return fits;
 }
@@ -160,10 +161,11 @@ template <class M>
   if (frame.dlc != spec.dlc) return DecodeStatus::wrong_length;
   const std::uint64_t bits = detail::to_bits(frame);
   const bool in_range = [&]<size_t... k>(std::index_sequence<k...>) {
-    return (static_cast<int>(detail::unpack_signal<detail::raw_can_leave_range(spec.signals[k])>(
-                spec.signals[k], bits, message.*fields[k])) &
+    return (static_cast<int>(detail::unpack_signal<detail::raw_can_leave_range(spec.signals[k])>(spec.signals[k], bits,
+                                                                                                 message.*fields[k])) &
             ...) != 0;
-  }(std::make_index_sequence<fields.size()>{});
+  }
+  (std::make_index_sequence<fields.size()>{});
   return in_range ? DecodeStatus::ok : DecodeStatus::out_of_range;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
-// A reader for the subset of the DBC format that protocol/pta.dbc uses (docs/background.md section 6): messages (BO_), signals
-// (SG_, little-endian only), comments (CM_ BO_, CM_ SG_), value tables (VAL_), cycle times (BA_ "GenMsgCycleTime")
-// and float signals (SIG_VALTYPE_). The build turns pta.dbc into
-// pta_frames.hpp with it, so the codec's constants come from the DBC.
+// A reader for the subset of the DBC format that protocol/pta.dbc uses (docs/background.md section 6): messages (BO_),
+// signals (SG_, little-endian only), comments (CM_ BO_, CM_ SG_), value tables (VAL_), cycle times (BA_
+// "GenMsgCycleTime") and float signals (SIG_VALTYPE_). The build turns pta.dbc into pta_frames.hpp with it, so the
+// codec's constants come from the DBC.
 
 #include <cstdint>
 #include <stdexcept>

@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
     const auto messages = pta::protocol::dbc::load(argv[1]);
     std::ostringstream out;
     out << "#pragma once\n// Generated from " << argv[1] << " by pta-dbc-header: edit the DBC, not this.\n\n"
-        << "#include \"protocol/frame_spec.hpp\"\n\n#include <array>\n#include <cstdint>\n\nnamespace pta::protocol {\n";
+        << "#include \"protocol/frame_spec.hpp\"\n\n#include <array>\n#include <cstdint>\n\nnamespace pta::protocol "
+           "{\n";
     for (const auto& m : messages) {
       const std::string base = snake_case(m.name);
       for (const auto& s : m.signals) {
@@ -64,10 +65,11 @@ int main(int argc, char** argv) {
       }
       out << "\ninline constexpr SignalSpec " << base << "_signals[] = {\n";
       for (const auto& s : m.signals)
-        out << "    {\"" << s.name << "\", " << s.start_bit << ", " << s.length << ", " << (s.is_signed ? "true" : "false")
-            << ", " << (s.is_float ? "true" : "false") << ", " << number(s.factor) << ", " << number(s.offset) << ", "
-            << number(s.minimum) << ", " << number(s.maximum) << ", " << quoted(s.unit) << ", "
-            << (s.values.empty() ? std::string("{}") : snake_case(s.name) + "_values") << "},\n";
+        out << "    {\"" << s.name << "\", " << s.start_bit << ", " << s.length << ", "
+            << (s.is_signed ? "true" : "false") << ", " << (s.is_float ? "true" : "false") << ", " << number(s.factor)
+            << ", " << number(s.offset) << ", " << number(s.minimum) << ", " << number(s.maximum) << ", "
+            << quoted(s.unit) << ", " << (s.values.empty() ? std::string("{}") : snake_case(s.name) + "_values")
+            << "},\n";
       out << "};\n\n/// " << (m.comment.empty() ? m.name : m.comment) << " Sender: " << m.sender << "; "
           << (m.cycle_time_ms ? "every " + std::to_string(m.cycle_time_ms) + " ms" : std::string("on events"))
           << ".\nstruct " << m.name << " {\n";

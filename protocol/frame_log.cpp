@@ -71,15 +71,16 @@ std::optional<FrameLogFormat> FrameLogReader::tell(std::string_view first_line) 
 }
 
 FrameLogReader::FrameLogReader(std::istream& in, std::string path) : in_(in), path_(std::move(path)) {
-  while (read_line() && trimmed(text_).empty()) {
-  }
+  while (read_line() && trimmed(text_).empty()) {}
   const std::optional<FrameLogFormat> format = tell(text_);
   if (!format)
-    throw std::runtime_error(path_ + ":" + std::to_string(line_) + ": not a frame log this program reads (candump -l "
+    throw std::runtime_error(path_ + ":" + std::to_string(line_) +
+                             ": not a frame log this program reads (candump -l "
                              "'(TIME) IFACE ID#DATA', Vector ASC starting with 'date' or 'base', PEAK TRC starting "
                              "with ';$FILEVERSION')");
   if (*format == FrameLogFormat::vector_blf)
-    throw std::runtime_error(path_ + ": a Vector BLF file (binary), which is not read here: convert it to ASC with "
+    throw std::runtime_error(path_ +
+                             ": a Vector BLF file (binary), which is not read here: convert it to ASC with "
                              "python-can, python3 -m can.logconvert FILE.blf FILE.asc (docs/recording-file.md)");
   format_ = *format;
   pending_ = text_;
@@ -144,7 +145,8 @@ std::optional<LogEntry> FrameLogReader::asc_frame() {
   entry.frame.extended = !id.empty() && id.back() == 'x';
   if (entry.frame.extended) id.remove_suffix(1);
   const std::optional<std::uint32_t> value = integer(id, base);
-  if (!value || *value > (entry.frame.extended ? 0x1FFFFFFFu : 0x7FFu)) fail("an ASC frame's id '" + t[2] + "' is not one");
+  if (!value || *value > (entry.frame.extended ? 0x1FFFFFFFu : 0x7FFu))
+    fail("an ASC frame's id '" + t[2] + "' is not one");
   entry.frame.id = *value;
   if (t[4] == "r") {
     entry.remote = true;

@@ -44,7 +44,7 @@ private:
   std::istream& in_;
   std::string path_;
   FrameLogFormat format_ = FrameLogFormat::candump;
-  std::string text_;   ///< the current line
+  std::string text_; ///< the current line
   size_t line_ = 0;
   std::optional<std::string> pending_; ///< a line read while telling the format, not yet returned
   // Vector ASC

@@ -40,7 +40,8 @@ public:
     std::unique_lock lock(mutex_);
     // No wait at all for a zero timeout: a timed wait that has already expired still sleeps for the timer slack
     // (50 us), which made an in-process run poll at 3 x 50 us per period.
-    if (timeout > std::chrono::nanoseconds(0)) ready_.wait_for(lock, timeout, [&] { return !frames_.empty() || closed_; });
+    if (timeout > std::chrono::nanoseconds(0))
+      ready_.wait_for(lock, timeout, [&] { return !frames_.empty() || closed_; });
     if (frames_.empty()) return std::nullopt;
     const CanFrame frame = frames_.front();
     frames_.pop_front();

@@ -46,16 +46,19 @@ std::string version() { return std::string(PTA_VERSION) + " (commit " + PTA_GIT_
 void set_up(CLI::App& app, const std::string& name) {
   spdlog::set_default_logger(spdlog::stderr_color_mt(name));
   spdlog::cfg::load_env_levels(); // SPDLOG_LEVEL; an option below overrides it
-  app.fallthrough(); // -v after a subcommand's name is still the program's
+  app.fallthrough();              // -v after a subcommand's name is still the program's
   app.footer(exit_codes_help);
   app.add_flag_callback(
-      "--version", [name] {
+      "--version",
+      [name] {
         std::printf("%s %s\n", name.c_str(), version().c_str());
         throw CLI::Success();
       },
       "print the version and the git commit of this build, then exit");
-  app.add_flag_callback("-v,--verbose", [] { use_level(spdlog::level::debug); }, "log debug messages too");
-  app.add_flag_callback("-q,--quiet", [] { use_level(spdlog::level::warn); }, "log only warnings and errors");
+  app.add_flag_callback(
+      "-v,--verbose", [] { use_level(spdlog::level::debug); }, "log debug messages too");
+  app.add_flag_callback(
+      "-q,--quiet", [] { use_level(spdlog::level::warn); }, "log only warnings and errors");
   static const std::map<std::string, spdlog::level::level_enum> levels{
       {"trace", spdlog::level::trace}, {"debug", spdlog::level::debug}, {"info", spdlog::level::info},
       {"warn", spdlog::level::warn},   {"error", spdlog::level::err},   {"critical", spdlog::level::critical},
@@ -86,7 +89,8 @@ std::string bash_completion(const CLI::App& app, const std::string& name) {
           "  [[ -n $sub && $cur != -* ]] && return\n  local words\n  case $sub in\n";
   for (const CLI::App* sub : subs) text += "    " + sub->get_name() + ") words=\"" + words_of(*sub) + "\" ;;\n";
   text += "    *) words=\"" + words_of(app) + "\" ;;\n  esac\n" +
-          "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n}\ncomplete -o default -F " + function + " " + name + "\n";
+          "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n}\ncomplete -o default -F " + function + " " + name +
+          "\n";
   return text;
 }
 

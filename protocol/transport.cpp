@@ -108,8 +108,10 @@ public:
                           busy_wait(options_.busy_poll, deadline, [&] { return (n = ::poll(&ready, 1, 0)) != 0; });
       if (!polled) {
         // ppoll, not poll: a timeout in whole milliseconds would round a wait under 1 ms down to 0 and spin.
-        const auto left = std::max(std::chrono::nanoseconds(0), std::chrono::nanoseconds(deadline - std::chrono::steady_clock::now()));
-        const timespec wait{static_cast<time_t>(left.count() / 1000000000), static_cast<long>(left.count() % 1000000000)};
+        const auto left = std::max(std::chrono::nanoseconds(0),
+                                   std::chrono::nanoseconds(deadline - std::chrono::steady_clock::now()));
+        const timespec wait{static_cast<time_t>(left.count() / 1000000000),
+                            static_cast<long>(left.count() % 1000000000)};
         n = ::ppoll(&ready, 1, &wait, nullptr);
       }
       if (n < 0 && errno != EINTR) error_ = description_ + ": poll failed";
@@ -197,25 +199,24 @@ public:
 
 private:
   void read_next() {
-    socket_.async_receive(asio::buffer(&incoming_, sizeof incoming_),
-                          [this](const boost::system::error_code& error, size_t n) {
-                            if (error) {
-                              received_.close(description_ + ": " + error.message());
-                              return;
-                            }
-                            if (n != sizeof incoming_ || (incoming_.can_id & (CAN_RTR_FLAG | CAN_ERR_FLAG)) ||
-                                incoming_.can_dlc > 8) {
-                              ++malformed_;
-                            } else {
-                              CanFrame frame;
-                              frame.extended = (incoming_.can_id & CAN_EFF_FLAG) != 0;
-                              frame.id = incoming_.can_id & (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
-                              frame.dlc = incoming_.can_dlc;
-                              std::memcpy(frame.data.data(), incoming_.data, 8);
-                              received_.push(frame);
-                            }
-                            read_next();
-                          });
+    socket_.async_receive(
+        asio::buffer(&incoming_, sizeof incoming_), [this](const boost::system::error_code& error, size_t n) {
+          if (error) {
+            received_.close(description_ + ": " + error.message());
+            return;
+          }
+          if (n != sizeof incoming_ || (incoming_.can_id & (CAN_RTR_FLAG | CAN_ERR_FLAG)) || incoming_.can_dlc > 8) {
+            ++malformed_;
+          } else {
+            CanFrame frame;
+            frame.extended = (incoming_.can_id & CAN_EFF_FLAG) != 0;
+            frame.id = incoming_.can_id & (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+            frame.dlc = incoming_.can_dlc;
+            std::memcpy(frame.data.data(), incoming_.data, 8);
+            received_.push(frame);
+          }
+          read_next();
+        });
   }
   void write_next() override {
     socket_.async_send(asio::buffer(pending_.front()),
@@ -279,7 +280,8 @@ private:
 } // namespace
 
 std::unique_ptr<Transport> open_transport(const std::string& spec, const TransportOptions& options) {
-  if (spec.rfind("socketcan:", 0) == 0 && spec.size() > 10) return std::make_unique<SocketCanTransport>(spec.substr(10));
+  if (spec.rfind("socketcan:", 0) == 0 && spec.size() > 10)
+    return std::make_unique<SocketCanTransport>(spec.substr(10));
   if (spec.rfind("inproc:", 0) == 0) return std::make_unique<InprocTransport>(spec.substr(7));
   const std::string scheme = "socketcand://";
   if (spec.rfind(scheme, 0) == 0) {

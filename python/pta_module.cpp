@@ -30,7 +30,9 @@ namespace {
 
 py::object from_json(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
 
-py::array_t<double> array(const std::vector<double>& values) { return py::array_t<double>(values.size(), values.data()); }
+py::array_t<double> array(const std::vector<double>& values) {
+  return py::array_t<double>(values.size(), values.data());
+}
 
 /// Every column of a CSV the harness wrote, by its header name.
 py::dict columns(const std::string& path) {
@@ -82,8 +84,9 @@ PYBIND11_MODULE(pta, m) {
   m.attr("__version__") = PTA_VERSION;
   // The harness's progress lines go to stderr as the command's do; warnings and errors only, unless asked.
   spdlog::set_level(spdlog::level::warn);
-  m.def("set_log_level", [](const std::string& level) { spdlog::set_level(spdlog::level::from_str(level)); },
-        py::arg("level"), "debug, info, warn, error or off");
+  m.def(
+      "set_log_level", [](const std::string& level) { spdlog::set_level(spdlog::level::from_str(level)); },
+      py::arg("level"), "debug, info, warn, error or off");
 
   py::class_<model::Plant>(m, "Plant", "a plant file: valve, PTA maps and mass-spring-damper (SI units)")
       .def("rest_pressure", &model::Plant::rest_pressure, py::arg("position_m"),
@@ -93,89 +96,103 @@ PYBIND11_MODULE(pta, m) {
         return py::dict(py::arg("z_min_m") = r.z_min, py::arg("z_max_m") = r.z_max, py::arg("p_min_Pa") = r.p_min,
                         py::arg("p_max_Pa") = r.p_max);
       });
-  m.def("load_plant", &file::load_plant, py::arg("path"), "reads and checks a plant file (an error naming the field and the rule)");
+  m.def("load_plant", &file::load_plant, py::arg("path"),
+        "reads and checks a plant file (an error naming the field and the rule)");
 
-  m.def("load_controller", [](const std::string& path) {
-    const file::ControllerFile c = file::load_controller(path);
-    const controller::ControllerSettings& s = c.settings;
-    return py::dict(py::arg("model") = c.model_path, py::arg("control_period_s") = s.control_period,
-                    py::arg("feasibility_threshold") = s.feasibility_threshold,
-                    py::arg("pressure_gain_kg_per_s_Pa") = s.gains.pressure,
-                    py::arg("integral_gain_Pa_per_m_s") = s.gains.integral);
-  }, py::arg("path"), "reads and checks a controller file");
+  m.def(
+      "load_controller",
+      [](const std::string& path) {
+        const file::ControllerFile c = file::load_controller(path);
+        const controller::ControllerSettings& s = c.settings;
+        return py::dict(py::arg("model") = c.model_path, py::arg("control_period_s") = s.control_period,
+                        py::arg("feasibility_threshold") = s.feasibility_threshold,
+                        py::arg("pressure_gain_kg_per_s_Pa") = s.gains.pressure,
+                        py::arg("integral_gain_Pa_per_m_s") = s.gains.integral);
+      },
+      py::arg("path"), "reads and checks a controller file");
 
-  m.def("load_scenario", [](const std::string& path) { return scenario_dict(harness::load_scenario(path)); },
-        py::arg("path"), "reads and checks a scenario file: its moves and checks as a dict");
+  m.def(
+      "load_scenario", [](const std::string& path) { return scenario_dict(harness::load_scenario(path)); },
+      py::arg("path"), "reads and checks a scenario file: its moves and checks as a dict");
 
-  m.def("simulate", [](const std::string& plant, const std::string& valve, double period, double duration,
-                       std::optional<double> initial_pressure, int substeps) {
-    const std::vector<harness::OpenLoopSample> samples =
-        harness::simulate_valve_file({plant, valve, period, duration, initial_pressure, substeps});
-    std::vector<double> t, v, z, z_dot, p_rel, mdot, force, volume;
-    for (const harness::OpenLoopSample& s : samples) {
-      t.push_back(s.t);
-      v.push_back(s.valve);
-      z.push_back(s.state.z);
-      z_dot.push_back(s.state.z_dot);
-      p_rel.push_back(s.state.p_rel);
-      mdot.push_back(s.outputs.mass_flow);
-      force.push_back(s.outputs.force);
-      volume.push_back(s.outputs.volume);
-    }
-    return py::dict(py::arg("t_s") = array(t), py::arg("v") = array(v), py::arg("z_m") = array(z),
-                    py::arg("z_dot_m_per_s") = array(z_dot), py::arg("p_rel_Pa") = array(p_rel),
-                    py::arg("mdot_kg_per_s") = array(mdot), py::arg("F_N") = array(force),
-                    py::arg("V_m3") = array(volume));
-  }, py::arg("plant"), py::arg("valve"), py::kw_only(), py::arg("period") = 1e-3, py::arg("duration") = 0.0,
-     py::arg("initial_pressure") = py::none(), py::arg("substeps") = 1,
-     "open loop: the plant driven by a valve profile CSV, as `pta-harness simulate`");
+  m.def(
+      "simulate",
+      [](const std::string& plant, const std::string& valve, double period, double duration,
+         std::optional<double> initial_pressure, int substeps) {
+        const std::vector<harness::OpenLoopSample> samples =
+            harness::simulate_valve_file({plant, valve, period, duration, initial_pressure, substeps});
+        std::vector<double> t, v, z, z_dot, p_rel, mdot, force, volume;
+        for (const harness::OpenLoopSample& s : samples) {
+          t.push_back(s.t);
+          v.push_back(s.valve);
+          z.push_back(s.state.z);
+          z_dot.push_back(s.state.z_dot);
+          p_rel.push_back(s.state.p_rel);
+          mdot.push_back(s.outputs.mass_flow);
+          force.push_back(s.outputs.force);
+          volume.push_back(s.outputs.volume);
+        }
+        return py::dict(py::arg("t_s") = array(t), py::arg("v") = array(v), py::arg("z_m") = array(z),
+                        py::arg("z_dot_m_per_s") = array(z_dot), py::arg("p_rel_Pa") = array(p_rel),
+                        py::arg("mdot_kg_per_s") = array(mdot), py::arg("F_N") = array(force),
+                        py::arg("V_m3") = array(volume));
+      },
+      py::arg("plant"), py::arg("valve"), py::kw_only(), py::arg("period") = 1e-3, py::arg("duration") = 0.0,
+      py::arg("initial_pressure") = py::none(), py::arg("substeps") = 1,
+      "open loop: the plant driven by a valve profile CSV, as `pta-harness simulate`");
 
-  m.def("run", [](const std::string& scenario, const std::string& out, bool inproc, const std::string& controller_build,
-                  bool without_faults, const std::string& bus, bool rig) {
-    harness::RunRequest request;
-    request.scenario = scenario;
-    request.out = out;
-    request.inproc = inproc;
-    request.controller_build = controller_build;
-    request.without_faults = without_faults;
-    request.bus = bus;
-    request.rig = rig;
-    request.progress = false;
-    request.bin_dir = programs_folder();
-    harness::RunOutcome outcome;
-    {
-      py::gil_scoped_release released; // a run takes a while: other Python threads go on meanwhile
-      outcome = harness::run_and_report(request);
-    }
-    py::dict result = from_json(text_of(outcome.out_dir + "/summary.json"));
-    result["out"] = outcome.out_dir;
-    result["passed"] = outcome.result.passed();
-    result["signals"] = columns(outcome.out_dir + "/signals.csv");
-    return result;
-  }, py::arg("scenario"), py::kw_only(), py::arg("out") = "", py::arg("inproc") = false,
-     py::arg("controller_build") = "", py::arg("without_faults") = false, py::arg("bus") = "", py::arg("rig") = false,
-     "runs a scenario as `pta-harness run` and returns summary.json as a dict (verdict, checks with value, unit and "
-     "limit) with 'passed', 'out' and 'signals' (signals.csv's columns as numpy arrays)");
+  m.def(
+      "run",
+      [](const std::string& scenario, const std::string& out, bool inproc, const std::string& controller_build,
+         bool without_faults, const std::string& bus, bool rig) {
+        harness::RunRequest request;
+        request.scenario = scenario;
+        request.out = out;
+        request.inproc = inproc;
+        request.controller_build = controller_build;
+        request.without_faults = without_faults;
+        request.bus = bus;
+        request.rig = rig;
+        request.progress = false;
+        request.bin_dir = programs_folder();
+        harness::RunOutcome outcome;
+        {
+          py::gil_scoped_release released; // a run takes a while: other Python threads go on meanwhile
+          outcome = harness::run_and_report(request);
+        }
+        py::dict result = from_json(text_of(outcome.out_dir + "/summary.json"));
+        result["out"] = outcome.out_dir;
+        result["passed"] = outcome.result.passed();
+        result["signals"] = columns(outcome.out_dir + "/signals.csv");
+        return result;
+      },
+      py::arg("scenario"), py::kw_only(), py::arg("out") = "", py::arg("inproc") = false,
+      py::arg("controller_build") = "", py::arg("without_faults") = false, py::arg("bus") = "", py::arg("rig") = false,
+      "runs a scenario as `pta-harness run` and returns summary.json as a dict (verdict, checks with value, unit and "
+      "limit) with 'passed', 'out' and 'signals' (signals.csv's columns as numpy arrays)");
 
-  m.def("diagnose", [](const std::string& recording, const std::string& plant, const std::string& out,
-                       const std::vector<std::string>& candidates, int threads) {
-    harness::DiagnoseRequest request;
-    request.recording = recording;
-    request.plant = plant;
-    if (!out.empty()) request.out = out;
-    request.fit.candidates = candidates;
-    request.fit.threads = threads;
-    std::string json;
-    {
-      py::gil_scoped_release released;
-      json = harness::diagnose_into_folder(request, [](const std::string& line) { spdlog::info("{}", line); }).json;
-    }
-    py::dict result = from_json(json);
-    result["out"] = request.out;
-    return result;
-  }, py::arg("recording"), py::kw_only(), py::arg("plant"), py::arg("out") = "",
-     py::arg("candidates") = std::vector<std::string>{}, py::arg("threads") = diagnose::Options{}.threads,
-     "what the model gets wrong in a recording, as `pta-harness diagnose`: diagnosis.json as a dict, with 'out'");
+  m.def(
+      "diagnose",
+      [](const std::string& recording, const std::string& plant, const std::string& out,
+         const std::vector<std::string>& candidates, int threads) {
+        harness::DiagnoseRequest request;
+        request.recording = recording;
+        request.plant = plant;
+        if (!out.empty()) request.out = out;
+        request.fit.candidates = candidates;
+        request.fit.threads = threads;
+        std::string json;
+        {
+          py::gil_scoped_release released;
+          json = harness::diagnose_into_folder(request, [](const std::string& line) { spdlog::info("{}", line); }).json;
+        }
+        py::dict result = from_json(json);
+        result["out"] = request.out;
+        return result;
+      },
+      py::arg("recording"), py::kw_only(), py::arg("plant"), py::arg("out") = "",
+      py::arg("candidates") = std::vector<std::string>{}, py::arg("threads") = diagnose::Options{}.threads,
+      "what the model gets wrong in a recording, as `pta-harness diagnose`: diagnosis.json as a dict, with 'out'");
 
   // The harness's errors as Python's: bad input is a ValueError naming the file and the rule, a held folder a
   // RuntimeError naming its holder.

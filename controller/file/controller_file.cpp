@@ -38,8 +38,7 @@ ControllerFile read_controller(YamlMap& root, const std::string& folder) {
   ControllerFile out;
   const std::filesystem::path model = root.text("model");
   out.model_path = (model.is_absolute() ? model : std::filesystem::path(folder) / model).lexically_normal().string();
-  if (!std::filesystem::is_regular_file(out.model_path))
-    root.fail("model", "no plant file at " + out.model_path);
+  if (!std::filesystem::is_regular_file(out.model_path)) root.fail("model", "no plant file at " + out.model_path);
   controller::ControllerSettings& s = out.settings;
   s.control_period = root.within("control_period", 1e-5, 0.1);
   YamlMap gains = root.map("gains");

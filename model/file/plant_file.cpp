@@ -40,8 +40,8 @@ void require_on_range(YamlMap& maps, const std::string& key, const model::Polyno
       const double value = surface.evaluate(z, p).value;
       if (strictly_positive ? !(value > 0.0) : value < 0.0)
         maps.fail(key, std::string(strictly_positive ? "volume must be positive" : "force must not be negative") +
-                           " inside its range (" + show_number(value) + " at z = " + show_number(z) + " m, p_rel = " + show_number(p) +
-                           " Pa)");
+                           " inside its range (" + show_number(value) + " at z = " + show_number(z) +
+                           " m, p_rel = " + show_number(p) + " Pa)");
     }
 }
 

@@ -165,9 +165,7 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
     case YAML_DOCUMENT_START_EVENT: // a file is one document: a second one would be ignored silently
       if (++documents > 1) refuse("a second document (---) at line " + std::to_string(line) + ": a file holds one");
       break;
-    case YAML_STREAM_END_EVENT:
-      done = true;
-      break;
+    case YAML_STREAM_END_EVENT: done = true; break;
     default: // the stream's start, a document's end
       break;
     }
@@ -178,9 +176,9 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
 /// A scalar's number as YAML writes numbers: decimal, with an optional sign and exponent, or .inf and .nan.
 bool parse_number(const std::string& text, double& value) {
   static const std::map<std::string, double, std::less<>> special = {
-      {".inf", INFINITY}, {".Inf", INFINITY}, {".INF", INFINITY}, {"+.inf", INFINITY}, {"+.Inf", INFINITY},
-      {"+.INF", INFINITY}, {"-.inf", -INFINITY}, {"-.Inf", -INFINITY}, {"-.INF", -INFINITY},
-      {".nan", NAN}, {".NaN", NAN}, {".NAN", NAN}};
+      {".inf", INFINITY},   {".Inf", INFINITY},  {".INF", INFINITY},   {"+.inf", INFINITY},
+      {"+.Inf", INFINITY},  {"+.INF", INFINITY}, {"-.inf", -INFINITY}, {"-.Inf", -INFINITY},
+      {"-.INF", -INFINITY}, {".nan", NAN},       {".NaN", NAN},        {".NAN", NAN}};
   if (const auto found = special.find(text); found != special.end()) {
     value = found->second;
     return true;
@@ -286,10 +284,9 @@ int YamlMap::integer(const std::string& key, int fallback) {
 }
 
 bool YamlMap::boolean(const std::string& key) {
-  static const std::set<std::string, std::less<>> yes = {"true", "True", "TRUE", "yes", "Yes", "YES",
-                                                          "on",   "On",   "ON"};
-  static const std::set<std::string, std::less<>> no = {"false", "False", "FALSE", "no", "No", "NO",
-                                                         "off",   "Off",   "OFF"};
+  static const std::set<std::string, std::less<>> yes = {"true", "True", "TRUE", "yes", "Yes", "YES", "on", "On", "ON"};
+  static const std::set<std::string, std::less<>> no = {"false", "False", "FALSE", "no", "No",
+                                                        "NO",    "off",   "Off",   "OFF"};
   const YamlNode& node = required(key);
   if (node.kind == Kind::scalar && yes.contains(node.text)) return true;
   if (node.kind == Kind::scalar && no.contains(node.text)) return false;
@@ -356,7 +353,8 @@ double YamlMap::not_negative(const std::string& key) {
 
 double YamlMap::within(const std::string& key, double lo, double hi) {
   const double value = number(key);
-  if (!(value >= lo && value <= hi)) fail(key, "must lie in [" + show_number(lo) + ", " + show_number(hi) + "] (got " + show_number(value) + ")");
+  if (!(value >= lo && value <= hi))
+    fail(key, "must lie in [" + show_number(lo) + ", " + show_number(hi) + "] (got " + show_number(value) + ")");
   return value;
 }
 

@@ -28,12 +28,12 @@ public:
 struct YamlNode {
   enum class Kind : unsigned char { null, scalar, sequence, mapping };
   Kind kind = Kind::null;
-  std::string text;                                     ///< a scalar's text
-  std::vector<YamlNode> items;                          ///< a sequence's items
-  std::vector<std::string> keys;                        ///< a mapping's keys (scalars), in order
-  std::vector<YamlNode> values;                         ///< a mapping's values, keys[k]'s at k (a pair would need
-                                                        ///< YamlNode complete here)
-  int line = 0;                                         ///< 1-based line where the node starts
+  std::string text;              ///< a scalar's text
+  std::vector<YamlNode> items;   ///< a sequence's items
+  std::vector<std::string> keys; ///< a mapping's keys (scalars), in order
+  std::vector<YamlNode> values;  ///< a mapping's values, keys[k]'s at k (a pair would need
+                                 ///< YamlNode complete here)
+  int line = 0;                  ///< 1-based line where the node starts
   [[nodiscard]] const YamlNode* field(const std::string& key) const;
 };
 

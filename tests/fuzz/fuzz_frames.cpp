@@ -26,7 +26,9 @@ struct Nodes {
   std::unique_ptr<protocol::Transport> listener = protocol::open_transport("inproc:fuzz");
 };
 
-bool finite(const model::PlantState& x) { return std::isfinite(x.z) && std::isfinite(x.z_dot) && std::isfinite(x.p_rel); }
+bool finite(const model::PlantState& x) {
+  return std::isfinite(x.z) && std::isfinite(x.z_dot) && std::isfinite(x.p_rel);
+}
 
 } // namespace
 
@@ -49,8 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!finite(state.physics.plant)) std::abort(); // the rig must refuse what would break its physics
       for (int k = 0; k < out.count; ++k) node.handle(out.frames[static_cast<std::size_t>(k)]);
     }
-    while (nodes.listener->receive(std::chrono::nanoseconds(0))) {
-    }
+    while (nodes.listener->receive(std::chrono::nanoseconds(0))) {}
   }
   return 0;
 }

@@ -19,7 +19,8 @@ std::string library_folder() {
   const fs::path folder = fs::temp_directory_path() / ("pta-fuzz-loaders-" + std::to_string(::getpid()));
   fs::create_directories(folder);
   for (const char* part : {"plants", "controllers", "valve", "grids"})
-    if (!fs::exists(folder / part)) fs::create_directory_symlink(fs::path(PTA_SOURCE_DIR) / "scenarios" / part, folder / part);
+    if (!fs::exists(folder / part))
+      fs::create_directory_symlink(fs::path(PTA_SOURCE_DIR) / "scenarios" / part, folder / part);
   return folder.string();
 }
 

@@ -32,16 +32,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   socketcand::MessageSplitter splitter;
   splitter.feed(std::string_view(reinterpret_cast<const char*>(data), size), [](std::string_view body) {
     if (const auto frame = socketcand::parse_send(body)) {
-      const auto back = reparse(socketcand::format_send(*frame), [](std::string_view b) {
-        return socketcand::parse_send(b);
-      });
+      const auto back =
+          reparse(socketcand::format_send(*frame), [](std::string_view b) { return socketcand::parse_send(b); });
       if (!back || !same(*back, *frame)) std::abort();
     }
     double time = 0.0;
     if (const auto frame = socketcand::parse_frame(body, &time)) {
-      const auto back = reparse(socketcand::format_frame(*frame, time), [](std::string_view b) {
-        return socketcand::parse_frame(b);
-      });
+      const auto back = reparse(socketcand::format_frame(*frame, time),
+                                [](std::string_view b) { return socketcand::parse_frame(b); });
       if (!back || !same(*back, *frame)) std::abort();
     }
   });

@@ -89,7 +89,8 @@ void client(std::uint16_t port, std::size_t self, std::size_t clients, double ra
     frame.id = first_id + static_cast<std::uint32_t>(self);
     frame.dlc = 8;
     const auto number = static_cast<std::uint32_t>(k);
-    const auto sent_us = static_cast<std::uint32_t>(std::chrono::duration<double, std::micro>(Clock::now() - epoch).count());
+    const auto sent_us =
+        static_cast<std::uint32_t>(std::chrono::duration<double, std::micro>(Clock::now() - epoch).count());
     std::memcpy(frame.data.data(), &number, 4);
     std::memcpy(frame.data.data() + 4, &sent_us, 4);
     if (bus->send(frame)) ++result.sent;
@@ -106,8 +107,8 @@ int main(int argc, char** argv) try {
   }
   const auto port = static_cast<std::uint16_t>(std::stoul(argv[1]));
   const std::size_t clients = argc >= 5 ? std::stoul(argv[2]) : 10;
-  const double rate = argc >= 5 ? std::stod(argv[3]) : 1000.0;    // Hz
-  const double seconds = argc >= 5 ? std::stod(argv[4]) : 60.0;   // s
+  const double rate = argc >= 5 ? std::stod(argv[3]) : 1000.0;  // Hz
+  const double seconds = argc >= 5 ? std::stod(argv[4]) : 60.0; // s
   const bool with_flood = argc != 6 || std::string(argv[5]) != "0";
   const auto epoch = Clock::now();
 
@@ -117,13 +118,13 @@ int main(int argc, char** argv) try {
   std::atomic<std::uint64_t> flood_sent{0};
   std::thread flood_drain([&] { // the flooder reads (it floods; not reading is the other client's fault)
     std::vector<char> sink(1 << 16);
-    while (flooder >= 0 && !done && ::recv(flooder, sink.data(), sink.size(), 0) > 0) {
-    }
+    while (flooder >= 0 && !done && ::recv(flooder, sink.data(), sink.size(), 0) > 0) {}
   });
   std::thread flood([&] {
     std::string chunk;
     for (int k = 0; k < 256; ++k) chunk += "< send 7ff 8 00 00 00 00 00 00 00 00 >";
-    while (flooder >= 0 && !done && ::send(flooder, chunk.data(), chunk.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(chunk.size()))
+    while (flooder >= 0 && !done &&
+           ::send(flooder, chunk.data(), chunk.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(chunk.size()))
       flood_sent += 256;
   });
 
@@ -149,8 +150,11 @@ int main(int argc, char** argv) try {
     for (std::size_t j = 0; j < clients; ++j)
       if (j != k) missing += results[j].sent - r.from[j];
     lost += missing;
-    per_client.push_back({{"sent", r.sent}, {"received", r.received}, {"lost", missing},
-                          {"out_of_order", r.out_of_order}, {"flood_received", r.flood_received},
+    per_client.push_back({{"sent", r.sent},
+                          {"received", r.received},
+                          {"lost", missing},
+                          {"out_of_order", r.out_of_order},
+                          {"flood_received", r.flood_received},
                           {"latency_p99_s", r.latency.quantile(0.99)}});
   }
   for (const auto& r : results) all.merge(r.latency);

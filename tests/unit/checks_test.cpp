@@ -97,7 +97,7 @@ TEST(Checks, SweepVerdictIsTheShortestTBeforeTheFirstFailure) {
   const CheckResult& verdict = results.back();
   EXPECT_EQ(verdict.check.kind, "sweep_shortest_duration");
   EXPECT_DOUBLE_EQ(verdict.value, 1.0); // T = 0.8 s (move 2) fails
-  EXPECT_FALSE(verdict.passed);          // 1.0 s is above the 0.9 s required
+  EXPECT_FALSE(verdict.passed);         // 1.0 s is above the 0.9 s required
   EXPECT_NE(verdict.message.find("T = 0.800 s fails"), std::string::npos) << verdict.message;
   EXPECT_NE(verdict.message.find("max |e| 1.000 mm"), std::string::npos) << verdict.message;
 }
@@ -114,7 +114,8 @@ TEST(Checks, ProgressCountsTheChecksOrTheSweepsSteps) {
   EXPECT_EQ(checks_so_far(run.scenario, run.trace, 1.9), "sweep: 0 of 2 T run");
   EXPECT_EQ(checks_so_far(run.scenario, run.trace, 2.5), "sweep: 1 of 2 T run, T = 1.000 s passes");
   const std::string done = checks_so_far(run.scenario, run.trace, 4.0);
-  EXPECT_EQ(done.rfind("sweep: 2 of 2 T run, T = 1.000 s passes, T = 0.800 s fails (max_tracking_error: ", 0), 0U) << done;
+  EXPECT_EQ(done.rfind("sweep: 2 of 2 T run, T = 1.000 s passes, T = 0.800 s fails (max_tracking_error: ", 0), 0U)
+      << done;
 }
 
 /// One move of 1 s at 0.5 s from 18 to 26 mm in a 3 s run, traced at 1 kHz as the recorder does: the reference of
@@ -276,8 +277,8 @@ TEST(Checks, CountsOfTheRunAgainstTheirLimits) {
   EXPECT_FALSE(run.evaluate(check("deadline_misses", 2.0, 0), {3.0, 0.0}).passed);
   const Check lost = range("sensor_frames_lost", 100.0, 600.0);
   EXPECT_TRUE(run.evaluate(lost, {0.0, 300.0}).passed);
-  EXPECT_FALSE(run.evaluate(lost, {0.0, 0.0}).passed);    // the fault did not act
-  EXPECT_FALSE(run.evaluate(lost, {0.0, 900.0}).passed);  // far more than it should
+  EXPECT_FALSE(run.evaluate(lost, {0.0, 0.0}).passed);   // the fault did not act
+  EXPECT_FALSE(run.evaluate(lost, {0.0, 900.0}).passed); // far more than it should
 }
 
 TEST(Checks, RigResponsiveNamesTheStallsLengthAndTime) {

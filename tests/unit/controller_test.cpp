@@ -78,9 +78,9 @@ TEST(Controller, ValveInversionAnswersTheDeadBandEdge) {
   const model::Plant nominal = test::pta200();
   const model::Valve banded{model::ConductanceTable({-1.0, -0.1, 0.1, 1.0}, {-1.5e-8, 0.0, 0.0, 1.5e-8}),
                             nominal.valve().flow_function, nominal.valve().supply_pressure};
-  const model::Plant plant(std::make_shared<model::PolynomialMaps>(
-                               dynamic_cast<const model::PolynomialMaps&>(nominal.maps())),
-                           nominal.load(), nominal.gas(), banded);
+  const model::Plant plant(
+      std::make_shared<model::PolynomialMaps>(dynamic_cast<const model::PolynomialMaps&>(nominal.maps())),
+      nominal.load(), nominal.gas(), banded);
   const model::PlantState x{0.02, 0.0, 3e4};
   EXPECT_EQ(controller::invert_valve(plant, x, 0.0).v, 0.0);
   EXPECT_NEAR(controller::invert_valve(plant, x, 1e-12).v, 0.1, 1e-6);
@@ -140,8 +140,8 @@ TEST(Controller, FeasibilityFindsThePeakFlowFractionOfADenseSampling) {
           if (ff.u_ff > 0.0) dense[0] = std::max(dense[0], ff.u_ff / plant.valve_mass_flow(ff.x_d, 1.0));
           if (ff.u_ff < 0.0) dense[1] = std::max(dense[1], ff.u_ff / plant.valve_mass_flow(ff.x_d, -1.0));
         }
-        const std::string move = std::to_string(from) + " -> " + std::to_string(to) + " m in " +
-                                 std::to_string(duration) + " s";
+        const std::string move =
+            std::to_string(from) + " -> " + std::to_string(to) + " m in " + std::to_string(duration) + " s";
         // A move's peak in the other direction is zero but for rounding (up to 4e-15 with fused multiply-add).
         constexpr double rounding = 1e-12;
         EXPECT_GE(f.peak_inflow_fraction, dense[0] * (1.0 - 1e-9) - rounding) << move;
@@ -197,9 +197,8 @@ TEST(Controller, FeedbackRemovesTheSteadyErrorOfASofterSpringAndTheIntegratorHol
     // carries exactly that offset.
     const ClosedLoopSample& rest = trace[static_cast<size_t>(std::lround((move_end + 1.0) / 1e-3))];
     const double target = rest.control.reference.y;
-    const double needed = controller::solve_pressure(soft, target,
-                                                     soft.load().stiffness * target - soft.load().mass *
-                                                                                          model::standard_gravity)
+    const double needed = controller::solve_pressure(
+                              soft, target, soft.load().stiffness * target - soft.load().mass * model::standard_gravity)
                               .p_rel;
     const double offset = rest.control.pressure_reference - rest.control.x3_d;
     EXPECT_LT(offset, 0.0);
@@ -360,8 +359,7 @@ TEST(ControllerNode, ALockstepRunIsAnnouncedOnceAndThenWaitsSilently) {
   early.handle(start);
   EXPECT_FALSE(early.should_announce());
   EXPECT_TRUE(other->receive(std::chrono::nanoseconds(0)).has_value()); // the announcements went out
-  while (other->receive(std::chrono::nanoseconds(0))) {
-  }
+  while (other->receive(std::chrono::nanoseconds(0))) {}
   // An emulator that joins now calls the roll with its heartbeat: the quiet node answers it, once per call.
   protocol::CanFrame roll_call;
   ASSERT_TRUE(protocol::encode(protocol::HeartbeatRig{}, roll_call));

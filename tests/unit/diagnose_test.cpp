@@ -66,7 +66,8 @@ TEST(Declarations, EveryConditionSetsAFieldOfItsOwn) {
     for (const emulator::Condition& b : emulator::conditions()) {
       if (&a == &b || a.field == nullptr || b.field == nullptr) continue;
       emulator::RigConditions conditions;
-      EXPECT_NE(&a.field(conditions), &b.field(conditions)) << a.name << a.inject_name << " " << b.name << b.inject_name;
+      EXPECT_NE(&a.field(conditions), &b.field(conditions))
+          << a.name << a.inject_name << " " << b.name << b.inject_name;
     }
 }
 
@@ -128,8 +129,8 @@ TEST(Replay, TheRigsOwnPhysicsReplaysItsRecordingToTheSmoothingsAccuracy) {
   const ReplayData data = prepare_replay(r, check_recording(r, reference_plant()), 0.3);
   const Model nominal{&reference_plant(), {}, {}};
   const Agreement a = agreement(r, predict_all(nominal, data), [](size_t) { return true; });
-  EXPECT_LT(a.rms_z, 1e-7);  // m: the smoothed start's velocity error, no more
-  EXPECT_LT(a.rms_p, 0.5);   // Pa
+  EXPECT_LT(a.rms_z, 1e-7); // m: the smoothed start's velocity error, no more
+  EXPECT_LT(a.rms_p, 0.5);  // Pa
   EXPECT_GT(a.fit_z, 99.9);
 }
 

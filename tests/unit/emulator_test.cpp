@@ -53,10 +53,10 @@ TEST(RigPhysics, TheNominalDerivativeIsTheGeneralOneToRounding) {
     const double v = k < 1500 ? 1.0 : -1.0; // through the relief pressure and back
     a = nominal.advance(a, v, 1e-3, 1);
     b = general.advance(b, v, 1e-3, 1);
-    ASSERT_NEAR(a.plant.z, b.plant.z, 1e-15) << "step " << k;          // m
-    ASSERT_NEAR(a.plant.z_dot, b.plant.z_dot, 1e-12) << "step " << k;  // m/s
-    ASSERT_NEAR(a.plant.p_rel, b.plant.p_rel, 1e-8) << "step " << k;   // Pa
-    ASSERT_NEAR(a.gas_mass, b.gas_mass, 1e-15) << "step " << k;        // kg
+    ASSERT_NEAR(a.plant.z, b.plant.z, 1e-15) << "step " << k;         // m
+    ASSERT_NEAR(a.plant.z_dot, b.plant.z_dot, 1e-12) << "step " << k; // m/s
+    ASSERT_NEAR(a.plant.p_rel, b.plant.p_rel, 1e-8) << "step " << k;  // Pa
+    ASSERT_NEAR(a.gas_mass, b.gas_mass, 1e-15) << "step " << k;       // kg
     highest = std::max(highest, a.plant.p_rel);
   }
   EXPECT_GT(highest, relief.pressure);
@@ -223,8 +223,9 @@ TEST(Conditions, InjectionNamesAreTheValueNamesOfInjectKind) {
   for (const emulator::Condition& c : emulator::conditions()) {
     if (c.kind == emulator::InjectKind::none) continue;
     const auto& table = protocol::inject_kind_values;
-    const auto entry = std::find_if(std::begin(table), std::end(table),
-                                    [&](const protocol::ValueName& v) { return v.raw == static_cast<std::int64_t>(c.kind); });
+    const auto entry = std::find_if(std::begin(table), std::end(table), [&](const protocol::ValueName& v) {
+      return v.raw == static_cast<std::int64_t>(c.kind);
+    });
     ASSERT_NE(entry, std::end(table)) << c.inject_name;
     EXPECT_EQ(entry->name, c.inject_name);
   }

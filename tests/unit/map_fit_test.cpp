@@ -44,8 +44,7 @@ TEST(MapFit, RecoversAnExactPolynomial) {
       grid.push_back({z, p, truth.evaluate(z, p).value, 0.0});
     }
   const SurfaceFit fit = fit_surface(grid, 3, 2, false);
-  for (const MapPoint& q : grid)
-    EXPECT_NEAR(fit.surface.evaluate(q.z, q.p_rel).value, q.force, 1e-10 * fit.full_scale);
+  for (const MapPoint& q : grid) EXPECT_NEAR(fit.surface.evaluate(q.z, q.p_rel).value, q.force, 1e-10 * fit.full_scale);
   EXPECT_LT(fit.residual_rms, 1e-9);
   EXPECT_TRUE(fit.warnings.empty());
   EXPECT_GT(fit.condition_number, 1.0);

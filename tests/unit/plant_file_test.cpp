@@ -9,13 +9,14 @@
 
 #include <fstream>
 
-
 namespace pta::file {
 namespace {
 
 std::string reference_text() { return test::source_text("scenarios/plants/pta200.yaml"); }
 
-std::string edited(const std::string& from, const std::string& to) { return test::replaced(reference_text(), from, to); }
+std::string edited(const std::string& from, const std::string& to) {
+  return test::replaced(reference_text(), from, to);
+}
 
 void expect_refused(const std::string& text, const std::string& field, const std::string& rule) {
   try {
@@ -40,7 +41,9 @@ TEST(PlantFile, ReferenceRigLoadsWithItsFigures) {
   EXPECT_NE(dynamic_cast<const model::GeometryMap*>(&geometry.maps()), nullptr);
 }
 
-TEST(PlantFile, MissingFieldIsRefused) { expect_refused(edited("  damping: 400", "  # no damping"), "load.damping", "missing"); }
+TEST(PlantFile, MissingFieldIsRefused) {
+  expect_refused(edited("  damping: 400", "  # no damping"), "load.damping", "missing");
+}
 
 TEST(PlantFile, UnknownFieldIsRefused) {
   expect_refused(edited("  mass: 10", "  mass: 10\n  masss: 11"), "load.masss", "unknown field");
@@ -82,8 +85,7 @@ TEST(PlantFile, ForceNegativeInsideItsRangeIsRefused) {
 }
 
 TEST(PlantFile, PolytropicExponentOutsideIsothermalToAdiabaticIsRefused) {
-  expect_refused(edited("polytropic_exponent: 1.2", "polytropic_exponent: 1.6"), "gas.polytropic_exponent",
-                 "[1, 1.4]");
+  expect_refused(edited("polytropic_exponent: 1.2", "polytropic_exponent: 1.6"), "gas.polytropic_exponent", "[1, 1.4]");
 }
 
 TEST(PlantFile, UnknownMapKindIsRefused) {

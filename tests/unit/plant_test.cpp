@@ -52,8 +52,12 @@ TEST(Plant, ValveFlowLimitsAreTheFlowsAtFullOpening) {
 TEST(Plant, RigidClosedChamberKeepsPressure) {
   const Plant plant = test::pta200_geometry();
   const double p0 = 4.2e4;
-  const double p = closed_chamber_pressure(plant, p0, 2.0, 1e-3, [](double) { return std::array{0.02, 0.0}; },
-                                           [](double, double) {});
+  const double p = closed_chamber_pressure(
+      plant, p0, 2.0, 1e-3,
+      [](double) {
+        return std::array{0.02, 0.0};
+      },
+      [](double, double) {});
   EXPECT_NEAR(p, p0, 1e-12 * p0);
 }
 
@@ -84,8 +88,8 @@ TEST(Plant, IsothermalFillingAddsTheIntegratedMassFlow) {
   const Plant reference = test::pta200();
   Gas isothermal = reference.gas();
   isothermal.polytropic_exponent = 1.0;
-  const Plant plant(std::shared_ptr<const ChamberMaps>(&reference.maps(), [](const ChamberMaps*) {}),
-                    reference.load(), isothermal, reference.valve());
+  const Plant plant(std::shared_ptr<const ChamberMaps>(&reference.maps(), [](const ChamberMaps*) {}), reference.load(),
+                    isothermal, reference.valve());
   const auto gas_mass = [&](const std::array<double, 4>& s) {
     const double volume = plant.maps().evaluate(s[0], s[2]).volume.value;
     return (s[2] + isothermal.ambient_pressure) * volume / (isothermal.gas_constant * isothermal.temperature);
@@ -157,7 +161,8 @@ TEST(Plant, CompiledMapSamplersGiveTheMapsEvaluation) {
   };
   [&]<size_t... k>(std::index_sequence<k...>) {
     (check(std::tuple_element_t<k, detail::CompiledSamplers>::degrees, true), ...);
-  }(std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
+  }
+  (std::make_index_sequence<std::tuple_size_v<detail::CompiledSamplers>>{});
   check({2, 2, 1, 1}, false);
   check({6, 1, 2, 1}, false);
 }
@@ -211,9 +216,11 @@ TEST(Plant, Rk4ConvergesAtFourthOrderAgainstDormandPrince) {
   double errors[3] = {0, 0, 0};
   for (int level = 0; level < 3; ++level) {
     const std::vector<PlantState> trajectory = run(Rk4{2 << level});
-    for (size_t k = 0; k < exact.size(); ++k) errors[level] = std::max(errors[level], std::abs(trajectory[k].z - exact[k].z));
+    for (size_t k = 0; k < exact.size(); ++k)
+      errors[level] = std::max(errors[level], std::abs(trajectory[k].z - exact[k].z));
   }
-  const std::string shown = std::to_string(errors[0]) + " " + std::to_string(errors[1]) + " " + std::to_string(errors[2]);
+  const std::string shown =
+      std::to_string(errors[0]) + " " + std::to_string(errors[1]) + " " + std::to_string(errors[2]);
   EXPECT_NEAR(errors[0] / errors[1], 16.0, 3.0) << shown;
   EXPECT_NEAR(errors[1] / errors[2], 16.0, 3.0) << shown;
   EXPECT_GT(errors[2], 1e-12) << "the finest error must stay well above the reference's own";
@@ -244,8 +251,7 @@ TEST(Plant, FlatCoordinatesEqualOutputAndItsDerivatives) {
   const double h = 1e-4;
   std::vector<PlantState> states{rest};
   const DormandPrince integrator{1e-13, 1e-13};
-  for (int k = 0; k < 3000; ++k)
-    states.push_back(integrator.advance(plant, states.back(), k < 1500 ? 0.5 : -0.5, h));
+  for (int k = 0; k < 3000; ++k) states.push_back(integrator.advance(plant, states.back(), k < 1500 ? 0.5 : -0.5, h));
   double worst_velocity = 0.0, worst_acceleration = 0.0, worst_simulated = 0.0, largest_acceleration = 0.0;
   for (size_t k = 1; k + 1 < states.size(); ++k) {
     if (k == 1500) continue; // the valve switches here: y'' jumps

@@ -1,9 +1,9 @@
 // The wire: DBC reader, codec with range and counter checks, candump log lines.
 
 #include "protocol/candump_log.hpp"
-#include "protocol/frame_log.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/dbc.hpp"
+#include "protocol/frame_log.hpp"
 #include "protocol/socketcand.hpp"
 #include "test_support.hpp"
 
@@ -86,7 +86,8 @@ void expect_refused_dbc(const std::string& text, const std::string& why) {
 
 TEST(Dbc, BrokenDefinitionsAreRefusedWithTheLine) {
   expect_refused_dbc("BO_ 1 A: 8 X\n SG_ S : 0|8@0+ (1,0) [0|1] \"\" Y\n", "big-endian");
-  expect_refused_dbc("BO_ 1 A: 8 X\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" Y\n SG_ T : 4|8@1+ (1,0) [0|1] \"\" Y\n", "overlaps");
+  expect_refused_dbc("BO_ 1 A: 8 X\n SG_ S : 0|8@1+ (1,0) [0|1] \"\" Y\n SG_ T : 4|8@1+ (1,0) [0|1] \"\" Y\n",
+                     "overlaps");
   expect_refused_dbc("BO_ 1 A: 2 X\n SG_ S : 8|16@1+ (1,0) [0|1] \"\" Y\n", "does not fit");
   expect_refused_dbc("BO_ 1 A: 8 X\nBO_ 1 B: 8 X\n", "duplicate message id");
   expect_refused_dbc("BO_ 1 A: 8 X\n SG_ S : 0|8@1+ (x,0) [0|1] \"\" Y\n", "malformed number");
@@ -154,8 +155,8 @@ TEST(Codec, AValueIsEncodedExactlyWhenItRoundsIntoItsRanges) {
       const double highest = s.is_signed ? std::ldexp(1.0, s.length - 1) - 1.0 : std::ldexp(1.0, s.length) - 1.0;
       const double step = std::abs(s.factor);
       for (const double edge : {lowest, highest, (s.minimum - s.offset) / s.factor, (s.maximum - s.offset) / s.factor})
-        for (const double offset : {-0.5 - 1e-6, -0.5, -0.49999999999999994, -0.25, 0.0, 0.25, 0.49999999999999994,
-                                    0.5, 0.5 + 1e-6}) {
+        for (const double offset :
+             {-0.5 - 1e-6, -0.5, -0.49999999999999994, -0.25, 0.0, 0.25, 0.49999999999999994, 0.5, 0.5 + 1e-6}) {
           std::vector<double> probe = values;
           probe[k] = (edge + offset) * s.factor + s.offset;
           const double quotient = std::round((probe[k] - s.offset) / s.factor);
@@ -248,8 +249,8 @@ TEST(Codec, UnrolledDecodeAgreesWithTheGenericUnpackOnRandomFrames) {
 
 TEST(Codec, RoundHalfAwayIsStdRoundForEveryMagnitude) {
   std::mt19937_64 random(3);
-  std::vector<double> values = {0.0, 0.5, 0.49999999999999994, 1.5, 2.5, 0x1p51 - 0.5,
-                                0x1p51 - 0.75, 0x1p51, 0x1p52 + 1, 1e300, INFINITY};
+  std::vector<double> values = {0.0,           0.5,    0.49999999999999994, 1.5,   2.5,     0x1p51 - 0.5,
+                                0x1p51 - 0.75, 0x1p51, 0x1p52 + 1,          1e300, INFINITY};
   for (int k = 0; k < 200000; ++k) {
     const int exponent = static_cast<int>(random() % 56) - 4; // from 1/16 to beyond 2^51
     const double magnitude = std::ldexp(std::uniform_real_distribution<double>(1.0, 2.0)(random), exponent);
@@ -315,8 +316,8 @@ TEST(FrameLog, VectorAscIsReadByItsContent) {
   EXPECT_DOUBLE_EQ(frames[0].time, 0.001);
   EXPECT_EQ(frames[1].frame, (CanFrame{0x110, 1, false, {0x7F}}));
   EXPECT_TRUE(frames[2].remote && frames[2].frame.extended && frames[2].frame.id == 0x1234567);
-  const auto [relative, relative_error] = read_frame_log(
-      "base dec timestamps relative\n0.5 1 256 Rx d 1 80\n0.25 1 256 Rx d 1 81\n");
+  const auto [relative, relative_error] =
+      read_frame_log("base dec timestamps relative\n0.5 1 256 Rx d 1 80\n0.25 1 256 Rx d 1 81\n");
   ASSERT_EQ(relative_error, "");
   ASSERT_EQ(relative.size(), 2u);
   EXPECT_DOUBLE_EQ(relative[1].time, 0.75);
@@ -347,8 +348,9 @@ TEST(FrameLog, PeakTrcVersionsOneAndTwoAreRead) {
 TEST(FrameLog, OtherFormatsAndBadLinesAreRefusedNamingWhy) {
   EXPECT_NE(read_frame_log(std::string("LOGG\0\0\0", 7)).second.find("Vector BLF"), std::string::npos);
   EXPECT_NE(read_frame_log("t_s,v\n").second.find("log:1: not a frame log this program reads"), std::string::npos);
-  EXPECT_NE(read_frame_log("base hex timestamps absolute\n0.1 1 100 Rx d 9 00\n").second.find("log:2: an ASC frame's DLC"),
-            std::string::npos);
+  EXPECT_NE(
+      read_frame_log("base hex timestamps absolute\n0.1 1 100 Rx d 9 00\n").second.find("log:2: an ASC frame's DLC"),
+      std::string::npos);
   EXPECT_NE(read_frame_log(";$FILEVERSION=3.0\n").second.find("version '3.0'"), std::string::npos);
   EXPECT_NE(read_frame_log("(0.001000) vcan0 100#5046 X\n").second.find("log:1: not a candump log line"),
             std::string::npos);
@@ -399,10 +401,10 @@ TEST(CandumpLog, WriterLinesAreTheFormattedLines) {
 }
 
 TEST(CandumpLog, MalformedLinesAreRefusedWithAReason) {
-  for (const char* bad : {"", "garbage", "(1.5) vcan0 123#00", "(1.000000) vcan0 12#00", "(1.000000) vcan0 123#0",
-                          "(1.000000) vcan0 123#GG", "(1.000000) vcan0 800#", "(1.000000) vcan0 123#001122334455667788",
-                          "(1.000000)vcan0 123#00", "(x.000000) vcan0 123#00",
-                          "(9223372036854775807.000000) vcan0 123#00"}) {
+  for (const char* bad :
+       {"", "garbage", "(1.5) vcan0 123#00", "(1.000000) vcan0 12#00", "(1.000000) vcan0 123#0",
+        "(1.000000) vcan0 123#GG", "(1.000000) vcan0 800#", "(1.000000) vcan0 123#001122334455667788",
+        "(1.000000)vcan0 123#00", "(x.000000) vcan0 123#00", "(9223372036854775807.000000) vcan0 123#00"}) {
     std::string why;
     EXPECT_FALSE(parse_log_line(bad, &why)) << bad;
     EXPECT_FALSE(why.empty()) << bad;

@@ -56,8 +56,8 @@ TEST(Qualify, StaticTravelHoldsTheLoadAndGrowsWithPressure) {
   for (size_t k = 0; k < q.static_travel.size(); ++k) {
     const double z = q.static_travel[k], p = request().pressures[k];
     ASSERT_TRUE(std::isfinite(z)) << "at " << p << " Pa";
-    EXPECT_NEAR(geometry_rig().maps().evaluate(z, p).force.value, load.stiffness * z - load.mass * model::standard_gravity,
-                1e-3);
+    EXPECT_NEAR(geometry_rig().maps().evaluate(z, p).force.value,
+                load.stiffness * z - load.mass * model::standard_gravity, 1e-3);
     EXPECT_GT(z, previous);
     previous = z;
   }

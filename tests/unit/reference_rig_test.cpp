@@ -14,7 +14,8 @@ namespace {
 /// Peak u_ff over move k of the plan as fractions of the valve's limits (the controller's feasibility check).
 controller::Feasibility peak_feedforward(const model::Plant& plant, const controller::MotionPlan& plan, size_t k) {
   const controller::Move& move = plan.moves()[k];
-  const controller::Feasibility f = controller::assess_move(plant, plan.start_position(k), move.target, move.duration, 0.8);
+  const controller::Feasibility f =
+      controller::assess_move(plant, plan.start_position(k), move.target, move.duration, 0.8);
   EXPECT_TRUE(f.reference_in_range) << "move " << k + 1;
   return f;
 }

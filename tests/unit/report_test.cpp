@@ -1,5 +1,5 @@
-// The reports' building blocks (harness/escape, harness/file_digest, harness/svg_plot): text from files escaped wherever it lands, names
-// that become folders held to one rule, and plots that keep what the full-rate data shows.
+// The reports' building blocks (harness/escape, harness/file_digest, harness/svg_plot): text from files escaped
+// wherever it lands, names that become folders held to one rule, and plots that keep what the full-rate data shows.
 
 #include "harness/escape.hpp"
 #include "harness/file_digest.hpp"
@@ -54,8 +54,13 @@ TEST(SvgPlot, AOneSampleSpikeAmongAHundredThousandIsDrawn) {
 }
 
 TEST(SvgPlot, TextFromDataIsEscapedAndNaNBreaksTheLine) {
-  plot::Series s{"</svg><script>alert(1)</script>", {0.0, 1.0, 2.0, 3.0}, {0.0, 1.0, NAN, 1.0},
-                 plot::Stroke::solid, plot::Mark::line, 1.5, ""};
+  plot::Series s{"</svg><script>alert(1)</script>",
+                 {0.0, 1.0, 2.0, 3.0},
+                 {0.0, 1.0, NAN, 1.0},
+                 plot::Stroke::solid,
+                 plot::Mark::line,
+                 1.5,
+                 ""};
   plot::Figure figure;
   figure.panels.push_back({"x'\"", "y", {s}, std::nullopt, {{0.5, 1.5, "<b>"}}, {}});
   const std::string svg = plot::svg(figure);

@@ -51,13 +51,14 @@ Scenario scenario_with_awkward_values() {
   // A file of each test's own: ctest runs the tests of this file side by side.
   const std::string path = ::testing::TempDir() + "/awkward-rig-" +
                            ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml";
-  std::ofstream(path) << "name: awkward\nplant: " << test::source_path("scenarios/plants/pta200.yaml")
-                      << "\ncontroller: " << test::source_path("scenarios/controllers/paper.yaml")
-                      << "\nduration: 1.0\ninitial_position: 0.0213456789012345\n"
-                         "emulator:\n  position_noise: 1.5e-6\n  pressure_noise: 0.30000000000000004\n  seed: 123456789\n"
-                         "  effects: {leak_conductance: 2.0e-10, coulomb_friction: 3.3333333333333335, "
-                         "stiffness_error: -0.0, force_gain: 0.9999999999999999, valve_delay: 0.0035, "
-                         "stribeck_velocity: 1.2345678901234567e-3, drop_probability: 0.05}\n";
+  std::ofstream(path)
+      << "name: awkward\nplant: " << test::source_path("scenarios/plants/pta200.yaml")
+      << "\ncontroller: " << test::source_path("scenarios/controllers/paper.yaml")
+      << "\nduration: 1.0\ninitial_position: 0.0213456789012345\n"
+         "emulator:\n  position_noise: 1.5e-6\n  pressure_noise: 0.30000000000000004\n  seed: 123456789\n"
+         "  effects: {leak_conductance: 2.0e-10, coulomb_friction: 3.3333333333333335, "
+         "stiffness_error: -0.0, force_gain: 0.9999999999999999, valve_delay: 0.0035, "
+         "stribeck_velocity: 1.2345678901234567e-3, drop_probability: 0.05}\n";
   return load_scenario(path);
 }
 
@@ -86,7 +87,8 @@ TEST(RigDescription, EveryScenarioFieldThatReachesTheRigArrivesBitForBitAtBothTa
 TEST(RigDescription, AwkwardValuesAreNotLostOnTheWay) {
   // The values the runner used to lose (std::to_string wrote 2e-10 as 0.000000): here as the scenario gave them.
   const Scenario s = scenario_with_awkward_values();
-  emulator::RigConditions arrived = parsed(emulator::rig_arguments(describe_rig(s, test::pta200()))).rig.settings.conditions;
+  emulator::RigConditions arrived =
+      parsed(emulator::rig_arguments(describe_rig(s, test::pta200()))).rig.settings.conditions;
   EXPECT_EQ(arrived.effects.leak_conductance, 2.0e-10);
   EXPECT_EQ(arrived.sensor.position_noise, 1.5e-6);
   EXPECT_TRUE(std::signbit(arrived.effects.stiffness_error));

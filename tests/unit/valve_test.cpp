@@ -29,8 +29,8 @@ TEST(Valve, IsoTestVectorWithinHalfPercent) {
 }
 
 TEST(Valve, FlowFunctionIsContinuousAndMonotoneIncludingLaminarBranch) {
-  for (const FlowFunction psi : {FlowFunction{0.528, 0.5, 0.999}, FlowFunction{0.3, 0.5, 0.995},
-                                 FlowFunction{0.3, 0.65, 0.995}}) {
+  for (const FlowFunction psi :
+       {FlowFunction{0.528, 0.5, 0.999}, FlowFunction{0.3, 0.5, 0.995}, FlowFunction{0.3, 0.65, 0.995}}) {
     constexpr int n = 200000;
     double previous = psi(0.0);
     EXPECT_EQ(previous, 1.0);
@@ -50,8 +50,8 @@ TEST(Valve, FlowFunctionIsContinuousAndMonotoneIncludingLaminarBranch) {
 
 TEST(Valve, DivisionFreeUpstreamWeightedFlowEqualsUpstreamTimesPsi) {
   // The plant uses p1 psi(p1, p2) without forming p2/p1; it must be the same function on every branch.
-  for (const FlowFunction psi : {FlowFunction{0.528, 0.5, 0.999}, FlowFunction{0.3, 0.5, 0.995},
-                                 FlowFunction{0.3, 0.65, 0.995}}) {
+  for (const FlowFunction psi :
+       {FlowFunction{0.528, 0.5, 0.999}, FlowFunction{0.3, 0.5, 0.995}, FlowFunction{0.3, 0.65, 0.995}}) {
     const double upstream = 2.5e5;
     for (int k = 0; k <= 10000; ++k) {
       const double downstream = upstream * k / 10000.0;
@@ -70,9 +70,9 @@ TEST(Valve, MassFlowIsZeroAtEqualPressures) {
 TEST(Valve, FlowRunsFromHighToLowPressure) {
   const Valve valve = linear_valve(1.5e-8, 2.5e5);
   EXPECT_GT(valve.mass_flow(0.5, 1.5e5, 101325.0, 1.2), 0.0);
-  EXPECT_LT(valve.mass_flow(0.5, 3.0e5, 101325.0, 1.2), 0.0);   // chamber above supply: back-flow
+  EXPECT_LT(valve.mass_flow(0.5, 3.0e5, 101325.0, 1.2), 0.0); // chamber above supply: back-flow
   EXPECT_LT(valve.mass_flow(-0.5, 1.5e5, 101325.0, 1.2), 0.0);
-  EXPECT_GT(valve.mass_flow(-0.5, 0.9e5, 101325.0, 1.2), 0.0);  // chamber below ambient: air comes in
+  EXPECT_GT(valve.mass_flow(-0.5, 0.9e5, 101325.0, 1.2), 0.0); // chamber below ambient: air comes in
 }
 
 TEST(Valve, PaperEquationNineAtFullOpening) {
