@@ -1,28 +1,16 @@
-// pta-harness nightly: every scenario of a folder, in parallel, shardable across machines the way GoogleTest is
-// (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX); one merged JUnit XML and an index page linking each run's report.
+// pta-harness nightly: the options, GoogleTest's sharding variables (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX,
+// GTEST_SHARD_STATUS_FILE) and the exit code around run_nightly (harness/nightly.hpp).
 
-#include "harness/child_process.hpp"
 #include "harness/commands.hpp"
-#include "harness/interrupt.hpp"
-#include "harness/nightly_history.hpp"
-#include "harness/output_folder.hpp"
-#include "harness/report.hpp"
-#include "harness/run.hpp"
-#include "harness/scenario.hpp"
+#include "harness/nightly.hpp"
 #include "protocol/exit_codes.hpp"
 
-#include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
-
 #include <algorithm>
-#include <chrono>
+#include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
-#include <numeric>
 #include <thread>
 
 namespace pta::harness {
@@ -41,97 +29,6 @@ int shard_variable(const char* name, int fallback) {
   return static_cast<int>(value);
 }
 
-struct Entry {
-  std::string file;
-  std::string name; ///< the scenario's name (its output folder), or the file's stem when it did not load
-  std::string expect_failure;
-  std::string refused;    ///< why the scenario did not load: an error
-  std::string not_run;    ///< why a scenario that loaded is not run here (a rig's): skipped
-  bool real_time = false; ///< paced by the clock, not by the cores: runs beside the --jobs lockstep ones
-  double emulated = 0.0;  ///< s of emulated time: a lockstep run's cost, to start the longest first
-  std::unique_ptr<ChildProcess> process;
-  JunitSuite suite;
-  bool judged = false;
-  bool passed = false;
-  std::string outcome; ///< in words, for the index
-  double seconds = 0.0;
-};
-
-/// The run's testcases as its summary.json has them, with its expected failure counted as passing.
-void judge(Entry& e, const std::string& folder) {
-  e.judged = true;
-  e.suite.name = e.name;
-  const std::string summary_path = folder + "/summary.json";
-  try {
-    std::ifstream in(summary_path);
-    if (!in) throw std::runtime_error("cannot be read");
-    const nlohmann::json summary = nlohmann::json::parse(in);
-    e.suite.seconds = summary.at("wall_s").is_number() ? summary.at("wall_s").get<double>() : 0.0;
-    e.suite.started_at = summary.at("started_at").get<double>();
-    e.suite.host = summary.at("host").get<std::string>();
-    for (const auto& [name, value] : summary.at("properties").items())
-      e.suite.properties.emplace_back(name, value.get<std::string>());
-    for (const nlohmann::json& c : summary.at("testcases")) {
-      const std::string status = c.at("status").get<std::string>();
-      const CaseStatus statuses[] = {CaseStatus::passed, CaseStatus::failed, CaseStatus::error, CaseStatus::skipped};
-      const auto found =
-          std::find_if(std::begin(statuses), std::end(statuses), [&](CaseStatus s) { return status == to_string(s); });
-      if (found == std::end(statuses)) throw std::runtime_error("testcase status '" + status + "'");
-      e.suite.cases.push_back(
-          {c.at("name").get<std::string>(), *found, c.at("message").get<std::string>(), c.at("time_s").get<double>()});
-    }
-  } catch (const std::exception& error) {
-    e.suite.cases = {{"run completes", CaseStatus::error,
-                      "pta-harness run " + e.process->how_it_ended() + " without a readable " + summary_path + " (" +
-                          error.what() + "; see " + folder + ".log)",
-                      0.0}};
-    e.outcome = "no summary: pta-harness run " + e.process->how_it_ended();
-    return;
-  }
-  e.seconds = e.suite.seconds;
-  std::vector<std::string> failing;
-  bool expected_seen = e.expect_failure.empty();
-  for (JunitCase& c : e.suite.cases)
-    if (c.status == CaseStatus::failed && c.name == e.expect_failure) {
-      c.status = CaseStatus::passed;
-      c.message = "failed as the scenario expects: " + c.message;
-      expected_seen = true;
-    } else if (c.status == CaseStatus::failed || c.status == CaseStatus::error) {
-      failing.push_back(c.name + (c.status == CaseStatus::error ? " (error)" : ""));
-    }
-  if (!expected_seen) {
-    e.suite.cases.push_back({"expected failure: " + e.expect_failure, CaseStatus::failed,
-                             "the scenario expects '" + e.expect_failure + "' to fail; it did not", 0.0});
-    failing.push_back(e.suite.cases.back().name);
-  }
-  e.passed = failing.empty();
-  e.outcome = e.passed ? (e.expect_failure.empty() ? "pass" : "pass (failed as expected: " + e.expect_failure + ")")
-                       : "FAIL: " + std::to_string(failing.size()) + " failing: " + failing.front() +
-                             (failing.size() > 1 ? ", ..." : "");
-}
-
-void write_index(const std::string& path, const std::vector<Entry>& entries, int shard, int shards, double seconds,
-                 const std::string& history) {
-  std::ofstream out(path);
-  size_t passed = 0;
-  for (const Entry& e : entries) passed += e.passed ? 1 : 0;
-  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>PTA nightly</title>\n<style>"
-         "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
-         "padding:4px 8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}</style></head><body>\n"
-      << "<h1>PTA nightly: " << passed << " of " << entries.size() << " scenarios pass</h1>\n<p>Shard " << shard
-      << " of " << shards << "; " << seconds << " s wall; <a href=\"junit.xml\">junit.xml</a>.</p>\n"
-      << "<table><tr><th>scenario</th><th>outcome</th><th>wall [s]</th><th>file</th></tr>\n";
-  for (const Entry& e : entries) {
-    const bool has_report = fs::exists(fs::path(path).parent_path() / e.name / "report.html");
-    out << "<tr><td>"
-        << (has_report ? "<a href=\"" + escape(e.name) + "/report.html\">" + escape(e.name) + "</a>" : escape(e.name))
-        << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>" << e.seconds
-        << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
-  }
-  out << "</table>\n" << history << "</body></html>\n";
-  expect_written(out, path);
-}
-
 /// --scenarios left out: the working directory's scenarios/ (a source tree), else the library `cmake --install` put
 /// beside the installed program.
 std::string default_scenarios() {
@@ -145,11 +42,8 @@ std::string default_scenarios() {
 } // namespace
 
 void add_nightly_command(CLI::App& app) {
-  struct Options {
-    std::string scenarios, out = "out/nightly", history;
-    int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  };
-  auto options = std::make_shared<Options>();
+  auto options = std::make_shared<NightlyOptions>();
+  options->jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   CLI::App* command = app.add_subcommand(
       "nightly", "run every scenario of a folder in parallel (sharded by GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX); "
                  "merged JUnit XML and an index page; exit 0 when every scenario passes");
@@ -166,139 +60,21 @@ void add_nightly_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   command->callback([options] {
-    const int shards = shard_variable("GTEST_TOTAL_SHARDS", 1);
-    const int shard = shard_variable("GTEST_SHARD_INDEX", 0);
-    if (shards < 1 || shard >= shards)
-      throw std::runtime_error("GTEST_SHARD_INDEX=" + std::to_string(shard) +
-                               " must be below GTEST_TOTAL_SHARDS=" + std::to_string(shards));
+    options->shards = shard_variable("GTEST_TOTAL_SHARDS", 1);
+    options->shard = shard_variable("GTEST_SHARD_INDEX", 0);
+    if (options->shards < 1 || options->shard >= options->shards)
+      throw std::runtime_error("GTEST_SHARD_INDEX=" + std::to_string(options->shard) +
+                               " must be below GTEST_TOTAL_SHARDS=" + std::to_string(options->shards));
     // GoogleTest's convention: a program that shards touches this file, so the runner knows it was honoured.
     if (const char* status = std::getenv("GTEST_SHARD_STATUS_FILE"); status != nullptr && *status != '\0')
       std::ofstream{status};
-
     if (options->scenarios.empty()) options->scenarios = default_scenarios();
-    std::vector<std::string> files;
-    for (const auto& item : fs::directory_iterator(options->scenarios))
-      if (item.is_regular_file() && item.path().extension() == ".yaml") files.push_back(item.path().string());
-    std::sort(files.begin(), files.end());
-    // A nightly of nothing would pass and show a CI server nothing: no scenario is an error, not "0 of 0 pass".
-    if (files.empty()) throw std::runtime_error(options->scenarios + ": no scenario files (*.yaml) to run");
-    // Every shard loads every file: two scenarios of one name would share an output folder, whichever shards run
-    // them, and the nightly is refused before anything runs.
-    std::vector<Entry> entries;
-    std::map<std::string, std::string> file_of_name;
-    for (size_t k = 0; k < files.size(); ++k) {
-      Entry e;
-      e.file = files[k];
-      e.name = fs::path(files[k]).stem().string();
-      try {
-        const Scenario s = load_scenario(files[k]);
-        e.name = s.name;
-        e.expect_failure = s.expect_failure;
-        e.real_time = s.clock == Clock::real_time;
-        e.emulated = s.duration;
-        if (s.target == Target::rig) e.not_run = "a rig scenario: run it with pta-harness run --rig";
-      } catch (const std::exception& error) {
-        e.refused = error.what();
-      }
-      if (const auto [named, fresh] = file_of_name.emplace(e.name, e.file); !fresh)
-        throw std::runtime_error("nightly: " + named->second + " and " + e.file + " are both named '" + e.name +
-                                 "' (each scenario's output folder is its name): rename one");
-      if (static_cast<int>(k % static_cast<size_t>(shards)) != shard) continue; // test k goes to shard k % total
-      if (!e.refused.empty()) spdlog::error("nightly: {}", e.refused);
-      entries.push_back(std::move(e));
-    }
-    const OutputFolder folder(options->out);
-    const std::string self = own_executable();
-    spdlog::info("nightly: {} scenarios (shard {} of {}), {} at once, into {}", entries.size(), shard, shards,
-                 options->jobs, options->out);
-    const auto start = std::chrono::steady_clock::now();
-    const double started_at = epoch_now(); // s since the epoch: the night's name in --history
-    // Real-time scenarios wait on the clock, not on a core: they start first and run beside the lockstep ones, which
-    // take the --jobs slots, longest first so that no long one starts last (the saturation sweeps, 45 s emulated
-    // each, started last took the nightly from 10 to 11.3 s). `order` is the order of starting; the index and JUnit
-    // keep the files' order.
-    std::vector<size_t> order(entries.size());
-    std::iota(order.begin(), order.end(), size_t{0});
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      const Entry &x = entries[a], &y = entries[b];
-      return x.real_time != y.real_time ? x.real_time : !x.real_time && x.emulated > y.emulated;
-    });
-    size_t next = 0, running = 0, done = 0; // running: lockstep scenarios
-    catch_interrupts();
-    bool interrupted = false;
-    while (done < entries.size()) {
-      if (!interrupted && interrupt_signal() != 0) {
-        // Each running scenario stops in order (its own SIGTERM handling) and reports; the rest are not started.
-        interrupted = true;
-        spdlog::warn("nightly: {}: stopping {} running scenarios, {} not started", strsignal(interrupt_signal()),
-                     running, entries.size() - next);
-        for (Entry& e : entries)
-          if (e.process) e.process->terminate();
-        for (; next < entries.size(); ++next, ++done) {
-          Entry& e = entries[order[next]];
-          e.suite = {e.name,
-                     0.0,
-                     epoch_now(),
-                     host_name(),
-                     {{"run completes", CaseStatus::skipped, "not run: the nightly was interrupted", 0.0}},
-                     {}};
-          e.outcome = "not run: the nightly was interrupted";
-        }
-      }
-      while (next < entries.size() &&
-             (entries[order[next]].real_time || running < static_cast<size_t>(options->jobs))) {
-        Entry& e = entries[order[next++]];
-        if (!e.refused.empty()) {
-          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"scenario loads", CaseStatus::error, e.refused, 0.0}},
-                     {}};
-          e.outcome = "ERROR: " + e.refused;
-          ++done;
-          continue;
-        }
-        if (!e.not_run.empty()) {
-          e.suite = {e.name, 0.0, epoch_now(), host_name(), {{"run completes", CaseStatus::skipped, e.not_run, 0.0}},
-                     {}};
-          e.outcome = "skipped: " + e.not_run;
-          e.passed = true;
-          ++done;
-          continue;
-        }
-        const std::string folder = options->out + "/" + e.name;
-        // A nightly that dies stops each run in order (SIGTERM), as an interrupt does.
-        e.process = std::make_unique<ChildProcess>("scenario " + e.name,
-                                                   std::vector<std::string>{self, "run", e.file, "--out", folder},
-                                                   folder + ".log", 0, SIGTERM);
-        if (!e.real_time) ++running;
-      }
-      for (Entry& e : entries)
-        if (e.process && !e.judged && !e.process->running()) {
-          judge(e, options->out + "/" + e.name);
-          spdlog::info("nightly: {}: {} ({:.1f} s)", e.name, e.outcome, e.seconds);
-          if (!e.real_time) --running;
-          ++done;
-        }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::vector<JunitSuite> suites;
-    for (const Entry& e : entries) suites.push_back(e.suite);
-    write_junit(options->out + "/junit.xml", suites);
-    std::string history;
-    if (!options->history.empty()) {
-      std::vector<std::string> names;
-      for (const Entry& e : entries) names.push_back(e.name);
-      const std::vector<CheckHistory> checks = keep_night(options->history, started_at, options->out, names);
-      for (const CheckHistory& h : checks)
-        if (!h.drift.empty()) spdlog::warn("nightly: {}: {}: drift: {}", h.scenario, h.check, h.drift);
-      history = history_html(checks);
-    }
-    write_index(options->out + "/index.html", entries, shard, shards, seconds, history);
-    const auto failed = std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return !e.passed; });
-    std::printf("nightly: %zu of %zu scenarios pass (shard %d of %d, %.1f s); index %s/index.html\n",
-                entries.size() - static_cast<size_t>(failed), entries.size(), shard, shards, seconds,
-                options->out.c_str());
-    if (interrupted) throw CLI::RuntimeError(exit_interrupted);
-    if (failed > 0) throw CLI::RuntimeError(exit_check_failed);
+    options->harness_program = own_executable();
+    const NightlyOutcome outcome = run_nightly(*options);
+    std::printf("nightly: %zu of %zu scenarios pass (shard %d of %d, %.1f s); index %s/index.html\n", outcome.passed,
+                outcome.scenarios, options->shard, options->shards, outcome.seconds, options->out.c_str());
+    if (outcome.interrupted) throw CLI::RuntimeError(exit_interrupted);
+    if (outcome.passed < outcome.scenarios) throw CLI::RuntimeError(exit_check_failed);
   });
 }
 

@@ -1,0 +1,30 @@
+#pragma once
+// The nightly: every scenario of a folder, each as its own `pta-harness run` process, in parallel, shardable across
+// machines the way GoogleTest is; one merged JUnit XML and an index page linking each run's report, optionally a
+// history of the nights with drift warnings (harness/nightly_history).
+
+#include <cstddef>
+#include <string>
+
+namespace pta::harness {
+
+struct NightlyOptions {
+  std::string scenarios;           ///< folder of scenario files (*.yaml)
+  std::string out = "out/nightly"; ///< one folder per scenario, junit.xml, index.html; owned by this nightly alone
+  std::string history;             ///< folder keeping each night's summaries; empty: no history
+  int jobs = 1;                    ///< lockstep scenarios at once; the real-time ones run beside them
+  int shard = 0, shards = 1;       ///< scenario file k (sorted) runs on the shard k % shards
+  std::string harness_program;     ///< pta-harness, started as `run FILE --out DIR` for each scenario
+};
+
+struct NightlyOutcome {
+  size_t scenarios = 0, passed = 0; ///< of this shard
+  double seconds = 0.0;             ///< s of wall time
+  bool interrupted = false;         ///< SIGINT or SIGTERM stopped it: the running scenarios reported, the rest not run
+};
+
+/// Runs this shard's scenarios and writes junit.xml and index.html into options.out. Throws std::runtime_error
+/// before anything runs on a folder without scenarios or two scenarios of one name (one output folder each).
+[[nodiscard]] NightlyOutcome run_nightly(const NightlyOptions& options);
+
+} // namespace pta::harness
