@@ -60,6 +60,7 @@ find_package(benchmark REQUIRED)
 
 enable_testing()
 
+add_subdirectory(common)
 add_subdirectory(model)
 add_subdirectory(protocol)
 add_subdirectory(controller)

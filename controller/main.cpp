@@ -6,7 +6,7 @@
 #include "model/file/plant_file.hpp"
 #include "protocol/transport.hpp"
 
-#include "protocol/program.hpp"
+#include "common/program.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>

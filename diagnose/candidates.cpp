@@ -1,7 +1,7 @@
 #include "diagnose/candidates.hpp"
 
+#include "common/text_digits.hpp"
 #include "model/quantities.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <algorithm>
 #include <array>
@@ -91,7 +91,7 @@ std::string separation_of(std::string_view a, std::string_view b) {
 }
 
 std::string candidates_markdown() {
-  using protocol::exact_text;
+  using common::exact_text;
   std::string out = "| effect | unit | physical range | off | acts on | range searched | signature | excited by | "
                     "confounded with |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const Candidate& c : candidate_table) {

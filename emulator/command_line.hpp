@@ -3,8 +3,8 @@
 // that ask it for a given rig (the harness's processes target). Numbers are written in their shortest exact form and
 // read back with from_chars, so that a rig crosses the process boundary bit for bit.
 
+#include "common/text_digits.hpp"
 #include "emulator/rig.hpp"
-#include "protocol/text_digits.hpp"
 #include "protocol/transport.hpp"
 
 #include <CLI/CLI.hpp>
@@ -53,6 +53,6 @@ private:
 /// std::invalid_argument for a part of the rig no option carries (a fault that only an injection starts).
 [[nodiscard]] std::vector<std::string> rig_arguments(const RigDescription& rig);
 
-using protocol::exact_text; // the arguments' numbers: shortest exact text
+using common::exact_text; // the arguments' numbers: shortest exact text
 
 } // namespace pta::emulator

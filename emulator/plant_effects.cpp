@@ -1,6 +1,6 @@
 #include "emulator/plant_effects.hpp"
 
-#include "protocol/text_digits.hpp"
+#include "common/text_digits.hpp"
 
 namespace pta::emulator {
 
@@ -13,7 +13,7 @@ std::map<std::string, double> read_effects(file::YamlMap& effects, bool faults_a
       effects.fail(key, "is a test-mode fault, not a property of the rig; it belongs in a scenario's emulator.effects");
     const double value = effects.number(key);
     if (!c.allows(value))
-      effects.fail(key, "must lie in " + c.range_text() + " (got " + protocol::exact_text(value) + ")");
+      effects.fail(key, "must lie in " + c.range_text() + " (got " + common::exact_text(value) + ")");
     out[key] = value;
   }
   effects.finish();

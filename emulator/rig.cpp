@@ -1,7 +1,7 @@
 #include "emulator/rig.hpp"
 
+#include "common/text_digits.hpp"
 #include "model/quantities.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <boost/random/normal_distribution.hpp>
 
@@ -107,7 +107,7 @@ constexpr Condition condition_table[] = {
 std::span<const Condition> conditions() { return condition_table; }
 
 std::string Condition::range_text() const {
-  return "[" + protocol::exact_text(lowest) + ", " + protocol::exact_text(highest) + "]" +
+  return "[" + common::exact_text(lowest) + ", " + common::exact_text(highest) + "]" +
          (unit.empty() ? "" : " " + std::string(unit));
 }
 

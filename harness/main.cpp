@@ -1,7 +1,7 @@
 // pta-harness: the PTA test harness's command line.
 
+#include "common/program.hpp"
 #include "harness/commands.hpp"
-#include "protocol/program.hpp"
 
 #include <spdlog/spdlog.h>
 

@@ -1,10 +1,10 @@
 // pta-harness sample-map and fit-maps: grids of F and V, and the least-squares fit of eq (1) to them.
 
+#include "common/text_digits.hpp"
 #include "harness/commands.hpp"
 #include "harness/csv.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/map_fit.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -65,8 +65,8 @@ void sample(const SampleOptions& options) {
     for (int j = 0; j < p.count; ++j) {
       const model::ChamberSample s = plant.maps().evaluate(z.at(i), p.at(j));
       outside += s.force.in_range ? 0 : 1;
-      out << protocol::exact_text(z.at(i)) << ',' << protocol::exact_text(p.at(j)) << ','
-          << protocol::exact_text(s.force.value) << ',' << protocol::exact_text(s.volume.value) << '\n';
+      out << common::exact_text(z.at(i)) << ',' << common::exact_text(p.at(j)) << ','
+          << common::exact_text(s.force.value) << ',' << common::exact_text(s.volume.value) << '\n';
     }
   if (outside > 0) spdlog::warn("{} of {} grid points lie outside the maps' range", outside, z.count * p.count);
 }

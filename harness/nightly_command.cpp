@@ -1,9 +1,9 @@
 // pta-harness nightly: the options, GoogleTest's sharding variables (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX,
 // GTEST_SHARD_STATUS_FILE) and the exit code around run_nightly (harness/nightly.hpp).
 
+#include "common/exit_codes.hpp"
 #include "harness/commands.hpp"
 #include "harness/nightly.hpp"
-#include "protocol/exit_codes.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,9 +1,9 @@
 #include "harness/nightly_history.hpp"
 
+#include "common/text_digits.hpp"
 #include "harness/escape.hpp"
 #include "harness/output_folder.hpp"
 #include "harness/svg_plot.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -53,8 +53,8 @@ std::string drift_of(const std::vector<double>& before, double tonight, const st
   const double allowed = 3.0 * deviation + 1e-9 * std::abs(mean);
   if (!std::isfinite(mean) || std::abs(tonight - mean) <= allowed) return "";
   return fmt::format("{} {} tonight, beyond {} +- {} {} (3 standard deviations of the {} nights before)",
-                     protocol::exact_text(tonight), unit, protocol::exact_text(mean), protocol::exact_text(allowed),
-                     unit, before.size());
+                     common::exact_text(tonight), unit, common::exact_text(mean), common::exact_text(allowed), unit,
+                     before.size());
 }
 
 std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, const std::string& out,
@@ -121,7 +121,7 @@ std::string history_html(const std::vector<CheckHistory>& history) {
     panel.x_label = "night";
     panel.series.push_back({h.check, x, h.values, plot::Stroke::solid, plot::Mark::line_and_points, 1.5, ""});
     html += "<tr><td>" + escape(h.scenario) + "</td><td>" + escape(h.check) + "</td><td>" + plot::svg(figure) +
-            "</td><td>" + escape(protocol::exact_text(h.values.back()) + " " + h.unit) + "</td><td class=\"" +
+            "</td><td>" + escape(common::exact_text(h.values.back()) + " " + h.unit) + "</td><td class=\"" +
             (h.drift.empty() ? "pass\">" : "fail\">drift: " + escape(h.drift)) + "</td></tr>\n";
   }
   return html + "</table>\n";

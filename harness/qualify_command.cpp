@@ -1,6 +1,7 @@
 // pta-harness qualify FILE: new chamber geometries on the reference rig, from the geometry model: force-travel
 // envelope, static travel per pressure, fastest feasible T of a move; a table and plots in an HTML report.
 
+#include "common/text_digits.hpp"
 #include "harness/commands.hpp"
 #include "harness/output_folder.hpp"
 #include "harness/qualify.hpp"
@@ -8,7 +9,6 @@
 #include "harness/svg_plot.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/file/strict_yaml.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -137,8 +137,8 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
       csv << csv_field(q.name) << "," << q.geometry.chambers;
       for (const double value : {q.geometry.width, q.geometry.length, q.travel_limit, q.peak_force,
                                  q.shortest_inflation, q.shortest_deflation})
-        csv << "," << protocol::exact_text(value);
-      for (const double z : q.static_travel) csv << "," << protocol::exact_text(z);
+        csv << "," << common::exact_text(value);
+      for (const double z : q.static_travel) csv << "," << common::exact_text(z);
       csv << "\n";
     }
     expect_written(csv, out + "/qualification.csv");

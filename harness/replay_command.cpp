@@ -1,6 +1,8 @@
 // pta-harness replay FRAMES.log: a recorded rig log fed to a controller build (or the project's controller in this
 // process) in lockstep; where its valve commands differ from the recorded ones, as a table, a plot and an exit code.
 
+#include "common/exit_codes.hpp"
+#include "common/text_digits.hpp"
 #include "controller/file/controller_file.hpp"
 #include "controller/node.hpp"
 #include "harness/child_process.hpp"
@@ -11,8 +13,6 @@
 #include "harness/scenario.hpp"
 #include "harness/svg_plot.hpp"
 #include "model/file/plant_file.hpp"
-#include "protocol/exit_codes.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -27,7 +27,7 @@ namespace pta::harness {
 namespace {
 
 namespace fs = std::filesystem;
-using protocol::exact_text;
+using common::exact_text;
 
 constexpr double answer_timeout = 5.0; // s of wall time for the controller's answer to one sensor frame
 constexpr int table_rows = 20;         // differences listed in the report

@@ -3,7 +3,7 @@
 #include "harness/checks.hpp"
 #include "harness/output_folder.hpp"
 
-#include "protocol/text_digits.hpp"
+#include "common/text_digits.hpp"
 #include "pta_version.hpp"
 
 #include <fmt/format.h>
@@ -113,13 +113,13 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << fmt::format("<testsuites name=\"pta-harness\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" "
                      "time=\"{}\">\n",
-                     tests, failures, errors, skipped, protocol::exact_text(seconds));
+                     tests, failures, errors, skipped, common::exact_text(seconds));
   for (const JunitSuite& suite : suites) {
     out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" "
                        "time=\"{}\" timestamp=\"{}\" hostname=\"{}\">\n",
                        escape(suite.name), suite.cases.size(), count(suite, CaseStatus::failed),
                        count(suite, CaseStatus::error), count(suite, CaseStatus::skipped),
-                       protocol::exact_text(suite.seconds), utc_text(suite.started_at), escape(suite.host));
+                       common::exact_text(suite.seconds), utc_text(suite.started_at), escape(suite.host));
     if (!suite.properties.empty()) {
       out << "    <properties>\n";
       for (const auto& [name, value] : suite.properties)
@@ -128,7 +128,7 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
     }
     for (const JunitCase& c : suite.cases) {
       out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{}\">", escape(suite.name), escape(c.name),
-                         protocol::exact_text(c.seconds));
+                         common::exact_text(c.seconds));
       const std::string message = escape(c.message);
       switch (c.status) {
       case CaseStatus::failed: out << "<failure message=\"" << message << "\">" << message << "</failure>"; break;

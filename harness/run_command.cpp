@@ -1,5 +1,6 @@
 // pta-harness run SCENARIO: one scenario against the emulator or the rig, with its reports.
 
+#include "common/exit_codes.hpp"
 #include "harness/check_kinds.hpp"
 #include "harness/commands.hpp"
 #include "harness/interrupt.hpp"
@@ -7,7 +8,6 @@
 #include "harness/report.hpp"
 #include "harness/run.hpp"
 #include "harness/scenario_run.hpp"
-#include "protocol/exit_codes.hpp"
 
 #include <spdlog/spdlog.h>
 

@@ -7,9 +7,9 @@
 
 #include "emulator/plant_effects.hpp"
 
+#include "common/text_digits.hpp"
 #include "emulator/rig.hpp"
 #include "model/file/strict_yaml.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -37,8 +37,8 @@ double motion_signal(file::YamlMap& map, const std::string& key, std::string_vie
   for (const protocol::SignalSpec& spec : protocol::Message<protocol::MotionCommand>::spec.signals)
     if (spec.name == signal && !(value >= spec.minimum && value <= spec.maximum))
       map.fail(key, "goes on the wire as MotionCommand." + std::string(signal) + ", whose range is [" +
-                        protocol::exact_text(spec.minimum) + ", " + protocol::exact_text(spec.maximum) + "] " +
-                        spec.unit + " (got " + protocol::exact_text(value) + ")");
+                        common::exact_text(spec.minimum) + ", " + common::exact_text(spec.maximum) + "] " + spec.unit +
+                        " (got " + common::exact_text(value) + ")");
   return value;
 }
 
@@ -188,8 +188,8 @@ Scenario load_scenario(const std::string& path) {
     s.initial_position = root.within("initial_position", 0.0, 0.2, 0.018);
   }
   if (s.duration > max_duration)
-    root.fail(root.has("sweep") ? "sweep" : "duration", "the run would last " + protocol::exact_text(s.duration) +
-                                                            " s; at most " + protocol::exact_text(max_duration) + " s");
+    root.fail(root.has("sweep") ? "sweep" : "duration", "the run would last " + common::exact_text(s.duration) +
+                                                            " s; at most " + common::exact_text(max_duration) + " s");
 
   if (root.has("emulator")) {
     file::YamlMap emulator = root.map("emulator");
@@ -224,8 +224,8 @@ Scenario load_scenario(const std::string& path) {
     if (condition == nullptr) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
     i.value = injection.number("value");
     if (!condition->allows(i.value))
-      injection.fail("value", i.kind + " must lie in " + condition->range_text() + " (got " +
-                                  protocol::exact_text(i.value) + ")");
+      injection.fail("value",
+                     i.kind + " must lie in " + condition->range_text() + " (got " + common::exact_text(i.value) + ")");
     injection.finish();
     s.injections.push_back(i);
   }

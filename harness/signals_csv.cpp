@@ -1,8 +1,8 @@
 #include "harness/signals_csv.hpp"
 
+#include "common/text_digits.hpp"
 #include "protocol/candump_log.hpp"
 #include "protocol/codec.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <algorithm>
 #include <array>
@@ -18,6 +18,7 @@ namespace pta::harness {
 namespace {
 
 using namespace protocol;
+using namespace common;
 
 /// `value` with `decimals` digits after the point at `out` (at most 24 characters); returns the end. By hand, the
 /// number of decimals a constant so that splitting off the fraction needs no division: a sweep writes a row of 14

@@ -1,10 +1,10 @@
 // pta-harness simulate PLANT --valve CSV: open-loop response to a valve profile.
 
+#include "common/text_digits.hpp"
 #include "harness/commands.hpp"
 #include "harness/csv.hpp"
 #include "harness/open_loop.hpp"
 #include "model/file/plant_file.hpp"
-#include "protocol/text_digits.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -28,8 +28,8 @@ void write_samples(std::ostream& out, const std::vector<OpenLoopSample>& samples
   out << "t_s,v,z_m,z_dot_m_per_s,p_rel_Pa,mdot_kg_per_s,F_N,V_m3\n";
   for (const OpenLoopSample& s : samples) {
     for (const double value : {s.t, s.valve, s.state.z, s.state.z_dot, s.state.p_rel, s.outputs.mass_flow})
-      out << protocol::exact_text(value) << ',';
-    out << protocol::exact_text(s.outputs.force) << ',' << protocol::exact_text(s.outputs.volume) << '\n';
+      out << common::exact_text(value) << ',';
+    out << common::exact_text(s.outputs.force) << ',' << common::exact_text(s.outputs.volume) << '\n';
   }
 }
 

@@ -21,18 +21,6 @@ add_custom_target(pta_frames DEPENDS ${PTA_GENERATED}/protocol/pta_frames.hpp)
 add_library(pta_protocol codec.cpp candump_log.cpp frame_log.cpp socketcand.cpp ${PTA_GENERATED}/protocol/pta_frames.hpp)
 target_include_directories(pta_protocol PUBLIC ${PROJECT_SOURCE_DIR} ${PTA_GENERATED})
 
-# What every program shares: --version (the build's version and git commit, regenerated on every build), log levels,
-# exit codes, bash completion.
-add_custom_target(pta_version_header
-  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
-          -DOUT=${PTA_GENERATED}/pta_version.hpp -P ${PROJECT_SOURCE_DIR}/cmake/pta_version.cmake
-  BYPRODUCTS ${PTA_GENERATED}/pta_version.hpp
-  COMMENT "Version header (git commit)")
-add_library(pta_program program.cpp)
-add_dependencies(pta_program pta_version_header)
-target_include_directories(pta_program PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PTA_GENERATED})
-target_link_libraries(pta_program PUBLIC CLI11::CLI11 spdlog::spdlog)
-
 # Transports (Boost.Asio) and the virtual bus server.
 find_package(Threads REQUIRED)
 add_library(pta_transport transport.cpp bus_server.cpp)

@@ -2,7 +2,7 @@
 
 #include "protocol/bus_server.hpp"
 
-#include "protocol/program.hpp"
+#include "common/program.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>

@@ -1,6 +1,6 @@
 #include "protocol/candump_log.hpp"
 
-#include "protocol/text_digits.hpp"
+#include "common/text_digits.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -51,9 +51,10 @@ std::pair<long long, long long> split_timestamp(double time) {
 char* put_timestamp(char* out, char* end, double time) {
   const auto [whole, micros] = split_timestamp(time);
   // The seconds end 7 characters before `end`, leaving room for ".MICROS" (GCC sees the bound under LTO).
-  out = whole >= 0 ? put_decimal(out, static_cast<std::uint64_t>(whole)) : std::to_chars(out, end - 7, whole).ptr;
+  out =
+      whole >= 0 ? common::put_decimal(out, static_cast<std::uint64_t>(whole)) : std::to_chars(out, end - 7, whole).ptr;
   *out++ = '.';
-  return put_decimal_digits<6>(out, static_cast<std::uint32_t>(micros));
+  return common::put_decimal_digits<6>(out, static_cast<std::uint32_t>(micros));
 }
 
 } // namespace
@@ -79,15 +80,15 @@ char* put_log_prefix(char* out, double time, std::string_view interface) {
 /// "ID#DATA" at `out` (room for 25 characters); returns the end.
 char* put_frame_text(char* out, const CanFrame& frame) {
   if (frame.extended) {
-    for (int shift = 28; shift >= 0; shift -= 4) *out++ = hex_digits[(frame.id >> shift) & 0xF];
+    for (int shift = 28; shift >= 0; shift -= 4) *out++ = common::hex_digits[(frame.id >> shift) & 0xF];
   } else {
-    out[0] = hex_digits[(frame.id >> 8) & 0xF];
-    std::memcpy(out + 1, hex_pairs[frame.id & 0xFF].data(), 2);
+    out[0] = common::hex_digits[(frame.id >> 8) & 0xF];
+    std::memcpy(out + 1, common::hex_pairs[frame.id & 0xFF].data(), 2);
     out += 3;
   }
   *out++ = '#';
   // All 8 bytes unrolled, then the end after the DLC's: a loop to the DLC would branch per byte.
-  for (size_t k = 0; k < 8; ++k) std::memcpy(out + 2 * k, hex_pairs[frame.data[k]].data(), 2);
+  for (size_t k = 0; k < 8; ++k) std::memcpy(out + 2 * k, common::hex_pairs[frame.data[k]].data(), 2);
   return out + 2 * std::min<size_t>(frame.dlc, 8);
 }
 

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <string>
 
-namespace pta::protocol {
+namespace pta::common {
 
 /// The shortest text that reads back as exactly `value` (std::to_chars): for numbers that cross a process boundary.
 [[nodiscard]] inline std::string exact_text(double value) {
@@ -67,4 +67,4 @@ inline char* put_decimal(char* out, std::uint64_t value) {
   return std::to_chars(out, out + 20, value).ptr;
 }
 
-} // namespace pta::protocol
+} // namespace pta::common

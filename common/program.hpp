@@ -3,7 +3,7 @@
 // --version (version and git commit of the build), -v / -q / --log-level and SPDLOG_LEVEL, the exit codes in --help,
 // and a bash completion script generated from its CLI11 definitions.
 
-#include "protocol/exit_codes.hpp"
+#include "common/exit_codes.hpp"
 
 #include <CLI/CLI.hpp>
 

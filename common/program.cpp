@@ -1,4 +1,4 @@
-#include "protocol/program.hpp"
+#include "common/program.hpp"
 
 #include "pta_version.hpp"
 
