@@ -6,6 +6,7 @@
 #include "diagnose/diagnose.hpp"
 #include "emulator/command_line.hpp"
 #include "emulator/plant_effects.hpp"
+#include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
 #include "harness/recording_file.hpp"
 #include "harness/report.hpp"
@@ -238,11 +239,8 @@ void write_report(const std::string& folder, const std::string& recording, const
   const std::string svg = replay_plots(samples, d);
   const std::string signatures = signature_plots(samples, d.evidence);
   std::ofstream out(folder + "/report.html");
-  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis of " << escape(recording)
-      << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
-         "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.yes{color:#070;font-weight:bold}</style>"
-         "</head><body>\n<h1>Diagnosis: "
-      << escape(d.verdict) << "</h1>\n<p>Recording <code>" << escape(recording) << "</code>, period " << d.period
+  out << html_page_start("diagnosis of " + recording) << "<h1>Diagnosis: " << escape(d.verdict)
+      << "</h1>\n<p>Recording <code>" << escape(recording) << "</code>, period " << d.period
       << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
       << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n<ul>\n";
   for (const diagnose::Cause& c : d.causes)
@@ -314,7 +312,7 @@ void write_report(const std::string& folder, const std::string& recording, const
           << "</td></tr>\n";
     out << "</table>\n";
   }
-  out << "</body></html>\n";
+  out << html_page_end;
   expect_written(out, folder + "/report.html");
 }
 

@@ -2,6 +2,7 @@
 
 #include "harness/child_process.hpp"
 #include "harness/escape.hpp"
+#include "harness/html_page.hpp"
 #include "harness/interrupt.hpp"
 #include "harness/nightly_history.hpp"
 #include "harness/output_folder.hpp"
@@ -102,11 +103,9 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
   std::ofstream out(path);
   size_t passed = 0;
   for (const Entry& e : entries) passed += e.passed ? 1 : 0;
-  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>PTA nightly</title>\n<style>"
-         "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
-         "padding:4px 8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}</style></head><body>\n"
-      << "<h1>PTA nightly: " << passed << " of " << entries.size() << " scenarios pass</h1>\n<p>Shard " << shard
-      << " of " << shards << "; " << seconds << " s wall; <a href=\"junit.xml\">junit.xml</a>.</p>\n"
+  out << html_page_start("PTA nightly") << "<h1>PTA nightly: " << passed << " of " << entries.size()
+      << " scenarios pass</h1>\n<p>Shard " << shard << " of " << shards << "; " << seconds
+      << " s wall; <a href=\"junit.xml\">junit.xml</a>.</p>\n"
       << "<table><tr><th>scenario</th><th>outcome</th><th>wall [s]</th><th>file</th></tr>\n";
   for (const Entry& e : entries) {
     const bool has_report = fs::exists(fs::path(path).parent_path() / e.name / "report.html");
@@ -115,7 +114,7 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
         << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>" << e.seconds
         << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
   }
-  out << "</table>\n" << history << "</body></html>\n";
+  out << "</table>\n" << history << html_page_end;
   expect_written(out, path);
 }
 

@@ -3,6 +3,7 @@
 
 #include "common/text_digits.hpp"
 #include "harness/commands.hpp"
+#include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
 #include "harness/qualify.hpp"
 #include "harness/report.hpp"
@@ -145,19 +146,17 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
   }
   const std::string svg = qualification_plots(file, base, results);
   std::ofstream html(out + "/report.html");
-  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(file.name)
-       << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
-          "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}td:first-child{text-align:left}</style>"
-          "</head><body>\n<h1>Geometry qualification: "
-       << escape(file.name) << "</h1>\n<p>On the rig of <code>" << escape(file.plant_path)
-       << "</code> (load m1 = " << base.load().mass << " kg, k1 = " << base.load().stiffness
-       << " N/m; its valve and supply), maps from the geometry model (circular arcs with fabric strain). Fastest "
-          "feasible T: the shortest transition of the move "
-       << file.request.move_from * 1e3 << " &lt;-&gt; " << file.request.move_to * 1e3
-       << " mm whose feedforward flow stays under " << 100 * file.request.feasibility_threshold
-       << " % of the valve's (paper section 5.3). Data: <a href=\"qualification.csv\">qualification.csv</a>.</p>\n"
-       << "<table><tr><th>geometry</th><th>w x L0 [mm]</th><th>chambers</th><th>travel limit [mm]</th>"
-          "<th>peak force [N]</th><th>fastest T inflation [s]</th><th>fastest T deflation [s]</th>";
+  html
+      << html_page_start(file.name) << "<h1>Geometry qualification: " << escape(file.name)
+      << "</h1>\n<p>On the rig of <code>" << escape(file.plant_path) << "</code> (load m1 = " << base.load().mass
+      << " kg, k1 = " << base.load().stiffness
+      << " N/m; its valve and supply), maps from the geometry model (circular arcs with fabric strain). Fastest "
+         "feasible T: the shortest transition of the move "
+      << file.request.move_from * 1e3 << " &lt;-&gt; " << file.request.move_to * 1e3
+      << " mm whose feedforward flow stays under " << 100 * file.request.feasibility_threshold
+      << " % of the valve's (paper section 5.3). Data: <a href=\"qualification.csv\">qualification.csv</a>.</p>\n"
+      << "<table class=\"numbers\"><tr><th>geometry</th><th>w x L0 [mm]</th><th>chambers</th><th>travel limit [mm]</th>"
+         "<th>peak force [N]</th><th>fastest T inflation [s]</th><th>fastest T deflation [s]</th>";
   for (const double p : file.request.pressures) html << "<th>static travel at " << p / 1e5 << " bar [mm]</th>";
   html << "</tr>\n";
   for (const Qualification& q : results) {
@@ -170,7 +169,8 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
   }
   html << "</table>\n<p>\"none\": no T up to 60 s fits, or the load line does not meet the map at that pressure.</p>\n"
        << "<h2>Force-travel envelope and static travel</h2>\n"
-       << svg << "\n</body></html>\n";
+       << svg << "\n"
+       << html_page_end;
   expect_written(html, out + "/report.html");
 }
 

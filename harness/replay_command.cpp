@@ -7,6 +7,7 @@
 #include "controller/node.hpp"
 #include "harness/child_process.hpp"
 #include "harness/commands.hpp"
+#include "harness/html_page.hpp"
 #include "harness/log_replay.hpp"
 #include "harness/output_folder.hpp"
 #include "harness/report.hpp"
@@ -87,11 +88,8 @@ void write_report(const std::string& out_dir, const RecordedLog& log, const Repl
   figure.panels.push_back({"t [s]", "valve v", {recorded, replayed}, std::nullopt, {}, {}});
   const std::string svg = plot::svg(figure);
   std::ofstream out(out_dir + "/report.html");
-  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>replay</title><style>"
-         "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
-         "padding:4px 8px}.fail{color:#b00;font-weight:bold}.pass{color:#070}</style></head><body>\n<h1>Replay of "
-      << escape(log.path) << "</h1>\n<p class=\"" << (r.first_divergence || !r.error.empty() ? "fail" : "pass") << "\">"
-      << escape(verdict) << "</p>\n";
+  out << html_page_start("replay of " + log.path) << "<h1>Replay of " << escape(log.path) << "</h1>\n<p class=\""
+      << (r.first_divergence || !r.error.empty() ? "fail" : "pass") << "\">" << escape(verdict) << "</p>\n";
   if (!r.error.empty()) out << "<p class=\"fail\">Stopped: " << escape(r.error) << "</p>\n";
   out << "<p>Tolerance " << tolerance << " (spool position); <a href=\"replay.csv\">replay.csv</a>.</p>\n";
   if (r.first_divergence) {
@@ -108,7 +106,7 @@ void write_report(const std::string& out_dir, const RecordedLog& log, const Repl
     }
     out << "</table>\n";
   }
-  out << svg << "\n</body></html>\n";
+  out << svg << "\n" << html_page_end;
   expect_written(out, out_dir + "/report.html");
 }
 

@@ -1,6 +1,7 @@
 #include "harness/report.hpp"
 #include "harness/check_kinds.hpp"
 #include "harness/checks.hpp"
+#include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
 
 #include "common/text_digits.hpp"
@@ -221,12 +222,7 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   const std::string svg = r.report_trace.svg(s);
   std::ofstream out(folder + "/report.html");
   const std::string verdict = r.verdict();
-  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(s.name)
-      << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse}"
-         "td,th{border:1px solid #ccc;padding:4px "
-         "8px;text-align:left}.pass{color:#070}.fail{color:#b00;font-weight:bold}"
-         ".skip{color:#777}</style></head><body>\n<h1>"
-      << escape(s.name) << ": <span class=\""
+  out << html_page_start(s.name) << "<h1>" << escape(s.name) << ": <span class=\""
       << (verdict == "pass"   ? "pass\">PASS"
           : verdict == "fail" ? "fail\">FAIL"
                               : "fail\">INTERRUPTED")
@@ -265,7 +261,7 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   out << "</table>\n<h2>Signals</h2>\n";
   out << "<p>Each move's transition shaded blue and numbered; saturated periods red in the position plot.</p>\n"
       << svg << "\n";
-  out << "</body></html>\n";
+  out << html_page_end;
   expect_written(out, folder + "/report.html");
 }
 

@@ -1,8 +1,10 @@
-// The reports' building blocks (harness/escape, harness/file_digest, harness/svg_plot): text from files escaped
+// The reports' building blocks (harness/escape, harness/file_digest, harness/html_page,
+// harness/svg_plot): text from files escaped
 // wherever it lands, names that become folders held to one rule, and plots that keep what the full-rate data shows.
 
 #include "harness/escape.hpp"
 #include "harness/file_digest.hpp"
+#include "harness/html_page.hpp"
 #include "harness/svg_plot.hpp"
 
 #include <gtest/gtest.h>
@@ -78,6 +80,14 @@ TEST(SvgPlot, TicksAreRoundNumbersInsideTheRange) {
   const std::vector<double> small = plot::ticks(15.43, 26.55);
   EXPECT_EQ(small.front(), 16.0);
   EXPECT_EQ(small.back(), 26.0);
+}
+
+TEST(HtmlPage, EveryReportSharesOneHeadWithItsTitleEscaped) {
+  const std::string page = html_page_start("run <script>\"x\"</script>");
+  EXPECT_NE(page.find("<title>run &lt;script&gt;&quot;x&quot;&lt;/script&gt;</title>"), std::string::npos) << page;
+  EXPECT_EQ(page.find("<script>"), std::string::npos);
+  EXPECT_NE(page.find(".fail{"), std::string::npos) << "the verdict classes are in the one style sheet";
+  EXPECT_EQ(page.substr(page.size() - 7), "<body>\n");
 }
 
 TEST(FileDigest, Sha256MatchesTheStandardsTestVectors) {
