@@ -370,17 +370,8 @@ std::string where_it_remains(const Recording& r, const ReplayData& data, const D
   return out.str();
 }
 
-} // namespace
-
-Diagnosis diagnose(const Model& nominal, const Recording& recording, const Options& options,
-                   const std::function<void(const std::string&)>& progress) {
-  Diagnosis d;
-  d.period = check_recording(recording, *nominal.plant);
-  ReplayData data = prepare_replay(recording, d.period, options.segment_duration);
-  if (data.segments.size() < 3)
-    throw RecordingError(recording.source + ": too short for three segments of " +
-                         std::to_string(options.segment_duration) + " s");
-
+/// The candidates asked for by name, or every one.
+std::vector<const Candidate*> wanted_candidates(const Options& options) {
   std::vector<const Candidate*> wanted;
   if (options.candidates.empty())
     for (const Candidate& c : candidates()) wanted.push_back(&c);
@@ -390,105 +381,99 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
       throw DiagnosisError("--candidates: unknown effect '" + name + "' (known: " + candidate_list() + ")");
     wanted.push_back(c);
   }
+  return wanted;
+}
 
-  // The residuals are divided by the nominal model's misfit per channel (floored at the wire's quantisation), so
-  // that travel and pressure weigh alike in every fit.
+/// Divides the residuals by the nominal model's misfit per channel (floored), so that travel and pressure weigh alike
+/// in every fit.
+void scale_by_nominal_misfit(const Model& nominal, ReplayData& data, const Options& options) {
+  Evaluation nominal_all, held_out; // prepare_replay leaves the scales at 1: these residuals are in m and Pa
+  residuals(nominal, data, false, nominal_all.residuals, nominal_all.segment_ends);
+  residuals(nominal, data, true, held_out.residuals, held_out.segment_ends);
+  nominal_all.residuals.insert(nominal_all.residuals.end(), held_out.residuals.begin(), held_out.residuals.end());
+  const auto [z, p] = nominal_all.channel_rms(data);
+  data.scale_z = std::max(z, options.scale_floor_z);
+  data.scale_p = std::max(p, options.scale_floor_p);
+}
+
+/// One forward-selection round from `ref`: every wanted candidate not yet a cause (and whose base is) screened, the
+/// most promising fitted in full, sorted by validation cost; `chosen` is the best that counts, if any.
+Round search_round(const Reference& ref, const std::vector<const Candidate*>& wanted, const Recording& recording,
+                   const ReplayData& data, const Options& options, int round,
+                   const std::function<void(const std::string&)>& progress) {
+  Round r;
+  for (const Candidate* c : ref.causes) r.reference.emplace_back(c->effect);
+  r.reference_cost = ref.validation_cost;
   {
-    Evaluation nominal_all, held_out; // prepare_replay leaves the scales at 1: these residuals are in m and Pa
-    residuals(nominal, data, false, nominal_all.residuals, nominal_all.segment_ends);
-    residuals(nominal, data, true, held_out.residuals, held_out.segment_ends);
-    nominal_all.residuals.insert(nominal_all.residuals.end(), held_out.residuals.begin(), held_out.residuals.end());
-    const auto [z, p] = nominal_all.channel_rms(data);
-    data.scale_z = std::max(z, 3e-7);
-    data.scale_p = std::max(p, 0.6);
+    Evaluation e;
+    residuals(ref.model, data, false, e.residuals, e.segment_ends);
+    const Criteria c = criteria(e, ref.causes.size());
+    r.reference_aic = c.aic;
+    r.reference_bic = c.bic;
   }
-  d.scale_z = data.scale_z;
-  d.scale_p = data.scale_p;
-
-  Reference ref = make_reference(nominal, data, {}, {});
-  const double nominal_cost = ref.validation_cost;
-  std::vector<double> shares; // of the nominal misfit, each round's cause
-  for (int round = 0; round < options.max_causes; ++round) {
-    Round r;
-    for (const Candidate* c : ref.causes) r.reference.emplace_back(c->effect);
-    r.reference_cost = ref.validation_cost;
-    {
-      Evaluation e;
-      residuals(ref.model, data, false, e.residuals, e.segment_ends);
-      const Criteria c = criteria(e, ref.causes.size());
-      r.reference_aic = c.aic;
-      r.reference_bic = c.bic;
-    }
-    std::vector<const Candidate*> tried;
-    for (const Candidate* c : wanted) {
-      const bool is_cause = std::find(ref.causes.begin(), ref.causes.end(), c) != ref.causes.end();
-      const bool base_present =
-          c->refines.empty() || std::any_of(ref.causes.begin(), ref.causes.end(),
-                                            [&](const Candidate* x) { return x->effect == c->refines; });
-      if (!is_cause && base_present) tried.push_back(c);
-    }
-    if (tried.empty()) break;
-    // Every candidate screened, then the most promising fitted in full: more candidates cost scans, not fits.
-    std::vector<Screen> screens(tried.size());
-    in_parallel(tried.size(), options.threads,
-                [&](size_t i) { screens[i] = screen_candidate(ref, data, *tried[i], options); });
-    std::vector<size_t> order(tried.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return screens[a].predicted < screens[b].predicted; });
-    std::vector<int> rank(tried.size());
-    for (size_t position = 0; position < order.size(); ++position)
-      rank[order[position]] = static_cast<int>(position) + 1;
-    r.fits.resize(tried.size());
-    std::mutex report;
-    in_parallel(tried.size(), options.threads, [&](size_t position) { // the full fits first
-      const size_t i = order[position];
-      r.fits[i] = fit_candidate(ref, data, *tried[i], screens[i], rank[i] <= options.full_fits, options);
-      r.fits[i].screen_rank = rank[i];
-      const std::lock_guard lock(report);
-      progress("round " + std::to_string(round + 1) + ": " + describe(r.fits[i]));
-    });
-    for (size_t i = 0; i < tried.size(); ++i)
-      if (!r.fits[i].excited && !options.candidates.empty()) {
-        std::ostringstream message;
-        message << recording.source << ": " << r.fits[i].effect << " is not excited: over its range ["
-                << tried[i]->lower << ", " << tried[i]->upper << "]" << (tried[i]->unit.empty() ? "" : " ")
-                << tried[i]->unit << " it changes the replay by less than 0.1 %; it needs " << tried[i]->excited_by;
-        throw DiagnosisError(message.str());
-      }
-    std::sort(r.fits.begin(), r.fits.end(),
-              [](const CandidateFit& a, const CandidateFit& b) { return a.validation_cost < b.validation_cost; });
-    const auto best = std::find_if(r.fits.begin(), r.fits.end(), [](const CandidateFit& f) { return f.counts; });
-    if (best == r.fits.end()) {
-      d.rounds.push_back(std::move(r));
-      break;
-    }
-    r.chosen = best->effect;
-    shares.push_back(nominal_cost > 0.0 ? (r.reference_cost - best->validation_cost) / nominal_cost : 0.0);
-    // Ambiguous: another candidate that counts comes within 20 % of the chosen one's validation RMS.
-    for (const CandidateFit& f : r.fits)
-      if (f.counts && &f != &*best && f.validation_cost <= 1.44 * best->validation_cost)
-        r.ambiguous.push_back(f.effect);
-    if (!r.ambiguous.empty() && d.ambiguous.empty()) {
-      d.ambiguous.push_back(r.chosen);
-      d.ambiguous.insert(d.ambiguous.end(), r.ambiguous.begin(), r.ambiguous.end());
-      for (size_t i = 1; i < d.ambiguous.size(); ++i) {
-        if (!d.separation.empty()) d.separation += "; ";
-        d.separation += d.ambiguous[0] + " vs " + d.ambiguous[i] + ": " + separation_of(d.ambiguous[0], d.ambiguous[i]);
-      }
-    }
-    std::vector<const Candidate*> causes;
-    for (const std::string& effect : best->effects) causes.push_back(candidate_named(effect));
-    const CandidateFit chosen = *best;
-    d.rounds.push_back(std::move(r));
-    ref = make_reference(nominal, data, causes, chosen.values);
-    d.causes.clear();
-    for (size_t i = 0; i < causes.size(); ++i)
-      d.causes.push_back(
-          {chosen.effects[i], chosen.values[i], chosen.uncertainties[i], i < shares.size() ? shares[i] : 0.0});
+  std::vector<const Candidate*> tried;
+  for (const Candidate* c : wanted) {
+    const bool is_cause = std::find(ref.causes.begin(), ref.causes.end(), c) != ref.causes.end();
+    const bool base_present =
+        c->refines.empty() ||
+        std::any_of(ref.causes.begin(), ref.causes.end(), [&](const Candidate* x) { return x->effect == c->refines; });
+    if (!is_cause && base_present) tried.push_back(c);
   }
-  d.extended = ref.model;
+  if (tried.empty()) return r;
+  // Every candidate screened, then the most promising fitted in full: more candidates cost scans, not fits.
+  std::vector<Screen> screens(tried.size());
+  in_parallel(tried.size(), options.threads,
+              [&](size_t i) { screens[i] = screen_candidate(ref, data, *tried[i], options); });
+  std::vector<size_t> order(tried.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return screens[a].predicted < screens[b].predicted; });
+  std::vector<int> rank(tried.size());
+  for (size_t position = 0; position < order.size(); ++position) rank[order[position]] = static_cast<int>(position) + 1;
+  r.fits.resize(tried.size());
+  std::mutex report;
+  in_parallel(tried.size(), options.threads, [&](size_t position) { // the full fits first
+    const size_t i = order[position];
+    r.fits[i] = fit_candidate(ref, data, *tried[i], screens[i], rank[i] <= options.full_fits, options);
+    r.fits[i].screen_rank = rank[i];
+    const std::lock_guard lock(report);
+    progress("round " + std::to_string(round + 1) + ": " + describe(r.fits[i]));
+  });
+  for (size_t i = 0; i < tried.size(); ++i)
+    if (!r.fits[i].excited && !options.candidates.empty()) {
+      std::ostringstream message;
+      message << recording.source << ": " << r.fits[i].effect << " is not excited: over its range [" << tried[i]->lower
+              << ", " << tried[i]->upper << "]" << (tried[i]->unit.empty() ? "" : " ") << tried[i]->unit
+              << " it changes the replay by less than 0.1 %; it needs " << tried[i]->excited_by;
+      throw DiagnosisError(message.str());
+    }
+  std::sort(r.fits.begin(), r.fits.end(),
+            [](const CandidateFit& a, const CandidateFit& b) { return a.validation_cost < b.validation_cost; });
+  const auto best = std::find_if(r.fits.begin(), r.fits.end(), [](const CandidateFit& f) { return f.counts; });
+  if (best == r.fits.end()) return r;
+  r.chosen = best->effect;
+  // Ambiguous: another candidate that counts comes within `ambiguity` of the chosen one's validation RMS.
+  const double window = (1.0 + options.ambiguity) * (1.0 + options.ambiguity); // costs are squares of RMS
+  for (const CandidateFit& f : r.fits)
+    if (f.counts && &f != &*best && f.validation_cost <= window * best->validation_cost)
+      r.ambiguous.push_back(f.effect);
+  return r;
+}
 
+/// The first ambiguous round's candidates, and what would separate each pair.
+void note_ambiguity(Diagnosis& d, const Round& r) {
+  if (r.ambiguous.empty() || !d.ambiguous.empty()) return;
+  d.ambiguous.push_back(r.chosen);
+  d.ambiguous.insert(d.ambiguous.end(), r.ambiguous.begin(), r.ambiguous.end());
+  for (size_t i = 1; i < d.ambiguous.size(); ++i) {
+    if (!d.separation.empty()) d.separation += "; ";
+    d.separation += d.ambiguous[0] + " vs " + d.ambiguous[i] + ": " + separation_of(d.ambiguous[0], d.ambiguous[i]);
+  }
+}
+
+/// The nominal and the extended model's replays, their agreement on the validation segments and the nominal's by
+/// phase, and the evidence of the nominal residuals.
+void compare_models(Diagnosis& d, const Model& nominal, const Recording& recording, const ReplayData& data) {
   d.nominal_prediction = predict_all(nominal, data);
   d.extended_prediction = predict_all(d.extended, data);
   std::vector<bool> held_out(recording.size(), false);
@@ -503,12 +488,72 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
   for (const auto& [name, include] : phases)
     d.phases.push_back({name, agreement(recording, d.nominal_prediction, include)});
   d.evidence = gather_evidence(nominal, data, d.nominal_prediction);
+}
+
+/// The verdict against each channel's noise floor, and where the misfit remains when the extended model misses.
+void conclude(Diagnosis& d, const Recording& recording, const ReplayData& data, const Options& options) {
   d.floor_z = std::max(noise_floor(recording.z), 1e-6 / std::sqrt(12.0));    // at least the wire's 1 um step
   d.floor_p = std::max(noise_floor(recording.p_rel), 1.0 / std::sqrt(12.0)); // and its 1 Pa step
   const bool fits =
       d.after.rms_z <= options.floor_multiple * d.floor_z && d.after.rms_p <= options.floor_multiple * d.floor_p;
-  d.verdict = !fits ? "unexplained" : d.causes.empty() ? "none" : d.ambiguous.empty() ? "cause" : "ambiguous";
+  d.verdict = !fits                 ? Verdict::unexplained
+              : d.causes.empty()    ? Verdict::none
+              : d.ambiguous.empty() ? Verdict::cause
+                                    : Verdict::ambiguous;
   if (!fits) d.remains = where_it_remains(recording, data, d, options.floor_multiple);
+}
+
+} // namespace
+
+std::string_view to_string(Verdict verdict) {
+  switch (verdict) {
+  case Verdict::none: return "none";
+  case Verdict::cause: return "cause";
+  case Verdict::ambiguous: return "ambiguous";
+  case Verdict::unexplained: return "unexplained";
+  }
+  return "?";
+}
+
+Diagnosis diagnose(const Model& nominal, const Recording& recording, const Options& options,
+                   const std::function<void(const std::string&)>& progress) {
+  Diagnosis d;
+  d.period = check_recording(recording, *nominal.plant);
+  ReplayData data = prepare_replay(recording, d.period, options.segment_duration);
+  if (data.segments.size() < 3)
+    throw RecordingError(recording.source + ": too short for three segments of " +
+                         std::to_string(options.segment_duration) + " s");
+  const std::vector<const Candidate*> wanted = wanted_candidates(options);
+  scale_by_nominal_misfit(nominal, data, options);
+  d.scale_z = data.scale_z;
+  d.scale_p = data.scale_p;
+
+  // Forward selection: each round adds the candidate that counts best, fitted again with the causes before it.
+  Reference ref = make_reference(nominal, data, {}, {});
+  const double nominal_cost = ref.validation_cost;
+  std::vector<double> shares; // of the nominal misfit, each round's cause
+  for (int round = 0; round < options.max_causes; ++round) {
+    Round r = search_round(ref, wanted, recording, data, options, round, progress);
+    if (r.chosen.empty()) {
+      if (!r.fits.empty()) d.rounds.push_back(std::move(r));
+      break;
+    }
+    const CandidateFit chosen = *std::find_if(r.fits.begin(), r.fits.end(),
+                                              [&](const CandidateFit& f) { return f.counts && f.effect == r.chosen; });
+    shares.push_back(nominal_cost > 0.0 ? (r.reference_cost - chosen.validation_cost) / nominal_cost : 0.0);
+    note_ambiguity(d, r);
+    d.rounds.push_back(std::move(r));
+    std::vector<const Candidate*> causes;
+    for (const std::string& effect : chosen.effects) causes.push_back(candidate_named(effect));
+    ref = make_reference(nominal, data, causes, chosen.values);
+    d.causes.clear();
+    for (size_t i = 0; i < causes.size(); ++i)
+      d.causes.push_back(
+          {chosen.effects[i], chosen.values[i], chosen.uncertainties[i], i < shares.size() ? shares[i] : 0.0});
+  }
+  d.extended = ref.model;
+  compare_models(d, nominal, recording, data);
+  conclude(d, recording, data, options);
   return d;
 }
 

@@ -32,6 +32,13 @@ struct Options {
   /// predicts the lowest cost; the rest are screened out. A round of every candidate fitted in full cost 23 fits;
   /// the cause of the round was the screen's first or second in every test.
   int full_fits = 6;
+  /// Another candidate that counts and whose validation RMS comes within this fraction of the chosen one's makes the
+  /// round ambiguous: the data cannot tell them apart.
+  double ambiguity = 0.2;
+  /// m, Pa: the least each channel's residuals are divided by (the nominal model's misfit otherwise), about the wire's
+  /// quantisation (1 um / sqrt(12) = 2.9e-7 m; 0.6 Pa, twice 1 Pa / sqrt(12)): a recording the nominal model fits
+  /// to its noise does not have that noise weighed as if it were misfit.
+  double scale_floor_z = 3e-7, scale_floor_p = 0.6;
 };
 
 /// One candidate fitted in one round: its parameters are the earlier causes' and its own, all fitted again.
@@ -73,10 +80,15 @@ struct PhaseAgreement {
   Agreement agreement;
 };
 
+/// none: the nominal model fits to the noise floor; cause or ambiguous: the extended model does (ambiguous: another
+/// candidate explains about as much); unexplained: even the extended model misses by more than floor_multiple floors
+/// (what it found is still listed, with its share).
+enum class Verdict { none, cause, ambiguous, unexplained };
+/// Its name in diagnosis.json and on the command line.
+[[nodiscard]] std::string_view to_string(Verdict verdict);
+
 struct Diagnosis {
-  /// none: the nominal model fits to the noise floor; cause or ambiguous: the extended model does; unexplained: even
-  /// the extended model misses by more than floor_multiple floors (what it found is still listed, with its share).
-  std::string verdict;
+  Verdict verdict = Verdict::none;
   double floor_z = 0.0, floor_p = 0.0; ///< m, Pa: each channel's noise, estimated from the recording
   std::string remains;                 ///< unexplained: where the misfit remains (phase, what it follows)
   std::vector<Cause> causes;           ///< in the order found

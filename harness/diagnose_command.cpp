@@ -37,7 +37,7 @@ void add_diagnose_command(CLI::App& app) {
     const DiagnosisFiles files =
         diagnose_into_folder(*request, [](const std::string& line) { spdlog::info("{}", line); });
     const diagnose::Diagnosis& d = files.diagnosis;
-    std::printf("verdict: %s\n", d.verdict.c_str());
+    std::printf("verdict: %s\n", std::string(diagnose::to_string(d.verdict)).c_str());
     for (const diagnose::Cause& c : d.causes)
       std::printf("cause: %s = %.6g +- %.2g %s (explains %.0f %% of the nominal misfit)\n", c.effect.c_str(), c.value,
                   c.uncertainty, unit_of(c.effect).c_str(), 100 * c.share);

@@ -86,7 +86,7 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
   return {{"recording", recording},
           {"plant", plant},
           {"period_s", d.period},
-          {"verdict", d.verdict},
+          {"verdict", diagnose::to_string(d.verdict)},
           {"noise_floor", {{"z_m", d.floor_z}, {"p_rel_Pa", d.floor_p}}},
           {"floor_multiple", options.floor_multiple},
           {"remains", d.remains},
@@ -239,7 +239,7 @@ void write_report(const std::string& folder, const std::string& recording, const
   const std::string svg = replay_plots(samples, d);
   const std::string signatures = signature_plots(samples, d.evidence);
   std::ofstream out(folder + "/report.html");
-  out << html_page_start("diagnosis of " + recording) << "<h1>Diagnosis: " << escape(d.verdict)
+  out << html_page_start("diagnosis of " + recording) << "<h1>Diagnosis: " << escape(diagnose::to_string(d.verdict))
       << "</h1>\n<p>Recording <code>" << escape(recording) << "</code>, period " << d.period
       << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
       << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n<ul>\n";
@@ -253,7 +253,8 @@ void write_report(const std::string& folder, const std::string& recording, const
       << " Pa; a model fits when its validation RMS is within " << options.floor_multiple << " floors.</p>\n";
   if (!d.remains.empty()) out << "<p><b>Unexplained</b>: " << escape(d.remains) << "</p>\n";
   if (!d.ambiguous.empty()) {
-    out << "<p>The data cannot tell these apart: ";
+    out << "<p>The data cannot tell these apart (each counts, within " << std::lround(100 * options.ambiguity)
+        << " % of the chosen one's validation RMS): ";
     for (const std::string& a : d.ambiguous) out << "<code>" << escape(a) << "</code> ";
     out << ". What would separate them: " << escape(d.separation) << "</p>\n";
   }
