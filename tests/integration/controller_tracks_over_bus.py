@@ -3,7 +3,8 @@
 tracked with max error under 0.2 mm, and the controller accepts the move without a feasibility warning."""
 import time
 
-from rig_processes import FEEDBACK, SENSOR, STATUS_A, Rig, fail, motion_command, quiet_python_can, sensor_values, signed
+from pta_wire import decode
+from rig_processes import FEEDBACK, SENSOR, STATUS_A, Rig, fail, motion_command, quiet_python_can, sensor_values
 
 with quiet_python_can(), Rig() as rig:
     rig.bus()
@@ -19,15 +20,15 @@ with quiet_python_can(), Rig() as rig:
         if message is None:
             continue
         if message.arbitration_id == STATUS_A:
-            reference = signed(message.data, 0, 3) * 1e-6
+            reference = decode(STATUS_A, message.data)["ReferencePosition"]
         elif message.arbitration_id == FEEDBACK:
-            feedback = bytes(message.data)
+            feedback = decode(FEEDBACK, message.data)
         elif message.arbitration_id == SENSOR and reference is not None:
             last_z, _, _ = sensor_values(message)
             worst = max(worst, abs(last_z - reference))
             samples += 1
     print(f"max |e| {worst * 1e3:.3f} mm over {samples} samples; final z {last_z * 1e3:.3f} mm")
-    if feedback is None or feedback[2] & 1 != 1 or feedback[2] & 2:
+    if feedback is None or feedback["MoveAccepted"] != 1 or feedback["FeasibilityWarning"]:
         fail(f"move not accepted cleanly: feedback {feedback}")
     if samples < 3000:
         fail("too few samples")

@@ -12,6 +12,10 @@ import os
 import subprocess
 import sys
 
+from pta_wire import decode, frame_id
+
+SENSOR = frame_id("Sensor")
+
 BUILD, SOURCE, WORK = os.environ["PTA_BUILD"], os.environ["PTA_SOURCE"], sys.argv[1]
 ok = True
 
@@ -34,13 +38,12 @@ def run(path, inproc):
 
 
 def sensor_readings(out):
-    """Position (um) and pressure (Pa) of each sensor frame in frames.log, decoded by hand from the DBC's layout."""
+    """Position (um) and pressure (Pa) of each sensor frame in frames.log, decoded through pta.dbc."""
     for line in open(os.path.join(out, "frames.log")):
         identifier, data = line.split()[2].split("#")
-        if identifier == "100":
-            payload = bytes.fromhex(data)
-            yield (int.from_bytes(payload[0:3], "little", signed=True),
-                   int.from_bytes(payload[3:6], "little", signed=True))
+        if int(identifier, 16) == SENSOR:
+            sensor = decode(SENSOR, bytes.fromhex(data))
+            yield round(sensor["Position"] * 1e6), round(sensor["Pressure"])
 
 
 compared = []

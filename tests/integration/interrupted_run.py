@@ -14,9 +14,11 @@ import subprocess
 import sys
 import time
 
+from pta_wire import decode, frame_id
+
 BUILD = os.environ["PTA_BUILD"]
 SOURCE = os.environ["PTA_SOURCE"]
-SENSOR, VALVE = 0x100, 0x110
+SENSOR, VALVE = frame_id("Sensor"), frame_id("ValveCommand")
 
 
 def fail(message):
@@ -112,11 +114,11 @@ def main():
     if "INTERRUPTED" not in open(os.path.join(out, "report.html")).read():
         fail("report.html does not say INTERRUPTED")
     recorded = frames(os.path.join(out, "frames.log"))
-    closing = [k for k, (_, ident, data) in enumerate(recorded) if ident == VALVE and data[:2] == b"\0\0"]
+    closing = [k for k, (_, ident, data) in enumerate(recorded) if ident == VALVE and decode(VALVE, data)["SpoolPosition"] == 0]
     if not closing:
         fail("frames.log has no closing valve command (spool 0)")
     last_command = max(k for k, (_, ident, _) in enumerate(recorded) if ident == VALVE)
-    tripped = [t for t, ident, data in recorded[last_command:] if ident == SENSOR and data[7] & 0x02]
+    tripped = [t for t, ident, data in recorded[last_command:] if ident == SENSOR and decode(SENSOR, data)["ValveWatchdog"]]
     if not tripped:
         fail("frames.log has no sensor frame with the valve watchdog bit after the last valve command")
     print(f"valve closed: last valve command at {recorded[last_command][0]:.3f} s, watchdog bit from {tripped[0]:.3f} s;"

@@ -9,7 +9,9 @@ import os
 import sys
 import time
 
-from rig_processes import CONTROLLER, SENSOR, TEST_CONTROL, Rig, fail, motion_command, quiet_python_can
+from pta_wire import encode, frame_id
+from rig_processes import CONTROLLER, SENSOR, TEST_CONTROL, Rig, fail, motion_command, quiet_python_can, \
+    sensor_counter
 
 import can
 
@@ -18,12 +20,12 @@ STALL_AT, STALL = 800, 0.1  # sensor frame, s (the controller's sensor_timeout i
 
 
 def test_control(command, argument=0):
-    data = bytes([command, 0, 0, 0]) + argument.to_bytes(4, "little", signed=True)
+    data = encode("TestControl", TestCommand=command, TestArgument=argument)
     return can.Message(arbitration_id=TEST_CONTROL, is_extended_id=False, data=data)
 
 
 LOCKSTEP_ANSWER, LOCKSTEP_START = 2, 3
-HEARTBEAT_CONTROLLER = 0x702
+HEARTBEAT_CONTROLLER = frame_id("HeartbeatController")
 
 
 def line(time_s, message):
@@ -60,7 +62,7 @@ def run(log_path, stall):
                     log.write(line(sensors * 1e-3, command))
                 if stall and sensors == STALL_AT:
                     time.sleep(STALL)
-                reply = test_control(LOCKSTEP_ANSWER, message.data[6])
+                reply = test_control(LOCKSTEP_ANSWER, sensor_counter(message))
                 client.send(reply)
                 log.write(line(sensors * 1e-3, reply))
                 message = None
@@ -93,7 +95,7 @@ def late_emulator():
             client.send(test_control(LOCKSTEP_START))
             message = client.recv(0.1)
         for sensors in range(1, 50):
-            client.send(test_control(LOCKSTEP_ANSWER, message.data[6]))
+            client.send(test_control(LOCKSTEP_ANSWER, sensor_counter(message)))
             while True:
                 message = client.recv(10.0)
                 if message is None:

@@ -3,7 +3,7 @@
 command it sends raises the emulated pressure."""
 import time
 
-from rig_processes import (Rig, SENSOR, check_sensor_stream, fail, quiet_python_can, sensor_stream, sensor_values,
+from rig_processes import (Rig, SENSOR, check_sensor_stream, sensor_counter, fail, quiet_python_can, sensor_stream, sensor_values,
                            valve_command)
 
 with quiet_python_can(), Rig() as rig:
@@ -13,7 +13,7 @@ with quiet_python_can(), Rig() as rig:
     sensor_stream(client, 1, within_s=5.0)  # the emulator is on the bus
     frames = sensor_stream(client, 2000)
     check_sensor_stream(frames, "python-can client")
-    if len({frame.data[6] for frame in frames}) != 256:
+    if len({sensor_counter(frame) for frame in frames}) != 256:
         fail("the rolling counter does not cover 0..255")
     _, p_before, _ = sensor_values(frames[-1])
     for k in range(60):  # v = 0.5 for 0.6 s, inside the 50 ms watchdog

@@ -15,7 +15,7 @@ import subprocess
 import sys
 import threading
 
-from rig_processes import BUILD, SOURCE, TEST_CONTROL, TEST_INJECT, Rig, fail, junit_outcomes, quiet_python_can
+from rig_processes import BUILD, MOTION, SOURCE, TEST_CONTROL, TEST_INJECT, Rig, fail, junit_outcomes, quiet_python_can
 
 work = os.path.join(sys.argv[1], "rig-path")
 os.makedirs(work, exist_ok=True)
@@ -87,8 +87,8 @@ print("frames on the rig's bus by id:", {hex(k): v for k, v in sorted(ids.items(
 test_frames = ids.get(TEST_CONTROL, 0) + ids.get(TEST_INJECT, 0)
 if test_frames:
     fail(f"{test_frames} test frames reached the rig")
-if ids.get(0x200, 0) != 2:
-    fail(f"the sniffer saw {ids.get(0x200, 0)} motion commands, 2 expected: it did not see the run")
+if ids.get(MOTION, 0) != 2:
+    fail(f"the sniffer saw {ids.get(MOTION, 0)} motion commands, 2 expected: it did not see the run")
 if "test frame outside test mode" in rig_log or json.load(open(stats))["bad_frames"] != 0:
     fail("the rig refused frames: " + rig_log[-800:])
 started = [line for line in run.stderr.splitlines() if "starting" in line or "started" in line]

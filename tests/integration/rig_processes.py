@@ -14,33 +14,36 @@ import xml.etree.ElementTree as ElementTree
 
 import can
 
+from pta_wire import decode, encode, frame_id
+
 BUILD = os.environ.get("PTA_BUILD", "build/ci")
 SOURCE = os.environ.get("PTA_SOURCE", ".")
 PLANT = os.path.join(SOURCE, "scenarios/plants/pta200.yaml")
 CONTROLLER = os.path.join(SOURCE, "scenarios/controllers/paper.yaml")
 
-SENSOR, VALVE, MOTION, FEEDBACK, STATUS_A, STATUS_B = 0x100, 0x110, 0x200, 0x201, 0x300, 0x301
-EMULATOR_STATUS = 0x320
-TEST_CONTROL, TEST_INJECT = 0x7E0, 0x7E1
-
-
-def signed(data, start, length):
-    return int.from_bytes(data[start:start + length], "little", signed=True)
+SENSOR, VALVE, MOTION, FEEDBACK = (frame_id(m) for m in ("Sensor", "ValveCommand", "MotionCommand", "MoveFeedback"))
+STATUS_A, STATUS_B = frame_id("ControllerStatusA"), frame_id("ControllerStatusB")
+EMULATOR_STATUS = frame_id("EmulatorStatus")
+TEST_CONTROL, TEST_INJECT = frame_id("TestControl"), frame_id("TestInject")
 
 
 def sensor_values(message):
     """(position in m, pressure in Pa, counter) of a Sensor frame."""
-    return signed(message.data, 0, 3) * 1e-6, signed(message.data, 3, 3), message.data[6]
+    sensor = decode(SENSOR, message.data)
+    return sensor["Position"], sensor["Pressure"], int(sensor["SensorCounter"])
+
+
+def sensor_counter(message):
+    return int(decode(SENSOR, message.data)["SensorCounter"])
 
 
 def motion_command(target_m, transition_s, move_id):
-    data = (round(target_m * 1e6).to_bytes(3, "little", signed=True) + round(transition_s / 1e-4).to_bytes(3, "little")
-            + move_id.to_bytes(2, "little"))
+    data = encode("MotionCommand", TargetPosition=target_m, TransitionTime=transition_s, MoveId=move_id)
     return can.Message(arbitration_id=MOTION, is_extended_id=False, data=data)
 
 
 def valve_command(v, counter, echo=0):
-    data = round(v * 32767).to_bytes(2, "little", signed=True) + bytes([counter % 256, echo % 256, 0, 0, 0, 0])
+    data = encode("ValveCommand", SpoolPosition=v, ValveCounter=counter % 256, SensorCounterEcho=echo % 256)
     return can.Message(arbitration_id=VALVE, is_extended_id=False, data=data)
 
 
@@ -165,14 +168,14 @@ def sensor_stream(client, count, within_s=10.0):
         if message is not None and message.arbitration_id == SENSOR:
             frames.append(message)
         elif message is not None and message.arbitration_id == EMULATOR_STATUS:
-            overruns.append(int.from_bytes(message.data[4:6], "little"))
+            overruns.append(decode(EMULATOR_STATUS, message.data)["Overruns"])
     frames.missed_periods = overruns[-1] - overruns[0] if overruns else 0
     return frames
 
 
 def counter_gaps(frames):
     """Places where the Sensor frames' rolling counter does not step by one: frames lost between them."""
-    return sum(1 for a, b in zip(frames, frames[1:]) if (b.data[6] - a.data[6]) % 256 != 1)
+    return sum(1 for a, b in zip(frames, frames[1:]) if (sensor_counter(b) - sensor_counter(a)) % 256 != 1)
 
 
 def check_sensor_stream(frames, label):

@@ -5,8 +5,14 @@ replayed whole by canplayer; in lockstep the paper's Fig. 7 scenario passing eve
 among them; against a stand-in rig (pta-emulator without --test-mode) `pta-harness run --rig` sending no test frame.
 Tracking in real time is reported, not judged: under qemu without KVM the emulated CPU misses deadlines by
 milliseconds (see the latency line), which measures the host, not the code."""
+import os
 import re
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "integration"))
+from pta_wire import decode, frame_id  # noqa: E402 (the integration tests' view of pta.dbc)
+
+SENSOR, VALVE, MOTION, STATUS_A = (frame_id(m) for m in ("Sensor", "ValveCommand", "MotionCommand", "ControllerStatusA"))
 
 text = open(sys.argv[1]).read()
 log = text.split("PTA-VCAN log begin\n")[1].split("PTA-VCAN log end")[0].splitlines()
@@ -22,24 +28,24 @@ def check(condition, message):
 frames = [re.match(r"\((\d+\.\d{6})\) vcan0 ([0-9A-F]{3})#([0-9A-F]*)$", line) for line in log]
 check(all(frames), f"{len(log)} lines in candump -L format")
 frames = [(float(m[1]), int(m[2], 16), bytes.fromhex(m[3])) for m in frames if m]
-sensors = [f for f in frames if f[1] == 0x100]
-valves = [f for f in frames if f[1] == 0x110 and len(f[2]) == 8]
+sensors = [f for f in frames if f[1] == SENSOR]
+valves = [f for f in frames if f[1] == VALVE and len(f[2]) == 8]
 check(len(sensors) > 4500, f"{len(sensors)} sensor frames in 5 s")
 # Under qemu without KVM frames are lost between processes on vcan0 (one run: candump recorded 4948 of the 5000 sensor
 # frames the emulator sent, the emulator received 4837 valve commands for the controller's 5001 steps, and candump
 # 4743; on a busier host 4325 of 4972): the real-time exchange is judged on half of them answered (a controller that
 # stops answering, or answers on a wrong id, fails it); every frame answered is the lockstep half's check.
 check(len(valves) >= 0.5 * len(sensors), f"{len(valves)} valve commands answer them")
-echoes = {v[2][3] for v in valves}
+echoes = {decode(VALVE, v[2])["SensorCounterEcho"] for v in valves}
 check(len(echoes) == 256, "valve commands echo every sensor counter")
 
 reference, worst, last_z = None, 0.0, None
-move = next(t for t, i, d in frames if i == 0x200)
-for t, frame_id, data in frames:
-    if frame_id == 0x300:
-        reference = int.from_bytes(data[0:3], "little", signed=True) * 1e-6
-    elif frame_id == 0x100 and reference is not None and t > move:
-        last_z = int.from_bytes(data[0:3], "little", signed=True) * 1e-6
+move = next(t for t, i, d in frames if i == MOTION)
+for t, can_id, data in frames:
+    if can_id == STATUS_A:
+        reference = decode(STATUS_A, data)["ReferencePosition"]
+    elif can_id == SENSOR and reference is not None and t > move:
+        last_z = decode(SENSOR, data)["Position"]
         worst = max(worst, abs(last_z - reference))
 print(f"     real-time move under qemu: max |e| {worst * 1e3:.3f} mm, last position "
       f"{last_z * 1e3 if last_z is not None else float('nan'):.3f} mm (target 26 mm; one run arrived within 0.015 mm, "
