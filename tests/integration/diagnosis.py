@@ -255,8 +255,8 @@ def quasi_static(out):
 
 
 if __name__ == "__main__":
-    kind = sys.argv[1]
-    failures = effect(sys.argv[2], sys.argv[3]) if kind == "effect" else globals()[kind](sys.argv[2])
+    case = sys.argv[1]
+    failures = effect(sys.argv[2], sys.argv[3]) if case == "effect" else globals()[case](sys.argv[2])
     for f in failures:
         print(f"FAILED: {f}")
     sys.exit(1 if failures else 0)

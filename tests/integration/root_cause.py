@@ -36,23 +36,23 @@ run = subprocess.run([harness, "run", long_fig7, "--out", out, "--controller-bui
 if run.returncode != 1:
     fail(f"exit {run.returncode}, 1 expected:\n{run.stderr}")
 cases = junit_outcomes(out)
-failures = [name for name, (kind, _) in cases.items() if kind in ("failure", "error")]
+failures = [name for name, (status, _) in cases.items() if status in ("failure", "error")]
 if failures != ["process controller build"]:
     fail(f"one root cause, one failure expected; failing: {failures}")
 summary = json.load(open(os.path.join(out, "summary.json")))
 cut = float(re.search(r"at t = ([0-9.]+) s", cases["run completes"][1])[1])
 for check in summary["checks"]:
-    kind, message = cases[check["name"]]
+    status, message = cases[check["name"]]
     span_end = re.search(r"ended \(t = ([0-9.]+) s\)", message)
     if check["name"] == "safe_state_within":
-        if kind != "passed":
-            fail(f"safe_state_within after the cut at {cut} s: {kind} {message}")
-    elif kind == "skipped":
+        if status != "passed":
+            fail(f"safe_state_within after the cut at {cut} s: {status} {message}")
+    elif status == "skipped":
         if "controller build exited with 124" not in message or span_end is None or float(span_end[1]) <= cut:
             fail(f"{check['name']} skipped without its reason: {message}")
-    elif kind != "passed":
-        fail(f"{check['name']} is {kind}: {message}")
-skipped = [name for name, (kind, _) in cases.items() if kind == "skipped"]
+    elif status != "passed":
+        fail(f"{check['name']} is {status}: {message}")
+skipped = [name for name, (status, _) in cases.items() if status == "skipped"]
 if not skipped:
     fail("nothing skipped after the cut")
 print(f"cut at {cut} s by 'process controller build', the one failure; skipped: {', '.join(skipped)}")

@@ -67,9 +67,9 @@ with quiet_python_can(), Rig() as rig:
             first = client.recv(64)
         except OSError:
             first = b""
-        kind = "hi" if first.startswith(b"< hi >") else "refused" if b"too many clients" in first else "none"
-        answers[kind] += 1
-        silent_accepted += kind == "hi" and k % 2 == 1
+        answer = "hi" if first.startswith(b"< hi >") else "refused" if b"too many clients" in first else "none"
+        answers[answer] += 1
+        silent_accepted += answer == "hi" and k % 2 == 1
     check_sensor_stream(during, f"{CROWD} clients connecting and a flood")
     # The silent ones time out after 5 s; the reader goes on reading meanwhile.
     check_sensor_stream(sensor_stream(reader, 4000, within_s=8.0), "after the handshake timeout")
