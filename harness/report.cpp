@@ -147,10 +147,7 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
   expect_written(out, path);
 }
 
-namespace {
-
-/// A check's limit as numbers, in the unit of its kind: {"below": X}, {"at_least": L, "at_most": H}, ...
-nlohmann::ordered_json limit_of(const Check& c) {
+nlohmann::ordered_json limit_json(const Check& c) {
   nlohmann::ordered_json limit = nlohmann::ordered_json::object();
   if (c.limits.below) limit["below"] = *c.limits.below;
   if (c.limits.at_least) limit["at_least"] = *c.limits.at_least;
@@ -158,8 +155,6 @@ nlohmann::ordered_json limit_of(const Check& c) {
   if (c.limits.expected) limit["expected"] = *c.limits.expected;
   return limit;
 }
-
-} // namespace
 
 void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r, const JunitSuite& suite,
                         const std::string& verdict) {
@@ -195,7 +190,7 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                       {"move", c.check.move},
                       {"value", c.value},
                       {"unit", check_kind(c.check.kind)->unit},
-                      {"limit", limit_of(c.check)},
+                      {"limit", limit_json(c.check)},
                       {"passed", c.passed},
                       {"skipped", c.skipped},
                       {"probe", c.check.probe},

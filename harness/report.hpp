@@ -5,6 +5,8 @@
 #include "harness/escape.hpp"
 #include "harness/run.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -44,6 +46,9 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
 /// suite as junit.xml has it (the nightly merges those). `verdict` is "error" for a run that could not start.
 void write_summary_json(const std::string& path, const Scenario& scenario, const RunResult& result,
                         const JunitSuite& suite, const std::string& verdict);
+/// A check's limit as numbers in the unit of its kind: {"below": X}, {"at_least": L, "at_most": H}, ... (summary.json
+/// and `pta.load_scenario` have it so).
+[[nodiscard]] nlohmann::ordered_json limit_json(const Check& check);
 /// The name of this host, for reports.
 [[nodiscard]] std::string host_name();
 /// "2026-12-17T06:55:17Z" of s since the epoch.

@@ -8,6 +8,7 @@
 #include "harness/diagnosis_files.hpp"
 #include "harness/open_loop.hpp"
 #include "harness/output_folder.hpp"
+#include "harness/report.hpp"
 #include "harness/scenario.hpp"
 #include "harness/scenario_run.hpp"
 #include "model/file/plant_file.hpp"
@@ -62,12 +63,8 @@ py::dict scenario_dict(const harness::Scenario& s) {
   for (const harness::ScenarioMove& m : s.moves)
     moves.append(py::dict(py::arg("at_s") = m.at, py::arg("target_m") = m.target, py::arg("duration_s") = m.duration));
   for (const harness::Check& c : s.checks) {
-    py::dict limit;
-    if (c.limits.below) limit["below"] = *c.limits.below;
-    if (c.limits.at_least) limit["at_least"] = *c.limits.at_least;
-    if (c.limits.at_most) limit["at_most"] = *c.limits.at_most;
-    if (c.limits.expected) limit["expected"] = *c.limits.expected;
-    checks.append(py::dict(py::arg("kind") = c.kind, py::arg("move") = c.move, py::arg("limit") = limit));
+    checks.append(py::dict(py::arg("kind") = c.kind, py::arg("move") = c.move,
+                           py::arg("limit") = from_json(harness::limit_json(c).dump())));
   }
   return py::dict(py::arg("name") = s.name, py::arg("file") = s.file, py::arg("description") = s.description,
                   py::arg("plant") = s.plant_path, py::arg("controller") = s.controller_path,
