@@ -60,6 +60,9 @@ find_package(benchmark REQUIRED)
 
 enable_testing()
 
+# Headers the build writes (pta_version.hpp, protocol/pta_frames.hpp), shared by common/ and protocol/.
+set(PTA_GENERATED ${PROJECT_BINARY_DIR}/generated)
+
 add_subdirectory(common)
 add_subdirectory(model)
 add_subdirectory(protocol)

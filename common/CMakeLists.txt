@@ -1,7 +1,6 @@
 # What every program shares, beside the wire: --version (the build's version and git commit, regenerated on every
 # build), log levels, exit codes, bash completion (program, exit_codes) and the exact number text and digit writers of
 # the recorders (text_digits, header only).
-set(PTA_GENERATED ${PROJECT_BINARY_DIR}/generated)
 add_custom_target(pta_version_header
   COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
           -DOUT=${PTA_GENERATED}/pta_version.hpp -P ${PROJECT_SOURCE_DIR}/cmake/pta_version.cmake

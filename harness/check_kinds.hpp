@@ -279,7 +279,6 @@ struct SafeStateWithin {
                                   .unit = "s",
                                   .what = "from the controller's stop until a sensor frame shows the valve closed",
                                   .rows = CheckRows::all,
-                                  .written = true,
                                   .judged_after_cut = true};
   /// s: the first and last row of each run of rows whose sensor frame shows the watchdog's closed valve. The stop is
   /// a row's time, so the first closed row at or after it is the stop itself inside a span, or the next span's start.

@@ -168,44 +168,40 @@ std::string replay_plots(const diagnose::Recording& r, const diagnose::Diagnosis
     for (size_t k = 0; k < measured.size() && k < model.size(); ++k) out[k] = factor * (model[k] - measured[k]);
     return out;
   };
+  // Each channel against both models, in the plot's unit, then both models' residuals.
+  const auto models_panel = [&](const char* y_label, const std::vector<double>& measured,
+                                const std::vector<double>& nominal, const std::vector<double>& extended,
+                                double factor) {
+    return plot::Panel{
+        "",
+        y_label,
+        {{"measured", r.t, scaled(measured, factor), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
+         {"nominal model", r.t, scaled(nominal, factor), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
+         {"extended model", r.t, scaled(extended, factor), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
+        std::nullopt,
+        {},
+        {}};
+  };
+  const auto residuals_panel = [&](const char* x_label, const char* y_label, const std::vector<double>& measured,
+                                   const std::vector<double>& nominal, const std::vector<double>& extended,
+                                   double factor) {
+    return plot::Panel{
+        x_label,
+        y_label,
+        {{"nominal", r.t, residual(nominal, measured, factor), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
+         {"extended", r.t, residual(extended, measured, factor), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
+        std::nullopt,
+        {},
+        {}};
+  };
   const diagnose::Prediction& nominal = d.nominal_prediction;
   const diagnose::Prediction& extended = d.extended_prediction;
   plot::Figure figure;
   figure.panel_height = 250.0;
-  figure.panels.push_back(
-      {"",
-       "position [mm]",
-       {{"measured", r.t, scaled(r.z, 1e3), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
-        {"nominal model", r.t, scaled(nominal.z, 1e3), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
-        {"extended model", r.t, scaled(extended.z, 1e3), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
-       std::nullopt,
-       {},
-       {}});
-  figure.panels.push_back(
-      {"",
-       "pressure [bar]",
-       {{"measured", r.t, scaled(r.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 2.0, ""},
-        {"nominal model", r.t, scaled(nominal.p_rel, 1e-5), plot::Stroke::solid, plot::Mark::line, 1.5, ""},
-        {"extended model", r.t, scaled(extended.p_rel, 1e-5), plot::Stroke::dashed, plot::Mark::line, 1.5, ""}},
-       std::nullopt,
-       {},
-       {}});
-  figure.panels.push_back(
-      {"",
-       "z residual [um]",
-       {{"nominal", r.t, residual(nominal.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
-        {"extended", r.t, residual(extended.z, r.z, 1e6), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
-       std::nullopt,
-       {},
-       {}});
-  figure.panels.push_back(
-      {"t [s]",
-       "p residual [Pa]",
-       {{"nominal", r.t, residual(nominal.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
-        {"extended", r.t, residual(extended.p_rel, r.p_rel, 1.0), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
-       std::nullopt,
-       {},
-       {}});
+  figure.panels = {models_panel("position [mm]", r.z, nominal.z, extended.z, 1e3),
+                   models_panel("pressure [bar]", r.p_rel, nominal.p_rel, extended.p_rel, 1e-5),
+                   residuals_panel("", "z residual [um]", r.z, nominal.z, extended.z, 1e6),
+                   residuals_panel("t [s]", "p residual [Pa]", r.p_rel, nominal.p_rel, extended.p_rel, 1.0)};
   return plot::svg(figure);
 }
 

@@ -9,7 +9,6 @@ endif()
 add_executable(pta-dbc-header dbc_header.cpp)
 target_link_libraries(pta-dbc-header PRIVATE pta_dbc)
 
-set(PTA_GENERATED ${PROJECT_BINARY_DIR}/generated)
 add_custom_command(
   OUTPUT ${PTA_GENERATED}/protocol/pta_frames.hpp
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PTA_GENERATED}/protocol
