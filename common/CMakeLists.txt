@@ -10,3 +10,7 @@ add_library(pta_program program.cpp)
 add_dependencies(pta_program pta_version_header)
 target_include_directories(pta_program PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PTA_GENERATED})
 target_link_libraries(pta_program PUBLIC CLI11::CLI11 spdlog::spdlog)
+
+# Files written inside their folder, through no symbolic link, complete or not at all (file_output).
+add_library(pta_files file_output.cpp)
+target_include_directories(pta_files PUBLIC ${PROJECT_SOURCE_DIR})

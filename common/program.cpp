@@ -1,11 +1,14 @@
 #include "common/program.hpp"
 
+#include "common/text_digits.hpp"
 #include "pta_version.hpp"
 
 #include <spdlog/cfg/env.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -92,6 +95,21 @@ std::string bash_completion(const CLI::App& app, const std::string& name) {
           "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n}\ncomplete -o default -F " + function + " " + name +
           "\n";
   return text;
+}
+
+CLI::Validator within(double low, double high, const std::string& unit) {
+  const std::string range =
+      "[" + common::exact_text(low) + ", " + common::exact_text(high) + "]" + (unit.empty() ? "" : " " + unit);
+  return CLI::Validator(
+      [low, high, range](std::string& text) -> std::string {
+        double value = 0.0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+          return "'" + text + "' is not a finite number (range " + range + ")";
+        if (value < low || value > high) return text + " is outside " + range;
+        return "";
+      },
+      "NUMBER in " + range);
 }
 
 } // namespace pta::program

@@ -21,6 +21,11 @@ namespace pta::program {
 /// lists the exit codes. Call before adding the program's own options: subcommands take these options too.
 void set_up(CLI::App& app, const std::string& name);
 
+/// The range of a number option, as a file's field has one (docs/bad-input.md): text that is not a finite number
+/// within [low, high] is refused naming the option, the range and its unit; the help shows "NUMBER in [low, high]
+/// UNIT". Every number option of every program takes one.
+[[nodiscard]] CLI::Validator within(double low, double high, const std::string& unit);
+
 /// A bash completion script of `app` (its subcommands and options; files elsewhere), for `complete -F`.
 [[nodiscard]] std::string bash_completion(const CLI::App& app, const std::string& name);
 

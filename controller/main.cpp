@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--busy-poll", transport_options.busy_poll,
                  "s to poll the bus before blocking for a frame (socketcand or served bus): a faster lockstep where "
                  "every busy node has a core of its own, slower where they share one")
-      ->check(CLI::NonNegativeNumber);
+      ->check(pta::program::within(0.0, 1.0, "s"));
   bool test_mode = false;
   app.add_flag(
       "--test-mode", test_mode,

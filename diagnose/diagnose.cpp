@@ -540,7 +540,12 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
     }
     const CandidateFit chosen = *std::find_if(r.fits.begin(), r.fits.end(),
                                               [&](const CandidateFit& f) { return f.counts && f.effect == r.chosen; });
-    shares.push_back(nominal_cost > 0.0 ? (r.reference_cost - chosen.validation_cost) / nominal_cost : 0.0);
+    const double share = nominal_cost > 0.0 ? (r.reference_cost - chosen.validation_cost) / nominal_cost : 0.0;
+    if (!(share > 0.0)) { // a cause that explains nothing is never a cause
+      d.rounds.push_back(std::move(r));
+      break;
+    }
+    shares.push_back(share);
     note_ambiguity(d, r);
     d.rounds.push_back(std::move(r));
     std::vector<const Candidate*> causes;

@@ -97,6 +97,19 @@ double check_recording(const Recording& r, const model::Plant& plant) {
          << shortest_recording << " s";
     throw RecordingError(rule.str());
   }
+  // Nothing moved: no cause can be told from another (every candidate "explains" 0 %), so there is nothing to
+  // diagnose. One step of the wire is the least change (1 um, 1 Pa, a valve step of 1/32767).
+  const auto spread = [](const std::vector<double>& values) {
+    const auto [low, high] = std::minmax_element(values.begin(), values.end());
+    return *high - *low;
+  };
+  if (spread(r.z) < 1e-6 && spread(r.p_rel) < 1.0 && spread(r.v) < 1.0 / 32767.0) {
+    std::ostringstream rule;
+    rule << r.source << ": no excitation: z, p_rel and v stay within one step of the wire (spread " << spread(r.z)
+         << " m, " << spread(r.p_rel) << " Pa, " << spread(r.v)
+         << "): no cause can be told apart; record moves or a valve profile";
+    throw RecordingError(rule.str());
+  }
   // Values and steps no plant of this kind can have: a spike of the sensor or of the file, whatever the maps say.
   const model::MapRange& range = plant.map_range();
   const double pressure_step = spike_margin * fastest_pressure_rate(plant) * period + 10.0 * noise_floor(r.p_rel);

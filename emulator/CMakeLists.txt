@@ -11,7 +11,7 @@ target_link_libraries(pta_plant_effects PUBLIC pta_rig pta_plant_file)
 
 # pta-emulator's options: its parser, and the arguments the harness starts it with.
 add_library(pta_emulator_command_line command_line.cpp)
-target_link_libraries(pta_emulator_command_line PUBLIC pta_rig pta_plant_effects pta_transport CLI11::CLI11)
+target_link_libraries(pta_emulator_command_line PUBLIC pta_rig pta_plant_effects pta_transport pta_program CLI11::CLI11)
 
 add_executable(pta-emulator main.cpp)
 target_link_libraries(pta-emulator PRIVATE pta_emulator_command_line pta_rig_node pta_plant_file pta_program

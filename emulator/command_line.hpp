@@ -48,10 +48,12 @@ private:
   std::vector<std::string> effects_;
 };
 
-/// The arguments, after the program's name, that make pta-emulator run `rig`: the plant file, the settings and every
-/// condition that differs from the default. Transport, duration, lockstep and stats are the caller's to add. Throws
-/// std::invalid_argument for a part of the rig no option carries (a fault that only an injection starts).
-[[nodiscard]] std::vector<std::string> rig_arguments(const RigDescription& rig);
+/// The arguments, after the program's name, that make pta-emulator run `rig`: the settings and every condition that
+/// differs from the default, then the caller's `more` (transport, duration, lockstep, stats), then `--` and the plant
+/// file, so that no path is ever read as an option (a plant file named "--help"). Throws std::invalid_argument for
+/// a part of the rig no option carries (a fault that only an injection starts).
+[[nodiscard]] std::vector<std::string> rig_arguments(const RigDescription& rig,
+                                                     const std::vector<std::string>& more = {});
 
 using common::exact_text; // the arguments' numbers: shortest exact text
 

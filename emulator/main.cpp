@@ -1,5 +1,6 @@
 // pta-emulator: the rig's nodes (valve driver, sensor node, plant) on a bus, in real time or in lockstep.
 
+#include "common/file_output.hpp"
 #include "emulator/command_line.hpp"
 #include "emulator/latency.hpp"
 #include "emulator/node.hpp"
@@ -229,9 +230,7 @@ int main(int argc, char** argv) {
                                     {"latency_max_s", latency.max()},
                                     {"overruns", overruns},
                                     {"watchdog_tripped", state.watchdog_tripped}};
-      std::ofstream file(line.stats_path);
-      file << stats.dump() << '\n';
-      if (!file.flush()) throw std::runtime_error(line.stats_path + ": cannot be written");
+      common::write_file(line.stats_path, stats.dump() + '\n');
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

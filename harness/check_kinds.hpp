@@ -355,6 +355,64 @@ struct RigResponsive {
   }
 };
 
+/// The build under test answering: the longest run of sensor frames it left without a valve command, in s of
+/// emulated time, until it stopped (killed by the scenario, or the run cut short). On both clocks and always on, the
+/// counterpart of rig_responsive: a controller that freezes (SIGSTOP, a deadlock) shows here even when the valve
+/// watchdog keeps the rig safe and the tracking checks look elsewhere. Frames the rig never sent (a sensor dropout)
+/// are not the controller's to answer; the start, before its first answer, is its start-up.
+struct ControllerResponsive {
+  static constexpr CheckKind kind{.name = "controller_responsive",
+                                  .scope = CheckScope::run,
+                                  .limit = CheckLimit::below,
+                                  .unit = "s",
+                                  .what = "longest run of sensor frames the controller left without a valve command, "
+                                          "until it stopped",
+                                  .rows = CheckRows::all,
+                                  .judged_after_cut = true};
+  struct Streak {
+    double from = 0.0; ///< s: the first unanswered row
+    double rows = 0.0;
+  };
+  std::vector<Streak> streaks; ///< of two rows or more (one late answer leaves one), and the open one last
+  bool answered_once = false, open = false;
+  double period = INFINITY, previous_t = NAN; ///< s: the smallest spacing of rows, the sensor period
+  void add(const Check&, const CheckWindow&, const TraceRow& row) {
+    if (row.t > previous_t) period = std::min(period, row.t - previous_t);
+    previous_t = row.t;
+    if (row.valve_answered) {
+      answered_once = true;
+      if (open && streaks.back().rows < 2.0) streaks.pop_back();
+      open = false;
+    } else if (answered_once) {
+      if (!open) streaks.push_back({row.t, 0.0});
+      open = true;
+      streaks.back().rows += 1.0;
+    }
+  }
+  [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
+    if (!answered_once) return {INFINITY, false, "the controller answered no sensor frame with a valve command"};
+    const double stopped = evidence.counts.controller_stopped_at;
+    const double step = std::isfinite(period) ? period : 0.0;
+    double longest = 0.0, at = -1.0;
+    for (const Streak& s : streaks) {
+      if (stopped >= 0.0 && s.from >= stopped) continue; // after its stop: nothing left to answer for
+      const double rows = stopped >= 0.0 ? std::min(s.rows, std::round((stopped - s.from) / step)) : s.rows;
+      if (rows * step > longest) {
+        longest = rows * step;
+        at = s.from;
+      }
+    }
+    const bool passed = c.limits.hold(longest);
+    return {longest, passed,
+            at < 0.0 ? check_message("every sensor frame answered; limit %.0f ms", *c.limits.below * 1e3)
+            : passed ? check_message("longest run without a valve command %.1f ms (from t = %.3f s); limit %.0f ms",
+                                     longest * 1e3, at, *c.limits.below * 1e3)
+                     : check_message("the controller stalled: no valve command for %.3f s of sensor frames from t = "
+                                     "%.3f s (limit %.3f s)",
+                                     longest, at, *c.limits.below)};
+  }
+};
+
 /// The sweep's verdict: the shortest T before the first failure (a sweep finds where the build stops coping, not
 /// lucky passes below it).
 struct SweepShortestDuration {
@@ -387,7 +445,7 @@ struct SweepShortestDuration {
 using AnyCheckKind =
     std::variant<MaxTrackingError, RmsTrackingError, MaxPressureError, Saturated, Overshoot, SettleTime, IntegratorMean,
                  SteadyStateError, TravelWithin, PressureBelow, SafeStateWithin, DeadlineMisses, SensorFramesLost,
-                 RigResponsive, SweepShortestDuration>;
+                 RigResponsive, ControllerResponsive, SweepShortestDuration>;
 
 /// A kind that takes rows adds them to its state.
 template <class Kind>

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstring>
-#include <fcntl.h>
 #include <stdexcept>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -16,12 +15,11 @@ namespace pta::harness {
 
 ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path,
                            pid_t group, int death_signal)
-    : name_(std::move(name)) {
+    : name_(std::move(name)), log_(log_path) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (log < 0) throw std::runtime_error(log_path + ": cannot be written");
+  const int log = log_.descriptor();
   const pid_t parent = ::getpid();
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error(name_ + ": fork failed");
@@ -39,7 +37,6 @@ ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& arg
     ::_exit(127);
   }
   ::setpgid(pid_, group == 0 ? pid_ : group); // also here, so that the group exists when the next child joins it
-  ::close(log);
   std::string command;
   for (const auto& a : argv) command += (command.empty() ? "" : " ") + a;
   spdlog::debug("started {} (pid {}, log {}): {}", name_, pid_, log_path, command);
@@ -67,6 +64,8 @@ bool ChildProcess::running() {
   ended_ = true;
   if (WIFEXITED(status)) exit_code_ = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) signal_ = WTERMSIG(status);
+  log_.finish(); // its output is complete once it has ended
+  if (!log_.error().empty()) spdlog::warn("{}", log_.error());
   return false;
 }
 

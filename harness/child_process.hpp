@@ -3,6 +3,7 @@
 // child outlives the run, and sent its parent-death signal when the harness dies first (even by SIGKILL); how it
 // ended, in words.
 
+#include "common/file_output.hpp"
 #include "protocol/bus_server.hpp"
 
 #include <csignal>
@@ -15,9 +16,9 @@ namespace pta::harness {
 
 class ChildProcess {
 public:
-  /// Starts argv[0] with the arguments; stdout and stderr go to `log_path`. It joins process group `group`, or leads
-  /// a new one with 0. `death_signal` reaches it when the harness ends before it. Throws std::runtime_error on
-  /// failure.
+  /// Starts argv[0] with the arguments; stdout and stderr go to `log_path` (LOG.partial until it has ended). It joins
+  /// process group `group`, or leads a new one with 0. `death_signal` reaches it when the harness ends before it.
+  /// Throws std::runtime_error on failure.
   ChildProcess(std::string name, const std::vector<std::string>& argv, const std::string& log_path, pid_t group = 0,
                int death_signal = SIGKILL);
   ~ChildProcess();
@@ -42,6 +43,7 @@ public:
 
 private:
   std::string name_;
+  common::FileOutput log_;
   pid_t pid_ = -1;
   bool ended_ = false;
   int exit_code_ = 0;

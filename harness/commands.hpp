@@ -1,6 +1,8 @@
 #pragma once
 // The subcommands of pta-harness; each adds itself to the CLI11 app and runs when chosen.
 
+#include "common/program.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <string>

@@ -29,10 +29,10 @@ void add_diagnose_command(CLI::App& app) {
       ->delimiter(',');
   command->add_option("--segment", request->fit.segment_duration, "s of each multiple-shooting segment")
       ->capture_default_str()
-      ->check(CLI::Range(0.02, 10.0));
+      ->check(program::within(0.02, 10.0, "s"));
   command->add_option("--threads", request->fit.threads, "candidates fitted at once")
       ->capture_default_str()
-      ->check(CLI::Range(1, 64));
+      ->check(program::within(1, 64, "threads"));
   command->callback([request] {
     const DiagnosisFiles files =
         diagnose_into_folder(*request, [](const std::string& line) { spdlog::info("{}", line); });

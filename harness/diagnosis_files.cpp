@@ -2,6 +2,7 @@
 // replay and evidence CSVs and the report (docs/diagnosis.md).
 
 #include "harness/diagnosis_files.hpp"
+#include "common/file_output.hpp"
 #include "diagnose/candidates.hpp"
 #include "diagnose/diagnose.hpp"
 #include "emulator/command_line.hpp"
@@ -16,6 +17,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <sstream>
 
 #include <algorithm>
 #include <cmath>
@@ -132,19 +134,19 @@ std::string extended_plant_text(const std::string& plant_path, std::map<std::str
 }
 
 void write_replay_csv(const std::string& path, const diagnose::Recording& r, const diagnose::Diagnosis& d) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "t_s,v,z_m,p_rel_Pa,z_nominal_m,p_rel_nominal_Pa,z_extended_m,p_rel_extended_Pa\n";
   const auto value = [](double x) { return std::isnan(x) ? std::string() : exact_text(x); };
   for (size_t k = 0; k < r.size(); ++k)
     out << exact_text(r.t[k]) << ',' << exact_text(r.v[k]) << ',' << exact_text(r.z[k]) << ',' << exact_text(r.p_rel[k])
         << ',' << value(d.nominal_prediction.z[k]) << ',' << value(d.nominal_prediction.p_rel[k]) << ','
         << value(d.extended_prediction.z[k]) << ',' << value(d.extended_prediction.p_rel[k]) << '\n';
-  expect_written(out, path);
+  common::write_file(path, out.str());
 }
 
 /// The nominal model's equation errors beside the signals they follow (the report's signature plots).
 void write_evidence_csv(const std::string& path, const diagnose::Recording& r, const diagnose::Diagnosis& d) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "t_s,v,z_m,p_rel_Pa,z_dot_m_per_s,mechanical_error_N,pneumatic_error_Pa_per_s\n";
   const diagnose::Evidence& e = d.evidence;
   for (size_t i = 0; i < e.mechanical_error.size(); ++i) {
@@ -153,7 +155,7 @@ void write_evidence_csv(const std::string& path, const diagnose::Recording& r, c
         << ',' << exact_text(e.velocity[i]) << ',' << exact_text(e.mechanical_error[i]) << ','
         << exact_text(e.pneumatic_error[i]) << '\n';
   }
-  expect_written(out, path);
+  common::write_file(path, out.str());
 }
 
 /// The recording against the nominal and the extended model, and their residuals, over time.
@@ -234,7 +236,7 @@ void write_report(const std::string& folder, const std::string& recording, const
                   const diagnose::Diagnosis& d, const diagnose::Options& options) {
   const std::string svg = replay_plots(samples, d);
   const std::string signatures = signature_plots(samples, d.evidence);
-  std::ofstream out(folder + "/report.html");
+  std::ostringstream out;
   out << html_page_start("diagnosis of " + recording) << "<h1>Diagnosis: " << escape(diagnose::to_string(d.verdict))
       << "</h1>\n<p>Recording <code>" << escape(recording) << "</code>, period " << d.period
       << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
@@ -310,14 +312,14 @@ void write_report(const std::string& folder, const std::string& recording, const
     out << "</table>\n";
   }
   out << html_page_end;
-  expect_written(out, folder + "/report.html");
+  common::write_file(folder + "/report.html", out.str());
 }
 
 } // namespace
 
 DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
                                     const std::function<void(const std::string&)>& progress) {
-  const OutputFolder folder(request.out);
+  const OutputFolder folder(request.out, {request.recording, request.plant});
   const model::Plant plant = file::load_plant(request.plant);
   diagnose::Model nominal{&plant, {}, {}};
   const std::map<std::string, double> plant_effects = emulator::plant_effects(request.plant);
@@ -329,14 +331,14 @@ DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
   const diagnose::Diagnosis& d = files.diagnosis;
   files.json = diagnosis_json(d, request.fit, request.recording, request.plant).dump(2);
   {
-    std::ofstream json(request.out + "/diagnosis.json");
+    std::ostringstream json;
     json << files.json << '\n';
-    expect_written(json, request.out + "/diagnosis.json");
+    common::write_file(request.out + "/diagnosis.json", json.str());
   }
   {
-    std::ofstream yaml(request.out + "/plant.yaml");
+    std::ostringstream yaml;
     yaml << extended_plant_text(request.plant, plant_effects, d);
-    expect_written(yaml, request.out + "/plant.yaml");
+    common::write_file(request.out + "/plant.yaml", yaml.str());
   }
   write_replay_csv(request.out + "/replay.csv", recording, d);
   write_evidence_csv(request.out + "/evidence.csv", recording, d);

@@ -32,13 +32,13 @@ std::string csv_field(std::string_view text) {
 }
 
 bool is_plain_name(std::string_view name) {
-  return !name.empty() && name != "." && name != ".." && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+  return !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](unsigned char c) {
     return std::isalnum(c) || c == '_' || c == '-' || c == '.';
   });
 }
 
 std::string plain_name_rule(std::string_view name) {
-  return "must be letters, digits, '_', '-' or '.' (a folder name; got '" + std::string(name) + "')";
+  return "must be letters, digits, '_', '-' or '.', not first (a folder name; got '" + std::string(name) + "')";
 }
 
 } // namespace pta::harness

@@ -13,7 +13,8 @@ namespace pta::harness {
 /// A CSV field (RFC 4180): as it is when it holds no comma, quote, CR or LF, else quoted with its quotes doubled.
 [[nodiscard]] std::string csv_field(std::string_view text);
 
-/// A name that is one path component and nothing else: letters, digits, '_', '-' and '.', not "." or "..", not empty.
+/// A name that is one path component and nothing else: letters, digits, '_', '-' and '.', not empty, not beginning with
+/// '.' (no ".", "..", "..." or hidden file).
 [[nodiscard]] bool is_plain_name(std::string_view name);
 /// The rule `name` breaks, for the file's error message.
 [[nodiscard]] std::string plain_name_rule(std::string_view name);

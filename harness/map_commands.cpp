@@ -1,5 +1,6 @@
 // pta-harness sample-map and fit-maps: grids of F and V, and the least-squares fit of eq (1) to them.
 
+#include "common/file_output.hpp"
 #include "common/text_digits.hpp"
 #include "harness/commands.hpp"
 #include "harness/csv.hpp"
@@ -50,11 +51,7 @@ struct SampleOptions {
 void sample(const SampleOptions& options) {
   const model::Plant plant = file::load_plant(options.plant);
   const Axis z = parse_axis(options.z_axis, "--z"), p = parse_axis(options.p_axis, "--p");
-  std::ofstream file;
-  if (!options.out.empty()) {
-    file.open(options.out);
-    if (!file) throw std::runtime_error(options.out + ": cannot be written");
-  }
+  std::ostringstream file;
   std::ostream& out = options.out.empty() ? std::cout : file;
   // The header is the first line, where csv readers and pandas look for it; where the grid came from goes to the log.
   spdlog::info("sampled from {} by pta-harness sample-map --z {} --p {}", options.plant, options.z_axis,
@@ -68,6 +65,7 @@ void sample(const SampleOptions& options) {
       out << common::exact_text(z.at(i)) << ',' << common::exact_text(p.at(j)) << ','
           << common::exact_text(s.force.value) << ',' << common::exact_text(s.volume.value) << '\n';
     }
+  if (!options.out.empty()) common::write_file(options.out, file.str());
   if (outside > 0) spdlog::warn("{} of {} grid points lie outside the maps' range", outside, z.count * p.count);
 }
 
@@ -160,9 +158,7 @@ void fit(const FitOptions& options) {
     std::cout << header << body;
     return;
   }
-  std::ofstream out(options.out);
-  if (!out) throw std::runtime_error(options.out + ": cannot be written");
-  out << header << body;
+  common::write_file(options.out, header + body);
 }
 
 } // namespace
@@ -190,7 +186,7 @@ void add_map_commands(CLI::App& app) {
   fit_command->add_option("--region", fit_options->regions,
                           "extra region Z_MIN,Z_MAX,P_MIN,P_MAX (m, Pa) to report the fit error on; repeatable");
   fit_command->add_option("--split", fit_options->split, "report errors on an N x N split of the data range")
-      ->check(CLI::Range(1, 10));
+      ->check(program::within(1, 10, ""));
   fit_command->add_option("--out", fit_options->out, "YAML with the maps block of a plant file (default stdout)");
   fit_command->callback([fit_options] { fit(*fit_options); });
 }

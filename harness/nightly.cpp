@@ -1,4 +1,5 @@
 #include "harness/nightly.hpp"
+#include "common/file_output.hpp"
 
 #include "harness/child_process.hpp"
 #include "harness/escape.hpp"
@@ -12,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <sstream>
 
 #include <algorithm>
 #include <chrono>
@@ -33,10 +35,12 @@ struct Entry {
   std::string file;
   std::string name; ///< the scenario's name (its output folder), or the file's stem when it did not load
   std::string expect_failure;
-  std::string refused;    ///< why the scenario did not load: an error
-  std::string not_run;    ///< why a scenario that loaded is not run here (a rig's): skipped
-  bool real_time = false; ///< paced by the clock, not by the cores: runs beside the --jobs lockstep ones
-  double emulated = 0.0;  ///< s of emulated time: a lockstep run's cost, to start the longest first
+  ExpectedCause expect_cause = ExpectedCause::check_failed;
+  double kill_controller_at = -1.0; ///< s
+  std::string refused;              ///< why the scenario did not load: an error
+  std::string not_run;              ///< why a scenario that loaded is not run here (a rig's): skipped
+  bool real_time = false;           ///< paced by the clock, not by the cores: runs beside the --jobs lockstep ones
+  double emulated = 0.0;            ///< s of emulated time: a lockstep run's cost, to start the longest first
   std::unique_ptr<ChildProcess> process;
   JunitSuite suite;
   bool judged = false;
@@ -45,15 +49,32 @@ struct Entry {
   double seconds = 0.0;
 };
 
-/// The run's testcases as its summary.json has them, with its expected failure counted as passing.
+/// Whether the expected testcase failed for the expected cause, as summary.json says; "" when it did, else why not.
+std::string cause_missing(const Entry& e, const nlohmann::json& summary) {
+  if (e.expect_cause == ExpectedCause::controller_killed) {
+    for (const nlohmann::json& p : summary.at("processes"))
+      if (p.at("name") == controller_process_name && p.value("by_scenario", false) &&
+          std::abs(p.at("at_s").get<double>() - e.kill_controller_at) <= 0.01)
+        return "";
+    return fmt::format("the controller was not ended by the scenario's kill at t = {} s", e.kill_controller_at);
+  }
+  for (const nlohmann::json& c : summary.at("checks"))
+    if (c.at("name") == e.expect_failure && !c.at("passed").get<bool>() && c.at("skipped").get<std::string>().empty())
+      return "";
+  return "no check of that name was judged beyond its limit";
+}
+
+/// The run's testcases as its summary.json has them, with its expected failure counted as passing when it failed
+/// for the cause the scenario names.
 void judge(Entry& e, const std::string& folder) {
   e.judged = true;
   e.suite.name = e.name;
   const std::string summary_path = folder + "/summary.json";
+  nlohmann::json summary;
   try {
     std::ifstream in(summary_path);
     if (!in) throw std::runtime_error("cannot be read");
-    const nlohmann::json summary = nlohmann::json::parse(in);
+    summary = nlohmann::json::parse(in);
     e.suite.seconds = summary.at("wall_s").is_number() ? summary.at("wall_s").get<double>() : 0.0;
     e.suite.started_at = summary.at("started_at").get<double>();
     e.suite.host = summary.at("host").get<std::string>();
@@ -79,10 +100,16 @@ void judge(Entry& e, const std::string& folder) {
   e.seconds = e.suite.seconds;
   std::vector<std::string> failing;
   bool expected_seen = e.expect_failure.empty();
+  const std::string why_not = e.expect_failure.empty() ? "" : cause_missing(e, summary);
   for (JunitCase& c : e.suite.cases)
-    if (c.status == CaseStatus::failed && c.name == e.expect_failure) {
+    if (c.status == CaseStatus::failed && c.name == e.expect_failure && why_not.empty()) {
       c.status = CaseStatus::passed;
-      c.message = "failed as the scenario expects: " + c.message;
+      c.message = "failed as the scenario expects (" + std::string(to_string(e.expect_cause)) + "): " + c.message;
+      expected_seen = true;
+    } else if (c.status == CaseStatus::failed && c.name == e.expect_failure) {
+      failing.push_back(c.name);
+      c.message = "failed, but not for the cause the scenario expects (" + std::string(to_string(e.expect_cause)) +
+                  "): " + why_not + "; " + c.message;
       expected_seen = true;
     } else if (c.status == CaseStatus::failed || c.status == CaseStatus::error) {
       failing.push_back(c.name + (c.status == CaseStatus::error ? " (error)" : ""));
@@ -100,7 +127,7 @@ void judge(Entry& e, const std::string& folder) {
 
 void write_index(const std::string& path, const std::vector<Entry>& entries, int shard, int shards, double seconds,
                  const std::string& history) {
-  std::ofstream out(path);
+  std::ostringstream out;
   size_t passed = 0;
   for (const Entry& e : entries) passed += e.passed ? 1 : 0;
   out << html_page_start("PTA nightly") << "<h1>PTA nightly: " << passed << " of " << entries.size()
@@ -115,7 +142,7 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
         << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
   }
   out << "</table>\n" << history << html_page_end;
-  expect_written(out, path);
+  common::write_file(path, out.str());
 }
 
 /// This shard's entries, every file loaded first: two scenarios of one name would share an output folder, whichever
@@ -137,12 +164,20 @@ std::vector<Entry> load_entries(const NightlyOptions& options) {
       const Scenario s = load_scenario(files[k]);
       e.name = s.name;
       e.expect_failure = s.expect_failure;
+      e.expect_cause = s.expect_cause;
+      e.kill_controller_at = s.kill_controller_at;
       e.real_time = s.clock == Clock::real_time;
       e.emulated = s.duration;
       if (s.target == Target::rig) e.not_run = "a rig scenario: run it with pta-harness run --rig";
     } catch (const std::exception& error) {
       e.refused = error.what();
     }
+    // Each scenario's folder sits beside the nightly's own files: a name must not be one of them, nor climb out.
+    if (!is_plain_name(e.name))
+      throw std::runtime_error("nightly: " + e.file + ": the scenario's name " + plain_name_rule(e.name));
+    if (e.name == "junit.xml" || e.name == "index.html")
+      throw std::runtime_error("nightly: " + e.file + ": the scenario's name '" + e.name +
+                               "' is the nightly's own file of that name: rename it");
     if (const auto [named, fresh] = file_of_name.emplace(e.name, e.file); !fresh)
       throw std::runtime_error("nightly: " + named->second + " and " + e.file + " are both named '" + e.name +
                                "' (each scenario's output folder is its name): rename one");
@@ -228,7 +263,7 @@ bool run_entries(std::vector<Entry>& entries, const NightlyOptions& options) {
 
 NightlyOutcome run_nightly(const NightlyOptions& options) {
   std::vector<Entry> entries = load_entries(options);
-  const OutputFolder folder(options.out);
+  const OutputFolder folder(options.out, {options.scenarios, options.history});
   spdlog::info("nightly: {} scenarios (shard {} of {}), {} at once, into {}", entries.size(), options.shard,
                options.shards, options.jobs, options.out);
   const auto start = std::chrono::steady_clock::now();

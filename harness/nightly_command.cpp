@@ -2,6 +2,7 @@
 // GTEST_SHARD_STATUS_FILE) and the exit code around run_nightly (harness/nightly.hpp).
 
 #include "common/exit_codes.hpp"
+#include "common/file_output.hpp"
 #include "harness/commands.hpp"
 #include "harness/nightly.hpp"
 
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 namespace pta::harness {
@@ -58,7 +60,7 @@ void add_nightly_command(CLI::App& app) {
                       "check over the nights and warn of one that drifts beyond its own spread");
   command->add_option("--jobs", options->jobs, "lockstep scenarios at once (the real-time ones run beside them)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(program::within(1, 256, "scenarios"));
   command->callback([options] {
     options->shards = shard_variable("GTEST_TOTAL_SHARDS", 1);
     options->shard = shard_variable("GTEST_SHARD_INDEX", 0);
@@ -67,7 +69,7 @@ void add_nightly_command(CLI::App& app) {
                                " must be below GTEST_TOTAL_SHARDS=" + std::to_string(options->shards));
     // GoogleTest's convention: a program that shards touches this file, so the runner knows it was honoured.
     if (const char* status = std::getenv("GTEST_SHARD_STATUS_FILE"); status != nullptr && *status != '\0')
-      std::ofstream{status};
+      common::write_file(status, "");
     if (options->scenarios.empty()) options->scenarios = default_scenarios();
     options->harness_program = own_executable();
     const NightlyOutcome outcome = run_nightly(*options);

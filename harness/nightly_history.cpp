@@ -1,15 +1,19 @@
 #include "harness/nightly_history.hpp"
 
+#include "common/file_output.hpp"
 #include "common/text_digits.hpp"
 #include "harness/escape.hpp"
-#include "harness/output_folder.hpp"
 #include "harness/svg_plot.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -59,20 +63,23 @@ std::string drift_of(const std::vector<double>& before, double tonight, const st
 
 std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, const std::string& out,
                                      const std::vector<std::string>& scenarios) {
-  std::error_code error;
-  fs::create_directories(dir, error);
-  if (error) throw std::runtime_error(dir + ": the history folder cannot be made: " + error.message());
+  // Tonight's folder is new, made at once (mkdirat): two nightlies keeping one history never share a night.
+  const common::Descriptor kept = common::open_folder(dir, true);
   std::string night = night_name(started_at);
-  for (int k = 2; fs::exists(fs::path(dir) / night); ++k) night = night_name(started_at) + "-" + std::to_string(k);
+  for (int k = 2; ::mkdirat(kept.get(), night.c_str(), 0755) != 0; ++k) {
+    if (errno != EEXIST) throw std::runtime_error(dir + "/" + night + ": cannot be made: " + std::strerror(errno));
+    night = night_name(started_at) + "-" + std::to_string(k);
+  }
   const fs::path tonight = fs::path(dir) / night;
-  fs::create_directories(tonight, error);
-  if (error) throw std::runtime_error(tonight.string() + ": cannot be made: " + error.message());
-  for (const std::string& name : scenarios) {
-    const fs::path summary = fs::path(out) / name / "summary.json";
-    if (!fs::exists(summary)) continue; // a run that left none is an error testcase of tonight's JUnit already
-    fs::copy_file(summary, tonight / (name + ".json"), error);
-    if (error)
-      throw std::runtime_error((tonight / (name + ".json")).string() + ": cannot be written: " + error.message());
+  {
+    for (const std::string& name : scenarios) {
+      const fs::path summary = fs::path(out) / name / "summary.json";
+      if (!fs::exists(summary)) continue; // a run that left none is an error testcase of tonight's JUnit already
+      std::ifstream in(summary, std::ios::binary);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (!in) throw std::runtime_error(summary.string() + ": cannot be read");
+      common::write_file((tonight / (name + ".json")).string(), text);
+    }
   }
   std::vector<std::string> nights;
   for (const auto& item : fs::directory_iterator(dir))

@@ -66,6 +66,10 @@ std::vector<OpenLoopSample> simulate_valve_file(const SimulateRequest& options) 
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(options.valve + ": " + e.what());
   }
+  if (!(options.duration >= 0.0))
+    throw std::runtime_error(fmt::format("--duration {} s: must be a positive number of seconds (none: the profile's "
+                                         "last time)",
+                                         options.duration));
   const OpenLoopSettings settings{options.period, options.duration > 0.0 ? options.duration : profile->end_time(),
                                   options.substeps};
   const double ambient = plant.gas().ambient_pressure, supply = plant.valve().supply_pressure;

@@ -1,5 +1,6 @@
 #include "harness/output_folder.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -7,9 +8,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 namespace pta::harness {
 namespace {
@@ -35,16 +38,74 @@ std::string holder_of(int descriptor) {
   return holder.empty() ? "an unknown process" : holder;
 }
 
+/// Removes everything inside folder `at` (but its lock file when `keep_lock`), following no link: a link is removed,
+/// never what it names. Throws naming `path` and the entry that cannot be removed.
+void empty_folder(int at, const std::string& path, bool keep_lock) {
+  std::vector<std::string> names;
+  {
+    DIR* listing = ::fdopendir(::dup(at));
+    if (listing == nullptr) throw std::runtime_error(path + ": cannot be listed: " + std::strerror(errno));
+    ::rewinddir(listing);
+    while (const dirent* entry = ::readdir(listing)) {
+      const std::string name = entry->d_name;
+      if (name != "." && name != ".." && !(keep_lock && name == ".lock")) names.push_back(name);
+    }
+    ::closedir(listing);
+  }
+  for (const std::string& name : names) {
+    struct stat seen {};
+    if (::fstatat(at, name.c_str(), &seen, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(seen.st_mode)) {
+      const common::Descriptor inner(::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
+      if (inner.get() < 0) throw std::runtime_error(path + "/" + name + ": cannot be opened: " + std::strerror(errno));
+      empty_folder(inner.get(), path + "/" + name, false);
+    }
+    if (::unlinkat(at, name.c_str(), S_ISDIR(seen.st_mode) ? AT_REMOVEDIR : 0) != 0 && errno != ENOENT)
+      throw std::runtime_error(path + "/" + name +
+                               ": an earlier run's file cannot be removed: " + std::strerror(errno));
+  }
+}
+
+/// The first entry of folder `at` other than its lock file, "" when there is none.
+std::string first_entry(int at) {
+  DIR* listing = ::fdopendir(::dup(at));
+  if (listing == nullptr) return "";
+  std::string found;
+  while (const dirent* entry = ::readdir(listing)) {
+    const std::string name = entry->d_name;
+    if (name != "." && name != ".." && name != ".lock") {
+      found = name;
+      break;
+    }
+  }
+  ::closedir(listing);
+  return found;
+}
+
+/// The folder's path as the kernel resolved it when it was opened.
+fs::path real_path(int at) { return fs::read_symlink("/proc/self/fd/" + std::to_string(at)); }
+
 } // namespace
 
-OutputFolder::OutputFolder(std::string path) : path_(std::move(path)) {
-  std::error_code error;
-  fs::create_directories(path_, error);
-  if (error) throw std::runtime_error(path_ + ": the output folder cannot be made: " + error.message());
-  const std::string lock = path_ + "/.lock";
+OutputFolder::OutputFolder(std::string path, const std::vector<std::string>& inputs)
+    : path_(std::move(path)), folder_(common::open_folder(path_, true)) {
+  const fs::path folder = real_path(folder_.get());
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    std::error_code ignored;
+    const fs::path file = fs::weakly_canonical(input, ignored);
+    const auto [end, _] = std::mismatch(folder.begin(), folder.end(), file.begin(), file.end());
+    if (!ignored && end == folder.end())
+      throw std::runtime_error(path_ + ": the output folder holds " + input +
+                               ", which this command reads; choose another --out");
+  }
+  const int dir = folder_.get();
   // The lock file may be removed by a holder ending between our open and our flock: lock the file that is there.
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    const int fd = ::openat(dir, ".lock", O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno == ELOOP) { // a link planted as the lock file: removed, never followed
+      ::unlinkat(dir, ".lock", 0);
+      continue;
+    }
     if (fd < 0) throw std::runtime_error(path_ + ": the output folder cannot be written: " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const std::string holder = holder_of(fd);
@@ -55,7 +116,8 @@ OutputFolder::OutputFolder(std::string path) : path_(std::move(path)) {
     }
     struct stat opened {
     }, named{};
-    if (::fstat(fd, &opened) != 0 || ::stat(lock.c_str(), &named) != 0 || opened.st_ino != named.st_ino) {
+    if (::fstat(fd, &opened) != 0 || ::fstatat(dir, ".lock", &named, AT_SYMLINK_NOFOLLOW) != 0 ||
+        opened.st_ino != named.st_ino) {
       ::close(fd);
       continue;
     }
@@ -68,21 +130,37 @@ OutputFolder::OutputFolder(std::string path) : path_(std::move(path)) {
       throw std::runtime_error(path_ + "/.lock: cannot be written: " + std::strerror(cause));
     }
     descriptor_ = fd;
-    return;
+    break;
   }
-  throw std::runtime_error(path_ + ": the output folder's lock file keeps being replaced");
+  if (descriptor_ < 0) throw std::runtime_error(path_ + ": the output folder's lock file keeps being replaced");
+  try {
+    struct stat mark {};
+    if (::fstatat(dir, output_folder_mark, &mark, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(mark.st_mode))
+      empty_folder(dir, path_, true);
+    else if (::fstatat(dir, output_folder_mark, &mark, AT_SYMLINK_NOFOLLOW) == 0)
+      throw std::runtime_error(fmt::format("{}/{}: not a plain file (a link?), so the folder is not taken as one "
+                                           "pta-harness wrote; choose a new or empty folder",
+                                           path_, output_folder_mark));
+    else if (const std::string other = first_entry(dir); !other.empty())
+      throw std::runtime_error(
+          fmt::format("{}: the output folder holds {}, which no pta-harness command wrote (no {}); "
+                      "choose a new or empty folder",
+                      path_, other, output_folder_mark));
+    common::write_file(
+        path_ + "/" + output_folder_mark,
+        "Written by pta-harness: the next pta-harness command writing here empties this folder first.\n");
+  } catch (...) {
+    ::unlinkat(dir, ".lock", 0);
+    ::close(descriptor_);
+    descriptor_ = -1;
+    throw;
+  }
 }
 
 OutputFolder::~OutputFolder() {
   if (descriptor_ < 0) return;
-  ::unlink((path_ + "/.lock").c_str()); // while still locked: the next holder opens a new file
+  ::unlinkat(folder_.get(), ".lock", 0); // while still locked: the next holder opens a new file
   ::close(descriptor_);
-}
-
-void expect_written(std::ofstream& out, const std::string& path) {
-  errno = 0;
-  if (out.is_open() && out.flush()) return;
-  throw std::runtime_error(path + ": writing failed: " + (errno != 0 ? std::strerror(errno) : "cannot be opened"));
 }
 
 } // namespace pta::harness

@@ -3,10 +3,16 @@
 // signals.csv beside the other's report). The holder keeps an exclusive flock(2) on FOLDER/.lock, which names its pid
 // and command line; the kernel drops the lock when the holder dies, however it dies, so a lock left behind by a dead
 // process is taken over (with a warning), never waited for.
+//
+// At its end the folder holds only that process's files: it is reached through no symbolic link
+// (common/open_folder), and a folder an earlier pta-harness command wrote (it left `.pta-output`) is emptied first;
+// one holding anything else is refused rather than emptied, and so is one holding an input of the command.
 
-#include <fstream>
+#include "common/file_output.hpp"
+
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pta::harness {
 
@@ -16,11 +22,16 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// The file that marks a folder as written by pta-harness, so that the next command may empty it.
+inline constexpr const char* output_folder_mark = ".pta-output";
+
 class OutputFolder {
 public:
-  /// Makes `path`, checks that it can be written (creating the lock file is that check) and locks it. Throws
-  /// FolderBusy when a live process holds it, std::runtime_error when it cannot be made or written.
-  explicit OutputFolder(std::string path);
+  /// Makes `path`, checks that it can be written (creating the lock file is that check), locks it and empties it of
+  /// an earlier command's files. Throws FolderBusy when a live process holds it, std::runtime_error when it cannot
+  /// be made or written, reaching it would follow a symbolic link, it holds files no pta-harness command wrote, or
+  /// it holds one of `inputs` (files the command reads).
+  explicit OutputFolder(std::string path, const std::vector<std::string>& inputs = {});
   ~OutputFolder(); ///< removes the lock file and releases the lock
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -28,11 +39,8 @@ public:
 
 private:
   std::string path_;
-  int descriptor_ = -1;
+  common::Descriptor folder_;
+  int descriptor_ = -1; ///< the lock file's
 };
-
-/// Throws, naming `path` and the system's reason (a full disk, no permission), unless `out` opened and wrote all it
-/// was given: no program names a file it did not write.
-void expect_written(std::ofstream& out, const std::string& path);
 
 } // namespace pta::harness

@@ -1,6 +1,7 @@
 // pta-harness qualify FILE: new chamber geometries on the reference rig, from the geometry model: force-travel
 // envelope, static travel per pressure, fastest feasible T of a move; a table and plots in an HTML report.
 
+#include "common/file_output.hpp"
 #include "common/text_digits.hpp"
 #include "harness/commands.hpp"
 #include "harness/html_page.hpp"
@@ -12,6 +13,7 @@
 #include "model/file/strict_yaml.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sstream>
 
 #include <cmath>
 #include <cstdio>
@@ -129,7 +131,7 @@ std::string qualification_plots(const QualifyFile& file, const model::Plant& bas
 void write_report(const std::string& out, const QualifyFile& file, const model::Plant& base,
                   const std::vector<Qualification>& results) {
   {
-    std::ofstream csv(out + "/qualification.csv");
+    std::ostringstream csv;
     csv << "geometry,chambers,width_m,length_m,travel_limit_m,peak_force_N,shortest_inflation_s,shortest_deflation_s";
     // The pressure in a name as 100000, not exact_text's 1e+05.
     for (const double p : file.request.pressures) csv << fmt::format(",static_travel_at_{}_Pa_m", p);
@@ -142,10 +144,10 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
       for (const double z : q.static_travel) csv << "," << common::exact_text(z);
       csv << "\n";
     }
-    expect_written(csv, out + "/qualification.csv");
+    common::write_file(out + "/qualification.csv", csv.str());
   }
   const std::string svg = qualification_plots(file, base, results);
-  std::ofstream html(out + "/report.html");
+  std::ostringstream html;
   html
       << html_page_start(file.name) << "<h1>Geometry qualification: " << escape(file.name)
       << "</h1>\n<p>On the rig of <code>" << escape(file.plant_path) << "</code> (load m1 = " << base.load().mass
@@ -171,7 +173,7 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
        << "<h2>Force-travel envelope and static travel</h2>\n"
        << svg << "\n"
        << html_page_end;
-  expect_written(html, out + "/report.html");
+  common::write_file(out + "/report.html", html.str());
 }
 
 } // namespace
@@ -190,7 +192,7 @@ void add_qualify_command(CLI::App& app) {
   command->callback([options] {
     const QualifyFile file = load_qualify_file(options->file);
     const std::string out = options->out.empty() ? "out/qualify/" + file.name : options->out;
-    const OutputFolder folder(out);
+    const OutputFolder folder(out, {options->file});
     const model::Plant& base = *file.base;
     std::vector<Qualification> results;
     for (const auto& [name, geometry] : file.geometries) {

@@ -30,7 +30,7 @@ void add_replay_command(CLI::App& app) {
   command->add_option("--out", options->out, "output folder (default: replay/ beside the log)");
   command->add_option("--tolerance", options->tolerance, "largest difference of spool position that is no difference")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(program::within(0.0, 2.0, "(spool position, -1 to 1)"));
   command->callback([options] {
     options->bin_dir = std::filesystem::path(own_executable()).parent_path().string();
     const ReplayOutcome outcome = replay_into_folder(*options);

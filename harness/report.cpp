@@ -1,4 +1,5 @@
 #include "harness/report.hpp"
+#include "common/file_output.hpp"
 #include "harness/check_kinds.hpp"
 #include "harness/checks.hpp"
 #include "harness/html_page.hpp"
@@ -9,6 +10,7 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <unistd.h>
 
 #include <algorithm>
@@ -69,6 +71,15 @@ JunitSuite junit_suite(const Scenario& s, const RunResult& r) {
     run.message = r.error;
   }
   suite.cases.push_back(run);
+  if (r.senders == RunResult::Senders::attributed)
+    suite.cases.push_back({"frames from their own senders",
+                           r.foreign_frames.empty() ? CaseStatus::passed : CaseStatus::failed,
+                           r.foreign_frames.empty() ? "every frame came from one client per node, as the DBC gives it"
+                                                    : "foreign frames on the run's bus: " + r.foreign_frames,
+                           0.0});
+  else if (r.senders == RunResult::Senders::shared_bus)
+    suite.cases.push_back({"frames from their own senders", CaseStatus::skipped,
+                           "a shared bus: no frame can be attributed to its sender, so a forged one goes unseen", 0.0});
   for (const ProcessReport& p : r.processes) {
     JunitCase c{"process " + p.name, CaseStatus::passed, p.name + " " + p.ended, r.wall_between(0.0, p.at)};
     if (p.failed && r.cut_short && &p != root) {
@@ -110,7 +121,7 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
     skipped += count(suite, CaseStatus::skipped);
     seconds += suite.seconds;
   }
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << fmt::format("<testsuites name=\"pta-harness\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" "
                      "time=\"{}\">\n",
@@ -144,7 +155,7 @@ void write_junit(const std::string& path, const std::vector<JunitSuite>& suites)
     out << "  </testsuite>\n";
   }
   out << "</testsuites>\n";
-  expect_written(out, path);
+  common::write_file(path, out.str());
 }
 
 nlohmann::ordered_json limit_json(const Check& c) {
@@ -172,6 +183,7 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                   {"clock", to_string(s.clock)},
                   {"verdict", verdict},
                   {"expect_failure", s.expect_failure},
+                  {"expect_failure_cause", s.expect_failure.empty() ? "" : to_string(s.expect_cause)},
                   {"properties", json::object()},
                   {"error", r.error},
                   {"emulated_s", r.emulated},
@@ -180,7 +192,8 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                   {"emulator_overruns", r.overruns}};
   json processes = json::array();
   for (const ProcessReport& p : r.processes)
-    processes.push_back({{"name", p.name}, {"ended", p.ended}, {"failed", p.failed}, {"at_s", p.at}});
+    processes.push_back(
+        {{"name", p.name}, {"ended", p.ended}, {"failed", p.failed}, {"at_s", p.at}, {"by_scenario", p.by_scenario}});
   summary["processes"] = processes;
   for (const auto& [name, value] : suite.properties) summary["properties"][name] = value;
   json checks = json::array();
@@ -208,14 +221,14 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
   for (const JunitCase& c : suite.cases)
     cases.push_back({{"name", c.name}, {"status", to_string(c.status)}, {"message", c.message}, {"time_s", c.seconds}});
   summary["testcases"] = cases;
-  std::ofstream out(path);
+  std::ostringstream out;
   out << summary.dump(2) << "\n";
-  expect_written(out, path);
+  common::write_file(path, out.str());
 }
 
 void write_html_report(const std::string& folder, const Scenario& s, const RunResult& r) {
   const std::string svg = r.report_trace.svg(s);
-  std::ofstream out(folder + "/report.html");
+  std::ostringstream out;
   const std::string verdict = r.verdict();
   out << html_page_start(s.name) << "<h1>" << escape(s.name) << ": <span class=\""
       << (verdict == "pass"   ? "pass\">PASS"
@@ -230,6 +243,10 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
         << ": the controller was stopped first and the rig recorded for " << safe_state_tail
         << " s more (its safe state is checked below).</p>\n";
   if (!r.error.empty()) out << "<p class=\"fail\">Run did not complete: " << escape(r.error) << "</p>\n";
+  if (!r.foreign_frames.empty())
+    out << "<p class=\"fail\">Foreign frames on the run's bus: " << escape(r.foreign_frames) << "</p>\n";
+  if (r.senders == RunResult::Senders::shared_bus)
+    out << "<p>A shared bus: no frame could be attributed to its sender, so a forged one would go unseen.</p>\n";
   out << "<h2>Checks</h2>\n<table><tr><th>check</th><th>result</th><th>measured</th></tr>\n";
   for (const auto& c : r.checks)
     if (!c.check.probe)
@@ -257,7 +274,7 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
   out << "<p>Each move's transition shaded blue and numbered; saturated periods red in the position plot.</p>\n"
       << svg << "\n";
   out << html_page_end;
-  expect_written(out, folder + "/report.html");
+  common::write_file(folder + "/report.html", out.str());
 }
 
 } // namespace pta::harness

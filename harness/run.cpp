@@ -32,7 +32,7 @@ bool RunResult::passed() const {
     if (p.failed) return false;
   for (const auto& c : checks)
     if (!c.passed && !c.check.probe && c.skipped.empty()) return false;
-  return true;
+  return foreign_frames.empty();
 }
 
 std::string RunResult::stop_cause() const {
@@ -121,6 +121,7 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   };
   default_check(SafeStateWithin::kind.name, safe_state_default_limit, true);
   if (s.clock == Clock::real_time) default_check(RigResponsive::kind.name, rig_responsive_default_limit, false);
+  default_check(ControllerResponsive::kind.name, controller_responsive_default_limit, false);
   TraceOutputs outputs(s, options.out_dir + "/signals.csv", defaults);
   bool killed = false;
   auto last_progress = wall_start;
@@ -181,12 +182,23 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     note_output_failure();
   }
   target->finish(recorder, result);
+  // What the run did not reach is not judged: a run whose frames stopped before its end (a process that ended, even
+  // with exit 0) fails, and says how much of it was judged.
+  if ((!recorder.finished() || result.cut_short) && result.interrupted_by == 0) {
+    if (!result.cut_short) cut_at = result.cut_at = recorder.now();
+    result.cut_short = true;
+    const std::string cause = !result.error.empty() ? result.error : result.stop_cause();
+    result.error =
+        fmt::format("{}; the run ended at t = {:.3f} s of its {} s: {:.0f} % of the scenario judged",
+                    cause.empty() ? "no more frames came" : cause, cut_at, s.duration, 100.0 * cut_at / s.duration);
+  }
   recorder.finish_rows();
-  log.flush();
-  outputs.signals.flush();
+  log.close();
+  outputs.signals.close();
   note_output_failure();
   if (result.output_failed)
-    spdlog::error("{}: {} (what was recorded before it is in the file); the run stopped", s.name, result.error);
+    spdlog::error("{}: {} (what was recorded before it is kept, named .partial); the run stopped", s.name,
+                  result.error);
   result.checks =
       outputs.checks.results({result.overruns, static_cast<double>(result.sensor_frames_lost),
                               result.controller_stopped_at, result.longest_sensor_gap, result.longest_sensor_gap_at},
@@ -232,21 +244,12 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
     throw std::runtime_error(s.file + ": a rig brings its own bus (rig_transport) and inproc has its own; --bus is "
                                       "for the emulator");
   const RunSetup setup = prepare(s);
-  check_output_folder(options.out_dir, s.duration / setup.rig.settings.period);
+  check_output_room(options.out_dir, s.duration / setup.rig.settings.period);
   return run_on(s, setup, options);
 }
 
-void check_output_folder(const std::string& out_dir, double periods) {
+void check_output_room(const std::string& out_dir, double periods) {
   std::error_code error;
-  fs::create_directories(out_dir, error);
-  if (error) throw std::runtime_error(out_dir + ": the output folder cannot be made: " + error.message());
-  const std::string probe = out_dir + "/.writable";
-  if (std::FILE* file = std::fopen(probe.c_str(), "w"); file == nullptr) {
-    throw std::runtime_error(out_dir + ": the output folder cannot be written: " + std::strerror(errno));
-  } else {
-    std::fclose(file);
-    fs::remove(probe, error);
-  }
   // A run's files take about 460 bytes per sensor period, the report included (paper_fig7: 10,000 periods, 4.6 MB).
   const double needed = periods * output_bytes_per_period + output_reserve_bytes;
   const fs::space_info space = fs::space(out_dir, error);

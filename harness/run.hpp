@@ -27,10 +27,11 @@ inline constexpr const char* controller_process_name = "controller build";
 
 struct ProcessReport {
   std::string name;
-  std::string ended;   ///< how it ended
-  bool failed = false; ///< ended on its own before the run was over, or not cleanly
-  double at = 0.0;     ///< emulated s when it was seen to end
-  std::string log;     ///< path of its output
+  std::string ended;        ///< how it ended
+  bool failed = false;      ///< ended on its own before the run was over, or not cleanly
+  double at = 0.0;          ///< emulated s when it was seen to end
+  std::string log;          ///< path of its output
+  bool by_scenario = false; ///< ended by the scenario's own fault (kill_controller_at), not by itself
 };
 
 /// s of emulated time recorded after a run is cut short (interrupted, a process ended, an error), so that the rig's
@@ -39,14 +40,17 @@ inline constexpr double safe_state_tail = 0.2;
 /// Room a run needs in its output folder: bytes per sensor period and a reserve (docs/scenario-file.md).
 inline constexpr double output_bytes_per_period = 500.0;
 inline constexpr double output_reserve_bytes = 4e6;
-/// Makes `out_dir` and checks that it can be written and has room for `periods` sensor periods of output; throws
-/// std::runtime_error naming the folder.
-void check_output_folder(const std::string& out_dir, double periods);
+/// Checks that the output folder `out_dir` (an OutputFolder, made and locked) has room for `periods` sensor periods of
+/// output; throws std::runtime_error naming the folder.
+void check_output_room(const std::string& out_dir, double periods);
 /// s: the safe_state_within limit of a run cut short whose scenario sets none.
 inline constexpr double safe_state_default_limit = 0.1;
 /// s of wall time: the rig_responsive limit of a real-time run whose scenario sets none. 250 periods: a loaded
 /// 2-core host delays a frame by tens of ms (cyclictest), a stalled rig by more.
 inline constexpr double rig_responsive_default_limit = 0.25;
+/// s of sensor frames: the controller_responsive limit of every run whose scenario sets none, on both clocks. The
+/// same 250 periods: in lockstep every frame is answered, in real time a loaded host delays an answer by tens of ms.
+inline constexpr double controller_responsive_default_limit = 0.25;
 
 struct RunResult {
   double emulated = 0.0;    ///< s: the time of the last period recorded
@@ -64,7 +68,12 @@ struct RunResult {
   int interrupted_by = 0;               ///< SIGINT or SIGTERM that stopped the run, 0 if none did
   bool output_failed = false;           ///< an output file could not be written (a full disk): set-up, exit 2
   double controller_stopped_at = -1.0;  ///< emulated s when the controller stopped mid-run, negative if it did not
-  double cut_at = -1.0;                 ///< emulated s when the run was cut short, negative if it was not
+  /// Who sent each frame of the bus: known on the bus the harness serves, not on a shared one (--bus, a rig's) nor
+  /// in process (where nothing else can join). `foreign_frames`: frames a client sent that the DBC gives to another
+  /// node (protocol::describe_foreign_frames), "" when none; a run with any fails.
+  enum class Senders { in_process, attributed, shared_bus } senders = Senders::in_process;
+  std::string foreign_frames;
+  double cut_at = -1.0; ///< emulated s when the run was cut short, negative if it was not
   /// Real time: the longest wall time between two sensor frames reaching the harness (s), and the emulated time of
   /// the frame that ended it (s, negative before a second frame): a rig that stalls shows here, not in frames.log,
   /// whose stamps are the sensor periods.

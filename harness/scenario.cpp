@@ -1,5 +1,7 @@
 #include "harness/scenario.hpp"
 
+#include "harness/run.hpp" // controller_process_name
+
 #include "harness/check_kinds.hpp"
 
 #include "harness/escape.hpp"
@@ -147,6 +149,9 @@ const char* to_string(Target target) {
 }
 
 const char* to_string(Clock clock) { return clock == Clock::lockstep ? "lockstep" : "real_time"; }
+const char* to_string(ExpectedCause cause) {
+  return cause == ExpectedCause::check_failed ? "check_failed" : "controller_killed";
+}
 
 Scenario without_faults(Scenario scenario) {
   scenario.effects.clear();
@@ -169,7 +174,15 @@ Scenario load_scenario(const std::string& path) {
   s.plant_path = resolve(root, "plant", folder);
   s.controller_path = resolve(root, "controller", folder);
   s.controller_build = root.text("controller_build", "");
-  s.expect_failure = root.text("expect_failure", "");
+  if (root.has("expect_failure")) {
+    file::YamlMap expected = root.map("expect_failure");
+    s.expect_failure = expected.text("testcase");
+    const std::string cause = expected.text("cause");
+    if (const auto named = named_value(cause, {ExpectedCause::check_failed, ExpectedCause::controller_killed}))
+      s.expect_cause = *named;
+    else expected.fail("cause", "must be check_failed or controller_killed (got '" + cause + "')");
+    expected.finish();
+  }
   const std::string target = root.text("target", "emulator");
   if (const auto named = named_value(target, {Target::emulator, Target::inproc, Target::rig})) s.target = *named;
   else root.fail("target", "must be emulator, inproc or rig (got '" + target + "')");
@@ -233,7 +246,18 @@ Scenario load_scenario(const std::string& path) {
     file::YamlMap check = root.item("checks", k);
     s.checks.push_back(read_check(check, s.moves.size(), CheckList::checks));
   }
+  // PASS means the scenario was judged: one without a check of its own says why (a recording for diagnosis).
+  const std::string no_checks = root.text("no_checks", "");
+  if (s.checks.empty() && no_checks.empty())
+    root.fail("checks", "none: a scenario without a check would pass having judged nothing; list one, or say why "
+                        "there is none in no_checks: REASON");
+  if (!s.checks.empty() && !no_checks.empty()) root.fail("no_checks", "the scenario has checks");
   root.finish();
+  if (!s.expect_failure.empty() && s.expect_cause == ExpectedCause::controller_killed &&
+      (s.kill_controller_at < 0.0 || s.expect_failure != std::string("process ") + controller_process_name))
+    root.fail("expect_failure", std::string("cause controller_killed: needs emulator.kill_controller_at and testcase "
+                                            "'process ") +
+                                    controller_process_name + "'");
   if (s.target == Target::inproc && !s.controller_build.empty())
     root.fail("controller_build", "inproc links the project's controller in; a build of its own needs target emulator");
   if (s.target == Target::rig && (!s.effects.empty() || !s.injections.empty() || s.kill_controller_at >= 0.0))

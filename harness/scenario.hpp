@@ -17,6 +17,13 @@ enum class Clock { lockstep, real_time };
 [[nodiscard]] const char* to_string(Target target);
 [[nodiscard]] const char* to_string(Clock clock);
 
+/// Why an expected failure fails (expect_failure.cause).
+enum class ExpectedCause {
+  check_failed,      ///< a check judged its value and found it beyond its limit (not skipped, not an error)
+  controller_killed, ///< the scenario's own kill_controller_at, at that time
+};
+[[nodiscard]] const char* to_string(ExpectedCause cause);
+
 struct ScenarioMove {
   double at = 0.0;       ///< s after the run's start
   double target = 0.0;   ///< m
@@ -85,9 +92,10 @@ struct Scenario {
   std::vector<ScenarioMove> moves;
   std::vector<Check> checks;
   std::optional<Sweep> sweep;
-  /// A testcase that must fail: the scenario shows a failure (a controller killed mid-move). `run` still exits 1;
-  /// the nightly counts the scenario as passing when exactly this testcase fails.
+  /// A testcase that must fail, and why: the scenario shows a failure (a controller killed mid-move). `run` still
+  /// exits 1; the nightly counts the scenario as passing when exactly this testcase fails for this cause.
   std::string expect_failure;
+  ExpectedCause expect_cause = ExpectedCause::check_failed;
   double duration = 0.0; ///< s
 };
 

@@ -1,5 +1,6 @@
 #include "harness/scenario_run.hpp"
 
+#include "harness/escape.hpp"
 #include "harness/output_folder.hpp"
 
 #include <spdlog/spdlog.h>
@@ -47,7 +48,8 @@ RunOutcome run_and_report(const RunRequest& request) {
   try {
     scenario = load_scenario(request.scenario);
     outcome.out_dir = request.out.empty() ? "out/" + scenario.name : request.out;
-    folder.emplace(outcome.out_dir);
+    folder.emplace(outcome.out_dir,
+                   std::vector<std::string>{scenario.file, scenario.plant_path, scenario.controller_path});
     scenario = as_requested(std::move(scenario), request);
     RunOptions run;
     run.out_dir = outcome.out_dir;
@@ -67,6 +69,11 @@ RunOutcome run_and_report(const RunRequest& request) {
     const std::exception_ptr cause = std::current_exception();
     result.error = error.what();
     result.started_at = started_at;
+    // Before the file is read the folder's name is the file's stem: a folder only when it is a plain name
+    // ("...yaml" would write into out/..).
+    const bool named_folder =
+        !request.out.empty() || is_plain_name(std::filesystem::path(outcome.out_dir).filename().string());
+    if (!folder && !named_folder) throw;
     if (!folder) {
       try {
         folder.emplace(outcome.out_dir);

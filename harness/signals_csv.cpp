@@ -103,9 +103,7 @@ struct SignalsCsv::Columns {
 };
 
 SignalsCsv::SignalsCsv(const std::string& path)
-    : path_(path), file_(open_new_file(path), &std::fclose), columns_(std::make_unique<Columns>()),
-      buffer_(buffer_size) {
-  if (!file_) throw std::runtime_error(path + ": cannot be opened for writing");
+    : path_(path), file_(path), columns_(std::make_unique<Columns>()), buffer_(buffer_size) {
   used_ = static_cast<size_t>(std::copy(header.begin(), header.end(), buffer_.data()) - buffer_.data());
 }
 
@@ -139,9 +137,13 @@ void SignalsCsv::add(const TraceRow& r) {
 }
 
 void SignalsCsv::flush() {
-  if (error_.empty() && (std::fwrite(buffer_.data(), 1, used_, file_.get()) != used_ || std::fflush(file_.get()) != 0))
-    error_ = path_ + ": writing failed: " + std::strerror(errno);
+  file_.append({buffer_.data(), used_});
   used_ = 0;
+}
+
+void SignalsCsv::close() {
+  flush();
+  file_.finish();
 }
 
 } // namespace pta::harness

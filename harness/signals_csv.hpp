@@ -2,9 +2,9 @@
 // signals.csv: one row per control period of a run's trace, each decoded column with the decimals that write its DBC
 // step exactly and no more (docs/scenario-file.md). Written as the run goes: the trace is never held whole.
 
+#include "common/file_output.hpp"
 #include "harness/trace.hpp"
 
-#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,17 +22,18 @@ public:
   void add(const TraceRow& row);
   /// Hands the buffered rows to the file now.
   void flush();
+  /// Flushes and puts the file in place under its name (until then it is PATH.partial); a failure goes to error().
+  void close();
   /// "PATH: writing failed: REASON" once a write failed (a full disk), "" before; the rows written until then stay.
-  [[nodiscard]] const std::string& error() const { return error_; }
+  [[nodiscard]] const std::string& error() const { return file_.error(); }
 
 private:
   struct Columns;
   std::string path_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  common::FileOutput file_;
   std::unique_ptr<Columns> columns_;
   std::vector<char> buffer_;
   size_t used_ = 0;
-  std::string error_;
 };
 
 } // namespace pta::harness

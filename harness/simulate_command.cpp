@@ -1,5 +1,6 @@
 // pta-harness simulate PLANT --valve CSV: open-loop response to a valve profile.
 
+#include "common/file_output.hpp"
 #include "common/text_digits.hpp"
 #include "harness/commands.hpp"
 #include "harness/csv.hpp"
@@ -8,6 +9,7 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sstream>
 
 #include <cmath>
 #include <cstdio>
@@ -54,9 +56,9 @@ void run(const SimulateOptions& options) {
     print_summary(stderr, samples);
     return;
   }
-  std::ofstream out(options.out);
-  if (!out) throw std::runtime_error(options.out + ": cannot be written");
+  std::ostringstream out;
   write_samples(out, samples);
+  common::write_file(options.out, out.str());
   print_summary(stdout, samples);
   std::printf("samples written to %s\n", options.out.c_str());
 }
@@ -76,14 +78,16 @@ void add_simulate_command(CLI::App& app) {
   command->add_option("--out", options->out,
                       "CSV of t_s, v, z_m, z_dot_m_per_s, p_rel_Pa, mdot_kg_per_s, F_N, V_m3; "
                       "'-' or none: stdout");
-  command->add_option("--period", options->request.period, "sample and valve period in s")->check(CLI::PositiveNumber);
+  command->add_option("--period", options->request.period, "sample and valve period in s")
+      ->check(program::within(1e-6, 1.0, "s"));
+  // --duration and --initial-pressure: their ranges depend on the period and the plant (harness/open_loop).
   command->add_option("--duration", options->request.duration,
                       "simulated time in s (default: the profile's last time)");
   command->add_option("--initial-pressure", options->request.initial_pressure,
                       "relative pressure in Pa at the start; the mass starts at rest there (default: the lowest "
                       "pressure of the plant's maps, where they begin to hold)");
   command->add_option("--substeps", options->request.substeps, "RK4 sub-steps per period; 0: adaptive Dormand-Prince")
-      ->check(CLI::NonNegativeNumber);
+      ->check(program::within(0, 1000, ""));
   command->callback([options] { run(*options); });
 }
 

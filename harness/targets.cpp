@@ -5,6 +5,8 @@
 #include "harness/child_process.hpp"
 #include "harness/interrupt.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -63,7 +65,7 @@ public:
     controller_killed_ = true;
     result.controller_stopped_at = now;
     result.processes.push_back({controller_process_name, "killed mid-run by the scenario (in-process: stopped)", true,
-                                now, out_ + "/frames.log"});
+                                now, out_ + "/frames.log", true});
   }
 
   void stop_controller(double now, RunResult& result) override {
@@ -110,8 +112,9 @@ double read_overruns(const std::string& path) {
 /// lockstep the build must follow); never against a rig, where no test frame is sent.
 std::vector<std::string> controller_arguments(const std::string& build, const Scenario& s,
                                               const std::string& transport) {
-  std::vector<std::string> args = {build, s.controller_path, "--transport", transport};
+  std::vector<std::string> args = {build, "--transport", transport};
   if (s.target == Target::emulator) args.emplace_back("--test-mode");
+  args.insert(args.end(), {"--", s.controller_path}); // a path is never an option
   return args;
 }
 
@@ -123,7 +126,8 @@ std::vector<std::string> controller_arguments(const std::string& build, const Sc
 class ProcessTarget final : public RunTarget {
 public:
   ProcessTarget(const Scenario& s, const RunSetup& setup, const RunOptions& options)
-      : out_(options.out_dir), lockstep_(s.clock == Clock::lockstep), wall_start_(WallClock::now()) {
+      : out_(options.out_dir), lockstep_(s.clock == Clock::lockstep), duration_(s.duration),
+        period_(setup.rig.settings.period), wall_start_(WallClock::now()) {
     const std::string bin = options.bin_dir;
     const std::string controller_build =
         s.controller_build.empty() ? bin + "/pta-controller" : fs::absolute(s.controller_build).string();
@@ -143,11 +147,14 @@ public:
       transport = served_.spec;
     }
     if (s.target == Target::emulator) {
+      std::vector<std::string> more = {"--transport", transport, "--duration", emulator::exact_text(s.duration),
+                                       "--stats=" + out_ + "/emulator.json"};
+      // The emulator waits longer for a silent participant than the harness does, so that the harness names it.
+      if (lockstep_)
+        more.insert(more.end(), {"--lockstep", "--lockstep-harness", "--lockstep-silence",
+                                 emulator::exact_text(2.0 * silence_limit)});
       std::vector<std::string> args = {bin + "/pta-emulator"};
-      for (std::string& arg : emulator::rig_arguments(setup.rig)) args.push_back(std::move(arg));
-      args.insert(args.end(), {"--transport", transport, "--duration", emulator::exact_text(s.duration), "--stats",
-                               out_ + "/emulator.json"});
-      if (lockstep_) args.insert(args.end(), {"--lockstep", "--lockstep-harness"});
+      for (std::string& arg : emulator::rig_arguments(setup.rig, more)) args.push_back(std::move(arg));
       children_.push_back(std::make_unique<ChildProcess>("pta-emulator", args, out_ + "/emulator.log", group_));
       emulator_ = children_.back().get();
       if (group_ == 0) group_ = emulator_->pid();
@@ -193,10 +200,12 @@ public:
       }
       for (const auto& child : children_)
         if (!child->running() && !reported(result, *child)) {
+          // An emulator that ended by itself may have frames still on their way: judged once they stop coming.
+          if (child.get() == emulator_ && child->ended_cleanly() && frame) continue;
           note_ended(result, *child, now);
           if (child.get() == controller_) controller_gone(now, result);
           if (result.processes.back().failed && result.error.empty())
-            result.error = child->name() + " " + child->how_it_ended() + " at t = " + std::to_string(now) + " s";
+            result.error = fmt::format("{} {} at t = {:.3f} s", child->name(), child->how_it_ended(), now);
         }
       if (!result.error.empty() && !tail) {
         // The run is cut short: its tail comes next, starting with this frame. Dropped, a sensor frame went
@@ -207,13 +216,19 @@ public:
       if (!frame && (tail || (emulator_ != nullptr && !emulator_->running()))) return std::nullopt;
       if (!frame) {
         if (WallClock::now() - last_sensor_ > std::chrono::duration<double>(silence_limit)) {
-          result.error = "no sensor frame for " + std::to_string(silence_limit) + " s at t = " + std::to_string(now) +
-                         " s: a process hangs";
+          // In lockstep the emulator waits for the controller's answer: a silent controller stops the bus.
+          result.error =
+              lockstep_ && last_valve_ < last_sensor_
+                  ? fmt::format("{} sent no valve command for the sensor frame of t = {:.3f} s for {} s of "
+                                "wall time: it hangs (lockstep waits for it)",
+                                controller_process_name, now, silence_limit)
+                  : fmt::format("no sensor frame for {} s at t = {:.3f} s: a process hangs", silence_limit, now);
           return std::nullopt;
         }
         continue;
       }
       if (frame->id == Message<Sensor>::spec.id) last_sensor_ = WallClock::now();
+      if (frame->id == Message<ValveCommand>::spec.id) last_valve_ = WallClock::now();
       return frame;
     }
   }
@@ -223,7 +238,7 @@ public:
     // A controller that dies mid-move fails the run, even when the scenario itself killed it: the report shows what
     // the rig did about it (the valve watchdog).
     result.processes.push_back({controller_->name(), controller_->how_it_ended() + " (killed mid-run by the scenario)",
-                                true, now, out_ + "/controller.log"});
+                                true, now, out_ + "/controller.log", true});
     controller_gone(now, result);
   }
 
@@ -262,6 +277,8 @@ public:
     }
     if (group_ > 0) ::kill(-group_, SIGKILL); // nothing of the run's process group outlives it (-0 is our own)
     if (served_.bus) served_.report_trouble();
+    result.senders = served_.bus ? RunResult::Senders::attributed : RunResult::Senders::shared_bus;
+    if (served_.bus) result.foreign_frames = describe_foreign_frames(served_.bus->frames_by_client());
     if (emulator_ != nullptr && result.error.empty()) {
       try {
         result.overruns = read_overruns(out_ + "/emulator.json");
@@ -283,14 +300,15 @@ private:
     if (result.controller_stopped_at < 0.0) result.controller_stopped_at = now;
   }
   void note_ended(RunResult& result, const ChildProcess& child, double now) const {
-    // The emulator ends by itself at the scenario's duration; the last frames may have been dropped by a fault.
-    const bool expected = &child == emulator_ && child.ended_cleanly();
+    // The emulator ends by itself at the scenario's duration, and only then.
+    const bool expected = &child == emulator_ && child.ended_cleanly() && now >= duration_ - 0.5 * period_;
     result.processes.push_back({child.name(), child.how_it_ended(), !expected, now, log_of(child)});
   }
 
   std::string out_;
   bool lockstep_;
-  WallClock::time_point wall_start_, last_sensor_;
+  double duration_, period_; ///< s: the scenario's, and between sensor frames
+  WallClock::time_point wall_start_, last_sensor_, last_valve_;
   ServedBus served_;                  ///< against the emulator without --bus: the bus of the run, in this process
   std::unique_ptr<Transport> joined_; ///< or the bus given with --bus, or the rig's
   Transport* bus_ = nullptr;

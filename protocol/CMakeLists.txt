@@ -19,6 +19,7 @@ add_custom_target(pta_frames DEPENDS ${PTA_GENERATED}/protocol/pta_frames.hpp)
 
 add_library(pta_protocol codec.cpp candump_log.cpp frame_log.cpp socketcand.cpp ${PTA_GENERATED}/protocol/pta_frames.hpp)
 target_include_directories(pta_protocol PUBLIC ${PROJECT_SOURCE_DIR} ${PTA_GENERATED})
+target_link_libraries(pta_protocol PUBLIC pta_files)
 
 # Transports (Boost.Asio) and the virtual bus server.
 find_package(Threads REQUIRED)

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   app.add_option("--port-file", port_file, "write the port listened on to this file once listening");
   app.add_option("--max-clients", limits.max_clients, "clients at once; more are refused")
       ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
+      ->check(pta::program::within(1, 100000, "clients"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

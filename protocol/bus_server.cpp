@@ -1,6 +1,12 @@
 #include "protocol/bus_server.hpp"
 
+#include "common/file_output.hpp"
+
+#include "protocol/codec.hpp"
 #include "protocol/frame_queue.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -67,7 +73,14 @@ public:
   Session(BusServer& server, asio::ip::tcp::socket socket)
       : server_(server), socket_(std::move(socket)), stall_timer_(socket_.get_executor()),
         handshake_timer_(socket_.get_executor()), throttle_timer_(socket_.get_executor()),
-        refilled_at_(std::chrono::steady_clock::now()) {}
+        refilled_at_(std::chrono::steady_clock::now()) {
+    boost::system::error_code error;
+    const auto peer = socket_.remote_endpoint(error);
+    const std::lock_guard lock(server_.senders_mutex_);
+    sender_ = server_.senders_.size();
+    server_.senders_.push_back(
+        {error ? "a client" : peer.address().to_string() + ":" + std::to_string(peer.port()), {}});
+  }
 
   void start() {
     boost::system::error_code ignored;
@@ -187,6 +200,10 @@ private:
     if (const auto frame = socketcand::parse_send(body)) {
       takes_frames_ = true;
       ++server_.counters_.frames;
+      {
+        const std::lock_guard lock(server_.senders_mutex_);
+        ++server_.senders_[sender_].frames[frame->id];
+      }
       server_.deliver(this, channel_, *frame);
     } else if (body == "echo") {
       write("< echo >");
@@ -279,17 +296,32 @@ private:
   bool raw_ = false;
   std::chrono::steady_clock::time_point raw_since_{};
   bool takes_frames_ = false;
+  std::size_t sender_ = 0; ///< its entry in the server's senders_
   bool closing_ = false;
   bool closed_ = false;
 };
 
 void write_port_file(const std::string& path, std::uint16_t port) {
-  const std::string temporary = path + ".tmp";
-  std::FILE* file = std::fopen(temporary.c_str(), "w");
-  if (file == nullptr) throw std::runtime_error(path + ": cannot be written");
-  std::fprintf(file, "%u\n", port);
-  if (std::fclose(file) != 0 || std::rename(temporary.c_str(), path.c_str()) != 0)
-    throw std::runtime_error(path + ": cannot be written");
+  common::write_file(path, std::to_string(port) + "\n");
+}
+
+std::string describe_foreign_frames(const std::vector<ClientFrames>& clients) {
+  std::vector<std::string> lines;
+  for (const std::string_view node : {"Harness", "Rig", "Controller"}) {
+    std::vector<std::string> senders;
+    for (const ClientFrames& client : clients) {
+      std::vector<std::string> sent;
+      for (const auto& [id, count] : client.frames)
+        if (const MessageSpec* spec = find_message(id); spec != nullptr && spec->sender == node)
+          sent.push_back(fmt::format("{} {}", count, spec->name));
+      if (!sent.empty()) senders.push_back(fmt::format("client {} sent {}", client.client, fmt::join(sent, ", ")));
+    }
+    // The harness's frames never come from a client; a node's from one client: its own.
+    if (node == "Harness" ? !senders.empty() : senders.size() > 1)
+      lines.push_back(fmt::format("{} frames from {} client{}: {}", node, senders.size(),
+                                  senders.size() == 1 ? "" : "s", fmt::join(senders, ", ")));
+  }
+  return fmt::format("{}", fmt::join(lines, "; "));
 }
 
 std::string describe_trouble(const BusCounters& c) {
@@ -377,6 +409,11 @@ void BusServer::refuse(asio::ip::tcp::socket socket) {
 void BusServer::attach_local(std::string channel, std::function<void(const CanFrame&)> receive) {
   local_channel_ = std::move(channel);
   local_receive_ = std::move(receive);
+}
+
+std::vector<ClientFrames> BusServer::frames_by_client() const {
+  const std::lock_guard lock(senders_mutex_);
+  return senders_;
 }
 
 void BusServer::send_local(const CanFrame& frame) { deliver(nullptr, local_channel_, frame); }

@@ -14,7 +14,9 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
 #include <thread>
@@ -47,6 +49,17 @@ struct BusLimits {
   std::chrono::seconds idle_eviction{5};
 };
 
+/// The frames one client of a served bus sent, by id: the bus knows who sent what, so a run can tell a forged frame
+/// (a client other than the node the DBC names as the frame's sender) from the node's own.
+struct ClientFrames {
+  std::string client;                            ///< "127.0.0.1:45678", in the order the clients connected
+  std::map<std::uint32_t, std::uint64_t> frames; ///< id -> frames sent
+};
+
+/// What the clients sent that the DBC gives to another sender, in words ("" when nothing): frames of the harness from
+/// any client (the harness is the bus's own node), and frames of one node (Rig, Controller) from more than one.
+[[nodiscard]] std::string describe_foreign_frames(const std::vector<ClientFrames>& clients);
+
 /// The counters that show trouble, as one line ("" when there is none).
 [[nodiscard]] std::string describe_trouble(const BusCounters& counters);
 
@@ -64,6 +77,8 @@ public:
   /// (docs/wire-protocol.md), so the programs warn when it is not.
   [[nodiscard]] bool loopback_only() const;
   [[nodiscard]] const BusCounters& counters() const { return counters_; }
+  /// Every client's frames so far, by id, including those of clients that have left.
+  [[nodiscard]] std::vector<ClientFrames> frames_by_client() const;
   /// A node in the server's own process on `channel`: `receive` gets every client's frame on it.
   void attach_local(std::string channel, std::function<void(const CanFrame&)> receive);
   /// A frame from the local node to every client on its channel.
@@ -92,6 +107,8 @@ private:
   BusCounters counters_;
   std::string local_channel_;
   std::function<void(const CanFrame&)> local_receive_;
+  mutable std::mutex senders_mutex_; ///< the server's thread counts, the node's reads
+  std::vector<ClientFrames> senders_;
   friend class Session;
 };
 
@@ -115,6 +132,7 @@ public:
   HostedBus& operator=(const HostedBus&) = delete;
   [[nodiscard]] std::uint16_t port() const { return port_; }
   [[nodiscard]] const BusCounters& counters() const { return server_.counters(); }
+  [[nodiscard]] std::vector<ClientFrames> frames_by_client() const { return server_.frames_by_client(); }
 
   bool send(const CanFrame& frame) override;
   std::optional<CanFrame> receive(std::chrono::nanoseconds timeout) override;

@@ -156,29 +156,24 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
   return entry;
 }
 
-std::FILE* open_new_file(const std::string& path) {
-  std::remove(path.c_str()); // none there is fine; a file that cannot be replaced fails the open
-  return std::fopen(path.c_str(), "w");
-}
-
 LogWriter::LogWriter(const std::string& path, std::string_view interface, double time_origin)
-    : file_(open_new_file(path)), path_(path), interface_(interface), time_origin_(time_origin),
+    : file_(path), path_(path), interface_(interface), time_origin_(time_origin),
       prefix_(std::max(prefix_copy, log_prefix_room + interface.size())) {
-  if (file_ == nullptr) throw std::runtime_error(path + ": cannot be opened for writing");
   // Room for the longest line, with a prefix copied whole.
   buffer_.resize(std::max(buffer_size, prefix_.size() + frame_text_room));
 }
 
-LogWriter::~LogWriter() {
-  flush();
-  std::fclose(file_);
-}
+LogWriter::~LogWriter() { flush(); }
 
 void LogWriter::flush() {
-  if (error_.empty() && (std::fwrite(buffer_.data(), 1, used_, file_) != used_ || std::fflush(file_) != 0))
-    error_ = path_ + ": writing failed: " + std::strerror(errno);
+  file_.append({buffer_.data(), used_});
   used_ = 0;
   last_flush_ = std::chrono::steady_clock::now();
+}
+
+void LogWriter::close() {
+  flush();
+  file_.finish();
 }
 
 void LogWriter::write(double time, const CanFrame& frame) {

@@ -7,6 +7,7 @@
 //
 // The timestamp has exactly 6 decimals. One writer and one reader, shared by recording and replay.
 
+#include "common/file_output.hpp"
 #include "protocol/codec.hpp"
 
 #include <chrono>
@@ -39,12 +40,8 @@ inline constexpr double max_timestamp = 1e10;
 /// Parses one line; nullopt with `error` set when it is not a candump log line.
 [[nodiscard]] std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error = nullptr);
 
-/// Opens `path` for writing as a new file (nullptr when it cannot be). A file an earlier run left there is removed
-/// rather than truncated: ext4 writes a truncated and rewritten file back when it is closed, and truncating it again
-/// waits for that, which cost an inproc run a fifth of its time.
-[[nodiscard]] std::FILE* open_new_file(const std::string& path);
-
-/// Writes lines to a new file, buffered and flushed often, so that a crash of the writer loses little.
+/// Writes lines to a new file, buffered and flushed often, so that a crash of the writer loses little: PATH.partial
+/// until close() puts it in place as PATH (common/file_output).
 class LogWriter {
 public:
   /// Lines of the bus `interface` (a recording is of one bus), each stamped `time_origin` + the time written: with the
@@ -60,16 +57,17 @@ public:
   static constexpr std::chrono::milliseconds flush_interval{100};
   /// "PATH: writing failed: REASON" once a write to the file failed (a full disk), "" before; the lines written
   /// until then stay in the file, later ones are not written.
-  [[nodiscard]] const std::string& error() const { return error_; }
+  [[nodiscard]] const std::string& error() const { return file_.error(); }
   /// Hands the buffered lines to the file now.
   void flush();
+  /// Flushes and puts the file in place under its name; a failure goes to error().
+  void close();
 
 private:
   static constexpr size_t buffer_size = 1 << 16; ///< bytes gathered before a write
 
-  std::FILE* file_;
+  common::FileOutput file_;
   std::string path_;
-  std::string error_;
   std::vector<char> buffer_; ///< lines not yet handed to the file, the first used_ bytes
   size_t used_ = 0;
   static constexpr size_t prefix_copy = 48;     ///< bytes of the prefix copied at once when it is no longer

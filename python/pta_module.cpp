@@ -71,6 +71,7 @@ py::dict scenario_dict(const harness::Scenario& s) {
                   py::arg("target") = harness::to_string(s.target), py::arg("clock") = harness::to_string(s.clock),
                   py::arg("duration_s") = s.duration, py::arg("initial_position_m") = s.initial_position,
                   py::arg("effects") = s.effects, py::arg("expect_failure") = s.expect_failure,
+                  py::arg("expect_failure_cause") = s.expect_failure.empty() ? "" : harness::to_string(s.expect_cause),
                   py::arg("moves") = moves, py::arg("checks") = checks);
 }
 

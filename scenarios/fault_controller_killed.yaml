@@ -5,7 +5,7 @@ description: The controller is killed at t = 1.5 s, in the middle of a 2 s move;
 plant: plants/pta200.yaml
 controller: controllers/paper.yaml
 clock: real_time
-expect_failure: process controller build   # the nightly counts this scenario as passing when exactly this fails
+expect_failure: {testcase: process controller build, cause: controller_killed}   # the nightly passes it when exactly this fails, for this cause
 duration: 3.0
 emulator:
   kill_controller_at: 1.5

@@ -17,7 +17,7 @@ add_test(NAME cli.source_is_formatted COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fo
 set_tests_properties(cli.repository_stands_alone cli.source_is_formatted PROPERTIES LABELS "unit;cli")
 add_test(NAME cli.simulate_step COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_step ${PTA_HARNESS} ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.fit_maps_reports_regions
-         COMMAND sh -c "$0 fit-maps $1 --region 0.02,0.03,20000,50000 | grep -q 'z \\[0.0200, 0.0300\\] m x p_rel \\[20000, 50000\\] Pa'"
+         COMMAND sh -c "out=$($0 fit-maps $1 --region 0.02,0.03,20000,50000) && printf '%s' \"$out\" | grep -q 'z \\[0.0200, 0.0300\\] m x p_rel \\[20000, 50000\\] Pa'"
                  ${PTA_HARNESS} ${PROJECT_SOURCE_DIR}/scenarios/grids/pta200-operating.csv)
 add_test(NAME cli.simulate_refuses_bad_valve_csv
          COMMAND ${EXPECT_FAILURE} "bad-valve.csv:3: column 'v': 'x' is not a finite number"
@@ -65,6 +65,10 @@ add_test(NAME cli.emulator_refuses_a_bad_served_bus_address
          COMMAND ${EXPECT_FAILURE} "--serve-bus 127.0.0.1:http: expected ADDRESS:PORT, PORT in 0..65535"
                  $<TARGET_FILE:pta-emulator> ${PROJECT_SOURCE_DIR}/scenarios/plants/pta200.yaml
                  --serve-bus 127.0.0.1:http)
+add_test(NAME cli.emulator_refuses_options_out_of_range
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/emulator_option_ranges $<TARGET_FILE:pta-emulator> ${PTA_HARNESS}
+                 ${PLANT})
+set_tests_properties(cli.emulator_refuses_options_out_of_range PROPERTIES LABELS "unit;cli" TIMEOUT 60)
 # A host name serves (it was "Invalid argument"); a port in use is refused naming it.
 add_test(NAME cli.emulator_serves_a_bus_on_a_host_name
          COMMAND $<TARGET_FILE:pta-emulator> ${PLANT} --serve-bus localhost:0 --duration 0.05)

@@ -21,11 +21,14 @@ CONTROLLER_BUILD = os.environ.get("PTA_CONTROLLER_BUILD", "")
 
 @pytest.mark.parametrize("scenario", sorted(SCENARIOS.glob("*.yaml")), ids=lambda path: path.stem)
 def test_scenario(scenario, tmp_path):
-    expected_failure = pta.load_scenario(str(scenario))["expect_failure"]
+    described = pta.load_scenario(str(scenario))
+    expected_failure = described["expect_failure"]
     result = pta.run(str(scenario), out=str(tmp_path / scenario.stem), controller_build=CONTROLLER_BUILD)
     failing = {case["name"]: case["message"] for case in result["testcases"] if case["status"] in ("failed", "error")}
     if expected_failure:  # the scenario shows a failure (a controller killed mid-move): exactly that one fails
         assert list(failing) == [expected_failure], f"expected only {expected_failure} to fail: {failing}"
+        if described["expect_failure_cause"] == "controller_killed":  # by the scenario's kill, not on its own
+            assert any(p["by_scenario"] for p in result["processes"]), f"not killed by the scenario: {result['processes']}"
         return
     for check in result["checks"]:
         if check["probe"] or check["skipped"]:

@@ -49,6 +49,10 @@ CASES = [
      r"name: must be letters, digits"),
     ("an effect out of range in the scenario", "injections:", "emulator:\n  effects: {force_gain: -1}\ninjections:",
      r"emulator\.effects\.force_gain: must lie in \[0\.1, 10\] \(got -1\)"),
+    ("a scenario with an empty list of checks", "checks:\n  - {check: travel_within, range: [0.005, 0.065]}\n",
+     "checks: []\n", r"checks: none: a scenario without a check would pass having judged nothing"),
+    ("a scenario without checks", "checks:\n  - {check: travel_within, range: [0.005, 0.065]}\n", "",
+     r"checks: none: a scenario without a check would pass having judged nothing"),
 ]
 
 

@@ -29,6 +29,7 @@ pta_integration_test(log_replay)
 pta_integration_test(forged_valve_after_kill RUN_SERIAL TRUE)
 pta_integration_test(rig_path RUN_SERIAL TRUE)
 pta_integration_test(untrusted_input TIMEOUT 300)
+pta_integration_test(judged_whole RUN_SERIAL TRUE TIMEOUT 300)
 pta_integration_test(stalled_rig RUN_SERIAL TRUE)
 # A client host that vanishes: a veth pair between two network namespaces (root, as ci/test runs).
 add_test(NAME integration.half_open_client

@@ -56,12 +56,13 @@ refused = run(tiny)
 print(f"2 MB folder: exit {refused.returncode}: {refused.stderr.strip().splitlines()[-1] if refused.stderr else ''}")
 if refused.returncode != 2 or "MB free, the run needs about" not in refused.stderr:
     fail("a folder without room for the run was not refused before it: " + refused.stderr[-500:])
-if os.path.exists(os.path.join(tiny, "run", "frames.log")):
+if any(os.path.exists(os.path.join(tiny, "run", name)) for name in ("frames.log", "frames.log.partial")):
     fail("the run started in a folder without room for it")
 
 # Room for the run, then filled while it records.
 folder = small_folder("12m")
-frames = os.path.join(folder, "run", "frames.log")
+# A recording is FILE.partial until it is complete; one the disk cut short stays so, with what it holds.
+frames = os.path.join(folder, "run", "frames.log.partial")
 filled = threading.Event()
 
 
@@ -85,7 +86,7 @@ full = run(folder)
 time.sleep(1.0)
 left = run_processes(folder)
 size = os.path.getsize(frames) if os.path.exists(frames) else 0
-print(f"disk filled during the run: exit {full.returncode}; frames.log kept {size} bytes; processes left {left}")
+print(f"disk filled during the run: exit {full.returncode}; frames.log.partial kept {size} bytes; processes left {left}")
 print("\n".join(full.stderr.strip().splitlines()[-4:]))
 if not filled.is_set():
     fail("the test did not fill the disk")
@@ -96,6 +97,8 @@ if not re.search(r"(frames\.log|signals\.csv): writing failed: No space left on 
     fail("the error does not name the file and the full disk: " + full.stderr[-800:])
 if size == 0:
     fail("nothing recorded before the disk filled was kept")
+if os.path.exists(os.path.join(folder, "run", "frames.log")):
+    fail("a frames.log cut short by the full disk is named as if complete")
 if left:
     fail(f"processes of the run left after it: {left}")
 print("PASSED")

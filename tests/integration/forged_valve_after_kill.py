@@ -3,8 +3,10 @@
 tripping, and the pressure climbed). No node can tell a forged frame from the controller's (docs/wire-protocol.md,
 "Senders"), so the run must: fault_controller_killed's `safe_state_within` check fails when the watchdog's trip never
 comes. A python-can client joins the run's own pta-bus and, once the controller is killed at 1.5 s, sends a valve
-command every millisecond until the run ends."""
+command every millisecond until the run ends. The served bus attributes each frame to its client: the run's testcase
+"frames from their own senders" fails, naming the forger's client and its count."""
 import json
+import re
 import os
 import subprocess
 import tempfile
@@ -51,4 +53,10 @@ if forged < 100:
     fail(f"only {forged} forged commands: the test did not forge: {output[-600:]}")
 if not safe or safe[0]["passed"]:
     fail("the run did not fail its safe_state_within check with forged valve commands: " + json.dumps(safe))
+# The bus knows who sent what: the forger is named, with its count, beside the controller's own client.
+senders = [c for c in summary["testcases"] if c["name"] == "frames from their own senders"]
+print(f"frames from their own senders: {senders}")
+if not senders or senders[0]["status"] != "failed" or "Controller frames from 2 clients" not in senders[0]["message"] \
+        or not re.search(r"sent [0-9]+ ValveCommand", senders[0]["message"]):
+    fail("the forged frames were not attributed to their client: " + json.dumps(senders))
 print("PASSED")

@@ -2,10 +2,11 @@
 
 interrupted_run.py CASE FOLDER, CASE one of:
   sigint    paper_fig7 (lockstep): SIGINT at about 1 s. Exit 130; no process of the run survives 1 s; summary.json,
-            junit.xml and report.html say "interrupted"; frames.log has the controller's closing valve command and,
-            after it, a sensor frame with the valve watchdog bit; the safe_state_within check passed.
+            junit.xml and report.html say "interrupted"; frames.log's last valve command of the controller closes the
+            valve, a sensor frame after it has the valve watchdog bit; the safe_state_within check passed.
   sigterm   fault_controller_killed (real time) before its kill at 1.5 s: the same for SIGTERM, in real time.
-  sigkill   paper_fig7: SIGKILL of the harness. No process of the run survives 1 s (parent-death signals).
+  sigkill   paper_fig7: SIGKILL of the harness. No process of the run survives 1 s (parent-death signals); no file
+            claims to be complete: the recording stays frames.log.partial, there is no frames.log or summary.json.
 """
 import json
 import os
@@ -80,8 +81,8 @@ def main():
         fail(f"the run's processes did not start: {run}")
     if case == "sigterm":
         time.sleep(0.6)  # real time: before the scenario's own kill at 1.5 s
-    else:  # lockstep runs 10 s in about 1 s: as soon as frames.log shows the run going (it is flushed every 0.1 s)
-        log = os.path.join(out, "frames.log")
+    else:  # lockstep runs 10 s in about 1 s: as soon as the recording shows the run going (flushed every 0.1 s)
+        log = os.path.join(out, "frames.log.partial")
         while not (os.path.exists(log) and os.path.getsize(log) > 0) and time.monotonic() < deadline:
             time.sleep(0.01)
     harness.send_signal(sent)
@@ -99,6 +100,10 @@ def main():
     if case == "sigkill":
         if harness.returncode != -signal.SIGKILL:
             fail(f"the harness ended with {harness.returncode}, not by SIGKILL")
+        named = sorted(os.listdir(out))
+        if "frames.log" in named or "summary.json" in named or "frames.log.partial" not in named:
+            fail(f"a killed run's folder: {named}")
+        print(f"the killed run's folder: {named}")
         return
     if harness.returncode != 130:
         fail(f"exit code {harness.returncode}; 130 expected for an interrupted run")
@@ -114,10 +119,9 @@ def main():
     if "INTERRUPTED" not in open(os.path.join(out, "report.html")).read():
         fail("report.html does not say INTERRUPTED")
     recorded = frames(os.path.join(out, "frames.log"))
-    closing = [k for k, (_, ident, data) in enumerate(recorded) if ident == VALVE and decode(VALVE, data)["SpoolPosition"] == 0]
-    if not closing:
-        fail("frames.log has no closing valve command (spool 0)")
     last_command = max(k for k, (_, ident, _) in enumerate(recorded) if ident == VALVE)
+    if decode(VALVE, recorded[last_command][2])["SpoolPosition"] != 0:
+        fail(f"the controller's last valve command opens the valve: {decode(VALVE, recorded[last_command][2])}")
     tripped = [t for t, ident, data in recorded[last_command:] if ident == SENSOR and decode(SENSOR, data)["ValveWatchdog"]]
     if not tripped:
         fail("frames.log has no sensor frame with the valve watchdog bit after the last valve command")

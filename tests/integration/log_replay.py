@@ -2,7 +2,8 @@
 """pta-harness replay (issue 16): paper_fig7's frames.log fed back in lockstep. The same controller build reports no
 difference in any of the 10000 valve commands (as a process and in process); pta-controller-wrong-sign reports the
 first divergence (time, sensor frame, both commands), exit 1, with a report and replay.csv; a file that is not a
-candump log is refused, exit 2, naming the line."""
+candump log is refused, exit 2, naming the line; a log covering part of its run (half of it, or 1 of its valve
+commands) and a tolerance of nan are refused, exit 2."""
 import csv
 import os
 import re
@@ -58,3 +59,26 @@ result = subprocess.run([harness, "replay", bad, "--controller", os.path.join(SO
 if result.returncode != 2 or "not-a-log.txt:2: not a candump log line" not in result.stderr:
     fail(f"a malformed log: exit {result.returncode}: {result.stderr}")
 print("a malformed log is refused naming its line, exit 2")
+
+# A replay judges the whole run or nothing: a log cut to its first half, or one holding 1 of its 10000 valve
+# commands, is refused beside the run's summary.json (exit 2, naming what it lacks); so is a tolerance of nan.
+lines = open(log).read().splitlines(keepends=True)
+for name, kept, pattern in [
+        ("half", lines[:len(lines) // 2], r"sensor frames, 50 % of the 10000 periods its run recorded"),
+        ("one-command", [line for k, line in enumerate(lines) if " 110#" not in line or k < 20],
+         r"valve commands answer [0-9] of the 10000 sensor frames the controller was there for"),
+]:
+    folder = os.path.join(work, "cut-" + name)
+    os.makedirs(folder, exist_ok=True)
+    open(os.path.join(folder, "frames.log"), "w").writelines(kept)
+    open(os.path.join(folder, "summary.json"), "w").write(open(os.path.join(work, "summary.json")).read())
+    result = subprocess.run([harness, "replay", os.path.join(folder, "frames.log"), "--inproc"], capture_output=True,
+                            text=True, timeout=60)
+    if result.returncode != 2 or not re.search(pattern, result.stderr):
+        fail(f"a replay of {name} of its run: exit {result.returncode}: {result.stderr[-400:]}")
+    print(f"a log holding {name} of its run is refused: {result.stderr.strip().splitlines()[-1][-160:]}")
+result = subprocess.run([harness, "replay", log, "--inproc", "--tolerance", "nan", "--out", os.path.join(work, "nan")],
+                        capture_output=True, text=True, timeout=60)
+if result.returncode != 2 or "'nan' is not a finite number" not in result.stderr:
+    fail(f"--tolerance nan: exit {result.returncode}: {result.stderr[-300:]}")
+print("--tolerance nan is refused, exit 2")

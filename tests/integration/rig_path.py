@@ -110,9 +110,12 @@ emulator_files, emulator_cases, emulator_summary = outputs(emulator_out)
 process_logs = {"bus.log", "bus.port", "emulator.log", "emulator.json"}  # the emulator's processes, not a rig's
 if rig_files != emulator_files - process_logs:
     fail(f"files differ: rig {sorted(rig_files)}, emulator {sorted(emulator_files)}")
-checks = lambda cases: {name: kind for name, kind in cases.items() if not name.startswith("process ")}
-# A rig runs in real time, so it also gets the default rig_responsive check, which a lockstep run has no use for.
+SENDERS = "frames from their own senders"
+checks = lambda cases: {name: kind for name, kind in cases.items() if not name.startswith("process ") and name != SENDERS}
+# A rig runs in real time, so it also gets the default rig_responsive check, which a lockstep run has no use for; on
+# the rig's bus no frame can be attributed to its sender, on the bus the harness serves every one is.
 if (rig_cases.get("rig_responsive") != "passed" or "rig_responsive" in emulator_cases
+        or rig_cases.get(SENDERS) != "skipped" or emulator_cases.get(SENDERS) != "passed"
         or {**checks(emulator_cases), "rig_responsive": "passed"} != checks(rig_cases)
         or set(checks(rig_cases).values()) != {"passed"}):
     fail(f"testcases differ or fail: rig {rig_cases}, emulator {emulator_cases}")

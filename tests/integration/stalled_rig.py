@@ -53,7 +53,7 @@ stalled = os.path.join(WORK, "stalled")
 harness = subprocess.Popen([f"{BUILD}/bin/pta-harness", "run", SCENARIO, "--out", stalled], stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True)
 deadline = time.time() + 30
-while time.time() < deadline and not os.path.exists(os.path.join(stalled, "frames.log")):
+while time.time() < deadline and not os.path.exists(os.path.join(stalled, "frames.log.partial")):
     time.sleep(0.05)
 time.sleep(1.0)  # into move 1 (0.5 to 2.5 s)
 emulator = emulator_of(stalled)

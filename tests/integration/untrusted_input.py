@@ -7,6 +7,10 @@ careless user would try it:
 - an output folder belongs to one process: a second run or diagnosis into a held folder exits 2 naming the holder and
   touches none of its files; a lock left by a killed process is taken over with a warning; a nightly with two
   scenarios of one name exits 2 naming both files;
+- every file is written inside its folder through no link, and a folder holds one command's files: links planted for
+  each file of a run (processes), a diagnosis, a replay, a qualification and a nightly redirect nothing; a folder
+  reached through a link, one holding someone else's files, one holding the command's input are refused; names that
+  would climb out ("...yaml") or displace a nightly's own file (junit.xml) are refused;
 - nothing passes on nothing: replay of a log without valve commands, replay into a folder that cannot be made, and
   diagnose into one, exit 2 before the work;
 - replay from another folder finds the scenario the run was given, relative to the folder the run started in;
@@ -19,23 +23,11 @@ import os
 import shutil
 import signal
 import subprocess
-import sys
 import time
 
-BUILD = os.environ["PTA_BUILD"]
-SOURCE = os.environ["PTA_SOURCE"]
-HARNESS = f"{BUILD}/bin/pta-harness"
-WORK = os.path.join(sys.argv[1], "untrusted_input")
-shutil.rmtree(WORK, ignore_errors=True)
-os.makedirs(WORK)
-failures = []
+from case_list import HARNESS, SOURCE, check, finish, work_folder
 
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        failures.append(what)
-
+WORK = work_folder("untrusted_input")
 
 def harness(*args, cwd=WORK, timeout=300):
     return subprocess.run([HARNESS, *args], capture_output=True, text=True, timeout=timeout, cwd=cwd)
@@ -85,7 +77,7 @@ held = os.path.join(WORK, "held")
 first = subprocess.Popen([HARNESS, "run", FIG7, "--out", held], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, cwd=WORK)
 deadline = time.time() + 30
-while not os.path.exists(os.path.join(held, "frames.log")) and time.time() < deadline:
+while not os.path.exists(os.path.join(held, "frames.log.partial")) and time.time() < deadline:
     time.sleep(0.02)
 second = harness("run", FIG7, "--inproc", "--out", held)
 third = harness("diagnose", recording, "--plant", PLANT, "--out", held)
@@ -103,7 +95,7 @@ killed = os.path.join(WORK, "killed")
 victim = subprocess.Popen([HARNESS, "run", FIG7, "--out", killed], stdout=subprocess.DEVNULL,
                           stderr=subprocess.DEVNULL, cwd=WORK)
 deadline = time.time() + 30
-while not os.path.exists(os.path.join(killed, "frames.log")) and time.time() < deadline:
+while not os.path.exists(os.path.join(killed, "frames.log.partial")) and time.time() < deadline:
     time.sleep(0.02)
 victim.send_signal(signal.SIGKILL)
 victim.wait()
@@ -122,6 +114,94 @@ for name in ["a.yaml", "b.yaml"]:
 nightly = harness("nightly", "--scenarios", twins, "--out", os.path.join(WORK, "twins-out"))
 check(nightly.returncode == 2 and "a.yaml and" in nightly.stderr and "b.yaml are both named 'quick_pass'" in nightly.stderr,
       f"a nightly with two scenarios of one name exits 2 naming both: exit {nightly.returncode} {nightly.stderr[-300:]}")
+
+# --- every file inside its folder, through no link; a folder holds one command's files -----------------------------
+victim = os.path.join(WORK, "victim")
+
+
+def plant_links(folder):
+    """Every file an earlier command left in `folder`, and the lock and partial names, become links to the victim."""
+    names = [n for n in os.listdir(folder) if os.path.isfile(os.path.join(folder, n)) and n != ".pta-output"]
+    for name in names + [".lock", "frames.log.partial", "summary.json.partial", "controller.log.partial"]:
+        path = os.path.join(folder, name)
+        if os.path.lexists(path):
+            os.remove(path)
+        os.symlink(victim, path)
+    return names
+
+
+quick = os.path.join(WORK, "quick")
+os.makedirs(quick)
+shutil.copy(twins + "/a.yaml", quick)
+for what, args, folder in [
+        ("run on processes", ["run", FIG7, "--out", "linked/run"], "linked/run"),
+        ("diagnose", ["diagnose", recording, "--plant", PLANT, "--out", "linked/diag", "--candidates", "coulomb_friction"],
+         "linked/diag"),
+        ("replay", ["replay", os.path.join(WORK, "out", injection, "frames.log"), "--inproc", "--out", "linked/replay"],
+         "linked/replay"),
+        ("qualify", ["qualify", f"{SOURCE}/scenarios/qualify/geometries.yaml", "--out", "linked/qualify"], "linked/qualify"),
+        ("nightly", ["nightly", "--scenarios", quick, "--out", "linked/nightly", "--history", "linked/history"],
+         "linked/nightly"),
+]:
+    open(victim, "w").write("precious\n")
+    first = harness(*args)
+    planted = plant_links(os.path.join(WORK, folder))
+    second = harness(*args)
+    links = [n for n in os.listdir(os.path.join(WORK, folder)) if os.path.islink(os.path.join(WORK, folder, n))]
+    check(first.returncode == 0 and second.returncode == 0 and open(victim).read() == "precious\n" and not links
+          and len(planted) >= 2, f"{what} into a folder whose {len(planted)} files are links to another file: exit "
+          f"{second.returncode}, the other file untouched, no link left {links} {second.stderr[-300:]}")
+
+linked_out = os.path.join(WORK, "linked", "elsewhere")
+os.makedirs(os.path.join(WORK, "linked", "target"))
+os.symlink(os.path.join(WORK, "linked", "target"), linked_out)
+through = harness("run", FIG7, "--inproc", "--out", linked_out)
+check(through.returncode == 2 and "is a symbolic link" in through.stderr
+      and not os.listdir(os.path.join(WORK, "linked", "target")),
+      f"a run into a folder reached through a link exits 2 and writes nothing there: exit {through.returncode} "
+      f"{through.stderr[-200:]}")
+stale = harness("run", FIG7, "--inproc", "--out", "linked/run")
+check(stale.returncode == 0 and not os.path.exists(os.path.join(WORK, "linked", "run", "controller.log"))
+      and not glob.glob(os.path.join(WORK, "linked", "run", "*.partial")),
+      "an in-process run after one on processes leaves none of its files (controller.log, *.partial)")
+foreign = os.path.join(WORK, "foreign")
+os.makedirs(foreign)
+open(os.path.join(foreign, "notes.txt"), "w").write("mine\n")
+refused = harness("run", FIG7, "--inproc", "--out", foreign)
+check(refused.returncode == 2 and "which no pta-harness command wrote" in refused.stderr
+      and os.listdir(foreign) == ["notes.txt"],
+      f"a run into a folder of someone else's files exits 2 and keeps them: exit {refused.returncode} {os.listdir(foreign)}")
+inside = harness("diagnose", recording, "--plant", PLANT, "--out", os.path.dirname(recording))
+check(inside.returncode == 2 and "which this command reads" in inside.stderr and os.path.exists(recording),
+      f"diagnose into the folder of its recording exits 2 and keeps it: exit {inside.returncode}")
+reserved = os.path.join(WORK, "reserved")
+os.makedirs(reserved)
+for name, text in [("dots", "...yaml"), ("junit", "junit.xml.yaml")]:
+    folder = os.path.join(reserved, name)
+    os.makedirs(folder)
+    body = open(twins + "/a.yaml").read()
+    body = body.replace("name: quick_pass", "name: junit.xml") if name == "junit" else body.replace("name: quick_pass\n", "")
+    open(os.path.join(folder, text), "w").write(body)
+dots = harness("run", os.path.join(reserved, "dots", "...yaml"), "--inproc", cwd=os.path.join(reserved, "dots"))
+check(dots.returncode == 2 and not os.path.exists(os.path.join(reserved, "dots", "junit.xml"))
+      and not os.path.exists(os.path.join(reserved, "dots", "summary.json")),
+      f"a scenario file '...yaml' writes nothing into out/..: exit {dots.returncode} {dots.stderr[-200:]}")
+junit_named = harness("nightly", "--scenarios", os.path.join(reserved, "junit"), "--out", "reserved-night")
+check(junit_named.returncode == 2 and "the nightly's own file" in junit_named.stderr,
+      f"a nightly scenario named junit.xml is refused: exit {junit_named.returncode} {junit_named.stderr[-200:]}")
+
+dashes = os.path.join(WORK, "dashes")
+os.makedirs(dashes)
+shutil.copy(PLANT, os.path.join(dashes, "--help"))
+open(os.path.join(dashes, "--version"), "w").write(open(f"{SOURCE}/scenarios/controllers/paper.yaml").read().replace(
+    "model: ../plants/pta200.yaml", f"model: {PLANT}"))
+text = open(FIG7).read().replace("plant: plants/pta200.yaml", "plant: --help").replace(
+    "controller: controllers/paper.yaml", "controller: --version")
+open(os.path.join(dashes, "dashes.yaml"), "w").write(text)
+flagged = harness("run", "dashes.yaml", "--out", "run", cwd=dashes)
+check(flagged.returncode == 0 and "PASS" in flagged.stdout,
+      f"plant and controller files named --help and --version reach the children as paths: exit {flagged.returncode} "
+      f"{flagged.stdout.strip()} {flagged.stderr[-300:]}")
 
 # --- nothing passes on nothing --------------------------------------------------------------------------------------
 source_run = os.path.join(WORK, "out", injection)
@@ -179,7 +259,4 @@ check(docs.returncode == 2 and "a second document (---)" in docs.stderr,
       f"a scenario file with a second YAML document is refused: exit {docs.returncode} {docs.stderr[-200:]}")
 
 check(not pwned(), f"no PWNED file anywhere: {pwned()}")
-if failures:
-    print(f"FAILED: {len(failures)} cases")
-    sys.exit(1)
-print("PASSED")
+finish()

@@ -4,7 +4,7 @@ plant: ../../scenarios/plants/pta200.yaml
 controller: ../../scenarios/controllers/paper.yaml
 target: inproc
 duration: 1.5
-expect_failure: "move 1: max_tracking_error"
+expect_failure: {testcase: "move 1: max_tracking_error", cause: check_failed}
 moves:
   - {at: 0.2, target: 0.022, duration: 1.0}
 checks:

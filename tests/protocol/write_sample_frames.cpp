@@ -36,5 +36,7 @@ int main(int argc, char** argv) {
       ++line;
     }
   std::fclose(csv);
+  log.close();
+  if (!log.error().empty()) return 1;
   return 0;
 }

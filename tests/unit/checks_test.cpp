@@ -294,6 +294,31 @@ TEST(Checks, RigResponsiveNamesTheStallsLengthAndTime) {
       << stalled.message;
 }
 
+TEST(Checks, ControllerResponsiveNamesAStallUntilTheControllerStopped) {
+  OneMove run;
+  const Check responsive = check("controller_responsive", 0.25, 0);
+  for (TraceRow& row : run.trace) row.valve_answered = row.t > 0.01; // start-up: not the controller's stall
+  const CheckResult answered = run.evaluate(responsive);
+  EXPECT_TRUE(answered.passed) << answered.message;
+  EXPECT_EQ(answered.value, 0.0);
+  for (TraceRow& row : run.trace) row.valve_answered = row.valve_answered && !(row.t > 1.0 && row.t <= 1.5);
+  const CheckResult stalled = run.evaluate(responsive);
+  EXPECT_FALSE(stalled.passed);
+  EXPECT_NEAR(stalled.value, 0.5, 1e-9);
+  EXPECT_NE(stalled.message.find("no valve command for 0.500 s of sensor frames from t = 1.001 s"), std::string::npos)
+      << stalled.message;
+  for (TraceRow& row : run.trace) row.valve_answered = row.t <= 1.5 || (row.t > 1.7 && row.t < 1.71);
+  RunCounts killed;
+  killed.controller_stopped_at = 1.5; // killed: what follows is not its to answer
+  EXPECT_TRUE(run.evaluate(responsive, killed).passed);
+  killed.controller_stopped_at = 2.0; // silent but for 1.701-1.709 s, then stopped
+  const CheckResult then_stopped = run.evaluate(responsive, killed);
+  EXPECT_FALSE(then_stopped.passed) << then_stopped.message;
+  EXPECT_NEAR(then_stopped.value, 0.29, 1e-9); // the longer of 1.501-1.700 s and 1.710 s to the stop
+  for (TraceRow& row : run.trace) row.valve_answered = false;
+  EXPECT_FALSE(run.evaluate(responsive).passed); // never answered at all
+}
+
 TEST(Checks, AStallSkipsTheChecksOfTheMoveItHitAndFailsOnce) {
   OneMove run(1e-3); // misses by 1 mm: the tracking check fails whenever it is judged
   run.scenario.checks = {check("max_tracking_error", 2e-4), check("rig_responsive", 0.25, 0)};

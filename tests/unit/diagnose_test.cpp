@@ -177,5 +177,22 @@ TEST(CheckRecording, AGapIsRefusedNamingTheSampleAndItsTime) {
   }
 }
 
+TEST(CheckRecording, ARecordingWithoutExcitationIsRefusedNotDiagnosed) {
+  Recording r = simulated({}, 2.5);
+  std::fill(r.v.begin(), r.v.end(), 0.0);
+  std::fill(r.z.begin(), r.z.end(), r.z.front());
+  std::fill(r.p_rel.begin(), r.p_rel.end(), r.p_rel.front());
+  try {
+    (void)check_recording(r, reference_plant());
+    FAIL() << "a recording in which nothing moves was accepted";
+  } catch (const RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find("simulated: no excitation: z, p_rel and v stay within one step of the wire"),
+              std::string::npos)
+        << e.what();
+  }
+  r.v[1200] = 2.0 / 32767.0; // one valve step: something to tell causes apart by
+  EXPECT_NO_THROW((void)check_recording(r, reference_plant()));
+}
+
 } // namespace
 } // namespace pta::diagnose

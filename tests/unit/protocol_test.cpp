@@ -387,6 +387,7 @@ TEST(CandumpLog, WriterLinesAreTheFormattedLines) {
         writer.write(time, frame);
         expected.push_back(format_log_line(time, interface, frame));
       }
+      writer.close();
     }
     std::ifstream in(path);
     std::string line;

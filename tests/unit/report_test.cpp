@@ -35,7 +35,7 @@ TEST(Escape, MarkupAndCsvFieldsCarryTheirTextAndNothingElse) {
 
 TEST(Escape, APlainNameIsOnePathComponent) {
   for (const char* name : {"paper_fig7", "200x400", "v1.2-rc"}) EXPECT_TRUE(is_plain_name(name)) << name;
-  for (const char* name : {"", ".", "..", "../x", "a/b", "a b", "a'b", "x\ny", "a,b", "\xc3\xa9"})
+  for (const char* name : {"", ".", "..", "...", ".pta-output", "../x", "a/b", "a b", "a'b", "x\ny", "a,b", "\xc3\xa9"})
     EXPECT_FALSE(is_plain_name(name)) << name;
 }
 

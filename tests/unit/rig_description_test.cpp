@@ -54,7 +54,8 @@ Scenario scenario_with_awkward_values() {
   std::ofstream(path)
       << "name: awkward\nplant: " << test::source_path("scenarios/plants/pta200.yaml")
       << "\ncontroller: " << test::source_path("scenarios/controllers/paper.yaml")
-      << "\nduration: 1.0\ninitial_position: 0.0213456789012345\n"
+      << "\nno_checks: what the rig is given is all this test looks at\nduration: 1.0\ninitial_position: "
+         "0.0213456789012345\n"
          "emulator:\n  position_noise: 1.5e-6\n  pressure_noise: 0.30000000000000004\n  seed: 123456789\n"
          "  effects: {leak_conductance: 2.0e-10, coulomb_friction: 3.3333333333333335, "
          "stiffness_error: -0.0, force_gain: 0.9999999999999999, valve_delay: 0.0035, "
