@@ -14,6 +14,6 @@ moves:
   - {at: 3.5, target: 0.018, duration: 2.0}
 checks:
   - {check: sensor_frames_lost, range: [150, 600]}          # measured 315
-  - {check: max_tracking_error, move: 1, below: 0.00001}    # m; measured 3 um
-  - {check: max_tracking_error, move: 2, below: 0.00001}    # measured 3 um
+  - {check: max_tracking_error, move: 1, below: 0.000009}   # m; measured 3 um
+  - {check: max_tracking_error, move: 2, below: 0.000009}   # measured 3 um
   - {check: travel_within, range: [0.017995, 0.026005]}     # measured [17.998, 26.002] mm

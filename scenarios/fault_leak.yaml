@@ -13,6 +13,6 @@ moves:
   - {at: 3.5, target: 0.018, duration: 2.0}
 checks:
   - {check: integrator_mean, move: 1, range: [15, 60]}      # Pa; measured 31 (2.5-3.5 s)
-  - {check: max_tracking_error, move: 1, below: 0.00001}    # m; measured 3 um
+  - {check: max_tracking_error, move: 1, below: 0.000009}   # m; measured 3 um
   - {check: max_tracking_error, move: 2, below: 0.00001}    # measured 4 um
-  - {check: settle_time, move: 2, below: 0.05, band: 0.00002}
+  - {check: settle_time, move: 2, below: 0.003, band: 0.00002} # s; measured 0 (the 1 ms period)

@@ -17,5 +17,5 @@ injections:
 checks:
   - {check: sensor_frames_lost, range: [25, 100]}           # measured 50: 50 ms at 1 kHz
   - {check: max_tracking_error, move: 1, below: 0.0005}     # m; measured 0.33 mm, the air held for 30 ms
-  - {check: settle_time, move: 1, below: 0.1, band: 0.00005} # s; measured 0
+  - {check: settle_time, move: 1, below: 0.003, band: 0.00005} # s; measured 0, also under CI load
   - {check: travel_within, range: [0.01797, 0.02603]}       # measured [17.998, 26.004] mm idle, [17.993, 26.006] under CI load

@@ -23,12 +23,12 @@ moves:
   - {at: 6.5, target: 0.026, duration: 0.5}
   - {at: 8.5, target: 0.018, duration: 0.5}
 checks:
-  - {check: max_tracking_error, move: 1, below: 0.0002}
-  - {check: max_tracking_error, move: 2, below: 0.0002}
+  - {check: max_tracking_error, move: 1, below: 0.00002}    # m; measured 7 um (limits within 3x: docs/scenario-file.md)
+  - {check: max_tracking_error, move: 2, below: 0.000015}   # measured 5 um
   - {check: saturated, move: 1, expected: false}
   - {check: saturated, move: 2, expected: false}
   - {check: saturated, move: 3, expected: true}
   - {check: saturated, move: 4, expected: true}
-  - {check: overshoot, move: 4, below: 0.0005}
-  - {check: travel_within, range: [0.005, 0.065]}
+  - {check: overshoot, move: 4, below: 0.000003}            # m; measured 0 (the wire's 1 um step)
+  - {check: travel_within, range: [0.0175, 0.0265]}         # measured [17.995, 26.023] mm
   - {check: pressure_below, below: 90000}

@@ -24,5 +24,5 @@ sweep:
     - {check: overshoot, below: 0.0001}
   shortest_at_most: 1.2   # s: deflation (exhaust to the atmosphere) is slower
 checks:
-  - {check: travel_within, range: [0.005, 0.065]}
+  - {check: travel_within, range: [0.0165, 0.0265]}         # measured [16.992, 26.005] mm
   - {check: pressure_below, below: 90000}

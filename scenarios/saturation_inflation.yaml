@@ -25,5 +25,5 @@ sweep:
   shortest_at_most: 0.6   # s: the paper's controller must track inflation moves this fast
   shortest_at_least: 0.5  # s: and the rig's drooping supply must stop it there (without the droop 0.45 s passes)
 checks:
-  - {check: travel_within, range: [0.005, 0.065]}
+  - {check: travel_within, range: [0.0175, 0.027]}          # measured [17.995, 26.283] mm
   - {check: pressure_below, below: 90000}

@@ -17,6 +17,8 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ElementTree
 
+import yaml
+
 BUILD = os.environ["PTA_BUILD"]
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 parser = argparse.ArgumentParser()
@@ -69,6 +71,22 @@ with open(args.scenario, "rb") as scenario_bytes:
     scenario_sha256 = hashlib.sha256(scenario_bytes.read()).hexdigest()
 if properties["scenario_sha256"] != scenario_sha256:
     fail(f"scenario_sha256 {properties['scenario_sha256']} is not hashlib's {scenario_sha256} of {args.scenario}")
+# Limits that judge (docs/scenario-file.md, "Limits that judge"): with the project's controller against the emulator,
+# every limit the scenario writes lies within 3x of what the run measures, so that a build 5x worse fails. A value
+# of 0 counts as the measurement's resolution (the wire's 1 um, the 1 ms period).
+RESOLUTION = {"m": 1e-6, "s": 1e-3, "Pa": 1.0, "1": 1.0}
+written = {c["check"] for c in yaml.safe_load(open(args.scenario)).get("checks", [])}
+if not args.controller_build:
+    for check in summary["checks"]:
+        if check["probe"] or check["kind"] not in written or check["skipped"]:
+            continue
+        measured, limit = abs(check["value"]), check["limit"]
+        at_least_measured = max(measured, RESOLUTION[check["unit"]]) * (1 + 1e-9)  # 3 um measured is 2.99999e-6 m
+        loose = [f"{key} {limit[key]}" for key in ("below", "at_most") if key in limit and limit[key] > 3 * at_least_measured]
+        loose += [f"at_least {limit['at_least']}" for _ in [0] if "at_least" in limit and limit["at_least"] * (1 + 1e-9) < measured / 3]
+        if loose:
+            fail(f"{check['name']}: measured {check['value']} {check['unit']}, limit {', '.join(loose)}: more than 3x "
+                 f"away, so a build several times worse would pass")
 LIMITS = ({"below"}, {"at_most"}, {"at_least", "at_most"}, {"expected"}, {"at_least"})
 for check in summary["checks"]:
     if check["unit"] not in ("m", "Pa", "s", "1") or set(check["limit"]) not in LIMITS or \
