@@ -4,13 +4,14 @@ node against pta-emulator's rig, sensor noise and quantisation on) of scenarios/
 effect hidden at a magnitude drawn from a seeded range, then `pta-harness diagnose` of its signals.csv with only the
 nominal plant.
 
-usage: diagnosis.py effect NAME OUT      the hidden effect is the top cause (or in a documented confounded pair of
-                                         at most 2), its value within 25 % (offsets: or 1 noise sigma), validation
-                                         RMS z down at least 50 % and, but for BEYOND_THE_FLOOR, at the floor
+usage: diagnosis.py effect NAME OUT      the hidden effect is the one cause, verdict cause (or ambiguous in a
+                                         documented confounded pair of 2; unexplained only for BEYOND_THE_FLOOR), no
+                                         other cause named, its value within 5 % (offsets: or 1 noise sigma; the docs
+                                         report at most 2.3 %), validation RMS z down at least 50 %
        diagnosis.py stribeck OUT         Coulomb and Stribeck friction hidden: coulomb_friction named
        diagnosis.py none OUT             no effect, 10 noise seeds: verdict none in at least 9
-       diagnosis.py two OUT              a leak and Coulomb friction at once: both named, from signals.csv and
-                                         from the run's frames.log alike
+       diagnosis.py two OUT              a leak and Coulomb friction at once: both named and nothing else, within
+                                         5 %, from signals.csv and from the run's frames.log alike
        diagnosis.py extended OUT         the extended plant.yaml as the emulator's plant reproduces the recording
        diagnosis.py quasi_static OUT     stiffness_error around one operating point: ambiguous with force_gain
 Seeds are fixed (CI); PTA_DIAGNOSIS_SEED=random draws one and prints it, PTA_DIAGNOSIS_SEED=N repeats it."""
@@ -114,7 +115,7 @@ NOMINAL = {"force_gain": 1.0, "polytropic_exponent": 1.2}
 
 
 def check_value(name, fitted, hidden):
-    tolerance = 0.25 * abs(hidden - NOMINAL.get(name, 0.0))
+    tolerance = 0.05 * abs(hidden - NOMINAL.get(name, 0.0))
     if name == "position_offset":
         tolerance = max(tolerance, POSITION_NOISE)
     if name == "pressure_offset":
@@ -137,6 +138,12 @@ def effect(name, out):
             failures.append(f"ambiguous between {d['ambiguous']}: not a documented confounded pair of 2")
     elif top != name:
         failures.append(f"top cause {top} (verdict {d['verdict']}), hidden {name}")
+    allowed = {"cause", "ambiguous"} | ({"unexplained"} if name in BEYOND_THE_FLOOR else set())
+    if d["verdict"] not in allowed:
+        failures.append(f"verdict {d['verdict']}, not one of {sorted(allowed)}")
+    extra = [c["effect"] for c in d["causes"] if c["effect"] != name and c["effect"] not in d.get("ambiguous", [])]
+    if extra:
+        failures.append(f"causes named beside the hidden {name}: {extra}")
     cause = named(d, name)
     if cause is None and d["verdict"] == "ambiguous":
         cause = next((f for f in d["ranking"] if f["effect"] == name), None)
@@ -161,7 +168,7 @@ def stribeck(out):
     failures = [] if top == "coulomb_friction" else [f"top cause {top}, not coulomb_friction"]
     # Moves run faster than the Stribeck velocity (1 mm/s) most of the time: the Coulomb level is what they show.
     if top == "coulomb_friction" and not check_value("coulomb_friction", d["causes"][0]["value"], coulomb):
-        failures.append("coulomb_friction not within 25 % of the hidden Coulomb level")
+        failures.append("coulomb_friction not within 5 % of the hidden Coulomb level")
     return failures
 
 
@@ -189,12 +196,14 @@ def two(out):
     failures = []
     if sorted(c["effect"] for c in log["causes"]) != sorted(c["effect"] for c in d["causes"]):
         failures.append(f"frames.log gives causes {log['causes']}, signals.csv {d['causes']}")
+    if sorted(c["effect"] for c in d["causes"]) != sorted(hidden):
+        failures.append(f"causes {[c['effect'] for c in d['causes']]}, hidden {sorted(hidden)}: nothing more, nothing less")
     for name, value in hidden.items():
         cause = named(d, name)
         if cause is None:
             failures.append(f"{name} not named (causes {[c['effect'] for c in d['causes']]})")
         elif not check_value(name, cause["value"], value):
-            failures.append(f"{name}: fitted value not within 25 %")
+            failures.append(f"{name}: fitted value not within 5 %")
     return failures
 
 

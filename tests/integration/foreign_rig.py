@@ -8,7 +8,9 @@ must give the verdict unexplained, saying where the misfit remains: never none, 
 
 Four quantities of the plant file and the sensors, hidden their own way (a heavier load, a smaller inflow
 conductance, hoses' dead volume, a pressure transducer's lag integrated in substeps), must be named with their value
-within 25 % and the extended model at the noise floor.
+within 5 % and the extended model at the noise floor. Every case has the one verdict it must give (VERDICT), and a
+cause case names its effect and no other. Friction and the leak are named with their value but stay above the floor
+(unexplained, saying where the misfit remains); the test holds them to that until the diagnosis explains them.
 
 usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay, position_friction, sensor_backlash,
                                          heavy_load, small_inflow, dead_volume, pressure_sensor_lag"""
@@ -164,7 +166,7 @@ expected = {"none": None, "friction": "coulomb_friction", "leak": "leak_conducta
             "position_friction": "unexplained", "sensor_backlash": "unexplained", "heavy_load": "mass_error",
             "small_inflow": "inflow_conductance_error", "dead_volume": "dead_volume",
             "pressure_sensor_lag": "pressure_sensor_lag"}[case]
-# Hidden quantities of the plant file's and the sensors' whose value the diagnosis must find within 25 %.
+# Hidden quantities of the plant file's and the sensors' whose value the diagnosis must find within 5 %.
 HIDDEN = {"heavy_load": 0.2, "small_inflow": -0.23, "dead_volume": 4e-4, "pressure_sensor_lag": 0.008}
 
 
@@ -172,6 +174,19 @@ def documented_pair(a, b):
     return any(line.startswith("|") and f"`{a}`" in line and f"`{b}`" in line
                for line in open(f"{SOURCE}/docs/diagnosis.md"))
 
+# The verdict each case gives, at the fixed seed. Friction (this rig's own smooth sign, at 0.2 mm/s) and the leak
+# are named with their value but leave the extended model above the floor (55 and 7 floors, most while holding): the
+# honest verdict is unexplained until the diagnosis explains them (issue 34). A valve delay of a fraction of a period
+# is told from a spool lag only as ambiguous.
+VERDICT = {"none": "none", "friction": "unexplained", "leak": "unexplained", "delay": "ambiguous",
+           "position_friction": "unexplained", "sensor_backlash": "unexplained", "heavy_load": "cause",
+           "small_inflow": "cause", "dead_volume": "cause", "pressure_sensor_lag": "cause"}
+if d["verdict"] != VERDICT[case]:
+    print(f"FAILED: {case}: verdict {d['verdict']}, {VERDICT[case]} expected: {d.get('remains', '')}")
+    sys.exit(1)
+if expected not in (None, "unexplained") and causes != [expected]:
+    print(f"FAILED: {case}: causes {causes}, only {expected} expected")
+    sys.exit(1)
 if expected is None:
     ok = d["verdict"] == "none"
 elif expected == "unexplained":
@@ -181,15 +196,15 @@ else:
     ok = bool(causes) and causes[0] == expected
     top = d["causes"][0] if causes else {}
     if ok and case == "friction":
-        ok = abs(top["value"] - 40.0) <= 10.0
+        ok = abs(top["value"] - 40.0) <= 0.05 * 40.0
     if ok and case == "delay":
-        ok = abs(top["value"] - 0.0065) <= 0.25 * 0.0065
+        ok = abs(top["value"] - 0.0065) <= 0.05 * 0.0065
     if case in HIDDEN:
         # Named first, or ambiguous with a documented partner (then its fit of the first round is the value).
         ambiguous = d["verdict"] == "ambiguous" and expected in d["ambiguous"] and len(d["ambiguous"]) <= 2 and all(
             documented_pair(expected, other) for other in d["ambiguous"] if other != expected)
         fit = top if ok else next((f for f in d["ranking"] if f["effect"] == expected), {}) if ambiguous else {}
-        ok = bool(fit) and abs(fit["value"] - HIDDEN[case]) <= 0.25 * abs(HIDDEN[case]) and d["verdict"] != "unexplained"
+        ok = bool(fit) and abs(fit["value"] - HIDDEN[case]) <= 0.05 * abs(HIDDEN[case]) and d["verdict"] != "unexplained"
         print(f"{case}: {expected} hidden {HIDDEN[case]}, found {fit.get('value')}")
 print(f"{case}: verdict {d['verdict']}, causes {d['causes']}: {'ok' if ok else 'FAILED'}")
 sys.exit(0 if ok else 1)
