@@ -175,7 +175,14 @@ Scenario load_scenario(const std::string& path) {
   s.controller_path = resolve(root, "controller", folder);
   s.controller_build = root.text("controller_build", "");
   if (root.has("expect_failure")) {
-    file::YamlMap expected = root.map("expect_failure");
+    const auto expected_map = [&root] {
+      try {
+        return root.map("expect_failure");
+      } catch (const file::FileError&) { // a testcase name alone, as before causes were named
+        root.fail("expect_failure", "must be {testcase: NAME, cause: check_failed or controller_killed}");
+      }
+    };
+    file::YamlMap expected = expected_map();
     s.expect_failure = expected.text("testcase");
     const std::string cause = expected.text("cause");
     if (const auto named = named_value(cause, {ExpectedCause::check_failed, ExpectedCause::controller_killed}))

@@ -51,6 +51,8 @@ CASES = [
      r"emulator\.effects\.force_gain: must lie in \[0\.1, 10\] \(got -1\)"),
     ("a scenario with an empty list of checks", "checks:\n  - {check: travel_within, range: [0.005, 0.065]}\n",
      "checks: []\n", r"checks: none: a scenario without a check would pass having judged nothing"),
+    ("an expected failure without its cause", "checks:\n", "expect_failure: \"move 1: max_tracking_error\"\nchecks:\n",
+     r"expect_failure: must be \{testcase: NAME, cause: check_failed or controller_killed\}"),
     ("a scenario without checks", "checks:\n  - {check: travel_within, range: [0.005, 0.065]}\n", "",
      r"checks: none: a scenario without a check would pass having judged nothing"),
 ]
