@@ -4,6 +4,7 @@
 #include "common/text_digits.hpp"
 #include "harness/escape.hpp"
 #include "harness/svg_plot.hpp"
+#include "model/file/strict_yaml.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -71,15 +72,10 @@ std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, 
     night = night_name(started_at) + "-" + std::to_string(k);
   }
   const fs::path tonight = fs::path(dir) / night;
-  {
-    for (const std::string& name : scenarios) {
-      const fs::path summary = fs::path(out) / name / "summary.json";
-      if (!fs::exists(summary)) continue; // a run that left none is an error testcase of tonight's JUnit already
-      std::ifstream in(summary, std::ios::binary);
-      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      if (!in) throw std::runtime_error(summary.string() + ": cannot be read");
-      common::write_file((tonight / (name + ".json")).string(), text);
-    }
+  for (const std::string& name : scenarios) {
+    const fs::path summary = fs::path(out) / name / "summary.json";
+    if (!fs::exists(summary)) continue; // a run that left none is an error testcase of tonight's JUnit already
+    common::write_file((tonight / (name + ".json")).string(), file::read_file_text(summary.string()));
   }
   std::vector<std::string> nights;
   for (const auto& item : fs::directory_iterator(dir))

@@ -38,21 +38,24 @@ std::string holder_of(int descriptor) {
   return holder.empty() ? "an unknown process" : holder;
 }
 
+/// The entries of folder `at` (named `path` in messages), but "." and ".." and, with `keep_lock`, its lock file.
+std::vector<std::string> entries_of(int at, const std::string& path, bool keep_lock) {
+  DIR* listing = ::fdopendir(::dup(at));
+  if (listing == nullptr) throw std::runtime_error(path + ": cannot be listed: " + std::strerror(errno));
+  ::rewinddir(listing);
+  std::vector<std::string> names;
+  while (const dirent* entry = ::readdir(listing)) {
+    const std::string name = entry->d_name;
+    if (name != "." && name != ".." && !(keep_lock && name == ".lock")) names.push_back(name);
+  }
+  ::closedir(listing);
+  return names;
+}
+
 /// Removes everything inside folder `at` (but its lock file when `keep_lock`), following no link: a link is removed,
 /// never what it names. Throws naming `path` and the entry that cannot be removed.
 void empty_folder(int at, const std::string& path, bool keep_lock) {
-  std::vector<std::string> names;
-  {
-    DIR* listing = ::fdopendir(::dup(at));
-    if (listing == nullptr) throw std::runtime_error(path + ": cannot be listed: " + std::strerror(errno));
-    ::rewinddir(listing);
-    while (const dirent* entry = ::readdir(listing)) {
-      const std::string name = entry->d_name;
-      if (name != "." && name != ".." && !(keep_lock && name == ".lock")) names.push_back(name);
-    }
-    ::closedir(listing);
-  }
-  for (const std::string& name : names) {
+  for (const std::string& name : entries_of(at, path, keep_lock)) {
     struct stat seen {};
     if (::fstatat(at, name.c_str(), &seen, AT_SYMLINK_NOFOLLOW) == 0 && S_ISDIR(seen.st_mode)) {
       const common::Descriptor inner(::openat(at, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC));
@@ -63,22 +66,6 @@ void empty_folder(int at, const std::string& path, bool keep_lock) {
       throw std::runtime_error(path + "/" + name +
                                ": an earlier run's file cannot be removed: " + std::strerror(errno));
   }
-}
-
-/// The first entry of folder `at` other than its lock file, "" when there is none.
-std::string first_entry(int at) {
-  DIR* listing = ::fdopendir(::dup(at));
-  if (listing == nullptr) return "";
-  std::string found;
-  while (const dirent* entry = ::readdir(listing)) {
-    const std::string name = entry->d_name;
-    if (name != "." && name != ".." && name != ".lock") {
-      found = name;
-      break;
-    }
-  }
-  ::closedir(listing);
-  return found;
 }
 
 /// The folder's path as the kernel resolved it when it was opened.
@@ -135,17 +122,17 @@ OutputFolder::OutputFolder(std::string path, const std::vector<std::string>& inp
   if (descriptor_ < 0) throw std::runtime_error(path_ + ": the output folder's lock file keeps being replaced");
   try {
     struct stat mark {};
-    if (::fstatat(dir, output_folder_mark, &mark, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(mark.st_mode))
-      empty_folder(dir, path_, true);
-    else if (::fstatat(dir, output_folder_mark, &mark, AT_SYMLINK_NOFOLLOW) == 0)
+    const bool marked = ::fstatat(dir, output_folder_mark, &mark, AT_SYMLINK_NOFOLLOW) == 0;
+    if (marked && S_ISREG(mark.st_mode)) empty_folder(dir, path_, true);
+    else if (marked)
       throw std::runtime_error(fmt::format("{}/{}: not a plain file (a link?), so the folder is not taken as one "
                                            "pta-harness wrote; choose a new or empty folder",
                                            path_, output_folder_mark));
-    else if (const std::string other = first_entry(dir); !other.empty())
+    else if (const std::vector<std::string> others = entries_of(dir, path_, true); !others.empty())
       throw std::runtime_error(
           fmt::format("{}: the output folder holds {}, which no pta-harness command wrote (no {}); "
                       "choose a new or empty folder",
-                      path_, other, output_folder_mark));
+                      path_, others.front(), output_folder_mark));
     common::write_file(
         path_ + "/" + output_folder_mark,
         "Written by pta-harness: the next pta-harness command writing here empties this folder first.\n");
