@@ -7,8 +7,6 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <charconv>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -102,11 +100,9 @@ CLI::Validator within(double low, double high, const std::string& unit) {
       "[" + common::exact_text(low) + ", " + common::exact_text(high) + "]" + (unit.empty() ? "" : " " + unit);
   return CLI::Validator(
       [low, high, range](std::string& text) -> std::string {
-        double value = 0.0;
-        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-        if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-          return "'" + text + "' is not a finite number (range " + range + ")";
-        if (value < low || value > high) return text + " is outside " + range;
+        const std::optional<double> value = common::exact_number(text);
+        if (!value) return "'" + text + "' is not a finite number (range " + range + ")";
+        if (*value < low || *value > high) return text + " is outside " + range;
         return "";
       },
       "NUMBER in " + range);

@@ -4,9 +4,12 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace pta::common {
 
@@ -14,6 +17,15 @@ namespace pta::common {
 [[nodiscard]] inline std::string exact_text(double value) {
   char text[32];
   return {text, std::to_chars(text, text + sizeof text, value).ptr};
+}
+
+/// The finite number `text` holds exactly and wholly (std::from_chars; CLI11's own reading goes through long double
+/// and can round twice), nullopt for anything else ("nan", "1e400", "3 m").
+[[nodiscard]] inline std::optional<double> exact_number(std::string_view text) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
 }
 
 inline constexpr char hex_digits[] = "0123456789ABCDEF";

@@ -4,19 +4,17 @@
 
 #include "common/program.hpp"
 
-#include <charconv>
 #include <cmath>
+#include <optional>
 
 namespace pta::emulator {
 namespace {
 
-/// The number `text` exactly (from_chars; CLI11's own reading goes through long double and can round twice).
+/// The number `text` exactly (common::exact_number), or a ValidationError naming `option`.
 double parse_exact(const std::string& option, const std::string& text) {
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-    throw CLI::ValidationError(option, "'" + text + "' is not a finite number");
-  return value;
+  const std::optional<double> value = common::exact_number(text);
+  if (!value) throw CLI::ValidationError(option, "'" + text + "' is not a finite number");
+  return *value;
 }
 
 /// A number option read exactly, within its range (program::within: the table of the emulator's option ranges is
