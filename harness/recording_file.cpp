@@ -10,6 +10,8 @@
 #include <cmath>
 #include <fstream>
 #include <optional>
+#include <regex>
+#include <set>
 
 namespace pta::harness {
 namespace {
@@ -103,6 +105,39 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
   return r;
 }
 
+/// A line that opens a YAML document or holds a top-level key: a recording's CSV header has commas and no colon.
+bool looks_like_yaml(const std::string& line) {
+  static const std::regex key(R"(^(---|[A-Za-z_][A-Za-z0-9_]*:(\s.*)?)\r?$)");
+  return std::regex_match(line, key);
+}
+
+/// Refuses a project YAML file given as a recording, saying which kind it is (by the top-level keys only its kind
+/// has) and what to pass instead.
+[[noreturn]] void refuse_yaml(const std::string& path, std::istream& in) {
+  static const std::regex key(R"(^([A-Za-z_][A-Za-z0-9_]*):)");
+  std::set<std::string> keys;
+  std::smatch match;
+  for (std::string line; std::getline(in, line);)
+    if (std::regex_search(line, match, key)) keys.insert(match[1]);
+  const auto has = [&](const char* name) { return keys.contains(name); };
+  const std::string quoted = "'" + path + "'";
+  std::string what;
+  if (has("moves"))
+    what = "this is a scenario file, not a recording: run it first (pta-harness run " + quoted +
+           " --out DIR) and diagnose the run's DIR/signals.csv or DIR/frames.log";
+  else if (has("maps"))
+    what = "this is a plant file, not a recording: give it as --plant, and a recording (a run's signals.csv or "
+           "frames.log, a rig's CSV or candump log) as the first argument";
+  else if (has("gains"))
+    what = "this is a controller file, not a recording: run a scenario with it (pta-harness run) and diagnose the "
+           "run's signals.csv or frames.log";
+  else if (has("geometries")) what = "this is a qualification file, not a recording: it is for pta-harness qualify";
+  else
+    what = "a YAML file, not a recording: a recording is a CSV (t_s, v, z_m, p_rel_Pa) or a frame log (candump, "
+           "ASC, TRC)";
+  throw RecordingError(path + ": " + what);
+}
+
 } // namespace
 
 diagnose::Recording read_recording(const std::string& path) {
@@ -110,10 +145,15 @@ diagnose::Recording read_recording(const std::string& path) {
     throw RecordingError(path + ": " + problem);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RecordingError(path + ": cannot be opened");
-  std::string first;
-  while (std::getline(in, first) && first.find_first_not_of(" \t\r") == std::string::npos) {}
+  std::string first, content; // the first line that is not blank, and the first that is not a comment either
+  for (std::string line; content.empty() && std::getline(in, line);) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (first.empty()) first = line;
+    if (!line.starts_with('#')) content = line;
+  }
   in.clear();
   in.seekg(0);
+  if (looks_like_yaml(content)) refuse_yaml(path, in);
   // Told by content: a frame log of a tool this program reads, else the CSV of a run or a rig's own logger.
   if (protocol::FrameLogReader::tell(first)) return read_frame_log_recording(path, in);
   in.close();

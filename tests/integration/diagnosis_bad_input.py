@@ -5,7 +5,8 @@ rule, a non-zero exit and no crash: a missing column, a value that is not a numb
 file whose effects section names no effect; values the plant cannot have (one z sample of 1e200, a spike of 0.199 m
 inside the travel allowance, a pressure step of 20 kPa in one period, a pressure below vacuum or above the supply), time in milliseconds, a valve command that
 never moves while the travel does (in a CSV, and a candump log without ValveCommand frames), a candump log missing
-exactly 256 sensor frames (the 8-bit counter wraps over the gap). Each bad file is derived from one good recording.
+exactly 256 sensor frames (the 8-bit counter wraps over the gap); a scenario, plant or controller file given as the
+recording (named as such, with what to run instead). Each bad file is derived from one good recording.
 
 usage: diagnosis_bad_input.py OUT"""
 import os
@@ -91,6 +92,14 @@ bad_plant = f"{out}/bad-effects.yaml"
 open(bad_plant, "w").write(open(PLANT).read() + "effects:\n  drop_probability: 0.1\n")
 cases.append(("a fault in a plant file", f"{out}/run/signals.csv", ["--plant", bad_plant],
               r"bad-effects.yaml: effects.drop_probability: is a test-mode fault, not a property of the rig"))
+# The project's own YAML files given as the recording: which file it is and what to do instead.
+cases += [
+    ("a scenario file", f"{SOURCE}/scenarios/paper_fig7.yaml", [],
+     r"paper_fig7.yaml: this is a scenario file, not a recording: run it first \(pta-harness run "),
+    ("a plant file", PLANT, [], r"pta200.yaml: this is a plant file, not a recording: give it as --plant"),
+    ("a controller file", f"{SOURCE}/scenarios/controllers/paper.yaml", [],
+     r"paper.yaml: this is a controller file, not a recording: run a scenario with it"),
+]
 
 failures = 0
 for what, recording, extra, pattern in cases:
