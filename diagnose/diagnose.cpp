@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -119,6 +121,7 @@ struct Reference {
   std::vector<const Candidate*> causes;
   std::vector<double> values;
   double validation_cost = 0.0;
+  std::vector<double> uncertainties; ///< of the fit the values come from; empty: none
 };
 
 /// The value a model has for the candidate: its condition, where the plant file's polytropic exponent stands behind 0.
@@ -274,7 +277,7 @@ void in_parallel(size_t count, int threads, const std::function<void(size_t)>& w
 
 Reference make_reference(const Model& nominal, const ReplayData& data, std::vector<const Candidate*> causes,
                          std::vector<double> values) {
-  Reference ref{nominal, std::move(causes), std::move(values), 0.0};
+  Reference ref{nominal, std::move(causes), std::move(values), 0.0, {}};
   for (size_t i = 0; i < ref.causes.size(); ++i) field_of(ref.model.conditions, ref.causes[i]->effect) = ref.values[i];
   Evaluation e;
   residuals(ref.model, data, true, e.residuals, e.segment_ends);
@@ -396,12 +399,13 @@ void scale_by_nominal_misfit(const Model& nominal, ReplayData& data, const Optio
   data.scale_p = std::max(p, options.scale_floor_p);
 }
 
-/// One forward-selection round from `ref`: every wanted candidate not yet a cause (and whose base is) screened, the
-/// most promising fitted in full, sorted by validation cost; `chosen` is the best that counts, if any.
+/// One round from `ref`: every wanted candidate not yet a cause (and whose base is) screened, the most promising
+/// fitted in full with the causes, sorted by validation cost; `chosen` is the best that counts, if any.
 Round search_round(const Reference& ref, const std::vector<const Candidate*>& wanted, const Recording& recording,
-                   const ReplayData& data, const Options& options, int round,
+                   const ReplayData& data, const Options& options, int round, const std::string& left_out,
                    const std::function<void(const std::string&)>& progress) {
   Round r;
+  r.left_out = left_out;
   for (const Candidate* c : ref.causes) r.reference.emplace_back(c->effect);
   r.reference_cost = ref.validation_cost;
   {
@@ -437,7 +441,8 @@ Round search_round(const Reference& ref, const std::vector<const Candidate*>& wa
     r.fits[i] = fit_candidate(ref, data, *tried[i], screens[i], rank[i] <= options.full_fits, options);
     r.fits[i].screen_rank = rank[i];
     const std::lock_guard lock(report);
-    progress("round " + std::to_string(round + 1) + ": " + describe(r.fits[i]));
+    progress("round " + std::to_string(round + 1) + (left_out.empty() ? "" : " (without " + left_out + ")") + ": " +
+             describe(r.fits[i]));
   });
   for (size_t i = 0; i < tried.size(); ++i)
     if (!r.fits[i].excited && !options.candidates.empty()) {
@@ -452,22 +457,156 @@ Round search_round(const Reference& ref, const std::vector<const Candidate*>& wa
   const auto best = std::find_if(r.fits.begin(), r.fits.end(), [](const CandidateFit& f) { return f.counts; });
   if (best == r.fits.end()) return r;
   r.chosen = best->effect;
-  // Ambiguous: another candidate that counts comes within `ambiguity` of the chosen one's validation RMS.
-  const double window = (1.0 + options.ambiguity) * (1.0 + options.ambiguity); // costs are squares of RMS
-  for (const CandidateFit& f : r.fits)
-    if (f.counts && &f != &*best && f.validation_cost <= window * best->validation_cost)
-      r.ambiguous.push_back(f.effect);
   return r;
 }
 
-/// The first ambiguous round's candidates, and what would separate each pair.
-void note_ambiguity(Diagnosis& d, const Round& r) {
-  if (r.ambiguous.empty() || !d.ambiguous.empty()) return;
-  d.ambiguous.push_back(r.chosen);
-  d.ambiguous.insert(d.ambiguous.end(), r.ambiguous.begin(), r.ambiguous.end());
-  for (size_t i = 1; i < d.ambiguous.size(); ++i) {
-    if (!d.separation.empty()) d.separation += "; ";
-    d.separation += d.ambiguous[0] + " vs " + d.ambiguous[i] + ": " + separation_of(d.ambiguous[0], d.ambiguous[i]);
+/// The fewest causes that fit best. A set's score is its validation cost times `charge` per cause, so that a cause
+/// pays for itself only where it lowers the validation RMS by the margin (the rule a forward step's `counts` applies).
+/// Forward steps add the candidate that counts best while one does; then each cause is dropped where the others,
+/// fitted again without it, score as well, and swapped for the best candidate that counts in its place where that
+/// lowers the cost; after a change, forward again. Every round run goes into `rounds`.
+struct Search {
+  const Model& nominal;
+  const std::vector<const Candidate*>& wanted;
+  const Recording& recording;
+  const ReplayData& data;
+  const Options& options;
+  const std::function<void(const std::string&)>& progress;
+  std::vector<Round>& rounds;
+  std::optional<size_t> nominal_round;        ///< the round from the nominal model: the same whenever it is needed
+  std::map<std::string, size_t> final_rounds; ///< each cause of the result: the round of the others without it
+  double nominal_cost = 0.0;
+
+  [[nodiscard]] double score(const Reference& ref) const {
+    const double charge = 1.0 / ((1.0 - options.margin) * (1.0 - options.margin));
+    return ref.validation_cost * std::pow(charge, static_cast<double>(ref.causes.size()));
+  }
+
+  /// The index in `rounds` of the round from `ref`, every candidate not in it tried.
+  size_t round_from(const Reference& ref, const std::string& left_out) {
+    if (ref.causes.empty() && nominal_round) return *nominal_round;
+    rounds.push_back(
+        search_round(ref, wanted, recording, data, options, static_cast<int>(rounds.size()), left_out, progress));
+    if (ref.causes.empty()) nominal_round = rounds.size() - 1;
+    return rounds.size() - 1;
+  }
+
+  [[nodiscard]] Reference with(const CandidateFit& f) const {
+    std::vector<const Candidate*> causes;
+    for (const std::string& effect : f.effects) causes.push_back(candidate_named(effect));
+    Reference ref = make_reference(nominal, data, std::move(causes), f.values);
+    ref.uncertainties = f.uncertainties;
+    return ref;
+  }
+  [[nodiscard]] Reference without(const Reference& ref, size_t i) const {
+    std::vector<const Candidate*> causes = ref.causes;
+    std::vector<double> values = ref.values;
+    causes.erase(causes.begin() + static_cast<std::ptrdiff_t>(i));
+    values.erase(values.begin() + static_cast<std::ptrdiff_t>(i));
+    return make_reference(nominal, data, std::move(causes), std::move(values));
+  }
+  /// The set's values fitted again together, from where they stand.
+  [[nodiscard]] Reference refit(const Reference& ref) const {
+    if (ref.causes.empty()) return ref;
+    const Reference base = without(ref, ref.causes.size() - 1);
+    Screen start;
+    start.theta.resize(static_cast<Eigen::Index>(ref.causes.size()));
+    for (size_t i = 0; i < ref.causes.size(); ++i)
+      start.theta[static_cast<Eigen::Index>(i)] = theta_of(*ref.causes[i], ref.values[i]);
+    Evaluation e;
+    residuals(ref.model, data, false, e.residuals, e.segment_ends);
+    start.rows = e.residuals.size();
+    return with(fit_candidate(base, data, *ref.causes.back(), start, true, options));
+  }
+
+  /// The best fit of the round that counts, other than `except`; null if none.
+  static const CandidateFit* best_counting(const Round& r, std::string_view except) {
+    const auto f = std::find_if(r.fits.begin(), r.fits.end(),
+                                [&](const CandidateFit& fit) { return fit.counts && fit.effect != except; });
+    return f == r.fits.end() ? nullptr : &*f;
+  }
+
+  Reference run() {
+    Reference ref = make_reference(nominal, data, {}, {});
+    nominal_cost = ref.validation_cost;
+    // Each change lowers the score; the bound only guards against refits that differ in their last digits.
+    for (int pass = 0; pass < 4 * options.max_causes; ++pass) {
+      while (static_cast<int>(ref.causes.size()) < options.max_causes) {
+        const CandidateFit* added = best_counting(rounds[round_from(ref, "")], "");
+        if (added == nullptr || !(added->validation_cost < ref.validation_cost)) break;
+        ref = with(*added);
+      }
+      bool changed = false;
+      for (size_t i = 0; i < ref.causes.size() && ref.causes.size() > 1;) {
+        Reference rest = refit(without(ref, i));
+        if (score(rest) > score(ref)) {
+          ++i;
+          continue;
+        }
+        progress("dropped " + std::string(ref.causes[i]->effect) + ": the other causes, fitted again, do as well");
+        ref = std::move(rest);
+        changed = true;
+        i = 0;
+      }
+      final_rounds.clear();
+      for (size_t i = 0; i < ref.causes.size() && !changed; ++i) {
+        const std::string cause(ref.causes[i]->effect);
+        const size_t index = round_from(without(ref, i), cause);
+        final_rounds[cause] = index;
+        const CandidateFit* swap = best_counting(rounds[index], cause);
+        if (swap == nullptr || !(swap->validation_cost < (1.0 - options.swap_gain) * ref.validation_cost)) continue;
+        progress("swapped " + cause + " for " + swap->effect + ": a lower validation cost with as many causes");
+        ref = with(*swap);
+        changed = true;
+      }
+      if (!changed) return ref;
+    }
+    return ref;
+  }
+};
+
+/// The causes of the final set with their values, and the share of the nominal misfit each explains beyond the others.
+void name_causes(Diagnosis& d, const Search& search, const Reference& ref) {
+  for (size_t i = 0; i < ref.causes.size(); ++i) {
+    const std::string effect(ref.causes[i]->effect);
+    const auto round = search.final_rounds.find(effect);
+    const double without =
+        round == search.final_rounds.end() ? search.nominal_cost : search.rounds[round->second].reference_cost;
+    d.causes.push_back({effect, ref.values[i], i < ref.uncertainties.size() ? ref.uncertainties[i] : 0.0,
+                        search.nominal_cost > 0.0 ? (without - ref.validation_cost) / search.nominal_cost : 0.0});
+  }
+}
+
+/// Every set one replacement away from the final one whose replacement counts and whose validation RMS, scaled and
+/// per channel, comes within `ambiguity` of the final set's; the first cause that has such sets and its replacements
+/// are `ambiguous`.
+void note_alternatives(Diagnosis& d, const Search& search, const Reference& ref, const Options& options) {
+  const double window = (1.0 + options.ambiguity) * (1.0 + options.ambiguity); // costs are squares of RMS
+  Evaluation held_out;
+  residuals(ref.model, search.data, true, held_out.residuals, held_out.segment_ends);
+  const auto [rms_z, rms_p] = held_out.channel_rms(search.data);
+  for (const Candidate* cause : ref.causes) {
+    const std::string effect(cause->effect);
+    const auto round = search.final_rounds.find(effect);
+    if (round == search.final_rounds.end()) continue;
+    for (const CandidateFit& f : search.rounds[round->second].fits) {
+      // Near the floor the scaled cost weighs the channel with the larger relative noise most: each channel must
+      // come within the window too, or fit to within floor_multiple floors as well, or the data tells the sets apart.
+      const auto alike_on = [&](double alternative, double named, double floor) {
+        return alternative <= (1.0 + options.ambiguity) * named || alternative <= options.floor_multiple * floor;
+      };
+      const bool alike = f.validation_cost <= window * ref.validation_cost && alike_on(f.rms_z, rms_z, d.floor_z) &&
+                         alike_on(f.rms_p, rms_p, d.floor_p);
+      if (!f.counts || f.effect == effect || !alike) continue;
+      d.alternatives.push_back(
+          {effect, f.effect, f.effects, f.values, f.rms_z, f.rms_p, separation_of(effect, f.effect)});
+      if (d.ambiguous.empty() || d.ambiguous.front() == effect) {
+        if (d.ambiguous.empty()) d.ambiguous.push_back(effect);
+        d.ambiguous.push_back(f.effect);
+        d.separation +=
+            (d.separation.empty() ? "" : "; ") + effect + " vs " + f.effect + ": " + d.alternatives.back().separation;
+      }
+    }
   }
 }
 
@@ -490,10 +629,8 @@ void compare_models(Diagnosis& d, const Model& nominal, const Recording& recordi
   d.evidence = gather_evidence(nominal, data, d.nominal_prediction);
 }
 
-/// The verdict against each channel's noise floor, and where the misfit remains when the extended model misses.
+/// The verdict against each channel's noise floor (set), and where the misfit remains when the extended model misses.
 void conclude(Diagnosis& d, const Recording& recording, const ReplayData& data, const Options& options) {
-  d.floor_z = std::max(noise_floor(recording.z), 1e-6 / std::sqrt(12.0));    // at least the wire's 1 um step
-  d.floor_p = std::max(noise_floor(recording.p_rel), 1.0 / std::sqrt(12.0)); // and its 1 Pa step
   const bool fits =
       d.after.rms_z <= options.floor_multiple * d.floor_z && d.after.rms_p <= options.floor_multiple * d.floor_p;
   d.verdict = !fits                 ? Verdict::unexplained
@@ -528,34 +665,12 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
   d.scale_z = data.scale_z;
   d.scale_p = data.scale_p;
 
-  // Forward selection: each round adds the candidate that counts best, fitted again with the causes before it.
-  Reference ref = make_reference(nominal, data, {}, {});
-  const double nominal_cost = ref.validation_cost;
-  std::vector<double> shares; // of the nominal misfit, each round's cause
-  for (int round = 0; round < options.max_causes; ++round) {
-    Round r = search_round(ref, wanted, recording, data, options, round, progress);
-    if (r.chosen.empty()) {
-      if (!r.fits.empty()) d.rounds.push_back(std::move(r));
-      break;
-    }
-    const CandidateFit chosen = *std::find_if(r.fits.begin(), r.fits.end(),
-                                              [&](const CandidateFit& f) { return f.counts && f.effect == r.chosen; });
-    const double share = nominal_cost > 0.0 ? (r.reference_cost - chosen.validation_cost) / nominal_cost : 0.0;
-    if (!(share > 0.0)) { // a cause that explains nothing is never a cause
-      d.rounds.push_back(std::move(r));
-      break;
-    }
-    shares.push_back(share);
-    note_ambiguity(d, r);
-    d.rounds.push_back(std::move(r));
-    std::vector<const Candidate*> causes;
-    for (const std::string& effect : chosen.effects) causes.push_back(candidate_named(effect));
-    ref = make_reference(nominal, data, causes, chosen.values);
-    d.causes.clear();
-    for (size_t i = 0; i < causes.size(); ++i)
-      d.causes.push_back(
-          {chosen.effects[i], chosen.values[i], chosen.uncertainties[i], i < shares.size() ? shares[i] : 0.0});
-  }
+  Search search{nominal, wanted, recording, data, options, progress, d.rounds, {}, {}, 0.0};
+  const Reference ref = search.run();
+  d.floor_z = std::max(noise_floor(recording.z), 1e-6 / std::sqrt(12.0));    // at least the wire's 1 um step
+  d.floor_p = std::max(noise_floor(recording.p_rel), 1.0 / std::sqrt(12.0)); // and its 1 Pa step
+  name_causes(d, search, ref);
+  note_alternatives(d, search, ref, options);
   d.extended = ref.model;
   compare_models(d, nominal, recording, data);
   conclude(d, recording, data, options);

@@ -1,7 +1,8 @@
 #pragma once
 // Diagnosis of a recording: replay on the nominal model, fit every candidate effect by output error on the
-// estimation segments, judge each on the held-out validation segments, and go on from the extended model (forward
-// selection) while a further cause clears the margin. docs/diagnosis.md says how it decides.
+// estimation segments, judge each on the held-out validation segments, and search for the fewest causes that fit
+// best: forward steps while a further cause clears the margin, then each cause dropped or swapped for another
+// candidate while that lowers the score (validation cost, charged per cause). docs/diagnosis.md says how it decides.
 
 #include "diagnose/evidence.hpp"
 #include "diagnose/replay.hpp"
@@ -20,7 +21,10 @@ struct Options {
   /// down by this fraction of the reference model's, and significantly (see `significance`).
   double margin = 0.2;
   double significance = 3.0; ///< standard errors between the fitted value and the reference model's
-  int max_causes = 3;
+  int max_causes = 4;
+  /// A swap of one cause for another candidate is taken only when it lowers the validation cost by this fraction:
+  /// refits from other starting values differ in the last digits, and the search must not go round in circles.
+  double swap_gain = 0.01;
   int threads = 2;
   /// The extended model fits when its validation RMS is at most this many times each channel's noise floor
   /// (noise_floor): a perfect model's replay misses by 1-2 floors (the segments start from noisy states).
@@ -32,8 +36,8 @@ struct Options {
   /// predicts the lowest cost; the rest are screened out. A round of every candidate fitted in full cost 23 fits;
   /// the cause of the round was the screen's first or second in every test.
   int full_fits = 6;
-  /// Another candidate that counts and whose validation RMS comes within this fraction of the chosen one's makes the
-  /// round ambiguous: the data cannot tell them apart.
+  /// A set with one cause replaced by another candidate that counts in its place, whose validation RMS comes within
+  /// this fraction of the named set's, makes the diagnosis ambiguous: the data cannot tell them apart.
   double ambiguity = 0.2;
   /// m, Pa: the least each channel's residuals are divided by (the nominal model's misfit otherwise), about the wire's
   /// quantisation (1 um / sqrt(12) = 2.9e-7 m; 0.6 Pa, twice 1 Pa / sqrt(12)): a recording the nominal model fits
@@ -59,20 +63,31 @@ struct CandidateFit {
   bool counts = false;               ///< clears margin and significance
 };
 
-/// One forward-selection step: the model it starts from, every candidate tried (best validation first).
+/// One step of the search: the model it starts from, every candidate tried (best validation first).
 struct Round {
+  std::string left_out;               ///< empty: a forward step; else the cause left out, every candidate in its place
   std::vector<std::string> reference; ///< causes already in the model
   double reference_cost = 0.0;        ///< its validation cost
   double reference_aic = 0.0, reference_bic = 0.0;
   std::vector<CandidateFit> fits;
-  std::string chosen;                 ///< empty: no candidate counts, the search ends
-  std::vector<std::string> ambiguous; ///< candidates that explain about as much as the chosen one
+  std::string chosen; ///< empty: no candidate counts
 };
 
 struct Cause {
   std::string effect;
   double value = 0.0, uncertainty = 0.0; ///< the effect's unit
-  double share = 0.0; ///< of the nominal model's misfit (validation cost, both channels scaled) it explains
+  /// Of the nominal model's misfit (validation cost, both channels scaled) it explains beyond the other causes: the
+  /// cost of the final set without it (the others' values held) less the set's.
+  double share = 0.0;
+};
+
+/// A set of causes that fits about as well as the one named (one cause replaced by another candidate).
+struct Alternative {
+  std::string replaces, by;         ///< the cause of the named set, the candidate in its place
+  std::vector<std::string> effects; ///< the whole set
+  std::vector<double> values;       ///< in each effect's unit
+  double rms_z = 0.0, rms_p = 0.0;  ///< m, Pa: validation
+  std::string separation;           ///< the excitation that tells `replaces` from `by`
 };
 
 struct PhaseAgreement {
@@ -89,11 +104,12 @@ enum class Verdict { none, cause, ambiguous, unexplained };
 
 struct Diagnosis {
   Verdict verdict = Verdict::none;
-  double floor_z = 0.0, floor_p = 0.0; ///< m, Pa: each channel's noise, estimated from the recording
-  std::string remains;                 ///< unexplained: where the misfit remains (phase, what it follows)
-  std::vector<Cause> causes;           ///< in the order found
-  std::vector<std::string> ambiguous;  ///< the chosen cause and those the data cannot tell from it
-  std::string separation;              ///< the excitation that would tell them apart
+  double floor_z = 0.0, floor_p = 0.0;   ///< m, Pa: each channel's noise, estimated from the recording
+  std::string remains;                   ///< unexplained: where the misfit remains (phase, what it follows)
+  std::vector<Cause> causes;             ///< in the order found
+  std::vector<std::string> ambiguous;    ///< the first cause with alternatives and the candidates that can replace it
+  std::string separation;                ///< the excitation that would tell them apart
+  std::vector<Alternative> alternatives; ///< every set one replacement away that fits about as well
   std::vector<Round> rounds;
   Agreement before, after;            ///< validation segments: nominal and extended model
   std::vector<PhaseAgreement> phases; ///< the nominal replay over all segments, by phase

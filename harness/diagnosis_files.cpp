@@ -69,14 +69,23 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
                       {"validation_rms_ratio", f.rms_ratio},
                       {"significance_standard_errors", f.significance},
                       {"counts", f.counts}});
-    rounds.push_back({{"reference", r.reference},
+    rounds.push_back({{"left_out", r.left_out},
+                      {"reference", r.reference},
                       {"reference_aic", r.reference_aic},
                       {"reference_bic", r.reference_bic},
                       {"chosen", r.chosen},
-                      {"ambiguous_with", r.ambiguous},
                       {"fits", fits}});
   }
   if (!d.rounds.empty()) ranking = rounds.front()["fits"];
+  nlohmann::json alternatives = nlohmann::json::array();
+  for (const diagnose::Alternative& a : d.alternatives)
+    alternatives.push_back({{"replaces", a.replaces},
+                            {"by", a.by},
+                            {"effects", a.effects},
+                            {"values", a.values},
+                            {"validation_rms_z_m", a.rms_z},
+                            {"validation_rms_p_rel_Pa", a.rms_p},
+                            {"separated_by", a.separation}});
   nlohmann::json phases = nlohmann::json::object();
   for (const diagnose::PhaseAgreement& p : d.phases) phases[p.phase] = agreement_json(p.agreement);
   nlohmann::json correlations = nlohmann::json::array();
@@ -95,6 +104,7 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
           {"causes", causes},
           {"ambiguous", d.ambiguous},
           {"separation", d.separation},
+          {"alternatives", alternatives},
           {"ranking", ranking},
           {"rounds", rounds},
           {"validation", {{"before", agreement_json(d.before)}, {"after", agreement_json(d.after)}}},
@@ -250,11 +260,19 @@ void write_report(const std::string& folder, const std::string& recording, const
   out << "</ul>\n<p>Noise floor, from the recording: z " << d.floor_z * 1e6 << " um, p_rel " << d.floor_p
       << " Pa; a model fits when its validation RMS is within " << options.floor_multiple << " floors.</p>\n";
   if (!d.remains.empty()) out << "<p><b>Unexplained</b>: " << escape(d.remains) << "</p>\n";
-  if (!d.ambiguous.empty()) {
-    out << "<p>The data cannot tell these apart (each counts, within " << std::lround(100 * options.ambiguity)
-        << " % of the chosen one's validation RMS): ";
-    for (const std::string& a : d.ambiguous) out << "<code>" << escape(a) << "</code> ";
-    out << ". What would separate them: " << escape(d.separation) << "</p>\n";
+  if (!d.alternatives.empty()) {
+    out << "<p>The data cannot tell these sets from the one named (one cause replaced by a candidate that counts in "
+           "its place, the validation RMS within "
+        << std::lround(100 * options.ambiguity) << " % of the named set's):</p>\n<table><tr><th>set</th>"
+        << "<th>validation RMS z</th><th>validation RMS p_rel</th><th>what would separate them</th></tr>\n";
+    for (const diagnose::Alternative& a : d.alternatives) {
+      out << "<tr><td>";
+      for (size_t i = 0; i < a.effects.size(); ++i)
+        out << (i > 0 ? ", " : "") << "<code>" << escape(a.effects[i]) << "</code> = " << a.values[i];
+      out << "</td><td>" << a.rms_z * 1e6 << " um</td><td>" << a.rms_p << " Pa</td><td><code>" << escape(a.replaces)
+          << "</code> vs <code>" << escape(a.by) << "</code>: " << escape(a.separation) << "</td></tr>\n";
+    }
+    out << "</table>\n";
   }
   out << "<h2>Gain on the validation segments</h2>\n<table><tr><th>model</th><th>fit z</th><th>fit p_rel</th>"
          "<th>RMS z</th><th>RMS p_rel</th></tr>\n";
@@ -292,6 +310,7 @@ void write_report(const std::string& folder, const std::string& recording, const
     out << "<h2>Round " << k + 1 << ": candidates added to the "
         << (r.reference.empty() ? "nominal model" : "model with ");
     for (const std::string& e : r.reference) out << escape(e) << " ";
+    if (!r.left_out.empty()) out << "(" << escape(r.left_out) << " left out)";
     out << "</h2>\n<p>Reference: AIC " << r.reference_aic << ", BIC " << r.reference_bic
         << ". A candidate counts when "
            "its validation RMS (both channels, scaled) is at most "

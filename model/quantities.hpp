@@ -60,7 +60,7 @@ inline constexpr Quantity quantity_table[] = {
     "starts from rest"}},
   {"stribeck_velocity", "m/s", 1e-6, 1.0, 1e-3, Acts::load, "v_s: how fast the breakaway friction fades"},
   {"mass_error", "", -0.9, 10.0, 0.0, Acts::load, "the true m1 is m1 (1 + error): a heavier or lighter load", false,
-   {-0.5, 1.0, false, "", "rest travel shifted by the weight; acceleration error in proportion to z''",
+   {-0.7, 1.0, false, "", "rest travel shifted by the weight; acceleration error in proportion to z''",
     "holds and fast moves"}},
   {"stiffness_error", "", -0.9, 10.0, 0.0, Acts::load, "the true k1 is k1 (1 + error)", false,
    {-0.5, 0.5, false, "", "mechanical equation error proportional to the travel",

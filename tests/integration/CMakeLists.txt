@@ -108,6 +108,16 @@ endforeach()
 pta_diagnosis_test(names_coulomb_behind_stribeck_friction stribeck)
 pta_diagnosis_test(finds_nothing_in_9_of_10_clean_recordings none)
 pta_diagnosis_test(names_two_effects_at_once two)
+# Two or three effects hidden at once from different parts of the rig (load, gas, valve, sensors): named together.
+foreach(mixture load_leak:mass_error,leak_conductance
+        load_exhaust_pressure_lag:mass_error,exhaust_conductance_error,pressure_sensor_lag
+        dead_volume_spool_lag:dead_volume,spool_lag
+        pressure_offset_heat_stiffness:pressure_offset,heat_time_constant,stiffness_error)
+  string(REPLACE ":" ";" parts ${mixture})
+  list(GET parts 0 name)
+  list(GET parts 1 effects)
+  pta_diagnosis_test(finds_mixture_${name} mixture ${effects})
+endforeach()
 pta_diagnosis_test(extended_plant_reproduces_the_recording extended)
 pta_diagnosis_test(ambiguous_between_stiffness_and_force_gain_quasi_statically quasi_static)
 add_test(NAME diagnosis.refuses_bad_input
@@ -118,7 +128,9 @@ set_tests_properties(diagnosis.refuses_bad_input PROPERTIES LABELS "integration;
 # A rig simulated independently in Python (its own integration, friction and leak laws, fractional valve delay and
 # controller): diagnosis must not be tuned to its own emulator.
 foreach(case none friction leak delay position_friction sensor_backlash heavy_load small_inflow dead_volume
-        pressure_sensor_lag)
+        pressure_sensor_lag mixture_load_inflow mixture_light_load_position_filter_exhaust
+        mixture_dead_volume_pressure_lag mixture_load_inflow_pressure_lag mixture_exhaust_delay
+        mixture_load_position_friction)
   add_test(NAME diagnosis.foreign_rig_${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/foreign_rig.py ${case}
                    ${CMAKE_CURRENT_BINARY_DIR}/diagnosis-foreign-${case})

@@ -12,6 +12,9 @@ usage: diagnosis.py effect NAME OUT      the hidden effect is the one cause, ver
        diagnosis.py none OUT             no effect, 10 noise seeds: verdict none in at least 9
        diagnosis.py two OUT              a leak and Coulomb friction at once: both named and nothing else, within
                                          5 %, from signals.csv and from the run's frames.log alike
+       diagnosis.py mixture A,B[,C] OUT  the effects A, B (and C) hidden at once, each at a seeded magnitude (-A: below
+                                         its nominal value): verdict cause (ambiguous only in documented
+                                         confounded pairs), exactly these named, each within 10 %
        diagnosis.py extended OUT         the extended plant.yaml as the emulator's plant reproduces the recording
        diagnosis.py quasi_static OUT     stiffness_error around one operating point: ambiguous with force_gain
 Seeds are fixed (CI); PTA_DIAGNOSIS_SEED=random draws one and prints it, PTA_DIAGNOSIS_SEED=N repeats it."""
@@ -114,8 +117,8 @@ def named(d, name):
 NOMINAL = {"force_gain": 1.0, "polytropic_exponent": 1.2}
 
 
-def check_value(name, fitted, hidden):
-    tolerance = 0.05 * abs(hidden - NOMINAL.get(name, 0.0))
+def check_value(name, fitted, hidden, fraction=0.05):
+    tolerance = fraction * abs(hidden - NOMINAL.get(name, 0.0))
     if name == "position_offset":
         tolerance = max(tolerance, POSITION_NOISE)
     if name == "pressure_offset":
@@ -207,6 +210,29 @@ def two(out):
     return failures
 
 
+def mixture(names, out):
+    rng = random.Random(seed_for(names.replace(",", "+")))
+    hidden = {}
+    for name in names.split(","):  # -NAME: the magnitude drawn below the nominal value (a lighter load)
+        value = draw(name.lstrip("-"), rng)
+        nominal = NOMINAL.get(name.lstrip("-"), 0.0)
+        hidden[name.lstrip("-")] = nominal - abs(value - nominal) if name.startswith("-") else value
+    print(f"hidden: {hidden}")
+    d = diagnose(record(out, hidden), f"{out}/diagnosis")
+    found = {c["effect"]: c["value"] for c in d["causes"]}
+    failures = []
+    # Ambiguous only between documented confounded pairs (as for one effect alone), with the hidden set named.
+    undocumented = [a for a in d["alternatives"] if not documented_pair(a["replaces"], a["by"])]
+    if d["verdict"] not in ("cause", "ambiguous") or undocumented:
+        failures.append(f"verdict {d['verdict']} ({d.get('remains') or d.get('separation')}), cause expected")
+    if sorted(found) != sorted(hidden):
+        failures.append(f"causes {sorted(found)}, hidden {sorted(hidden)}: nothing more, nothing less")
+    for name, value in hidden.items():
+        if name in found and not check_value(name, found[name], value, 0.10):
+            failures.append(f"{name}: fitted value not within 10 %")
+    return failures
+
+
 def rms_difference(a, b, column):
     rows_a = [line.split(",") for line in open(a).read().splitlines()]
     rows_b = [line.split(",") for line in open(b).read().splitlines()]
@@ -265,7 +291,8 @@ def quasi_static(out):
 
 if __name__ == "__main__":
     case = sys.argv[1]
-    failures = effect(sys.argv[2], sys.argv[3]) if case == "effect" else globals()[case](sys.argv[2])
+    failures = (effect(sys.argv[2], sys.argv[3]) if case == "effect" else
+                mixture(sys.argv[2], sys.argv[3]) if case == "mixture" else globals()[case](sys.argv[2]))
     for f in failures:
         print(f"FAILED: {f}")
     sys.exit(1 if failures else 0)

@@ -12,8 +12,13 @@ within 5 % and the extended model at the noise floor. Every case has the one ver
 cause case names its effect and no other. Friction and the leak are named with their value but stay above the floor
 (unexplained, saying where the misfit remains); the test holds them to that until the diagnosis explains them.
 
+Mixtures (MIXTURES) hide two or three causes at once from different parts of the rig (load, valve, gas, sensors),
+each in this rig's form (a larger or smaller exhaust path, a position sensor's low-pass integrated in substeps), and
+must be named together, each within 10 %; one mixture holds a cause no candidate holds beside a table cause.
+
 usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay, position_friction, sensor_backlash,
-                                         heavy_load, small_inflow, dead_volume, pressure_sensor_lag"""
+                                         heavy_load, small_inflow, dead_volume, pressure_sensor_lag, or a
+                                         mixture_* of MIXTURES"""
 import json
 import math
 import os
@@ -73,6 +78,8 @@ def simulate(effects, seed, duration=30.0):
     inflow_gain = 1.0 + effects.get("inflow", 0.0)  # of the supply path's conductance
     hoses = effects.get("dead_volume", 0.0)  # m^3 beyond the volume map
     pressure_lag = effects.get("pressure_lag", 0.0)  # s: the transducer's time constant, integrated in substeps
+    exhaust_gain = 1.0 + effects.get("exhaust", 0.0)  # of the exhaust path's conductance
+    position_filter = effects.get("position_filter", 0.0)  # s: the position sensor's low-pass, in substeps
 
     def rate(x, v):
         z, zd, p_rel = x
@@ -82,7 +89,7 @@ def simulate(effects, seed, duration=30.0):
         vp = (volume(z, p_rel + 100.0) - volume(z, p_rel - 100.0)) / 200.0
         friction = -(coulomb + growing * max(z - 0.012, 0.0) / 0.038) * zd / math.sqrt(zd * zd + 4e-8)  # its own smooth sign
         zdd = (force(z, p_rel) - stiffness * z - damping * zd + friction) / true_mass + G
-        flow = valve_flow(v, p) * (inflow_gain if v > 0 else 1.0) - leak * p_rel  # the leak laminar: in proportion to p_rel
+        flow = valve_flow(v, p) * (inflow_gain if v > 0 else exhaust_gain) - leak * p_rel  # the leak laminar: in proportion to p_rel
         pd = chi * (flow * R * temperature - zd * p * vz) / (volume(z, p_rel) + hoses + chi * p * vp)
         return (zd, zdd, pd)
 
@@ -116,10 +123,10 @@ def simulate(effects, seed, duration=30.0):
     z0 = 0.018
     x = [z0, 0.0, rest_pressure(z0)]
     integral, commands, rows = 0.0, [], []
-    reading, sensed_p = x[0], x[2]
+    reading, sensed_p, filtered_z = x[0], x[2], x[0]
     for k in range(int(duration / PERIOD) + 1):
         t = k * PERIOD
-        reading = min(max(reading, x[0] - backlash / 2), x[0] + backlash / 2)
+        reading = min(max(reading, filtered_z - backlash / 2), filtered_z + backlash / 2)
         z_meas = round((reading + rng.gauss(0, 1e-6)) / 1e-6) * 1e-6
         p_meas = round((sensed_p + rng.gauss(0, 20.0)) / 2.0) * 2.0
         z_ref = reference(t)
@@ -139,28 +146,89 @@ def simulate(effects, seed, duration=30.0):
             x = rk4(x, older if (s + 0.5) * h < fraction * PERIOD else newer, h)
             if pressure_lag > 0.0:  # explicit Euler of p_sensed' = (p - p_sensed) / tau at each substep
                 sensed_p += h / pressure_lag * (x[2] - sensed_p)
+            if position_filter > 0.0:  # the same for the position sensor's filter
+                filtered_z += h / position_filter * (x[0] - filtered_z)
         if pressure_lag == 0.0:
             sensed_p = x[2]
+        if position_filter == 0.0:
+            filtered_z = x[0]
     return rows
+
+
+# Several causes at once, each in this rig's own form: the effects hidden, the verdict, and the candidates that must
+# be named (each within 10 % of its value) with no other cause beside them. `unexplained` mixtures hold a cause no
+# candidate holds beside a table cause, which must still be named.
+MIXTURES = {
+    "mixture_load_inflow": ({"mass": 0.2, "inflow": -0.23}, "cause",
+                            {"mass_error": 0.2, "inflow_conductance_error": -0.23}),
+    "mixture_light_load_position_filter_exhaust": (
+        {"mass": -0.25, "position_filter": 0.01, "exhaust": 0.25}, "cause",
+        {"mass_error": -0.25, "position_sensor_lag": 0.01, "exhaust_conductance_error": 0.25}),
+    "mixture_dead_volume_pressure_lag": ({"dead_volume": 4e-4, "pressure_lag": 0.008}, "cause",
+                                         {"dead_volume": 4e-4, "pressure_sensor_lag": 0.008}),
+    "mixture_load_inflow_pressure_lag": ({"mass": 0.3, "inflow": -0.2, "pressure_lag": 0.01}, "cause",
+                                         {"mass_error": 0.3, "inflow_conductance_error": -0.2,
+                                          "pressure_sensor_lag": 0.01}),
+    # A fractional delay is told from a spool lag only as ambiguous (as the delay case alone): the causes are named.
+    "mixture_exhaust_delay": ({"exhaust": -0.3, "delay": 0.01}, "ambiguous",
+                              {"exhaust_conductance_error": -0.3, "valve_delay": 0.01}),
+    "mixture_load_position_friction": ({"mass": 0.25, "position_friction": 60.0}, "unexplained", {"mass_error": 0.25}),
+}
+
+
+def documented_pair(a, b):
+    return any(line.startswith("|") and f"`{a}`" in line and f"`{b}`" in line
+               for line in open(f"{SOURCE}/docs/diagnosis.md"))
+
+
+def mixture(case, out):
+    hidden, verdict, named = MIXTURES[case]
+    rows = simulate(hidden, seed=5)
+    d = diagnose_rows(rows, out)
+    found = {c["effect"]: c["value"] for c in d["causes"]}
+    print(f"{case}: hidden {hidden}; verdict {d['verdict']}, causes {found}, remains {d.get('remains')!r}")
+    failures = []
+    if d["verdict"] != verdict:
+        failures.append(f"verdict {d['verdict']}, {verdict} expected")
+    if verdict in ("cause", "ambiguous") and sorted(found) != sorted(named):
+        failures.append(f"causes {sorted(found)}, exactly {sorted(named)} expected")
+    for name, value in named.items():
+        if name not in found:
+            failures.append(f"{name} not named")
+        elif not abs(found[name] - value) <= 0.1 * abs(value):
+            failures.append(f"{name} = {found[name]:.6g}, hidden {value:.6g}: not within 10 %")
+    for a in d["alternatives"] if verdict != "unexplained" else []:  # a set that misses is not a claim
+        if not documented_pair(a["replaces"], a["by"]):
+            failures.append(f"{a['replaces']} replaced by {a['by']} fits as well: not a documented confounded pair")
+    if verdict == "unexplained" and "misses by" not in d.get("remains", ""):
+        failures.append(f"no account of what remains: {d.get('remains')!r}")
+    for f in failures:
+        print(f"FAILED: {case}: {f}")
+    sys.exit(1 if failures else 0)
+
+
+def diagnose_rows(rows, out):
+    with open(f"{out}/recording.csv", "w") as f:
+        f.write("t,v,z,p_rel\n")
+        for row in rows:
+            f.write(",".join(repr(x) for x in row) + "\n")
+    run = subprocess.run([f"{BUILD}/bin/pta-harness", "diagnose", f"{out}/recording.csv", "--plant", PLANT, "--out",
+                          f"{out}/diagnosis"], capture_output=True, text=True, timeout=600)
+    print(run.stdout.strip())
+    if run.returncode != 0:
+        sys.exit(f"FAILED: diagnose exit {run.returncode}: {run.stderr[-2000:]}")
+    return json.load(open(f"{out}/diagnosis/diagnosis.json"))
 
 
 case, out = sys.argv[1], sys.argv[2]
 os.makedirs(out, exist_ok=True)
+if case in MIXTURES:
+    mixture(case, out)
 effects = {"none": {}, "friction": {"friction": 40.0}, "leak": {"leak": 7.5e-10},  # kg/(s Pa): about an orifice of 2e-10 m^3/(s Pa) at 40 kPa
            "delay": {"delay": 0.0065}, "position_friction": {"position_friction": 60.0},
            "sensor_backlash": {"backlash": 30e-6}, "heavy_load": {"mass": 0.2}, "small_inflow": {"inflow": -0.23},
            "dead_volume": {"dead_volume": 4e-4}, "pressure_sensor_lag": {"pressure_lag": 0.008}}[case]
-rows = simulate(effects, seed=5)
-with open(f"{out}/recording.csv", "w") as f:
-    f.write("t,v,z,p_rel\n")
-    for row in rows:
-        f.write(",".join(repr(x) for x in row) + "\n")
-run = subprocess.run([f"{BUILD}/bin/pta-harness", "diagnose", f"{out}/recording.csv", "--plant", PLANT, "--out",
-                      f"{out}/diagnosis"], capture_output=True, text=True, timeout=600)
-print(run.stdout.strip())
-if run.returncode != 0:
-    sys.exit(f"FAILED: diagnose exit {run.returncode}: {run.stderr[-2000:]}")
-d = json.load(open(f"{out}/diagnosis/diagnosis.json"))
+d = diagnose_rows(simulate(effects, seed=5), out)
 causes = [c["effect"] for c in d["causes"]]
 expected = {"none": None, "friction": "coulomb_friction", "leak": "leak_conductance", "delay": "valve_delay",
             "position_friction": "unexplained", "sensor_backlash": "unexplained", "heavy_load": "mass_error",
@@ -169,10 +237,6 @@ expected = {"none": None, "friction": "coulomb_friction", "leak": "leak_conducta
 # Hidden quantities of the plant file's and the sensors' whose value the diagnosis must find within 5 %.
 HIDDEN = {"heavy_load": 0.2, "small_inflow": -0.23, "dead_volume": 4e-4, "pressure_sensor_lag": 0.008}
 
-
-def documented_pair(a, b):
-    return any(line.startswith("|") and f"`{a}`" in line and f"`{b}`" in line
-               for line in open(f"{SOURCE}/docs/diagnosis.md"))
 
 # The verdict each case gives, at the fixed seed. Friction (this rig's own smooth sign, at 0.2 mm/s) and the leak
 # are named with their value but leave the extended model above the floor (55 and 7 floors, most while holding): the
