@@ -23,6 +23,8 @@ void add_diagnose_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   command->add_option("--plant", request->plant, "the nominal plant file")->required()->check(CLI::ExistingFile);
   command->add_option("--out", request->out, "output folder")->capture_default_str();
+  command->add_option("--interface", request->interface,
+                      "of a frame log with several interfaces: the one whose Sensor and ValveCommand frames to read");
   command
       ->add_option("--candidates", request->fit.candidates,
                    "effects to try (default all): " + diagnose::candidate_list())
@@ -37,6 +39,7 @@ void add_diagnose_command(CLI::App& app) {
     const DiagnosisFiles files =
         diagnose_into_folder(*request, [](const std::string& line) { spdlog::info("{}", line); });
     const diagnose::Diagnosis& d = files.diagnosis;
+    if (files.frame_log) std::printf("%s\n", describe(*files.frame_log).c_str());
     std::printf("verdict: %s\n", std::string(diagnose::to_string(d.verdict)).c_str());
     for (const diagnose::Cause& c : d.causes)
       std::printf("cause: %s = %.6g +- %.2g %s (explains %.0f %% of the nominal misfit)\n", c.effect.c_str(), c.value,

@@ -42,7 +42,8 @@ nlohmann::json agreement_json(const diagnose::Agreement& a) {
 }
 
 nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Options& options,
-                              const std::string& recording, const std::string& plant) {
+                              const std::string& recording, const std::string& plant,
+                              const std::optional<FrameLogContent>& log) {
   nlohmann::json causes = nlohmann::json::array(), rounds = nlohmann::json::array(), ranking = nlohmann::json::array();
   for (const diagnose::Cause& c : d.causes)
     causes.push_back({{"effect", c.effect},
@@ -94,8 +95,18 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
                             {"suggests", c.suggests},
                             {"mechanical", c.mechanical},
                             {"pneumatic", c.pneumatic}});
+  nlohmann::json frame_log = nullptr;
+  if (log)
+    frame_log = {{"format", log->format},
+                 {"interface", log->interface},
+                 {"skipped",
+                  {{"error_frames", log->error_frames},
+                   {"remote_frames", log->remote_frames},
+                   {"fd_frames", log->fd_frames},
+                   {"other_interface_frames", log->other_interface_frames}}}};
   return {{"recording", recording},
           {"plant", plant},
+          {"frame_log", frame_log},
           {"period_s", d.period},
           {"verdict", diagnose::to_string(d.verdict)},
           {"noise_floor", {{"z_m", d.floor_z}, {"p_rel_Pa", d.floor_p}}},
@@ -243,14 +254,17 @@ std::string signature_plots(const diagnose::Recording& r, const diagnose::Eviden
 }
 
 void write_report(const std::string& folder, const std::string& recording, const diagnose::Recording& samples,
-                  const diagnose::Diagnosis& d, const diagnose::Options& options) {
+                  const diagnose::Diagnosis& d, const diagnose::Options& options,
+                  const std::optional<FrameLogContent>& log) {
   const std::string svg = replay_plots(samples, d);
   const std::string signatures = signature_plots(samples, d.evidence);
   std::ostringstream out;
   out << html_page_start("diagnosis of " + recording) << "<h1>Diagnosis: " << escape(diagnose::to_string(d.verdict))
       << "</h1>\n<p>Recording <code>" << escape(recording) << "</code>, period " << d.period
       << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
-      << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n<ul>\n";
+      << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n";
+  if (log) out << "<p>" << escape(describe(*log)) << ".</p>\n";
+  out << "<ul>\n";
   for (const diagnose::Cause& c : d.causes)
     out << "<li><b>" << escape(c.effect) << "</b> = " << c.value << " &plusmn; " << c.uncertainty << " "
         << escape(unit_of(c.effect)) << ": explains " << std::lround(100 * c.share)
@@ -343,12 +357,14 @@ DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
   diagnose::Model nominal{&plant, {}, {}};
   const std::map<std::string, double> plant_effects = emulator::plant_effects(request.plant);
   emulator::apply_effects(plant_effects, nominal.conditions);
-  const diagnose::Recording recording = read_recording(request.recording);
+  const RecordingFile file = read_recording(request.recording, request.interface);
+  const diagnose::Recording& recording = file.recording;
+  if (file.frame_log) progress(describe(*file.frame_log));
   progress(fmt::format("{}: {} samples; fitting {}", request.recording, recording.size(),
                        request.fit.candidates.empty() ? "every candidate" : "the candidates asked for"));
-  DiagnosisFiles files{diagnose::diagnose(nominal, recording, request.fit, progress), ""};
+  DiagnosisFiles files{diagnose::diagnose(nominal, recording, request.fit, progress), "", file.frame_log};
   const diagnose::Diagnosis& d = files.diagnosis;
-  files.json = diagnosis_json(d, request.fit, request.recording, request.plant).dump(2);
+  files.json = diagnosis_json(d, request.fit, request.recording, request.plant, file.frame_log).dump(2);
   {
     std::ostringstream json;
     json << files.json << '\n';
@@ -361,8 +377,15 @@ DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
   }
   write_replay_csv(request.out + "/replay.csv", recording, d);
   write_evidence_csv(request.out + "/evidence.csv", recording, d);
-  write_report(request.out, request.recording, recording, d, request.fit);
+  write_report(request.out, request.recording, recording, d, request.fit, file.frame_log);
   return files;
+}
+
+std::string describe(const FrameLogContent& log) {
+  return fmt::format("frame log ({}): interface {}; skipped {} error, {} remote, {} CAN FD frames and {} of other "
+                     "interfaces",
+                     log.format, log.interface, log.error_frames, log.remote_frames, log.fd_frames,
+                     log.other_interface_frames);
 }
 
 } // namespace pta::harness

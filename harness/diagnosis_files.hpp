@@ -2,6 +2,7 @@
 // What a diagnosis leaves in its folder (docs/diagnosis.md), for `pta-harness diagnose` and pta.diagnose alike.
 
 #include "diagnose/diagnose.hpp"
+#include "harness/recording_file.hpp"
 
 #include <functional>
 #include <string>
@@ -12,13 +13,19 @@ struct DiagnoseRequest {
   std::string recording; ///< signals.csv-like CSV or a frame log (candump, ASC, TRC)
   std::string plant;     ///< the nominal plant file
   std::string out = "out/diagnosis";
+  std::string interface; ///< of a frame log: the interface whose frames to read; empty: the one carrying them
   diagnose::Options fit;
 };
 
 struct DiagnosisFiles {
   diagnose::Diagnosis diagnosis;
-  std::string json; ///< diagnosis.json's text
+  std::string json;                         ///< diagnosis.json's text
+  std::optional<FrameLogContent> frame_log; ///< what the frame log held beside the rig's frames; none for a CSV
 };
+
+/// "frame log (FORMAT): interface NAME; skipped N error, N remote, N CAN FD frames and N of other interfaces", for
+/// the terminal and the report.
+[[nodiscard]] std::string describe(const FrameLogContent& log);
 
 /// Diagnoses the recording against the plant and writes diagnosis.json, plant.yaml (the extended plant), replay.csv,
 /// evidence.csv and report.html into `request.out`, which this process holds meanwhile; `progress` takes each line

@@ -20,21 +20,21 @@ RecordedLog read_recorded_log(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot be read");
   RecordedLog log;
   log.path = path;
-  double first_stamp = 0.0;
+  std::int64_t first_stamp = 0;      // us
   double last_sensor_counter = -1.0; // of the last Sensor frame read, which a recorded answer echoes
   FrameLogReader frames(in, path);
   while (const std::optional<LogEntry> entry = frames.next()) {
     const auto where = [&] { return path + ":" + std::to_string(frames.line()) + ": "; };
-    if (entry->remote) continue;
+    if (entry->kind != FrameKind::data) continue;
     const CanFrame& frame = entry->frame;
     if (frame.id == Message<Sensor>::spec.id) {
       Sensor sensor;
       if (decode(frame, sensor) != DecodeStatus::ok)
         throw std::runtime_error(where() + "a Sensor frame that does not decode");
       last_sensor_counter = sensor.sensor_counter;
-      if (log.sensor_time.empty()) first_stamp = entry->time;
+      if (log.sensor_time.empty()) first_stamp = entry->time_us;
       log.sensor_inputs.push_back(log.inputs.size());
-      log.sensor_time.push_back(entry->time - first_stamp);
+      log.sensor_time.push_back(static_cast<double>(entry->time_us - first_stamp) * 1e-6);
       log.recorded_valve.emplace_back();
       log.inputs.push_back(frame);
     } else if (frame.id == Message<MotionCommand>::spec.id || frame.id == Message<EmergencyStop>::spec.id) {

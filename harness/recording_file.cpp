@@ -42,11 +42,13 @@ diagnose::Recording read_csv_recording(const std::string& path) {
 /// The sensor samples of a frame log (candump, ASC, TRC) in order, each with the valve command that answered it
 /// (SensorCounterEcho), or the one before when none did (the valve holds it). Time is the sample count times the median
 /// period of the log's time stamps, since a real-time log's stamps carry the host's jitter, and counts from the first
-/// Sensor frame: a log's stamps are epoch times (candump -l, frames.log).
-diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstream& in) {
+/// Sensor frame: a log's stamps are epoch times (candump -l, frames.log). Error, remote and CAN FD frames and those of
+/// other interfaces are counted in `content` and skipped.
+diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstream& in, const std::string& interface,
+                                             FrameLogContent& content) {
   diagnose::Recording r;
   r.source = path;
-  std::vector<double> stamps;
+  std::vector<std::int64_t> stamps; // us
   std::vector<int> counters;
   std::vector<size_t> lines; // of each Sensor frame, for messages
   double valve = 0.0;
@@ -56,6 +58,12 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
   } catch (const std::runtime_error& e) {
     throw RecordingError(e.what());
   }
+  content.format = protocol::to_string(log->format());
+  content.interface = interface;
+  const auto is_rig_frame = [](const protocol::CanFrame& frame) {
+    return frame.id == protocol::Message<protocol::Sensor>::spec.id ||
+           frame.id == protocol::Message<protocol::ValveCommand>::spec.id;
+  };
   while (true) {
     std::optional<protocol::LogEntry> entry;
     try {
@@ -66,7 +74,25 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
     if (!entry) break;
     const size_t number = log->line();
     const protocol::CanFrame& frame = entry->frame;
-    if (frame.id == protocol::Message<protocol::Sensor>::spec.id && !entry->remote) {
+    if (!interface.empty() && entry->interface != interface) {
+      ++content.other_interface_frames;
+      continue;
+    }
+    if (entry->kind != protocol::FrameKind::data) {
+      ++(entry->kind == protocol::FrameKind::error    ? content.error_frames
+         : entry->kind == protocol::FrameKind::remote ? content.remote_frames
+                                                      : content.fd_frames);
+      continue;
+    }
+    if (!is_rig_frame(frame)) continue;
+    if (content.interface.empty()) content.interface = entry->interface; // the first to carry the rig's frames
+    if (entry->interface != content.interface)
+      throw RecordingError(fmt::format("{}:{}: the rig's frames (Sensor 0x{:X}, ValveCommand 0x{:X}) are on "
+                                       "interfaces '{}' and '{}': choose one with --interface NAME",
+                                       path, number, protocol::Message<protocol::Sensor>::spec.id,
+                                       protocol::Message<protocol::ValveCommand>::spec.id, content.interface,
+                                       entry->interface));
+    if (frame.id == protocol::Message<protocol::Sensor>::spec.id) {
       protocol::Sensor sensor;
       if (protocol::decode(frame, sensor) != protocol::DecodeStatus::ok)
         throw RecordingError(path + ":" + std::to_string(number) + ": a Sensor frame that does not decode");
@@ -77,12 +103,12 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
                              std::to_string(counters.back()) + " to " + std::to_string(counter) +
                              ": samples are missing (a gap)");
       counters.push_back(counter);
-      stamps.push_back(entry->time);
+      stamps.push_back(entry->time_us);
       lines.push_back(number);
       r.z.push_back(sensor.position);
       r.p_rel.push_back(sensor.pressure);
       r.v.push_back(valve);
-    } else if (frame.id == protocol::Message<protocol::ValveCommand>::spec.id && !entry->remote) {
+    } else {
       protocol::ValveCommand command;
       if (protocol::decode(frame, command) != protocol::DecodeStatus::ok)
         throw RecordingError(path + ":" + std::to_string(number) + ": a ValveCommand frame that does not decode");
@@ -90,17 +116,21 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
       if (!counters.empty() && static_cast<int>(command.sensor_counter_echo) == counters.back()) r.v.back() = valve;
     }
   }
+  if (!interface.empty() && stamps.empty())
+    throw RecordingError(path + ": no Sensor frame on interface '" + interface + "' (--interface)");
   if (stamps.size() < 3) throw RecordingError(path + ": fewer than 3 Sensor frames");
-  const double period = diagnose::median_step(stamps);
+  // In whole us from the first stamp: integers a double holds exactly, so that the median step is the log's own.
+  std::vector<double> micros(stamps.size());
+  for (size_t k = 0; k < stamps.size(); ++k) micros[k] = static_cast<double>(stamps[k] - stamps.front());
+  const double period = diagnose::median_step(micros) * 1e-6;
   if (!(period > 0.0)) throw RecordingError(path + ": the Sensor frames' time stamps do not increase");
   // The 8-bit counter hides a gap of 256 frames: the stamps show it, beyond what a host's jitter delays a frame.
   for (size_t k = 1; k < stamps.size(); ++k)
-    if (stamps[k] - stamps[k - 1] > stamp_gap_periods * period)
+    if (const double step = (micros[k] - micros[k - 1]) * 1e-6; step > stamp_gap_periods * period)
       throw RecordingError(fmt::format("{}:{}: the Sensor frames' time stamps step by {:.4g} s where the period is "
                                        "{:.4g} s: about {} frames are missing (a gap the counter, which wraps at "
                                        "256, does not show)",
-                                       path, lines[k], stamps[k] - stamps[k - 1], period,
-                                       std::lround((stamps[k] - stamps[k - 1]) / period) - 1));
+                                       path, lines[k], step, period, std::lround(step / period) - 1));
   for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(static_cast<double>(k) * period);
   return r;
 }
@@ -140,7 +170,7 @@ bool looks_like_yaml(const std::string& line) {
 
 } // namespace
 
-diagnose::Recording read_recording(const std::string& path) {
+RecordingFile read_recording(const std::string& path, const std::string& interface) {
   if (const std::string problem = file::input_file_problem(path); !problem.empty())
     throw RecordingError(path + ": " + problem);
   std::ifstream in(path, std::ios::binary);
@@ -155,9 +185,15 @@ diagnose::Recording read_recording(const std::string& path) {
   in.seekg(0);
   if (looks_like_yaml(content)) refuse_yaml(path, in);
   // Told by content: a frame log of a tool this program reads, else the CSV of a run or a rig's own logger.
-  if (protocol::FrameLogReader::tell(first)) return read_frame_log_recording(path, in);
+  if (protocol::FrameLogReader::tell(first)) {
+    FrameLogContent content;
+    diagnose::Recording recording = read_frame_log_recording(path, in, interface, content);
+    return {std::move(recording), std::move(content)};
+  }
   in.close();
-  return read_csv_recording(path);
+  if (!interface.empty())
+    throw RecordingError(path + ": --interface " + interface + " is for frame logs; this is a CSV recording");
+  return {read_csv_recording(path), std::nullopt};
 }
 
 } // namespace pta::harness

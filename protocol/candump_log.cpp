@@ -114,8 +114,8 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
       std::from_chars(stamp.data() + dot + 1, stamp.data() + stamp.size(), micros).ptr != stamp.data() + stamp.size() ||
       whole < 0 || micros < 0)
     return refuse(error, "timestamp is not a number");
-  entry.time = static_cast<double>(whole) + static_cast<double>(micros) * 1e-6;
-  if (entry.time > max_timestamp) return refuse(error, "timestamp beyond 1e10 s");
+  if (static_cast<double>(whole) > max_timestamp) return refuse(error, "timestamp beyond 1e10 s");
+  entry.time_us = whole * 1'000'000 + micros;
   std::string_view rest = line.substr(close + 1);
   if (rest.empty() || rest.front() != ' ') return refuse(error, "no interface after the timestamp");
   rest.remove_prefix(1);
@@ -132,6 +132,11 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
   }
   const size_t hash = frame.find('#');
   if (hash != 3 && hash != 8) return refuse(error, "id must have 3 (standard) or 8 (extended) hex digits before '#'");
+  // CAN FD (can-utils' "ID##FLAGS DATA"): not a frame of the rig's protocol, counted by whoever reads the log.
+  if (frame.substr(hash).starts_with("##")) {
+    entry.kind = FrameKind::fd;
+    return entry;
+  }
   std::uint32_t id = 0;
   for (size_t k = 0; k < hash; ++k) {
     const int digit = hex_digit(frame[k]);
@@ -139,11 +144,17 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
     id = id << 4 | static_cast<std::uint32_t>(digit);
   }
   entry.frame.extended = hash == 8;
+  // An error frame: SocketCAN's CAN_ERR_FLAG in the id, the error class below it, its data the details.
+  if (constexpr std::uint32_t error_flag = 0x20000000;
+      entry.frame.extended && (id & error_flag) != 0 && id <= 0x3FFFFFFF) {
+    entry.kind = FrameKind::error;
+    return entry;
+  }
   if (entry.frame.extended ? id > 0x1FFFFFFF : id > 0x7FF) return refuse(error, "id out of range");
   entry.frame.id = id;
   std::string_view data = frame.substr(hash + 1);
   if (data == "R") {
-    entry.remote = true;
+    entry.kind = FrameKind::remote;
     return entry;
   }
   if (data.size() % 2 != 0 || data.size() > 16) return refuse(error, "data must be 0 to 8 bytes of 2 hex digits");

@@ -4,6 +4,8 @@
 //   (1436509053.249713) vcan0 123#DEADBEEF      standard id: 3 hex digits, data: 2 hex digits per byte
 //   (0.001000) vcan0 00000123#                  extended id: 8 hex digits; no data
 //   (0.002000) vcan0 123#R                      remote request
+//   (0.003000) can0 20000080#0000000000000000   error frame: CAN_ERR_FLAG (0x20000000) in an extended id
+//   (0.004000) can0 123##1DEADBEEF              CAN FD: '##', a flags digit, up to 64 data bytes
 //
 // The timestamp has exactly 6 decimals. One writer and one reader, shared by recording and replay.
 
@@ -11,6 +13,7 @@
 #include "protocol/codec.hpp"
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -19,11 +22,16 @@
 
 namespace pta::protocol {
 
+/// What a logged line carries: a data frame (the only kind the rig's protocol sends), a remote request, an error
+/// frame or a CAN FD frame. Readers return every kind, so that what reads a log can count what it skips.
+enum class FrameKind { data, remote, error, fd };
+
 struct LogEntry {
-  double time = 0.0; ///< s (epoch or emulated time)
+  std::int64_t time_us = 0; ///< us (epoch or emulated time), whole as logs stamp them: a difference is exact
   std::string interface;
-  CanFrame frame;
-  bool remote = false;
+  CanFrame frame; ///< data frames: the frame; remote: its id; error and CAN FD: nothing read
+  FrameKind kind = FrameKind::data;
+  [[nodiscard]] double seconds() const { return static_cast<double>(time_us) * 1e-6; }
 };
 
 /// s: the latest timestamp the log and socketcand formats carry here (the year 2286 as epoch time), the last whose

@@ -116,7 +116,7 @@ std::optional<LogEntry> FrameLogReader::next() {
 
 // Vector ASC: "TIME CHANNEL ID[x] Rx|Tx d DLC B0 B1 ... [attributes]" (r for a remote frame), after a header whose
 // "base hex|dec timestamps absolute|relative" line says how to read ids, bytes and stamps. Other events (start of
-// measurement, error frames, statistics, status) are skipped.
+// measurement, statistics, status) are skipped; error frames and CAN FD frames are returned as such.
 std::optional<LogEntry> FrameLogReader::asc_frame() {
   const std::string_view line = trimmed(text_);
   if (starts_with(line, "base ")) {
@@ -135,11 +135,22 @@ std::optional<LogEntry> FrameLogReader::asc_frame() {
   if (!stamp) fail("not an ASC event: it does not start with a time stamp in s");
   const double time = asc_relative_ ? asc_last_time_ + *stamp : *stamp;
   asc_last_time_ = time;
+  LogEntry entry;
+  entry.time_us = std::llround(time * 1e6);
+  // "TIME CHANNEL ErrorFrame ..." and "TIME CANFD CHANNEL Rx|Tx ...": frames of other kinds, returned for counting.
+  if (t.size() >= 3 && integer(t[1], 10) && t[2] == "ErrorFrame") {
+    entry.interface = "can" + t[1];
+    entry.kind = FrameKind::error;
+    return entry;
+  }
+  if (t.size() >= 3 && t[1] == "CANFD" && integer(t[2], 10)) {
+    entry.interface = "can" + t[2];
+    entry.kind = FrameKind::fd;
+    return entry;
+  }
   const bool frame = t.size() >= 5 && integer(t[1], 10) && (t[3] == "Rx" || t[3] == "Tx");
   if (!frame) return std::nullopt; // another event of the log
   const int base = asc_decimal_ids_ ? 10 : 16;
-  LogEntry entry;
-  entry.time = time;
   entry.interface = "can" + t[1];
   std::string_view id = t[2];
   entry.frame.extended = !id.empty() && id.back() == 'x';
@@ -149,7 +160,7 @@ std::optional<LogEntry> FrameLogReader::asc_frame() {
     fail("an ASC frame's id '" + t[2] + "' is not one");
   entry.frame.id = *value;
   if (t[4] == "r") {
-    entry.remote = true;
+    entry.kind = FrameKind::remote;
     return entry;
   }
   if (t[4] != "d" || t.size() < 6) fail("an ASC frame needs 'd DLC BYTES' or 'r' after its direction");
@@ -166,8 +177,8 @@ std::optional<LogEntry> FrameLogReader::asc_frame() {
 }
 
 // PEAK TRC. 1.x: "N) OFFSET_MS [Rx|Tx] ID DLC BYTES|RTR"; 2.x: the columns of $COLUMNS (2.0: N O T I d l D), with
-// the type DT for a data frame and RR for a remote one. Ids of 8 hex digits are extended. Error, warning and event
-// records are skipped.
+// the type DT for a data frame and RR for a remote one. Ids of 8 hex digits are extended. Error records (1.x Error,
+// 2.x ER) and CAN FD ones (FD, FB, FE, BI) are returned as such; warnings and events are skipped.
 std::optional<LogEntry> FrameLogReader::trc_frame() {
   const std::string_view line = trimmed(text_);
   if (starts_with(line, ";$FILEVERSION=")) {
@@ -193,7 +204,8 @@ std::optional<LogEntry> FrameLogReader::trc_frame() {
     if (t.size() < 4 || t[0].back() != ')') fail("not a PEAK TRC 1.x record 'N) OFFSET [TYPE] ID DLC BYTES'");
     offset = t[k++];
     if (t[k] == "Rx" || t[k] == "Tx") ++k;
-    else if (t[k] == "Error" || t[k] == "Warng") return std::nullopt;
+    else if (t[k] == "Error") type = "ER", ++k;
+    else if (t[k] == "Warng") return std::nullopt;
     if (t.size() < k + 2) fail("a PEAK TRC record without an id and a DLC");
     id = t[k++];
     length = t[k++];
@@ -212,14 +224,21 @@ std::optional<LogEntry> FrameLogReader::trc_frame() {
       else if (column == "l" || (column == "L" && length.empty())) length = t[k];
       ++k;
     }
-    if (type != "DT" && type != "RR") return std::nullopt; // errors, events, CAN FD
-    if (id.empty() || length.empty() || data_from == 0) fail("a PEAK TRC record without an id, a length or data");
   }
   const std::optional<double> milliseconds = number(offset);
   if (!milliseconds) fail("a PEAK TRC record's time offset '" + offset + "' is not a number of ms");
   LogEntry entry;
-  entry.time = *milliseconds * 1e-3;
+  entry.time_us = std::llround(*milliseconds * 1e3);
   entry.interface = "trc";
+  // Error frames, and CAN FD data, bit-rate-switched and error-state frames: returned for counting; other
+  // records (events, status, warnings) skipped.
+  if (type == "ER" || type == "FD" || type == "FB" || type == "FE" || type == "BI") {
+    entry.kind = type == "ER" ? FrameKind::error : FrameKind::fd;
+    return entry;
+  }
+  if (type != "DT" && type != "RR") return std::nullopt;
+  if (trc_major_ == 2 && (id.empty() || length.empty() || data_from == 0))
+    fail("a PEAK TRC record without an id, a length or data");
   entry.frame.extended = id.size() == 8;
   const std::optional<std::uint32_t> value = integer(id, 16);
   if (!value || *value > (entry.frame.extended ? 0x1FFFFFFFu : 0x7FFu)) fail("a PEAK TRC record's id '" + id + "'");
@@ -227,7 +246,7 @@ std::optional<LogEntry> FrameLogReader::trc_frame() {
   const std::optional<std::uint32_t> dlc = integer(length, 10);
   if (!dlc || *dlc > 8) fail("a PEAK TRC record's length '" + length + "' is not 0 to 8");
   if (type == "RR" || (data_from < t.size() && t[data_from] == "RTR")) {
-    entry.remote = true;
+    entry.kind = FrameKind::remote;
     return entry;
   }
   if (t.size() < data_from + *dlc) fail("a PEAK TRC record has fewer data bytes than its length " + length);

@@ -26,10 +26,10 @@ public:
   /// Looks at the first lines of `in` for its format; throws std::runtime_error naming `path` and the format's want
   /// when it is none of them.
   FrameLogReader(std::istream& in, std::string path);
-  /// The next frame (its time in s, as the log stamps it: epoch time or from the start of the measurement); nullopt
-  /// at the end. Lines that are events other than frames (ASC's "Start of measurement", error frames, status
-  /// lines; TRC's error and warning records) are skipped. Throws std::runtime_error "PATH:LINE: why" for a line of
-  /// the format that it cannot read.
+  /// The next frame of any kind (FrameKind; its time as the log stamps it: epoch time or from the start of the
+  /// measurement, in whole us); nullopt at the end. Lines that are events other than frames (ASC's "Start of
+  /// measurement", status lines; TRC's warnings and events) are skipped. Throws std::runtime_error "PATH:LINE: why"
+  /// for a line of the format that it cannot read.
   [[nodiscard]] std::optional<LogEntry> next();
   [[nodiscard]] FrameLogFormat format() const { return format_; }
   /// The line of the last frame returned, 1-based, for messages.

@@ -172,13 +172,14 @@ PYBIND11_MODULE(pta, m) {
   m.def(
       "diagnose",
       [](const std::string& recording, const std::string& plant, const std::string& out,
-         const std::vector<std::string>& candidates, int threads) {
+         const std::vector<std::string>& candidates, int threads, const std::string& interface) {
         harness::DiagnoseRequest request;
         request.recording = recording;
         request.plant = plant;
         if (!out.empty()) request.out = out;
         request.fit.candidates = candidates;
         request.fit.threads = threads;
+        request.interface = interface;
         std::string json;
         {
           py::gil_scoped_release released;
@@ -190,6 +191,7 @@ PYBIND11_MODULE(pta, m) {
       },
       py::arg("recording"), py::kw_only(), py::arg("plant"), py::arg("out") = "",
       py::arg("candidates") = std::vector<std::string>{}, py::arg("threads") = diagnose::Options{}.threads,
+      py::arg("interface") = "",
       "what the model gets wrong in a recording, as `pta-harness diagnose`: diagnosis.json as a dict, with 'out'");
 
   // The harness's errors as Python's: bad input is a ValueError naming the file and the rule, a held folder a

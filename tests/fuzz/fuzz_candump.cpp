@@ -14,10 +14,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::size_t start = 0; start <= text.size();) {
     const std::size_t end = std::min(text.find('\n', start), text.size());
     std::string error;
-    if (const auto entry = parse_log_line(text.substr(start, end - start), &error); entry && !entry->remote) {
-      const auto back = parse_log_line(format_log_line(entry->time, entry->interface, entry->frame));
+    if (const auto entry = parse_log_line(text.substr(start, end - start), &error);
+        entry && entry->kind == FrameKind::data) {
+      const auto back = parse_log_line(format_log_line(entry->seconds(), entry->interface, entry->frame));
       if (!back || back->interface != entry->interface || !(back->frame == entry->frame) ||
-          std::abs(back->time - entry->time) > 1e-6 * std::max(1.0, std::abs(entry->time)))
+          back->time_us != entry->time_us)
         std::abort();
     } else if (!entry && error.empty()) {
       std::abort(); // a refused line says why

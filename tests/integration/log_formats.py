@@ -3,9 +3,15 @@
 ASC by can-utils' log2asc and by python-can's ASCWriter, to PEAK TRC by python-can's TRCWriter, to candump lines
 with a trailing direction by python-can's CanutilsLogWriter, and to BLF by python-can's BLFWriter then back to ASC
 with `python3 -m can.logconvert`. `pta-harness diagnose` of each names the same cause with the same value, and
-`pta-harness replay --inproc` of each matches the build. A BLF file itself is refused by name (exit 2).
+`pta-harness replay --inproc` of each matches the build; the run's signals.csv names it too, within the stated
+uncertainty. A BLF file itself is refused by name (exit 2).
+
+A log as a rig writes it: frames.log with error frames (CAN_ERR_FLAG ids), remote requests and CAN FD lines added
+gives the same cause and counts each kind skipped (terminal and diagnosis.json); with the rig's Sensor frames also
+on a second interface it is refused naming both, and read with --interface, the other interface's frames counted.
 
 usage: log_formats.py WORK_DIR"""
+import json
 import os
 import re
 import subprocess
@@ -66,7 +72,7 @@ causes = {}
 for label, path in logs.items():
     slug = re.sub(r"[^a-z0-9]+", "-", label.lower())
     diagnosis = harness("diagnose", path, "--plant", PLANT, "--out", os.path.join(folder, "diagnose-" + slug))
-    named = re.findall(r"^cause: (\w+) = (\S+)", diagnosis.stdout, re.M)
+    named = re.findall(r"^cause: (\w+) = (\S+) \+- (\S+)", diagnosis.stdout, re.M)
     causes[label] = named
     check(diagnosis.returncode in (0, 1) and bool(named), f"diagnose of {label}: exit {diagnosis.returncode}, {named} "
                                                     f"{diagnosis.stderr.strip().splitlines()[-1:] if not named else ''}")
@@ -76,10 +82,70 @@ for label, path in logs.items():
           f"replay of {label}: exit {replay.returncode}: {verdict}")
 reference = causes["frames.log"]
 check(bool(reference) and reference[0][0] == "leak_conductance", f"frames.log names the leak: {reference}")
+# The frame logs hold the same frames and stamps in whole microseconds: the same values to 0.1 %.
 for label, named in causes.items():
-    same = [n for n, _ in named] == [n for n, _ in reference] and all(
-        abs(float(a) - float(b)) <= 1e-3 * abs(float(b)) for (_, a), (_, b) in zip(named, reference))
+    same = [n for n, *_ in named] == [n for n, *_ in reference] and all(
+        abs(float(a) - float(b)) <= 1e-3 * abs(float(b)) for (_, a, _), (_, b, _) in zip(named, reference))
     check(same, f"{label} gives the causes of frames.log: {named}")
+# The run's signals.csv: the same samples, the same values within the uncertainty either states.
+csv = harness("diagnose", os.path.join(folder, "run", "signals.csv"), "--plant", PLANT, "--out",
+              os.path.join(folder, "diagnose-csv"))
+from_csv = re.findall(r"^cause: (\w+) = (\S+) \+- (\S+)", csv.stdout, re.M)
+check([n for n, *_ in from_csv] == [n for n, *_ in reference] and all(
+    abs(float(a) - float(b)) <= max(float(u), float(w)) for (_, a, u), (_, b, w) in zip(from_csv, reference)),
+    f"signals.csv gives the causes of frames.log within their uncertainty: {from_csv} against {reference}")
+check(re.search(r"period 0.001 s", open(os.path.join(folder, "diagnose-frames-log", "report.html")).read()) is not None,
+      "frames.log of a 1 kHz run is read at a period of exactly 0.001 s")
+
+# A rig's log: other kinds of frames among the rig's, on its interface.
+lines = open(frames_log).read().splitlines(keepends=True)
+stamp = lambda line: line[:line.index(")") + 1]
+rig = []
+for k, line in enumerate(lines):
+    rig.append(line)
+    if k in (1000, 2000, 3000):
+        rig.append(f"{stamp(line)} vcan0 20000080#0000000000000000\n")  # an error frame: controller problem
+    if k in (1500, 2500):
+        rig.append(f"{stamp(line)} vcan0 100##1DEADBEEF\n")  # CAN FD on the rig's id
+    if k in (1700, 2700):
+        rig.append(f"{stamp(line)} vcan0 100#R\n")  # a remote request
+rig_log = os.path.join(folder, "rig.log")
+open(rig_log, "w").writelines(rig)
+diagnosis = harness("diagnose", rig_log, "--plant", PLANT, "--out", os.path.join(folder, "diagnose-rig"))
+named = re.findall(r"^cause: (\w+) = (\S+)", diagnosis.stdout, re.M)
+check(diagnosis.returncode == 0 and [n for n, _ in named] == [n for n, *_ in reference],
+      f"a log with error, remote and CAN FD frames is diagnosed alike: exit {diagnosis.returncode}, {named} "
+      f"{diagnosis.stderr.strip()[-300:]}")
+check("frame log (candump log): interface vcan0; skipped 3 error, 2 remote, 2 CAN FD frames and 0 of other "
+      "interfaces" in diagnosis.stdout, "the terminal counts the frames skipped")
+if diagnosis.returncode == 0:
+    skipped = json.load(open(os.path.join(folder, "diagnose-rig", "diagnosis.json")))["frame_log"]["skipped"]
+    check(skipped == {"error_frames": 3, "remote_frames": 2, "fd_frames": 2, "other_interface_frames": 0},
+          f"diagnosis.json counts them: {skipped}")
+# The same frames on a second interface too (a rig with two buses logged by one candump).
+two = []
+for line in rig:
+    two.append(line)
+    if " 100#" in line or " 110#" in line:
+        two.append(line.replace(" vcan0 ", " vcan1 "))
+two_log = os.path.join(folder, "two-interfaces.log")
+open(two_log, "w").writelines(two)
+refused = harness("diagnose", two_log, "--plant", PLANT, "--out", os.path.join(folder, "diagnose-two"))
+check(refused.returncode == 2 and re.search(r"two-interfaces.log:\d+: the rig's frames .* are on interfaces 'vcan0' and "
+                                             r"'vcan1': choose one with --interface", refused.stderr) is not None,
+      f"the rig's frames on two interfaces are refused naming both: exit {refused.returncode}: "
+      f"{refused.stderr.strip()[-300:]}")
+chosen = harness("diagnose", two_log, "--interface", "vcan0", "--plant", PLANT, "--out",
+                 os.path.join(folder, "diagnose-vcan0"))
+named = re.findall(r"^cause: (\w+) = (\S+)", chosen.stdout, re.M)
+others = sum(1 for line in two if " vcan1 " in line)
+check(chosen.returncode == 0 and [n for n, _ in named] == [n for n, *_ in reference] and
+      f"and {others} of other interfaces" in chosen.stdout,
+      f"--interface vcan0 reads the one, counting the {others} frames of the other: exit {chosen.returncode}, {named}")
+missing = harness("diagnose", two_log, "--interface", "can7", "--plant", PLANT, "--out",
+                  os.path.join(folder, "diagnose-can7"))
+check(missing.returncode == 2 and "no Sensor frame on interface 'can7' (--interface)" in missing.stderr,
+      f"an interface without the rig's frames is refused: exit {missing.returncode}")
 
 refused = harness("diagnose", blf, "--plant", PLANT, "--out", os.path.join(folder, "diagnose-blf"))
 check(refused.returncode == 2 and "Vector BLF" in refused.stderr and "can.logconvert" in refused.stderr,

@@ -281,11 +281,26 @@ TEST(CandumpLog, LinesRoundTripInTheCandumpFormat) {
   ASSERT_TRUE(entry);
   EXPECT_EQ(entry->frame, frame);
   EXPECT_EQ(entry->interface, "vcan0");
-  EXPECT_NEAR(entry->time, 1436509053.249713, 1e-6);
+  EXPECT_EQ(entry->time_us, 1436509053249713);
   const CanFrame extended{0x1234567, 0, true, {}};
   EXPECT_EQ(format_log_line(0.0015, "can0", extended), "(0.001500) can0 01234567#");
   EXPECT_EQ(parse_log_line("(0.001500) can0 01234567#")->frame, extended);
-  EXPECT_TRUE(parse_log_line("(0.002000) vcan0 123#R")->remote);
+  EXPECT_EQ(parse_log_line("(0.002000) vcan0 123#R")->kind, FrameKind::remote);
+}
+
+// What a rig's candump log holds beside data frames: error frames (CAN_ERR_FLAG in the id) and CAN FD frames
+// ('##') are read as such, not refused; stamps are whole microseconds, so that steps between epoch stamps are exact.
+TEST(CandumpLog, StampsAreWholeMicrosecondsAndOtherFramesHaveTheirKind) {
+  EXPECT_EQ(parse_log_line("(1797489765.000999) can0 20000080#0000000000000000")->kind, FrameKind::error);
+  EXPECT_EQ(parse_log_line("(1797489765.001000) can0 100##1DEADBEEF")->kind, FrameKind::fd);
+  const auto a = parse_log_line("(1797489765.001000) can0 100#01"),
+             b = parse_log_line("(1797489765.002000) can0 100#02");
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->kind, FrameKind::data);
+  EXPECT_EQ(b->time_us - a->time_us, 1000);
+  std::string error;
+  EXPECT_FALSE(parse_log_line("(0.001000) can0 40000080#00", &error));
+  EXPECT_EQ(error, "id out of range");
 }
 
 /// Every frame of `text` read as a frame log (nullopt-terminated), or the error's text.
@@ -309,18 +324,23 @@ TEST(FrameLog, VectorAscIsReadByItsContent) {
       "// version 9.0.0\nBegin Triggerblock Fri Dec 18 10:00:00.000 am 2026\n   0.000000 Start of measurement\n"
       "   0.001000 1  100             Rx   d 2 50 46  Length = 0 BitCount = 0 ID = 256\n"
       "   0.001200 1  110             Tx   d 1 7F\n   0.001300 1  ErrorFrame\n"
-      "   0.002000 1  1234567x        Rx   r\nEnd TriggerBlock\n");
+      "   0.002000 1  1234567x        Rx   r\n   0.002100 CANFD   2 Rx        100  1 0 8 8 01 02 03 04 05 06 07 08\n"
+      "End TriggerBlock\n");
   ASSERT_EQ(error, "");
-  ASSERT_EQ(frames.size(), 3u);
+  ASSERT_EQ(frames.size(), 5u);
   EXPECT_EQ(frames[0].frame, (CanFrame{0x100, 2, false, {0x50, 0x46}}));
-  EXPECT_DOUBLE_EQ(frames[0].time, 0.001);
+  EXPECT_EQ(frames[0].time_us, 1000);
   EXPECT_EQ(frames[1].frame, (CanFrame{0x110, 1, false, {0x7F}}));
-  EXPECT_TRUE(frames[2].remote && frames[2].frame.extended && frames[2].frame.id == 0x1234567);
+  EXPECT_EQ(frames[2].kind, FrameKind::error);
+  EXPECT_EQ(frames[2].interface, "can1");
+  EXPECT_TRUE(frames[3].kind == FrameKind::remote && frames[3].frame.extended && frames[3].frame.id == 0x1234567);
+  EXPECT_EQ(frames[4].kind, FrameKind::fd);
+  EXPECT_EQ(frames[4].interface, "can2");
   const auto [relative, relative_error] =
       read_frame_log("base dec timestamps relative\n0.5 1 256 Rx d 1 80\n0.25 1 256 Rx d 1 81\n");
   ASSERT_EQ(relative_error, "");
   ASSERT_EQ(relative.size(), 2u);
-  EXPECT_DOUBLE_EQ(relative[1].time, 0.75);
+  EXPECT_EQ(relative[1].time_us, 750000);
   EXPECT_EQ(relative[1].frame, (CanFrame{256, 1, false, {81}}));
 }
 
@@ -330,18 +350,22 @@ TEST(FrameLog, PeakTrcVersionsOneAndTwoAreRead) {
       ";$FILEVERSION=1.1\n;$STARTTIME=46000.5\n;   Message Number\n     1)         1.5  Rx         0100  2  50 46\n"
       "     2)         2.0  Error      0000  0\n     3)         3.0  Tx     00012345  1  01\n");
   ASSERT_EQ(one_error, "");
-  ASSERT_EQ(one.size(), 2u);
-  EXPECT_DOUBLE_EQ(one[0].time, 1.5e-3);
+  ASSERT_EQ(one.size(), 3u);
+  EXPECT_EQ(one[0].time_us, 1500);
   EXPECT_EQ(one[0].frame, (CanFrame{0x100, 2, false, {0x50, 0x46}}));
-  EXPECT_TRUE(one[1].frame.extended);
+  EXPECT_EQ(one[1].kind, FrameKind::error);
+  EXPECT_TRUE(one[2].frame.extended);
   const auto [two, two_error] = read_frame_log(
       ";$FILEVERSION=2.1\n;$COLUMNS=N,O,T,B,I,d,R,L,D\n      1         1.100 DT 1      0100 Rx -  2    50 46\n"
-      "      2         1.200 ER 1      0000 Rx -  0\n      3         1.300 RR 1      0110 Tx -  1\n");
+      "      2         1.200 ER 1      0000 Rx -  0\n      3         1.300 RR 1      0110 Tx -  1\n"
+      "      4         1.400 FD 1      0100 Rx -  8    01 02 03 04 05 06 07 08\n");
   ASSERT_EQ(two_error, "");
-  ASSERT_EQ(two.size(), 2u);
-  EXPECT_DOUBLE_EQ(two[0].time, 1.1e-3);
+  ASSERT_EQ(two.size(), 4u);
+  EXPECT_EQ(two[0].time_us, 1100);
   EXPECT_EQ(two[0].frame, (CanFrame{0x100, 2, false, {0x50, 0x46}}));
-  EXPECT_TRUE(two[1].remote);
+  EXPECT_EQ(two[1].kind, FrameKind::error);
+  EXPECT_EQ(two[2].kind, FrameKind::remote);
+  EXPECT_EQ(two[3].kind, FrameKind::fd);
 }
 
 // What is none of them is refused by name and line: BLF, a text of another kind, a frame line that is not one.
