@@ -330,13 +330,21 @@ std::vector<Phase> phases_of(const Recording& r, const ReplayData& data) {
           {"moving", [&rate](size_t k) { return std::abs(rate[k]) >= 1e-3; }}};
 }
 
-/// Where the extended model's misfit beyond the floor remains, per channel that misses: the phase it is largest in,
-/// and the signal its residual follows most (velocity, travel, pressure, time), in words.
-std::string where_it_remains(const Recording& r, const ReplayData& data, const Diagnosis& d, double multiple) {
+/// A channel the extended model misses by more than floor_multiple floors: by how much, in which phase most, and the
+/// signal its residual follows most.
+struct Miss {
+  const char* channel;
+  double rms = 0.0, floor = 0.0, unit = 1.0; ///< m or Pa; unit: the factor to unit_name
+  const char* unit_name;
+  const char* worst_phase = "";
+  double worst_rms = 0.0;
+  const char* follows = ""; ///< velocity, travel, pressure or time
+  double correlation = 0.0;
+};
+
+std::vector<Miss> misses_of(const Recording& r, const ReplayData& data, const Diagnosis& d, double multiple) {
   const std::vector<Phase> phases = phases_of(r, data);
   const auto& rate = data.z.rate;
-  std::ostringstream out;
-  out.precision(3);
   const struct {
     const char* name;
     const std::vector<double>& measured;
@@ -346,31 +354,98 @@ std::string where_it_remains(const Recording& r, const ReplayData& data, const D
     bool z;
   } channels[] = {{"z", r.z, d.extended_prediction.z, d.after.rms_z, d.floor_z, 1e6, "um", true},
                   {"p_rel", r.p_rel, d.extended_prediction.p_rel, d.after.rms_p, d.floor_p, 1.0, "Pa", false}};
+  std::vector<Miss> misses;
   for (const auto& c : channels) {
     if (c.rms <= multiple * c.floor) continue;
+    Miss m{c.name, c.rms, c.floor, c.unit, c.unit_name};
     std::vector<double> residual(c.measured.size(), NAN);
     for (size_t k = 0; k < residual.size() && k < c.predicted.size(); ++k) residual[k] = c.predicted[k] - c.measured[k];
-    const char* worst_phase = "";
-    double worst_rms = -1.0;
+    m.worst_rms = -1.0;
     for (const auto& [name, include] : phases) {
       const Agreement a = agreement(r, d.extended_prediction, include);
       const double rms = c.z ? a.rms_z : a.rms_p;
-      if (a.samples > 0 && rms > worst_rms) worst_rms = rms, worst_phase = name;
+      if (a.samples > 0 && rms > m.worst_rms) m.worst_rms = rms, m.worst_phase = name;
     }
     const std::pair<const char*, const std::vector<double>*> signals[] = {
         {"velocity", &rate}, {"travel", &r.z}, {"pressure", &r.p_rel}, {"time", &r.t}};
-    const char* follows = "";
-    double strongest = 0.0;
     for (const auto& [name, signal] : signals)
-      if (const double rho = correlation(residual, *signal); std::abs(rho) > std::abs(strongest))
-        strongest = rho, follows = name;
+      if (const double rho = correlation(residual, *signal); std::abs(rho) > std::abs(m.correlation))
+        m.correlation = rho, m.follows = name;
+    misses.push_back(m);
+  }
+  return misses;
+}
+
+/// Where the extended model's misfit beyond the floor remains, per channel that misses, in words.
+std::string where_it_remains(const std::vector<Miss>& misses) {
+  std::ostringstream out;
+  out.precision(3);
+  for (const Miss& m : misses) {
     if (!out.str().empty()) out << "; ";
-    out << c.name << " misses by " << c.rms * c.unit << " " << c.unit_name << " RMS, " << c.rms / c.floor
-        << " times its noise floor of " << c.floor * c.unit << " " << c.unit_name << ": most while " << worst_phase
-        << " (" << worst_rms * c.unit << " " << c.unit_name << " RMS), and the residual follows " << follows
-        << " (correlation " << strongest << ")";
+    out << m.channel << " misses by " << m.rms * m.unit << " " << m.unit_name << " RMS, " << m.rms / m.floor
+        << " times its noise floor of " << m.floor * m.unit << " " << m.unit_name << ": most while " << m.worst_phase
+        << " (" << m.worst_rms * m.unit << " " << m.unit_name << " RMS), and the residual follows " << m.follows
+        << " (correlation " << m.correlation << ")";
   }
   return out.str();
+}
+
+/// What the residual following a signal points at: the family of effects to add and what to record to show it.
+struct Advice {
+  std::string_view follows, family, record;
+};
+constexpr Advice advice_table[] = {
+    {"velocity",
+     "a friction or damping law of another form (breakaway, stick at the holds, viscous growing with speed) or a "
+     "sensor's lag: add a candidate of the friction family (model/quantities.hpp)",
+     "slow moves (1 to 5 mm/s) and fast ones over the whole travel, with holds of 2 s between them, 60 s or more"},
+    {"travel",
+     "an effect that changes along the travel (friction or stiffness that depend on z, an error of the maps): add a "
+     "candidate with that dependence, or fit the maps again (pta-harness fit-maps)",
+     "holds of 2 s at 5 or more travels across the maps' range, 60 s or more"},
+    {"pressure",
+     "an effect that grows with the pressure (a leak of another law, a flow function of another shape, an error of "
+     "the force map): add a candidate of the valve or gas family",
+     "pressure steps from low and from high pressure, each followed by a hold of 3 s with the valve closed, 60 s or "
+     "more"},
+    {"time",
+     "a drift (the supply pressure, a leak or the temperature changing during the recording): diagnose the first "
+     "and the last third apart and compare their values",
+     "the same moves at the start and at the end of a longer recording, 120 s or more"},
+};
+
+/// The signal whose advice fits a channel's miss: what its residual follows where that is clear (|correlation| of
+/// 0.3 or more); else, and where friction is already named and z still misses, what its phase points at (moving or
+/// holding: friction or a lag; filling or venting: the valve or the gas).
+std::string_view advice_key(const Miss& m, const Diagnosis& d) {
+  const bool friction_named = std::any_of(d.causes.begin(), d.causes.end(), [](const Cause& c) {
+    return c.effect == "coulomb_friction" || c.effect == "stribeck_friction";
+  });
+  if (std::string_view(m.channel) == "z" && friction_named) return "velocity";
+  if (std::abs(m.correlation) >= 0.3) return m.follows;
+  const std::string_view phase = m.worst_phase;
+  return phase == "filling" || phase == "venting" ? "pressure" : "velocity";
+}
+
+/// What to do after an `unexplained` or `ambiguous` verdict: for each channel that misses, the family of effects
+/// its residual points at and what to record; for alternatives, the excitation that separates each pair.
+std::string next_step_for(const Diagnosis& d, const std::vector<Miss>& misses) {
+  std::string out;
+  if (!misses.empty() && !d.causes.empty()) {
+    out = "the causes named (";
+    for (size_t i = 0; i < d.causes.size(); ++i) out += (i > 0 ? ", " : "") + d.causes[i].effect;
+    out += ") explain part of the misfit; the law of one may differ from its candidate's";
+  }
+  for (const Miss& m : misses)
+    for (const Advice& a : advice_table)
+      if (a.follows == advice_key(m, d))
+        out += (out.empty() ? "" : "; ") + std::string(m.channel) + " (most while " + m.worst_phase +
+               ", the residual following " + m.follows + "): " + std::string(a.family) + "; record " +
+               std::string(a.record);
+  for (const Alternative& a : d.alternatives)
+    out += (out.empty() ? "" : "; ") + std::string("to tell ") + a.replaces + " from " + a.by + ", record " +
+           a.separation + ", 30 s or more, and diagnose the two recordings together";
+  return out;
 }
 
 /// The candidates asked for by name, or every one.
@@ -637,7 +712,9 @@ void conclude(Diagnosis& d, const Recording& recording, const ReplayData& data, 
               : d.causes.empty()    ? Verdict::none
               : d.ambiguous.empty() ? Verdict::cause
                                     : Verdict::ambiguous;
-  if (!fits) d.remains = where_it_remains(recording, data, d, options.floor_multiple);
+  const std::vector<Miss> misses = misses_of(recording, data, d, options.floor_multiple);
+  if (!fits) d.remains = where_it_remains(misses);
+  if (d.verdict == Verdict::unexplained || d.verdict == Verdict::ambiguous) d.next_step = next_step_for(d, misses);
 }
 
 } // namespace
@@ -656,6 +733,7 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
                    const std::function<void(const std::string&)>& progress) {
   Diagnosis d;
   d.period = check_recording(recording, *nominal.plant);
+  d.gaps = gaps_of(recording, d.period);
   ReplayData data = prepare_replay(recording, d.period, options.segment_duration);
   if (data.segments.size() < 3)
     throw RecordingError(recording.source + ": too short for three segments of " +

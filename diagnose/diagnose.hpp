@@ -104,9 +104,10 @@ enum class Verdict { none, cause, ambiguous, unexplained };
 
 struct Diagnosis {
   Verdict verdict = Verdict::none;
-  double floor_z = 0.0, floor_p = 0.0;   ///< m, Pa: each channel's noise, estimated from the recording
-  std::string remains;                   ///< unexplained: where the misfit remains (phase, what it follows)
-  std::vector<Cause> causes;             ///< in the order found
+  double floor_z = 0.0, floor_p = 0.0; ///< m, Pa: each channel's noise, estimated from the recording
+  std::string remains;                 ///< unexplained: where the misfit remains (phase, what it follows)
+  std::string next_step;     ///< unexplained or ambiguous: the family of effects to add, what to record and how long
+  std::vector<Cause> causes; ///< in the order found
   std::vector<std::string> ambiguous;    ///< the first cause with alternatives and the candidates that can replace it
   std::string separation;                ///< the excitation that would tell them apart
   std::vector<Alternative> alternatives; ///< every set one replacement away that fits about as well
@@ -118,6 +119,7 @@ struct Diagnosis {
   Evidence evidence;                   ///< of the nominal model
   double scale_z = 0.0, scale_p = 0.0; ///< m, Pa: the nominal misfit the residuals are divided by
   double period = 0.0;                 ///< s
+  std::vector<Gap> gaps;               ///< of the recording: no segment spans one
 };
 
 /// A candidate asked for by name that the recording does not excite, or an unknown name.

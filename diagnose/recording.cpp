@@ -58,6 +58,14 @@ double fastest_pressure_rate(const model::Plant& plant) {
   return gas.polytropic_exponent * flow * gas.gas_constant * gas.temperature / smallest;
 }
 
+std::vector<Gap> gaps_of(const Recording& r, double period) {
+  std::vector<Gap> gaps;
+  for (size_t k = 1; k < r.size(); ++k)
+    if (const double step = r.t[k] - r.t[k - 1]; step > 1.5 * period)
+      gaps.push_back({k, r.t[k - 1], step, static_cast<size_t>(std::lround(step / period) - 1)});
+  return gaps;
+}
+
 double check_recording(const Recording& r, const model::Plant& plant) {
   const size_t n = r.size();
   if (r.v.size() != n || r.z.size() != n || r.p_rel.size() != n)
@@ -81,15 +89,26 @@ double check_recording(const Recording& r, const model::Plant& plant) {
          << shortest_period << ", " << longest_period << "] s; milliseconds?)";
     refuse(r, 1, rule.str());
   }
+  size_t missing = 0;
   for (size_t k = 1; k < n; ++k) {
-    const double step = r.t[k] - r.t[k - 1];
-    if (step > 1.5 * period || step < 0.5 * period) {
-      std::ostringstream rule;
-      rule.precision(6);
-      rule << "a step of " << step << " s where the recording's period is " << period
-           << " s: samples are missing (a gap) or time is irregular";
+    const double periods = (r.t[k] - r.t[k - 1]) / period;
+    std::ostringstream rule;
+    rule.precision(6);
+    rule << "a step of " << r.t[k] - r.t[k - 1] << " s where the recording's period is " << period << " s: ";
+    if (periods < 0.5 || (periods > 1.5 && std::abs(periods - std::round(periods)) > 0.25))
+      refuse(r, k, rule.str() + "time is irregular (not a whole number of periods)");
+    if (periods > 1.5 && std::lround(periods) - 1 > static_cast<long>(longest_gap)) {
+      rule << std::lround(periods) - 1 << " samples are missing, a gap longer than the " << longest_gap
+           << " periods a recording may drop at once";
       refuse(r, k, rule.str());
     }
+    if (periods > 1.5) missing += static_cast<size_t>(std::lround(periods) - 1);
+  }
+  if (static_cast<double>(missing) > most_missing * static_cast<double>(n + missing)) {
+    std::ostringstream rule;
+    rule << r.source << ": " << missing << " of " << n + missing << " samples are missing in gaps, more than the "
+         << 100 * most_missing << " % a recording may drop";
+    throw RecordingError(rule.str());
   }
   if (r.t.back() - r.t.front() < shortest_recording) {
     std::ostringstream rule;
@@ -127,10 +146,13 @@ double check_recording(const Recording& r, const model::Plant& plant) {
     } else if (r.z[k] < range.z_min - travel_span || r.z[k] > range.z_max + travel_span) {
       rule << "z = " << r.z[k] << " m lies further outside the maps' travel [" << range.z_min << ", " << range.z_max
            << "] m than the maps span";
-    } else if (k > 0 && std::abs(r.z[k] - r.z[k - 1]) > fastest_travel * period) {
-      rule << "z jumps by " << r.z[k] - r.z[k - 1] << " m in one period: " << std::abs(r.z[k] - r.z[k - 1]) / period
-           << " m/s, beyond the " << fastest_travel << " m/s no PTA moves its load at (a spike)";
-    } else if (k > 0 && std::abs(r.p_rel[k] - r.p_rel[k - 1]) > pressure_step) {
+    } else if (k > 0 && std::abs(r.z[k] - r.z[k - 1]) > fastest_travel * std::max(period, r.t[k] - r.t[k - 1])) {
+      const double dt = std::max(period, r.t[k] - r.t[k - 1]);
+      rule << "z jumps by " << r.z[k] - r.z[k - 1] << " m in " << (dt > 1.5 * period ? "a gap" : "one period") << ": "
+           << std::abs(r.z[k] - r.z[k - 1]) / dt << " m/s, beyond the " << fastest_travel
+           << " m/s no PTA moves its load at (a spike)";
+    } else if (k > 0 && std::abs(r.p_rel[k] - r.p_rel[k - 1]) >
+                            pressure_step * std::max(1.0, std::round((r.t[k] - r.t[k - 1]) / period))) {
       rule << "p_rel jumps by " << r.p_rel[k] - r.p_rel[k - 1] << " Pa in one period, beyond the " << pressure_step
            << " Pa that " << spike_margin << " times the fastest fill or vent of the plant's valve and chamber ("
            << fastest_pressure_rate(plant) << " Pa/s) and 10 noise floors allow (a spike)";

@@ -36,6 +36,20 @@ inline constexpr double fastest_travel = 2.0;
 inline constexpr double spike_margin = 4.0;
 /// m: travel beyond which a recording whose valve command never changes cannot be explained by noise.
 inline constexpr double travel_without_valve = 1e-3;
+/// Samples a recorder may drop in one gap, and the fraction of the recording's periods it may drop in all: enough for
+/// the frames a loaded logger loses (a few ms at a time), too few to hide a move.
+inline constexpr size_t longest_gap = 50;
+inline constexpr double most_missing = 0.05;
+
+/// Samples missing between two that follow each other in the recording.
+struct Gap {
+  size_t before = 0;     ///< the index of the sample after the gap; the gap lies between it and the one before
+  double start = 0.0;    ///< s: the time of the last sample before it
+  double duration = 0.0; ///< s: from that sample to the next one
+  size_t missing = 0;    ///< periods without a sample
+};
+/// The gaps of a recording whose period is `period` (s): steps of more than 1.5 periods.
+[[nodiscard]] std::vector<Gap> gaps_of(const Recording& recording, double period);
 
 /// Pa/s: the fastest the plant's valve can fill or vent its chamber (choked flow into the maps' smallest volume).
 [[nodiscard]] double fastest_pressure_rate(const model::Plant& plant);
@@ -50,8 +64,9 @@ inline constexpr double travel_without_valve = 1e-3;
 [[nodiscard]] double noise_floor(const std::vector<double>& values);
 
 /// Checks the recording against the rules of docs/recording-file.md (finite values, time increasing at one period
-/// without gaps and in seconds, at least 2 s, v in [-1, 1] and changing when z does, values the plant can have and
-/// steps it can make, inside the plant's maps) and returns its period in s.
+/// and in seconds, gaps of whole periods up to longest_gap and most_missing in all, at least 2 s, v in [-1, 1] and
+/// changing when z does, values the plant can have and steps it can make, inside the plant's maps) and returns its
+/// period in s.
 double check_recording(const Recording& recording, const model::Plant& plant);
 
 } // namespace pta::diagnose

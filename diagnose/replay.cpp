@@ -158,11 +158,28 @@ ReplayData prepare_replay(const Recording& recording, double period, double segm
   data.period = period;
   // About 10 ms either side: the sensor noise averages out, a valve's step in pressure still shows.
   const int half_width = std::max(2, static_cast<int>(std::lround(0.01 / period)));
-  data.z = smooth(recording.z, period, half_width);
-  data.p_rel = smooth(recording.p_rel, period, half_width);
+  // Each stretch between gaps alone: smoothed without the samples across a gap, cut into segments that end before it.
+  std::vector<size_t> stretch_begins{0};
+  for (const Gap& gap : gaps_of(recording, period)) stretch_begins.push_back(gap.before);
+  stretch_begins.push_back(recording.size());
+  for (Smoothed* out : {&data.z, &data.p_rel}) {
+    out->value.reserve(recording.size());
+    out->rate.reserve(recording.size());
+    out->acceleration.reserve(recording.size());
+  }
   const size_t length = std::max<size_t>(2, static_cast<size_t>(std::lround(segment_duration / period)));
-  for (size_t begin = 0, k = 0; begin + length < recording.size(); begin += length, ++k)
-    data.segments.push_back({begin, begin + length, k % 3 == 1});
+  size_t count = 0;
+  for (size_t i = 0; i + 1 < stretch_begins.size(); ++i) {
+    const size_t first = stretch_begins[i], size = stretch_begins[i + 1] - first;
+    for (const auto& [signal, out] : {std::pair{&recording.z, &data.z}, std::pair{&recording.p_rel, &data.p_rel}}) {
+      const Smoothed part = smooth(std::span(*signal).subspan(first, size), period, half_width);
+      out->value.insert(out->value.end(), part.value.begin(), part.value.end());
+      out->rate.insert(out->rate.end(), part.rate.begin(), part.rate.end());
+      out->acceleration.insert(out->acceleration.end(), part.acceleration.begin(), part.acceleration.end());
+    }
+    for (size_t begin = first; begin + length < first + size; begin += length, ++count)
+      data.segments.push_back({begin, begin + length, count % 3 == 1});
+  }
   return data;
 }
 

@@ -34,7 +34,8 @@ struct ReplayData {
   std::vector<Segment> segments;
   double scale_z = 1.0, scale_p = 1.0; ///< m, Pa: the residuals are divided by these (the nominal misfit)
 };
-/// Segments of segment_duration (s); every third one, counted from the second, is held out for validation.
+/// Segments of segment_duration (s) within each stretch between gaps (gaps_of), each stretch smoothed alone; every
+/// third segment, counted from the second, is held out for validation.
 [[nodiscard]] ReplayData prepare_replay(const Recording& recording, double period, double segment_duration);
 
 /// Predicted z (m) and p_rel (Pa) as the sensor would read them, at every sample a segment predicts.

@@ -40,6 +40,7 @@ void add_diagnose_command(CLI::App& app) {
         diagnose_into_folder(*request, [](const std::string& line) { spdlog::info("{}", line); });
     const diagnose::Diagnosis& d = files.diagnosis;
     if (files.frame_log) std::printf("%s\n", describe(*files.frame_log).c_str());
+    if (!d.gaps.empty()) std::printf("%s\n", describe_gaps(d.gaps).c_str());
     std::printf("verdict: %s\n", std::string(diagnose::to_string(d.verdict)).c_str());
     for (const diagnose::Cause& c : d.causes)
       std::printf("cause: %s = %.6g +- %.2g %s (explains %.0f %% of the nominal misfit)\n", c.effect.c_str(), c.value,
@@ -48,6 +49,7 @@ void add_diagnose_command(CLI::App& app) {
     std::printf("noise floor (from the recording): z %.3g um, p_rel %.3g Pa; a model fits within %.3g floors\n",
                 d.floor_z * 1e6, d.floor_p, request->fit.floor_multiple);
     if (!d.ambiguous.empty()) std::printf("cannot tell apart: %s\n", d.separation.c_str());
+    if (!d.next_step.empty()) std::printf("next step: %s\n", d.next_step.c_str());
     std::printf("validation RMS z %.3g um -> %.3g um, p_rel %.3g Pa -> %.3g Pa; fit z %.2f %% -> %.2f %%\n",
                 d.before.rms_z * 1e6, d.after.rms_z * 1e6, d.before.rms_p, d.after.rms_p, d.before.fit_z,
                 d.after.fit_z);

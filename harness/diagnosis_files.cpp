@@ -95,6 +95,9 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
                             {"suggests", c.suggests},
                             {"mechanical", c.mechanical},
                             {"pneumatic", c.pneumatic}});
+  nlohmann::json gaps = nlohmann::json::array();
+  for (const diagnose::Gap& g : d.gaps)
+    gaps.push_back({{"after_s", g.start}, {"duration_s", g.duration}, {"missing_samples", g.missing}});
   nlohmann::json frame_log = nullptr;
   if (log)
     frame_log = {{"format", log->format},
@@ -107,11 +110,13 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
   return {{"recording", recording},
           {"plant", plant},
           {"frame_log", frame_log},
+          {"gaps", gaps},
           {"period_s", d.period},
           {"verdict", diagnose::to_string(d.verdict)},
           {"noise_floor", {{"z_m", d.floor_z}, {"p_rel_Pa", d.floor_p}}},
           {"floor_multiple", options.floor_multiple},
           {"remains", d.remains},
+          {"next_step", d.next_step},
           {"causes", causes},
           {"ambiguous", d.ambiguous},
           {"separation", d.separation},
@@ -264,6 +269,7 @@ void write_report(const std::string& folder, const std::string& recording, const
       << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
       << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n";
   if (log) out << "<p>" << escape(describe(*log)) << ".</p>\n";
+  if (!d.gaps.empty()) out << "<p>" << escape(describe_gaps(d.gaps)) << ".</p>\n";
   out << "<ul>\n";
   for (const diagnose::Cause& c : d.causes)
     out << "<li><b>" << escape(c.effect) << "</b> = " << c.value << " &plusmn; " << c.uncertainty << " "
@@ -274,6 +280,7 @@ void write_report(const std::string& folder, const std::string& recording, const
   out << "</ul>\n<p>Noise floor, from the recording: z " << d.floor_z * 1e6 << " um, p_rel " << d.floor_p
       << " Pa; a model fits when its validation RMS is within " << options.floor_multiple << " floors.</p>\n";
   if (!d.remains.empty()) out << "<p><b>Unexplained</b>: " << escape(d.remains) << "</p>\n";
+  if (!d.next_step.empty()) out << "<p><b>Next step</b>: " << escape(d.next_step) << "</p>\n";
   if (!d.alternatives.empty()) {
     out << "<p>The data cannot tell these sets from the one named (one cause replaced by a candidate that counts in "
            "its place, the validation RMS within "
@@ -379,6 +386,16 @@ DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
   write_evidence_csv(request.out + "/evidence.csv", recording, d);
   write_report(request.out, request.recording, recording, d, request.fit, file.frame_log);
   return files;
+}
+
+std::string describe_gaps(const std::vector<diagnose::Gap>& gaps) {
+  size_t missing = 0;
+  std::string list;
+  for (const diagnose::Gap& g : gaps) {
+    missing += g.missing;
+    list += fmt::format("{}{} after t = {:.6g} s", list.empty() ? "" : ", ", g.missing, g.start);
+  }
+  return fmt::format("gaps: {} samples missing in {} gaps ({}); no segment spans one", missing, gaps.size(), list);
 }
 
 std::string describe(const FrameLogContent& log) {

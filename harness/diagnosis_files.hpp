@@ -26,6 +26,8 @@ struct DiagnosisFiles {
 /// "frame log (FORMAT): interface NAME; skipped N error, N remote, N CAN FD frames and N of other interfaces", for
 /// the terminal and the report.
 [[nodiscard]] std::string describe(const FrameLogContent& log);
+/// "gaps: N samples missing in K gaps (M after t = T s, ...); no segment spans one".
+[[nodiscard]] std::string describe_gaps(const std::vector<diagnose::Gap>& gaps);
 
 /// Diagnoses the recording against the plant and writes diagnosis.json, plant.yaml (the extended plant), replay.csv,
 /// evidence.csv and report.html into `request.out`, which this process holds meanwhile; `progress` takes each line

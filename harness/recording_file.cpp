@@ -50,7 +50,8 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
   r.source = path;
   std::vector<std::int64_t> stamps; // us
   std::vector<int> counters;
-  std::vector<size_t> lines; // of each Sensor frame, for messages
+  std::vector<size_t> indices; // of each Sensor frame: its period since the first, counted by the counter
+  std::vector<size_t> lines;   // of each Sensor frame, for messages
   double valve = 0.0;
   std::optional<protocol::FrameLogReader> log;
   try {
@@ -98,10 +99,9 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
         throw RecordingError(path + ":" + std::to_string(number) + ": a Sensor frame that does not decode");
       const int counter = static_cast<int>(sensor.sensor_counter);
       if (!counters.empty() && counter == counters.back()) continue; // a duplicate
-      if (!counters.empty() && counter != (counters.back() + 1) % 256)
-        throw RecordingError(path + ":" + std::to_string(number) + ": sensor counter jumps from " +
-                             std::to_string(counters.back()) + " to " + std::to_string(counter) +
-                             ": samples are missing (a gap)");
+      // Frames the logger dropped: the counter skips them, and the samples keep their places (a gap).
+      indices.push_back(
+          counters.empty() ? 0 : indices.back() + static_cast<size_t>((counter - counters.back() + 256) % 256));
       counters.push_back(counter);
       stamps.push_back(entry->time_us);
       lines.push_back(number);
@@ -124,14 +124,17 @@ diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstr
   for (size_t k = 0; k < stamps.size(); ++k) micros[k] = static_cast<double>(stamps[k] - stamps.front());
   const double period = diagnose::median_step(micros) * 1e-6;
   if (!(period > 0.0)) throw RecordingError(path + ": the Sensor frames' time stamps do not increase");
-  // The 8-bit counter hides a gap of 256 frames: the stamps show it, beyond what a host's jitter delays a frame.
-  for (size_t k = 1; k < stamps.size(); ++k)
-    if (const double step = (micros[k] - micros[k - 1]) * 1e-6; step > stamp_gap_periods * period)
+  // The 8-bit counter hides 256 frames more: the stamps show them, beyond what a host's jitter delays a frame.
+  for (size_t k = 1; k < stamps.size(); ++k) {
+    const double step = (micros[k] - micros[k - 1]) * 1e-6;
+    const auto counted = static_cast<double>(indices[k] - indices[k - 1]);
+    if (step > (counted + stamp_gap_periods) * period)
       throw RecordingError(fmt::format("{}:{}: the Sensor frames' time stamps step by {:.4g} s where the period is "
                                        "{:.4g} s: about {} frames are missing (a gap the counter, which wraps at "
                                        "256, does not show)",
                                        path, lines[k], step, period, std::lround(step / period) - 1));
-  for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(static_cast<double>(k) * period);
+  }
+  for (size_t k = 0; k < stamps.size(); ++k) r.t.push_back(static_cast<double>(indices[k]) * period);
   return r;
 }
 

@@ -108,6 +108,7 @@ endforeach()
 pta_diagnosis_test(names_coulomb_behind_stribeck_friction stribeck)
 pta_diagnosis_test(finds_nothing_in_9_of_10_clean_recordings none)
 pta_diagnosis_test(names_two_effects_at_once two)
+pta_diagnosis_test(diagnoses_across_gaps gaps)
 # Two or three effects hidden at once from different parts of the rig (load, gas, valve, sensors): named together.
 foreach(mixture load_leak:mass_error,leak_conductance
         load_exhaust_pressure_lag:mass_error,exhaust_conductance_error,pressure_sensor_lag
@@ -130,7 +131,7 @@ set_tests_properties(diagnosis.refuses_bad_input PROPERTIES LABELS "integration;
 foreach(case none friction leak delay position_friction sensor_backlash heavy_load small_inflow dead_volume
         pressure_sensor_lag mixture_load_inflow mixture_light_load_position_filter_exhaust
         mixture_dead_volume_pressure_lag mixture_load_inflow_pressure_lag mixture_exhaust_delay
-        mixture_load_position_friction)
+        mixture_load_position_friction gaps_1khz gaps_500hz)
   add_test(NAME diagnosis.foreign_rig_${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/foreign_rig.py ${case}
                    ${CMAKE_CURRENT_BINARY_DIR}/diagnosis-foreign-${case})

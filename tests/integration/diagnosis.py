@@ -15,6 +15,8 @@ usage: diagnosis.py effect NAME OUT      the hidden effect is the one cause, ver
        diagnosis.py mixture A,B[,C] OUT  the effects A, B (and C) hidden at once, each at a seeded magnitude (-A: below
                                          its nominal value): verdict cause (ambiguous only in documented
                                          confounded pairs), exactly these named, each within 10 %
+       diagnosis.py gaps OUT             a leak and a heavier load, with 5 gaps of 3 to 50 samples cut out of signals.csv
+                                         and out of frames.log: both named within 5 %, every gap listed
        diagnosis.py extended OUT         the extended plant.yaml as the emulator's plant reproduces the recording
        diagnosis.py quasi_static OUT     stiffness_error around one operating point: ambiguous with force_gain
 Seeds are fixed (CI); PTA_DIAGNOSIS_SEED=random draws one and prints it, PTA_DIAGNOSIS_SEED=N repeats it."""
@@ -230,6 +232,53 @@ def mixture(names, out):
     for name, value in hidden.items():
         if name in found and not check_value(name, found[name], value, 0.10):
             failures.append(f"{name}: fitted value not within 10 %")
+    return failures
+
+
+# Samples a recorder dropped: (the first missing sample's index, how many).
+GAPS = [(2500, 3), (7000, 10), (12000, 25), (18000, 40), (24000, 50)]
+
+
+def gaps(out):
+    rng = random.Random(seed_for("gaps"))
+    hidden = {"leak_conductance": draw("leak_conductance", rng), "mass_error": draw("mass_error", rng)}
+    print(f"hidden: {hidden}; gaps (first missing sample, samples) {GAPS}")
+    recording = record(out, hidden)
+    dropped = {k for first, count in GAPS for k in range(first, first + count)}
+    header, *rows = open(recording).read().splitlines(keepends=True)
+    cut_csv = f"{out}/with-gaps.csv"
+    open(cut_csv, "w").writelines([header] + [row for k, row in enumerate(rows) if k not in dropped])
+    # frames.log: every frame from the dropped samples' Sensor frames up to the next kept one.
+    cut_log, sample, kept = f"{out}/with-gaps.log", -1, []
+    for line in open(recording.replace("signals.csv", "frames.log")):
+        if " 100#" in line:
+            sample += 1
+        if sample not in dropped:
+            kept.append(line)
+    open(cut_log, "w").writelines(kept)
+    failures = []
+    for label, path in (("CSV", cut_csv), ("frames.log", cut_log)):
+        run = subprocess.run([HARNESS, "diagnose", path, "--plant", PLANT, "--out", f"{out}/diagnosis-{label}"],
+                             capture_output=True, text=True, timeout=600)
+        print(run.stdout.strip())
+        if run.returncode != 0:
+            failures.append(f"{label}: diagnose exit {run.returncode}: {run.stderr[-600:]}")
+            continue
+        d = json.load(open(f"{out}/diagnosis-{label}/diagnosis.json"))
+        listed = [(round(g["after_s"] / d["period_s"]) + 1, g["missing_samples"]) for g in d["gaps"]]
+        # signals.csv's first row is t = 0.001 s: its sample k is at (k + 1) ms; frames.log counts from 0.
+        expected = [(first + (1 if label == "CSV" else 0), count) for first, count in GAPS]
+        if listed != expected:
+            failures.append(f"{label}: gaps listed {listed}, cut {expected}")
+        total = sum(count for _, count in GAPS)
+        if f"gaps: {total} samples missing in {len(GAPS)} gaps" not in run.stdout:
+            failures.append(f"{label}: the terminal does not list the gaps")
+        found = {c["effect"]: c["value"] for c in d["causes"]}
+        if d["verdict"] != "cause" or sorted(found) != sorted(hidden):
+            failures.append(f"{label}: verdict {d['verdict']}, causes {sorted(found)}, hidden {sorted(hidden)}")
+        for name, value in hidden.items():
+            if name in found and not check_value(name, found[name], value):
+                failures.append(f"{label}: {name} not within 5 %")
     return failures
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """`pta-harness diagnose` refuses what it cannot use, with a message naming the file, the sample or line and the
-rule, a non-zero exit and no crash: a missing column, a value that is not a number, time not increasing, a gap, under
-2 s, a recording outside the plant's maps, a candidate the recording does not excite, an unknown candidate, a plant
+rule, a non-zero exit and no crash: a missing column, a value that is not a number, time not increasing, a gap of more
+than 50 periods or gaps of more than 5 % of the samples, under 2 s, a recording outside the plant's maps, a candidate the recording does not excite, an unknown candidate, a plant
 file whose effects section names no effect; values the plant cannot have (one z sample of 1e200, a spike of 0.199 m
 inside the travel allowance, a pressure step of 20 kPa in one period, a pressure below vacuum or above the supply), time in milliseconds, a valve command that
 never moves while the travel does (in a CSV, and a candump log without ValveCommand frames), a candump log missing
@@ -50,8 +50,11 @@ cases = [
      r"nan.csv:102: column 'v': 'nan' is not a finite number"),
     ("time not increasing", write("backwards", header, rows[:500] + [edit(rows[500], T, "0.2")] + rows[501:]), [],
      r"backwards.csv: sample 501 \(t = 0.2 s\): t does not increase"),
-    ("a gap", write("gap", header, rows[:3000] + rows[3050:]), [],
-     r"gap.csv: sample 3001 \(t = 3.051 s\): a step of 0.051 s where the recording's period is 0.001 s"),
+    ("a gap of 51 periods", write("gap", header, rows[:3000] + rows[3051:]), [],
+     r"gap.csv: sample 3001 \(t = 3.052 s\): a step of 0.052 s where the recording's period is 0.001 s: 51 samples "
+     r"are missing, a gap longer than the 50 periods"),
+    ("gaps of more than 5 % in all", write("gaps", header, [r for k, r in enumerate(rows) if not 100 <= k % 500 < 145]),
+     [], r"gaps.csv: 720 of 8000 samples are missing in gaps, more than the 5 % a recording may drop"),
     ("under 2 s", write("short", header, rows[:1500]), [], r"short.csv: 1.499 s recorded; the analysis needs at least 2 s"),
     ("outside the maps", write("outside", header, [edit(r, columns.index("p_rel_Pa"), "5000") for r in rows]), [],
      r"outside.csv: sample 1 \(t = 0.001 s\): 8000 of 8000 samples lie outside the plant's maps"),

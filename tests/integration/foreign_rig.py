@@ -15,10 +15,13 @@ cause case names its effect and no other. Friction and the leak are named with t
 Mixtures (MIXTURES) hide two or three causes at once from different parts of the rig (load, valve, gas, sensors),
 each in this rig's form (a larger or smaller exhaust path, a position sensor's low-pass integrated in substeps), and
 must be named together, each within 10 %; one mixture holds a cause no candidate holds beside a table cause.
+Every `unexplained` or `ambiguous` verdict must end with a next step: a family of effects to add, what to record and
+how long, and how to tell each alternative set apart; `none` and `cause` with none.
+gaps_1khz and gaps_500hz cut gaps of 2 to 50 periods out of a recording of a heavier load, at either rate.
 
 usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay, position_friction, sensor_backlash,
                                          heavy_load, small_inflow, dead_volume, pressure_sensor_lag, or a
-                                         mixture_* of MIXTURES"""
+                                         mixture_* of MIXTURES, gaps_1khz, gaps_500hz"""
 import json
 import math
 import os
@@ -176,6 +179,24 @@ MIXTURES = {
 }
 
 
+def next_step_problems(d):
+    """`unexplained` and `ambiguous` end with what to do: a family to add (or a split to try), what to record and for
+    how long; other verdicts with nothing."""
+    step = d.get("next_step", "")
+    if d["verdict"] not in ("unexplained", "ambiguous"):
+        return [f"a next step after verdict {d['verdict']}: {step!r}"] if step else []
+    print(f"next step: {step}")
+    problems = []
+    if not re.search(r"record .*\d+ s or more", step):
+        problems.append(f"the next step does not say what to record and how long: {step!r}")
+    if d["verdict"] == "unexplained" and not re.search(r"add a candidate|fit the maps again|diagnose the first", step):
+        problems.append(f"the next step names no family of effects to add: {step!r}")
+    for a in d["alternatives"]:
+        if f"to tell {a['replaces']} from {a['by']}, record" not in step:
+            problems.append(f"the next step does not say how to tell {a['replaces']} from {a['by']}")
+    return problems
+
+
 def documented_pair(a, b):
     return any(line.startswith("|") and f"`{a}`" in line and f"`{b}`" in line
                for line in open(f"{SOURCE}/docs/diagnosis.md"))
@@ -202,6 +223,7 @@ def mixture(case, out):
             failures.append(f"{a['replaces']} replaced by {a['by']} fits as well: not a documented confounded pair")
     if verdict == "unexplained" and "misses by" not in d.get("remains", ""):
         failures.append(f"no account of what remains: {d.get('remains')!r}")
+    failures += next_step_problems(d)
     for f in failures:
         print(f"FAILED: {case}: {f}")
     sys.exit(1 if failures else 0)
@@ -220,10 +242,40 @@ def diagnose_rows(rows, out):
     return json.load(open(f"{out}/diagnosis/diagnosis.json"))
 
 
+# A recorder that drops samples: a heavier load recorded at 1 kHz or 500 Hz, with gaps of 2 to 50 periods cut out
+# (the first missing sample's index, how many). Diagnosed across them, each gap listed.
+GAP_CASES = {"gaps_1khz": 1e-3, "gaps_500hz": 2e-3}
+GAPS = [(1500, 2), (6000, 7), (9000, 20), (11000, 35), (13500, 50)]
+
+
+def gapped(case, out):
+    global PERIOD
+    PERIOD = GAP_CASES[case]
+    rows = simulate({"mass": 0.2}, seed=5)
+    dropped = {k for first, count in GAPS for k in range(first, first + count)}
+    d = diagnose_rows([row for k, row in enumerate(rows) if k not in dropped], out)
+    listed = [(round(g["after_s"] / PERIOD) + 1, g["missing_samples"]) for g in d["gaps"]]
+    found = {c["effect"]: c["value"] for c in d["causes"]}
+    print(f"{case}: period {d['period_s']} s, gaps {listed}; verdict {d['verdict']}, causes {found}")
+    failures = []
+    if listed != GAPS:
+        failures.append(f"gaps listed {listed}, cut {GAPS}")
+    if d["verdict"] != "cause" or list(found) != ["mass_error"]:
+        failures.append(f"verdict {d['verdict']}, causes {list(found)}: mass_error alone expected")
+    elif not abs(found["mass_error"] - 0.2) <= 0.05 * 0.2:
+        failures.append(f"mass_error {found['mass_error']:.6g}, hidden 0.2: not within 5 %")
+    failures += next_step_problems(d)
+    for f in failures:
+        print(f"FAILED: {case}: {f}")
+    sys.exit(1 if failures else 0)
+
+
 case, out = sys.argv[1], sys.argv[2]
 os.makedirs(out, exist_ok=True)
 if case in MIXTURES:
     mixture(case, out)
+if case in GAP_CASES:
+    gapped(case, out)
 effects = {"none": {}, "friction": {"friction": 40.0}, "leak": {"leak": 7.5e-10},  # kg/(s Pa): about an orifice of 2e-10 m^3/(s Pa) at 40 kPa
            "delay": {"delay": 0.0065}, "position_friction": {"position_friction": 60.0},
            "sensor_backlash": {"backlash": 30e-6}, "heavy_load": {"mass": 0.2}, "small_inflow": {"inflow": -0.23},
@@ -270,5 +322,8 @@ else:
         fit = top if ok else next((f for f in d["ranking"] if f["effect"] == expected), {}) if ambiguous else {}
         ok = bool(fit) and abs(fit["value"] - HIDDEN[case]) <= 0.05 * abs(HIDDEN[case]) and d["verdict"] != "unexplained"
         print(f"{case}: {expected} hidden {HIDDEN[case]}, found {fit.get('value')}")
+for problem in next_step_problems(d):
+    print(f"FAILED: {case}: {problem}")
+    ok = False
 print(f"{case}: verdict {d['verdict']}, causes {d['causes']}: {'ok' if ok else 'FAILED'}")
 sys.exit(0 if ok else 1)

@@ -162,19 +162,55 @@ TEST(NoiseFloor, IsTheWhiteNoiseUnderASmoothSignalWithFastMoves) {
   EXPECT_EQ(diagnose::noise_floor(quiet), 0.0);
 }
 
-TEST(CheckRecording, AGapIsRefusedNamingTheSampleAndItsTime) {
-  Recording r = simulated({}, 2.5);
-  r.t.erase(r.t.begin() + 1000, r.t.begin() + 1010);
-  r.v.resize(r.t.size());
-  r.z.resize(r.t.size());
-  r.p_rel.resize(r.t.size());
+/// `r` without the samples [from, from + count).
+Recording without(Recording r, size_t from, size_t count) {
+  for (std::vector<double>* column : {&r.t, &r.v, &r.z, &r.p_rel}) {
+    const auto first = column->begin() + static_cast<std::ptrdiff_t>(from);
+    column->erase(first, first + static_cast<std::ptrdiff_t>(count));
+  }
+  return r;
+}
+
+/// The message check_recording refuses `r` with, or "" when it takes it.
+std::string refusal(const Recording& r) {
   try {
     (void)check_recording(r, reference_plant());
-    FAIL() << "a gap was accepted";
   } catch (const RecordingError& e) {
-    EXPECT_STREQ(e.what(), "simulated: sample 1001 (t = 1.01 s): a step of 0.011 s where the recording's period is "
-                           "0.001 s: samples are missing (a gap) or time is irregular");
+    return e.what();
   }
+  return "";
+}
+
+// Recorders drop frames: gaps of whole periods up to 50 are taken and listed, each segment ends before one and each
+// stretch is smoothed alone; a longer gap, more than 5 % missing or a step of no whole number of periods are refused.
+TEST(CheckRecording, GapsUpToFiftyPeriodsAreTakenAndNoSegmentSpansOne) {
+  const Recording full = simulated({}, 2.5);
+  const Recording r = without(without(full, 1800, 50), 1000, 10);
+  EXPECT_EQ(refusal(r), "");
+  const std::vector<Gap> gaps = gaps_of(r, 1e-3);
+  ASSERT_EQ(gaps.size(), 2u);
+  EXPECT_EQ(gaps[0].before, 1000u);
+  EXPECT_EQ(gaps[0].missing, 10u);
+  EXPECT_NEAR(gaps[0].start, 0.999, 1e-12);
+  EXPECT_NEAR(gaps[0].duration, 0.011, 1e-12);
+  EXPECT_EQ(gaps[1].missing, 50u);
+  const ReplayData data = prepare_replay(r, 1e-3, 0.3);
+  for (const Segment& s : data.segments)
+    for (const Gap& g : gaps) EXPECT_FALSE(s.begin < g.before && g.before <= s.end) << "a segment spans a gap";
+  // Smoothed alone: the stretch's value at the gap's edge is its own, not pulled towards the far side.
+  EXPECT_NEAR(data.z.value[999], r.z[999], 1e-6);
+
+  EXPECT_EQ(refusal(without(full, 1000, 51)), "simulated: sample 1001 (t = 1.051 s): a step of 0.052 s where the "
+                                              "recording's period is 0.001 s: 51 samples are missing, a gap longer "
+                                              "than the 50 periods a recording may drop at once");
+  Recording many = full;
+  for (size_t k = 0; k < 4; ++k) many = without(many, 300 + 400 * k, 40);
+  EXPECT_EQ(refusal(many),
+            "simulated: 160 of 2500 samples are missing in gaps, more than the 5 % a recording may drop");
+  Recording odd = full;
+  for (size_t k = 1200; k < odd.size(); ++k) odd.t[k] += 0.0015;
+  EXPECT_EQ(refusal(odd), "simulated: sample 1201 (t = 1.2015 s): a step of 0.0025 s where the recording's period is "
+                          "0.001 s: time is irregular (not a whole number of periods)");
 }
 
 TEST(CheckRecording, ARecordingWithoutExcitationIsRefusedNotDiagnosed) {
