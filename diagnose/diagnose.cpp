@@ -655,23 +655,21 @@ void name_causes(Diagnosis& d, const Search& search, const Reference& ref) {
 /// Every set one replacement away from the final one whose replacement counts and whose validation RMS, scaled and
 /// per channel, comes within `ambiguity` of the final set's; the first cause that has such sets and its replacements
 /// are `ambiguous`.
+/// Needs the final set's agreement on the validation segments (d.after) and the noise floors.
 void note_alternatives(Diagnosis& d, const Search& search, const Reference& ref, const Options& options) {
   const double window = (1.0 + options.ambiguity) * (1.0 + options.ambiguity); // costs are squares of RMS
-  Evaluation held_out;
-  residuals(ref.model, search.data, true, held_out.residuals, held_out.segment_ends);
-  const auto [rms_z, rms_p] = held_out.channel_rms(search.data);
+  // Near the floor the scaled cost weighs the channel with the larger relative noise most: each channel must come
+  // within the window too, or fit to within floor_multiple floors as well, or the data tells the sets apart.
+  const auto alike_on = [&](double alternative, double named, double floor) {
+    return alternative <= (1.0 + options.ambiguity) * named || alternative <= options.floor_multiple * floor;
+  };
   for (const Candidate* cause : ref.causes) {
     const std::string effect(cause->effect);
     const auto round = search.final_rounds.find(effect);
     if (round == search.final_rounds.end()) continue;
     for (const CandidateFit& f : search.rounds[round->second].fits) {
-      // Near the floor the scaled cost weighs the channel with the larger relative noise most: each channel must
-      // come within the window too, or fit to within floor_multiple floors as well, or the data tells the sets apart.
-      const auto alike_on = [&](double alternative, double named, double floor) {
-        return alternative <= (1.0 + options.ambiguity) * named || alternative <= options.floor_multiple * floor;
-      };
-      const bool alike = f.validation_cost <= window * ref.validation_cost && alike_on(f.rms_z, rms_z, d.floor_z) &&
-                         alike_on(f.rms_p, rms_p, d.floor_p);
+      const bool alike = f.validation_cost <= window * ref.validation_cost &&
+                         alike_on(f.rms_z, d.after.rms_z, d.floor_z) && alike_on(f.rms_p, d.after.rms_p, d.floor_p);
       if (!f.counts || f.effect == effect || !alike) continue;
       d.alternatives.push_back(
           {effect, f.effect, f.effects, f.values, f.rms_z, f.rms_p, separation_of(effect, f.effect)});
@@ -748,9 +746,9 @@ Diagnosis diagnose(const Model& nominal, const Recording& recording, const Optio
   d.floor_z = std::max(noise_floor(recording.z), 1e-6 / std::sqrt(12.0));    // at least the wire's 1 um step
   d.floor_p = std::max(noise_floor(recording.p_rel), 1.0 / std::sqrt(12.0)); // and its 1 Pa step
   name_causes(d, search, ref);
-  note_alternatives(d, search, ref, options);
   d.extended = ref.model;
   compare_models(d, nominal, recording, data);
+  note_alternatives(d, search, ref, options);
   conclude(d, recording, data, options);
   return d;
 }
