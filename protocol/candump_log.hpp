@@ -34,8 +34,8 @@ struct LogEntry {
   [[nodiscard]] double seconds() const { return static_cast<double>(time_us) * 1e-6; }
 };
 
-/// s: the latest timestamp the log and socketcand formats carry here (the year 2286 as epoch time), the last whose
-/// microseconds a double still holds exactly. Readers refuse later ones.
+/// s: the latest timestamp the log and socketcand formats carry here (the year 2286 as epoch time). Readers refuse
+/// later ones. A double holds its microseconds exactly below 2^31 s (2038); up to here within 2 us.
 inline constexpr double max_timestamp = 1e10;
 
 /// SECONDS.MICROSECONDS with exactly 6 decimals, as candump and socketcand write times; a time outside

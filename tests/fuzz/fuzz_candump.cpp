@@ -17,8 +17,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (const auto entry = parse_log_line(text.substr(start, end - start), &error);
         entry && entry->kind == FrameKind::data) {
       const auto back = parse_log_line(format_log_line(entry->seconds(), entry->interface, entry->frame));
+      // The writer takes seconds as a double: exact to the microsecond below 2^31 s (the year 2038), within 2 us up
+      // to max_timestamp.
+      const std::int64_t slack = entry->time_us < (std::int64_t{1} << 31) * 1'000'000 ? 0 : 2;
       if (!back || back->interface != entry->interface || !(back->frame == entry->frame) ||
-          back->time_us != entry->time_us)
+          std::abs(back->time_us - entry->time_us) > slack)
         std::abort();
     } else if (!entry && error.empty()) {
       std::abort(); // a refused line says why
