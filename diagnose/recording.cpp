@@ -89,20 +89,23 @@ double check_recording(const Recording& r, const model::Plant& plant) {
          << shortest_period << ", " << longest_period << "] s; milliseconds?)";
     refuse(r, 1, rule.str());
   }
-  size_t missing = 0;
-  for (size_t k = 1; k < n; ++k) {
-    const double periods = (r.t[k] - r.t[k - 1]) / period;
+  const auto step_rule = [&](size_t k) {
     std::ostringstream rule;
     rule.precision(6);
     rule << "a step of " << r.t[k] - r.t[k - 1] << " s where the recording's period is " << period << " s: ";
-    if (periods < 0.5 || (periods > 1.5 && std::abs(periods - std::round(periods)) > 0.25))
-      refuse(r, k, rule.str() + "time is irregular (not a whole number of periods)");
-    if (periods > 1.5 && std::lround(periods) - 1 > static_cast<long>(longest_gap)) {
-      rule << std::lround(periods) - 1 << " samples are missing, a gap longer than the " << longest_gap
-           << " periods a recording may drop at once";
-      refuse(r, k, rule.str());
-    }
-    if (periods > 1.5) missing += static_cast<size_t>(std::lround(periods) - 1);
+    return rule.str();
+  };
+  for (size_t k = 1; k < n; ++k)
+    if (const double periods = (r.t[k] - r.t[k - 1]) / period;
+        periods < 0.5 || (periods > 1.5 && std::abs(periods - std::round(periods)) > 0.25))
+      refuse(r, k, step_rule(k) + "time is irregular (not a whole number of periods)");
+  size_t missing = 0;
+  for (const Gap& gap : gaps_of(r, period)) {
+    if (gap.missing > longest_gap)
+      refuse(r, gap.before,
+             step_rule(gap.before) + std::to_string(gap.missing) + " samples are missing, a gap longer than the " +
+                 std::to_string(longest_gap) + " periods a recording may drop at once");
+    missing += gap.missing;
   }
   if (static_cast<double>(missing) > most_missing * static_cast<double>(n + missing)) {
     std::ostringstream rule;

@@ -40,9 +40,10 @@ diagnose::Recording read_csv_recording(const std::string& path) {
 }
 
 /// The sensor samples of a frame log (candump, ASC, TRC) in order, each with the valve command that answered it
-/// (SensorCounterEcho), or the one before when none did (the valve holds it). Time is the sample count times the median
-/// period of the log's time stamps, since a real-time log's stamps carry the host's jitter, and counts from the first
-/// Sensor frame: a log's stamps are epoch times (candump -l, frames.log). Error, remote and CAN FD frames and those of
+/// (SensorCounterEcho), or the one before when none did (the valve holds it). Time is the periods the Sensor counter
+/// counts (frames a logger dropped keep their places: a gap) times the median period of the log's time stamps, since a
+/// real-time log's stamps carry the host's jitter, and counts from the first Sensor frame: a log's stamps are epoch
+/// times (candump -l, frames.log). Error, remote and CAN FD frames and those of
 /// other interfaces are counted in `content` and skipped.
 diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstream& in, const std::string& interface,
                                              FrameLogContent& content) {
