@@ -500,6 +500,9 @@ Round search_round(const Reference& ref, const std::vector<const Candidate*>& wa
   }
   if (tried.empty()) return r;
   // Every candidate screened, then the most promising fitted in full: more candidates cost scans, not fits.
+  const std::string name =
+      "round " + std::to_string(round + 1) + (left_out.empty() ? "" : " (without " + left_out + ")");
+  progress(name + ": screening " + std::to_string(tried.size()) + " candidates");
   std::vector<Screen> screens(tried.size());
   in_parallel(tried.size(), options.threads,
               [&](size_t i) { screens[i] = screen_candidate(ref, data, *tried[i], options); });
@@ -509,6 +512,8 @@ Round search_round(const Reference& ref, const std::vector<const Candidate*>& wa
                    [&](size_t a, size_t b) { return screens[a].predicted < screens[b].predicted; });
   std::vector<int> rank(tried.size());
   for (size_t position = 0; position < order.size(); ++position) rank[order[position]] = static_cast<int>(position) + 1;
+  progress(name + ": screened; fitting the " +
+           std::to_string(std::min<size_t>(tried.size(), static_cast<size_t>(options.full_fits))) + " it ranks first");
   r.fits.resize(tried.size());
   std::mutex report;
   in_parallel(tried.size(), options.threads, [&](size_t position) { // the full fits first
@@ -516,8 +521,7 @@ Round search_round(const Reference& ref, const std::vector<const Candidate*>& wa
     r.fits[i] = fit_candidate(ref, data, *tried[i], screens[i], rank[i] <= options.full_fits, options);
     r.fits[i].screen_rank = rank[i];
     const std::lock_guard lock(report);
-    progress("round " + std::to_string(round + 1) + (left_out.empty() ? "" : " (without " + left_out + ")") + ": " +
-             describe(r.fits[i]));
+    progress(name + ": " + describe(r.fits[i]));
   });
   for (size_t i = 0; i < tried.size(); ++i)
     if (!r.fits[i].excited && !options.candidates.empty()) {
@@ -727,11 +731,20 @@ std::string_view to_string(Verdict verdict) {
   return "?";
 }
 
-Diagnosis diagnose(const Model& nominal, const Recording& recording, const Options& options,
+Diagnosis diagnose(const Model& nominal, const Recording& whole, const Options& options,
                    const std::function<void(const std::string&)>& progress) {
   Diagnosis d;
-  d.period = check_recording(recording, *nominal.plant);
-  d.gaps = gaps_of(recording, d.period);
+  d.period = check_recording(whole, *nominal.plant);
+  d.gaps = gaps_of(whole, d.period);
+  d.blocks = blocks_of(whole, options.longest_replay, options.block_duration);
+  if (d.blocks.size() > 1) {
+    std::ostringstream line;
+    line << whole.source << ": " << whole.t.back() - whole.t.front() << " s recorded; diagnosed on " << d.blocks.size()
+         << " blocks of " << options.block_duration << " s spread over it";
+    progress(line.str());
+  }
+  d.diagnosed = samples_of(whole, d.blocks);
+  const Recording& recording = d.diagnosed;
   ReplayData data = prepare_replay(recording, d.period, options.segment_duration);
   if (data.segments.size() < 3)
     throw RecordingError(recording.source + ": too short for three segments of " +

@@ -43,6 +43,9 @@ struct Options {
   /// quantisation (1 um / sqrt(12) = 2.9e-7 m; 0.6 Pa, twice 1 Pa / sqrt(12)): a recording the nominal model fits
   /// to its noise does not have that noise weighed as if it were misfit.
   double scale_floor_z = 3e-7, scale_floor_p = 0.6;
+  /// s: a recording longer than this is diagnosed on blocks of `block_duration` spread over it, this long in all
+  /// (blocks_of); 8 blocks of 30 s hold 800 segments, ten times what a cause needs to stand out.
+  double longest_replay = 240.0, block_duration = 30.0;
 };
 
 /// One candidate fitted in one round: its parameters are the earlier causes' and its own, all fitted again.
@@ -120,6 +123,8 @@ struct Diagnosis {
   double scale_z = 0.0, scale_p = 0.0; ///< m, Pa: the nominal misfit the residuals are divided by
   double period = 0.0;                 ///< s
   std::vector<Gap> gaps;               ///< of the recording: no segment spans one
+  std::vector<Block> blocks;           ///< of the recording, diagnosed; one block: all of it
+  Recording diagnosed;                 ///< the blocks' samples: what the predictions and the evidence are of
 };
 
 /// A candidate asked for by name that the recording does not excite, or an unknown name.
@@ -129,7 +134,8 @@ public:
 };
 
 /// Diagnoses the recording against `nominal` (plant and conditions: a plant file's effects are part of the nominal
-/// model). `progress` gets a line per fitted candidate, from several threads one at a time.
+/// model); a long one on its blocks (Options::longest_replay). `progress` gets a line per screen and per fitted
+/// candidate, from several threads one at a time.
 [[nodiscard]] Diagnosis diagnose(const Model& nominal, const Recording& recording, const Options& options,
                                  const std::function<void(const std::string&)>& progress);
 

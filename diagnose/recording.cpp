@@ -66,6 +66,33 @@ std::vector<Gap> gaps_of(const Recording& r, double period) {
   return gaps;
 }
 
+std::vector<Block> blocks_of(const Recording& r, double longest, double length) {
+  const double first = r.t.front(), span = r.t.back() - first;
+  const auto block_at = [&](double start, double end) {
+    const auto begin = static_cast<size_t>(std::lower_bound(r.t.begin(), r.t.end(), start) - r.t.begin());
+    const auto past = static_cast<size_t>(std::upper_bound(r.t.begin(), r.t.end(), end) - r.t.begin());
+    return Block{begin, past, r.t[begin], r.t[past - 1] - r.t[begin]};
+  };
+  if (span <= longest) return {block_at(first, r.t.back())};
+  const auto count = std::max<size_t>(2, static_cast<size_t>(longest / length));
+  const double spacing = (span - length) / static_cast<double>(count - 1);
+  std::vector<Block> blocks;
+  for (size_t i = 0; i < count; ++i) {
+    const double start = first + spacing * static_cast<double>(i);
+    blocks.push_back(block_at(start, start + length));
+  }
+  return blocks;
+}
+
+Recording samples_of(const Recording& r, const std::vector<Block>& blocks) {
+  Recording out{r.source, {}, {}, {}, {}};
+  for (const Block& b : blocks)
+    for (auto [from, to] : {std::pair{&r.t, &out.t}, {&r.v, &out.v}, {&r.z, &out.z}, {&r.p_rel, &out.p_rel}})
+      to->insert(to->end(), from->begin() + static_cast<std::ptrdiff_t>(b.begin),
+                 from->begin() + static_cast<std::ptrdiff_t>(b.end));
+  return out;
+}
+
 double check_recording(const Recording& r, const model::Plant& plant) {
   const size_t n = r.size();
   if (r.v.size() != n || r.z.size() != n || r.p_rel.size() != n)

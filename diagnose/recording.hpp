@@ -51,6 +51,18 @@ struct Gap {
 /// The gaps of a recording whose period is `period` (s): steps of more than 1.5 periods.
 [[nodiscard]] std::vector<Gap> gaps_of(const Recording& recording, double period);
 
+/// A stretch of a recording the diagnosis replays: samples [begin, end).
+struct Block {
+  size_t begin = 0, end = 0;
+  double start = 0.0, duration = 0.0; ///< s
+};
+/// A recording longer than `longest` s as `longest / length` blocks of `length` s spread evenly over it, first and last
+/// included, so that the fits' cost stops growing with the recording while every part of it (and a drift across it)
+/// still shows; a shorter one as one block of the whole.
+[[nodiscard]] std::vector<Block> blocks_of(const Recording& recording, double longest, double length);
+/// The samples of the blocks, in order; a time step between two blocks is a gap to prepare_replay, never spanned.
+[[nodiscard]] Recording samples_of(const Recording& recording, const std::vector<Block>& blocks);
+
 /// Pa/s: the fastest the plant's valve can fill or vent its chamber (choked flow into the maps' smallest volume).
 [[nodiscard]] double fastest_pressure_rate(const model::Plant& plant);
 

@@ -48,12 +48,10 @@ size_t CsvTable::column(const std::string& name) const {
   throw std::runtime_error(source + ": no column '" + name + "' in the header");
 }
 
-std::vector<double> CsvTable::values(const std::string& name) const {
+const std::vector<double>& CsvTable::values(const std::string& name) const {
   const size_t k = column(name);
-  std::vector<double> out;
-  out.reserve(rows.size());
-  for (const auto& row : rows) out.push_back(row[k]);
-  return out;
+  if (columns[k].size() != rows) throw std::runtime_error(source + ": column '" + name + "' was not kept");
+  return columns[k];
 }
 
 std::optional<size_t> CsvTable::find_quantity(const std::string& name, const std::string& unit) const {
@@ -63,7 +61,7 @@ std::optional<size_t> CsvTable::find_quantity(const std::string& name, const std
   return std::nullopt;
 }
 
-std::vector<double> CsvTable::quantity(const std::string& name, const std::string& unit) const {
+const std::vector<double>& CsvTable::quantity(const std::string& name, const std::string& unit) const {
   const std::optional<size_t> k = find_quantity(name, unit);
   if (!k) throw std::runtime_error(source + ": no column " + quantity_names(name, unit) + " in the header");
   return values(header[*k]);
@@ -73,12 +71,13 @@ std::string quantity_names(const std::string& name, const std::string& unit) {
   return unit.empty() ? "'" + name + "'" : "'" + name + "_" + unit + "' or '" + name + "'";
 }
 
-CsvTable read_csv(const std::string& path) {
+CsvTable read_csv(const std::string& path, const std::function<bool(const std::string&)>& keep) {
   if (const std::string problem = file::input_file_problem(path); !problem.empty())
     throw std::runtime_error(path + ": " + problem);
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot be opened");
-  CsvTable table{path, {}, {}};
+  CsvTable table{path, {}, {}, 0};
+  std::vector<bool> kept;
   std::string line;
   int line_number = 0;
   while (std::getline(in, line)) {
@@ -98,13 +97,14 @@ CsvTable read_csv(const std::string& path) {
             throw std::runtime_error(where + "header names column '" + name + "' twice (columns " +
                                      std::to_string(k + 1) + " and " + std::to_string(table.header.size() + 1) + ")");
         table.header.push_back(name);
+        kept.push_back(keep(name));
       }
+      table.columns.resize(table.header.size());
       continue;
     }
     if (cells.size() != table.header.size())
       throw std::runtime_error(where + std::to_string(cells.size()) + " cells where the header has " +
                                std::to_string(table.header.size()));
-    std::vector<double> row;
     for (size_t k = 0; k < cells.size(); ++k) {
       double value = 0.0;
       const char* begin = cells[k].data();
@@ -112,9 +112,9 @@ CsvTable read_csv(const std::string& path) {
       const auto [stop, error] = std::from_chars(begin, end, value);
       if (error != std::errc() || stop != end || !std::isfinite(value))
         throw std::runtime_error(where + "column '" + table.header[k] + "': '" + cells[k] + "' is not a finite number");
-      row.push_back(value);
+      if (kept[k]) table.columns[k].push_back(value);
     }
-    table.rows.push_back(std::move(row));
+    ++table.rows;
   }
   if (table.header.empty()) throw std::runtime_error(path + ": empty, a header row is needed");
   return table;

@@ -41,6 +41,7 @@ void add_diagnose_command(CLI::App& app) {
     const diagnose::Diagnosis& d = files.diagnosis;
     if (files.frame_log) std::printf("%s\n", describe(*files.frame_log).c_str());
     if (!d.gaps.empty()) std::printf("%s\n", describe_gaps(d.gaps).c_str());
+    if (d.blocks.size() > 1) std::printf("%s\n", describe_blocks(d.blocks).c_str());
     std::printf("verdict: %s\n", std::string(diagnose::to_string(d.verdict)).c_str());
     for (const diagnose::Cause& c : d.causes)
       std::printf("cause: %s = %.6g +- %.2g %s (explains %.0f %% of the nominal misfit)\n", c.effect.c_str(), c.value,

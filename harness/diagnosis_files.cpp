@@ -98,6 +98,8 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
   nlohmann::json gaps = nlohmann::json::array();
   for (const diagnose::Gap& g : d.gaps)
     gaps.push_back({{"after_s", g.start}, {"duration_s", g.duration}, {"missing_samples", g.missing}});
+  nlohmann::json blocks = nlohmann::json::array();
+  for (const diagnose::Block& b : d.blocks) blocks.push_back({{"start_s", b.start}, {"duration_s", b.duration}});
   nlohmann::json frame_log = nullptr;
   if (log)
     frame_log = {{"format", log->format},
@@ -111,6 +113,7 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
           {"plant", plant},
           {"frame_log", frame_log},
           {"gaps", gaps},
+          {"blocks", blocks},
           {"period_s", d.period},
           {"verdict", diagnose::to_string(d.verdict)},
           {"noise_floor", {{"z_m", d.floor_z}, {"p_rel_Pa", d.floor_p}}},
@@ -270,6 +273,7 @@ void write_report(const std::string& folder, const std::string& recording, const
       << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n";
   if (log) out << "<p>" << escape(describe(*log)) << ".</p>\n";
   if (!d.gaps.empty()) out << "<p>" << escape(describe_gaps(d.gaps)) << ".</p>\n";
+  if (d.blocks.size() > 1) out << "<p>" << escape(describe_blocks(d.blocks)) << ".</p>\n";
   out << "<ul>\n";
   for (const diagnose::Cause& c : d.causes)
     out << "<li><b>" << escape(c.effect) << "</b> = " << c.value << " &plusmn; " << c.uncertainty << " "
@@ -382,9 +386,9 @@ DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
     yaml << extended_plant_text(request.plant, plant_effects, d);
     common::write_file(request.out + "/plant.yaml", yaml.str());
   }
-  write_replay_csv(request.out + "/replay.csv", recording, d);
-  write_evidence_csv(request.out + "/evidence.csv", recording, d);
-  write_report(request.out, request.recording, recording, d, request.fit, file.frame_log);
+  write_replay_csv(request.out + "/replay.csv", d.diagnosed, d);
+  write_evidence_csv(request.out + "/evidence.csv", d.diagnosed, d);
+  write_report(request.out, request.recording, d.diagnosed, d, request.fit, file.frame_log);
   return files;
 }
 
@@ -396,6 +400,18 @@ std::string describe_gaps(const std::vector<diagnose::Gap>& gaps) {
     list += fmt::format("{}{} after t = {:.6g} s", list.empty() ? "" : ", ", g.missing, g.start);
   }
   return fmt::format("gaps: {} samples missing in {} gaps ({}); no segment spans one", missing, gaps.size(), list);
+}
+
+std::string describe_blocks(const std::vector<diagnose::Block>& blocks) {
+  std::string list;
+  double total = 0.0;
+  for (const diagnose::Block& b : blocks) {
+    total += b.duration;
+    list += fmt::format("{}{:.6g}-{:.6g} s", list.empty() ? "" : ", ", b.start, b.start + b.duration);
+  }
+  return fmt::format("diagnosed on {} blocks, {:.6g} s in all, spread over the recording ({}); every figure below is "
+                     "of them",
+                     blocks.size(), total, list);
 }
 
 std::string describe(const FrameLogContent& log) {

@@ -28,6 +28,8 @@ struct DiagnosisFiles {
 [[nodiscard]] std::string describe(const FrameLogContent& log);
 /// "gaps: N samples missing in K gaps (M after t = T s, ...); no segment spans one".
 [[nodiscard]] std::string describe_gaps(const std::vector<diagnose::Gap>& gaps);
+/// "diagnosed on 8 blocks, 240 s in all, spread over the recording (0-30 s, ...)": for the terminal and the report.
+[[nodiscard]] std::string describe_blocks(const std::vector<diagnose::Block>& blocks);
 
 /// Diagnoses the recording against the plant and writes diagnosis.json, plant.yaml (the extended plant), replay.csv,
 /// evidence.csv and report.html into `request.out`, which this process holds meanwhile; `progress` takes each line

@@ -23,19 +23,27 @@ using diagnose::RecordingError;
 constexpr double stamp_gap_periods = 128.0;
 
 diagnose::Recording read_csv_recording(const std::string& path) {
-  const CsvTable table = read_csv(path);
-  const auto column = [&](const std::string& name, const std::string& unit, const char* what) {
-    if (!table.find_quantity(name, unit))
+  const std::pair<const char*, const char*> quantities[] = {{"t", "s"}, {"v", ""}, {"z", "m"}, {"p_rel", "Pa"}};
+  CsvTable table = read_csv(path, [&](const std::string& header) {
+    return std::any_of(std::begin(quantities), std::end(quantities), [&](const auto& q) {
+      return header == q.first || header == std::string(q.first) + "_" + q.second;
+    });
+  });
+  // Moved out of the table: an hour at 1 kHz is 29 MB a column.
+  const auto column = [&](size_t i, const char* what) {
+    const auto& [name, unit] = quantities[i];
+    const std::optional<size_t> k = table.find_quantity(name, unit);
+    if (!k)
       throw RecordingError(path + ": no column " + quantity_names(name, unit) + " (" + what +
                            "; a recording needs t_s, v, z_m and p_rel_Pa)");
-    return table.quantity(name, unit);
+    return std::move(table.columns[*k]);
   };
   diagnose::Recording r;
   r.source = path;
-  r.t = column("t", "s", "time in s");
-  r.v = column("v", "", "valve command in [-1, 1]");
-  r.z = column("z", "m", "travel in m");
-  r.p_rel = column("p_rel", "Pa", "pressure above ambient in Pa");
+  r.t = column(0, "time in s");
+  r.v = column(1, "valve command in [-1, 1]");
+  r.z = column(2, "travel in m");
+  r.p_rel = column(3, "pressure above ambient in Pa");
   return r;
 }
 

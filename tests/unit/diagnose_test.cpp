@@ -230,5 +230,49 @@ TEST(CheckRecording, ARecordingWithoutExcitationIsRefusedNotDiagnosed) {
   EXPECT_NO_THROW((void)check_recording(r, reference_plant()));
 }
 
+// A long recording is diagnosed on blocks spread over it, first and last included, so that the fits' cost stops
+// growing with it; a short one is one block of the whole, its samples unchanged.
+TEST(Blocks, ALongRecordingIsDiagnosedOnBlocksSpreadOverItAndAShortOneWhole) {
+  const Recording r = simulated({}, 10.0);
+  const std::vector<Block> whole = blocks_of(r, 10.0, 2.0);
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_EQ(whole[0].begin, 0u);
+  EXPECT_EQ(whole[0].end, r.size());
+  EXPECT_EQ(samples_of(r, whole).z, r.z);
+
+  const std::vector<Block> blocks = blocks_of(r, 6.0, 2.0); // 3 blocks of 2 s over 10 s: at 0, 4 and 8 s
+  ASSERT_EQ(blocks.size(), 3u);
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    EXPECT_NEAR(blocks[i].start, 4.0 * static_cast<double>(i), 1.5e-3) << i;
+    EXPECT_NEAR(blocks[i].duration, 2.0, 1.5e-3) << i;
+  }
+  EXPECT_EQ(blocks.back().end, r.size());
+  const Recording samples = samples_of(r, blocks);
+  size_t in_blocks = 0;
+  for (const Block& b : blocks) in_blocks += b.end - b.begin;
+  EXPECT_EQ(samples.size(), in_blocks);
+  EXPECT_EQ(samples.t[blocks[0].end - blocks[0].begin], r.t[blocks[1].begin]);
+  // The step between two blocks is never spanned by a segment.
+  const ReplayData data = prepare_replay(samples, 1e-3, 0.3);
+  const std::vector<Gap> joins = gaps_of(samples, 1e-3);
+  ASSERT_EQ(joins.size(), 2u);
+  for (const Segment& s : data.segments)
+    for (const Gap& g : joins) EXPECT_FALSE(s.begin < g.before && g.before <= s.end) << "a segment spans two blocks";
+
+  model::Effects leak;
+  leak.leak_conductance = 2e-10;
+  Options options;
+  options.candidates = {"leak_conductance", "mass_error"};
+  options.longest_replay = 6.0;
+  options.block_duration = 2.0;
+  const Diagnosis d = diagnose({&reference_plant(), {}, {}}, simulated(leak, 10.0), options, [](const std::string&) {});
+  EXPECT_EQ(d.blocks.size(), 3u);
+  EXPECT_EQ(d.diagnosed.size(), samples.size());
+  EXPECT_EQ(d.nominal_prediction.z.size(), samples.size());
+  ASSERT_EQ(d.causes.size(), 1u);
+  EXPECT_EQ(d.causes[0].effect, "leak_conductance");
+  EXPECT_NEAR(d.causes[0].value, 2e-10, 0.02e-10);
+}
+
 } // namespace
 } // namespace pta::diagnose

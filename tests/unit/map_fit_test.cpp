@@ -104,7 +104,8 @@ TEST(MapFit, RefusesAGridThatCannotDetermineTheCoefficients) {
 TEST(MapFit, ReferenceRigMapsAreTheFitOfItsStoredGrid) {
   const harness::CsvTable table = harness::read_csv(test::source_path("scenarios/grids/pta200-operating.csv"));
   std::vector<MapPoint> grid;
-  for (const auto& row : table.rows) grid.push_back({row[0], row[1], row[2], row[3]});
+  for (size_t k = 0; k < table.rows; ++k)
+    grid.push_back({table.columns[0][k], table.columns[1][k], table.columns[2][k], table.columns[3][k]});
   const Plant plant = test::pta200();
   const auto& maps = dynamic_cast<const PolynomialMaps&>(plant.maps());
   const SurfaceFit force = fit_surface(grid, 4, 2, false);
