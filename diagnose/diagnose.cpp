@@ -706,6 +706,89 @@ void compare_models(Diagnosis& d, const Model& nominal, const Recording& recordi
   d.evidence = gather_evidence(nominal, data, d.nominal_prediction);
 }
 
+/// Quantities a rig's afternoon changes: the supply, a leak, the gas's temperature, a sensor's zero.
+constexpr std::string_view drift_prone[] = {"supply_pressure_offset", "leak_conductance", "temperature_offset",
+                                            "pressure_offset", "position_offset"};
+
+/// The segments of the k-th of `parts` spans of equal length of the recording's samples.
+ReplayData part_of(const ReplayData& data, size_t k, size_t parts) {
+  ReplayData part = data;
+  const size_t n = data.recording->size();
+  std::erase_if(part.segments, [&](const Segment& s) { return s.begin * parts / n != k; });
+  return part;
+}
+
+/// After an `unexplained` verdict: each drift-prone candidate fitted on each part of the recording alone, the causes
+/// held at their values (a drift-prone cause freed from its). A drift is the candidate whose values move one way from
+/// part to part, first and last apart by `significance` standard errors, and whose parts together bring the validation
+/// RMS down by the margin from the final set's; the best of them.
+std::optional<Drift> find_drift(const ReplayData& data, const Reference& final_set,
+                                const std::vector<const Candidate*>& wanted, const Options& options,
+                                const std::function<void(const std::string&)>& progress) {
+  std::vector<const Candidate*> tried;
+  for (const Candidate* c : wanted)
+    if (std::find(std::begin(drift_prone), std::end(drift_prone), c->effect) != std::end(drift_prone))
+      tried.push_back(c);
+  const auto parts = static_cast<size_t>(std::max(2, options.drift_parts));
+  std::vector<ReplayData> part_data;
+  for (size_t k = 0; k < parts; ++k) part_data.push_back(part_of(data, k, parts));
+  std::vector<CandidateFit> fits(tried.size() * parts);
+  std::mutex report;
+  in_parallel(fits.size(), options.threads, [&](size_t job) {
+    const Candidate& candidate = *tried[job / parts];
+    const ReplayData& part = part_data[job % parts];
+    // The causes held at the whole recording's values: fitted again per part, they took up the drift themselves
+    // wherever one is confounded with the candidate, and any candidate then seemed to fit the parts better.
+    const Reference base = make_reference(final_set.model, part, {}, {});
+    fits[job] = fit_candidate(base, part, candidate, screen_candidate(base, part, candidate, options), true, options);
+    const std::lock_guard lock(report);
+    progress("drift: part " + std::to_string(job % parts + 1) + " of " + std::to_string(parts) + ": " +
+             describe(fits[job]));
+  });
+  std::optional<Drift> best;
+  double best_cost = (1.0 - options.margin) * (1.0 - options.margin) * final_set.validation_cost;
+  const Recording& r = *data.recording;
+  for (size_t c = 0; c < tried.size(); ++c) {
+    Drift drift{std::string(tried[c]->effect), {}, {}, {}, 0.0, 0.0, 0.0};
+    double cost = 0.0, z = 0.0, p = 0.0;
+    for (size_t k = 0; k < parts; ++k) {
+      const CandidateFit& f = fits[c * parts + k];
+      drift.values.push_back(f.values.back());
+      drift.uncertainties.push_back(f.uncertainties.back());
+      drift.times.push_back(r.t[std::min(r.size() - 1, (2 * k + 1) * r.size() / (2 * parts))]);
+      cost += f.validation_cost / static_cast<double>(parts);
+      z += f.rms_z * f.rms_z / static_cast<double>(parts);
+      p += f.rms_p * f.rms_p / static_cast<double>(parts);
+    }
+    const auto& v = drift.values;
+    bool one_way = true;
+    for (size_t k = 1; k + 1 < v.size(); ++k) one_way = one_way && (v[k] - v[k - 1]) * (v[k + 1] - v[k]) > 0.0;
+    const double apart =
+        std::abs(v.back() - v.front()) / std::hypot(drift.uncertainties.front(), drift.uncertainties.back());
+    if (!one_way || !(apart >= options.significance) || !(cost < best_cost)) continue;
+    drift.rate = (v.back() - v.front()) / (drift.times.back() - drift.times.front());
+    drift.rms_z = std::sqrt(z);
+    drift.rms_p = std::sqrt(p);
+    best_cost = cost;
+    best = drift;
+  }
+  return best;
+}
+
+/// "a drift: NAME goes from A to B UNIT across the recording (RATE UNIT/s), ...", for `remains`.
+std::string describe_drift(const Drift& drift) {
+  std::ostringstream out;
+  out.precision(4);
+  const std::string_view unit = candidate_named(drift.effect)->unit;
+  out << "a drift: " << drift.effect << " goes from " << drift.values.front() << " to " << drift.values.back() << " "
+      << unit << " across the recording (" << drift.values.size() << " parts: ";
+  for (size_t k = 0; k < drift.values.size(); ++k)
+    out << (k > 0 ? ", " : "") << drift.values[k] << " at " << drift.times[k] << " s";
+  out << "), " << drift.rate << " " << unit << "/s; fitted per part it brings the validation RMS to z "
+      << drift.rms_z * 1e6 << " um, p_rel " << drift.rms_p << " Pa";
+  return out.str();
+}
+
 /// The verdict against each channel's noise floor (set), and where the misfit remains when the extended model misses.
 void conclude(Diagnosis& d, const Recording& recording, const ReplayData& data, const Options& options) {
   const bool fits =
@@ -763,6 +846,16 @@ Diagnosis diagnose(const Model& nominal, const Recording& whole, const Options& 
   compare_models(d, nominal, recording, data);
   note_alternatives(d, search, ref, options);
   conclude(d, recording, data, options);
+  if (d.verdict == Verdict::unexplained) {
+    d.drift = find_drift(data, ref, wanted, options, progress);
+    if (d.drift) {
+      d.remains += "; " + describe_drift(*d.drift);
+      d.next_step = "find what changes " + d.drift->effect +
+                    " during the recording (the supply's regulator, a fitting or the gas warming up) and hold it, or "
+                    "diagnose recordings short enough for it to stay; " +
+                    d.next_step;
+    }
+  }
   return d;
 }
 

@@ -8,6 +8,7 @@
 #include "diagnose/replay.hpp"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,6 +37,8 @@ struct Options {
   /// predicts the lowest cost; the rest are screened out. A round of every candidate fitted in full cost 23 fits;
   /// the cause of the round was the screen's first or second in every test.
   int full_fits = 6;
+  /// Parts an `unexplained` recording is cut into to look for a drift (Drift), in time order.
+  int drift_parts = 3;
   /// A set with one cause replaced by another candidate that counts in its place, whose validation RMS comes within
   /// this fraction of the named set's, makes the diagnosis ambiguous: the data cannot tell them apart.
   double ambiguity = 0.2;
@@ -93,6 +96,16 @@ struct Alternative {
   std::string separation;           ///< the excitation that tells `replaces` from `by`
 };
 
+/// A quantity that changes during the recording: fitted on each part of it alone (with the causes), its value moves
+/// one way from part to part, and the parts' values together fit better than any one value does.
+struct Drift {
+  std::string effect;
+  std::vector<double> values, uncertainties; ///< per part, in the effect's unit
+  std::vector<double> times;                 ///< s: each part's middle
+  double rate = 0.0;                         ///< the effect's unit per s, from the first part to the last
+  double rms_z = 0.0, rms_p = 0.0;           ///< m, Pa: validation, each part at its own value
+};
+
 struct PhaseAgreement {
   std::string phase; ///< all, filling, venting, holding, moving
   Agreement agreement;
@@ -108,9 +121,10 @@ enum class Verdict { none, cause, ambiguous, unexplained };
 struct Diagnosis {
   Verdict verdict = Verdict::none;
   double floor_z = 0.0, floor_p = 0.0; ///< m, Pa: each channel's noise, estimated from the recording
-  std::string remains;                 ///< unexplained: where the misfit remains (phase, what it follows)
-  std::string next_step;     ///< unexplained or ambiguous: the family of effects to add, what to record and how long
-  std::vector<Cause> causes; ///< in the order found
+  std::string remains;        ///< unexplained: where the misfit remains (phase, what it follows), and a drift found
+  std::optional<Drift> drift; ///< unexplained: the quantity that changes during the recording, if one explains more
+  std::string next_step;      ///< unexplained or ambiguous: the family of effects to add, what to record and how long
+  std::vector<Cause> causes;  ///< in the order found
   std::vector<std::string> ambiguous;    ///< the first cause with alternatives and the candidates that can replace it
   std::string separation;                ///< the excitation that would tell them apart
   std::vector<Alternative> alternatives; ///< every set one replacement away that fits about as well

@@ -100,6 +100,16 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
     gaps.push_back({{"after_s", g.start}, {"duration_s", g.duration}, {"missing_samples", g.missing}});
   nlohmann::json blocks = nlohmann::json::array();
   for (const diagnose::Block& b : d.blocks) blocks.push_back({{"start_s", b.start}, {"duration_s", b.duration}});
+  nlohmann::json drift = nullptr;
+  if (d.drift)
+    drift = {{"effect", d.drift->effect},
+             {"unit", unit_of(d.drift->effect)},
+             {"values", d.drift->values},
+             {"uncertainties", d.drift->uncertainties},
+             {"times_s", d.drift->times},
+             {"rate_per_s", d.drift->rate},
+             {"validation_rms_z_m", d.drift->rms_z},
+             {"validation_rms_p_rel_Pa", d.drift->rms_p}};
   nlohmann::json frame_log = nullptr;
   if (log)
     frame_log = {{"format", log->format},
@@ -119,6 +129,7 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
           {"noise_floor", {{"z_m", d.floor_z}, {"p_rel_Pa", d.floor_p}}},
           {"floor_multiple", options.floor_multiple},
           {"remains", d.remains},
+          {"drift", drift},
           {"next_step", d.next_step},
           {"causes", causes},
           {"ambiguous", d.ambiguous},

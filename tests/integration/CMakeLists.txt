@@ -131,7 +131,7 @@ set_tests_properties(diagnosis.refuses_bad_input PROPERTIES LABELS "integration;
 foreach(case none friction leak delay position_friction sensor_backlash heavy_load small_inflow dead_volume
         pressure_sensor_lag mixture_load_inflow mixture_light_load_position_filter_exhaust
         mixture_dead_volume_pressure_lag mixture_load_inflow_pressure_lag mixture_exhaust_delay
-        mixture_load_position_friction gaps_1khz gaps_500hz)
+        mixture_load_position_friction gaps_1khz gaps_500hz supply_drift)
   add_test(NAME diagnosis.foreign_rig_${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/foreign_rig.py ${case}
                    ${CMAKE_CURRENT_BINARY_DIR}/diagnosis-foreign-${case})

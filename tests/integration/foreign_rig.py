@@ -18,10 +18,11 @@ must be named together, each within 10 %; one mixture holds a cause no candidate
 Every `unexplained` or `ambiguous` verdict must end with a next step: a family of effects to add, what to record and
 how long, and how to tell each alternative set apart; `none` and `cause` with none.
 gaps_1khz and gaps_500hz cut gaps of 2 to 50 periods out of a recording of a heavier load, at either rate.
+supply_drift lets the supply pressure fall steadily: unexplained, the drift named with its rate.
 
 usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay, position_friction, sensor_backlash,
                                          heavy_load, small_inflow, dead_volume, pressure_sensor_lag, or a
-                                         mixture_* of MIXTURES, gaps_1khz, gaps_500hz"""
+                                         mixture_* of MIXTURES, gaps_1khz, gaps_500hz, supply_drift"""
 import json
 import math
 import os
@@ -66,10 +67,10 @@ def psi(r):
     return at * (1.0 - r) / (1.0 - lam)
 
 
-def valve_flow(v, p):
+def valve_flow(v, p, supply_now):
     c = c_max * v
     if c >= 0.0:
-        return c * density * supply * psi(p / supply)
+        return c * density * supply_now * psi(p / supply_now)
     return c * density * p * psi(ambient / p)
 
 
@@ -83,6 +84,8 @@ def simulate(effects, seed, duration=30.0):
     pressure_lag = effects.get("pressure_lag", 0.0)  # s: the transducer's time constant, integrated in substeps
     exhaust_gain = 1.0 + effects.get("exhaust", 0.0)  # of the exhaust path's conductance
     position_filter = effects.get("position_filter", 0.0)  # s: the position sensor's low-pass, in substeps
+    supply_drift = effects.get("supply_drift", 0.0)  # Pa/s: the supply pressure changing steadily during the recording
+    supply_now = supply
 
     def rate(x, v):
         z, zd, p_rel = x
@@ -92,7 +95,7 @@ def simulate(effects, seed, duration=30.0):
         vp = (volume(z, p_rel + 100.0) - volume(z, p_rel - 100.0)) / 200.0
         friction = -(coulomb + growing * max(z - 0.012, 0.0) / 0.038) * zd / math.sqrt(zd * zd + 4e-8)  # its own smooth sign
         zdd = (force(z, p_rel) - stiffness * z - damping * zd + friction) / true_mass + G
-        flow = valve_flow(v, p) * (inflow_gain if v > 0 else exhaust_gain) - leak * p_rel  # the leak laminar: in proportion to p_rel
+        flow = valve_flow(v, p, supply_now) * (inflow_gain if v > 0 else exhaust_gain) - leak * p_rel  # the leak laminar: in proportion to p_rel
         pd = chi * (flow * R * temperature - zd * p * vz) / (volume(z, p_rel) + hoses + chi * p * vp)
         return (zd, zdd, pd)
 
@@ -129,6 +132,7 @@ def simulate(effects, seed, duration=30.0):
     reading, sensed_p, filtered_z = x[0], x[2], x[0]
     for k in range(int(duration / PERIOD) + 1):
         t = k * PERIOD
+        supply_now = supply + supply_drift * t
         reading = min(max(reading, filtered_z - backlash / 2), filtered_z + backlash / 2)
         z_meas = round((reading + rng.gauss(0, 1e-6)) / 1e-6) * 1e-6
         p_meas = round((sensed_p + rng.gauss(0, 20.0)) / 2.0) * 2.0
@@ -197,6 +201,11 @@ def next_step_problems(d):
     return problems
 
 
+def drift_problems(d):
+    """Only a drift case may name a drift: any other would be a drift read into a model-form difference."""
+    return [f"a drift named where none is hidden: {d['drift']}"] if d.get("drift") else []
+
+
 def documented_pair(a, b):
     return any(line.startswith("|") and f"`{a}`" in line and f"`{b}`" in line
                for line in open(f"{SOURCE}/docs/diagnosis.md"))
@@ -223,7 +232,7 @@ def mixture(case, out):
             failures.append(f"{a['replaces']} replaced by {a['by']} fits as well: not a documented confounded pair")
     if verdict == "unexplained" and "misses by" not in d.get("remains", ""):
         failures.append(f"no account of what remains: {d.get('remains')!r}")
-    failures += next_step_problems(d)
+    failures += next_step_problems(d) + drift_problems(d)
     for f in failures:
         print(f"FAILED: {case}: {f}")
     sys.exit(1 if failures else 0)
@@ -264,6 +273,31 @@ def gapped(case, out):
         failures.append(f"verdict {d['verdict']}, causes {list(found)}: mass_error alone expected")
     elif not abs(found["mass_error"] - 0.2) <= 0.05 * 0.2:
         failures.append(f"mass_error {found['mass_error']:.6g}, hidden 0.2: not within 5 %")
+    failures += next_step_problems(d) + drift_problems(d)
+    for f in failures:
+        print(f"FAILED: {case}: {f}")
+    sys.exit(1 if failures else 0)
+
+
+# A quantity that changes steadily during the recording (the supply pressure falling as a regulator drifts): the
+# verdict unexplained, with the drift named in `remains` and diagnosis.json `drift`, its rate within 20 %.
+DRIFT_CASES = {"supply_drift": ({"supply_drift": -1500.0}, "supply_pressure_offset", -1500.0)}
+
+
+def drifting(case, out):
+    hidden, effect, rate = DRIFT_CASES[case]
+    d = diagnose_rows(simulate(hidden, seed=5), out)
+    drift = d.get("drift") or {}
+    print(f"{case}: hidden {hidden}; verdict {d['verdict']}, drift {drift}, remains {d.get('remains')!r}")
+    failures = []
+    if d["verdict"] != "unexplained":
+        failures.append(f"verdict {d['verdict']}: unexplained with a drift expected")
+    if drift.get("effect") != effect:
+        failures.append(f"drift {drift.get('effect')}, {effect} expected")
+    elif not abs(drift["rate_per_s"] - rate) <= 0.2 * abs(rate):
+        failures.append(f"drift rate {drift['rate_per_s']:.6g} per s, hidden {rate:.6g}: not within 20 %")
+    if f"a drift: {effect} goes from" not in d.get("remains", ""):
+        failures.append(f"remains does not name the drift: {d.get('remains')!r}")
     failures += next_step_problems(d)
     for f in failures:
         print(f"FAILED: {case}: {f}")
@@ -276,6 +310,8 @@ if case in MIXTURES:
     mixture(case, out)
 if case in GAP_CASES:
     gapped(case, out)
+if case in DRIFT_CASES:
+    drifting(case, out)
 effects = {"none": {}, "friction": {"friction": 40.0}, "leak": {"leak": 7.5e-10},  # kg/(s Pa): about an orifice of 2e-10 m^3/(s Pa) at 40 kPa
            "delay": {"delay": 0.0065}, "position_friction": {"position_friction": 60.0},
            "sensor_backlash": {"backlash": 30e-6}, "heavy_load": {"mass": 0.2}, "small_inflow": {"inflow": -0.23},
@@ -322,7 +358,7 @@ else:
         fit = top if ok else next((f for f in d["ranking"] if f["effect"] == expected), {}) if ambiguous else {}
         ok = bool(fit) and abs(fit["value"] - HIDDEN[case]) <= 0.05 * abs(HIDDEN[case]) and d["verdict"] != "unexplained"
         print(f"{case}: {expected} hidden {HIDDEN[case]}, found {fit.get('value')}")
-for problem in next_step_problems(d):
+for problem in next_step_problems(d) + drift_problems(d):
     print(f"FAILED: {case}: {problem}")
     ok = False
 print(f"{case}: verdict {d['verdict']}, causes {d['causes']}: {'ok' if ok else 'FAILED'}")
