@@ -96,8 +96,8 @@ struct Alternative {
   std::string separation;           ///< the excitation that tells `replaces` from `by`
 };
 
-/// A quantity that changes during the recording: fitted on each part of it alone (with the causes), its value moves
-/// one way from part to part, and the parts' values together fit better than any one value does.
+/// A quantity that changes during the recording: fitted on each part of it alone (the causes held at their values),
+/// its value moves one way from part to part, and the parts' values together fit better than any one value does.
 struct Drift {
   std::string effect;
   std::vector<double> values, uncertainties; ///< per part, in the effect's unit
