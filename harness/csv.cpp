@@ -54,8 +54,12 @@ const std::vector<double>& CsvTable::values(const std::string& name) const {
   return columns[k];
 }
 
+std::vector<std::string> quantity_headers(const std::string& name, const std::string& unit) {
+  return unit.empty() ? std::vector<std::string>{name} : std::vector<std::string>{name + "_" + unit, name};
+}
+
 std::optional<size_t> CsvTable::find_quantity(const std::string& name, const std::string& unit) const {
-  for (const std::string& candidate : {unit.empty() ? name : name + "_" + unit, name})
+  for (const std::string& candidate : quantity_headers(name, unit))
     for (size_t k = 0; k < header.size(); ++k)
       if (header[k] == candidate) return k;
   return std::nullopt;

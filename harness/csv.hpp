@@ -25,6 +25,8 @@ struct CsvTable {
   [[nodiscard]] const std::vector<double>& quantity(const std::string& name, const std::string& unit) const;
 };
 
+/// {"z_m", "z"}: the headers a quantity's column may have, the one with its unit first ({"v"} for a dimensionless one).
+[[nodiscard]] std::vector<std::string> quantity_headers(const std::string& name, const std::string& unit);
 /// "'z_m' or 'z'": the names a quantity's column may have, for messages.
 [[nodiscard]] std::string quantity_names(const std::string& name, const std::string& unit);
 

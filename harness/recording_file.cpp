@@ -26,7 +26,8 @@ diagnose::Recording read_csv_recording(const std::string& path) {
   const std::pair<const char*, const char*> quantities[] = {{"t", "s"}, {"v", ""}, {"z", "m"}, {"p_rel", "Pa"}};
   CsvTable table = read_csv(path, [&](const std::string& header) {
     return std::any_of(std::begin(quantities), std::end(quantities), [&](const auto& q) {
-      return header == q.first || header == std::string(q.first) + "_" + q.second;
+      const std::vector<std::string> names = quantity_headers(q.first, q.second);
+      return std::find(names.begin(), names.end(), header) != names.end();
     });
   });
   // Moved out of the table: an hour at 1 kHz is 29 MB a column.
