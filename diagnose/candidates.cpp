@@ -45,6 +45,10 @@ constexpr ConfoundedPair pair_table[] = {
      "steps of the valve command (a dead time shifts the pressure's answer, a lag rounds its start)"},
     {"pressure_sensor_lag", "valve_delay",
      "fast moves (a valve delay also delays the travel's answer, a pressure sensor's lag does not)"},
+    {"position_sensor_backlash", "coulomb_friction",
+     "reversals at several speeds, with the load's travel measured a second way (a dial gauge): backlash holds the "
+     "reading over a travel of its width, for less time the faster the reversal, while the load and its pressure move "
+     "on; friction stops the load itself until its force has turned"},
     {"volume_error", "dead_volume",
      "fills and vents over the whole travel (a scale of the map changes the volume's slope, a dead volume does not)"},
     {"supply_pressure_offset", "inflow_conductance_error",

@@ -11,6 +11,12 @@
 namespace pta::diagnose {
 namespace {
 
+/// What the sensors hold: the position's lag and the reading its play leaves, the pressure's lag; offsets removed.
+struct Sensed {
+  double lagged_z = 0.0, z = 0.0; ///< m
+  double p_rel = 0.0;             ///< Pa
+};
+
 /// The replay's model of one recording: the measured state at a sample, and one period of the rig from a state.
 class Stepper {
 public:
@@ -29,23 +35,28 @@ public:
   /// The state at sample k with the gas at `temperature` (K): the measured one, less the sensors' offsets, and
   /// ahead of the reading by what the sensors' lags hold back. A lag tau reads y = x - tau x' + ..., so x(t) is
   /// about y(t + tau): read ahead in the smoothed signal, which keeps the noise of a value, not of a rate times tau.
+  /// The play of the position reading holds it half its width behind a travel that moves.
   [[nodiscard]] model::RigPhysicsState measured(size_t k, double temperature) const {
     const emulator::SensorSettings& sensor = m_.conditions.sensor;
-    model::RigPhysicsState x = physics_.at({ahead(data_.z.value, k, sensor.position_lag) - sensor.position_offset,
-                                            ahead(data_.z.rate, k, sensor.position_lag),
-                                            ahead(data_.p_rel.value, k, sensor.pressure_lag) - sensor.pressure_offset});
+    model::RigPhysicsState x =
+        physics_.at({ahead(data_.z.value, k, sensor.position_lag) - sensor.position_offset + behind_play(k),
+                     ahead(data_.z.rate, k, sensor.position_lag),
+                     ahead(data_.p_rel.value, k, sensor.pressure_lag) - sensor.pressure_offset});
     x.gas_mass *= wall_ / temperature;
     return x;
   }
-  /// What the sensors hold at sample k, offsets removed: the smoothed readings.
-  [[nodiscard]] model::PlantState sensed(size_t k) const {
+  /// What the sensors hold at sample k, offsets removed: the smoothed readings, the lag of the position ahead of its
+  /// reading by what the play holds back.
+  [[nodiscard]] Sensed sensed(size_t k) const {
     const emulator::SensorSettings& sensor = m_.conditions.sensor;
-    return {data_.z.value[k] - sensor.position_offset, 0.0, data_.p_rel.value[k] - sensor.pressure_offset};
+    const double z = data_.z.value[k] - sensor.position_offset;
+    return {z + behind_play(k), z, data_.p_rel.value[k] - sensor.pressure_offset};
   }
-  /// One period of the sensors' lags towards the plant's state x.
-  [[nodiscard]] model::PlantState sense(const model::PlantState& held, const model::PlantState& x) const {
+  /// One period of the sensors towards the plant's state x.
+  [[nodiscard]] Sensed sense(const Sensed& held, const model::PlantState& x) const {
     const emulator::SensorSettings& sensor = m_.conditions.sensor;
-    return {model::lag_step(held.z, x.z, data_.period, sensor.position_lag), 0.0,
+    const double lagged_z = model::lag_step(held.lagged_z, x.z, data_.period, sensor.position_lag);
+    return {lagged_z, model::play_step(held.z, lagged_z, sensor.position_backlash),
             model::lag_step(held.p_rel, x.p_rel, data_.period, sensor.pressure_lag)};
   }
   /// From sample k to k + 1.
@@ -69,6 +80,14 @@ public:
   }
 
 private:
+  /// m: how far the play holds the position reading behind the travel at sample k: half its width while the travel
+  /// moves, none at rest, where it stopped within the play is unknown. Moving is 0.1 mm/s or more of the smoothed rate,
+  /// a little above its noise at 1 um and 1 kHz: of 1, 0.3, 0.1 and 0.03 mm/s it fitted a foreign rig's backlash best.
+  [[nodiscard]] double behind_play(size_t k) const {
+    constexpr double moving = 1e-4; // m/s
+    const double rate = data_.z.rate[k], half = m_.conditions.sensor.position_backlash / 2;
+    return rate >= moving ? half : rate <= -moving ? -half : 0.0;
+  }
   /// signal at sample k + lag / period, linear between samples, held at the end.
   [[nodiscard]] double ahead(const std::vector<double>& signal, size_t k, double lag) const {
     const double position = static_cast<double>(k) + std::max(lag, 0.0) / data_.period;
@@ -102,7 +121,7 @@ void replay_part(const Model& m, const ReplayData& data, bool validation, const 
   for (const Segment& s : data.segments) {
     if (s.validation != validation) continue;
     model::RigPhysicsState x = stepper.measured(s.begin, temperatures[s.begin]);
-    model::PlantState sensed = stepper.sensed(s.begin);
+    Sensed sensed = stepper.sensed(s.begin);
     for (size_t k = s.begin; k < s.end; ++k) {
       x = stepper.advance(x, k);
       sensed = stepper.sense(sensed, x.plant);

@@ -93,6 +93,7 @@ constexpr Condition condition_table[] = {
              sensor<&SensorSettings::pressure_offset>),
     declared(quantity("position_sensor_lag"), sensor<&SensorSettings::position_lag>),
     declared(quantity("pressure_sensor_lag"), sensor<&SensorSettings::pressure_lag>),
+    declared(quantity("position_sensor_backlash"), sensor<&SensorSettings::position_backlash>),
     declared(quantity("drop_probability"), "drop", InjectKind::drop, fault<&Faults::drop_probability>),
     declared(quantity("duplicate_probability"), "duplicate", InjectKind::duplicate,
              fault<&Faults::duplicate_probability>),
@@ -152,6 +153,7 @@ RigState Rig::start(double p_rel) const {
   state.physics = physics(state).at(plant_.rest_state(p_rel));
   state.state_history.fill(state.physics.plant);
   state.sensed = state.physics.plant;
+  state.position_reading = state.sensed.z;
   state.random.seed(settings_.seed);
   return state;
 }
@@ -266,6 +268,7 @@ SensorOutput Rig::step(RigState& state) const {
       state.state_history[(state.history_index + 64 - static_cast<std::uint32_t>(sensor.delay_periods)) % 64];
   state.sensed.z = model::lag_step(state.sensed.z, seen.z, period, sensor.position_lag);
   state.sensed.p_rel = model::lag_step(state.sensed.p_rel, seen.p_rel, period, sensor.pressure_lag);
+  state.position_reading = model::play_step(state.position_reading, state.sensed.z, sensor.position_backlash);
 
   SensorOutput out;
   // The sensor node counts every sample, sent or not: a lost frame shows as a counter jump to whoever listens.
@@ -283,7 +286,7 @@ SensorOutput Rig::step(RigState& state) const {
     reading = state.last_reading;
   } else {
     boost::random::normal_distribution<double> normal(0.0, 1.0); // ziggurat: one draw per value, mostly
-    reading.position = state.sensed.z + sensor.position_offset + sensor.position_noise * normal(state.random);
+    reading.position = state.position_reading + sensor.position_offset + sensor.position_noise * normal(state.random);
     reading.pressure = state.sensed.p_rel + sensor.pressure_offset + sensor.pressure_noise * normal(state.random);
   }
   reading.sensor_counter = counter;

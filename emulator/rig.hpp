@@ -16,13 +16,14 @@
 namespace pta::emulator {
 
 struct SensorSettings {
-  double position_noise = 0.0;  ///< m, standard deviation
-  double pressure_noise = 0.0;  ///< Pa, standard deviation
-  double position_offset = 0.0; ///< m
-  double pressure_offset = 0.0; ///< Pa
-  double position_lag = 0.0;    ///< s: time constant of the position reading (first order, per period)
-  double pressure_lag = 0.0;    ///< s: time constant of the pressure reading
-  int delay_periods = 0;        ///< samples the reading lags behind the plant (< 64)
+  double position_noise = 0.0;    ///< m, standard deviation
+  double pressure_noise = 0.0;    ///< Pa, standard deviation
+  double position_offset = 0.0;   ///< m
+  double pressure_offset = 0.0;   ///< Pa
+  double position_lag = 0.0;      ///< s: time constant of the position reading (first order, per period)
+  double pressure_lag = 0.0;      ///< s: time constant of the pressure reading
+  double position_backlash = 0.0; ///< m: backlash of the position reading after its lag (model::play_step)
+  int delay_periods = 0;          ///< samples the reading lags behind the plant (< 64)
   bool operator==(const SensorSettings&) const = default;
 };
 
@@ -90,7 +91,8 @@ struct RigState {
   std::array<double, 256> valve_history{};           ///< commands of the last periods, for the valve delay
   std::array<model::PlantState, 64> state_history{}; ///< plant states of the last periods, for the sensor delay
   std::uint32_t history_index = 0;
-  model::PlantState sensed; ///< what the sensors' first-order lags hold (z and p_rel)
+  model::PlantState sensed;      ///< what the sensors' first-order lags hold (z and p_rel)
+  double position_reading = 0.0; ///< m: the position sensor's, its play after its lag
   protocol::Sensor last_reading;
   std::mt19937_64 random;
 };

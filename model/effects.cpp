@@ -63,8 +63,19 @@ double RigPhysics::loss_mass_flow(const PlantState& x) const {
 }
 
 RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, double valve) const {
-  return derivative(state, opening(valve), nominal_.maps().evaluate(state.plant.z, state.plant.p_rel));
+  const double z_dot = state.plant.z_dot;
+  return derivative(state, opening(valve), nominal_.maps().evaluate(state.plant.z, state.plant.p_rel),
+                    z_dot > 0.0   ? 1.0
+                    : z_dot < 0.0 ? -1.0
+                                  : 0.0);
 }
+
+double RigPhysics::friction_level(double z_dot) const {
+  const Friction& f = effects_.friction;
+  return f.coulomb + f.stribeck * std::exp(-std::pow(z_dot / f.stribeck_velocity, 2));
+}
+
+bool RigPhysics::has_friction() const { return effects_.friction.coulomb != 0.0 || effects_.friction.stribeck != 0.0; }
 
 bool RigPhysics::derivative_is_nominal() const {
   const Effects& e = effects_;
@@ -76,21 +87,19 @@ bool RigPhysics::derivative_is_nominal() const {
 
 template <bool only_relief>
 RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Opening& opening,
-                                       const ChamberSample& chamber) const {
+                                       const ChamberSample& chamber, double sliding) const {
   const PlantState& x = state.plant;
   const Load& load = nominal_.load();
   const Gas& gas = nominal_.gas();
-  const Friction& f = effects_.friction;
-  const double friction = only_relief || (f.coulomb == 0.0 && f.stribeck == 0.0)
-                              ? 0.0
-                              : -(f.coulomb + f.stribeck * std::exp(-std::pow(x.z_dot / f.stribeck_velocity, 2))) *
-                                    std::tanh(x.z_dot / f.smoothing_velocity);
+  const double friction = only_relief || sliding == 0.0 ? 0.0 : -sliding * friction_level(x.z_dot);
   const double stiffness = only_relief ? load.stiffness : load.stiffness * (1.0 + effects_.stiffness_error);
   const double damping = only_relief ? load.damping : load.damping * (1.0 + effects_.damping_error);
   const double force = only_relief ? chamber.force.value : effects_.force_gain * chamber.force.value;
   const double inverse_mass = only_relief ? nominal_.inverse_mass() : inverse_mass_;
   const double acceleration =
-      (force - stiffness * x.z - damping * x.z_dot + friction) * inverse_mass + standard_gravity;
+      only_relief || sliding != 0.0 || !has_friction()
+          ? (force - stiffness * x.z - damping * x.z_dot + friction) * inverse_mass + standard_gravity
+          : 0.0;
 
   const double inflow = valve_mass_flow(x, opening);
   const double loss = loss_mass_flow(x);
@@ -117,14 +126,43 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
 
 RigPhysicsState RigPhysics::advance(const RigPhysicsState& x, double valve, double dt, int substeps) const {
   const Opening held = opening(valve); // the spool is held over the period: its table is looked up once
-  const auto steps = [&]<bool only_relief>(std::bool_constant<only_relief>) {
-    return nominal_.visit_maps([&](const auto& sample) {
-      return rk4_steps(x, dt / substeps, substeps, [&](const RigPhysicsState& s) {
-        return derivative<only_relief>(s, held, sample(s.plant.z, s.plant.p_rel));
+  const double h = dt / substeps;
+  if (!has_friction()) {
+    const auto steps = [&]<bool only_relief>(std::bool_constant<only_relief>) {
+      return nominal_.visit_maps([&](const auto& sample) {
+        return rk4_steps(x, h, substeps, [&](const RigPhysicsState& s) {
+          return derivative<only_relief>(s, held, sample(s.plant.z, s.plant.p_rel), 0.0);
+        });
       });
-    });
-  };
-  return derivative_is_nominal() ? steps(std::true_type{}) : steps(std::false_type{});
+    };
+    return derivative_is_nominal() ? steps(std::true_type{}) : steps(std::false_type{});
+  }
+  return nominal_.visit_maps([&](const auto& sample) {
+    RigPhysicsState s = x;
+    for (int k = 0; k < substeps; ++k) {
+      double sliding = s.plant.z_dot > 0.0 ? 1.0 : s.plant.z_dot < 0.0 ? -1.0 : 0.0;
+      if (sliding == 0.0) {
+        // At rest it tries to slide where the other forces pull it, against the breakaway force; where they stay
+        // within it the step reverses and it is held (below). The pull is the acceleration sliding forward with the
+        // friction that meets it there added back.
+        const double pull = derivative(s, held, sample(s.plant.z, s.plant.p_rel), 1.0).plant.z_dot / inverse_mass_ +
+                            friction_level(0.0);
+        sliding = pull > 0.0 ? 1.0 : pull < 0.0 ? -1.0 : 0.0;
+      }
+      const auto step = [&](const RigPhysicsState& from, double direction) {
+        return rk4_step(from, h, [&](const RigPhysicsState& y) {
+          return derivative(y, held, sample(y.plant.z, y.plant.p_rel), direction);
+        });
+      };
+      RigPhysicsState next = step(s, sliding);
+      if (next.plant.z_dot * sliding < 0.0) { // it came to rest within the step: taken again at rest from its start
+        s.plant.z_dot = 0.0;
+        next = step(s, 0.0);
+      }
+      s = next;
+    }
+    return s;
+  });
 }
 
 } // namespace pta::model

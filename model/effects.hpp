@@ -4,16 +4,17 @@
 
 #include "model/plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pta::model {
 
-/// Coulomb friction with a Stribeck peak: F = -(F_c + F_s exp(-(z'/v_s)^2)) tanh(z'/v_smooth).
+/// Coulomb friction with a Stribeck peak, with stick: sliding, F = -(F_c + F_s exp(-(z'/v_s)^2)) sign(z'); at rest
+/// the mass sticks while the other forces on it stay within the breakaway force F_c + F_s (RigPhysics::advance).
 struct Friction {
-  double coulomb = 0.0;             ///< F_c in N
-  double stribeck = 0.0;            ///< F_s in N: extra breakaway force near rest
-  double stribeck_velocity = 1e-3;  ///< v_s in m/s
-  double smoothing_velocity = 1e-4; ///< m/s: replaces sign(z') by a smooth step for the solver
+  double coulomb = 0.0;            ///< F_c in N
+  double stribeck = 0.0;           ///< F_s in N: extra breakaway force near rest
+  double stribeck_velocity = 1e-3; ///< v_s in m/s
   bool operator==(const Friction&) const = default;
 };
 
@@ -54,6 +55,12 @@ struct Relief {
   return tau > 0.0 ? target + (held - target) * std::exp(-dt / tau) : target;
 }
 
+/// One period of a reading with play (backlash) of full width `play` (m) from `held` towards `target`: it stays while
+/// the target is within play / 2 of it, else it is dragged along at that distance; play 0: the target.
+[[nodiscard]] inline double play_step(double held, double target, double play) {
+  return std::clamp(held, target - play / 2, target + play / 2);
+}
+
 /// The physical state with the gas mass, which heat transfer needs (T = p V / (m R)).
 struct RigPhysicsState {
   PlantState plant;
@@ -76,12 +83,18 @@ public:
   [[nodiscard]] double gas_temperature(const RigPhysicsState& x) const;
   /// K: of the supplied air and of the wall, the plant file's T with the temperature offset.
   [[nodiscard]] double wall_temperature() const { return wall_temperature_; }
-  /// RK4 over dt (s) in `substeps` steps with the valve held.
+  /// RK4 over dt (s) in `substeps` steps with the valve held. With friction, each step slides against the friction of
+  /// its start's direction of motion; a step that would end moving the other way is taken again at rest from its
+  /// start (else RK4 carried the mass on past its stop by up to F dt^2 / 2m, 2 um), and a mass at rest sticks
+  /// (z' = 0, z held) while the other forces stay within the breakaway force, else slides off in their direction. A
+  /// smooth sign (tanh) in its place made the mechanics too stiff for RK4 at the period: the mass chattered at every
+  /// hold instead of sticking, and a replay from a noisy start could not follow it.
   [[nodiscard]] RigPhysicsState advance(const RigPhysicsState& x, double valve, double dt, int substeps) const;
 
   /// Whether every effect that acts in the derivative is off: friction, leak, load, force and volume errors, chi,
   /// temperature, heat.
   [[nodiscard]] bool derivative_is_nominal() const;
+  [[nodiscard]] bool has_friction() const;
   [[nodiscard]] const Plant& nominal() const { return nominal_; }
   [[nodiscard]] const Effects& effects() const { return effects_; }
 
@@ -99,10 +112,13 @@ private:
   }
   [[nodiscard]] double valve_mass_flow(const PlantState& x, const Opening& opening) const;
   /// With `only_relief`, the effects that act in the derivative are known to be off (the usual case: faults and
-  /// hidden effects mostly act on the valve's opening), and their terms are not computed.
+  /// hidden effects mostly act on the valve's opening), and their terms are not computed. Friction acts against
+  /// `sliding` (+1, -1; 0: stuck, no motion and no acceleration).
   template <bool only_relief = false>
   [[nodiscard]] RigPhysicsState derivative(const RigPhysicsState& x, const Opening& opening,
-                                           const ChamberSample& chamber) const;
+                                           const ChamberSample& chamber, double sliding) const;
+  /// N: what friction opposes at speed z' (m/s), F_c + F_s exp(-(z'/v_s)^2); at rest, the breakaway force.
+  [[nodiscard]] double friction_level(double z_dot) const;
 
   const Plant& nominal_;
   Effects effects_;

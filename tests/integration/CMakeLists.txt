@@ -102,7 +102,7 @@ endfunction()
 foreach(effect coulomb_friction leak_conductance valve_dead_band valve_delay stiffness_error force_gain
         polytropic_exponent exhaust_conductance_error supply_droop position_offset pressure_offset heat_time_constant
         mass_error damping_error volume_error dead_volume temperature_offset inflow_conductance_error
-        supply_pressure_offset spool_lag position_sensor_lag pressure_sensor_lag)
+        supply_pressure_offset spool_lag position_sensor_lag pressure_sensor_lag position_sensor_backlash)
   pta_diagnosis_test(finds_${effect} effect ${effect})
 endforeach()
 pta_diagnosis_test(names_coulomb_behind_stribeck_friction stribeck)
@@ -128,7 +128,7 @@ set_tests_properties(diagnosis.refuses_bad_input PROPERTIES LABELS "integration;
                      ENVIRONMENT "PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
 # A rig simulated independently in Python (its own integration, friction and leak laws, fractional valve delay and
 # controller): diagnosis must not be tuned to its own emulator.
-foreach(case none friction leak delay position_friction sensor_backlash heavy_load small_inflow dead_volume
+foreach(case none friction breakaway leak delay position_friction sensor_backlash heavy_load small_inflow dead_volume
         pressure_sensor_lag mixture_load_inflow mixture_light_load_position_filter_exhaust
         mixture_dead_volume_pressure_lag mixture_load_inflow_pressure_lag mixture_exhaust_delay
         mixture_load_position_friction gaps_1khz gaps_500hz supply_drift)

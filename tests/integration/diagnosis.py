@@ -5,10 +5,11 @@ effect hidden at a magnitude drawn from a seeded range, then `pta-harness diagno
 nominal plant.
 
 usage: diagnosis.py effect NAME OUT      the hidden effect is the one cause, verdict cause (or ambiguous in a
-                                         documented confounded pair of 2; unexplained only for BEYOND_THE_FLOOR), no
+                                         documented confounded pair of 2: the extended model at the floor), no
                                          other cause named, its value within 5 % (offsets: or 1 noise sigma; the docs
                                          report at most 2.3 %), validation RMS z down at least 50 %
-       diagnosis.py stribeck OUT         Coulomb and Stribeck friction hidden: coulomb_friction named
+       diagnosis.py stribeck OUT         Coulomb and Stribeck friction hidden: coulomb_friction named between the
+                                         two levels, unexplained
        diagnosis.py none OUT             no effect, 10 noise seeds: verdict none in at least 9
        diagnosis.py two OUT              a leak and Coulomb friction at once: both named and nothing else, within
                                          5 %, from signals.csv and from the run's frames.log alike
@@ -56,11 +57,9 @@ RANGES = {
     "supply_pressure_offset": (1e4, 3e4, True),
     "spool_lag": (0.005, 0.020, False),
     "position_sensor_lag": (0.005, 0.020, False),
+    "position_sensor_backlash": (1e-5, 6e-5, False),
     "pressure_sensor_lag": (0.005, 0.020, False),
 }
-# Whose replay from noisy states the extended model cannot bring to the floor (docs/diagnosis.md): the breakaway of
-# Coulomb friction. Every other hidden effect must leave the extended model within floor_multiple floors.
-BEYOND_THE_FLOOR = {"coulomb_friction"}
 
 
 def seed_for(name):
@@ -143,9 +142,8 @@ def effect(name, out):
             failures.append(f"ambiguous between {d['ambiguous']}: not a documented confounded pair of 2")
     elif top != name:
         failures.append(f"top cause {top} (verdict {d['verdict']}), hidden {name}")
-    allowed = {"cause", "ambiguous"} | ({"unexplained"} if name in BEYOND_THE_FLOOR else set())
-    if d["verdict"] not in allowed:
-        failures.append(f"verdict {d['verdict']}, not one of {sorted(allowed)}")
+    if d["verdict"] not in ("cause", "ambiguous"):
+        failures.append(f"verdict {d['verdict']}, cause or ambiguous expected: {d.get('remains', '')}")
     extra = [c["effect"] for c in d["causes"] if c["effect"] != name and c["effect"] not in d.get("ambiguous", [])]
     if extra:
         failures.append(f"causes named beside the hidden {name}: {extra}")
@@ -158,8 +156,6 @@ def effect(name, out):
     print(f"validation RMS z {before:.4g} m -> {after:.4g} m")
     if not after <= 0.5 * before:
         failures.append(f"validation RMS z only down to {after / before:.0%} of the nominal model's")
-    if d["verdict"] == "unexplained" and name not in BEYOND_THE_FLOOR:
-        failures.append(f"the extended model is not at the noise floor: {d['remains']}")
     return failures
 
 
@@ -171,9 +167,15 @@ def stribeck(out):
     d = diagnose(record(out, {"coulomb_friction": coulomb, "stribeck_friction": breakaway}), f"{out}/diagnosis")
     top = d["causes"][0]["effect"] if d["causes"] else None
     failures = [] if top == "coulomb_friction" else [f"top cause {top}, not coulomb_friction"]
-    # Moves run faster than the Stribeck velocity (1 mm/s) most of the time: the Coulomb level is what they show.
-    if top == "coulomb_friction" and not check_value("coulomb_friction", d["causes"][0]["value"], coulomb):
-        failures.append("coulomb_friction not within 5 % of the hidden Coulomb level")
+    # The moves show the Coulomb level, the stick at every hold the breakaway force: one level fits between them. The
+    # stick-slip jumps' timing depends on the noisy start of each segment (docs/diagnosis.md), so the extended model
+    # stays above the floor: unexplained, which the test holds it to until the diagnosis explains it.
+    level = d["causes"][0]["value"] if top == "coulomb_friction" else None
+    print(f"coulomb_friction: fitted {level}, between {coulomb:.6g} and {coulomb + breakaway:.6g} expected")
+    if level is not None and not coulomb <= level <= coulomb + breakaway:
+        failures.append("coulomb_friction not between the hidden Coulomb level and the breakaway force")
+    if d["verdict"] != "unexplained" or "misses by" not in d.get("remains", ""):
+        failures.append(f"verdict {d['verdict']}: unexplained, saying what remains, expected")
     return failures
 
 

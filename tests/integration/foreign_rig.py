@@ -1,16 +1,18 @@
 #!/usr/bin/python3
 """Diagnosis against a recording that is not this project's: a rig simulated here in Python, independently of
 model/ and emulator/ (the paper's eqs 1, 2, 7, 9 from the plant file's numbers; RK4 at 4 substeps per period; its own
-friction law, leak law, fractional valve delay and controller), written as a CSV recording. The diagnosis must hold
-up against these small model-form differences: no cause where nothing is hidden, and the effect's candidate where one
-is. Two effects no candidate holds (friction that grows with the travel, a position sensor with 30 um of backlash)
-must give the verdict unexplained, saying where the misfit remains: never none, never a cause that fits.
+friction law (Karnopp's: stick at rest, a breakaway fading exponentially with speed), leak law, fractional valve delay
+and controller), written as a CSV recording. The diagnosis must hold up against these small model-form differences:
+no cause where nothing is hidden, and the effect's candidate where one is. An effect no candidate holds (friction that
+grows with the travel) must give the verdict unexplained, saying where the misfit remains: never none, never a cause
+that fits.
 
-Four quantities of the plant file and the sensors, hidden their own way (a heavier load, a smaller inflow
-conductance, hoses' dead volume, a pressure transducer's lag integrated in substeps), must be named with their value
-within 5 % and the extended model at the noise floor. Every case has the one verdict it must give (VERDICT), and a
-cause case names its effect and no other. Friction and the leak are named with their value but stay above the floor
-(unexplained, saying where the misfit remains); the test holds them to that until the diagnosis explains them.
+Five quantities of the plant file and the sensors, hidden their own way (a heavier load, a smaller inflow
+conductance, hoses' dead volume, a pressure transducer's lag integrated in substeps, a position sensor's 30 um of
+backlash), must be named with their value within 5 % and the extended model at the noise floor. Every case has the one
+verdict it must give (VERDICT), and a cause case names its effect and no other. Friction (with or without a breakaway)
+and the leak are named with their value but stay above the floor (unexplained, saying where the misfit remains); the
+test holds them to that until the diagnosis explains them.
 
 Mixtures (MIXTURES) hide two or three causes at once from different parts of the rig (load, valve, gas, sensors),
 each in this rig's form (a larger or smaller exhaust path, a position sensor's low-pass integrated in substeps), and
@@ -20,7 +22,7 @@ how long, and how to tell each alternative set apart; `none` and `cause` with no
 gaps_1khz and gaps_500hz cut gaps of 2 to 50 periods out of a recording of a heavier load, at either rate.
 supply_drift lets the supply pressure fall steadily: unexplained, the drift named with its rate.
 
-usage: foreign_rig.py CASE OUT     CASE: none, friction, leak, delay, position_friction, sensor_backlash,
+usage: foreign_rig.py CASE OUT     CASE: none, friction, breakaway, leak, delay, position_friction, sensor_backlash,
                                          heavy_load, small_inflow, dead_volume, pressure_sensor_lag, or a
                                          mixture_* of MIXTURES, gaps_1khz, gaps_500hz, supply_drift"""
 import json
@@ -77,6 +79,8 @@ def valve_flow(v, p, supply_now):
 def simulate(effects, seed, duration=30.0):
     coulomb, leak, delay = effects.get("friction", 0.0), effects.get("leak", 0.0), effects.get("delay", 0.0)
     growing = effects.get("position_friction", 0.0)  # N at the maps' top travel, 0 at their bottom (12 mm)
+    breakaway = effects.get("breakaway", 0.0)  # N beyond the Coulomb level at rest
+    breakaway_speed = effects.get("breakaway_speed", 1e-3)  # m/s over which the breakaway fades to 1/e
     backlash = effects.get("backlash", 0.0)  # m: the sensor's reading moves only once the travel pulls it
     true_mass = mass * (1.0 + effects.get("mass", 0.0))  # kg: a heavier load than the plant file's
     inflow_gain = 1.0 + effects.get("inflow", 0.0)  # of the supply path's conductance
@@ -93,11 +97,35 @@ def simulate(effects, seed, duration=30.0):
         h = 1e-7
         vz = (volume(z + h, p_rel) - volume(z - h, p_rel)) / (2 * h)
         vp = (volume(z, p_rel + 100.0) - volume(z, p_rel - 100.0)) / 200.0
-        friction = -(coulomb + growing * max(z - 0.012, 0.0) / 0.038) * zd / math.sqrt(zd * zd + 4e-8)  # its own smooth sign
+        friction = 0.0
+        if sticks(z):
+            pull = force(z, p_rel) - stiffness * z - damping * zd + true_mass * G  # N: all but friction
+            if zd == 0.0 and abs(pull) <= resisting(z, 0.0):
+                return (0.0, 0.0, pressure_rate(x, v, p, vz, vp))  # stuck
+            friction = -math.copysign(resisting(z, zd), zd if zd != 0.0 else pull)
         zdd = (force(z, p_rel) - stiffness * z - damping * zd + friction) / true_mass + G
+        return (zd, zdd, pressure_rate(x, v, p, vz, vp))
+
+    def pressure_rate(x, v, p, vz, vp):
+        z, zd, p_rel = x
         flow = valve_flow(v, p, supply_now) * (inflow_gain if v > 0 else exhaust_gain) - leak * p_rel  # the leak laminar: in proportion to p_rel
-        pd = chi * (flow * R * temperature - zd * p * vz) / (volume(z, p_rel) + hoses + chi * p * vp)
-        return (zd, zdd, pd)
+        return chi * (flow * R * temperature - zd * p * vz) / (volume(z, p_rel) + hoses + chi * p * vp)
+
+    # Friction of this rig's own form (Karnopp's): sliding, the Coulomb level (growing with the travel where hidden)
+    # plus a breakaway that fades exponentially with the speed; at rest the mass sticks while the other forces stay
+    # within the breakaway force, and a substep whose velocity crosses zero there ends at rest.
+    def resisting(z, zd):
+        return coulomb + growing * max(z - 0.012, 0.0) / 0.038 + breakaway * math.exp(-abs(zd) / breakaway_speed)
+
+    def sticks(z):
+        return resisting(z, 0.0) > 0.0
+
+    def stuck_after(before, after):
+        z, zd, p_rel = after
+        if not sticks(z) or zd * before[1] > 0.0 or zd == 0.0:
+            return after
+        pull = force(z, p_rel) - stiffness * z + true_mass * G
+        return [z, 0.0, p_rel] if abs(pull) <= resisting(z, 0.0) else after
 
     def rk4(x, v, h):
         k1 = rate(x, v)
@@ -150,7 +178,7 @@ def simulate(effects, seed, duration=30.0):
         newer = commands[max(k - whole, 0)]
         h = PERIOD / SUBSTEPS
         for s in range(SUBSTEPS):
-            x = rk4(x, older if (s + 0.5) * h < fraction * PERIOD else newer, h)
+            x = stuck_after(x, rk4(x, older if (s + 0.5) * h < fraction * PERIOD else newer, h))
             if pressure_lag > 0.0:  # explicit Euler of p_sensed' = (p - p_sensed) / tau at each substep
                 sensed_p += h / pressure_lag * (x[2] - sensed_p)
             if position_filter > 0.0:  # the same for the position sensor's filter
@@ -312,26 +340,28 @@ if case in GAP_CASES:
     gapped(case, out)
 if case in DRIFT_CASES:
     drifting(case, out)
-effects = {"none": {}, "friction": {"friction": 40.0}, "leak": {"leak": 7.5e-10},  # kg/(s Pa): about an orifice of 2e-10 m^3/(s Pa) at 40 kPa
+effects = {"none": {}, "friction": {"friction": 40.0}, "breakaway": {"friction": 30.0, "breakaway": 12.0},
+           "leak": {"leak": 7.5e-10},  # kg/(s Pa): about an orifice of 2e-10 m^3/(s Pa) at 40 kPa
            "delay": {"delay": 0.0065}, "position_friction": {"position_friction": 60.0},
            "sensor_backlash": {"backlash": 30e-6}, "heavy_load": {"mass": 0.2}, "small_inflow": {"inflow": -0.23},
            "dead_volume": {"dead_volume": 4e-4}, "pressure_sensor_lag": {"pressure_lag": 0.008}}[case]
 d = diagnose_rows(simulate(effects, seed=5), out)
 causes = [c["effect"] for c in d["causes"]]
-expected = {"none": None, "friction": "coulomb_friction", "leak": "leak_conductance", "delay": "valve_delay",
-            "position_friction": "unexplained", "sensor_backlash": "unexplained", "heavy_load": "mass_error",
+expected = {"none": None, "friction": "coulomb_friction", "breakaway": "coulomb_friction", "leak": "leak_conductance", "delay": "valve_delay",
+            "position_friction": "unexplained", "sensor_backlash": "position_sensor_backlash", "heavy_load": "mass_error",
             "small_inflow": "inflow_conductance_error", "dead_volume": "dead_volume",
             "pressure_sensor_lag": "pressure_sensor_lag"}[case]
 # Hidden quantities of the plant file's and the sensors' whose value the diagnosis must find within 5 %.
-HIDDEN = {"heavy_load": 0.2, "small_inflow": -0.23, "dead_volume": 4e-4, "pressure_sensor_lag": 0.008}
+HIDDEN = {"heavy_load": 0.2, "small_inflow": -0.23, "dead_volume": 4e-4, "pressure_sensor_lag": 0.008,
+          "sensor_backlash": 30e-6}
 
 
 # The verdict each case gives, at the fixed seed. Friction (this rig's own smooth sign, at 0.2 mm/s) and the leak
 # are named with their value but leave the extended model above the floor (55 and 7 floors, most while holding): the
 # honest verdict is unexplained until the diagnosis explains them (issue 34). A valve delay of a fraction of a period
 # is told from a spool lag only as ambiguous.
-VERDICT = {"none": "none", "friction": "unexplained", "leak": "unexplained", "delay": "ambiguous",
-           "position_friction": "unexplained", "sensor_backlash": "unexplained", "heavy_load": "cause",
+VERDICT = {"none": "none", "friction": "unexplained", "breakaway": "unexplained", "leak": "unexplained", "delay": "ambiguous",
+           "position_friction": "unexplained", "sensor_backlash": "ambiguous", "heavy_load": "cause",
            "small_inflow": "cause", "dead_volume": "cause", "pressure_sensor_lag": "cause"}
 if d["verdict"] != VERDICT[case]:
     print(f"FAILED: {case}: verdict {d['verdict']}, {VERDICT[case]} expected: {d.get('remains', '')}")
@@ -347,8 +377,8 @@ elif expected == "unexplained":
 else:
     ok = bool(causes) and causes[0] == expected
     top = d["causes"][0] if causes else {}
-    if ok and case == "friction":
-        ok = abs(top["value"] - 40.0) <= 0.05 * 40.0
+    if ok and case in ("friction", "breakaway"):  # the Coulomb level, whatever the breakaway
+        ok = abs(top["value"] - effects["friction"]) <= 0.05 * effects["friction"]
     if ok and case == "delay":
         ok = abs(top["value"] - 0.0065) <= 0.05 * 0.0065
     if case in HIDDEN:

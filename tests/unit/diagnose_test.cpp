@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -105,8 +106,9 @@ TEST(Smooth, ACubicIsReproducedWithItsRateAndAccelerationAtTheEndsToo) {
   }
 }
 
-/// A recording of the rig's physics itself, without noise: the valve swept through filling and venting.
-Recording simulated(const model::Effects& effects, double seconds) {
+/// A recording of the rig's physics itself, without noise: the valve swept through filling and venting; the position
+/// read with `play` (m) of backlash.
+Recording simulated(const model::Effects& effects, double seconds, double play = 0.0) {
   const model::Plant& plant = reference_plant();
   const model::RigPhysics physics(plant, effects, emulator::RigSettings{}.relief);
   model::RigPhysicsState x = physics.at(plant.rest_state(*plant.rest_pressure(0.022)));
@@ -116,7 +118,7 @@ Recording simulated(const model::Effects& effects, double seconds) {
   for (int k = 0; k * period < seconds; ++k) {
     const double t = k * period;
     r.t.push_back(t);
-    r.z.push_back(x.plant.z);
+    r.z.push_back(model::play_step(r.z.empty() ? x.plant.z : r.z.back(), x.plant.z, play));
     r.p_rel.push_back(x.plant.p_rel);
     r.v.push_back(0.08 * std::sin(2.0 * M_PI * 0.7 * t));
     x = physics.advance(x, r.v.back(), period, 1);
@@ -134,18 +136,30 @@ TEST(Replay, TheRigsOwnPhysicsReplaysItsRecordingToTheSmoothingsAccuracy) {
   EXPECT_GT(a.fit_z, 99.9);
 }
 
-TEST(Replay, AHiddenLeakShowsAsAPressureMisfitThatTheLeakRemoves) {
-  model::Effects leak;
-  leak.leak_conductance = 2e-10;
-  const Recording r = simulated(leak, 3.0);
+/// The replay of r over all its segments on the nominal model, and on the model with `set` applied.
+std::pair<Agreement, Agreement> nominal_and_with(const Recording& r, const std::function<void(Model&)>& set) {
   const ReplayData data = prepare_replay(r, check_recording(r, reference_plant()), 0.3);
   Model m{&reference_plant(), {}, {}};
   const auto all = [](size_t) { return true; };
-  const double nominal = agreement(r, predict_all(m, data), all).rms_p;
-  m.conditions.effects.leak_conductance = 2e-10;
-  const double with_leak = agreement(r, predict_all(m, data), all).rms_p;
-  EXPECT_GT(nominal, 20.0); // Pa
-  EXPECT_LT(with_leak, 0.5);
+  const Agreement nominal = agreement(r, predict_all(m, data), all);
+  set(m);
+  return {nominal, agreement(r, predict_all(m, data), all)};
+}
+
+TEST(Replay, AHiddenLeakShowsAsAPressureMisfitThatTheLeakRemoves) {
+  model::Effects leak;
+  leak.leak_conductance = 2e-10;
+  const auto [nominal, with_leak] =
+      nominal_and_with(simulated(leak, 3.0), [](Model& m) { m.conditions.effects.leak_conductance = 2e-10; });
+  EXPECT_GT(nominal.rms_p, 20.0); // Pa
+  EXPECT_LT(with_leak.rms_p, 0.5);
+}
+
+TEST(Replay, APositionSensorsBacklashIsReplayedAsThePlayOfItsReading) {
+  const auto [nominal, with_play] =
+      nominal_and_with(simulated({}, 3.0, 30e-6), [](Model& m) { m.conditions.sensor.position_backlash = 30e-6; });
+  EXPECT_GT(nominal.rms_z, 5e-6); // m
+  EXPECT_LT(with_play.rms_z, 1e-6);
 }
 
 TEST(NoiseFloor, IsTheWhiteNoiseUnderASmoothSignalWithFastMoves) {

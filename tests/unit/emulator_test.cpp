@@ -104,6 +104,52 @@ TEST(RigPhysics, DeadBandPassesNoAirForSmallSpoolPositions) {
   EXPECT_NEAR(physics.valve_mass_flow(x, 1.0), plant.valve_mass_flow(x, 1.0), 1e-15);
 }
 
+/// The plant with 40 N of Coulomb friction, at rest at 2e4 Pa.
+struct Sticky {
+  model::Plant plant = test::pta200();
+  model::Effects effects = [] {
+    model::Effects e;
+    e.friction.coulomb = 40.0; // N
+    return e;
+  }();
+  model::RigPhysics physics{plant, effects, model::Relief{}};
+  model::RigPhysicsState x = physics.at(plant.rest_state(2e4));
+  void hold(double valve, int periods) {
+    for (int k = 0; k < periods; ++k) x = physics.advance(x, valve, 1e-3, 1);
+  }
+};
+
+TEST(RigPhysics, FrictionHoldsAMassAtRestUntilThePullExceedsTheBreakaway) {
+  Sticky rig;
+  const double rest = rig.x.plant.z;
+  rig.hold(0.02, 10); // about 90 Pa more: 5 N of the PTA's force, within the 40 N
+  rig.hold(0.0, 100);
+  EXPECT_EQ(rig.x.plant.z, rest);
+  EXPECT_EQ(rig.x.plant.z_dot, 0.0);
+  rig.hold(0.2, 100); // thousands of Pa more: it breaks away
+  EXPECT_GT(std::abs(rig.x.plant.z - rest), 1e-4);
+}
+
+TEST(RigPhysics, ASlidingMassComesToRestAndSticksThere) {
+  Sticky rig;
+  rig.x.plant.z_dot = 2e-3; // m/s; 40 N on 10 kg stop it within 5 ms
+  rig.hold(0.0, 20);
+  EXPECT_EQ(rig.x.plant.z_dot, 0.0);
+  const double stopped = rig.x.plant.z;
+  rig.hold(0.0, 500);
+  EXPECT_EQ(rig.x.plant.z, stopped);
+  EXPECT_EQ(rig.x.plant.z_dot, 0.0);
+}
+
+TEST(PlayStep, TheReadingStaysWhileTheTargetIsWithinHalfThePlayElseIsDraggedAlong) {
+  double reading = 0.0;
+  std::vector<double> readings;
+  for (double target : {0.0, 1.0, 2.0, 3.0, 2.5, 2.0, 1.5, 1.0})
+    readings.push_back(reading = model::play_step(reading, target, 1.0));
+  EXPECT_EQ(readings, (std::vector<double>{0.0, 0.5, 1.5, 2.5, 2.5, 2.5, 2.0, 1.5}));
+  EXPECT_EQ(model::play_step(0.25, 1.0 / 3.0, 0.0), 1.0 / 3.0); // no play: the target
+}
+
 TEST(RigPhysics, ReliefValveVentsAboveItsPressure) {
   const model::Plant plant = test::pta200();
   const model::RigPhysics physics(plant, {}, model::Relief{5e4, 2e-8});
@@ -216,6 +262,30 @@ TEST(Rig, SensorDelayOffsetAndNoiseShapeTheReading) {
     EXPECT_NEAR(readings[k].position, truth[k - 5].z, 0.5e-6);
     EXPECT_NEAR(readings[k].pressure, truth[k - 5].p_rel + 250.0, 0.5);
   }
+}
+
+TEST(Rig, PositionBacklashHoldsTheReadingHalfItsPlayBehindAMovingTravel) {
+  const model::Plant plant = test::pta200();
+  RigSettings settings;
+  settings.conditions.sensor.position_backlash = 30e-6; // m
+  const Rig rig(plant, settings);
+  RigState state = rig.start(2e4);
+  std::vector<double> truth, readings; // m
+  for (int k = 0; k < 200; ++k) {
+    if (k % 100 == 0) (void)rig.receive(state, valve_frame(k < 100 ? 0.8 : -0.8, k / 100));
+    const auto out = rig.step(state);
+    protocol::Sensor reading;
+    ASSERT_EQ(protocol::decode(out.frames[0], reading), protocol::DecodeStatus::ok);
+    truth.push_back(state.physics.plant.z);
+    readings.push_back(reading.position);
+  }
+  // The travel turns once: the reading's turn is half the play short of it, and never farther from it than that.
+  const auto turn = [](const std::vector<double>& z) {
+    return *std::max_element(z.begin(), z.end(),
+                             [&](double a, double b) { return std::abs(a - z[0]) < std::abs(b - z[0]); });
+  };
+  EXPECT_NEAR(std::abs(turn(truth) - turn(readings)), 15e-6, 0.5e-6);
+  for (size_t k = 0; k < truth.size(); ++k) EXPECT_LE(std::abs(readings[k] - truth[k]), 15.5e-6) << k;
 }
 
 // One vocabulary: an injection's name in a scenario is the name a CAN tool shows for its TestInject kind (pta.dbc).
