@@ -396,8 +396,8 @@ struct Advice {
 };
 constexpr Advice advice_table[] = {
     {"velocity",
-     "a friction or damping law of another form (breakaway, stick at the holds, viscous growing with speed) or a "
-     "sensor's lag: add a candidate of the friction family (model/quantities.hpp)",
+     "a friction or damping law of another form (a breakaway of another shape, creep at the holds, viscous growing "
+     "with speed) or a sensor's lag: add a candidate of the friction family (model/quantities.hpp)",
      "slow moves (1 to 5 mm/s) and fast ones over the whole travel, with holds of 2 s between them, 60 s or more"},
     {"travel",
      "an effect that changes along the travel (friction or stiffness that depend on z, an error of the maps): add a "
