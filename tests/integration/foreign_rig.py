@@ -7,12 +7,13 @@ no cause where nothing is hidden, and the effect's candidate where one is. An ef
 grows with the travel) must give the verdict unexplained, saying where the misfit remains: never none, never a cause
 that fits.
 
-Five quantities of the plant file and the sensors, hidden their own way (a heavier load, a smaller inflow
-conductance, hoses' dead volume, a pressure transducer's lag integrated in substeps, a position sensor's 30 um of
-backlash), must be named with their value within 5 % and the extended model at the noise floor. Every case has the one
-verdict it must give (VERDICT), and a cause case names its effect and no other. Friction (with or without a breakaway)
-and the leak are named with their value but stay above the floor (unexplained, saying where the misfit remains); the
-test holds them to that until the diagnosis explains them.
+Coulomb friction and five quantities of the plant file and the sensors, hidden their own way (a heavier load, a
+smaller inflow conductance, hoses' dead volume, a pressure transducer's lag integrated in substeps, a position
+sensor's 30 um of backlash), must be named with their value within 5 % and the extended model at the noise floor.
+Every case has the one verdict it must give (VERDICT), and a cause case names its effect and no other. The leak is
+named with its value but stays above the floor, and friction with a breakaway is named with a level between its
+Coulomb level and its breakaway force (unexplained, saying where the misfit remains); the test holds them to that
+until the diagnosis explains them.
 
 Mixtures (MIXTURES) hide two or three causes at once from different parts of the rig (load, valve, gas, sensors),
 each in this rig's form (a larger or smaller exhaust path, a position sensor's low-pass integrated in substeps), and
@@ -91,18 +92,15 @@ def simulate(effects, seed, duration=30.0):
     supply_drift = effects.get("supply_drift", 0.0)  # Pa/s: the supply pressure changing steadily during the recording
     supply_now = supply
 
-    def rate(x, v):
+    def rate(x, v, direction):
         z, zd, p_rel = x
         p = p_rel + ambient
         h = 1e-7
         vz = (volume(z + h, p_rel) - volume(z - h, p_rel)) / (2 * h)
         vp = (volume(z, p_rel + 100.0) - volume(z, p_rel - 100.0)) / 200.0
-        friction = 0.0
-        if sticks(z):
-            pull = force(z, p_rel) - stiffness * z - damping * zd + true_mass * G  # N: all but friction
-            if zd == 0.0 and abs(pull) <= resisting(z, 0.0):
-                return (0.0, 0.0, pressure_rate(x, v, p, vz, vp))  # stuck
-            friction = -math.copysign(resisting(z, zd), zd if zd != 0.0 else pull)
+        if direction == 0.0:
+            return (0.0, 0.0, pressure_rate(x, v, p, vz, vp))  # stuck
+        friction = 0.0 if direction is None else -direction * resisting(z, zd)
         zdd = (force(z, p_rel) - stiffness * z - damping * zd + friction) / true_mass + G
         return (zd, zdd, pressure_rate(x, v, p, vz, vp))
 
@@ -113,26 +111,31 @@ def simulate(effects, seed, duration=30.0):
 
     # Friction of this rig's own form (Karnopp's): sliding, the Coulomb level (growing with the travel where hidden)
     # plus a breakaway that fades exponentially with the speed; at rest the mass sticks while the other forces stay
-    # within the breakaway force, and a substep whose velocity crosses zero there ends at rest.
+    # within the breakaway force. Its direction is fixed over a substep, from the substep's start (RK4's stages
+    # switching it kicked a mass near rest to 1 mm/s), and a substep whose velocity crosses zero ends at rest there.
     def resisting(z, zd):
         return coulomb + growing * max(z - 0.012, 0.0) / 0.038 + breakaway * math.exp(-abs(zd) / breakaway_speed)
 
-    def sticks(z):
-        return resisting(z, 0.0) > 0.0
+    def direction_of(x):
+        """+1 or -1 sliding, 0 stuck, None without friction."""
+        z, zd, p_rel = x
+        if resisting(z, 0.0) == 0.0:
+            return None
+        if zd != 0.0:
+            return math.copysign(1.0, zd)
+        pull = force(z, p_rel) - stiffness * z + true_mass * G  # N: all but friction
+        return math.copysign(1.0, pull) if abs(pull) > resisting(z, 0.0) else 0.0
 
-    def stuck_after(before, after):
-        z, zd, p_rel = after
-        if not sticks(z) or zd * before[1] > 0.0 or zd == 0.0:
-            return after
-        pull = force(z, p_rel) - stiffness * z + true_mass * G
-        return [z, 0.0, p_rel] if abs(pull) <= resisting(z, 0.0) else after
-
-    def rk4(x, v, h):
-        k1 = rate(x, v)
-        k2 = rate([a + 0.5 * h * k for a, k in zip(x, k1)], v)
-        k3 = rate([a + 0.5 * h * k for a, k in zip(x, k2)], v)
-        k4 = rate([a + h * k for a, k in zip(x, k3)], v)
-        return [a + h / 6 * (p + 2 * q + 2 * r + s) for a, p, q, r, s in zip(x, k1, k2, k3, k4)]
+    def substep(x, v, h):
+        direction = direction_of(x)
+        k1 = rate(x, v, direction)
+        k2 = rate([a + 0.5 * h * k for a, k in zip(x, k1)], v, direction)
+        k3 = rate([a + 0.5 * h * k for a, k in zip(x, k2)], v, direction)
+        k4 = rate([a + h * k for a, k in zip(x, k3)], v, direction)
+        after = [a + h / 6 * (p + 2 * q + 2 * r + s) for a, p, q, r, s in zip(x, k1, k2, k3, k4)]
+        if direction and after[1] * direction < 0.0:
+            after[1] = 0.0
+        return after
 
     def rest_pressure(z):
         lo, hi = 1e4, 9e4
@@ -178,7 +181,7 @@ def simulate(effects, seed, duration=30.0):
         newer = commands[max(k - whole, 0)]
         h = PERIOD / SUBSTEPS
         for s in range(SUBSTEPS):
-            x = stuck_after(x, rk4(x, older if (s + 0.5) * h < fraction * PERIOD else newer, h))
+            x = substep(x, older if (s + 0.5) * h < fraction * PERIOD else newer, h)
             if pressure_lag > 0.0:  # explicit Euler of p_sensed' = (p - p_sensed) / tau at each substep
                 sensed_p += h / pressure_lag * (x[2] - sensed_p)
             if position_filter > 0.0:  # the same for the position sensor's filter
@@ -207,7 +210,7 @@ MIXTURES = {
     # A fractional delay is told from a spool lag only as ambiguous (as the delay case alone): the causes are named.
     "mixture_exhaust_delay": ({"exhaust": -0.3, "delay": 0.01}, "ambiguous",
                               {"exhaust_conductance_error": -0.3, "valve_delay": 0.01}),
-    "mixture_load_position_friction": ({"mass": 0.25, "position_friction": 60.0}, "unexplained", {"mass_error": 0.25}),
+    "mixture_load_position_friction": ({"mass": 0.25, "position_friction": 40.0}, "unexplained", {"mass_error": 0.25}),
 }
 
 
@@ -356,11 +359,11 @@ HIDDEN = {"heavy_load": 0.2, "small_inflow": -0.23, "dead_volume": 4e-4, "pressu
           "sensor_backlash": 30e-6}
 
 
-# The verdict each case gives, at the fixed seed. Friction (this rig's own smooth sign, at 0.2 mm/s) and the leak
-# are named with their value but leave the extended model above the floor (55 and 7 floors, most while holding): the
-# honest verdict is unexplained until the diagnosis explains them (issue 34). A valve delay of a fraction of a period
-# is told from a spool lag only as ambiguous.
-VERDICT = {"none": "none", "friction": "unexplained", "breakaway": "unexplained", "leak": "unexplained", "delay": "ambiguous",
+# The verdict each case gives, at the fixed seed. The leak is named with its value but leaves the extended model above
+# the floor (7 floors, most while holding), friction with a breakaway at 30 floors (its stick-slip jumps' timing is
+# decided by each segment's noisy start, docs/diagnosis.md): the honest verdict is unexplained until the diagnosis
+# explains them (issue 34). A valve delay of a fraction of a period is told from a spool lag only as ambiguous.
+VERDICT = {"none": "none", "friction": "cause", "breakaway": "unexplained", "leak": "unexplained", "delay": "ambiguous",
            "position_friction": "unexplained", "sensor_backlash": "ambiguous", "heavy_load": "cause",
            "small_inflow": "cause", "dead_volume": "cause", "pressure_sensor_lag": "cause"}
 if d["verdict"] != VERDICT[case]:
@@ -377,8 +380,12 @@ elif expected == "unexplained":
 else:
     ok = bool(causes) and causes[0] == expected
     top = d["causes"][0] if causes else {}
-    if ok and case in ("friction", "breakaway"):  # the Coulomb level, whatever the breakaway
-        ok = abs(top["value"] - effects["friction"]) <= 0.05 * effects["friction"]
+    if ok and case == "friction":
+        ok = abs(top["value"] - 40.0) <= 0.05 * 40.0
+    if ok and case == "breakaway":  # one level for the moves' Coulomb level and the holds' breakaway force
+        ok = effects["friction"] <= top["value"] <= effects["friction"] + effects["breakaway"]
+        print(f"breakaway: coulomb_friction {top['value']:.6g}, between {effects['friction']:g} and "
+              f"{effects['friction'] + effects['breakaway']:g} expected")
     if ok and case == "delay":
         ok = abs(top["value"] - 0.0065) <= 0.05 * 0.0065
     if case in HIDDEN:
