@@ -7,6 +7,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -14,6 +15,21 @@
 
 namespace pta::program {
 namespace {
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
 
 /// The level for this process; a more verbose one than info also for the processes it starts (a harness's
 /// children, through SPDLOG_LEVEL), whose logs are files: -q quietens the terminal, not the record of a run.
@@ -76,6 +92,35 @@ void set_up(CLI::App& app, const std::string& name) {
          },
          "print a bash completion script for this program, then exit")
       ->group(""); // not in --help: the build installs the script
+}
+
+std::string closest_name(const std::string& name, const std::vector<std::string>& names) {
+  const size_t allowed = std::max<size_t>(1, name.size() / 3);
+  std::string best;
+  size_t best_distance = allowed + 1;
+  for (const std::string& candidate : names) {
+    const size_t distance = edit_distance(name, candidate);
+    if (distance == 0) return {};
+    if (distance < best_distance) {
+      best = candidate;
+      best_distance = distance;
+    }
+  }
+  return best;
+}
+
+std::string unknown_command(const CLI::App& app) {
+  const std::vector<std::string> words = app.remaining();
+  if (words.empty() || words.front().starts_with("-")) return {};
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
+  if (commands.empty()) return {};
+  std::string text = "unknown command '" + words.front() + "'";
+  if (const std::string closest = closest_name(words.front(), commands); !closest.empty())
+    text += " (did you mean '" + closest + "'?)";
+  text += "; the commands are:";
+  for (size_t i = 0; i < commands.size(); ++i) text += (i == 0 ? " " : ", ") + commands[i];
+  return text;
 }
 
 std::string bash_completion(const CLI::App& app, const std::string& name) {

@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
   pta::harness::add_replay_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RequiredError& e) {
+    const std::string unknown = pta::program::unknown_command(app);
+    return unknown.empty() ? pta::usage_exit(app, e)
+                           : pta::usage_exit(app, CLI::ParseError(unknown, CLI::ExitCodes::ExtrasError));
   } catch (const CLI::ParseError& e) {
     return pta::usage_exit(app, e);
   } catch (const std::exception& e) {
