@@ -114,7 +114,10 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
       std::from_chars(stamp.data() + dot + 1, stamp.data() + stamp.size(), micros).ptr != stamp.data() + stamp.size() ||
       whole < 0 || micros < 0)
     return refuse(error, "timestamp is not a number");
-  if (static_cast<double>(whole) > max_timestamp) return refuse(error, "timestamp beyond 1e10 s");
+  // The whole stamp, its micros included: the writer clamps to max_timestamp, so 1e10 s and 2 ms would come back 1e10.
+  constexpr auto latest_us = static_cast<long long>(max_timestamp) * 1'000'000;
+  if (static_cast<double>(whole) > max_timestamp || whole * 1'000'000 + micros > latest_us)
+    return refuse(error, "timestamp beyond 1e10 s");
   entry.time_us = whole * 1'000'000 + micros;
   std::string_view rest = line.substr(close + 1);
   if (rest.empty() || rest.front() != ' ') return refuse(error, "no interface after the timestamp");
