@@ -4,7 +4,8 @@ target_link_libraries(pta_controller PUBLIC pta_model)
 
 # The controller file (YAML) around the library.
 add_library(pta_controller_file file/controller_file.cpp)
-target_link_libraries(pta_controller_file PUBLIC pta_controller pta_plant_file)
+# It reads the effects it compensates from the model's plant file by the emulator's names for them (one vocabulary).
+target_link_libraries(pta_controller_file PUBLIC pta_controller pta_plant_file PRIVATE pta_plant_effects)
 
 # The controller as a node on the bus (wire protocol), for pta-controller and the harness's inproc target.
 add_library(pta_controller_node node.cpp)

@@ -12,7 +12,8 @@
 namespace pta::controller {
 
 Controller::Controller(const model::Plant& model, const ControllerSettings& settings)
-    : model_(model), settings_(settings) {
+    : settings_(settings), model_(model::with_effects(model, settings.compensation.effects)),
+      terms_{settings.compensation.effects.friction, settings.compensation.effects.leak_conductance} {
   if (!(settings_.control_period > 0.0)) throw std::invalid_argument("control period must be positive");
 }
 
@@ -46,7 +47,8 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Refere
   out.reference = reference;
 
   if (plausible(sample)) {
-    state.measured = {sample.z, 0.0, sample.p_rel};
+    const Compensation& c = settings_.compensation;
+    state.measured = {sample.z - c.position_offset, 0.0, sample.p_rel - c.pressure_offset};
     state.last_sample_time = t;
     state.has_sample = true;
   } else {
@@ -59,7 +61,7 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Refere
   state.has_stepped = true;
 
   if (!state.has_feedforward || !(reference == state.feedforward_reference)) {
-    state.feedforward = feedforward(model_, reference);
+    state.feedforward = feedforward(model_, reference, terms_);
     state.feedforward_reference = reference;
     state.has_feedforward = true;
   }

@@ -64,7 +64,8 @@ struct ControllerOutput {
 
 class Controller {
 public:
-  /// `model` is the controller's model of the plant (it may differ from the real one); it must outlive this.
+  /// `model` is the controller's model of the plant (it may differ from the real one); the settings' compensation
+  /// folds effects into a copy of it and adds the terms beyond (docs/compensation.md).
   Controller(const model::Plant& model, const ControllerSettings& settings);
 
   /// One control step at time t (s) with the latest sensor sample; `emergency_stop` forces the emergency valve.
@@ -72,14 +73,17 @@ public:
                                       const SensorSample& sample, bool emergency_stop) const;
 
   [[nodiscard]] const ControllerSettings& settings() const { return settings_; }
+  /// The model with the compensated effects folded in.
   [[nodiscard]] const model::Plant& model() const { return model_; }
+  [[nodiscard]] const FeedforwardTerms& feedforward_terms() const { return terms_; }
 
 private:
   [[nodiscard]] bool plausible(const SensorSample& sample) const;
   [[nodiscard]] double integral_rate(double position_error, const ValveCommand& valve) const;
 
-  const model::Plant& model_;
   ControllerSettings settings_;
+  model::Plant model_;
+  FeedforwardTerms terms_;
 };
 
 } // namespace pta::controller

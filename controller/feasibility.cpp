@@ -32,13 +32,13 @@ bool fits(const Feasibility& f, double threshold) {
 
 /// The move's peak flow fractions; with `stop_unless_fits`, stops at the first sample that shows the move does not fit
 /// that threshold (the search for the shortest T needs the verdict only).
-Feasibility peak_fractions(const model::Plant& model, double from, double to, double duration,
-                           double stop_unless_fits = std::numeric_limits<double>::infinity()) {
+Feasibility peak_fractions(const model::Plant& model, const FeedforwardTerms& terms, double from, double to,
+                           double duration, double stop_unless_fits = std::numeric_limits<double>::infinity()) {
   return model.visit_maps([&](const auto& sample) {
     Feasibility out;
     // The inflow fraction (positive) or the outflow fraction (negative) at time t into the move, 0 at rest.
     const auto signed_fraction = [&](double t) {
-      const FeedforwardPoint ff = detail::feedforward(model, sample, move_reference(from, to, duration, t));
+      const FeedforwardPoint ff = detail::feedforward(model, sample, move_reference(from, to, duration, t), terms);
       if (ff.status != InverseStatus::ok) { // the controller commands no feedforward there (Controller::step)
         out.reference_in_range = false;
         return 0.0;
@@ -82,10 +82,11 @@ Feasibility peak_fractions(const model::Plant& model, double from, double to, do
 
 } // namespace
 
-Feasibility assess_move(const model::Plant& model, double from, double to, double duration, double threshold) {
-  Feasibility out = peak_fractions(model, from, to, duration);
+Feasibility assess_move(const model::Plant& model, double from, double to, double duration, double threshold,
+                        const FeedforwardTerms& terms) {
+  Feasibility out = peak_fractions(model, terms, from, to, duration);
   out.warning = !fits(out, threshold);
-  const auto fits_at = [&](double t) { return fits(peak_fractions(model, from, to, t, threshold), threshold); };
+  const auto fits_at = [&](double t) { return fits(peak_fractions(model, terms, from, to, t, threshold), threshold); };
   // Shorter moves need more flow: find a feasible T above an infeasible one, then bisect between them.
   double lo = 0.0, hi = duration;
   if (out.warning) {
@@ -105,7 +106,7 @@ Feasibility assess_move(const model::Plant& model, double from, double to, doubl
   if (out.reference_in_range && out.peak_fraction() > 0.0) {
     const double first = duration * out.peak_fraction() / threshold;
     if (first > lo && first < hi) {
-      const Feasibility at_first = peak_fractions(model, from, to, first);
+      const Feasibility at_first = peak_fractions(model, terms, from, to, first);
       (fits(at_first, threshold) ? hi : lo) = first;
       const double exponent = std::log(at_first.peak_fraction() / out.peak_fraction()) / std::log(duration / first);
       if (at_first.reference_in_range && exponent > 0.0 && std::isfinite(exponent)) {

@@ -2,6 +2,7 @@
 // Feasibility of a planned move before it starts (paper section 5.3): the peak feedforward flow along the move as a
 // fraction of what the valve can deliver, and the shortest transition time that keeps it under the threshold.
 
+#include "controller/feedforward.hpp"
 #include "model/plant.hpp"
 
 #include <algorithm>
@@ -19,9 +20,10 @@ struct Feasibility {
   [[nodiscard]] double peak_fraction() const { return std::max(peak_inflow_fraction, peak_outflow_fraction); }
 };
 
-/// Assesses the move from `from` to `to` (m) over `duration` (s) on the controller's model.
+/// Assesses the move from `from` to `to` (m) over `duration` (s) on the controller's model, with the feedforward's
+/// compensating terms counted.
 [[nodiscard]] Feasibility assess_move(const model::Plant& model, double from, double to, double duration,
-                                      double threshold);
+                                      double threshold, const FeedforwardTerms& terms = {});
 
 /// Longest transition time assess_move searches for a feasible one, in s.
 inline constexpr double max_feasible_duration = 60.0;

@@ -50,6 +50,17 @@ PressureSolution solve_quadratic_pressure(const model::Plant& model, const std::
 
 } // namespace detail
 
+FrictionForce friction_force(const model::Friction& f, double v) {
+  if (f.coulomb == 0.0 && f.stribeck == 0.0) return {};
+  // m/s: of 0.1, 0.3, 1 and 3 mm/s, 0.3 tracked Coulomb and Stribeck friction best (tests/unit/compensation_test.cpp):
+  // smoother, the move starts late against the stuck mass; sharper, the force asked for steps.
+  constexpr double smoothing = 3e-4;
+  const double ratio = v / f.stribeck_velocity, peak = f.stribeck * std::exp(-ratio * ratio);
+  const double level = f.coulomb + peak, level_slope = -2.0 * ratio / f.stribeck_velocity * peak;
+  const double sign = std::tanh(v / smoothing), sign_slope = (1.0 - sign * sign) / smoothing;
+  return {level * sign, level_slope * sign + level * sign_slope};
+}
+
 PressureSolution solve_pressure(const model::Plant& model, double z, double force) {
   const model::PolynomialMaps* polynomial = model.polynomial_maps();
   if (polynomial != nullptr && polynomial->force().degree_p <= 2)

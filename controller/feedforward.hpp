@@ -2,6 +2,7 @@
 // Flatness-based feedforward, eqs (14)-(19): x_d = phi^-1(x*_d) and u_ff = (y_d''' - alpha(x_d)) / beta(x_d).
 
 #include "controller/trajectory.hpp"
+#include "model/effects.hpp"
 #include "model/plant.hpp"
 
 #include <array>
@@ -23,6 +24,20 @@ struct PressureSolution {
 /// polynomials of degree <= 2 in p, by bracketed Newton for any other map.
 [[nodiscard]] PressureSolution solve_pressure(const model::Plant& model, double z, double force);
 
+/// What the feedforward adds to eqs (14)-(19) for effects beyond a Plant's equations (docs/compensation.md).
+struct FeedforwardTerms {
+  model::Friction friction;      ///< its force against the desired velocity is added to the force asked for
+  double leak_conductance = 0.0; ///< m^3/(s Pa): the flow the leak loses at the desired state is fed in
+};
+
+/// The friction force a desired velocity v (m/s) meets, in N, and its slope in N s/m: F_c + F_s exp(-(v/v_s)^2) times
+/// the sign of v smoothed through zero as tanh(v / 0.3 mm/s), so that a move's start and end ask for no step in force.
+struct FrictionForce {
+  double value = 0.0; ///< N
+  double slope = 0.0; ///< N s/m
+};
+[[nodiscard]] FrictionForce friction_force(const model::Friction& friction, double v);
+
 struct FeedforwardPoint {
   model::PlantState x_d; ///< desired state, eq (18)
   double u_ff = 0.0;     ///< kg/s, eq (19)
@@ -40,12 +55,13 @@ namespace detail {
 /// feedforward with the maps sampled by `sample` (a sampler of Plant::visit_maps): a loop over many references
 /// visits the maps once and has the polynomials' degrees as constants.
 template <class Sampler>
-[[nodiscard]] FeedforwardPoint feedforward(const model::Plant& model, const Sampler& sample,
-                                           const Reference& reference) {
+[[nodiscard]] FeedforwardPoint feedforward(const model::Plant& model, const Sampler& sample, const Reference& reference,
+                                           const FeedforwardTerms& terms) {
   const model::Load& load = model.load();
-  // Eq (15) solved for F: m1 (y'' - g) + d1 y' + k1 y.
+  const FrictionForce friction = friction_force(terms.friction, reference.y_dot);
+  // Eq (15) solved for F: m1 (y'' - g) + d1 y' + k1 y, and the friction the motion meets.
   const double force = load.mass * (reference.y_ddot - model::standard_gravity) + load.damping * reference.y_dot +
-                       load.stiffness * reference.y;
+                       load.stiffness * reference.y + friction.value;
   PressureSolution pressure;
   if constexpr (requires { sample.force_in_p(reference.y); })
     pressure = solve_quadratic_pressure(model, sample.force_in_p(reference.y), reference.y, force);
@@ -55,17 +71,26 @@ template <class Sampler>
   out.x_d = {reference.y, reference.y_dot, pressure.p_rel};
   const model::ControlAffine fg = model.control_affine(out.x_d, sample(out.x_d.z, out.x_d.p_rel));
   const model::MapSample& f = fg.chamber.force;
-  out.alpha = ((f.d_dz - load.stiffness) * fg.f[0] - load.damping * fg.f[1] + f.d_dp * fg.f[2]) / load.mass;
+  // The acceleration x_d has, friction taken off eq (12)'s, and its rate through damping and friction's slope.
+  const double acceleration = fg.f[1] - friction.value / load.mass;
+  out.alpha =
+      ((f.d_dz - load.stiffness) * fg.f[0] - (load.damping + friction.slope) * acceleration + f.d_dp * fg.f[2]) /
+      load.mass;
   out.beta = f.d_dp * fg.g[2] / load.mass;
-  out.u_ff = (reference.y_dddot - out.alpha) / out.beta;
+  const model::Gas& gas = model.gas();
+  const double leak =
+      model::orifice_mass_flow(model.valve().flow_function, terms.leak_conductance,
+                               out.x_d.p_rel + gas.ambient_pressure, gas.ambient_pressure, gas.ambient_density);
+  out.u_ff = (reference.y_dddot - out.alpha) / out.beta + leak;
   return out;
 }
 
 } // namespace detail
 
-/// Eqs (17)-(19) on the controller's model of the plant.
-[[nodiscard]] inline FeedforwardPoint feedforward(const model::Plant& model, const Reference& reference) {
-  return model.visit_maps([&](const auto& sample) { return detail::feedforward(model, sample, reference); });
+/// Eqs (17)-(19) on the controller's model of the plant, with the terms it compensates.
+[[nodiscard]] inline FeedforwardPoint feedforward(const model::Plant& model, const Reference& reference,
+                                                  const FeedforwardTerms& terms = {}) {
+  return model.visit_maps([&](const auto& sample) { return detail::feedforward(model, sample, reference, terms); });
 }
 
 } // namespace pta::controller

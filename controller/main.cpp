@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, request_stop);
   try {
     const file::ControllerFile config = file::load_controller(controller_path);
+    for (const std::string& warning : config.warnings) spdlog::warn("{}", warning);
     const model::Plant model = file::load_plant(config.model_path);
     const controller::Controller controller(model, config.settings);
     const auto bus = protocol::open_transport(transport, transport_options);

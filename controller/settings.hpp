@@ -1,6 +1,8 @@
 #pragma once
 // What a controller file sets (docs/controller-file.md): gains, anti-windup, limits, control period, feasibility rule.
 
+#include "model/effects.hpp"
+
 #include <limits>
 
 namespace pta::controller {
@@ -39,12 +41,21 @@ struct SafetyLimits {
   double integrator_pressure_limit = 1e5;
 };
 
+/// The rig's effects the controller compensates (docs/compensation.md): those of its model's plant file that the
+/// controller file's `compensate` names. All off by default: the paper's controller.
+struct Compensation {
+  model::Effects effects;       ///< folded into the model (model::with_effects); friction and leak fed forward
+  double position_offset = 0.0; ///< m: subtracted from every travel reading
+  double pressure_offset = 0.0; ///< Pa: subtracted from every pressure reading
+};
+
 struct ControllerSettings {
   FeedbackGains gains;
   AntiWindup anti_windup;
   SafetyLimits limits;
   double control_period = 1e-3;       ///< s: the sensor frame period the controller steps at
   double feasibility_threshold = 0.8; ///< largest u_ff / u_limit along a planned move before a warning (paper: 80 %)
+  Compensation compensation;
 };
 
 } // namespace pta::controller

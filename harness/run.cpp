@@ -66,6 +66,7 @@ namespace fs = std::filesystem;
 
 RunSetup prepare(const Scenario& s) {
   file::ControllerFile controller_file = file::load_controller(s.controller_path);
+  for (const std::string& warning : controller_file.warnings) spdlog::warn("{}", warning);
   model::Plant controller_model = file::load_plant(controller_file.model_path);
   // Acceptance runs usually give the controller the rig's own plant file: read once.
   std::error_code ignored;

@@ -7,6 +7,64 @@
 
 namespace pta::model {
 
+namespace {
+
+/// Maps with the effects' force gain, volume error and dead volume.
+class CorrectedMaps final : public ChamberMaps {
+public:
+  CorrectedMaps(std::shared_ptr<const ChamberMaps> nominal, const Effects& effects)
+      : nominal_(std::move(nominal)), effects_(effects) {}
+  [[nodiscard]] ChamberSample evaluate(double z, double p_rel) const override {
+    const ChamberSample at = nominal_->evaluate(z, p_rel);
+    return {corrected_force(at.force, effects_), corrected_volume(at.volume, effects_)};
+  }
+  [[nodiscard]] MapRange range() const override { return nominal_->range(); }
+
+private:
+  std::shared_ptr<const ChamberMaps> nominal_;
+  Effects effects_;
+};
+
+/// The valve's table as the rig has it: each side's conductance scaled by its gain, and a dead band b closing the
+/// spool within |v| <= b with C stretched over the rest, C'(v) = C(sign(v) (|v| - b) / (1 - b)) (RigPhysics::opening).
+ConductanceTable rig_table(const ConductanceTable& nominal, double band, double inflow_gain, double exhaust_gain) {
+  std::vector<double> spool = nominal.positions();
+  if (!std::ranges::binary_search(spool, 0.0)) spool.insert(std::ranges::upper_bound(spool, 0.0), 0.0);
+  std::vector<double> position, conductance;
+  for (const double s : spool) {
+    const double c = nominal(s) * (nominal(s) < 0.0 ? exhaust_gain : inflow_gain);
+    const auto add = [&](double v) {
+      position.push_back(v);
+      conductance.push_back(c);
+    };
+    if (s == 0.0 && band > 0.0) {
+      add(-band);
+      add(band);
+    } else add(s == 0.0 ? 0.0 : std::copysign(band + (1.0 - band) * std::abs(s), s));
+  }
+  return {std::move(position), std::move(conductance)};
+}
+
+} // namespace
+
+Plant with_effects(const Plant& nominal, const Effects& e) {
+  Load load = nominal.load();
+  load.mass *= 1.0 + e.mass_error;
+  load.stiffness *= 1.0 + e.stiffness_error;
+  load.damping *= 1.0 + e.damping_error;
+  Gas gas = nominal.gas();
+  gas.temperature += e.temperature_offset;
+  if (e.polytropic_exponent > 0.0) gas.polytropic_exponent = e.polytropic_exponent;
+  Valve valve = nominal.valve();
+  valve.supply_pressure += e.supply_pressure_offset;
+  if (e.valve_dead_band != 0.0 || e.inflow_conductance_error != 0.0 || e.exhaust_conductance_error != 0.0)
+    valve.conductance = rig_table(nominal.valve().conductance, e.valve_dead_band, 1.0 + e.inflow_conductance_error,
+                                  1.0 + e.exhaust_conductance_error);
+  const bool maps_nominal = e.force_gain == 1.0 && e.volume_error == 0.0 && e.dead_volume == 0.0;
+  return {maps_nominal ? nominal.shared_maps() : std::make_shared<CorrectedMaps>(nominal.shared_maps(), e), load, gas,
+          std::move(valve)};
+}
+
 RigPhysicsState operator+(const RigPhysicsState& a, const RigPhysicsState& b) {
   return {a.plant + b.plant, a.gas_mass + b.gas_mass};
 }
@@ -94,7 +152,7 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
   const double friction = only_relief || sliding == 0.0 ? 0.0 : -sliding * friction_level(x.z_dot);
   const double stiffness = only_relief ? load.stiffness : load.stiffness * (1.0 + effects_.stiffness_error);
   const double damping = only_relief ? load.damping : load.damping * (1.0 + effects_.damping_error);
-  const double force = only_relief ? chamber.force.value : effects_.force_gain * chamber.force.value;
+  const double force = only_relief ? chamber.force.value : corrected_force(chamber.force, effects_).value;
   const double inverse_mass = only_relief ? nominal_.inverse_mass() : inverse_mass_;
   const double acceleration =
       only_relief || sliding != 0.0 || !has_friction()

@@ -42,6 +42,22 @@ struct Effects {
   bool operator==(const Effects&) const = default;
 };
 
+/// The chamber's volume map with the effects' volume error and dead volume, and its force map with their gain, as the
+/// rig has them.
+[[nodiscard]] inline MapSample corrected_volume(const MapSample& volume, const Effects& e) {
+  const double gain = 1.0 + e.volume_error;
+  return {gain * volume.value + e.dead_volume, gain * volume.d_dz, gain * volume.d_dp, volume.in_range};
+}
+[[nodiscard]] inline MapSample corrected_force(const MapSample& force, const Effects& e) {
+  return {e.force_gain * force.value, e.force_gain * force.d_dz, e.force_gain * force.d_dp, force.in_range};
+}
+
+/// The nominal plant with the effects its own equations can hold folded into its parameters: the load's errors, the
+/// force gain, the volume error and dead volume, the temperature offset, the polytropic exponent, the valve's
+/// conductance errors and dead band and the supply pressure offset. Friction, leak, supply droop and loss and heat
+/// exchange act beyond a Plant's equations and are left out. With those effects off it is the nominal plant.
+[[nodiscard]] Plant with_effects(const Plant& nominal, const Effects& effects);
+
 /// The rig's relief valve: an orifice to ambient that opens above a pressure.
 struct Relief {
   double pressure = 0.0;    ///< Pa relative; 0: no relief valve
@@ -106,10 +122,7 @@ private:
   };
   [[nodiscard]] Opening opening(double valve) const;
   /// The chamber's volume with its error and dead volume.
-  [[nodiscard]] MapSample volume(const MapSample& map) const {
-    const double gain = 1.0 + effects_.volume_error;
-    return {gain * map.value + effects_.dead_volume, gain * map.d_dz, gain * map.d_dp, map.in_range};
-  }
+  [[nodiscard]] MapSample volume(const MapSample& map) const { return corrected_volume(map, effects_); }
   [[nodiscard]] double valve_mass_flow(const PlantState& x, const Opening& opening) const;
   /// With `only_relief`, the effects that act in the derivative are known to be off (the usual case: faults and
   /// hidden effects mostly act on the valve's opening), and their terms are not computed. Friction acts against

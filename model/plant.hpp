@@ -126,6 +126,8 @@ public:
   [[nodiscard]] std::optional<double> rest_pressure(double z) const;
 
   [[nodiscard]] const ChamberMaps& maps() const { return *maps_; }
+  /// The maps, shared: a plant built over them (model::with_effects) keeps them alive.
+  [[nodiscard]] const std::shared_ptr<const ChamberMaps>& shared_maps() const { return maps_; }
   /// maps().range(), found once.
   [[nodiscard]] const MapRange& map_range() const { return map_range_; }
   /// The maps when they are polynomials (eq 1), else null: found once, not by a cast per call.

@@ -1,6 +1,11 @@
 #include "controller/file/controller_file.hpp"
 
+#include "emulator/plant_effects.hpp"
+
+#include <algorithm>
 #include <filesystem>
+#include <map>
+#include <string_view>
 
 namespace pta::file {
 namespace {
@@ -34,6 +39,74 @@ controller::SafetyLimits read_limits(YamlMap& map, double control_period) {
   return out;
 }
 
+constexpr std::string_view compensable[] = {
+    "mass_error",
+    "stiffness_error",
+    "damping_error",
+    "force_gain",
+    "volume_error",
+    "dead_volume",
+    "polytropic_exponent",
+    "temperature_offset",
+    "coulomb_friction",
+    "stribeck_friction",
+    "leak_conductance",
+    "inflow_conductance_error",
+    "exhaust_conductance_error",
+    "valve_dead_band",
+    "supply_pressure_offset",
+    "position_offset",
+    "pressure_offset",
+};
+
+bool is_compensable(std::string_view name) { return std::ranges::find(compensable, name) != std::end(compensable); }
+
+std::string compensable_list() {
+  std::string out;
+  for (const std::string_view name : compensable) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out;
+}
+
+/// `compensate`: the effects of the model's plant file named there (or `all` of those the controller can compensate)
+/// set in the controller's compensation; the others stay off.
+void read_compensation(YamlMap& root, ControllerFile& out) {
+  if (!root.has("compensate")) return;
+  const std::vector<std::string> asked = root.texts("compensate");
+  const std::map<std::string, double> effects = emulator::plant_effects(out.model_path);
+  std::map<std::string, double> chosen;
+  const auto choose = [&](const std::string& name) {
+    chosen[name] = effects.at(name);
+    // The breakaway's speed is part of its law.
+    if (name == "stribeck_friction" && effects.contains("stribeck_velocity"))
+      chosen["stribeck_velocity"] = effects.at("stribeck_velocity");
+  };
+  if (asked == std::vector<std::string>{"all"}) {
+    for (const auto& [name, value] : effects)
+      if (is_compensable(name)) choose(name);
+      else if (name != "stribeck_velocity")
+        out.warnings.push_back(root.path_of("compensate") + ": all leaves " + name + " of " + out.model_path +
+                               " alone: the controller cannot compensate it (docs/compensation.md)");
+  } else {
+    for (const std::string& name : asked) {
+      if (!is_compensable(name))
+        root.fail("compensate",
+                  name +
+                      (emulator::condition_named(name)
+                           ? " is an effect the controller cannot compensate (docs/compensation.md says why)"
+                           : " is no effect") +
+                      "; it compensates " + compensable_list() + ", or all");
+      if (!effects.contains(name))
+        root.fail("compensate",
+                  name + ": the model's plant file " + out.model_path + " has no such effect in its effects section");
+      choose(name);
+    }
+  }
+  emulator::RigConditions conditions;
+  emulator::apply_effects(chosen, conditions);
+  out.settings.compensation = {conditions.effects, conditions.sensor.position_offset,
+                               conditions.sensor.pressure_offset};
+}
+
 ControllerFile read_controller(YamlMap& root, const std::string& folder) {
   ControllerFile out;
   const std::filesystem::path model = root.text("model");
@@ -53,6 +126,7 @@ ControllerFile read_controller(YamlMap& root, const std::string& folder) {
   s.feasibility_threshold = root.within("feasibility_threshold", 0.01, 1.0, 0.8);
   YamlMap limits = root.map("limits");
   s.limits = read_limits(limits, s.control_period);
+  read_compensation(root, out);
   root.finish();
   return out;
 }

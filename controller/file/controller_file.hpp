@@ -6,12 +6,15 @@
 #include "model/file/strict_yaml.hpp"
 
 #include <string>
+#include <vector>
 
 namespace pta::file {
 
 struct ControllerFile {
   controller::ControllerSettings settings;
   std::string model_path; ///< plant file of the controller's model, resolved against the controller file's folder
+  /// What the loaders log: each effect of the model's plant file that `compensate: all` leaves alone.
+  std::vector<std::string> warnings;
 };
 
 /// Reads and checks a controller file; throws FileError naming the file, the field and the rule.

@@ -311,6 +311,19 @@ std::vector<double> YamlMap::numbers(const std::string& key) {
   return out;
 }
 
+std::vector<std::string> YamlMap::texts(const std::string& key) {
+  const YamlNode& node = required(key);
+  if (node.kind == Kind::scalar) return {node.text};
+  if (node.kind != Kind::sequence) fail(key, "must be a string or a list of strings");
+  std::vector<std::string> out;
+  for (size_t k = 0; k < node.items.size(); ++k) {
+    if (node.items[k].kind != Kind::scalar)
+      throw FileError(file_, path_of(key) + "[" + std::to_string(k) + "]", "must be a string");
+    out.push_back(node.items[k].text);
+  }
+  return out;
+}
+
 std::vector<std::vector<double>> YamlMap::matrix(const std::string& key) {
   const YamlNode& node = required(key);
   if (node.kind != Kind::sequence) fail(key, "must be a list of rows (lists of numbers)");

@@ -55,6 +55,8 @@ public:
   std::string text(const std::string& key);
   std::string text(const std::string& key, const std::string& fallback);
   std::vector<double> numbers(const std::string& key);
+  /// A list of strings, or one string as a list of one.
+  std::vector<std::string> texts(const std::string& key);
   std::vector<std::vector<double>> matrix(const std::string& key);
   YamlMap map(const std::string& key);
   /// Lists of mappings: whether item k of the list `key` exists (an absent list has none), and that item.

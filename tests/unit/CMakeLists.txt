@@ -9,7 +9,7 @@ function(pta_unit_test name)
 endfunction()
 
 include(GoogleTest)
-pta_unit_test(controller_test controller_test.cpp controller_file_test.cpp)
+pta_unit_test(controller_test controller_test.cpp controller_file_test.cpp compensation_test.cpp)
 pta_unit_test(model_test map_partials_test.cpp geometry_map_test.cpp valve_test.cpp plant_test.cpp map_fit_test.cpp
               plant_file_test.cpp strict_yaml_test.cpp reference_rig_test.cpp)
 pta_unit_test(protocol_test protocol_test.cpp)

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 namespace pta {
 namespace {
 
@@ -92,6 +95,49 @@ TEST(ControllerFile, FeasibilityThresholdOutsideItsRangeIsRefused) {
 
 TEST(ControllerFile, MissingModelFileIsRefused) {
   expect_refused(edited("model: ../plants/pta200.yaml", "model: ../plants/nope.yaml"), "model", "no plant file");
+}
+
+/// The paper's controller file with `compensate` set, its model pta200 with these effects, in a folder of its own.
+file::ControllerFile compensating(const std::string& compensate, const std::string& effects) {
+  const std::filesystem::path folder = std::filesystem::path(::testing::TempDir()) / "compensating";
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "plant.yaml") << test::source_text("scenarios/plants/pta200.yaml") << "effects:\n" << effects;
+  const std::string text = test::replaced(edited("model: ../plants/pta200.yaml", "model: plant.yaml"),
+                                          "limits:", "compensate: " + compensate + "\nlimits:");
+  return file::parse_controller(text, "edited.yaml", folder.string());
+}
+
+TEST(ControllerFile, CompensateTakesTheNamedEffectsOfTheModelsPlantFile) {
+  const std::string effects = "  mass_error: 0.25\n  leak_conductance: 3e-9\n  stribeck_friction: 12\n"
+                              "  stribeck_velocity: 0.002\n  position_offset: 1e-4\n  spool_lag: 0.004\n";
+  const controller::Compensation none = compensating("[]", effects).settings.compensation;
+  EXPECT_EQ(none.effects, model::Effects{});
+  const file::ControllerFile named = compensating("[mass_error, stribeck_friction]", effects);
+  EXPECT_EQ(named.settings.compensation.effects.mass_error, 0.25);
+  EXPECT_EQ(named.settings.compensation.effects.friction, (model::Friction{0.0, 12.0, 0.002}));
+  EXPECT_EQ(named.settings.compensation.effects.leak_conductance, 0.0);
+  const file::ControllerFile all = compensating("all", effects);
+  EXPECT_EQ(all.settings.compensation.effects.leak_conductance, 3e-9);
+  EXPECT_EQ(all.settings.compensation.position_offset, 1e-4);
+  ASSERT_EQ(all.warnings.size(), 1u);
+  EXPECT_NE(all.warnings[0].find("compensate: all leaves spool_lag of "), std::string::npos) << all.warnings[0];
+  // Without the field the controller is the paper's.
+  EXPECT_EQ(parse(edited("", "")).settings.compensation.effects, model::Effects{});
+}
+
+TEST(ControllerFile, CompensateRefusesWhatItCannotDo) {
+  const auto refused = [](const std::string& compensate, const std::string& rule) {
+    try {
+      (void)compensating(compensate, "  mass_error: 0.25\n  spool_lag: 0.004\n");
+      ADD_FAILURE() << "accepted compensate: " << compensate;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find("compensate: " + rule), std::string::npos) << e.what();
+    }
+  };
+  refused("[spool_lag]", "spool_lag is an effect the controller cannot compensate");
+  refused("[leak_conductance]", "leak_conductance: the model's plant file");
+  refused("[frobnicate]", "frobnicate is no effect");
+  refused("{mass_error: 1}", "must be a string or a list of strings");
 }
 
 } // namespace

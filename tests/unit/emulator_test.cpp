@@ -62,6 +62,52 @@ TEST(RigPhysics, TheNominalDerivativeIsTheGeneralOneToRounding) {
   EXPECT_GT(highest, relief.pressure);
 }
 
+// The plant with an effect folded into its parameters moves as the rig with that effect does: one effect at a time,
+// through a fill, a vent and the dead band's edges. Seen failing with each of the terms of model::with_effects
+// dropped in turn.
+TEST(RigPhysics, WithEffectsFoldsEachIntoThePlant) {
+  const model::Plant plant = test::pta200();
+  struct Case {
+    const char* name;
+    double model::Effects::*field;
+    double value;
+  };
+  const Case cases[] = {
+      {"mass_error", &model::Effects::mass_error, 0.3},
+      {"stiffness_error", &model::Effects::stiffness_error, -0.2},
+      {"damping_error", &model::Effects::damping_error, 0.5},
+      {"force_gain", &model::Effects::force_gain, 0.9},
+      {"volume_error", &model::Effects::volume_error, 0.15},
+      {"dead_volume", &model::Effects::dead_volume, 2e-5},
+      {"polytropic_exponent", &model::Effects::polytropic_exponent, 1.35},
+      {"temperature_offset", &model::Effects::temperature_offset, 25.0},
+      {"valve_dead_band", &model::Effects::valve_dead_band, 0.12},
+      {"inflow_conductance_error", &model::Effects::inflow_conductance_error, -0.25},
+      {"exhaust_conductance_error", &model::Effects::exhaust_conductance_error, 0.3},
+      {"supply_pressure_offset", &model::Effects::supply_pressure_offset, -2e4},
+  };
+  for (const auto& [name, field, value] : cases) {
+    model::Effects effects;
+    effects.*field = value;
+    const model::RigPhysics rig(plant, effects, model::Relief{});
+    const model::Plant folded = model::with_effects(plant, effects);
+    const model::PlantState start = plant.rest_state(2e4);
+    for (const double v : {1.0, 0.4, 0.13, 0.1, -0.1, -0.13, -0.5, -1.0}) {
+      const model::PlantState expected = rig.derivative(rig.at(start), v).plant;
+      const model::PlantState got = folded.derivative_at_valve(start, v);
+      EXPECT_NEAR(got.z_dot, expected.z_dot, 1e-12) << name << " at v " << v;                                  // m/s
+      EXPECT_NEAR(got.p_rel, expected.p_rel, 1e-6 * std::abs(expected.p_rel) + 1e-9) << name << " at v " << v; // Pa/s
+      const double z_ddot = folded.derivative(start, 0.0).z_dot; // m/s^2: the load and the force
+      EXPECT_NEAR(z_ddot, rig.derivative(rig.at(start), 0.0).plant.z_dot, 1e-9) << name;
+    }
+  }
+  // With every effect off it is the nominal plant, to the bit.
+  const model::Plant unchanged = model::with_effects(plant, {});
+  EXPECT_EQ(&unchanged.maps(), &plant.maps());
+  const model::PlantState x{0.02, 0.01, 3e4};
+  EXPECT_EQ(unchanged.derivative_at_valve(x, 0.3).p_rel, plant.derivative_at_valve(x, 0.3).p_rel);
+}
+
 /// Fills at v = 1 for `fill` s, then holds the valve closed; returns the pressure at the end of the fill and 2 s later.
 std::pair<double, double> fill_and_hold(const model::Plant& plant, const model::Effects& effects, double fill) {
   const model::RigPhysics physics(plant, effects, model::Relief{});

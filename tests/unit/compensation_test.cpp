@@ -1,0 +1,166 @@
+// The controller's compensation of the rig's effects (docs/compensation.md): each effect, hidden in the rig's physics,
+// is tracked closer with it compensated than without. Each case was seen failing with its term removed from
+// model::with_effects, the feedforward or the sensor offsets.
+
+#include "controller/controller.hpp"
+#include "controller/trajectory.hpp"
+#include "model/effects.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace pta {
+namespace {
+
+using controller::Compensation;
+using controller::ControllerSettings;
+
+/// Up from 18 to 26 mm in 2 s, a hold, and back down in 2 s: both the supply and the exhaust path, at half the
+/// valve's reach at most.
+controller::Reference up_and_back(double t) {
+  if (t < 2.5) return controller::move_reference(0.018, 0.026, 2.0, t);
+  return controller::move_reference(0.026, 0.018, 2.0, t - 2.5);
+}
+constexpr double run_duration = 5.0; // s
+
+struct Tracking {
+  double max = 0.0, rms = 0.0; ///< m: of y_d - z
+};
+
+/// How a rig with `effects` (and sensor offsets) driven by the controller tracks up_and_back, at 1 kHz.
+Tracking tracking(const model::Effects& effects, double position_offset, double pressure_offset,
+                  const ControllerSettings& settings) {
+  const model::Plant plant = test::pta200();
+  const model::RigPhysics rig(plant, effects, model::Relief{});
+  const model::Plant folded = model::with_effects(plant, effects);
+  model::RigPhysicsState x = rig.at(folded.rest_state(*folded.rest_pressure(0.018)));
+  const controller::Controller controller(plant, settings);
+  controller::ControllerState state;
+  Tracking out;
+  int samples = 0;
+  for (; samples * 1e-3 < run_duration; ++samples) {
+    const double t = samples * 1e-3;
+    const controller::Reference reference = up_and_back(t);
+    const double error = reference.y - x.plant.z;
+    out.max = std::max(out.max, std::abs(error));
+    out.rms += error * error;
+    const controller::SensorSample sample{x.plant.z + position_offset, x.plant.p_rel + pressure_offset, true};
+    x = rig.advance(x, controller.step(state, t, reference, sample, false).valve.v, 1e-3, 1);
+  }
+  out.rms = std::sqrt(out.rms / samples);
+  return out;
+}
+
+struct Case {
+  std::string name;
+  model::Effects effects;
+  double position_offset = 0.0, pressure_offset = 0.0; ///< m, Pa
+};
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  const auto with = [&](std::string name, auto field, double value) {
+    Case c{std::move(name), {}};
+    c.effects.*field = value;
+    out.push_back(c);
+  };
+  using E = model::Effects;
+  with("mass_error", &E::mass_error, 0.5);
+  with("stiffness_error", &E::stiffness_error, 0.15);
+  with("damping_error", &E::damping_error, 1.0);
+  with("force_gain", &E::force_gain, 0.92);
+  with("volume_error", &E::volume_error, 0.2);
+  with("dead_volume", &E::dead_volume, 3e-5);
+  with("polytropic_exponent", &E::polytropic_exponent, 1.4);
+  with("temperature_offset", &E::temperature_offset, 30.0);
+  with("leak_conductance", &E::leak_conductance, 4e-9);
+  with("inflow_conductance_error", &E::inflow_conductance_error, -0.3);
+  with("exhaust_conductance_error", &E::exhaust_conductance_error, -0.3);
+  with("valve_dead_band", &E::valve_dead_band, 0.1);
+  with("supply_pressure_offset", &E::supply_pressure_offset, -3e4);
+  Case coulomb{"coulomb_friction", {}};
+  coulomb.effects.friction.coulomb = 40.0;
+  out.push_back(coulomb);
+  Case stribeck{"stribeck_friction", {}};
+  stribeck.effects.friction = {30.0, 15.0, 2e-3};
+  out.push_back(stribeck);
+  return out;
+}
+
+// Each effect compensated at least halves the RMS tracking error and raises no max error, with the feedforward alone
+// (what compensation changes) and in the paper's loop. The effects of the model's equations come back to the clean
+// rig's tracking; friction's, sticking where the motion starts and ends, by a factor of 3 to 10.
+TEST(Compensation, EachEffectCompensatedTracksCloser) {
+  ControllerSettings feedforward_only;
+  feedforward_only.gains = {0.0, 0.0};
+  for (const ControllerSettings& loop : {feedforward_only, ControllerSettings{}}) {
+    const bool closed = loop.gains.pressure > 0.0;
+    const Tracking clean = tracking({}, 0.0, 0.0, loop);
+    for (const Case& c : cases()) {
+      ControllerSettings compensating = loop;
+      compensating.compensation.effects = c.effects;
+      const Tracking without = tracking(c.effects, 0.0, 0.0, loop);
+      const Tracking with = tracking(c.effects, 0.0, 0.0, compensating);
+      const std::string what = c.name + (closed ? " in the loop" : " fed forward");
+      EXPECT_LT(with.rms, 0.5 * without.rms) << what;
+      EXPECT_LT(with.max, without.max) << what;
+      if (c.effects.friction == model::Friction{}) {
+        EXPECT_LT(with.max, 1.3 * clean.max) << what;
+      }
+    }
+  }
+}
+
+// A sensor's offset only feedback sees: the loop drives the reading, not the travel, to the reference.
+TEST(Compensation, TheLoopTracksTheTravelNotTheOffsetReading) {
+  const ControllerSettings paper;
+  const Tracking clean = tracking({}, 0.0, 0.0, paper);
+  for (const auto& [position, pressure] : {std::pair{2e-4, 0.0}, std::pair{0.0, 3e3}}) {
+    ControllerSettings compensating = paper;
+    compensating.compensation.position_offset = position; // m
+    compensating.compensation.pressure_offset = pressure; // Pa
+    const Tracking without = tracking({}, position, pressure, paper);
+    const Tracking with = tracking({}, position, pressure, compensating);
+    EXPECT_NEAR(with.max, clean.max, 1e-9) << position << " m, " << pressure << " Pa";
+    EXPECT_GT(without.rms, 2.0 * clean.rms) << position << " m, " << pressure << " Pa";
+  }
+}
+
+// The friction fed forward keeps eq (19) exact: at x_d, the plant with that friction (its smoothed law) accelerates at
+// y_d'' and the acceleration changes at y_d''' under u_ff. Seen failing without the slope of friction in alpha and
+// without its force.
+TEST(Compensation, FrictionFedForwardKeepsTheFlatOutputsDerivatives) {
+  const model::Plant plant = test::pta200();
+  const controller::FeedforwardTerms terms{{30.0, 15.0, 2e-3}, 0.0};
+  const double mass = plant.load().mass; // kg
+  // m/s^2: the plant's acceleration at x with the friction the feedforward assumes.
+  const auto acceleration = [&](const model::PlantState& x) {
+    return plant.derivative(x, 0.0).z_dot - controller::friction_force(terms.friction, x.z_dot).value / mass;
+  };
+  for (const double v : {-0.01, -1e-3, -2e-4, 1e-4, 5e-4, 3e-3, 0.02}) {
+    const controller::Reference reference{0.022, v, 0.05, 0.4};
+    const controller::FeedforwardPoint ff = controller::feedforward(plant, reference, terms);
+    ASSERT_EQ(ff.status, controller::InverseStatus::ok);
+    EXPECT_NEAR(acceleration(ff.x_d), reference.y_ddot, 1e-9) << "v " << v;
+    model::PlantState rate = plant.derivative(ff.x_d, ff.u_ff);
+    rate.z_dot = acceleration(ff.x_d);
+    constexpr double h = 1e-7; // s
+    const double jerk = (acceleration(ff.x_d + h * rate) - acceleration(ff.x_d + -h * rate)) / (2 * h);
+    EXPECT_NEAR(jerk, reference.y_dddot, 1e-3) << "v " << v;
+  }
+}
+
+// With nothing to compensate the controller is the paper's, to the bit.
+TEST(Compensation, NothingCompensatedIsThePapersController) {
+  const ControllerSettings paper;
+  ControllerSettings empty = paper;
+  empty.compensation = Compensation{};
+  const model::Effects friction{.friction = {40.0, 0.0, 1e-3}};
+  EXPECT_EQ(tracking(friction, 0.0, 0.0, paper).rms, tracking(friction, 0.0, 0.0, empty).rms);
+}
+
+} // namespace
+} // namespace pta
