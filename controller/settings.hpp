@@ -11,6 +11,7 @@ namespace pta::controller {
 struct FeedbackGains {
   double pressure = 1e-6; ///< k_p in kg/(s Pa): mass flow per pressure error
   double integral = 1e7;  ///< k_I in Pa/(m s): pressure-reference correction per integrated position error
+  bool operator==(const FeedbackGains&) const = default;
 };
 
 enum class AntiWindupMode {
@@ -24,6 +25,7 @@ struct AntiWindup {
   AntiWindupMode mode = AntiWindupMode::none;
   /// Tt in s for back-calculation: how fast the integrator unwinds to the pressure reference the valve can realise.
   double tracking_time = 0.05;
+  bool operator==(const AntiWindup&) const = default;
 };
 
 /// Safety limits. The valve positions are normalised spool positions in [-1, 1] (0 closed, -1 vent fully).
@@ -39,6 +41,7 @@ struct SafetyLimits {
   double sensor_p_rel_min = -1.1e5, sensor_p_rel_max = 1e6; ///< Pa
   /// |k_I integral| in Pa is held within this bound in every anti-windup mode, so the state stays finite.
   double integrator_pressure_limit = 1e5;
+  bool operator==(const SafetyLimits&) const = default;
 };
 
 /// The rig's effects the controller compensates (docs/compensation.md): those of its model's plant file that the
@@ -47,6 +50,7 @@ struct Compensation {
   model::Effects effects;       ///< folded into the model (model::with_effects); friction and leak fed forward
   double position_offset = 0.0; ///< m: subtracted from every travel reading
   double pressure_offset = 0.0; ///< Pa: subtracted from every pressure reading
+  bool operator==(const Compensation&) const = default;
 };
 
 struct ControllerSettings {
@@ -56,6 +60,7 @@ struct ControllerSettings {
   double control_period = 1e-3;       ///< s: the sensor frame period the controller steps at
   double feasibility_threshold = 0.8; ///< largest u_ff / u_limit along a planned move before a warning (paper: 80 %)
   Compensation compensation;
+  bool operator==(const ControllerSettings&) const = default;
 };
 
 } // namespace pta::controller

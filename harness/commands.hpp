@@ -16,6 +16,7 @@ void add_nightly_command(CLI::App& app);
 void add_qualify_command(CLI::App& app);
 void add_diagnose_command(CLI::App& app);
 void add_replay_command(CLI::App& app); // a recorded log against a controller build
+void add_compensate_command(CLI::App& app);
 
 /// The running pta-harness executable's path (/proc/self/exe): pta-emulator and pta-controller are beside it.
 [[nodiscard]] std::string own_executable();

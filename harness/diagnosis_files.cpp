@@ -27,6 +27,26 @@
 
 namespace pta::harness {
 
+std::string extended_plant_text(const std::string& plant_path, const std::map<std::string, double>& effects,
+                                const std::string& comment) {
+  std::ifstream in(plant_path);
+  std::string text, line;
+  bool in_effects = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("effects:", 0) == 0) in_effects = true;
+    else if (in_effects && !line.empty() && line[0] != ' ' && line[0] != '#') in_effects = false;
+    if (!in_effects) text += line + "\n";
+  }
+  if (effects.empty()) return text;
+  text += "# " + comment + ". Units: docs/scenario-file.md, emulator.effects.\neffects:\n";
+  for (const auto& [name, value] : effects) {
+    text += "  " + name + ": " + emulator::exact_text(value);
+    if (const std::string unit = unit_of(name); !unit.empty()) text += "  # " + unit;
+    text += "\n";
+  }
+  return text;
+}
+
 std::string unit_of(const std::string& effect) {
   const diagnose::Candidate* c = diagnose::candidate_named(effect);
   return c == nullptr ? "" : std::string(c->unit);
@@ -146,31 +166,6 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
             {"whiteness_p_rel", d.evidence.whiteness_p},
             {"correlations", correlations}}},
           {"residual_scale", {{"z_m", d.scale_z}, {"p_rel_Pa", d.scale_p}}}};
-}
-
-/// The nominal plant file's text with its effects section, if any, replaced by its effects and the diagnosis's causes.
-std::string extended_plant_text(const std::string& plant_path, std::map<std::string, double> effects,
-                                const diagnose::Diagnosis& d) {
-  std::ifstream in(plant_path);
-  std::string text, line;
-  bool in_effects = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("effects:", 0) == 0) in_effects = true;
-    else if (in_effects && !line.empty() && line[0] != ' ' && line[0] != '#') in_effects = false;
-    if (!in_effects) text += line + "\n";
-  }
-  for (const diagnose::Cause& c : d.causes) effects[c.effect] = c.value;
-  if (effects.empty()) return text;
-  text +=
-      "# Fitted by pta-harness diagnose (diagnosis.json): the rig's departures from the nominal model above, which\n"
-      "# pta-emulator runs; a controller's model ignores them. Units: docs/scenario-file.md, emulator.effects.\n"
-      "effects:\n";
-  for (const auto& [name, value] : effects) {
-    text += "  " + name + ": " + exact_text(value);
-    if (const std::string unit = unit_of(name); !unit.empty()) text += "  # " + unit;
-    text += "\n";
-  }
-  return text;
 }
 
 void write_replay_csv(const std::string& path, const diagnose::Recording& r, const diagnose::Diagnosis& d) {
@@ -392,11 +387,13 @@ DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
     json << files.json << '\n';
     common::write_file(request.out + "/diagnosis.json", json.str());
   }
-  {
-    std::ostringstream yaml;
-    yaml << extended_plant_text(request.plant, plant_effects, d);
-    common::write_file(request.out + "/plant.yaml", yaml.str());
-  }
+  std::map<std::string, double> effects = plant_effects;
+  for (const diagnose::Cause& c : d.causes) effects[c.effect] = c.value;
+  common::write_file(request.out + "/plant.yaml",
+                     extended_plant_text(request.plant, effects,
+                                         "Fitted by pta-harness diagnose (diagnosis.json): the rig's departures from "
+                                         "the nominal model above, which pta-emulator runs and a controller "
+                                         "compensates where its file's `compensate` names them"));
   write_replay_csv(request.out + "/replay.csv", d.diagnosed, d);
   write_evidence_csv(request.out + "/evidence.csv", d.diagnosed, d);
   write_report(request.out, request.recording, d.diagnosed, d, request.fit, file.frame_log);

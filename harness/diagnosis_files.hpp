@@ -5,6 +5,7 @@
 #include "harness/recording_file.hpp"
 
 #include <functional>
+#include <map>
 #include <string>
 
 namespace pta::harness {
@@ -36,6 +37,10 @@ struct DiagnosisFiles {
 /// of progress. Throws naming the file and the rule on bad input.
 [[nodiscard]] DiagnosisFiles diagnose_into_folder(const DiagnoseRequest& request,
                                                   const std::function<void(const std::string&)>& progress);
+
+/// The plant file's text with its effects section, if any, replaced by `effects`, under a comment line.
+[[nodiscard]] std::string extended_plant_text(const std::string& plant_path,
+                                              const std::map<std::string, double>& effects, const std::string& comment);
 
 /// The SI unit of a candidate effect's value ("" for a relative one or an unknown name).
 [[nodiscard]] std::string unit_of(const std::string& effect);

@@ -55,6 +55,10 @@ void add_run_command(CLI::App& app) {
       ->add_option("--controller-build", options->controller_build,
                    "the controller executable to accept or reject (overrides the scenario's)")
       ->check(CLI::ExistingFile);
+  command
+      ->add_option("--controller", options->controller_file,
+                   "controller file to run the scenario with (overrides the scenario's controller)")
+      ->check(CLI::ExistingFile);
   command->add_option("--bus", options->bus,
                       "emulator target: run on this bus instead of the one the harness serves (socketcan:vcan0, "
                       "socketcand://HOST:PORT/CHANNEL)");

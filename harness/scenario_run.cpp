@@ -20,6 +20,7 @@ Scenario as_requested(Scenario scenario, const RunRequest& options) {
     scenario = without_faults(std::move(scenario));
   }
   if (!options.controller_build.empty()) scenario.controller_build = options.controller_build;
+  if (!options.controller_file.empty()) scenario.controller_path = options.controller_file;
   if (options.inproc) {
     if (scenario.target == Target::rig) throw std::runtime_error(options.scenario + ": a rig cannot run inproc");
     if (!scenario.controller_build.empty())
@@ -48,8 +49,8 @@ RunOutcome run_and_report(const RunRequest& request) {
   try {
     scenario = load_scenario(request.scenario);
     outcome.out_dir = request.out.empty() ? "out/" + scenario.name : request.out;
-    folder.emplace(outcome.out_dir,
-                   std::vector<std::string>{scenario.file, scenario.plant_path, scenario.controller_path});
+    folder.emplace(outcome.out_dir, std::vector<std::string>{scenario.file, scenario.plant_path,
+                                                             scenario.controller_path, request.controller_file});
     scenario = as_requested(std::move(scenario), request);
     RunOptions run;
     run.out_dir = outcome.out_dir;

@@ -14,6 +14,7 @@ struct RunRequest {
   std::string scenario;         ///< file
   std::string out;              ///< output folder; empty: out/NAME
   std::string controller_build; ///< overrides the scenario's
+  std::string controller_file;  ///< overrides the scenario's controller file
   std::string bus;              ///< emulator target: a bus to share instead of serving one
   std::string bin_dir;          ///< where pta-emulator, pta-controller and pta-bus are
   bool rig = false;             ///< a rig target may drive real hardware

@@ -1,5 +1,6 @@
 #include "controller/file/controller_file.hpp"
 
+#include "common/text_digits.hpp"
 #include "emulator/plant_effects.hpp"
 
 #include <algorithm>
@@ -58,8 +59,6 @@ constexpr std::string_view compensable[] = {
     "position_offset",
     "pressure_offset",
 };
-
-bool is_compensable(std::string_view name) { return std::ranges::find(compensable, name) != std::end(compensable); }
 
 std::string compensable_list() {
   std::string out;
@@ -136,6 +135,39 @@ ControllerFile read_controller(YamlMap& root, const std::string& folder) {
 ControllerFile load_controller(const std::string& path) {
   YamlMap root = YamlMap::load_file(path);
   return read_controller(root, std::filesystem::path(path).parent_path().string());
+}
+
+bool is_compensable(std::string_view effect) { return std::ranges::find(compensable, effect) != std::end(compensable); }
+
+std::string controller_text(const controller::ControllerSettings& s, const std::string& model,
+                            const std::vector<std::string>& compensate, const std::string& comment) {
+  using common::exact_text;
+  const auto pair = [](double a, double b) { return "[" + exact_text(a) + ", " + exact_text(b) + "]"; };
+  const controller::SafetyLimits& l = s.limits;
+  const controller::AntiWindup& a = s.anti_windup;
+  std::string out = "# " + comment + "\n";
+  // A path in double quotes, as YAML escapes within them.
+  out += "model: \"";
+  for (const char c : model) out += c == '"' || c == '\\' ? std::string{'\\', c} : std::string{c};
+  out += "\"\ncontrol_period: " + exact_text(s.control_period) + "  # s\n";
+  out += "gains:\n  pressure: " + exact_text(s.gains.pressure) +
+         "  # kg/(s Pa)\n  integral: " + exact_text(s.gains.integral) + "  # Pa/(m s)\n";
+  out += "anti_windup:\n  mode: ";
+  out += a.mode == controller::AntiWindupMode::none ? "none\n"
+         : a.mode == controller::AntiWindupMode::conditional
+             ? "conditional\n"
+             : "back_calculation\n  tracking_time: " + exact_text(a.tracking_time) + "  # s\n";
+  out += "feasibility_threshold: " + exact_text(s.feasibility_threshold) + "\n";
+  out += "limits:\n  p_rel_max: " + exact_text(l.p_rel_max) + "  # Pa\n  travel: " + pair(l.z_min, l.z_max) +
+         "  # m\n  sensor_timeout: " + exact_text(l.sensor_timeout) +
+         "  # s\n  timeout_valve: " + exact_text(l.timeout_valve) +
+         "\n  emergency_valve: " + exact_text(l.emergency_valve) +
+         "\n  sensor_z_range: " + pair(l.sensor_z_min, l.sensor_z_max) +
+         "  # m\n  sensor_p_rel_range: " + pair(l.sensor_p_rel_min, l.sensor_p_rel_max) +
+         "  # Pa\n  integrator_pressure_limit: " + exact_text(l.integrator_pressure_limit) + "  # Pa\n";
+  out += "compensate: [";
+  for (size_t k = 0; k < compensate.size(); ++k) out += (k > 0 ? ", " : "") + compensate[k];
+  return out + "]\n";
 }
 
 ControllerFile parse_controller(const std::string& text, const std::string& name, const std::string& folder) {

@@ -125,6 +125,23 @@ TEST(ControllerFile, CompensateTakesTheNamedEffectsOfTheModelsPlantFile) {
   EXPECT_EQ(parse(edited("", "")).settings.compensation.effects, model::Effects{});
 }
 
+// What controller_text writes reads back as the same settings, to the bit.
+TEST(ControllerFile, ItsTextReadsBackAsTheSameSettings) {
+  const std::string effects = "  mass_error: 0.1234567890123\n  leak_conductance: 3.3e-9\n";
+  for (const std::string& anti_windup : {std::string("mode: none"), std::string("mode: conditional"),
+                                         std::string("mode: back_calculation\n  tracking_time: 0.0321")}) {
+    const file::ControllerFile from = compensating("all", effects);
+    controller::ControllerSettings settings = from.settings;
+    settings.anti_windup = parse(edited("mode: none", anti_windup)).settings.anti_windup;
+    settings.gains.pressure = 1.0 / 3.0;
+    const std::string text = file::controller_text(settings, "plant.yaml", {"mass_error", "leak_conductance"}, "x");
+    const std::string folder = std::filesystem::path(from.model_path).parent_path().string();
+    const file::ControllerFile back = file::parse_controller(text, "written.yaml", folder);
+    EXPECT_EQ(back.settings, settings) << text;
+    EXPECT_EQ(back.model_path, from.model_path);
+  }
+}
+
 TEST(ControllerFile, CompensateRefusesWhatItCannotDo) {
   const auto refused = [](const std::string& compensate, const std::string& rule) {
     try {

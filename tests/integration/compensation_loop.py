@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+"""pta-harness compensate on the library's compensation scenarios: each run, diagnosed, run again compensating
+what the diagnosis found, at least halves the RMS tracking error over the paper's four moves or brings it within 1.5
+times the clean run's, and raises no move's max error beyond the noise; the gain table is on the terminal, in
+summary.json and in report.html. The refused_* scenarios' diagnoses are unexplained or ambiguous: nothing is
+compensated and each cause is refused, naming why. With the wrong sign forced (--reverse) the loop's check fails (exit 1).
+
+usage: compensation_loop.py WORK_DIR"""
+import json
+import os
+import subprocess
+import sys
+
+BUILD, SOURCE, WORK = os.environ["PTA_BUILD"], os.environ["PTA_SOURCE"], sys.argv[1]
+SCENARIOS = f"{SOURCE}/scenarios/compensation"
+
+
+def compensate(name, *extra):
+    out = os.path.join(WORK, "compensation", name + "".join(extra).replace("-", "_"))
+    run = subprocess.run([f"{BUILD}/bin/pta-harness", "compensate", f"{SCENARIOS}/{name}.yaml", "--out", out, *extra],
+                         capture_output=True, text=True, timeout=300)
+    print(run.stdout.strip())
+    summary = json.load(open(os.path.join(out, "summary.json"))) if os.path.exists(os.path.join(out, "summary.json")) else {}
+    return run, summary, out
+
+
+failures = []
+for name in sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith(".yaml")):
+    run, summary, out = compensate(name)
+    if run.returncode != 0 or not summary:
+        failures.append(f"{name}: exit {run.returncode}\n{run.stderr[-2000:]}")
+        continue
+    if name.startswith("refused_"):
+        why = "unexplained" if "unexplained" in name else "ambiguous"
+        if summary["compensated"] or not summary["refused"] or any(why not in r["why"] for r in summary["refused"]) \
+                or os.path.exists(os.path.join(out, "after")) or "nothing compensated" not in run.stdout:
+            failures.append(f"{name}: compensated {summary['compensated']}, refused {summary['refused']}")
+        continue
+    rms = summary["rms_error_m"]
+    if not summary["gained"] or not (rms["after"] <= 0.5 * rms["before"] or rms["after"] <= 1.5 * rms["clean"]):
+        failures.append(f"{name}: RMS {rms}: neither halved nor within 1.5 times the clean run's")
+    for move in summary["moves"]:
+        if move["after"]["max_error_m"] > move["before"]["max_error_m"] + max(0.2 * move["before"]["max_error_m"], 2e-6):
+            failures.append(f"{name}: move {move['move']}: max error raised, {move['before']} -> {move['after']}")
+    if not summary["compensated"] or summary["check"]["passed"] is not True:
+        failures.append(f"{name}: compensated {summary['compensated']}, check {summary['check']}")
+    html = open(os.path.join(out, "report.html")).read()
+    if "Gain per move" not in html or f"<td>{summary['compensated'][0]['effect']}</td>" not in html:
+        failures.append(f"{name}: report.html lacks the gain table or the compensated effect")
+    if "move 4: max |e|" not in run.stdout:
+        failures.append(f"{name}: no gain table on the terminal")
+    names = [c["effect"] for c in summary["compensated"]]
+    if f"compensate: [{', '.join(names)}]" not in open(os.path.join(out, "controller.yaml")).read():
+        failures.append(f"{name}: controller.yaml does not compensate {names}")
+
+# The wrong sign forced: the loop's check must say so.
+run, summary, _ = compensate("load_mass", "--reverse")
+if run.returncode != 1 or "compensation made tracking worse" not in run.stdout or summary["check"]["passed"]:
+    failures.append(f"load_mass --reverse: exit {run.returncode}, check {summary.get('check')}")
+
+print("PASSED" if not failures else "FAILED:\n" + "\n".join(failures))
+sys.exit(0 if not failures else 1)
