@@ -58,5 +58,20 @@ run, summary, _ = compensate("load_mass", "--reverse")
 if run.returncode != 1 or "compensation made tracking worse" not in run.stdout or summary["check"]["passed"]:
     failures.append(f"load_mass --reverse: exit {run.returncode}, check {summary.get('check')}")
 
+# Nothing to compensate: paper_fig7 with a controller compensating `all` of a model without effects is the paper's
+# run, frame for frame.
+controller = os.path.join(WORK, "compensation", "compensate-all.yaml")
+with open(f"{SOURCE}/scenarios/controllers/paper.yaml") as paper, open(controller, "w") as out:
+    out.write(paper.read().replace("model: ../plants/pta200.yaml", f"model: {SOURCE}/scenarios/plants/pta200.yaml")
+              + "compensate: all\n")
+signals = []
+for extra in ([], ["--controller", controller]):
+    out = os.path.join(WORK, "compensation", "fig7" + ("_compensating" if extra else ""))
+    run = subprocess.run([f"{BUILD}/bin/pta-harness", "run", f"{SOURCE}/scenarios/paper_fig7.yaml", "--inproc", "--out", out,
+                          *extra], capture_output=True, text=True, timeout=300)
+    signals.append(open(os.path.join(out, "signals.csv")).read() if run.returncode == 0 else f"exit {run.returncode}")
+if signals[0] != signals[1] or signals[0].startswith("exit"):
+    failures.append(f"paper_fig7 compensating nothing differs from the paper's run ({signals[0][:20]}, {signals[1][:20]})")
+
 print("PASSED" if not failures else "FAILED:\n" + "\n".join(failures))
 sys.exit(0 if not failures else 1)
