@@ -7,6 +7,8 @@
 #include "harness/diagnosis_files.hpp"
 #include "harness/interrupt.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <filesystem>
 
@@ -31,7 +33,15 @@ void add_compensate_command(CLI::App& app) {
   command->callback([request] {
     request->bin_dir = std::filesystem::path(own_executable()).parent_path().string();
     catch_interrupts();
-    const CompensateOutcome o = compensate(*request);
+    const CompensateOutcome o = [&] {
+      try {
+        return compensate(*request);
+      } catch (const std::exception&) {
+        if (interrupt_signal() == 0) throw;
+        spdlog::error("compensate: interrupted; the runs so far are in their folders");
+        throw CLI::RuntimeError(exit_interrupted);
+      }
+    }();
     std::printf("diagnosis: %s\n", std::string(diagnose::to_string(o.verdict)).c_str());
     for (const auto& [effect, value] : o.choice.compensated)
       std::printf("compensated: %s = %.6g %s\n", effect.c_str(), value, unit_of(effect).c_str());
