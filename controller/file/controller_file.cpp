@@ -62,7 +62,10 @@ constexpr std::string_view compensable[] = {
 
 std::string compensable_list() {
   std::string out;
-  for (const std::string_view name : compensable) out += (out.empty() ? "" : ", ") + std::string(name);
+  for (const std::string_view name : compensable) {
+    if (!out.empty()) out += ", ";
+    out += name;
+  }
   return out;
 }
 

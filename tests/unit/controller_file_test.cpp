@@ -97,9 +97,11 @@ TEST(ControllerFile, MissingModelFileIsRefused) {
   expect_refused(edited("model: ../plants/pta200.yaml", "model: ../plants/nope.yaml"), "model", "no plant file");
 }
 
-/// The paper's controller file with `compensate` set, its model pta200 with these effects, in a folder of its own.
+/// The paper's controller file with `compensate` set, its model pta200 with these effects, in the test's own folder.
 file::ControllerFile compensating(const std::string& compensate, const std::string& effects) {
-  const std::filesystem::path folder = std::filesystem::path(::testing::TempDir()) / "compensating";
+  // A folder per test: ctest runs the tests of this file at once.
+  const std::filesystem::path folder =
+      std::filesystem::path(::testing::TempDir()) / ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::create_directories(folder);
   std::ofstream(folder / "plant.yaml") << test::source_text("scenarios/plants/pta200.yaml") << "effects:\n" << effects;
   const std::string text = test::replaced(edited("model: ../plants/pta200.yaml", "model: plant.yaml"),

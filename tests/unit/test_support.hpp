@@ -11,7 +11,12 @@
 
 namespace pta::test {
 
-inline std::string source_path(const std::string& relative) { return std::string(PTA_SOURCE_DIR) + "/" + relative; }
+inline std::string source_path(const std::string& relative) {
+  // Appended, not std::string + "/" + relative: GCC 12's LTO reports a false overflow in that operator+.
+  std::string path = PTA_SOURCE_DIR;
+  path += '/';
+  return path += relative;
+}
 
 /// A project file's whole text.
 inline std::string source_text(const std::string& relative) {
