@@ -46,7 +46,7 @@ void ControllerStep(benchmark::State& state) {
     const harness::ClosedLoopSample& s = samples[k];
     const auto begin = std::chrono::steady_clock::now();
     const controller::ControllerOutput out =
-        controller.step(controller_state, s.t, plan.at(s.t), {s.state.z, s.state.p_rel, true}, false);
+        controller.step(controller_state, s.t, plan, {s.state.z, s.state.p_rel, true}, false);
     benchmark::DoNotOptimize(out);
     const auto end = std::chrono::steady_clock::now();
     const double elapsed = std::chrono::duration<double>(end - begin).count();

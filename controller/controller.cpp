@@ -39,10 +39,31 @@ double Controller::integral_rate(double position_error, const ValveCommand& valv
   return position_error;
 }
 
-ControllerOutput Controller::step(ControllerState& state, double t, const Reference& reference,
-                                  const SensorSample& sample, bool emergency_stop) const {
+const FeedforwardPoint& Controller::kept_feedforward(KeptFeedforward& kept, const Reference& reference) const {
+  if (!kept.valid || !(reference == kept.reference)) kept = {reference, feedforward(model_, reference, terms_), true};
+  return kept.point;
+}
+
+model::PlantState Controller::without_sensor_lags(ControllerState& state, double dt, const Reference& reference,
+                                                  double x3_d) const {
+  const Compensation& c = settings_.compensation;
+  model::PlantState x = state.measured;
+  // The first step starts the lagged reference where the reference is: a plant at rest reads what it is.
+  const auto predicted = [&](double reading, double& lagged, double target, double lag) {
+    if (!(lag > 0.0)) return reading;
+    lagged = state.has_stepped ? model::lag_step(lagged, target, dt, lag) : target;
+    return reading + (target - lagged);
+  };
+  x.z = predicted(x.z, state.lagged_reference_z, reference.y, c.position_sensor_lag);
+  x.p_rel = predicted(x.p_rel, state.lagged_reference_p_rel, x3_d, c.pressure_sensor_lag);
+  return x;
+}
+
+ControllerOutput Controller::step(ControllerState& state, double t, const MotionPlan& plan, const SensorSample& sample,
+                                  bool emergency_stop) const {
   const SafetyLimits& limits = settings_.limits;
   const FeedbackGains& gains = settings_.gains;
+  const Reference reference = plan.at(t);
   ControllerOutput out;
   out.reference = reference;
 
@@ -57,19 +78,17 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Refere
   }
   // A step that goes back in time or follows a long gap integrates nothing more than one period.
   const double dt = state.has_stepped ? std::clamp(t - state.last_step_time, 0.0, 2.0 * settings_.control_period) : 0.0;
+
+  const FeedforwardPoint& now = kept_feedforward(state.feedforward_now, reference);
+  // The valve acts lead() late: what it is commanded now, it feeds forward for then.
+  const FeedforwardPoint& ahead = lead() > 0.0 ? kept_feedforward(state.feedforward_ahead, plan.at(t + lead())) : now;
+  out.x3_d = now.x_d.p_rel;
+  out.inverse = now.status;
+  // A reference the maps cannot reach has no meaningful feedforward: feedback alone then acts.
+  out.u_ff = ahead.status == InverseStatus::ok && std::isfinite(ahead.u_ff) ? ahead.u_ff : 0.0;
+  const model::PlantState x = without_sensor_lags(state, dt, reference, out.x3_d);
   state.last_step_time = t;
   state.has_stepped = true;
-
-  if (!state.has_feedforward || !(reference == state.feedforward_reference)) {
-    state.feedforward = feedforward(model_, reference, terms_);
-    state.feedforward_reference = reference;
-    state.has_feedforward = true;
-  }
-  const FeedforwardPoint& ff = state.feedforward;
-  out.x3_d = ff.x_d.p_rel;
-  out.inverse = ff.status;
-  // A reference the maps cannot reach has no meaningful feedforward: feedback alone then acts.
-  out.u_ff = ff.status == InverseStatus::ok && std::isfinite(ff.u_ff) ? ff.u_ff : 0.0;
 
   const bool silent = !state.has_sample || t - state.last_sample_time > limits.sensor_timeout;
   if (emergency_stop || silent) {
@@ -80,7 +99,6 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Refere
     return out;
   }
 
-  const model::PlantState& x = state.measured;
   const double position_error = reference.y - x.z;
   out.pressure_reference = out.x3_d + gains.integral * state.integral;
   out.u_fb = PTA_FEEDBACK_SIGN * gains.pressure * (out.pressure_reference - x.p_rel);
@@ -93,11 +111,14 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Refere
       std::clamp(state.integral + dt * integral_rate(position_error, out.valve), -integral_bound, integral_bound);
   out.integral = state.integral;
 
-  if (x.p_rel > limits.p_rel_max && out.valve.v > 0.0) {
+  // The limits judge both the reading and its lag predicted away: whichever is nearer a limit.
+  const model::PlantState& read = state.measured;
+  if (std::max(x.p_rel, read.p_rel) > limits.p_rel_max && out.valve.v > 0.0) {
     out.valve.v = 0.0;
     out.safety = out.safety | SafetyAction::pressure_limit;
   }
-  if ((x.z > limits.z_max && out.valve.v > 0.0) || (x.z < limits.z_min && out.valve.v < 0.0)) {
+  if ((std::max(x.z, read.z) > limits.z_max && out.valve.v > 0.0) ||
+      (std::min(x.z, read.z) < limits.z_min && out.valve.v < 0.0)) {
     out.valve.v = 0.0;
     out.safety = out.safety | SafetyAction::travel_limit;
   }

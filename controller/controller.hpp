@@ -19,6 +19,13 @@ struct SensorSample {
   bool valid = true;  ///< false when the sensor node flagged it bad
 };
 
+/// A feedforward kept with its reference: a reference at rest repeats, and so does its feedforward.
+struct KeptFeedforward {
+  Reference reference;
+  FeedforwardPoint point;
+  bool valid = false;
+};
+
 /// Everything that persists between steps.
 struct ControllerState {
   double integral = 0.0;         ///< m s: integral of (x1_d - x1), eq (20)
@@ -28,10 +35,11 @@ struct ControllerState {
   bool has_sample = false;
   bool has_stepped = false;
   std::uint64_t rejected_samples = 0;
-  /// The last step's feedforward and its reference: a reference at rest repeats, and so does its feedforward.
-  Reference feedforward_reference;
-  FeedforwardPoint feedforward;
-  bool has_feedforward = false;
+  KeptFeedforward feedforward_now;   ///< at the reference of t: the pressure reference the feedback tracks
+  KeptFeedforward feedforward_ahead; ///< at t + lead(): what the valve command feeds forward
+  /// The reference's travel (m) and pressure (Pa) as the lagging sensors would read them: a reading plus what they
+  /// hold back of the reference is the reading with its lag predicted away.
+  double lagged_reference_z = 0.0, lagged_reference_p_rel = 0.0;
 };
 
 /// Safety events of one step: why the valve command was overridden, and whether the sample was rejected.
@@ -68,9 +76,12 @@ public:
   /// folds effects into a copy of it and adds the terms beyond (docs/compensation.md).
   Controller(const model::Plant& model, const ControllerSettings& settings);
 
-  /// One control step at time t (s) with the latest sensor sample; `emergency_stop` forces the emergency valve.
-  [[nodiscard]] ControllerOutput step(ControllerState& state, double t, const Reference& reference,
+  /// One control step at time t (s) along `plan` with the latest sensor sample; `emergency_stop` forces the emergency
+  /// valve.
+  [[nodiscard]] ControllerOutput step(ControllerState& state, double t, const MotionPlan& plan,
                                       const SensorSample& sample, bool emergency_stop) const;
+  /// s: how far ahead of t the valve command's feedforward is taken: the compensated valve delay and spool lag.
+  [[nodiscard]] double lead() const { return settings_.compensation.valve_delay + settings_.compensation.spool_lag; }
 
   [[nodiscard]] const ControllerSettings& settings() const { return settings_; }
   /// The model with the compensated effects folded in.
@@ -80,6 +91,9 @@ public:
 private:
   [[nodiscard]] bool plausible(const SensorSample& sample) const;
   [[nodiscard]] double integral_rate(double position_error, const ValveCommand& valve) const;
+  [[nodiscard]] const FeedforwardPoint& kept_feedforward(KeptFeedforward& kept, const Reference& reference) const;
+  [[nodiscard]] model::PlantState without_sensor_lags(ControllerState& state, double dt, const Reference& reference,
+                                                      double x3_d) const;
 
   ControllerSettings settings_;
   model::Plant model_;

@@ -90,7 +90,7 @@ void ControllerNode::step(const SensorSample& sample, int periods, std::uint8_t 
     started_ = true;
   }
   last_sensor_counter_ = counter;
-  const ControllerOutput out = controller_.step(state_, t, plan_.at(t), sample, emergency_stop_);
+  const ControllerOutput out = controller_.step(state_, t, plan_, sample, emergency_stop_);
   ++steps_;
   if (out.valve.saturated) ++saturated_steps_;
   publish(out, counter);

@@ -50,6 +50,10 @@ struct Compensation {
   model::Effects effects;       ///< folded into the model (model::with_effects); friction and leak fed forward
   double position_offset = 0.0; ///< m: subtracted from every travel reading
   double pressure_offset = 0.0; ///< Pa: subtracted from every pressure reading
+  /// s: the valve acts this late (its delay line and its spool's lag): the feedforward is taken that far ahead.
+  double valve_delay = 0.0, spool_lag = 0.0;
+  /// s: the sensors' first-order lags, predicted away along the reference.
+  double position_sensor_lag = 0.0, pressure_sensor_lag = 0.0;
   bool operator==(const Compensation&) const = default;
 };
 

@@ -16,7 +16,7 @@ std::vector<ClosedLoopSample> simulate_closed_loop(const model::Plant& plant, co
   trace.reserve(steps + 1);
   for (size_t k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * period;
-    const controller::ControllerOutput out = controller.step(state, t, plan.at(t), {x.z, x.p_rel, true}, false);
+    const controller::ControllerOutput out = controller.step(state, t, plan, {x.z, x.p_rel, true}, false);
     trace.push_back({t, x, out});
     x = integrator.advance(plant, x, out.valve.v, period);
   }

@@ -48,7 +48,9 @@ void add_compensate_command(CLI::App& app) {
     for (const auto& [effect, why] : o.choice.refused) std::printf("refused: %s: %s\n", effect.c_str(), why.c_str());
     for (const std::string& row : gain_rows(o)) std::printf("%s\n", row.c_str());
     std::printf("%s: %s; report %s/report.html\n", o.scenario.name.c_str(), o.message.c_str(), o.out_dir.c_str());
-    if (!o.passed) throw CLI::RuntimeError(exit_check_failed);
+    for (const JunitCase& c : o.suite.cases)
+      if (c.status == CaseStatus::failed) std::printf("FAILED: %s: %s\n", c.name.c_str(), c.message.c_str());
+    if (!o.all_passed()) throw CLI::RuntimeError(exit_check_failed);
   });
 }
 

@@ -10,13 +10,16 @@
 #include "harness/escape.hpp"
 #include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
+#include "harness/run.hpp"
 #include "harness/scenario_run.hpp"
+#include "pta_version.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -56,8 +59,21 @@ void write_summary(const std::string& path, const CompensateOutcome& o) {
                      {"before", tracking_json(o.before[k])},
                      {"after", k < o.after.size() ? tracking_json(o.after[k]) : nlohmann::json(nullptr)},
                      {"clean", k < o.clean.size() ? tracking_json(o.clean[k]) : nlohmann::json(nullptr)}});
+  nlohmann::json cases = nlohmann::json::array(), properties = nlohmann::json::object();
+  for (const JunitCase& c : o.suite.cases)
+    cases.push_back({{"name", c.name}, {"status", to_string(c.status)}, {"message", c.message}, {"time_s", c.seconds}});
+  for (const auto& [name, value] : o.suite.properties) properties[name] = value;
   const nlohmann::json summary = {
+      {"program", "pta-harness compensate"},
+      {"version", PTA_VERSION},
+      {"commit", PTA_GIT_COMMIT},
+      {"host", o.suite.host},
+      {"started_utc", utc_text(o.suite.started_at)},
+      {"started_at", o.suite.started_at},
+      {"wall_s", o.suite.seconds},
+      {"properties", properties},
       {"scenario", o.scenario.name},
+      {"compensation_expected", to_string(o.scenario.compensation)},
       {"diagnosis_verdict", std::string(diagnose::to_string(o.verdict))},
       {"compensated", compensated},
       {"refused", refused},
@@ -67,7 +83,14 @@ void write_summary(const std::string& path, const CompensateOutcome& o) {
         {"after", o.after.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.rms_after)},
         {"clean", o.clean.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.rms_clean)}}},
       {"gained", o.gained},
-      {"check", {{"name", "compensation_gain"}, {"passed", o.passed}, {"message", o.message}}},
+      // The night's history follows the RMS error compensated (harness/nightly_history).
+      {"checks",
+       {{{"name", "compensation_gain"},
+         {"value", o.after.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.rms_after)},
+         {"unit", "m"},
+         {"passed", o.passed},
+         {"message", o.message}}}},
+      {"testcases", cases},
   };
   common::write_file(path, summary.dump(2) + "\n");
 }
@@ -101,7 +124,66 @@ void write_report(const std::string& path, const CompensateOutcome& o) {
   common::write_file(path, page);
 }
 
+/// The travel a lagging reading r (m) at times t (s) stands for: r + lag dr/dt, the rate the slope of a least-squares
+/// line through the readings within 25 samples either side (fewer at the ends): its noise is a twentieth of a
+/// difference quotient's, and it is exact for the moves' polynomials to their cubic term.
+std::vector<double> travel_from_reading(const std::vector<double>& t, const std::vector<double>& r, double lag) {
+  if (lag == 0.0) return r;
+  constexpr size_t half_window = 25;
+  std::vector<double> out(r.size());
+  for (size_t k = 0; k < r.size(); ++k) {
+    const size_t from = k > half_window ? k - half_window : 0, to = std::min(r.size(), k + half_window + 1);
+    double t_mean = 0.0, r_mean = 0.0;
+    for (size_t i = from; i < to; ++i) {
+      t_mean += t[i];
+      r_mean += r[i];
+    }
+    t_mean /= static_cast<double>(to - from);
+    r_mean /= static_cast<double>(to - from);
+    double covariance = 0.0, variance = 0.0;
+    for (size_t i = from; i < to; ++i) {
+      covariance += (t[i] - t_mean) * (r[i] - r_mean);
+      variance += (t[i] - t_mean) * (t[i] - t_mean);
+    }
+    out[k] = r[k] + (variance > 0.0 ? lag * covariance / variance : 0.0);
+  }
+  return out;
+}
+
+/// What the scenario expects of the loop, judged: "" when it holds, else why not.
+std::string expectation_missed(const CompensateOutcome& o) {
+  if (o.scenario.compensation == ExpectedCompensation::refused)
+    return o.choice.compensated.empty() && !o.choice.refused.empty()
+               ? ""
+               : "expected every cause refused; " + std::to_string(o.choice.compensated.size()) + " compensated, " +
+                     std::to_string(o.choice.refused.size()) + " refused";
+  if (o.choice.compensated.empty()) return "expected a gain; nothing was compensated";
+  return o.gained ? "" : "expected a gain: " + o.message;
+}
+
+JunitSuite loop_suite(const CompensateOutcome& o, const JunitSuite& before, double started_at, double seconds) {
+  JunitSuite suite{o.scenario.name, seconds, started_at, before.host, {}, before.properties};
+  suite.properties.emplace_back("loop", "compensate");
+  suite.cases.push_back(
+      o.choice.compensated.empty()
+          ? JunitCase{"compensation_gain", CaseStatus::skipped, o.message, seconds}
+          : JunitCase{"compensation_gain", o.passed ? CaseStatus::passed : CaseStatus::failed, o.message, seconds});
+  if (o.scenario.compensation == ExpectedCompensation::none) return suite;
+  const std::string name = std::string("compensation expected: ") + to_string(o.scenario.compensation);
+  if (o.scenario.compensation == ExpectedCompensation::gain && o.clean.empty())
+    suite.cases.push_back({name, CaseStatus::skipped, "against the rig: no clean run to judge the gain by", 0.0});
+  else if (const std::string missed = expectation_missed(o); !missed.empty())
+    suite.cases.push_back({name, CaseStatus::failed, missed, seconds});
+  else suite.cases.push_back({name, CaseStatus::passed, o.message, seconds});
+  return suite;
+}
+
 } // namespace
+
+bool CompensateOutcome::all_passed() const {
+  return std::ranges::none_of(
+      suite.cases, [](const JunitCase& c) { return c.status == CaseStatus::failed || c.status == CaseStatus::error; });
+}
 
 std::vector<std::string> gain_rows(const CompensateOutcome& o) {
   std::vector<std::string> rows;
@@ -117,11 +199,12 @@ std::vector<std::string> gain_rows(const CompensateOutcome& o) {
 }
 
 std::vector<MoveTracking> move_tracking(const Scenario& scenario, const std::string& signals_csv,
-                                        double position_offset) {
+                                        const PositionSensorFound& sensor) {
   const std::set<std::string> used{"t_s", "y_d_m", "z_m", "integrator_Pa", "saturated"};
   const CsvTable table = read_csv(signals_csv, [&](const std::string& name) { return used.contains(name); });
-  const std::vector<double>&t = table.values("t_s"), &y_d = table.values("y_d_m"), &z = table.values("z_m"),
+  const std::vector<double>&t = table.values("t_s"), &y_d = table.values("y_d_m"),
         &integrator = table.values("integrator_Pa"), &saturated = table.values("saturated");
+  const std::vector<double> z = travel_from_reading(t, table.values("z_m"), sensor.lag);
   std::vector<MoveTracking> out;
   for (size_t move = 1; move <= scenario.moves.size(); ++move) {
     Check check;
@@ -131,7 +214,7 @@ std::vector<MoveTracking> move_tracking(const Scenario& scenario, const std::str
     double previous = span.from;
     for (size_t k = 0; k < t.size(); ++k) {
       if (t[k] < span.from || t[k] > span.to) continue;
-      const double error = y_d[k] - (z[k] - position_offset);
+      const double error = y_d[k] - (z[k] - sensor.offset);
       m.max_error = std::max(m.max_error, std::abs(error));
       m.rms_error += error * error;
       m.integrator_peak = std::max(m.integrator_peak, std::abs(integrator[k]));
@@ -168,6 +251,8 @@ CompensationChoice choose_compensation(const diagnose::Diagnosis& d, bool revers
 }
 
 CompensateOutcome compensate(const CompensateRequest& request) {
+  const double started_at = epoch_now(); // s since the epoch
+  const auto start = std::chrono::steady_clock::now();
   CompensateOutcome o;
   o.scenario = load_scenario(request.scenario);
   const Scenario& s = o.scenario;
@@ -188,7 +273,7 @@ CompensateOutcome compensate(const CompensateRequest& request) {
       throw std::runtime_error(run.out + ": the run " + what + " did not complete: " + outcome.result.stop_cause());
     return outcome;
   };
-  (void)run_into("before", "before compensation");
+  const JunitSuite before_suite = run_into("before", "before compensation").suite;
 
   DiagnoseRequest diagnosis;
   diagnosis.recording = o.out_dir + "/before/signals.csv";
@@ -200,21 +285,27 @@ CompensateOutcome compensate(const CompensateRequest& request) {
   o.verdict = diagnosed.diagnosis.verdict;
   o.choice = choose_compensation(diagnosed.diagnosis, request.reverse);
 
-  // Every run is judged on the travel the diagnosis found: the reading less the offset it found, where compensated.
-  double offset = 0.0; // m
-  const bool offset_compensated =
-      std::ranges::any_of(o.choice.compensated, [](const auto& e) { return e.first == "position_offset"; });
-  for (const diagnose::Cause& c : diagnosed.diagnosis.causes)
-    if (c.effect == "position_offset" && offset_compensated) offset = c.value;
-  o.before = move_tracking(s, o.out_dir + "/before/signals.csv", offset);
+  // Every run is judged on the travel the diagnosis found: the reading less the offset it found, its lag undone, where
+  // compensated.
+  PositionSensorFound sensor;
+  const auto compensated = [&](const std::string& name) {
+    return std::ranges::any_of(o.choice.compensated, [&](const auto& e) { return e.first == name; });
+  };
+  for (const diagnose::Cause& c : diagnosed.diagnosis.causes) {
+    if (c.effect == "position_offset" && compensated(c.effect)) sensor.offset = c.value;
+    if (c.effect == "position_sensor_lag" && compensated(c.effect)) sensor.lag = c.value;
+  }
+  o.before = move_tracking(s, o.out_dir + "/before/signals.csv", sensor);
   o.rms_before = rms_over(o.before);
-  if (s.target != Target::rig) {
+  if (s.target != Target::rig && has_faults(s)) {
     run.without_faults = true;
     (void)run_into("clean", "without the hidden effects");
     run.without_faults = false;
-    o.clean = move_tracking(s, o.out_dir + "/clean/signals.csv", 0.0);
-    o.rms_clean = rms_over(o.clean);
+    o.clean = move_tracking(s, o.out_dir + "/clean/signals.csv", {});
+  } else if (s.target != Target::rig) {
+    o.clean = move_tracking(s, o.out_dir + "/before/signals.csv", {}); // it hides nothing: the run was clean
   }
+  o.rms_clean = rms_over(o.clean);
 
   if (o.choice.compensated.empty()) {
     o.message = "nothing compensated: " +
@@ -239,7 +330,7 @@ CompensateOutcome compensate(const CompensateRequest& request) {
                                                  " compensating what diagnosis/ found (docs/compensation.md)"));
     run.controller_file = controller_path;
     const RunOutcome after = run_into("after", "with compensation");
-    o.after = move_tracking(s, o.out_dir + "/after/signals.csv", offset);
+    o.after = move_tracking(s, o.out_dir + "/after/signals.csv", sensor);
     o.rms_after = rms_over(o.after);
     std::vector<size_t> raised;
     for (size_t k = 0; k < o.before.size(); ++k)
@@ -259,6 +350,9 @@ CompensateOutcome compensate(const CompensateRequest& request) {
       o.message += fmt::format("; max error raised beyond the noise in move(s) {}", fmt::join(raised, ", "));
     if (!after.result.passed()) o.message += "; the scenario's checks fail with compensation (after/report.html)";
   }
+  o.suite = loop_suite(o, before_suite, started_at,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  write_junit(o.out_dir + "/junit.xml", {o.suite});
   write_summary(o.out_dir + "/summary.json", o);
   write_report(o.out_dir + "/report.html", o);
   return o;

@@ -4,6 +4,7 @@
 // it, and the gain per move. What `pta-harness compensate` does.
 
 #include "diagnose/diagnose.hpp"
+#include "harness/report.hpp"
 #include "harness/scenario.hpp"
 
 #include <string>
@@ -32,10 +33,15 @@ struct MoveTracking {
   double integrator_peak = 0.0; ///< Pa: max |k_I integral|
   size_t samples = 0;
 };
-/// Per move of the scenario, in order; the travel judged is the reading less `position_offset` (m): a sensor's offset
-/// the diagnosis found, which the reading carries and the travel does not.
+/// What the diagnosis found of the position sensor, where compensated: the travel judged is the reading less the
+/// offset, its lag undone (z = r - offset + lag dr/dt, the rate from a centred least-squares line over 51 samples).
+struct PositionSensorFound {
+  double offset = 0.0; ///< m
+  double lag = 0.0;    ///< s
+};
+/// Per move of the scenario, in order, on the travel the diagnosis found.
 [[nodiscard]] std::vector<MoveTracking> move_tracking(const Scenario& scenario, const std::string& signals_csv,
-                                                      double position_offset);
+                                                      const PositionSensorFound& sensor);
 
 /// What the controller is given of a diagnosis, and what it is not, with why.
 struct CompensationChoice {
@@ -62,13 +68,18 @@ struct CompensateOutcome {
   /// Against the emulator: the RMS error at least halved or within 1.5 times the clean run's (docs/compensation.md).
   bool gained = false;
   std::string message;
+  /// The loop's testcases, as a run's: `compensation_gain` (skipped when nothing was compensated) and, where the
+  /// scenario names what it expects (`compensation: gain` or `refused`), `compensation expected`.
+  JunitSuite suite;
+  /// No testcase failed: exit 0.
+  [[nodiscard]] bool all_passed() const;
 };
 
 /// The gain table's rows for the terminal: move, then before -> after of each measure.
 [[nodiscard]] std::vector<std::string> gain_rows(const CompensateOutcome& outcome);
 
-/// Runs the loop into request.out (before/, diagnosis/, plant.yaml, controller.yaml, after/, summary.json,
-/// report.html), which this process holds meanwhile. Throws on bad input, as `run` and `diagnose` do.
+/// Runs the loop into request.out (before/, diagnosis/, plant.yaml, controller.yaml, clean/, after/, summary.json,
+/// junit.xml, report.html), which this process holds meanwhile. Throws on bad input, as `run` and `diagnose` do.
 [[nodiscard]] CompensateOutcome compensate(const CompensateRequest& request);
 
 } // namespace pta::harness

@@ -41,6 +41,7 @@ struct Entry {
   std::string not_run;              ///< why a scenario that loaded is not run here (a rig's): skipped
   bool real_time = false;           ///< paced by the clock, not by the cores: runs beside the --jobs lockstep ones
   double emulated = 0.0;            ///< s of emulated time: a lockstep run's cost, to start the longest first
+  bool loop = false;                ///< runs through `pta-harness compensate` (the scenario's `compensation`)
   std::unique_ptr<ChildProcess> process;
   JunitSuite suite;
   bool judged = false;
@@ -48,6 +49,9 @@ struct Entry {
   std::string outcome; ///< in words, for the index
   double seconds = 0.0;
 };
+
+/// The pta-harness command that runs the entry: the compensation loop for a scenario that names what it must find.
+std::string command_of(const Entry& e) { return e.loop ? "pta-harness compensate" : "pta-harness run"; }
 
 /// Whether the expected testcase failed for the expected cause, as summary.json says; "" when it did, else why not.
 std::string cause_missing(const Entry& e, const nlohmann::json& summary) {
@@ -91,10 +95,10 @@ void judge(Entry& e, const std::string& folder) {
     }
   } catch (const std::exception& error) {
     e.suite.cases = {{"run completes", CaseStatus::error,
-                      "pta-harness run " + e.process->how_it_ended() + " without a readable " + summary_path + " (" +
+                      command_of(e) + " " + e.process->how_it_ended() + " without a readable " + summary_path + " (" +
                           error.what() + "; see " + folder + ".log)",
                       0.0}};
-    e.outcome = "no summary: pta-harness run " + e.process->how_it_ended();
+    e.outcome = "no summary: " + command_of(e) + " " + e.process->how_it_ended();
     return;
   }
   e.seconds = e.suite.seconds;
@@ -149,11 +153,13 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
 /// shards run them, and the nightly is refused before anything runs.
 std::vector<Entry> load_entries(const NightlyOptions& options) {
   std::vector<std::string> files;
-  for (const auto& item : fs::directory_iterator(options.scenarios))
-    if (item.is_regular_file() && item.path().extension() == ".yaml") files.push_back(item.path().string());
+  for (const std::string& folder : options.scenarios)
+    for (const auto& item : fs::directory_iterator(folder))
+      if (item.is_regular_file() && item.path().extension() == ".yaml") files.push_back(item.path().string());
   std::sort(files.begin(), files.end());
   // A nightly of nothing would pass and show a CI server nothing: no scenario is an error, not "0 of 0 pass".
-  if (files.empty()) throw std::runtime_error(options.scenarios + ": no scenario files (*.yaml) to run");
+  if (files.empty())
+    throw std::runtime_error(fmt::format("{}: no scenario files (*.yaml) to run", fmt::join(options.scenarios, ", ")));
   std::vector<Entry> entries;
   std::map<std::string, std::string> file_of_name;
   for (size_t k = 0; k < files.size(); ++k) {
@@ -167,7 +173,8 @@ std::vector<Entry> load_entries(const NightlyOptions& options) {
       e.expect_cause = s.expect_cause;
       e.kill_controller_at = s.kill_controller_at;
       e.real_time = s.clock == Clock::real_time;
-      e.emulated = s.duration;
+      e.loop = s.compensation != ExpectedCompensation::none;
+      e.emulated = e.loop ? 3.0 * s.duration : s.duration; // the loop runs it before, clean and after
       if (s.target == Target::rig) e.not_run = "a rig scenario: run it with pta-harness run --rig";
     } catch (const std::exception& error) {
       e.refused = error.what();
@@ -243,7 +250,8 @@ bool run_entries(std::vector<Entry>& entries, const NightlyOptions& options) {
       const std::string folder = options.out + "/" + e.name;
       // A nightly that dies stops each run in order (SIGTERM), as an interrupt does.
       e.process = std::make_unique<ChildProcess>(
-          "scenario " + e.name, std::vector<std::string>{options.harness_program, "run", e.file, "--out", folder},
+          "scenario " + e.name,
+          std::vector<std::string>{options.harness_program, e.loop ? "compensate" : "run", e.file, "--out", folder},
           folder + ".log", 0, SIGTERM);
       if (!e.real_time) ++running;
     }
@@ -263,7 +271,9 @@ bool run_entries(std::vector<Entry>& entries, const NightlyOptions& options) {
 
 NightlyOutcome run_nightly(const NightlyOptions& options) {
   std::vector<Entry> entries = load_entries(options);
-  const OutputFolder folder(options.out, {options.scenarios, options.history});
+  std::vector<std::string> inputs = options.scenarios;
+  inputs.push_back(options.history);
+  const OutputFolder folder(options.out, inputs);
   spdlog::info("nightly: {} scenarios (shard {} of {}), {} at once, into {}", entries.size(), options.shard,
                options.shards, options.jobs, options.out);
   const auto start = std::chrono::steady_clock::now();

@@ -1,20 +1,24 @@
 #pragma once
-// The nightly: every scenario of a folder, each as its own `pta-harness run` process, in parallel, shardable across
+// The nightly: every scenario of its folders, each as its own `pta-harness run` process, in parallel, shardable across
 // machines the way GoogleTest is; one merged JUnit XML and an index page linking each run's report, optionally a
 // history of the nights with drift warnings (harness/nightly_history).
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace pta::harness {
 
 struct NightlyOptions {
-  std::string scenarios;           ///< folder of scenario files (*.yaml)
+  /// Folders of scenario files (*.yaml), each read flat; a scenario with `compensation:` runs through the loop.
+  std::vector<std::string> scenarios;
   std::string out = "out/nightly"; ///< one folder per scenario, junit.xml, index.html; owned by this nightly alone
   std::string history;             ///< folder keeping each night's summaries; empty: no history
   int jobs = 1;                    ///< lockstep scenarios at once; the real-time ones run beside them
   int shard = 0, shards = 1;       ///< scenario file k (sorted) runs on the shard k % shards
-  std::string harness_program;     ///< pta-harness, started as `run FILE --out DIR` for each scenario
+  /// pta-harness, started as `run FILE --out DIR` for each scenario (`compensate FILE --out DIR` for a scenario that
+  /// names what the compensation loop must find, docs/compensation.md).
+  std::string harness_program;
 };
 
 struct NightlyOutcome {

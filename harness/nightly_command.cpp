@@ -33,10 +33,10 @@ int shard_variable(const char* name, int fallback) {
 
 /// --scenarios left out: the working directory's scenarios/ (a source tree), else the library `cmake --install` put
 /// beside the installed program.
-std::string default_scenarios() {
-  if (fs::is_directory("scenarios")) return "scenarios";
+std::vector<std::string> default_scenarios() {
+  if (fs::is_directory("scenarios")) return {"scenarios"};
   const fs::path installed = (fs::path(own_executable()).parent_path() / PTA_INSTALLED_SCENARIOS).lexically_normal();
-  if (fs::is_directory(installed)) return installed.string();
+  if (fs::is_directory(installed)) return {installed.string()};
   throw std::runtime_error("nightly: no scenarios/ folder here and no installed library at " + installed.string() +
                            ": give --scenarios DIR");
 }
@@ -50,8 +50,10 @@ void add_nightly_command(CLI::App& app) {
       "nightly", "run every scenario of a folder in parallel (sharded by GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX); "
                  "merged JUnit XML and an index page; exit 0 when every scenario passes");
   command
-      ->add_option("--scenarios", options->scenarios,
-                   "folder of scenario files (*.yaml); default: scenarios/ here, else the installed library")
+      ->add_option(
+          "--scenarios", options->scenarios,
+          "folders of scenario files (*.yaml), each read flat; default: scenarios/ and scenarios/compensation/ "
+          "here, else the installed library's")
       ->check(CLI::ExistingDirectory);
   command->add_option("--out", options->out, "output folder: one folder per scenario, junit.xml, index.html")
       ->capture_default_str();

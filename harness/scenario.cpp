@@ -153,6 +153,19 @@ const char* to_string(ExpectedCause cause) {
   return cause == ExpectedCause::check_failed ? "check_failed" : "controller_killed";
 }
 
+const char* to_string(ExpectedCompensation expected) {
+  switch (expected) {
+  case ExpectedCompensation::none: return "none";
+  case ExpectedCompensation::gain: return "gain";
+  case ExpectedCompensation::refused: return "refused";
+  }
+  return "none";
+}
+
+bool has_faults(const Scenario& scenario) {
+  return !scenario.effects.empty() || !scenario.injections.empty() || scenario.kill_controller_at >= 0.0;
+}
+
 Scenario without_faults(Scenario scenario) {
   scenario.effects.clear();
   scenario.injections.clear();
@@ -189,6 +202,12 @@ Scenario load_scenario(const std::string& path) {
       s.expect_cause = *named;
     else expected.fail("cause", "must be check_failed or controller_killed (got '" + cause + "')");
     expected.finish();
+  }
+  if (root.has("compensation")) {
+    const std::string expected = root.text("compensation");
+    if (const auto named = named_value(expected, {ExpectedCompensation::gain, ExpectedCompensation::refused}))
+      s.compensation = *named;
+    else root.fail("compensation", "must be gain or refused (got '" + expected + "')");
   }
   const std::string target = root.text("target", "emulator");
   if (const auto named = named_value(target, {Target::emulator, Target::inproc, Target::rig})) s.target = *named;

@@ -24,6 +24,15 @@ enum class ExpectedCause {
 };
 [[nodiscard]] const char* to_string(ExpectedCause cause);
 
+/// What `pta-harness compensate` must find for the scenario (its `compensation` field); the nightly runs a scenario
+/// with one through the loop.
+enum class ExpectedCompensation {
+  none,    ///< no expectation: a scenario for `run`
+  gain,    ///< compensated, the RMS error over the moves halved or within 1.5 times the clean run's
+  refused, ///< every cause the diagnosis named refused, nothing compensated
+};
+[[nodiscard]] const char* to_string(ExpectedCompensation expected);
+
 struct ScenarioMove {
   double at = 0.0;       ///< s after the run's start
   double target = 0.0;   ///< m
@@ -96,9 +105,12 @@ struct Scenario {
   /// exits 1; the nightly counts the scenario as passing when exactly this testcase fails for this cause.
   std::string expect_failure;
   ExpectedCause expect_cause = ExpectedCause::check_failed;
+  ExpectedCompensation compensation = ExpectedCompensation::none;
   double duration = 0.0; ///< s
 };
 
+/// Whether the scenario hides effects, injects faults or kills the controller.
+[[nodiscard]] bool has_faults(const Scenario& scenario);
 /// The scenario with its faults and hidden effects removed (emulator.effects, injections, kill_controller_at): what
 /// `run --without-faults` runs. A scenario that still passes so tests nothing.
 [[nodiscard]] Scenario without_faults(Scenario scenario);

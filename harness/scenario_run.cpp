@@ -15,7 +15,7 @@ namespace {
 /// The scenario as the command line changes it: without its faults, another controller build, or in process.
 Scenario as_requested(Scenario scenario, const RunRequest& options) {
   if (options.without_faults) {
-    if (scenario.effects.empty() && scenario.injections.empty() && scenario.kill_controller_at < 0.0)
+    if (!has_faults(scenario))
       throw std::runtime_error(options.scenario + ": --without-faults: the scenario has no fault or hidden effect");
     scenario = without_faults(std::move(scenario));
   }

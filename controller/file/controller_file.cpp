@@ -56,8 +56,12 @@ constexpr std::string_view compensable[] = {
     "exhaust_conductance_error",
     "valve_dead_band",
     "supply_pressure_offset",
+    "valve_delay",
+    "spool_lag",
     "position_offset",
     "pressure_offset",
+    "position_sensor_lag",
+    "pressure_sensor_lag",
 };
 
 std::string compensable_list() {
@@ -105,8 +109,13 @@ void read_compensation(YamlMap& root, ControllerFile& out) {
   }
   emulator::RigConditions conditions;
   emulator::apply_effects(chosen, conditions);
-  out.settings.compensation = {conditions.effects, conditions.sensor.position_offset,
-                               conditions.sensor.pressure_offset};
+  out.settings.compensation = {.effects = conditions.effects,
+                               .position_offset = conditions.sensor.position_offset,
+                               .pressure_offset = conditions.sensor.pressure_offset,
+                               .valve_delay = conditions.valve_delay,
+                               .spool_lag = conditions.spool_lag,
+                               .position_sensor_lag = conditions.sensor.position_lag,
+                               .pressure_sensor_lag = conditions.sensor.pressure_lag};
 }
 
 ControllerFile read_controller(YamlMap& root, const std::string& folder) {

@@ -4,6 +4,7 @@
 # within the rig's range.
 name: chamber_force_gain
 description: For pta-harness compensate. The rig has 8 % less force than the maps say; compensated, the paper's moves track within the limits.
+compensation: gain   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

@@ -4,6 +4,7 @@
 # within the rig's range.
 name: gas_leak
 description: For pta-harness compensate. The rig has a leak of 2.5e-10 m^3/(s Pa); compensated, the paper's moves track within the limits.
+compensation: gain   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

@@ -4,6 +4,7 @@
 # within the rig's range.
 name: mixture_dead_band_friction
 description: For pta-harness compensate. The rig has a valve dead band of 5 % and 30 N of Coulomb friction; compensated, the paper's moves track within the limits.
+compensation: gain   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

@@ -4,6 +4,7 @@
 # within the rig's range.
 name: mixture_light_exhaust_leak
 description: For pta-harness compensate. The rig has a 25 % lighter load, an exhaust path 20 % wider and a leak of 2e-10 m^3/(s Pa); compensated, the paper's moves track within the limits.
+compensation: gain   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

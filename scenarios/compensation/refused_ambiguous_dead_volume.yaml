@@ -6,6 +6,7 @@
 # within the rig's range.
 name: refused_ambiguous_dead_volume
 description: For pta-harness compensate. The rig has 3e-4 m^3 of hoses beyond the chamber; the loop refuses to compensate it.
+compensation: refused   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

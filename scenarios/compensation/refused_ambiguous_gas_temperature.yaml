@@ -6,6 +6,7 @@
 # within the rig's range.
 name: refused_ambiguous_gas_temperature
 description: For pta-harness compensate. The rig has air 25 K warmer than the plant file says; the loop refuses to compensate it.
+compensation: refused   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

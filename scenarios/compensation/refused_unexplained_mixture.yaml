@@ -6,6 +6,7 @@
 # within the rig's range.
 name: refused_unexplained_mixture
 description: For pta-harness compensate. The rig has a 25 % lighter load, a supply path 15 % narrower and a travel reading 0.3 mm high; the loop refuses to compensate it.
+compensation: refused   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

@@ -4,6 +4,7 @@
 # within the rig's range.
 name: sensor_position_offset
 description: For pta-harness compensate. The rig has a travel reading 0.5 mm high; compensated, the paper's moves track within the limits.
+compensation: gain   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

@@ -4,6 +4,7 @@
 # within the rig's range.
 name: valve_dead_band
 description: For pta-harness compensate. The rig has a valve dead band of 6 % of the spool's travel; compensated, the paper's moves track within the limits.
+compensation: gain   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

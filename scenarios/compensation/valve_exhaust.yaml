@@ -4,6 +4,7 @@
 # within the rig's range.
 name: valve_exhaust
 description: For pta-harness compensate. The rig has an exhaust path 25 % wider; compensated, the paper's moves track within the limits.
+compensation: gain   # what pta-harness compensate must find (docs/compensation.md)
 plant: ../plants/pta200.yaml
 controller: ../controllers/paper.yaml
 target: emulator

@@ -3,13 +3,16 @@
 what the diagnosis found, at least halves the RMS tracking error over the paper's four moves or brings it within 1.5
 times the clean run's, and raises no move's max error beyond the noise; the gain table is on the terminal, in
 summary.json and in report.html. The refused_* scenarios' diagnoses are unexplained or ambiguous: nothing is
-compensated and each cause is refused, naming why. With the wrong sign forced (--reverse) the loop's check fails (exit 1).
+compensated and each cause is refused, naming why. Each scenario's `compensation` expectation is a passing testcase of
+its summary.json and junit.xml. With the wrong sign forced (--reverse) the loop's check fails (exit 1). The nightly runs
+a scenario that names its expectation through the loop: a gain scenario with its hidden effect removed fails there.
 
 usage: compensation_loop.py WORK_DIR"""
 import json
 import os
 import subprocess
 import sys
+import xml.etree.ElementTree as ElementTree
 
 BUILD, SOURCE, WORK = os.environ["PTA_BUILD"], os.environ["PTA_SOURCE"], sys.argv[1]
 SCENARIOS = f"{SOURCE}/scenarios/compensation"
@@ -30,6 +33,12 @@ for name in sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith(".yaml"))
     if run.returncode != 0 or not summary:
         failures.append(f"{name}: exit {run.returncode}\n{run.stderr[-2000:]}")
         continue
+    expected = "refused" if name.startswith("refused_") else "gain"
+    cases = {c["name"]: c["status"] for c in summary["testcases"]}
+    junit = ElementTree.parse(os.path.join(out, "junit.xml")).getroot()
+    if summary["compensation_expected"] != expected or cases.get(f"compensation expected: {expected}") != "passed" \
+            or junit.find(f".//testcase[@name='compensation expected: {expected}']") is None:
+        failures.append(f"{name}: expected {expected}: summary {summary['compensation_expected']}, testcases {cases}")
     if name.startswith("refused_"):
         why = "unexplained" if "unexplained" in name else "ambiguous"
         if summary["compensated"] or not summary["refused"] or any(why not in r["why"] for r in summary["refused"]) \
@@ -42,8 +51,10 @@ for name in sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith(".yaml"))
     for move in summary["moves"]:
         if move["after"]["max_error_m"] > move["before"]["max_error_m"] + max(0.2 * move["before"]["max_error_m"], 2e-6):
             failures.append(f"{name}: move {move['move']}: max error raised, {move['before']} -> {move['after']}")
-    if not summary["compensated"] or summary["check"]["passed"] is not True:
-        failures.append(f"{name}: compensated {summary['compensated']}, check {summary['check']}")
+    check = summary["checks"][0]
+    if not summary["compensated"] or check["name"] != "compensation_gain" or check["passed"] is not True \
+            or check["value"] != rms["after"] or cases.get("compensation_gain") != "passed":
+        failures.append(f"{name}: compensated {summary['compensated']}, check {check}, testcases {cases}")
     html = open(os.path.join(out, "report.html")).read()
     if "Gain per move" not in html or f"<td>{summary['compensated'][0]['effect']}</td>" not in html:
         failures.append(f"{name}: report.html lacks the gain table or the compensated effect")
@@ -55,8 +66,34 @@ for name in sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith(".yaml"))
 
 # The wrong sign forced: the loop's check must say so.
 run, summary, _ = compensate("load_mass", "--reverse")
-if run.returncode != 1 or "compensation made tracking worse" not in run.stdout or summary["check"]["passed"]:
-    failures.append(f"load_mass --reverse: exit {run.returncode}, check {summary.get('check')}")
+if run.returncode != 1 or "compensation made tracking worse" not in run.stdout or summary["checks"][0]["passed"]:
+    failures.append(f"load_mass --reverse: exit {run.returncode}, checks {summary.get('checks')}")
+
+# The nightly runs a scenario naming its expectation through the loop, and judges it by it: load_mass and a refused
+# one pass; load_mass with its hidden effect removed has nothing to compensate, so its expected gain fails.
+library = os.path.join(WORK, "compensation", "nightly-scenarios")
+os.makedirs(library, exist_ok=True)
+for name, new_name, effects in (("load_mass", "load_mass", None), ("refused_unexplained_mixture", None, None),
+                                ("load_mass", "load_mass_without_its_effect", "")):
+    text = open(f"{SCENARIOS}/{name}.yaml").read().replace("../", f"{SOURCE}/scenarios/")
+    if new_name:
+        text = text.replace(f"name: {name}", f"name: {new_name}")
+    if effects is not None:
+        text = text.replace("  effects: {mass_error: 0.4}\n", effects)
+    open(os.path.join(library, f"{new_name or name}.yaml"), "w").write(text)
+nightly_out = os.path.join(WORK, "compensation", "nightly")
+run = subprocess.run([f"{BUILD}/bin/pta-harness", "nightly", "--scenarios", library, "--out", nightly_out, "--jobs", "2"],
+                     capture_output=True, text=True, timeout=600)
+print(run.stdout.strip())
+suites = {s.get("name"): s for s in ElementTree.parse(os.path.join(nightly_out, "junit.xml")).getroot()} \
+    if os.path.exists(os.path.join(nightly_out, "junit.xml")) else {}
+status = {name: {c.get("name"): ("failed" if c.find("failure") is not None else "skipped" if c.find("skipped")
+                                 is not None else "passed") for c in suite.iter("testcase")} for name, suite in suites.items()}
+if run.returncode != 1 or "2 of 3 scenarios pass" not in run.stdout \
+        or status.get("load_mass", {}).get("compensation expected: gain") != "passed" \
+        or status.get("refused_unexplained_mixture", {}).get("compensation expected: refused") != "passed" \
+        or status.get("load_mass_without_its_effect", {}).get("compensation expected: gain") != "failed":
+    failures.append(f"nightly of compensation scenarios: exit {run.returncode}, {run.stdout[-300:]}, {status}")
 
 # Nothing to compensate: paper_fig7 with a controller compensating `all` of a model without effects is the paper's
 # run, frame for frame.

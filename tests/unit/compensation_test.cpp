@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <string>
+#include <vector>
 
 namespace pta {
 namespace {
@@ -20,11 +22,20 @@ using controller::ControllerSettings;
 
 /// Up from 18 to 26 mm in 2 s, a hold, and back down in 2 s: both the supply and the exhaust path, at half the
 /// valve's reach at most.
-controller::Reference up_and_back(double t) {
-  if (t < 2.5) return controller::move_reference(0.018, 0.026, 2.0, t);
-  return controller::move_reference(0.026, 0.018, 2.0, t - 2.5);
+controller::MotionPlan up_and_back() {
+  controller::MotionPlan plan(0.018);           // m
+  plan.add({.target = 0.026, .duration = 2.0}); // m, s
+  plan.add({.start_time = 2.5, .target = 0.018, .duration = 2.0});
+  return plan;
 }
 constexpr double run_duration = 5.0; // s
+constexpr double period = 1e-3;      // s
+
+/// The rig's valve and sensor chain as the emulator has it (emulator::Rig::step): a delay line of whole periods, the
+/// spool's lag, and each sensor's lag.
+struct Chain {
+  double valve_delay = 0.0, spool_lag = 0.0, position_lag = 0.0, pressure_lag = 0.0; ///< s
+};
 
 struct Tracking {
   double max = 0.0, rms = 0.0; ///< m: of y_d - z
@@ -32,23 +43,32 @@ struct Tracking {
 
 /// How a rig with `effects` (and sensor offsets) driven by the controller tracks up_and_back, at 1 kHz.
 Tracking tracking(const model::Effects& effects, double position_offset, double pressure_offset,
-                  const ControllerSettings& settings) {
+                  const ControllerSettings& settings, const Chain& chain = {}) {
   const model::Plant plant = test::pta200();
   const model::RigPhysics rig(plant, effects, model::Relief{});
   const model::Plant folded = model::with_effects(plant, effects);
   model::RigPhysicsState x = rig.at(folded.rest_state(*folded.rest_pressure(0.018)));
   const controller::Controller controller(plant, settings);
   controller::ControllerState state;
+  const controller::MotionPlan plan = up_and_back();
+  const auto delay = static_cast<size_t>(std::lround(chain.valve_delay / period));
+  std::vector<double> commands(delay + 1, 0.0); // the delay line, oldest first
+  double spool = 0.0;
+  model::PlantState read = x.plant;
   Tracking out;
   int samples = 0;
-  for (; samples * 1e-3 < run_duration; ++samples) {
-    const double t = samples * 1e-3;
-    const controller::Reference reference = up_and_back(t);
-    const double error = reference.y - x.plant.z;
+  for (; samples * period < run_duration; ++samples) {
+    const double t = samples * period;
+    const double error = plan.at(t).y - x.plant.z;
     out.max = std::max(out.max, std::abs(error));
     out.rms += error * error;
-    const controller::SensorSample sample{x.plant.z + position_offset, x.plant.p_rel + pressure_offset, true};
-    x = rig.advance(x, controller.step(state, t, reference, sample, false).valve.v, 1e-3, 1);
+    const controller::SensorSample sample{read.z + position_offset, read.p_rel + pressure_offset, true};
+    commands.push_back(controller.step(state, t, plan, sample, false).valve.v);
+    commands.erase(commands.begin());
+    spool = model::lag_step(spool, commands.front(), period, chain.spool_lag);
+    x = rig.advance(x, spool, period, 1);
+    read = {model::lag_step(read.z, x.plant.z, period, chain.position_lag), 0.0,
+            model::lag_step(read.p_rel, x.plant.p_rel, period, chain.pressure_lag)};
   }
   out.rms = std::sqrt(out.rms / samples);
   return out;
@@ -160,6 +180,42 @@ TEST(Compensation, NothingCompensatedIsThePapersController) {
   empty.compensation = Compensation{};
   const model::Effects friction{.friction = {40.0, 0.0, 1e-3}};
   EXPECT_EQ(tracking(friction, 0.0, 0.0, paper).rms, tracking(friction, 0.0, 0.0, empty).rms);
+}
+
+} // namespace
+} // namespace pta
+
+namespace pta {
+namespace {
+
+// The valve's delay and its spool's lag, fed forward ahead of time, and each sensor's lag, predicted away along the
+// reference: each at least halves the RMS error and raises no max, at the diagnosis tests' magnitudes (4-20 ms).
+// Seen failing with the lead taken as 0 and with the lagged reference not advanced.
+TEST(Compensation, TheValvesDelayAndLagAndTheSensorsLagsArePredictedAway) {
+  const ControllerSettings paper;
+  struct LagCase {
+    std::string name;
+    Chain chain;
+    double controller::Compensation::*field;
+    double value; ///< s
+  };
+  using C = controller::Compensation;
+  const std::vector<LagCase> lags = {
+      {"valve_delay", {.valve_delay = 0.012}, &C::valve_delay, 0.012},
+      {"spool_lag", {.spool_lag = 0.012}, &C::spool_lag, 0.012},
+      {"position_sensor_lag", {.position_lag = 0.012}, &C::position_sensor_lag, 0.012},
+      {"pressure_sensor_lag", {.pressure_lag = 0.012}, &C::pressure_sensor_lag, 0.012},
+  };
+  for (const LagCase& c : lags) {
+    ControllerSettings compensating = paper;
+    compensating.compensation.*c.field = c.value;
+    const Tracking without = tracking({}, 0.0, 0.0, paper, c.chain);
+    const Tracking with = tracking({}, 0.0, 0.0, compensating, c.chain);
+    std::cout << c.name << ": max " << without.max << " -> " << with.max << " m, RMS " << without.rms << " -> "
+              << with.rms << " m\n";
+    EXPECT_LT(with.rms, 0.5 * without.rms) << c.name;
+    EXPECT_LT(with.max, without.max) << c.name;
+  }
 }
 
 } // namespace

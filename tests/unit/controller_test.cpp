@@ -253,7 +253,7 @@ TEST(Controller, NonFiniteOrImplausibleSamplesNeverGiveANonFiniteOrOutOfRangeCom
     for (int k = 0; k < 20000; ++k, t += 1e-3) {
       const double z = bad[random() % bad.size()], p = bad[random() % bad.size()];
       const controller::ControllerOutput out =
-          controller.step(state, t, plan.at(t), {z, p, random() % 4 != 0}, random() % 50 == 0);
+          controller.step(state, t, plan, {z, p, random() % 4 != 0}, random() % 50 == 0);
       ASSERT_TRUE(std::isfinite(out.valve.v)) << "z " << z << " p " << p;
       ASSERT_GE(out.valve.v, -1.0);
       ASSERT_LE(out.valve.v, 1.0);
@@ -274,11 +274,11 @@ TEST(Controller, TheFeedforwardKeptForARepeatedReferenceIsTheOneComputedAfresh) 
   for (int k = 0; k < 10000; ++k) {
     const double t = 1e-3 * k;
     const controller::Reference reference = plan.at(t);
-    repeated += kept.has_feedforward && reference == kept.feedforward_reference;
-    const controller::SensorSample sample{plan.at(t).y + 1e-5 * noise(random), 3e4 + 100 * noise(random), true};
-    fresh.has_feedforward = false; // computes the feedforward at every step
-    const auto a = controller.step(kept, t, reference, sample, false);
-    const auto b = controller.step(fresh, t, reference, sample, false);
+    repeated += kept.feedforward_now.valid && reference == kept.feedforward_now.reference;
+    const controller::SensorSample sample{reference.y + 1e-5 * noise(random), 3e4 + 100 * noise(random), true};
+    fresh.feedforward_now.valid = false; // computes the feedforward at every step
+    const auto a = controller.step(kept, t, plan, sample, false);
+    const auto b = controller.step(fresh, t, plan, sample, false);
     ASSERT_EQ(a.u_ff, b.u_ff) << "t " << t;
     ASSERT_EQ(a.x3_d, b.x3_d) << "t " << t;
     ASSERT_EQ(a.valve.v, b.valve.v) << "t " << t;
@@ -292,7 +292,7 @@ TEST(Controller, SilentSensorLeadsToTheTimeoutValveAfterTheTimeout) {
   settings.limits.timeout_valve = -0.25;
   const Controller controller(plant, settings);
   ControllerState state;
-  const controller::Reference hold{0.026, 0.0, 0.0, 0.0};
+  const controller::MotionPlan hold(0.026); // m
   (void)controller.step(state, 0.0, hold, {0.018, 2e4, true}, false);
   const auto nan = std::numeric_limits<double>::quiet_NaN();
   const auto early = controller.step(state, 0.019, hold, {nan, nan, false}, false);
@@ -309,7 +309,7 @@ TEST(Controller, EmergencyStopForcesTheEmergencyValveAndHoldsTheIntegrator) {
   const model::Plant plant = test::pta200();
   const Controller controller(plant, ControllerSettings{});
   ControllerState state;
-  const controller::Reference hold{0.026, 0.0, 0.0, 0.0};
+  const controller::MotionPlan hold(0.026); // m
   (void)controller.step(state, 0.0, hold, {0.018, 2e4, true}, false);
   const double integral = controller.step(state, 0.001, hold, {0.018, 2e4, true}, false).integral;
   const auto stopped = controller.step(state, 0.002, hold, {0.018, 2e4, true}, true);
@@ -324,7 +324,7 @@ TEST(Controller, PressureAndTravelLimitsForbidFillingBeyondThem) {
   settings.limits.p_rel_max = 5e4;
   settings.limits.z_max = 0.03;
   const Controller controller(plant, settings);
-  const controller::Reference far_up{0.029, 0.0, 0.0, 0.0};
+  const controller::MotionPlan far_up(0.029); // m
   ControllerState over_pressure;
   const auto pressure = controller.step(over_pressure, 0.0, far_up, {0.025, 5.1e4, true}, false);
   ASSERT_GT(pressure.x3_d, 5.1e4) << "the reference asks for more pressure than the sample shows";
