@@ -13,7 +13,8 @@ namespace pta::controller {
 
 Controller::Controller(const model::Plant& model, const ControllerSettings& settings)
     : settings_(settings), model_(model::with_effects(model, settings.compensation.effects)),
-      terms_{settings.compensation.effects.friction, settings.compensation.effects.leak_conductance} {
+      terms_{settings.compensation.effects.friction, settings.compensation.effects.leak_conductance},
+      droop_{settings.compensation.effects.supply_droop, settings.compensation.effects.valve_dead_band} {
   if (!(settings_.control_period > 0.0)) throw std::invalid_argument("control period must be positive");
 }
 
@@ -103,7 +104,7 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Motion
   out.pressure_reference = out.x3_d + gains.integral * state.integral;
   out.u_fb = PTA_FEEDBACK_SIGN * gains.pressure * (out.pressure_reference - x.p_rel);
   out.u = out.u_ff + out.u_fb;
-  out.valve = invert_valve(model_, x, out.u);
+  out.valve = invert_valve(model_, x, out.u, droop_);
   if (!std::isfinite(out.valve.v)) out.valve.v = 0.0;
 
   const double integral_bound = gains.integral > 0.0 ? limits.integrator_pressure_limit / gains.integral : 0.0;

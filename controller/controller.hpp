@@ -87,6 +87,8 @@ public:
   /// The model with the compensated effects folded in.
   [[nodiscard]] const model::Plant& model() const { return model_; }
   [[nodiscard]] const FeedforwardTerms& feedforward_terms() const { return terms_; }
+  /// The supply's droop the valve inversion and the feasibility check count.
+  [[nodiscard]] const SupplyDroop& supply_droop() const { return droop_; }
 
 private:
   [[nodiscard]] bool plausible(const SensorSample& sample) const;
@@ -98,6 +100,7 @@ private:
   ControllerSettings settings_;
   model::Plant model_;
   FeedforwardTerms terms_;
+  SupplyDroop droop_;
 };
 
 } // namespace pta::controller

@@ -32,8 +32,9 @@ bool fits(const Feasibility& f, double threshold) {
 
 /// The move's peak flow fractions; with `stop_unless_fits`, stops at the first sample that shows the move does not fit
 /// that threshold (the search for the shortest T needs the verdict only).
-Feasibility peak_fractions(const model::Plant& model, const FeedforwardTerms& terms, double from, double to,
-                           double duration, double stop_unless_fits = std::numeric_limits<double>::infinity()) {
+Feasibility peak_fractions(const model::Plant& model, const FeedforwardTerms& terms, const SupplyDroop& droop,
+                           double from, double to, double duration,
+                           double stop_unless_fits = std::numeric_limits<double>::infinity()) {
   return model.visit_maps([&](const auto& sample) {
     Feasibility out;
     // The inflow fraction (positive) or the outflow fraction (negative) at time t into the move, 0 at rest.
@@ -43,7 +44,7 @@ Feasibility peak_fractions(const model::Plant& model, const FeedforwardTerms& te
         out.reference_in_range = false;
         return 0.0;
       }
-      if (ff.u_ff > 0.0) return ff.u_ff / model.valve_mass_flow(ff.x_d, 1.0);
+      if (ff.u_ff > 0.0) return ff.u_ff / inflow_limit(model, ff.x_d, droop);
       if (ff.u_ff < 0.0) return -(ff.u_ff / model.valve_mass_flow(ff.x_d, -1.0));
       return 0.0;
     };
@@ -83,10 +84,12 @@ Feasibility peak_fractions(const model::Plant& model, const FeedforwardTerms& te
 } // namespace
 
 Feasibility assess_move(const model::Plant& model, double from, double to, double duration, double threshold,
-                        const FeedforwardTerms& terms) {
-  Feasibility out = peak_fractions(model, terms, from, to, duration);
+                        const FeedforwardTerms& terms, const SupplyDroop& droop) {
+  Feasibility out = peak_fractions(model, terms, droop, from, to, duration);
   out.warning = !fits(out, threshold);
-  const auto fits_at = [&](double t) { return fits(peak_fractions(model, terms, from, to, t, threshold), threshold); };
+  const auto fits_at = [&](double t) {
+    return fits(peak_fractions(model, terms, droop, from, to, t, threshold), threshold);
+  };
   // Shorter moves need more flow: find a feasible T above an infeasible one, then bisect between them.
   double lo = 0.0, hi = duration;
   if (out.warning) {
@@ -106,7 +109,7 @@ Feasibility assess_move(const model::Plant& model, double from, double to, doubl
   if (out.reference_in_range && out.peak_fraction() > 0.0) {
     const double first = duration * out.peak_fraction() / threshold;
     if (first > lo && first < hi) {
-      const Feasibility at_first = peak_fractions(model, terms, from, to, first);
+      const Feasibility at_first = peak_fractions(model, terms, droop, from, to, first);
       (fits(at_first, threshold) ? hi : lo) = first;
       const double exponent = std::log(at_first.peak_fraction() / out.peak_fraction()) / std::log(duration / first);
       if (at_first.reference_in_range && exponent > 0.0 && std::isfinite(exponent)) {

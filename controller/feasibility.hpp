@@ -3,6 +3,7 @@
 // fraction of what the valve can deliver, and the shortest transition time that keeps it under the threshold.
 
 #include "controller/feedforward.hpp"
+#include "controller/valve_inversion.hpp"
 #include "model/plant.hpp"
 
 #include <algorithm>
@@ -21,9 +22,10 @@ struct Feasibility {
 };
 
 /// Assesses the move from `from` to `to` (m) over `duration` (s) on the controller's model, with the feedforward's
-/// compensating terms counted.
+/// compensating terms and the supply's droop counted.
 [[nodiscard]] Feasibility assess_move(const model::Plant& model, double from, double to, double duration,
-                                      double threshold, const FeedforwardTerms& terms = {});
+                                      double threshold, const FeedforwardTerms& terms = {},
+                                      const SupplyDroop& droop = {});
 
 /// Longest transition time assess_move searches for a feasible one, in s.
 inline constexpr double max_feasible_duration = 60.0;

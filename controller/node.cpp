@@ -153,8 +153,9 @@ void ControllerNode::accept_move(const protocol::MotionCommand& command) {
   if (!controller_.model().rest_pressure(command.target_position))
     return refuse_move(command, "the model rests there at no pressure of its maps' range, where the feedforward "
                                 "extrapolates");
-  const Feasibility f = assess_move(controller_.model(), from, command.target_position, command.transition_time,
-                                    s.feasibility_threshold, controller_.feedforward_terms());
+  const Feasibility f =
+      assess_move(controller_.model(), from, command.target_position, command.transition_time, s.feasibility_threshold,
+                  controller_.feedforward_terms(), controller_.supply_droop());
   plan_.add({start, command.target_position, command.transition_time, static_cast<int>(command.move_id)});
   feedback.move_accepted = 1;
   feedback.feasibility_warning = f.warning ? 1 : 0;

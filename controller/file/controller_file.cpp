@@ -56,6 +56,7 @@ constexpr std::string_view compensable[] = {
     "exhaust_conductance_error",
     "valve_dead_band",
     "supply_pressure_offset",
+    "supply_droop",
     "valve_delay",
     "spool_lag",
     "position_offset",

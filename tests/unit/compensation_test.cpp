@@ -101,6 +101,7 @@ std::vector<Case> cases() {
   with("exhaust_conductance_error", &E::exhaust_conductance_error, -0.3);
   with("valve_dead_band", &E::valve_dead_band, 0.1);
   with("supply_pressure_offset", &E::supply_pressure_offset, -3e4);
+  with("supply_droop", &E::supply_droop, 0.3);
   Case coulomb{"coulomb_friction", {}};
   coulomb.effects.friction.coulomb = 40.0;
   out.push_back(coulomb);
@@ -215,6 +216,45 @@ TEST(Compensation, TheValvesDelayAndLagAndTheSensorsLagsArePredictedAway) {
               << with.rms << " m\n";
     EXPECT_LT(with.rms, 0.5 * without.rms) << c.name;
     EXPECT_LT(with.max, without.max) << c.name;
+  }
+}
+
+} // namespace
+} // namespace pta
+
+namespace pta {
+namespace {
+
+// With the supply's droop, the inversion finds the spool that gives the flow asked for on the rig, dead band and all,
+// and the inflow limit is the rig's peak inflow, which lies below full opening where the supply falls faster than the
+// spool opens. Seen failing with the droop left out of the inversion (v off by up to 0.77) and with the limit taken at
+// v = 1 (at 80 kPa the drooped supply is below the chamber's pressure there).
+TEST(Compensation, TheDroopingSupplysValveInversionGivesTheRigsSpool) {
+  const model::Plant plant = test::pta200();
+  for (const double band : {0.0, 0.05}) {
+    model::Effects effects;
+    effects.supply_droop = 0.3;
+    effects.valve_dead_band = band;
+    const model::RigPhysics rig(plant, effects, model::Relief{});
+    const model::Plant folded = model::with_effects(plant, effects);
+    const controller::SupplyDroop droop{effects.supply_droop, band};
+    for (const double p_rel : {0.0, 3e4, 8e4}) { // Pa
+      const model::PlantState x{0.02, 0.0, p_rel};
+      double peak_v = 0.0, peak = 0.0; // the rig's peak inflow, scanned
+      for (int k = 0; k <= 10000; ++k)
+        if (const double flow = rig.valve_mass_flow(x, k * 1e-4); flow > peak) {
+          peak = flow;
+          peak_v = k * 1e-4;
+        }
+      EXPECT_NEAR(controller::inflow_limit(folded, x, droop), peak, 1e-6 * peak) << p_rel << " Pa";
+      for (const double v : {0.1, 0.3, 0.6, 0.9}) {
+        const double spool = band + v * (peak_v - band); // past the band, below the peak
+        const controller::ValveCommand command =
+            controller::invert_valve(folded, x, rig.valve_mass_flow(x, spool), droop);
+        EXPECT_FALSE(command.saturated);
+        EXPECT_NEAR(command.v, spool, 1e-6) << "band " << band << ", p_rel " << p_rel << " Pa";
+      }
+    }
   }
 }
 
