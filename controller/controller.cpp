@@ -13,7 +13,9 @@ namespace pta::controller {
 
 Controller::Controller(const model::Plant& model, const ControllerSettings& settings)
     : settings_(settings), model_(model::with_effects(model, settings.compensation.effects)),
-      terms_{settings.compensation.effects.friction, settings.compensation.effects.leak_conductance},
+      terms_{.friction = settings.compensation.effects.friction,
+             .leak_conductance = settings.compensation.effects.leak_conductance,
+             .heat_time_constant = settings.compensation.effects.heat_time_constant},
       droop_{settings.compensation.effects.supply_droop, settings.compensation.effects.valve_dead_band} {
   if (!(settings_.control_period > 0.0)) throw std::invalid_argument("control period must be positive");
 }
@@ -40,9 +42,32 @@ double Controller::integral_rate(double position_error, const ValveCommand& valv
   return position_error;
 }
 
-const FeedforwardPoint& Controller::kept_feedforward(KeptFeedforward& kept, const Reference& reference) const {
-  if (!kept.valid || !(reference == kept.reference)) kept = {reference, feedforward(model_, reference, terms_), true};
+const FeedforwardPoint& Controller::kept_feedforward(KeptFeedforward& kept, const Reference& reference,
+                                                     const FeedforwardTerms& terms) const {
+  // The gas's estimated temperature changes from step to step, and the feedforward with it.
+  const bool repeats = kept.valid && reference == kept.reference && !(terms.heat_time_constant > 0.0);
+  if (!repeats) kept = {reference, feedforward(model_, reference, terms), true};
   return kept.point;
+}
+
+void Controller::estimate_gas_temperature(ControllerState& state, const model::PlantState& x, double dt,
+                                          double z_dot) const {
+  const double time_constant = settings_.compensation.effects.heat_time_constant;
+  if (!(time_constant > 0.0)) return;
+  const model::Gas& gas = model_.gas();
+  if (state.gas_temperature == 0.0) state.gas_temperature = gas.temperature;
+  // The model's energy balance driven by the readings, the travel's rate along the reference and the flow of the
+  // last command: stable, since the wall pulls the gas to its temperature.
+  const double p = x.p_rel + gas.ambient_pressure;
+  const model::MapSample volume = model_.maps().evaluate(x.z, x.p_rel).volume;
+  const double flow = model_.valve_mass_flow(x, state.last_valve);
+  const model::HeatExchangingGas heat{gas.temperature, state.gas_temperature, time_constant, gas.gas_constant};
+  const double inflow = std::max(flow, 0.0), outflow = std::min(flow, 0.0);
+  // The volume changes with the travel and with the pressure, whose rate the same balance gives.
+  const double p_dot = model::heat_exchanging_pressure_rate(heat, volume, p, z_dot, inflow, outflow);
+  const double rate = model::heat_exchanging_temperature_rate(
+      heat, volume.value, p, volume.d_dz * z_dot + volume.d_dp * p_dot, inflow, outflow);
+  state.gas_temperature = std::clamp(state.gas_temperature + dt * rate, 0.5 * gas.temperature, 2.0 * gas.temperature);
 }
 
 model::PlantState Controller::without_sensor_lags(ControllerState& state, double dt, const Reference& reference,
@@ -80,14 +105,18 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Motion
   // A step that goes back in time or follows a long gap integrates nothing more than one period.
   const double dt = state.has_stepped ? std::clamp(t - state.last_step_time, 0.0, 2.0 * settings_.control_period) : 0.0;
 
-  const FeedforwardPoint& now = kept_feedforward(state.feedforward_now, reference);
+  FeedforwardTerms terms = terms_;
+  terms.gas_temperature = state.gas_temperature > 0.0 ? state.gas_temperature : model_.gas().temperature;
+  const FeedforwardPoint& now = kept_feedforward(state.feedforward_now, reference, terms);
   // The valve acts lead() late: what it is commanded now, it feeds forward for then.
-  const FeedforwardPoint& ahead = lead() > 0.0 ? kept_feedforward(state.feedforward_ahead, plan.at(t + lead())) : now;
+  const FeedforwardPoint& ahead =
+      lead() > 0.0 ? kept_feedforward(state.feedforward_ahead, plan.at(t + lead()), terms) : now;
   out.x3_d = now.x_d.p_rel;
   out.inverse = now.status;
   // A reference the maps cannot reach has no meaningful feedforward: feedback alone then acts.
   out.u_ff = ahead.status == InverseStatus::ok && std::isfinite(ahead.u_ff) ? ahead.u_ff : 0.0;
   const model::PlantState x = without_sensor_lags(state, dt, reference, out.x3_d);
+  estimate_gas_temperature(state, x, dt, reference.y_dot);
   state.last_step_time = t;
   state.has_stepped = true;
 
@@ -97,6 +126,7 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Motion
     out.valve.v = emergency_stop ? limits.emergency_valve : limits.timeout_valve;
     out.integral = state.integral;
     out.pressure_reference = out.x3_d + gains.integral * state.integral;
+    state.last_valve = out.valve.v;
     return out;
   }
 
@@ -124,6 +154,7 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Motion
     out.safety = out.safety | SafetyAction::travel_limit;
   }
   out.valve.v = std::clamp(out.valve.v, -1.0, 1.0);
+  state.last_valve = out.valve.v;
   return out;
 }
 

@@ -40,6 +40,10 @@ struct ControllerState {
   /// The reference's travel (m) and pressure (Pa) as the lagging sensors would read them: a reading plus what they
   /// hold back of the reference is the reading with its lag predicted away.
   double lagged_reference_z = 0.0, lagged_reference_p_rel = 0.0;
+  /// K: the gas's temperature as the controller estimates it, with heat_time_constant compensated; 0 before the first
+  /// step (then the model's).
+  double gas_temperature = 0.0;
+  double last_valve = 0.0; ///< the last step's command, whose flow the temperature's estimate counts
 };
 
 /// Safety events of one step: why the valve command was overridden, and whether the sample was rejected.
@@ -93,7 +97,9 @@ public:
 private:
   [[nodiscard]] bool plausible(const SensorSample& sample) const;
   [[nodiscard]] double integral_rate(double position_error, const ValveCommand& valve) const;
-  [[nodiscard]] const FeedforwardPoint& kept_feedforward(KeptFeedforward& kept, const Reference& reference) const;
+  [[nodiscard]] const FeedforwardPoint& kept_feedforward(KeptFeedforward& kept, const Reference& reference,
+                                                         const FeedforwardTerms& terms) const;
+  void estimate_gas_temperature(ControllerState& state, const model::PlantState& x, double dt, double z_dot) const;
   [[nodiscard]] model::PlantState without_sensor_lags(ControllerState& state, double dt, const Reference& reference,
                                                       double x3_d) const;
 

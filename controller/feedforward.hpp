@@ -28,6 +28,10 @@ struct PressureSolution {
 struct FeedforwardTerms {
   model::Friction friction;      ///< its force against the desired velocity is added to the force asked for
   double leak_conductance = 0.0; ///< m^3/(s Pa): the flow the leak loses at the desired state is fed in
+  /// s; > 0: the gas exchanges heat with the wall (model::HeatExchangingGas) and eq (17)'s alpha and beta take its
+  /// pressure rate at `gas_temperature` (K), the controller's estimate, with the wall at the model's temperature.
+  double heat_time_constant = 0.0;
+  double gas_temperature = 0.0;
 };
 
 /// The friction force a desired velocity v (m/s) meets, in N, and its slope in N s/m: F_c + F_s exp(-(v/v_s)^2) times
@@ -71,17 +75,30 @@ template <class Sampler>
   out.x_d = {reference.y, reference.y_dot, pressure.p_rel};
   const model::ControlAffine fg = model.control_affine(out.x_d, sample(out.x_d.z, out.x_d.p_rel));
   const model::MapSample& f = fg.chamber.force;
+  const model::Gas& gas = model.gas();
   // The acceleration x_d has, friction taken off eq (12)'s, and its rate through damping and friction's slope.
   const double acceleration = fg.f[1] - friction.value / load.mass;
+  // p' = f2 + g2 u: eq (12)'s, or the heat-exchanging gas's, whose g2 differs by the flow's direction (air comes in
+  // at the wall's temperature and leaves at the gas's).
+  const auto pressure_rate = [&](double inflow, double outflow) {
+    const model::HeatExchangingGas heat{gas.temperature, terms.gas_temperature, terms.heat_time_constant,
+                                        gas.gas_constant};
+    return model::heat_exchanging_pressure_rate(heat, fg.chamber.volume, out.x_d.p_rel + gas.ambient_pressure,
+                                                out.x_d.z_dot, inflow, outflow);
+  };
+  const bool heat = terms.heat_time_constant > 0.0;
+  const double f2 = heat ? pressure_rate(0.0, 0.0) : fg.f[2];
   out.alpha =
-      ((f.d_dz - load.stiffness) * fg.f[0] - (load.damping + friction.slope) * acceleration + f.d_dp * fg.f[2]) /
-      load.mass;
-  out.beta = f.d_dp * fg.g[2] / load.mass;
-  const model::Gas& gas = model.gas();
+      ((f.d_dz - load.stiffness) * fg.f[0] - (load.damping + friction.slope) * acceleration + f.d_dp * f2) / load.mass;
   const double leak =
       model::orifice_mass_flow(model.valve().flow_function, terms.leak_conductance,
                                out.x_d.p_rel + gas.ambient_pressure, gas.ambient_pressure, gas.ambient_density);
-  out.u_ff = (reference.y_dddot - out.alpha) / out.beta + leak;
+  const auto fed = [&](double g2) {
+    out.beta = f.d_dp * g2 / load.mass;
+    out.u_ff = (reference.y_dddot - out.alpha) / out.beta + leak;
+  };
+  fed(heat ? pressure_rate(1.0, 0.0) - f2 : fg.g[2]);
+  if (heat && out.u_ff - leak < 0.0) fed(pressure_rate(0.0, 1.0) - f2);
   return out;
 }
 

@@ -166,14 +166,9 @@ RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Openi
   const double wall = only_relief ? gas.temperature : wall_temperature_;
   double p_dot = 0.0;
   if (!only_relief && effects_.heat_time_constant > 0.0) {
-    // Energy balance of an ideal gas: (V + kappa p V_p) p' = kappa R (T_in mdot_in + T mdot_out) - kappa p V_z z'
-    //   + (kappa - 1) Q, with the wall heat (kappa - 1) Q = p V (T_wall - T) / (T tau).
-    constexpr double kappa = 1.4;
-    const double temperature = p * v.value / (state.gas_mass * gas.gas_constant);
-    const double enthalpy_flow = wall * std::max(inflow, 0.0) + temperature * (std::min(inflow, 0.0) + loss);
-    const double heat = p * v.value * (wall - temperature) / (temperature * effects_.heat_time_constant);
-    p_dot = (kappa * gas.gas_constant * enthalpy_flow - kappa * p * v.d_dz * x.z_dot + heat) /
-            (v.value + kappa * p * v.d_dp);
+    const HeatExchangingGas heat{wall, p * v.value / (state.gas_mass * gas.gas_constant), effects_.heat_time_constant,
+                                 gas.gas_constant};
+    p_dot = heat_exchanging_pressure_rate(heat, v, p, x.z_dot, std::max(inflow, 0.0), std::min(inflow, 0.0) + loss);
   } else {
     const double chi =
         !only_relief && effects_.polytropic_exponent > 0.0 ? effects_.polytropic_exponent : gas.polytropic_exponent;

@@ -77,6 +77,38 @@ struct Relief {
   return std::clamp(held, target - play / 2, target + play / 2);
 }
 
+/// A gas exchanging heat with the chamber's wall (the effect heat_time_constant): adiabatic, kappa 1.4, its
+/// temperature relaxing to the wall's, which is also the supplied air's.
+struct HeatExchangingGas {
+  static constexpr double kappa = 1.4;
+  double wall_temperature = 0.0; ///< K
+  double temperature = 0.0;      ///< K: the gas's
+  double time_constant = 0.0;    ///< s
+  double gas_constant = 0.0;     ///< J/(kg K)
+};
+/// Its pressure's rate in Pa/s at absolute pressure p (Pa), volume sample `volume` (m^3 and partials), travel rate
+/// z_dot (m/s), mass flows in from the supply `inflow` (>= 0) and out `outflow` (<= 0, at the gas's temperature), in
+/// kg/s: (V + kappa p V_p) p' = kappa R (T_w inflow + T outflow) - kappa p V_z z' + p V (T_w - T) / (T tau).
+[[nodiscard]] inline double heat_exchanging_pressure_rate(const HeatExchangingGas& gas, const MapSample& volume,
+                                                          double p, double z_dot, double inflow, double outflow) {
+  constexpr double kappa = HeatExchangingGas::kappa;
+  const double enthalpy_flow = gas.wall_temperature * inflow + gas.temperature * outflow;
+  const double heat =
+      p * volume.value * (gas.wall_temperature - gas.temperature) / (gas.temperature * gas.time_constant);
+  return (kappa * gas.gas_constant * enthalpy_flow - kappa * p * volume.d_dz * z_dot + heat) /
+         (volume.value + kappa * p * volume.d_dp);
+}
+/// Its temperature's rate in K/s, the same quantities with the volume's rate V' (m^3/s): the energy balance
+/// m c_v T' = inflow (c_p T_w - c_v T) + outflow R T - p V' + m c_v (T_w - T) / tau, with m = p V / (R T).
+[[nodiscard]] inline double heat_exchanging_temperature_rate(const HeatExchangingGas& gas, double volume, double p,
+                                                             double volume_rate, double inflow, double outflow) {
+  constexpr double kappa = HeatExchangingGas::kappa;
+  const double t = gas.temperature;
+  return gas.gas_constant * t / (p * volume) *
+             (inflow * (kappa * gas.wall_temperature - t) + (kappa - 1.0) * t * outflow) -
+         (kappa - 1.0) * t * volume_rate / volume + (gas.wall_temperature - t) / gas.time_constant;
+}
+
 /// The physical state with the gas mass, which heat transfer needs (T = p V / (m R)).
 struct RigPhysicsState {
   PlantState plant;

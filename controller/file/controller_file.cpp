@@ -49,6 +49,7 @@ constexpr std::string_view compensable[] = {
     "dead_volume",
     "polytropic_exponent",
     "temperature_offset",
+    "heat_time_constant",
     "coulomb_friction",
     "stribeck_friction",
     "leak_conductance",

@@ -102,6 +102,7 @@ std::vector<Case> cases() {
   with("valve_dead_band", &E::valve_dead_band, 0.1);
   with("supply_pressure_offset", &E::supply_pressure_offset, -3e4);
   with("supply_droop", &E::supply_droop, 0.3);
+  with("heat_time_constant", &E::heat_time_constant, 1.5);
   Case coulomb{"coulomb_friction", {}};
   coulomb.effects.friction.coulomb = 40.0;
   out.push_back(coulomb);

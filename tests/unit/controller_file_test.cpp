@@ -112,7 +112,7 @@ file::ControllerFile compensating(const std::string& compensate, const std::stri
 TEST(ControllerFile, CompensateTakesTheNamedEffectsOfTheModelsPlantFile) {
   const std::string effects = "  mass_error: 0.25\n  leak_conductance: 3e-9\n  stribeck_friction: 12\n"
                               "  stribeck_velocity: 0.002\n  position_offset: 1e-4\n  spool_lag: 0.004\n"
-                              "  heat_time_constant: 1.5\n";
+                              "  position_sensor_backlash: 1e-5\n";
   const controller::Compensation none = compensating("[]", effects).settings.compensation;
   EXPECT_EQ(none.effects, model::Effects{});
   const file::ControllerFile named = compensating("[mass_error, stribeck_friction]", effects);
@@ -124,7 +124,7 @@ TEST(ControllerFile, CompensateTakesTheNamedEffectsOfTheModelsPlantFile) {
   EXPECT_EQ(all.settings.compensation.position_offset, 1e-4);
   EXPECT_EQ(all.settings.compensation.spool_lag, 0.004);
   ASSERT_EQ(all.warnings.size(), 1u);
-  EXPECT_NE(all.warnings[0].find("compensate: all leaves heat_time_constant of "), std::string::npos)
+  EXPECT_NE(all.warnings[0].find("compensate: all leaves position_sensor_backlash of "), std::string::npos)
       << all.warnings[0];
   // Without the field the controller is the paper's.
   EXPECT_EQ(parse(edited("", "")).settings.compensation.effects, model::Effects{});
@@ -150,13 +150,13 @@ TEST(ControllerFile, ItsTextReadsBackAsTheSameSettings) {
 TEST(ControllerFile, CompensateRefusesWhatItCannotDo) {
   const auto refused = [](const std::string& compensate, const std::string& rule) {
     try {
-      (void)compensating(compensate, "  mass_error: 0.25\n  heat_time_constant: 1.5\n");
+      (void)compensating(compensate, "  mass_error: 0.25\n  position_sensor_backlash: 1e-5\n");
       ADD_FAILURE() << "accepted compensate: " << compensate;
     } catch (const FileError& e) {
       EXPECT_NE(std::string(e.what()).find("compensate: " + rule), std::string::npos) << e.what();
     }
   };
-  refused("[heat_time_constant]", "heat_time_constant is an effect the controller cannot compensate");
+  refused("[position_sensor_backlash]", "position_sensor_backlash is an effect the controller cannot compensate");
   refused("[leak_conductance]", "leak_conductance: the model's plant file");
   refused("[frobnicate]", "frobnicate is no effect");
   refused("{mass_error: 1}", "must be a string or a list of strings");

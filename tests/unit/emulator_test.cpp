@@ -65,6 +65,33 @@ TEST(RigPhysics, TheNominalDerivativeIsTheGeneralOneToRounding) {
 // The plant with an effect folded into its parameters moves as the rig with that effect does: one effect at a time,
 // through a fill, a vent and the dead band's edges. Seen failing with each of the terms of model::with_effects
 // dropped in turn.
+// The gas temperature's rate the controller's estimate integrates is the rig's: T = p V / (m R) differentiated along
+// RigPhysics' derivative, filling and venting, moving and at rest. Seen failing with the volume's pressure term
+// dropped from V' (117 K/s against 32).
+TEST(RigPhysics, TheHeatExchangingGasTemperatureRateIsTheRigsEnergyBalance) {
+  const model::Plant plant = test::pta200();
+  model::Effects effects;
+  effects.heat_time_constant = 1.5; // s
+  const model::RigPhysics rig(plant, effects, model::Relief{});
+  const model::Gas& gas = plant.gas();
+  for (const double valve : {0.6, -0.4, 0.0})
+    for (const double z_dot : {0.0, 0.01}) { // m/s
+      model::RigPhysicsState x = rig.at({0.02, z_dot, 3e4});
+      x.gas_mass *= 1.05; // the gas 5 % cooler than the wall
+      const model::RigPhysicsState rate = rig.derivative(x, valve);
+      const double p = x.plant.p_rel + gas.ambient_pressure;
+      const model::MapSample v = plant.maps().evaluate(x.plant.z, x.plant.p_rel).volume;
+      const double volume_rate = v.d_dz * x.plant.z_dot + v.d_dp * rate.plant.p_rel;
+      const double temperature = rig.gas_temperature(x);
+      const double expected = temperature * (rate.plant.p_rel / p + volume_rate / v.value - rate.gas_mass / x.gas_mass);
+      const double flow = rig.valve_mass_flow(x.plant, valve);
+      const model::HeatExchangingGas heat{rig.wall_temperature(), temperature, 1.5, gas.gas_constant};
+      const double got = model::heat_exchanging_temperature_rate(heat, v.value, p, volume_rate, std::max(flow, 0.0),
+                                                                 std::min(flow, 0.0));
+      EXPECT_NEAR(got, expected, 1e-9 * std::max(1.0, std::abs(expected))) << "valve " << valve << ", z' " << z_dot;
+    }
+}
+
 TEST(RigPhysics, WithEffectsFoldsEachIntoThePlant) {
   const model::Plant plant = test::pta200();
   struct Case {
