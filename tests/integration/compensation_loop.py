@@ -28,8 +28,10 @@ def compensate(name, *extra):
 
 
 failures = []
+# In process: the same figures as through the processes (a lockstep run is deterministic) at a seventh of the time;
+# --reverse and the nightly below take the processes' path.
 for name in sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith(".yaml")):
-    run, summary, out = compensate(name)
+    run, summary, out = compensate(name, "--inproc")
     if run.returncode != 0 or not summary:
         failures.append(f"{name}: exit {run.returncode}\n{run.stderr[-2000:]}")
         continue
