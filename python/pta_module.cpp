@@ -4,6 +4,7 @@
 // names carry their SI units (t_s, z_m, p_rel_Pa, ...). docs/python.md.
 
 #include "controller/file/controller_file.hpp"
+#include "harness/compare.hpp"
 #include "harness/csv.hpp"
 #include "harness/diagnosis_files.hpp"
 #include "harness/open_loop.hpp"
@@ -193,6 +194,36 @@ PYBIND11_MODULE(pta, m) {
       py::arg("candidates") = std::vector<std::string>{}, py::arg("threads") = diagnose::Options{}.threads,
       py::arg("interface") = "",
       "what the model gets wrong in a recording, as `pta-harness diagnose`: diagnosis.json as a dict, with 'out'");
+
+  m.def(
+      "compare",
+      [](const std::string& a, const std::string& b, const std::string& out, double tolerance,
+         const std::string& scenario) {
+        harness::CompareRequest request;
+        request.a = a;
+        request.b = b;
+        if (!out.empty()) request.out = out;
+        request.tolerance = tolerance;
+        request.scenario = scenario;
+        request.bin_dir = programs_folder();
+        harness::CompareOutcome outcome;
+        {
+          py::gil_scoped_release released;
+          outcome = harness::compare_into_folder(request);
+        }
+        if (outcome.interrupted) {
+          PyErr_SetNone(PyExc_KeyboardInterrupt);
+          throw py::error_already_set();
+        }
+        py::dict result = from_json(harness::comparison_json(outcome.comparison).dump());
+        result["out"] = request.out;
+        result["worse"] = outcome.comparison.worse();
+        return result;
+      },
+      py::arg("a"), py::arg("b"), py::kw_only(), py::arg("out") = "", py::arg("tolerance") = 0.0,
+      py::arg("scenario") = "",
+      "two runs, two nightlies or two controller builds (with scenario) side by side, as `pta-harness compare`: "
+      "its summary.json as a dict (each scenario's testcases in A and B, 'worse'), with 'out'");
 
   // The harness's errors as Python's: bad input is a ValueError naming the file and the rule, a held folder a
   // RuntimeError naming its holder.

@@ -15,5 +15,5 @@ pta_unit_test(model_test map_partials_test.cpp geometry_map_test.cpp valve_test.
 pta_unit_test(protocol_test protocol_test.cpp)
 pta_unit_test(emulator_test emulator_test.cpp)
 pta_unit_test(harness_test qualify_test.cpp checks_test.cpp rig_description_test.cpp report_test.cpp
-              recorder_test.cpp report_trace_test.cpp output_folder_test.cpp csv_test.cpp)
+              recorder_test.cpp report_trace_test.cpp output_folder_test.cpp csv_test.cpp compare_test.cpp)
 pta_unit_test(diagnose_test diagnose_test.cpp)
