@@ -1,5 +1,6 @@
 #include "common/program.hpp"
 
+#include "common/closest_name.hpp"
 #include "common/text_digits.hpp"
 #include "pta_version.hpp"
 
@@ -15,21 +16,6 @@
 
 namespace pta::program {
 namespace {
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
 
 /// The level for this process; a more verbose one than info also for the processes it starts (a harness's
 /// children, through SPDLOG_LEVEL), whose logs are files: -q quietens the terminal, not the record of a run.
@@ -60,7 +46,26 @@ std::string words_of(const CLI::App& app) {
 
 std::string version() { return std::string(PTA_VERSION) + " (commit " + PTA_GIT_COMMIT + ")"; }
 
+namespace {
+
+/// The help's formatter: a number option's type is its range ("NUMBER in [0, 3600] s", from `within`), whatever C++
+/// type holds it (the exact readers keep a number's text, so CLI11 would call it TEXT).
+class NumberTypeFormatter : public CLI::Formatter {
+public:
+  std::string make_option_opts(const CLI::Option* option) const override {
+    std::string text = CLI::Formatter::make_option_opts(option);
+    if (const size_t range = text.find(":NUMBER in "); range != std::string::npos) {
+      const size_t type = text.rfind(' ', range) + 1; // the type name starts after a space, or at 0
+      text.erase(type, range + 1 - type);
+    }
+    return text;
+  }
+};
+
+} // namespace
+
 void set_up(CLI::App& app, const std::string& name) {
+  app.formatter(std::make_shared<NumberTypeFormatter>());
   spdlog::set_default_logger(spdlog::stderr_color_mt(name));
   spdlog::cfg::load_env_levels(); // SPDLOG_LEVEL; an option below overrides it
   app.fallthrough();              // -v after a subcommand's name is still the program's
@@ -94,21 +99,6 @@ void set_up(CLI::App& app, const std::string& name) {
       ->group(""); // not in --help: the build installs the script
 }
 
-std::string closest_name(const std::string& name, const std::vector<std::string>& names) {
-  const size_t allowed = std::max<size_t>(1, name.size() / 3);
-  std::string best;
-  size_t best_distance = allowed + 1;
-  for (const std::string& candidate : names) {
-    const size_t distance = edit_distance(name, candidate);
-    if (distance == 0) return {};
-    if (distance < best_distance) {
-      best = candidate;
-      best_distance = distance;
-    }
-  }
-  return best;
-}
-
 std::string unknown_command(const CLI::App& app) {
   const std::vector<std::string> words = app.remaining();
   if (words.empty() || words.front().starts_with("-")) return {};
@@ -116,7 +106,7 @@ std::string unknown_command(const CLI::App& app) {
   for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
   if (commands.empty()) return {};
   std::string text = "unknown command '" + words.front() + "'";
-  if (const std::string closest = closest_name(words.front(), commands); !closest.empty())
+  if (const std::string closest = common::closest_name(words.front(), commands); !closest.empty())
     text += " (did you mean '" + closest + "'?)";
   text += "; the commands are:";
   for (size_t i = 0; i < commands.size(); ++i) text += (i == 0 ? " " : ", ") + commands[i];

@@ -27,10 +27,6 @@ void set_up(CLI::App& app, const std::string& name);
 /// UNIT". Every number option of every program takes one.
 [[nodiscard]] CLI::Validator within(double low, double high, const std::string& unit);
 
-/// Of `names`, the one `name` is most likely a slip of: at most a third of its letters (and at least one) apart by
-/// edits (Levenshtein); empty: none is, or `name` is one of them.
-[[nodiscard]] std::string closest_name(const std::string& name, const std::vector<std::string>& names);
-
 /// Where `app`'s parse failed for want of a subcommand and a word stands where it belongs: "unknown command 'WORD'
 /// (did you mean 'NAME'?); the commands are: ...", the question only where one is likely meant; empty otherwise.
 [[nodiscard]] std::string unknown_command(const CLI::App& app);

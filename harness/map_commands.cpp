@@ -14,6 +14,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <unistd.h>
 
 namespace pta::harness {
 namespace {
@@ -153,7 +154,8 @@ void fit(const FitOptions& options) {
                         "    p_rel_range: [{}, {}]  # Pa\n",
                         name, unit, format_coefficients(result.surface), r.z_min, r.z_max, r.p_min, r.p_max);
   }
-  std::cerr << header;
+  // The fit's quality for the terminal, unless the YAML on stdout, which carries it, is shown there already.
+  if (!options.out.empty() || ::isatty(STDOUT_FILENO) == 0) std::cerr << header;
   if (options.out.empty()) {
     std::cout << header << body;
     return;

@@ -1,5 +1,7 @@
 #include "harness/scenario.hpp"
 
+#include "common/closest_name.hpp"
+
 #include "harness/run.hpp" // controller_process_name
 
 #include "harness/check_kinds.hpp"
@@ -51,7 +53,16 @@ Check read_check(file::YamlMap& map, size_t moves, CheckList list) {
   Check c;
   c.kind = map.text("check");
   const CheckKind* kind = check_kind(c.kind);
-  if (kind == nullptr || !kind->written) map.fail("check", "unknown check '" + c.kind + "'");
+  if (kind == nullptr || !kind->written) {
+    std::vector<std::string> written;
+    for (const CheckKind& k : check_kinds)
+      if (k.written) written.emplace_back(k.name);
+    const std::string meant = common::closest_name(c.kind, written);
+    std::string list;
+    for (const std::string& name : written) list += (list.empty() ? "" : ", ") + name;
+    map.fail("check", "unknown check '" + c.kind + "'" + (meant.empty() ? "" : " (did you mean '" + meant + "'?)") +
+                          "; the checks are: " + list);
+  }
   if (kind->scope == CheckScope::move && list == CheckList::checks) {
     c.move = map.integer("move");
     if (c.move < 1 || static_cast<size_t>(c.move) > moves)

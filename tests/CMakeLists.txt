@@ -19,6 +19,9 @@ add_test(NAME cli.simulate_step COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate
 add_test(NAME cli.fit_maps_reports_regions
          COMMAND sh -c "out=$($0 fit-maps $1 --region 0.02,0.03,20000,50000) && printf '%s' \"$out\" | grep -q 'z \\[0.0200, 0.0300\\] m x p_rel \\[20000, 50000\\] Pa'"
                  ${PTA_HARNESS} ${PROJECT_SOURCE_DIR}/scenarios/grids/pta200-operating.csv)
+add_test(NAME cli.fit_maps_reports_once_on_a_terminal
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit_maps_terminal.py ${PTA_HARNESS}
+                 ${PROJECT_SOURCE_DIR}/scenarios/grids/pta200-operating.csv)
 add_test(NAME cli.simulate_refuses_bad_valve_csv
          COMMAND ${EXPECT_FAILURE} "bad-valve.csv:3: column 'v': 'x' is not a finite number"
                  ${PTA_HARNESS} simulate ${PLANT} --valve ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad-valve.csv)
@@ -79,7 +82,8 @@ add_test(NAME cli.nightly_refuses_a_folder_without_scenarios
          COMMAND sh -c "mkdir -p \"$3\" && exec \"$0\" \"$1\" \"$2\" nightly --scenarios \"$3\" --out \"$3/out\""
                  ${EXPECT_FAILURE} "no scenario files \\(\\*\\.yaml\\) to run" ${PTA_HARNESS}
                  ${CMAKE_CURRENT_BINARY_DIR}/empty-scenarios)
-set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.simulate_refuses_bad_valve_csv
+set_tests_properties(cli.simulate_step cli.fit_maps_reports_regions cli.fit_maps_reports_once_on_a_terminal
+                     cli.simulate_refuses_bad_valve_csv
                      cli.simulate_refuses_valve_outside_range cli.simulate_refuses_bad_plant
                      cli.fit_maps_refuses_ragged_grid cli.emulator_refuses_a_bad_served_bus_address
                      cli.nightly_refuses_a_folder_without_scenarios cli.emulator_serves_a_bus_on_a_host_name

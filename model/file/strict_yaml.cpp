@@ -1,5 +1,7 @@
 #include "model/file/strict_yaml.hpp"
 
+#include "common/closest_name.hpp"
+
 #include "model/file/input_file.hpp"
 
 #include <yaml.h>
@@ -249,6 +251,7 @@ void YamlMap::fail(const std::string& key, const std::string& rule) const {
 }
 
 const YamlNode* YamlMap::value_of(const std::string& key) const {
+  asked_.insert(key);
   const YamlNode* value = node_->field(key);
   return value != nullptr && value->kind != Kind::null ? value : nullptr;
 }
@@ -258,8 +261,20 @@ bool YamlMap::has(const std::string& key) const { return value_of(key) != nullpt
 const YamlNode& YamlMap::required(const std::string& key) {
   used_.insert(key);
   const YamlNode* value = value_of(key);
-  if (value == nullptr) fail(key, "missing (required)");
+  if (value == nullptr) {
+    // A required field written with a slip is that field misspelt rather than one missing.
+    if (const std::string slip = misspelling_of(key); !slip.empty())
+      fail(slip, "unknown field (did you mean '" + key + "'?)");
+    fail(key, "missing (required)");
+  }
   return *value;
+}
+
+std::string YamlMap::misspelling_of(const std::string& key) const {
+  for (const std::string& present : node_->keys)
+    if (!used_.contains(present) && node_->field(key) == nullptr && common::closest_name(present, {key}) == key)
+      return present;
+  return "";
 }
 
 double YamlMap::to_number(const YamlNode& node, const std::string& field) const {
@@ -386,8 +401,14 @@ std::pair<double, double> YamlMap::interval(const std::string& key) {
 }
 
 void YamlMap::finish() const {
+  std::vector<std::string> absent;
+  for (const std::string& key : asked_)
+    if (node_->field(key) == nullptr) absent.push_back(key);
   for (const std::string& key : node_->keys)
-    if (!used_.contains(key)) fail(key, "unknown field");
+    if (!used_.contains(key)) {
+      const std::string meant = common::closest_name(key, absent);
+      fail(key, meant.empty() ? "unknown field" : "unknown field (did you mean '" + meant + "'?)");
+    }
 }
 
 } // namespace pta::file

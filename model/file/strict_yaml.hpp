@@ -72,7 +72,8 @@ public:
   /// [min, max] with min < max.
   std::pair<double, double> interval(const std::string& key);
 
-  /// Throws on the first key that no accessor asked for.
+  /// Throws on the first key that no accessor asked for, asking "did you mean" where it is a slip of a field asked
+  /// for and absent.
   void finish() const;
   [[noreturn]] void fail(const std::string& key, const std::string& rule) const;
   [[nodiscard]] std::string path_of(const std::string& key) const;
@@ -90,6 +91,10 @@ private:
   std::string file_;
   std::string path_;
   std::set<std::string> used_;
+  /// Every key asked for, present or not: what an unknown field may be a slip of.
+  mutable std::set<std::string> asked_;
+  /// The field of the mapping that is a slip of the missing `key` ("each_moves" of "each_move"), or "".
+  [[nodiscard]] std::string misspelling_of(const std::string& key) const;
 };
 
 } // namespace pta::file

@@ -118,5 +118,28 @@ TEST(StrictYaml, AFieldNoAccessorAskedForIsRefused) {
             std::string::npos);
 }
 
+TEST(StrictYaml, AMisspeltFieldIsAskedAboutWhereItStands) {
+  // A required field written with a slip: the slip is named, not the field as missing.
+  EXPECT_EQ(refusal("sweep: {each_moves: []}\n", [](YamlMap& m) { (void)m.map("sweep").numbers("each_move"); }),
+            "test.yaml: sweep.each_moves: unknown field (did you mean 'each_move'?)");
+  // An optional field written with a slip: finish() asks, since the reader asked for the field and found none.
+  EXPECT_EQ(refusal("a: 1\ndescripton: x\n",
+                    [](YamlMap& m) {
+                      (void)m.number("a");
+                      (void)m.text("description", "");
+                      m.finish();
+                    }),
+            "test.yaml: descripton: unknown field (did you mean 'description'?)");
+  // Far from every field: no question, and a field missing outright is missing.
+  EXPECT_EQ(refusal("a: 1\nfrobnicate: 2\n",
+                    [](YamlMap& m) {
+                      (void)m.number("a");
+                      (void)m.text("description", "");
+                      m.finish();
+                    }),
+            "test.yaml: frobnicate: unknown field");
+  EXPECT_EQ(refusal("a: 1\n", [](YamlMap& m) { (void)m.number("below"); }), "test.yaml: below: missing (required)");
+}
+
 } // namespace
 } // namespace pta::file
