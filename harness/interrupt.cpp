@@ -22,4 +22,17 @@ void catch_interrupts() {
 
 int interrupt_signal() { return caught.load(std::memory_order_relaxed); }
 
+InterruptsCaught::InterruptsCaught() {
+  caught = 0;
+  sigaction(SIGINT, nullptr, &interrupt_);
+  sigaction(SIGTERM, nullptr, &terminate_);
+  catch_interrupts();
+}
+
+InterruptsCaught::~InterruptsCaught() {
+  sigaction(SIGINT, &interrupt_, nullptr);
+  sigaction(SIGTERM, &terminate_, nullptr);
+  caught = 0;
+}
+
 } // namespace pta::harness

@@ -4,23 +4,30 @@
 // names carry their SI units (t_s, z_m, p_rel_Pa, ...). docs/python.md.
 
 #include "controller/file/controller_file.hpp"
+#include "diagnose/recording.hpp"
 #include "harness/compare.hpp"
 #include "harness/csv.hpp"
 #include "harness/diagnosis_files.hpp"
+#include "harness/interrupt.hpp"
 #include "harness/open_loop.hpp"
 #include "harness/output_folder.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario.hpp"
 #include "harness/scenario_run.hpp"
 #include "model/file/plant_file.hpp"
+#include "model/file/strict_yaml.hpp"
 #include "pta_version.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -29,6 +36,26 @@ namespace py = pybind11;
 using namespace pta;
 
 namespace {
+
+using Path = std::filesystem::path; // any path-like argument: str, bytes or pathlib.Path
+
+/// An input file's path as the library takes it; FileNotFoundError (errno ENOENT, the path) when nothing is there, as
+/// open() raises it.
+std::string input(const Path& path) {
+  std::error_code ignored;
+  if (!std::filesystem::exists(path, ignored)) {
+    PyErr_SetObject(PyExc_FileNotFoundError, py::make_tuple(ENOENT, std::strerror(ENOENT), path.string()).ptr());
+    throw py::error_already_set();
+  }
+  return path.string();
+}
+
+/// KeyboardInterrupt after a run that SIGINT or SIGTERM stopped in order: its folder holds what an interrupted run
+/// leaves (summary.json with the verdict "interrupted").
+[[noreturn]] void raise_interrupted(const std::string& out) {
+  PyErr_SetString(PyExc_KeyboardInterrupt, ("interrupted; the run so far is in " + out).c_str());
+  throw py::error_already_set();
+}
 
 py::object from_json(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
 
@@ -84,24 +111,41 @@ PYBIND11_MODULE(pta, m) {
   // The harness's progress lines go to stderr as the command's do; warnings and errors only, unless asked.
   spdlog::set_level(spdlog::level::warn);
   m.def(
-      "set_log_level", [](const std::string& level) { spdlog::set_level(spdlog::level::from_str(level)); },
-      py::arg("level"), "debug, info, warn, error or off");
+      "set_log_level",
+      [](const std::string& level) {
+        const spdlog::level::level_enum chosen = spdlog::level::from_str(level);
+        // from_str takes any unknown name for "off": a slip would silence the harness.
+        if (chosen == spdlog::level::off && level != "off")
+          throw py::value_error("set_log_level: '" + level +
+                                "' is not a level; the levels are trace, debug, info, warn, error, critical and off");
+        spdlog::set_level(chosen);
+      },
+      py::arg("level"), "trace, debug, info, warn, error, critical or off");
 
   py::class_<model::Plant>(m, "Plant", "a plant file: valve, PTA maps and mass-spring-damper (SI units)")
       .def("rest_pressure", &model::Plant::rest_pressure, py::arg("position_m"),
            "Pa relative at which the mass rests at this position, or None outside the maps")
+      .def("__repr__",
+           [](const model::Plant& p) {
+             const model::MapRange& r = p.map_range();
+             return fmt::format("<pta.Plant mass {} kg, stiffness {} N/m, damping {} N s/m, maps z [{}, {}] m x "
+                                "p_rel [{}, {}] Pa>",
+                                p.load().mass, p.load().stiffness, p.load().damping, r.z_min, r.z_max, r.p_min,
+                                r.p_max);
+           })
       .def_property_readonly("map_range", [](const model::Plant& p) {
         const model::MapRange& r = p.map_range();
         return py::dict(py::arg("z_min_m") = r.z_min, py::arg("z_max_m") = r.z_max, py::arg("p_min_Pa") = r.p_min,
                         py::arg("p_max_Pa") = r.p_max);
       });
-  m.def("load_plant", &file::load_plant, py::arg("path"),
-        "reads and checks a plant file (an error naming the field and the rule)");
+  m.def(
+      "load_plant", [](const Path& path) { return file::load_plant(input(path)); }, py::arg("path"),
+      "reads and checks a plant file (an error naming the field and the rule)");
 
   m.def(
       "load_controller",
-      [](const std::string& path) {
-        const file::ControllerFile c = file::load_controller(path);
+      [](const Path& path) {
+        const file::ControllerFile c = file::load_controller(input(path));
         const controller::ControllerSettings& s = c.settings;
         return py::dict(py::arg("model") = c.model_path, py::arg("control_period_s") = s.control_period,
                         py::arg("feasibility_threshold") = s.feasibility_threshold,
@@ -111,15 +155,15 @@ PYBIND11_MODULE(pta, m) {
       py::arg("path"), "reads and checks a controller file");
 
   m.def(
-      "load_scenario", [](const std::string& path) { return scenario_dict(harness::load_scenario(path)); },
+      "load_scenario", [](const Path& path) { return scenario_dict(harness::load_scenario(input(path))); },
       py::arg("path"), "reads and checks a scenario file: its moves and checks as a dict");
 
   m.def(
       "simulate",
-      [](const std::string& plant, const std::string& valve, double period, double duration,
-         std::optional<double> initial_pressure, int substeps) {
+      [](const Path& plant, const Path& valve, double period, double duration, std::optional<double> initial_pressure,
+         int substeps) {
         const std::vector<harness::OpenLoopSample> samples =
-            harness::simulate_valve_file({plant, valve, period, duration, initial_pressure, substeps});
+            harness::simulate_valve_file({input(plant), input(valve), period, duration, initial_pressure, substeps});
         std::vector<double> t, v, z, z_dot, p_rel, mdot, force, volume;
         for (const harness::OpenLoopSample& s : samples) {
           t.push_back(s.t);
@@ -142,13 +186,13 @@ PYBIND11_MODULE(pta, m) {
 
   m.def(
       "run",
-      [](const std::string& scenario, const std::string& out, bool inproc, const std::string& controller_build,
-         bool without_faults, const std::string& bus, bool rig) {
+      [](const Path& scenario, const Path& out, bool inproc, const Path& controller_build, bool without_faults,
+         const std::string& bus, bool rig) {
         harness::RunRequest request;
-        request.scenario = scenario;
-        request.out = out;
+        request.scenario = input(scenario);
+        request.out = out.string();
         request.inproc = inproc;
-        request.controller_build = controller_build;
+        request.controller_build = controller_build.empty() ? "" : input(controller_build);
         request.without_faults = without_faults;
         request.bus = bus;
         request.rig = rig;
@@ -156,9 +200,11 @@ PYBIND11_MODULE(pta, m) {
         request.bin_dir = programs_folder();
         harness::RunOutcome outcome;
         {
-          py::gil_scoped_release released; // a run takes a while: other Python threads go on meanwhile
+          py::gil_scoped_release released;            // a run takes a while: other Python threads go on meanwhile
+          const harness::InterruptsCaught interrupts; // Ctrl-C stops the run in order, as the command's
           outcome = harness::run_and_report(request);
         }
+        if (outcome.result.interrupted_by != 0) raise_interrupted(outcome.out_dir);
         py::dict result = from_json(text_of(outcome.out_dir + "/summary.json"));
         result["out"] = outcome.out_dir;
         result["passed"] = outcome.result.passed();
@@ -172,12 +218,12 @@ PYBIND11_MODULE(pta, m) {
 
   m.def(
       "diagnose",
-      [](const std::string& recording, const std::string& plant, const std::string& out,
-         const std::vector<std::string>& candidates, int threads, const std::string& interface) {
+      [](const Path& recording, const Path& plant, const Path& out, const std::vector<std::string>& candidates,
+         int threads, const std::string& interface) {
         harness::DiagnoseRequest request;
-        request.recording = recording;
-        request.plant = plant;
-        if (!out.empty()) request.out = out;
+        request.recording = input(recording);
+        request.plant = input(plant);
+        if (!out.empty()) request.out = out.string();
         request.fit.candidates = candidates;
         request.fit.threads = threads;
         request.interface = interface;
@@ -197,24 +243,21 @@ PYBIND11_MODULE(pta, m) {
 
   m.def(
       "compare",
-      [](const std::string& a, const std::string& b, const std::string& out, double tolerance,
-         const std::string& scenario) {
+      [](const Path& a, const Path& b, const Path& out, double tolerance, const Path& scenario) {
         harness::CompareRequest request;
-        request.a = a;
-        request.b = b;
-        if (!out.empty()) request.out = out;
+        request.a = input(a);
+        request.b = input(b);
+        if (!out.empty()) request.out = out.string();
         request.tolerance = tolerance;
-        request.scenario = scenario;
+        request.scenario = scenario.empty() ? "" : input(scenario);
         request.bin_dir = programs_folder();
         harness::CompareOutcome outcome;
         {
           py::gil_scoped_release released;
+          const harness::InterruptsCaught interrupts;
           outcome = harness::compare_into_folder(request);
         }
-        if (outcome.interrupted) {
-          PyErr_SetNone(PyExc_KeyboardInterrupt);
-          throw py::error_already_set();
-        }
+        if (outcome.interrupted) raise_interrupted(request.out);
         py::dict result = from_json(harness::comparison_json(outcome.comparison).dump());
         result["out"] = request.out;
         result["worse"] = outcome.comparison.worse();
@@ -225,7 +268,16 @@ PYBIND11_MODULE(pta, m) {
       "two runs, two nightlies or two controller builds (with scenario) side by side, as `pta-harness compare`: "
       "its summary.json as a dict (each scenario's testcases in A and B, 'worse'), with 'out'");
 
-  // The harness's errors as Python's: bad input is a ValueError naming the file and the rule, a held folder a
-  // RuntimeError naming its holder.
+  // The harness's errors as Python's: a missing input file is a FileNotFoundError (above), bad input a ValueError
+  // naming the file and the rule, a held folder pta.FolderBusy (a RuntimeError) naming its holder.
+  py::register_exception_translator([](std::exception_ptr error) {
+    try {
+      if (error) std::rethrow_exception(error);
+    } catch (const file::FileError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const diagnose::RecordingError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
   py::register_exception<harness::FolderBusy>(m, "FolderBusy", PyExc_RuntimeError);
 }

@@ -6,5 +6,6 @@ add_test(NAME python.runs_paper_fig7_in_process
                  ${PROJECT_SOURCE_DIR}/scenarios/paper_fig7.yaml)
 add_test(NAME python.pytest_example
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pytest_example.py)
-set_tests_properties(python.runs_paper_fig7_in_process python.pytest_example PROPERTIES
+add_test(NAME python.pythonic COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pythonic.py)
+set_tests_properties(python.runs_paper_fig7_in_process python.pytest_example python.pythonic PROPERTIES
                      LABELS python TIMEOUT 300 ENVIRONMENT "${PTA_PYTHON_ENVIRONMENT}")
