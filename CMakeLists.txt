@@ -100,17 +100,17 @@ foreach(program ${PTA_PROGRAMS})
 endforeach()
 add_custom_target(pta_completions ALL DEPENDS ${PTA_COMPLETIONS})
 install(FILES ${PTA_COMPLETIONS} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
-# A man page per program, made by help2man from its own --help and --version.
-find_program(HELP2MAN help2man REQUIRED)
+# A man page per program and per command of it (pta-harness-run(1), ...), written by the program itself from the
+# definitions its --help shows (`--man-pages DIR`, common/program): the two cannot disagree.
 set(PTA_MAN_PAGES)
 foreach(program ${PTA_PROGRAMS})
-  set(page ${PROJECT_BINARY_DIR}/man/${program}.1)
-  add_custom_command(OUTPUT ${page}
+  set(stamp ${PROJECT_BINARY_DIR}/man/${program}.stamp)
+  add_custom_command(OUTPUT ${stamp}
                      COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
-                     COMMAND ${HELP2MAN} --no-info --no-discard-stderr --section=1 --output=${page}
-                             $<TARGET_FILE:${program}>
-                     DEPENDS ${program} COMMENT "man page for ${program}")
-  list(APPEND PTA_MAN_PAGES ${page})
+                     COMMAND $<TARGET_FILE:${program}> --man-pages ${PROJECT_BINARY_DIR}/man
+                     COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
+                     DEPENDS ${program} COMMENT "man pages of ${program}")
+  list(APPEND PTA_MAN_PAGES ${stamp})
 endforeach()
 add_custom_target(pta_man_pages ALL DEPENDS ${PTA_MAN_PAGES})
-install(FILES ${PTA_MAN_PAGES} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(DIRECTORY ${PROJECT_BINARY_DIR}/man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 FILES_MATCHING PATTERN "*.1")

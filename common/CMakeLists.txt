@@ -9,7 +9,7 @@ add_custom_target(pta_version_header
 add_library(pta_program program.cpp)
 add_dependencies(pta_program pta_version_header)
 target_include_directories(pta_program PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PTA_GENERATED})
-target_link_libraries(pta_program PUBLIC CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(pta_program PUBLIC CLI11::CLI11 spdlog::spdlog PRIVATE pta_files)
 
 # Files written inside their folder, through no symbolic link, complete or not at all (file_output).
 add_library(pta_files file_output.cpp)

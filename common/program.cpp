@@ -1,6 +1,8 @@
 #include "common/program.hpp"
 
 #include "common/closest_name.hpp"
+#include "common/exit_codes.hpp"
+#include "common/file_output.hpp"
 #include "common/text_digits.hpp"
 #include "pta_version.hpp"
 
@@ -97,6 +99,16 @@ void set_up(CLI::App& app, const std::string& name) {
          },
          "print a bash completion script for this program, then exit")
       ->group(""); // not in --help: the build installs the script
+  app.add_option_function<std::string>(
+         "--man-pages",
+         [&app, name](const std::string& folder) {
+           common::write_file(folder + "/" + name + ".1", man_page(app, name, nullptr));
+           for (const CLI::App* command : app.get_subcommands({}))
+             common::write_file(folder + "/" + name + "-" + command->get_name() + ".1", man_page(app, name, command));
+           throw CLI::Success();
+         },
+         "write the man pages of this program and each of its commands into this folder, then exit")
+      ->group("");
 }
 
 std::string unknown_command(const CLI::App& app) {
@@ -127,6 +139,90 @@ std::string bash_completion(const CLI::App& app, const std::string& name) {
   text += "    *) words=\"" + words_of(app) + "\" ;;\n  esac\n" +
           "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n}\ncomplete -o default -F " + function + " " + name +
           "\n";
+  return text;
+}
+
+namespace {
+
+/// Text as troff reads it literally: backslashes and hyphens escaped, a leading '.' or '\'' kept from being a request.
+std::string troff(std::string_view text) {
+  std::string out;
+  bool line_start = true;
+  for (const char c : text) {
+    if (line_start && (c == '.' || c == '\'')) out += "\\&";
+    if (c == '\\') out += "\\e";
+    else if (c == '-') out += "\\-";
+    else out += c;
+    line_start = c == '\n';
+  }
+  return out;
+}
+
+/// Each command's examples (add_examples), for its man page.
+std::map<const CLI::App*, std::vector<std::string>>& command_examples() {
+  static std::map<const CLI::App*, std::vector<std::string>> examples;
+  return examples;
+}
+
+std::string upper(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::toupper(c); });
+  return text;
+}
+
+/// The options of `app` as its --help lists them (the same formatter: names, type or range, default), hidden ones
+/// apart, each with its description.
+std::string man_options(const CLI::App& app, bool positional) {
+  const CLI::Formatter& format = *std::dynamic_pointer_cast<CLI::Formatter>(app.get_formatter());
+  std::string text;
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->get_group().empty() || option->get_positional() != positional) continue;
+    text += ".TP\n\\fB" + troff(format.make_option_name(option, positional)) + "\\fR" +
+            troff(format.make_option_opts(option)) + "\n" + troff(option->get_description()) + "\n";
+  }
+  return text;
+}
+
+} // namespace
+
+void add_examples(CLI::App& command, const std::vector<std::string>& examples) {
+  std::string footer = "Examples:\n";
+  for (const std::string& example : examples) footer += "  " + example + "\n";
+  command.footer(footer + "\n" + exit_codes_help);
+  command_examples()[&command] = examples;
+}
+
+std::string man_page(const CLI::App& app, const std::string& program, const CLI::App* command) {
+  const CLI::App& page = command != nullptr ? *command : app;
+  const std::string name = command != nullptr ? program + "-" + command->get_name() : program;
+  const std::string invoked = command != nullptr ? program + " " + command->get_name() : program;
+  std::string text = ".\\\" " + name + "(1), generated from its CLI11 definitions (" + program + " --man-pages DIR)\n" +
+                     ".TH \"" + upper(name) + "\" \"1\" \"\" \"" + troff(program + " " + version()) +
+                     "\" \"User Commands\"\n.SH NAME\n" + troff(name) + " \\- " + troff(page.get_description()) +
+                     "\n.SH SYNOPSIS\n.B " + troff(invoked) + "\n[OPTIONS]";
+  for (const CLI::Option* option : page.get_options())
+    if (option->get_positional()) text += " " + troff(option->get_name(true));
+  if (command == nullptr && !app.get_subcommands({}).empty()) text += " COMMAND ...";
+  text += "\n";
+  if (const std::string positionals = man_options(page, true); !positionals.empty())
+    text += ".SH ARGUMENTS\n" + positionals;
+  text += ".SH OPTIONS\n" + man_options(page, false);
+  if (command != nullptr)
+    text += man_options(app, false).empty()
+                ? ""
+                : ".PP\nand the options of " + troff(program) + "(1) (--version, -v, -q, --log-level).\n";
+  if (command == nullptr && !app.get_subcommands({}).empty()) {
+    text += ".SH COMMANDS\n";
+    for (const CLI::App* sub : app.get_subcommands({}))
+      text += ".TP\n\\fB" + troff(sub->get_name()) + "\\fR\n" + troff(sub->get_description()) + " (" +
+              troff(program + "-" + sub->get_name()) + "(1))\n";
+  }
+  if (const auto found = command_examples().find(command); command != nullptr && found != command_examples().end()) {
+    text += ".SH EXAMPLES\n.nf\n";
+    for (const std::string& example : found->second) text += troff(example) + "\n";
+    text += ".fi\n";
+  }
+  text += ".SH EXIT STATUS\n" + troff(exit_codes_help) + "\n";
+  if (command != nullptr) text += ".SH SEE ALSO\n" + troff(program) + "(1)\n";
   return text;
 }
 

@@ -31,6 +31,14 @@ void set_up(CLI::App& app, const std::string& name);
 /// (did you mean 'NAME'?); the commands are: ...", the question only where one is likely meant; empty otherwise.
 [[nodiscard]] std::string unknown_command(const CLI::App& app);
 
+/// A command's examples, each a command line: shown in its --help above the exit codes and in its man page.
+void add_examples(CLI::App& command, const std::vector<std::string>& examples);
+
+/// The man page (troff) of `program` or, with `command`, of that command of it (PROGRAM-COMMAND(1)): its options as
+/// --help lists them, with the same formatter; a command's example from its footer; the exit codes. `--man-pages
+/// DIR` writes every page.
+[[nodiscard]] std::string man_page(const CLI::App& app, const std::string& program, const CLI::App* command);
+
 /// A bash completion script of `app` (its subcommands and options; files elsewhere), for `complete -F`.
 [[nodiscard]] std::string bash_completion(const CLI::App& app, const std::string& name);
 

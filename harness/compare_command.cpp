@@ -38,6 +38,9 @@ void add_compare_command(CLI::App& app) {
   auto options = std::make_shared<CompareRequest>();
   CLI::App* command = app.add_subcommand(
       "compare", "compare two runs, two nightlies or two controller builds: exit 1 when a check got worse in B");
+  program::add_examples(*command, {"pta-harness compare out/nightly-monday out/nightly-tuesday --tolerance 0.05",
+                                   "pta-harness compare build/ci/bin/pta-controller "
+                                   "build/ci/bin/pta-controller-wrong-sign --scenario scenarios/paper_fig7.yaml"});
   command
       ->add_option("a", options->a,
                    "run folder, nightly folder, or controller build (with --scenario): A, the "

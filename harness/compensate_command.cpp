@@ -19,6 +19,7 @@ void add_compensate_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "compensate", "run a scenario, diagnose its recording, run it again compensating what the diagnosis found, and "
                     "show the gain: exit 1 when compensation made tracking worse");
+  program::add_examples(*command, {"pta-harness compensate scenarios/compensation/load_mass.yaml --inproc"});
   command->add_option("scenario", request->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
   command->add_option("--out", request->out, "output folder (default out/compensate-SCENARIO-NAME)");
   command->add_flag("--inproc", request->inproc, "both runs in this process (lockstep, the project's controller)");

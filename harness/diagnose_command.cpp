@@ -15,6 +15,9 @@ void add_diagnose_command(CLI::App& app) {
   auto request = std::make_shared<DiagnoseRequest>();
   CLI::App* command = app.add_subcommand(
       "diagnose", "what the model gets wrong in a recording of the rig: the cause, the extended plant file, the gain");
+  program::add_examples(
+      *command, {"pta-harness run scenarios/diagnosis/excitation.yaml",
+                 "pta-harness diagnose out/diagnosis_excitation/frames.log --plant scenarios/plants/pta200.yaml"});
   command
       ->add_option("recording", request->recording,
                    "CSV with t_s, v, z_m, p_rel_Pa (signals.csv; bare t, z, p_rel too) or a frame log (candump, "

@@ -168,6 +168,9 @@ void fit(const FitOptions& options) {
 void add_map_commands(CLI::App& app) {
   auto sample_options = std::make_shared<SampleOptions>();
   CLI::App* sample_command = app.add_subcommand("sample-map", "sample a plant's force and volume maps on a grid");
+  program::add_examples(
+      *sample_command,
+      {"pta-harness sample-map scenarios/plants/pta200.yaml --z 0.012,0.05,20 --p 15000,80000,20 --out grid.csv"});
   sample_command->add_option("plant", sample_options->plant, "plant file (YAML)")->required()->check(CLI::ExistingFile);
   sample_command->add_option("--z", sample_options->z_axis, "travel axis MIN,MAX,COUNT in m")->required();
   sample_command->add_option("--p", sample_options->p_axis, "relative pressure axis MIN,MAX,COUNT in Pa")->required();
@@ -177,6 +180,8 @@ void add_map_commands(CLI::App& app) {
   auto fit_options = std::make_shared<FitOptions>();
   CLI::App* fit_command =
       app.add_subcommand("fit-maps", "fit the polynomial maps of eq (1) to a grid of z, p_rel, F, V");
+  program::add_examples(*fit_command, {"pta-harness fit-maps scenarios/grids/pta200-operating.csv --force-degrees 4,2 "
+                                       "--volume-degrees 2,1 --out maps.yaml"});
   fit_command
       ->add_option("grid", fit_options->grid,
                    "CSV with columns z_m, p_rel_Pa, F_N, V_m3 (as sample-map writes them; bare z, p_rel, F, V "

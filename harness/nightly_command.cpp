@@ -49,6 +49,9 @@ void add_nightly_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "nightly", "run every scenario of a folder in parallel (sharded by GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX); "
                  "merged JUnit XML and an index page; exit 0 when every scenario passes");
+  program::add_examples(
+      *command,
+      {"pta-harness nightly --scenarios scenarios scenarios/compensation --out out/nightly --history history"});
   command
       ->add_option(
           "--scenarios", options->scenarios,

@@ -185,6 +185,7 @@ void add_qualify_command(CLI::App& app) {
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand(
       "qualify", "new chamber geometries on the rig: force-travel envelope, static travel, fastest feasible T");
+  program::add_examples(*command, {"pta-harness qualify scenarios/qualify/geometries.yaml"});
   command->add_option("file", options->file, "qualification file (YAML, docs/qualify-file.md)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -15,6 +15,8 @@ void add_replay_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "replay", "feed a recorded rig log (frames.log) to a controller build in lockstep and compare its valve "
                 "commands with the recorded ones: exit 0 when none differ");
+  program::add_examples(
+      *command, {"pta-harness run scenarios/paper_fig7.yaml", "pta-harness replay out/paper_fig7/frames.log --inproc"});
   command->add_option("log", options->log, "candump log of the rig's bus (a run's frames.log)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -48,6 +48,10 @@ void report_to_terminal(const Scenario& scenario, const RunResult& result, const
 void add_run_command(CLI::App& app) {
   auto options = std::make_shared<RunRequest>();
   CLI::App* command = app.add_subcommand("run", "run a scenario: exit 0 when every check passes");
+  program::add_examples(
+      *command,
+      {"pta-harness run scenarios/paper_fig7.yaml",
+       "pta-harness run scenarios/paper_fig7.yaml --controller-build build/ci/bin/pta-controller-wrong-sign"});
   command->add_option("scenario", options->scenario, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
   command->add_option("--out", options->out, "output folder (default out/SCENARIO-NAME)");
   command->add_flag("--rig", options->rig, "allow a rig target: drive real hardware");

@@ -68,6 +68,8 @@ void run(const SimulateOptions& options) {
 void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* command = app.add_subcommand("simulate", "open-loop simulation of a plant driven by a valve profile");
+  program::add_examples(
+      *command, {"pta-harness simulate scenarios/plants/pta200.yaml --valve scenarios/valve/step.csv --out step.csv"});
   command->add_option("plant", options->request.plant, "plant file (YAML)")->required()->check(CLI::ExistingFile);
   command
       ->add_option("--valve", options->request.valve,
