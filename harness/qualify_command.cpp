@@ -146,6 +146,15 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
     }
     common::write_file(out + "/qualification.csv", csv.str());
   }
+  { // The envelope plot's data; the static travel plot's is qualification.csv's static_travel_at_* columns.
+    std::ostringstream csv;
+    csv << "geometry,z_m,F_N\n";
+    for (const Qualification& q : results)
+      for (const EnvelopePoint& point : q.envelope)
+        csv << csv_field(q.name) << "," << common::exact_text(point.z) << "," << common::exact_text(point.force)
+            << "\n";
+    common::write_file(out + "/envelope.csv", csv.str());
+  }
   const std::string svg = qualification_plots(file, base, results);
   std::ostringstream html;
   html
@@ -156,7 +165,8 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
          "feasible T: the shortest transition of the move "
       << file.request.move_from * 1e3 << " &lt;-&gt; " << file.request.move_to * 1e3
       << " mm whose feedforward flow stays under " << 100 * file.request.feasibility_threshold
-      << " % of the valve's (paper section 5.3). Data: <a href=\"qualification.csv\">qualification.csv</a>.</p>\n"
+      << " % of the valve's (paper section 5.3). Data: <a href=\"qualification.csv\">qualification.csv</a>, "
+         "<a href=\"envelope.csv\">envelope.csv</a>.</p>\n"
       << "<table class=\"numbers\"><tr><th>geometry</th><th>w x L0 [mm]</th><th>chambers</th><th>travel limit [mm]</th>"
          "<th>peak force [N]</th><th>fastest T inflation [s]</th><th>fastest T deflation [s]</th>";
   for (const double p : file.request.pressures) html << "<th>static travel at " << p / 1e5 << " bar [mm]</th>";
