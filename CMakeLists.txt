@@ -87,6 +87,8 @@ set(PTA_PROGRAMS pta-harness pta-bus pta-emulator pta-controller)
 install(TARGETS ${PTA_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES protocol/pta.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/pta-harness)
 install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/pta-harness)
+# examples/pytest finds the scenarios beside it: PREFIX/share/pta-harness/{examples/pytest,scenarios}.
+install(DIRECTORY examples DESTINATION ${CMAKE_INSTALL_DATADIR}/pta-harness)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 set(PTA_COMPLETIONS)
