@@ -52,6 +52,15 @@ const json& named_objects(const json& summary, const char* key, const fs::path& 
   return *it;
 }
 
+/// A run's summary.json, which must carry its testcases: they are what is compared.
+json read_summary(const fs::path& path) {
+  json summary = read_json(path);
+  if (!summary.is_object() || !summary.contains("testcases"))
+    throw std::runtime_error(path.string() +
+                             ": no 'testcases': not a summary.json that pta-harness run, nightly or compensate writes");
+  return summary;
+}
+
 const json* find_named(const json& list, const std::string& name) {
   for (const json& element : list)
     if (element["name"] == name) return &element;
@@ -164,8 +173,8 @@ void compare_frames(ScenarioComparison& s) {
 
 ScenarioComparison compare_scenario(const std::string& name, const fs::path* a, const fs::path* b, double tolerance) {
   ScenarioComparison s{name, a ? a->string() : "", b ? b->string() : "", {}, std::nullopt, "", false};
-  const json summary_a = a ? read_json(*a / "summary.json") : json::object();
-  const json summary_b = b ? read_json(*b / "summary.json") : json::object();
+  const json summary_a = a ? read_summary(*a / "summary.json") : json::object();
+  const json summary_b = b ? read_summary(*b / "summary.json") : json::object();
   const fs::path path_a = a ? *a / "summary.json" : fs::path(), path_b = b ? *b / "summary.json" : fs::path();
   const json& cases_a = named_objects(summary_a, "testcases", path_a);
   const json& cases_b = named_objects(summary_b, "testcases", path_b);

@@ -9,7 +9,7 @@
 - Another noise seed: the tolerance decides. Each check's move toward its limit is recomputed here from the two
   summary.json; compare exits 1 with the tolerance just below the largest, 0 just above it.
 - Two nightlies, one without a scenario: the missing scenario is worse; the other way round it is new, not worse.
-- Bad input exits 2 naming what and where; pta.compare gives summary.json as a dict."""
+- Bad input exits 2 naming what and where (a summary without testcases too: nothing would be judged); pta.compare gives summary.json as a dict."""
 import json
 import os
 import re
@@ -184,6 +184,10 @@ broken = os.path.join(work, "broken")
 shutil.copytree(run_a, broken)
 with open(os.path.join(broken, "summary.json"), "w") as summary:
     summary.write('{"testcases": [')
+bare = os.path.join(work, "bare")
+shutil.copytree(run_a, bare)
+with open(os.path.join(bare, "summary.json"), "w") as summary:
+    summary.write('{"scenario": "paper_fig7", "checks": []}')
 torn = os.path.join(work, "torn")
 shutil.copytree(run_a, torn)
 with open(os.path.join(torn, "frames.log"), "a") as log:
@@ -191,6 +195,7 @@ with open(os.path.join(torn, "frames.log"), "a") as log:
 for args, says in [((run_a, nights[one]), "compare two of one kind"),
                    ((run_a, empty), empty + ": neither a run folder"),
                    ((run_a, broken), os.path.join(broken, "summary.json") + ": not a summary.json"),
+                   ((run_a, bare), os.path.join(bare, "summary.json") + ": no 'testcases'"),
                    ((run_a, torn), os.path.join(torn, "frames.log") + ":"),
                    ((good, wrong), "--scenario"),
                    ((run_a, run_a2, "--tolerance", "-1"), "--tolerance"),
