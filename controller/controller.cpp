@@ -50,24 +50,28 @@ const FeedforwardPoint& Controller::kept_feedforward(KeptFeedforward& kept, cons
   return kept.point;
 }
 
+double Controller::gas_temperature(const ControllerState& state) const {
+  return state.gas_temperature > 0.0 ? state.gas_temperature : model_.gas().temperature;
+}
+
 void Controller::estimate_gas_temperature(ControllerState& state, const model::PlantState& x, double dt,
                                           double z_dot) const {
   const double time_constant = settings_.compensation.effects.heat_time_constant;
   if (!(time_constant > 0.0)) return;
   const model::Gas& gas = model_.gas();
-  if (state.gas_temperature == 0.0) state.gas_temperature = gas.temperature;
+  const double temperature = gas_temperature(state);
   // The model's energy balance driven by the readings, the travel's rate along the reference and the flow of the
   // last command: stable, since the wall pulls the gas to its temperature.
   const double p = x.p_rel + gas.ambient_pressure;
   const model::MapSample volume = model_.maps().evaluate(x.z, x.p_rel).volume;
   const double flow = model_.valve_mass_flow(x, state.last_valve);
-  const model::HeatExchangingGas heat{gas.temperature, state.gas_temperature, time_constant, gas.gas_constant};
+  const model::HeatExchangingGas heat{gas.temperature, temperature, time_constant, gas.gas_constant};
   const double inflow = std::max(flow, 0.0), outflow = std::min(flow, 0.0);
   // The volume changes with the travel and with the pressure, whose rate the same balance gives.
   const double p_dot = model::heat_exchanging_pressure_rate(heat, volume, p, z_dot, inflow, outflow);
   const double rate = model::heat_exchanging_temperature_rate(
       heat, volume.value, p, volume.d_dz * z_dot + volume.d_dp * p_dot, inflow, outflow);
-  state.gas_temperature = std::clamp(state.gas_temperature + dt * rate, 0.5 * gas.temperature, 2.0 * gas.temperature);
+  state.gas_temperature = std::clamp(temperature + dt * rate, 0.5 * gas.temperature, 2.0 * gas.temperature);
 }
 
 model::PlantState Controller::without_sensor_lags(ControllerState& state, double dt, const Reference& reference,
@@ -106,7 +110,7 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Motion
   const double dt = state.has_stepped ? std::clamp(t - state.last_step_time, 0.0, 2.0 * settings_.control_period) : 0.0;
 
   FeedforwardTerms terms = terms_;
-  terms.gas_temperature = state.gas_temperature > 0.0 ? state.gas_temperature : model_.gas().temperature;
+  terms.gas_temperature = gas_temperature(state);
   const FeedforwardPoint& now = kept_feedforward(state.feedforward_now, reference, terms);
   // The valve acts lead() late: what it is commanded now, it feeds forward for then.
   const FeedforwardPoint& ahead =

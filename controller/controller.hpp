@@ -99,6 +99,8 @@ private:
   [[nodiscard]] double integral_rate(double position_error, const ValveCommand& valve) const;
   [[nodiscard]] const FeedforwardPoint& kept_feedforward(KeptFeedforward& kept, const Reference& reference,
                                                          const FeedforwardTerms& terms) const;
+  /// K: the estimate, or the model's temperature before the first step.
+  [[nodiscard]] double gas_temperature(const ControllerState& state) const;
   void estimate_gas_temperature(ControllerState& state, const model::PlantState& x, double dt, double z_dot) const;
   [[nodiscard]] model::PlantState without_sensor_lags(ControllerState& state, double dt, const Reference& reference,
                                                       double x3_d) const;
