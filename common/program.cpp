@@ -206,10 +206,15 @@ std::string man_page(const CLI::App& app, const std::string& program, const CLI:
   if (const std::string positionals = man_options(page, true); !positionals.empty())
     text += ".SH ARGUMENTS\n" + positionals;
   text += ".SH OPTIONS\n" + man_options(page, false);
-  if (command != nullptr)
-    text += man_options(app, false).empty()
-                ? ""
-                : ".PP\nand the options of " + troff(program) + "(1) (--version, -v, -q, --log-level).\n";
+  if (command != nullptr) {
+    // The program's own options that a command takes too (fallthrough), named as its page lists them.
+    std::string shared;
+    for (const CLI::Option* option : app.get_options())
+      if (!option->get_group().empty() && !option->get_positional() &&
+          command->get_option_no_throw(option->get_name()) == nullptr)
+        shared += (shared.empty() ? "" : ", ") + option->get_name(false, true);
+    if (!shared.empty()) text += ".PP\nand the options of " + troff(program) + "(1): " + troff(shared) + ".\n";
+  }
   if (command == nullptr && !app.get_subcommands({}).empty()) {
     text += ".SH COMMANDS\n";
     for (const CLI::App* sub : app.get_subcommands({}))

@@ -107,13 +107,10 @@ std::string signed_percent(double fraction) {
 
 bool judged(const std::string& status) { return status == "passed" || status == "failed" || status == "error"; }
 
-/// Every scenario folder of a run or nightly folder, by name: the folder itself for a run folder.
+/// Every scenario folder of a run or nightly folder, by its folder's name: the folder itself for a run folder.
 std::map<std::string, fs::path> scenario_folders(const fs::path& folder) {
   if (!fs::is_directory(folder)) throw std::runtime_error(folder.string() + ": not a folder");
-  if (fs::exists(folder / "summary.json")) {
-    const json summary = read_json(folder / "summary.json");
-    return {{string_at(&summary, "scenario", folder.filename().string()), folder}};
-  }
+  if (fs::exists(folder / "summary.json")) return {{folder.filename().string(), folder}};
   std::map<std::string, fs::path> scenarios;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder))
     if (entry.is_directory() && !entry.is_symlink() && fs::exists(entry.path() / "summary.json"))
@@ -172,9 +169,11 @@ void compare_frames(ScenarioComparison& s) {
 }
 
 ScenarioComparison compare_scenario(const std::string& name, const fs::path* a, const fs::path* b, double tolerance) {
-  ScenarioComparison s{name, a ? a->string() : "", b ? b->string() : "", {}, std::nullopt, "", false};
   const json summary_a = a ? read_summary(*a / "summary.json") : json::object();
   const json summary_b = b ? read_summary(*b / "summary.json") : json::object();
+  // Named as its run names it (a nightly names each folder so; a run folder may have any name).
+  const std::string scenario = string_at(&summary_a, "scenario", string_at(&summary_b, "scenario", name));
+  ScenarioComparison s{scenario, a ? a->string() : "", b ? b->string() : "", {}, std::nullopt, "", false};
   const fs::path path_a = a ? *a / "summary.json" : fs::path(), path_b = b ? *b / "summary.json" : fs::path();
   const json& cases_a = named_objects(summary_a, "testcases", path_a);
   const json& cases_b = named_objects(summary_b, "testcases", path_b);

@@ -271,9 +271,9 @@ const YamlNode& YamlMap::required(const std::string& key) {
 }
 
 std::string YamlMap::misspelling_of(const std::string& key) const {
+  if (node_->field(key) != nullptr) return ""; // written, as null: missing, not misspelt
   for (const std::string& present : node_->keys)
-    if (!used_.contains(present) && node_->field(key) == nullptr && common::closest_name(present, {key}) == key)
-      return present;
+    if (!used_.contains(present) && common::closest_name(present, {key}) == key) return present;
   return "";
 }
 
