@@ -73,6 +73,8 @@ struct Judgement {
   double value = 0.0; ///< measured, SI
   bool passed = false;
   std::string message; ///< measured value and limit in words
+  double at =
+      NAN; ///< s of emulated time: when the value judged occurred (a peak, the last row outside); NaN: no instant
 };
 
 /// A message as printf writes it (the messages' digits are part of summary.json and the JUnit files).
@@ -90,13 +92,14 @@ struct MaxTrackingError {
                                   .unit = "m",
                                   .what = "max |y_d - z| over the move's window",
                                   .rows = CheckRows::fresh_in_window};
-  double worst = 0.0;
+  double worst = 0.0;    ///< m
+  double worst_at = NAN; ///< s
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
-    worst = std::max(worst, std::abs(row.y_d - row.z));
+    if (const double e = std::abs(row.y_d - row.z); e > worst) worst = e, worst_at = row.t;
   }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     return {worst, c.limits.hold(worst),
-            check_message("max |e| %.3f mm; limit %.3f mm", worst * 1e3, *c.limits.below * 1e3)};
+            check_message("max |e| %.3f mm; limit %.3f mm", worst * 1e3, *c.limits.below * 1e3), worst_at};
   }
 };
 
@@ -127,13 +130,14 @@ struct MaxPressureError {
                                   .unit = "Pa",
                                   .what = "max |x3_d + integral - p_rel| over the move's window",
                                   .rows = CheckRows::fresh_in_window};
-  double worst = 0.0; ///< Pa
+  double worst = 0.0;    ///< Pa
+  double worst_at = NAN; ///< s
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
-    worst = std::max(worst, std::abs(row.x3_d + row.integrator - row.p_rel));
+    if (const double e = std::abs(row.x3_d + row.integrator - row.p_rel); e > worst) worst = e, worst_at = row.t;
   }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     return {worst, c.limits.hold(worst),
-            check_message("max |p_ref - p| %.0f Pa; limit %.0f Pa", worst, *c.limits.below)};
+            check_message("max |p_ref - p| %.2f kPa; limit %.2f kPa", worst / 1e3, *c.limits.below / 1e3), worst_at};
   }
 };
 
@@ -164,16 +168,18 @@ struct Overshoot {
                                   .unit = "m",
                                   .what = "beyond the target after the transition",
                                   .rows = CheckRows::status_after_transition};
-  double worst = 0.0; ///< m beyond the target, in the move's direction
+  double worst = 0.0;    ///< m beyond the target, in the move's direction
+  double worst_at = NAN; ///< s
   void add(const Check&, const CheckWindow& w, const TraceRow& row) {
     const double direction = w.target >= w.from ? 1.0 : -1.0;
-    worst = std::max(worst, direction * (row.z - w.target));
+    if (const double beyond = direction * (row.z - w.target); beyond > worst) worst = beyond, worst_at = row.t;
   }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     return {worst, c.limits.hold(worst),
             c.limits.at_most ? check_message("overshoot %.3f mm; at most %.3f mm", worst * 1e3, *c.limits.at_most * 1e3)
                              : check_message("overshoot %.3f mm; at least %.3f mm expected (wind-up)", worst * 1e3,
-                                             *c.limits.at_least * 1e3)};
+                                             *c.limits.at_least * 1e3),
+            worst_at};
   }
 };
 
@@ -193,7 +199,8 @@ struct SettleTime {
     const double settled = (last_outside < 0.0 ? w.move_end : last_outside) - w.move_end;
     return {settled, c.limits.hold(settled),
             check_message("settled within %.0f um %.3f s after the move; limit %.3f s", c.band * 1e6, settled,
-                          *c.limits.below)};
+                          *c.limits.below),
+            last_outside < 0.0 ? NAN : last_outside};
   }
 };
 
@@ -213,8 +220,8 @@ struct IntegratorMean {
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     const double mean = rows == 0.0 ? NAN : sum / rows;
     return {mean, c.limits.hold(mean),
-            check_message("mean integrator %.1f Pa after the move; expected [%.1f, %.1f] Pa", mean, *c.limits.at_least,
-                          *c.limits.at_most)};
+            check_message("mean integrator %.4f kPa after the move; expected [%.4f, %.4f] kPa", mean / 1e3,
+                          *c.limits.at_least / 1e3, *c.limits.at_most / 1e3)};
   }
 };
 
@@ -246,14 +253,16 @@ struct TravelWithin {
                                   .what = "lowest and highest z of the run",
                                   .rows = CheckRows::all};
   double lowest = INFINITY, highest = -INFINITY; ///< m
+  double lowest_at = NAN, highest_at = NAN;      ///< s
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
-    lowest = std::min(lowest, row.z);
-    highest = std::max(highest, row.z);
+    if (row.z < lowest) lowest = row.z, lowest_at = row.t;
+    if (row.z > highest) highest = row.z, highest_at = row.t;
   }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     return {highest, lowest >= *c.limits.at_least && highest <= *c.limits.at_most,
             check_message("travel stayed in [%.3f, %.3f] mm; allowed [%.3f, %.3f] mm", lowest * 1e3, highest * 1e3,
-                          *c.limits.at_least * 1e3, *c.limits.at_most * 1e3)};
+                          *c.limits.at_least * 1e3, *c.limits.at_most * 1e3),
+            lowest < *c.limits.at_least ? lowest_at : highest_at};
   }
 };
 
@@ -265,10 +274,13 @@ struct PressureBelow {
                                   .what = "highest p_rel of the run",
                                   .rows = CheckRows::all};
   double highest = -INFINITY; ///< Pa
-  void add(const Check&, const CheckWindow&, const TraceRow& row) { highest = std::max(highest, row.p_rel); }
+  double highest_at = NAN;    ///< s
+  void add(const Check&, const CheckWindow&, const TraceRow& row) {
+    if (row.p_rel > highest) highest = row.p_rel, highest_at = row.t;
+  }
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence&) const {
     return {highest, c.limits.hold(highest),
-            check_message("max pressure %.0f Pa; limit %.0f Pa", highest, *c.limits.below)};
+            check_message("max pressure %.1f kPa; limit %.1f kPa", highest / 1e3, *c.limits.below / 1e3), highest_at};
   }
 };
 
@@ -319,7 +331,7 @@ struct DeadlineMisses {
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double misses = evidence.counts.overruns;
     return {misses, c.limits.hold(misses),
-            check_message("%.0f missed deadlines; at most %.0f allowed", misses, *c.limits.at_most)};
+            check_message("%.0f missed deadlines; at most %.0f allowed", misses, *c.limits.at_most / 1e3)};
   }
 };
 
@@ -331,9 +343,9 @@ struct SensorFramesLost {
                                   .what = "sensor frames the counter shows missing"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double lost = evidence.counts.sensor_frames_lost;
-    return {
-        lost, c.limits.hold(lost),
-        check_message("%.0f sensor frames lost; expected [%.0f, %.0f]", lost, *c.limits.at_least, *c.limits.at_most)};
+    return {lost, c.limits.hold(lost),
+            check_message("%.0f sensor frames lost; expected [%.0f, %.0f]", lost, *c.limits.at_least,
+                          *c.limits.at_most / 1e3)};
   }
 };
 

@@ -26,6 +26,14 @@ bool takes(CheckRows rows, const CheckWindow& w, const TraceRow& row) {
   return false;
 }
 
+/// A failure's instant in the scenario's terms: "at t = 4.312 s, 0.312 s into move 2".
+std::string when(const Scenario& s, double t) {
+  size_t move = 0;
+  while (move < s.moves.size() && s.moves[move].at <= t) ++move;
+  if (move == 0) return check_message("at t = %.3f s, before the first move", t);
+  return check_message("at t = %.3f s, %.3f s into move %.0f", t, t - s.moves[move - 1].at, static_cast<double>(move));
+}
+
 } // namespace
 
 CheckRunner::CheckRunner(const Scenario& scenario, const std::vector<DefaultCheck>& defaults) : scenario_(scenario) {
@@ -65,7 +73,7 @@ void CheckRunner::add(const TraceRow& row) {
     }
 }
 
-CheckResult CheckRunner::judge(const Slot& slot, const CheckEvidence& evidence) {
+CheckResult CheckRunner::judge(const Slot& slot, const CheckEvidence& evidence) const {
   CheckResult r;
   r.check = slot.check;
   r.name = (slot.check.move > 0 ? "move " + std::to_string(slot.check.move) + ": " : std::string()) + slot.check.kind;
@@ -78,6 +86,8 @@ CheckResult CheckRunner::judge(const Slot& slot, const CheckEvidence& evidence) 
   r.value = j.value;
   r.passed = j.passed;
   r.message = std::move(j.message);
+  r.at = j.at;
+  if (!r.passed && std::isfinite(r.at)) r.message += "; " + when(scenario_, r.at);
   return r;
 }
 

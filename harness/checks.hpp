@@ -44,7 +44,7 @@ private:
     bool only_if_cut_short = false;
   };
   [[nodiscard]] Slot slot(const Check& check, bool only_if_cut_short = false) const;
-  [[nodiscard]] static CheckResult judge(const Slot& slot, const CheckEvidence& evidence);
+  [[nodiscard]] CheckResult judge(const Slot& slot, const CheckEvidence& evidence) const;
 
   const Scenario& scenario_;
   std::vector<Slot> slots_;

@@ -5,9 +5,10 @@
 #include "harness/escape.hpp"
 #include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
+#include "harness/plot.hpp"
+#include "harness/readable.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario_run.hpp"
-#include "harness/svg_plot.hpp"
 #include "protocol/frame_log.hpp"
 #include "pta_version.hpp"
 
@@ -196,10 +197,6 @@ ScenarioComparison compare_scenario(const std::string& name, const fs::path* a, 
   return s;
 }
 
-std::string signed_readable(double value, const std::string& unit, double scale) {
-  return fmt::format("{}{}", value > 0.0 ? "+" : "", readable_value(value, unit, scale));
-}
-
 double scale_of(const CaseComparison& c) {
   return std::max(std::abs(c.value_a.value_or(0.0)), std::abs(c.value_b.value_or(0.0)));
 }
@@ -216,8 +213,8 @@ JunitSuite junit_of(const ScenarioComparison& s, double started_at) {
   return suite;
 }
 
-/// Position, tracking error, pressure and valve of both runs over time, as the run report draws them.
-std::string overlay_svg(const ScenarioComparison& s) {
+/// Position, tracking error, pressure and valve of both runs over time, in the run report's units.
+std::string overlay_plots(const ScenarioComparison& s) {
   const std::vector<std::string> wanted = {"t_s", "y_d_m", "z_m", "p_rel_Pa", "v"};
   const auto keep = [&wanted](const std::string& column) {
     return std::find(wanted.begin(), wanted.end(), column) != wanted.end();
@@ -225,7 +222,8 @@ std::string overlay_svg(const ScenarioComparison& s) {
   const CsvTable a = read_csv(s.folder_a + "/signals.csv", keep), b = read_csv(s.folder_b + "/signals.csv", keep);
   plot::Figure figure;
   figure.panel_height = 200.0;
-  for (const char* label : {"position [mm]", "tracking error z - y_d [um]", "pressure p_rel [kPa]", "valve v"})
+  figure.shared_x = true;
+  for (const char* label : {"position [mm]", "tracking error y_d - z [mm]", "pressure p_rel [kPa]", "valve v"})
     figure.panels.emplace_back().y_label = label;
   figure.panels.back().x_label = "t [s]";
   const auto scaled = [](const std::vector<double>& values, double factor) {
@@ -236,7 +234,7 @@ std::string overlay_svg(const ScenarioComparison& s) {
   const auto error = [](const CsvTable& run) {
     const std::vector<double>&z = run.values("z_m"), &y = run.values("y_d_m");
     std::vector<double> e(z.size());
-    for (size_t k = 0; k < z.size(); ++k) e[k] = (z[k] - y[k]) * 1e6;
+    for (size_t k = 0; k < z.size(); ++k) e[k] = (y[k] - z[k]) * 1e3;
     return e;
   };
   figure.panels[0].series.push_back({"y_d (A)", a.values("t_s"), scaled(a.values("y_d_m"), 1e3), plot::Stroke::dotted,
@@ -252,7 +250,7 @@ std::string overlay_svg(const ScenarioComparison& s) {
         {"p_rel" + title, t, scaled(run->values("p_rel_Pa"), 1e-3), stroke, plot::Mark::line, 1.5, color});
     figure.panels[3].series.push_back({"v" + title, t, run->values("v"), stroke, plot::Mark::line, 1.5, color});
   }
-  return plot::svg(figure);
+  return plot::html(figure);
 }
 
 std::string html_report(const Comparison& comparison) {
@@ -283,7 +281,7 @@ std::string html_report(const Comparison& comparison) {
     if (s.signals_identical) out << "<p>signals.csv identical.</p>\n";
     else if (!s.folder_a.empty() && !s.folder_b.empty() && fs::exists(s.folder_a + "/signals.csv") &&
              fs::exists(s.folder_b + "/signals.csv"))
-      out << "<p>Signals of A (solid) and B (dashed).</p>\n" << overlay_svg(s) << "\n";
+      out << "<p>Signals of A (solid) and B (dashed).</p>\n" << overlay_plots(s) << "\n";
   }
   out << html_page_end;
   return out.str();
@@ -452,22 +450,6 @@ std::string values_text(const CaseComparison& c) {
   std::string text = value(c.value_a) + " -> " + value(c.value_b);
   if (c.value_a && c.value_b) text += " (" + signed_readable(*c.value_b - *c.value_a, c.unit, scale) + ")";
   return text;
-}
-
-std::string readable_value(double value, const std::string& unit, double scale) {
-  struct Prefix {
-    const char* unit;
-    double below; ///< the scale under which this prefix is used
-    double factor;
-    const char* name;
-  };
-  static constexpr Prefix prefixes[] = {{"m", 1e-3, 1e6, "um"}, {"m", INFINITY, 1e3, "mm"},
-                                        {"Pa", 1e3, 1.0, "Pa"}, {"Pa", INFINITY, 1e-3, "kPa"},
-                                        {"s", 1.0, 1e3, "ms"},  {"s", INFINITY, 1.0, "s"}};
-  for (const Prefix& p : prefixes)
-    if (unit == p.unit && std::abs(scale) < p.below) return fmt::format("{:.4g} {}", value * p.factor, p.name);
-  if (unit.empty() || unit == "1") return fmt::format("{:.4g}", value);
-  return fmt::format("{:.4g} {}", value, unit);
 }
 
 } // namespace pta::harness

@@ -88,8 +88,4 @@ void write_comparison(const std::string& folder, const Comparison& comparison);
 /// A testcase's values in A and B and their difference, in the prefix of the larger: "7 um -> 8 um (+1 um)".
 [[nodiscard]] std::string values_text(const CaseComparison& c);
 
-/// `value` (in `unit`) with 4 significant digits in the unit's prefix that suits `scale`: 7e-6 m at a scale of 2e-5
-/// is "7 um", 18066 Pa "18.07 kPa".
-[[nodiscard]] std::string readable_value(double value, const std::string& unit, double scale);
-
 } // namespace pta::harness

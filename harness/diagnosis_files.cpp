@@ -9,9 +9,9 @@
 #include "emulator/plant_effects.hpp"
 #include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
+#include "harness/plot.hpp"
 #include "harness/recording_file.hpp"
 #include "harness/report.hpp"
-#include "harness/svg_plot.hpp"
 #include "model/file/plant_file.hpp"
 
 #include <fmt/format.h>
@@ -223,23 +223,22 @@ std::string replay_plots(const diagnose::Recording& r, const diagnose::Diagnosis
                                    const std::vector<double>& nominal, const std::vector<double>& extended,
                                    double factor) {
     return plot::Panel{
-        x_label,
-        y_label,
-        {{"nominal", r.t, residual(nominal, measured, factor), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
-         {"extended", r.t, residual(extended, measured, factor), plot::Stroke::solid, plot::Mark::line, 1.2, ""}},
-        std::nullopt,
-        {},
-        {}};
+        .x_label = x_label,
+        .y_label = y_label,
+        .series = {
+            {"nominal", r.t, residual(nominal, measured, factor), plot::Stroke::solid, plot::Mark::line, 1.2, ""},
+            {"extended", r.t, residual(extended, measured, factor), plot::Stroke::solid, plot::Mark::line, 1.2, ""}}};
   };
   const diagnose::Prediction& nominal = d.nominal_prediction;
   const diagnose::Prediction& extended = d.extended_prediction;
   plot::Figure figure;
   figure.panel_height = 250.0;
+  figure.shared_x = true;
   figure.panels = {models_panel("position [mm]", r.z, nominal.z, extended.z, 1e3),
-                   models_panel("pressure [bar]", r.p_rel, nominal.p_rel, extended.p_rel, 1e-5),
+                   models_panel("pressure [kPa]", r.p_rel, nominal.p_rel, extended.p_rel, 1e-3),
                    residuals_panel("", "z residual [um]", r.z, nominal.z, extended.z, 1e6),
                    residuals_panel("t [s]", "p residual [Pa]", r.p_rel, nominal.p_rel, extended.p_rel, 1.0)};
-  return plot::svg(figure);
+  return plot::html(figure);
 }
 
 /// Signatures: the nominal model's equation errors against the signals the candidates' errors follow.
@@ -260,17 +259,18 @@ std::string signature_plots(const diagnose::Recording& r, const diagnose::Eviden
   figure.columns = 3;
   figure.panel_height = 340.0;
   figure.panels.push_back(
-      {"velocity [mm/s]", "mechanical error [N]", {dots(velocity, mechanical)}, std::nullopt, {}, {}});
-  figure.panels.push_back({"travel [mm]", "mechanical error [N]", {dots(travel, mechanical)}, std::nullopt, {}, {}});
+      {.x_label = "velocity [mm/s]", .y_label = "mechanical error [N]", .series = {dots(velocity, mechanical)}});
   figure.panels.push_back(
-      {"pressure [kPa]", "pneumatic error [kPa/s]", {dots(pressure, pneumatic)}, std::nullopt, {}, {}});
-  return plot::svg(figure);
+      {.x_label = "travel [mm]", .y_label = "mechanical error [N]", .series = {dots(travel, mechanical)}});
+  figure.panels.push_back(
+      {.x_label = "pressure [kPa]", .y_label = "pneumatic error [kPa/s]", .series = {dots(pressure, pneumatic)}});
+  return plot::html(figure);
 }
 
 void write_report(const std::string& folder, const std::string& recording, const diagnose::Recording& samples,
                   const diagnose::Diagnosis& d, const diagnose::Options& options,
                   const std::optional<FrameLogContent>& log) {
-  const std::string svg = replay_plots(samples, d);
+  const std::string replays = replay_plots(samples, d);
   const std::string signatures = signature_plots(samples, d.evidence);
   std::ostringstream out;
   out << html_page_start("diagnosis of " + recording) << "<h1>Diagnosis: " << escape(diagnose::to_string(d.verdict))
@@ -313,7 +313,7 @@ void write_report(const std::string& folder, const std::string& recording, const
   out << "</table>\n<h2>Replay</h2>\n<p>Multiple shooting: every "
       << "segment starts from the measured state; "
          "one in three is held out for validation.</p>\n";
-  out << svg << "\n";
+  out << replays << "\n";
   out << "<h3>Nominal model by phase (all segments)</h3>\n<table><tr><th>phase</th><th>samples</th><th>fit z</th>"
          "<th>RMS z</th><th>max z</th><th>fit p_rel</th><th>RMS p_rel</th><th>max p_rel</th></tr>\n";
   for (const diagnose::PhaseAgreement& p : d.phases) {

@@ -135,15 +135,15 @@ void write_index(const std::string& path, const std::vector<Entry>& entries, int
   size_t passed = 0;
   for (const Entry& e : entries) passed += e.passed ? 1 : 0;
   out << html_page_start("PTA nightly") << "<h1>PTA nightly: " << passed << " of " << entries.size()
-      << " scenarios pass</h1>\n<p>Shard " << shard << " of " << shards << "; " << seconds
+      << " scenarios pass</h1>\n<p>Shard " << shard << " of " << shards << "; " << fmt::format("{:.1f}", seconds)
       << " s wall; <a href=\"junit.xml\">junit.xml</a>.</p>\n"
       << "<table><tr><th>scenario</th><th>outcome</th><th>wall [s]</th><th>file</th></tr>\n";
   for (const Entry& e : entries) {
     const bool has_report = fs::exists(fs::path(path).parent_path() / e.name / "report.html");
     out << "<tr><td>"
         << (has_report ? "<a href=\"" + escape(e.name) + "/report.html\">" + escape(e.name) + "</a>" : escape(e.name))
-        << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>" << e.seconds
-        << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
+        << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>"
+        << fmt::format("{:.1f}", e.seconds) << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
   }
   out << "</table>\n" << history << html_page_end;
   common::write_file(path, out.str());

@@ -3,7 +3,9 @@
 #include "common/file_output.hpp"
 #include "common/text_digits.hpp"
 #include "harness/escape.hpp"
-#include "harness/svg_plot.hpp"
+#include "harness/plot.hpp"
+#include "harness/readable.hpp"
+#include "harness/report.hpp"
 #include "model/file/strict_yaml.hpp"
 
 #include <fmt/format.h>
@@ -18,6 +20,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -36,6 +39,15 @@ std::string night_name(double started_at) {
   return text;
 }
 
+/// The scale a check's values are read at: its limit, or its largest value without one.
+double scale_of(const CheckHistory& h) {
+  for (const std::optional<double>& bound : {h.below, h.at_most, h.at_least})
+    if (bound && *bound != 0.0) return std::abs(*bound);
+  double largest = 0.0;
+  for (const double v : h.values) largest = std::max(largest, std::abs(v));
+  return largest;
+}
+
 nlohmann::json read_json(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path.string() + ": cannot be read");
@@ -48,7 +60,7 @@ nlohmann::json read_json(const fs::path& path) {
 
 } // namespace
 
-std::string drift_of(const std::vector<double>& before, double tonight, const std::string& unit) {
+std::string drift_of(const std::vector<double>& before, double tonight, const std::string& unit, double scale) {
   if (before.size() < nights_for_drift || !std::isfinite(tonight)) return "";
   const double n = static_cast<double>(before.size());
   const double mean = std::accumulate(before.begin(), before.end(), 0.0) / n;
@@ -57,9 +69,9 @@ std::string drift_of(const std::vector<double>& before, double tonight, const st
   const double deviation = std::sqrt(squares / (n - 1.0));
   const double allowed = 3.0 * deviation + 1e-9 * std::abs(mean);
   if (!std::isfinite(mean) || std::abs(tonight - mean) <= allowed) return "";
-  return fmt::format("{} {} tonight, beyond {} +- {} {} (3 standard deviations of the {} nights before)",
-                     common::exact_text(tonight), unit, common::exact_text(mean), common::exact_text(allowed), unit,
-                     before.size());
+  return fmt::format("{} tonight, beyond {} +- {} (3 standard deviations of the {} nights before)",
+                     readable_value(tonight, unit, scale), readable_value(mean, unit, scale),
+                     readable_value(allowed, unit, scale), before.size());
 }
 
 std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, const std::string& out,
@@ -94,13 +106,23 @@ std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, 
         h.check = c.at("name").get<std::string>();
         h.unit = c.value("unit", "");
         h.nights.push_back(n);
+        h.started_at.push_back(
+            summary.value("started_at", std::numeric_limits<double>::quiet_NaN())); // not NAN: a float
         h.values.push_back(c.at("value").get<double>());
+        const nlohmann::json limit = c.value("limit", nlohmann::json::object());
+        const auto bound = [&limit](const char* key) {
+          return limit.contains(key) && limit.at(key).is_number() ? std::optional(limit.at(key).get<double>())
+                                                                  : std::nullopt;
+        };
+        h.below = bound("below");
+        h.at_least = bound("at_least");
+        h.at_most = bound("at_most");
       }
     }
   std::vector<CheckHistory> history;
   for (auto& [key, h] : checks) {
-    if (!h.nights.empty() && h.nights.back() == night)
-      h.drift = drift_of({h.values.begin(), h.values.end() - 1}, h.values.back(), h.unit);
+    h.run_tonight = h.nights.back() == night;
+    if (h.run_tonight) h.drift = drift_of({h.values.begin(), h.values.end() - 1}, h.values.back(), h.unit, scale_of(h));
     history.push_back(std::move(h));
   }
   std::stable_partition(history.begin(), history.end(), [](const CheckHistory& h) { return !h.drift.empty(); });
@@ -111,20 +133,31 @@ std::string history_html(const std::vector<CheckHistory>& history) {
   const auto drifting =
       std::count_if(history.begin(), history.end(), [](const CheckHistory& h) { return !h.drift.empty(); });
   std::string html =
-      fmt::format("<h2>History: {} of {} checks drifting</h2>\n<table><tr><th>scenario</th><th>check</th>"
+      fmt::format("<h2>History: {} of {} checks drifting</h2>\n<p>Each check's value over the nights, its limit "
+                  "dashed red; drag to zoom, double-click to reset.</p>\n<table><tr><th>scenario</th><th>check</th>"
                   "<th>value over the nights</th><th>tonight</th><th>drift</th></tr>\n",
                   drifting, history.size());
   for (const CheckHistory& h : history) {
+    const double scale = scale_of(h);
+    const DisplayUnit shown = display_unit(h.unit, scale);
     plot::Figure figure;
-    figure.width = 360.0;
-    figure.panel_height = 90.0;
+    figure.width = 420.0;
+    figure.panel_height = 150.0;
     plot::Panel& panel = figure.panels.emplace_back();
-    std::vector<double> x(h.values.size());
-    std::iota(x.begin(), x.end(), 1.0);
+    panel.x_is_date = true;
     panel.x_label = "night";
-    panel.series.push_back({h.check, x, h.values, plot::Stroke::solid, plot::Mark::line_and_points, 1.5, ""});
-    html += "<tr><td>" + escape(h.scenario) + "</td><td>" + escape(h.check) + "</td><td>" + plot::svg(figure) +
-            "</td><td>" + escape(common::exact_text(h.values.back()) + " " + h.unit) + "</td><td class=\"" +
+    panel.y_label = shown.name;
+    std::vector<double> values;
+    for (const double v : h.values) values.push_back(v * shown.factor);
+    panel.series.push_back({h.check, h.started_at, values, plot::Stroke::solid, plot::Mark::line_and_points, 1.5, ""});
+    for (const std::optional<double>& bound : {h.below, h.at_least, h.at_most})
+      if (bound) panel.limits.push_back({NAN, NAN, *bound * shown.factor, ""});
+    const double last = h.started_at.back();
+    const std::string tonight = h.run_tonight ? readable_value(h.values.back(), h.unit, scale)
+                                              : "not run tonight (last " + utc_text(last) + ": " +
+                                                    readable_value(h.values.back(), h.unit, scale) + ")";
+    html += "<tr><td>" + escape(h.scenario) + "</td><td>" + escape(h.check) + "</td><td>" + plot::html(figure) +
+            "</td><td" + (h.run_tonight ? "" : " class=\"skip\"") + ">" + escape(tonight) + "</td><td class=\"" +
             (h.drift.empty() ? "pass\">" : "fail\">drift: " + escape(h.drift)) + "</td></tr>\n";
   }
   return html + "</table>\n";

@@ -6,9 +6,9 @@
 #include "harness/commands.hpp"
 #include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
+#include "harness/plot.hpp"
 #include "harness/qualify.hpp"
 #include "harness/report.hpp"
-#include "harness/svg_plot.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/file/strict_yaml.hpp"
 
@@ -88,8 +88,8 @@ std::string number(double value, const char* format) {
 /// The force-travel envelope at the top pressure with the load line, and the static travel over pressure.
 std::string qualification_plots(const QualifyFile& file, const model::Plant& base,
                                 const std::vector<Qualification>& results) {
-  plot::Panel envelope{"travel z [mm]", "force at the top pressure [kN]", {}, std::nullopt, {}, {}};
-  plot::Panel travel{"pressure p_rel [bar]", "static travel [mm]", {}, std::nullopt, {}, {}};
+  plot::Panel envelope{.x_label = "travel z [mm]", .y_label = "force at the top pressure [kN]", .series = {}};
+  plot::Panel travel{.x_label = "pressure p_rel [kPa]", .y_label = "static travel [mm]", .series = {}};
   double z_low = INFINITY, z_high = -INFINITY;
   for (const Qualification& q : results) {
     plot::Series& force = envelope.series.emplace_back();
@@ -106,7 +106,7 @@ std::string qualification_plots(const QualifyFile& file, const model::Plant& bas
     statics.width = 2.0;
     statics.mark = plot::Mark::line_and_points;
     for (size_t j = 0; j < file.request.pressures.size(); ++j) {
-      statics.x.push_back(file.request.pressures[j] / 1e5);
+      statics.x.push_back(file.request.pressures[j] / 1e3);
       statics.y.push_back(1e3 * q.static_travel[j]);
     }
   }
@@ -125,7 +125,7 @@ std::string qualification_plots(const QualifyFile& file, const model::Plant& bas
   plot::Figure figure;
   figure.panel_height = 400.0;
   figure.panels = {envelope, travel};
-  return plot::svg(figure);
+  return plot::html(figure);
 }
 
 void write_report(const std::string& out, const QualifyFile& file, const model::Plant& base,
@@ -155,7 +155,7 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
             << "\n";
     common::write_file(out + "/envelope.csv", csv.str());
   }
-  const std::string svg = qualification_plots(file, base, results);
+  const std::string plots = qualification_plots(file, base, results);
   std::ostringstream html;
   html
       << html_page_start(file.name) << "<h1>Geometry qualification: " << escape(file.name)
@@ -169,7 +169,7 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
          "<a href=\"envelope.csv\">envelope.csv</a>.</p>\n"
       << "<table class=\"numbers\"><tr><th>geometry</th><th>w x L0 [mm]</th><th>chambers</th><th>travel limit [mm]</th>"
          "<th>peak force [N]</th><th>fastest T inflation [s]</th><th>fastest T deflation [s]</th>";
-  for (const double p : file.request.pressures) html << "<th>static travel at " << p / 1e5 << " bar [mm]</th>";
+  for (const double p : file.request.pressures) html << "<th>static travel at " << p / 1e3 << " kPa [mm]</th>";
   html << "</tr>\n";
   for (const Qualification& q : results) {
     html << "<tr><td>" << escape(q.name) << "</td><td>" << q.geometry.width * 1e3 << " x " << q.geometry.length * 1e3
@@ -181,7 +181,7 @@ void write_report(const std::string& out, const QualifyFile& file, const model::
   }
   html << "</table>\n<p>\"none\": no T up to 60 s fits, or the load line does not meet the map at that pressure.</p>\n"
        << "<h2>Force-travel envelope and static travel</h2>\n"
-       << svg << "\n"
+       << plots << "\n"
        << html_page_end;
   common::write_file(out + "/report.html", html.str());
 }

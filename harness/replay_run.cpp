@@ -8,9 +8,9 @@
 #include "harness/html_page.hpp"
 #include "harness/log_replay.hpp"
 #include "harness/output_folder.hpp"
+#include "harness/plot.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario.hpp"
-#include "harness/svg_plot.hpp"
 #include "model/file/plant_file.hpp"
 
 #include <fmt/format.h>
@@ -141,8 +141,8 @@ void write_report(const std::string& out_dir, const RecordedLog& log, const Repl
   }
   plot::Figure figure;
   figure.panel_height = 420.0;
-  figure.panels.push_back({"t [s]", "valve v", {recorded, replayed}, std::nullopt, {}, {}});
-  const std::string svg = plot::svg(figure);
+  figure.panels.push_back({.x_label = "t [s]", .y_label = "valve v", .series = {recorded, replayed}});
+  const std::string plots = plot::html(figure);
   std::ostringstream out;
   out << html_page_start("replay of " + log.path) << "<h1>Replay of " << escape(log.path) << "</h1>\n<p class=\""
       << (r.first_divergence || !r.error.empty() ? "fail" : "pass") << "\">" << escape(verdict) << "</p>\n";
@@ -162,7 +162,7 @@ void write_report(const std::string& out_dir, const RecordedLog& log, const Repl
     }
     out << "</table>\n";
   }
-  out << svg << "\n" << html_page_end;
+  out << plots << "\n" << html_page_end;
   common::write_file(out_dir + "/report.html", out.str());
 }
 

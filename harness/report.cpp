@@ -202,6 +202,7 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
                       {"kind", c.check.kind},
                       {"move", c.check.move},
                       {"value", c.value},
+                      {"at_s", c.at},
                       {"unit", check_kind(c.check.kind)->unit},
                       {"limit", limit_json(c.check)},
                       {"passed", c.passed},
@@ -227,7 +228,7 @@ void write_summary_json(const std::string& path, const Scenario& s, const RunRes
 }
 
 void write_html_report(const std::string& folder, const Scenario& s, const RunResult& r) {
-  const std::string svg = r.report_trace.svg(s);
+  const std::string plots = r.report_trace.html(s, r.checks);
   std::ostringstream out;
   const std::string verdict = r.verdict();
   out << html_page_start(s.name) << "<h1>" << escape(s.name) << ": <span class=\""
@@ -235,7 +236,7 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
           : verdict == "fail" ? "fail\">FAIL"
                               : "fail\">INTERRUPTED")
       << "</span></h1>\n<p>" << escape(s.description) << "</p>\n<p>Scenario <code>" << escape(s.file) << "</code>; "
-      << r.emulated << " s emulated in " << r.wall_seconds << " s; " << r.frames
+      << fmt::format("{:.4g} s emulated in {:.3g} s", r.emulated, r.wall_seconds) << "; " << r.frames
       << " frames recorded (<a href=\"frames.log\">frames.log</a>, "
       << "<a href=\"signals.csv\">signals.csv</a>).</p>\n";
   if (r.interrupted_by != 0)
@@ -271,8 +272,10 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
     out << "<tr><td>" << escape(p.name) << "</td><td class=\"" << (p.failed ? "fail\">" : "pass\">") << escape(p.ended)
         << " (t = " << p.at << " s)</td></tr>\n";
   out << "</table>\n<h2>Signals</h2>\n";
-  out << "<p>Each move's transition shaded blue and numbered; saturated periods red in the position plot.</p>\n"
-      << svg << "\n";
+  out << "<p>Each move's transition shaded blue and numbered; saturated periods red in the position plot; the checks' "
+         "limits dashed red, each failure marked with a cross. Drag to zoom, double-click to reset; signals.csv has "
+         "every period.</p>\n"
+      << plots << "\n";
   out << html_page_end;
   common::write_file(folder + "/report.html", out.str());
 }

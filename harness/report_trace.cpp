@@ -1,5 +1,7 @@
 #include "harness/report_trace.hpp"
 
+#include "harness/checks.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -19,20 +21,78 @@ struct Quantity {
 };
 constexpr plot::Stroke solid = plot::Stroke::solid, dashed = plot::Stroke::dashed, dotted = plot::Stroke::dotted;
 
-/// The panels' lines: what the reduction keeps the extremes of and what svg() draws.
+enum PanelIndex : size_t { position_panel, error_panel, pressure_panel, flow_panel, valve_panel };
+/// In the units the checks' messages use (mm, kPa).
+constexpr std::array<const char*, 5> panel_labels = {"position [mm]", "tracking error y_d - z [mm]", "pressure [kPa]",
+                                                     "mass flow [g/s]", "valve v"};
+
+/// The panels' lines: what the reduction keeps the extremes of and what html() draws.
 constexpr std::array<Quantity, ReportTrace::quantities> lines = {{
-    {0, "z", [](const TraceRow& r) { return 1e3 * r.z; }, solid, 2.0},
-    {0, "y_d", [](const TraceRow& r) { return held(r, 1e3 * r.y_d); }, dashed, 2.0},
-    {1, "p_rel", [](const TraceRow& r) { return r.p_rel / 1e5; }, solid, 2.0},
-    {1, "p reference (x3_d + k_I integral)", [](const TraceRow& r) { return held(r, (r.x3_d + r.integrator) / 1e5); },
-     dashed, 2.0},
-    {1, "x3_d", [](const TraceRow& r) { return held(r, r.x3_d / 1e5); }, dotted, 1.5},
-    {2, "u = u_ff + u_fb", [](const TraceRow& r) { return held(r, 1e3 * (r.u_ff + r.u_fb)); }, solid, 2.0},
-    {2, "u_ff", [](const TraceRow& r) { return held(r, 1e3 * r.u_ff); }, solid, 1.2},
-    {2, "u_min", [](const TraceRow& r) { return held(r, 1e3 * r.u_min); }, dashed, 1.2},
-    {2, "u_max", [](const TraceRow& r) { return held(r, 1e3 * r.u_max); }, dashed, 1.2},
-    {3, "v", [](const TraceRow& r) { return r.v; }, solid, 2.0},
+    {position_panel, "z", [](const TraceRow& r) { return 1e3 * r.z; }, solid, 2.0},
+    {position_panel, "y_d", [](const TraceRow& r) { return held(r, 1e3 * r.y_d); }, dashed, 2.0},
+    {error_panel, "y_d - z", [](const TraceRow& r) { return held(r, 1e3 * (r.y_d - r.z)); }, solid, 1.5},
+    {pressure_panel, "p_rel", [](const TraceRow& r) { return r.p_rel / 1e3; }, solid, 2.0},
+    {pressure_panel, "p reference (x3_d + k_I integral)",
+     [](const TraceRow& r) { return held(r, (r.x3_d + r.integrator) / 1e3); }, dashed, 2.0},
+    {pressure_panel, "x3_d", [](const TraceRow& r) { return held(r, r.x3_d / 1e3); }, dotted, 1.5},
+    {flow_panel, "u = u_ff + u_fb", [](const TraceRow& r) { return held(r, 1e3 * (r.u_ff + r.u_fb)); }, solid, 2.0},
+    {flow_panel, "u_ff", [](const TraceRow& r) { return held(r, 1e3 * r.u_ff); }, solid, 1.2},
+    {flow_panel, "u_min", [](const TraceRow& r) { return held(r, 1e3 * r.u_min); }, dashed, 1.2},
+    {flow_panel, "u_max", [](const TraceRow& r) { return held(r, 1e3 * r.u_max); }, dashed, 1.2},
+    {valve_panel, "v", [](const TraceRow& r) { return r.v; }, solid, 2.0},
 }};
+
+/// The panel a check's limit and failure are drawn on, and its first line's value there.
+PanelIndex panel_of(const std::string& kind) {
+  for (const char* error : {"max_tracking_error", "rms_tracking_error", "steady_state_error"})
+    if (kind == error) return error_panel;
+  for (const char* pressure : {"max_pressure_error", "pressure_below", "integrator_mean"})
+    if (kind == pressure) return pressure_panel;
+  return position_panel;
+}
+
+/// Each check's limit where it is a level of a plotted quantity, over the span the check looks at: the tracking
+/// error's bounds (+-), the travel's range, the target plus an overshoot's limit, the highest pressure.
+void draw_limits(const Scenario& s, const std::vector<CheckResult>& checks, plot::Figure& figure) {
+  for (const CheckResult& c : checks) {
+    const CheckSpan span = check_span(s, c.check);
+    const std::string& kind = c.check.kind;
+    std::vector<plot::LimitLine>& limits = figure.panels[panel_of(kind)].limits;
+    const CheckLimits& l = c.check.limits;
+    if ((kind == "max_tracking_error" || kind == "rms_tracking_error") && l.below) {
+      const std::string label = kind == "max_tracking_error" ? "max |e| limit" : "RMS limit";
+      limits.push_back({span.from, span.to, 1e3 * *l.below, label});
+      limits.push_back({span.from, span.to, -1e3 * *l.below, ""});
+    } else if (kind == "travel_within" && l.at_least && l.at_most) {
+      limits.push_back({span.from, span.to, 1e3 * *l.at_least, "travel limit"});
+      limits.push_back({span.from, span.to, 1e3 * *l.at_most, ""});
+    } else if (kind == "overshoot" && l.at_most && c.check.move > 0) {
+      const auto k = static_cast<size_t>(c.check.move - 1);
+      const double from = k == 0 ? s.initial_position : s.moves[k - 1].target, target = s.moves[k].target;
+      const double direction = target >= from ? 1.0 : -1.0;
+      limits.push_back(
+          {s.moves[k].at + s.moves[k].duration, span.to, 1e3 * (target + direction * *l.at_most), "overshoot limit"});
+    } else if (kind == "pressure_below" && l.below) {
+      limits.push_back({span.from, span.to, *l.below / 1e3, "pressure limit"});
+    }
+  }
+}
+
+/// Each failed check marked where it failed: at its instant (a peak, the last row outside a band) on its panel's
+/// first line, or at the end of the span it judged when no one instant holds its value (an RMS, a fraction).
+void mark_failures(const Scenario& s, const std::vector<CheckResult>& checks, const std::vector<TraceRow>& rows,
+                   plot::Figure& figure) {
+  for (const CheckResult& c : checks) {
+    if (c.passed || !c.skipped.empty() || c.check.probe || rows.empty()) continue;
+    const double at = std::isfinite(c.at) ? c.at : check_span(s, c.check).to;
+    const PanelIndex panel = panel_of(c.check.kind);
+    const auto row =
+        std::lower_bound(rows.begin(), rows.end(), at, [](const TraceRow& r, double t) { return r.t < t; });
+    const Quantity& q = *std::find_if(lines.begin(), lines.end(), [&](const Quantity& l) { return l.panel == panel; });
+    const double y = q.value(row == rows.end() ? rows.back() : *row);
+    figure.panels[panel].markers.push_back({at, std::isfinite(y) ? y : 0.0, c.name + " fails"});
+  }
+}
 
 /// The position axis fitted to the travel and the reference (5 % margin, at least 0.5 mm; m): from 0 the paper's
 /// 18-26 mm moves filled a third of it.
@@ -57,6 +117,16 @@ std::vector<plot::Span> move_windows(const Scenario& s, bool numbered) {
   for (size_t k = 0; k < s.moves.size(); ++k)
     spans.push_back({s.moves[k].at, s.moves[k].at + s.moves[k].duration, numbered ? std::to_string(k + 1) : ""});
   return spans;
+}
+
+/// The error axis fitted to what is judged: 2.5 times the largest limit drawn on it, widened to each failure marked;
+/// the larger errors of moves no limit judges run off it (a zoom or signals.csv show them).
+void fit_error_axis(plot::Panel& error) {
+  double bound = 0.0; // mm
+  for (const plot::LimitLine& l : error.limits) bound = std::max(bound, 2.5 * std::abs(l.value));
+  if (bound == 0.0) return;
+  for (const plot::Marker& m : error.markers) bound = std::max(bound, 1.2 * std::abs(m.y));
+  error.y_range = std::pair{-bound, bound};
 }
 
 } // namespace
@@ -106,14 +176,15 @@ std::vector<TraceRow> ReportTrace::rows() const {
   return rows;
 }
 
-std::string ReportTrace::svg(const Scenario& s) const {
+std::string ReportTrace::html(const Scenario& s, const std::vector<CheckResult>& checks) const {
   const std::vector<TraceRow> rows = this->rows();
   std::vector<double> t;
   t.reserve(rows.size());
   for (const TraceRow& row : rows) t.push_back(row.t);
   plot::Figure figure;
   figure.panel_height = 225.0;
-  for (const char* label : {"position [mm]", "pressure [bar]", "mass flow [g/s]", "valve v"}) {
+  figure.shared_x = true;
+  for (const char* label : panel_labels) {
     plot::Panel& panel = figure.panels.emplace_back();
     panel.y_label = label;
     panel.moves = move_windows(s, figure.panels.size() == 1);
@@ -130,7 +201,10 @@ std::string ReportTrace::svg(const Scenario& s) const {
     for (const TraceRow& row : rows) values.push_back(q.value(row));
     figure.panels[q.panel].series.push_back({q.title, t, std::move(values), q.stroke, plot::Mark::line, q.width, ""});
   }
-  return plot::svg(figure);
+  draw_limits(s, checks, figure);
+  mark_failures(s, checks, rows, figure);
+  fit_error_axis(figure.panels[error_panel]);
+  return plot::html(figure);
 }
 
 } // namespace pta::harness

@@ -3,6 +3,7 @@
 
 #include "harness/scenario.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -39,7 +40,8 @@ struct CheckResult {
   Check check;
   double value = 0.0; ///< measured, SI
   bool passed = false;
-  std::string message; ///< measured value and threshold in words
+  std::string message; ///< measured value and threshold in words; a failure says when and in which move
+  double at = NAN;     ///< s of emulated time: when the value judged occurred; NaN: no one instant
   /// Why the check was not judged: the run stopped before the span it looks at ended, and what stopped it. Empty: it
   /// was judged. A skipped check neither passes nor fails; the one root cause fails once, where it is reported.
   std::string skipped;

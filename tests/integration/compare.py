@@ -17,6 +17,7 @@ import shutil
 import subprocess
 import sys
 
+from browser import Browser, check_figures
 from rig_processes import BUILD, SOURCE, fail, junit_outcomes
 
 work = os.path.join(sys.argv[1], "compare")
@@ -106,11 +107,12 @@ if reported.get("frame") != first + 1 or not reported["a"].endswith(frames_a[fir
 if "WORSE" not in done.stdout or "move 1: max_tracking_error" not in done.stdout:
     fail(f"the terminal does not show what got worse:\n{done.stdout}")
 page = os.path.join(builds, "report.html")
-dom = subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--dump-dom", "file://" + page],
-                     capture_output=True, text=True, timeout=120)
-panels = re.findall(r'<g class="panel"', dom.stdout)
-if dom.returncode != 0 or "B WORSE" not in dom.stdout or len(panels) != 4 or "z (B)" not in dom.stdout:
-    fail(f"Chromium's page: exit {dom.returncode}, {len(panels)} panels\n{dom.stderr[-2000:]}")
+with Browser() as browser:
+    problems, charts = check_figures(browser, page)
+    text = browser.evaluate("document.body.innerText")
+if problems or charts != 4 or "B WORSE" not in text or "z (B)" not in text:
+    fail(f"Chromium's page: {charts} charts; {problems}; verdict or legend missing: {'B WORSE' in text}, "
+         f"{'z (B)' in text}")
 # The other way round, what the wrong sign failed is better; the right sign nears some limits it was far from (a
 # larger pressure), which a tolerance the size of those moves lets pass.
 _, back = compare(os.path.join(builds, "b"), os.path.join(builds, "a"), os.path.join(work, "back"), expect=1)

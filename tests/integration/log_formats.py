@@ -19,6 +19,8 @@ import sys
 
 import can
 
+from browser import Browser, check_figures
+
 BUILD, SOURCE, WORK = os.environ["PTA_BUILD"], os.environ["PTA_SOURCE"], sys.argv[1]
 HARNESS = f"{BUILD}/bin/pta-harness"
 PLANT = f"{SOURCE}/scenarios/plants/pta200.yaml"
@@ -96,6 +98,9 @@ check([n for n, *_ in from_csv] == [n for n, *_ in reference] and all(
     f"signals.csv gives the causes of frames.log within their uncertainty: {from_csv} against {reference}")
 check(re.search(r"period 0.001 s", open(os.path.join(folder, "diagnose-frames-log", "report.html")).read()) is not None,
       "frames.log of a 1 kHz run is read at a period of exactly 0.001 s")
+with Browser() as browser:
+    problems, charts = check_figures(browser, os.path.join(folder, "diagnose-frames-log", "report.html"))
+check(not problems and charts == 7, f"the diagnosis page in Chromium: {charts} charts, {problems}")
 
 # A rig's log: other kinds of frames among the rig's, on its interface.
 lines = open(frames_log).read().splitlines(keepends=True)

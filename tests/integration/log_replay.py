@@ -10,6 +10,7 @@ import re
 import subprocess
 import sys
 
+from browser import Browser, check_figures
 from rig_processes import BUILD, SOURCE, fail
 
 work = os.path.join(sys.argv[1], "log-replay")
@@ -48,8 +49,12 @@ if float(row["v_recorded"]) == float(row["v_replayed"]) or abs(float(row["v_reco
 if any(float(r["v_recorded"]) != float(r["v_replayed"]) for r in rows[:int(first[2]) - 1]):
     fail("a difference before the reported first divergence")
 html = open(os.path.join(work, "replay-wrong", "report.html")).read()
-if "First differences" not in html or "<svg" not in html:
+if "First differences" not in html or '<div class="figure">' not in html:
     fail("the replay report has no table of differences or no plot")
+with Browser() as browser:
+    problems, _ = check_figures(browser, os.path.join(work, "replay-wrong", "report.html"))
+if problems:
+    fail(f"the replay report in Chromium: {problems}")
 
 bad = os.path.join(work, "not-a-log.txt")
 with open(bad, "w") as out:

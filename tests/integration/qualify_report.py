@@ -9,6 +9,8 @@ import os
 import subprocess
 import sys
 
+from browser import Browser, check_figures
+
 BUILD, SOURCE, WORK = os.environ["PTA_BUILD"], os.environ["PTA_SOURCE"], sys.argv[1]
 out = os.path.join(WORK, "qualify")
 run = subprocess.run([f"{BUILD}/bin/pta-harness", "qualify", f"{SOURCE}/scenarios/qualify/geometries.yaml", "--out", out],
@@ -28,12 +30,12 @@ for r in rows:
     ok &= bool(points) and float(points[0]["F_N"]) == float(r["peak_force_N"])
 ok &= len(envelope) == 41 * len(rows)
 html = open(os.path.join(out, "report.html")).read() if ok else ""
-ok &= all(f"<tr><td>{name}</td>" in html for name in names) and "<svg" in html
+ok &= all(f"<tr><td>{name}</td>" in html for name in names) and '<div class="figure">' in html
 ok &= all(name in run.stdout for name in names)
-screenshot = os.path.join(out, "report.png")
-chromium = subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-                           "--window-size=1100,1400", f"--screenshot={screenshot}", "file://" + os.path.abspath(
-                               os.path.join(out, "report.html"))], capture_output=True, text=True, timeout=120)
-ok &= chromium.returncode == 0 and os.path.exists(screenshot) and os.path.getsize(screenshot) > 20000
-print("PASSED" if ok else f"FAILED: exit {run.returncode}\n{run.stderr}\nchromium: {chromium.stderr[-1000:]}")
+problems = ["not run"]
+if ok:
+    with Browser() as browser:
+        problems, _ = check_figures(browser, os.path.join(out, "report.html"))
+ok &= not problems
+print("PASSED" if ok else f"FAILED: exit {run.returncode}\n{run.stderr}\nin Chromium: {problems}")
 sys.exit(0 if ok else 1)

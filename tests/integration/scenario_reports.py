@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Runs a scenario with pta-harness and checks its reports: the exit code, the JUnit XML's structure (one testcase per
 check, classname = scenario, failure counts that add up), the JSON summary, a sweep's verdict (the shortest T before
-the first failure, and why the next fails) in the summary, the terminal and the HTML, and the HTML report rendered by
-headless Chromium to a screenshot.
+the first failure, and why the next fails) in the summary, the terminal and the HTML, the plots' data (limits drawn,
+failures marked), and the HTML report in headless Chromium: drawn without a script error, zoomed by a drag.
 
 usage: scenario_reports.py SCENARIO OUT [--expect-fail CHECK] [--controller-build PATH]
 """
@@ -18,6 +18,8 @@ import sys
 import xml.etree.ElementTree as ElementTree
 
 import yaml
+
+from browser import Browser, check_figures
 
 BUILD = os.environ["PTA_BUILD"]
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -138,62 +140,65 @@ if summary["sweep"]:
         if run_so_far > first_failure and f"T = {steps[first_failure]['duration_s']:.3f} s fails" not in line:
             fail(f"a progress line past the first failing T does not name it: {line}")
     print("last progress line:", progress[-1].split("] ")[-1])
-if "<svg" not in html:
-    fail("report.html has no inline plot")
+figures = [json.loads(text) for text in
+           re.findall(r'<div class="figure"><script type="application/json">(.*?)</script></div>', html)]
+if len(figures) != 1:
+    fail(f"report.html holds {len(figures)} figures, not the one of the signals")
+panels = {p["y_label"]: p for p in figures[0]["panels"]}
 # The position panel fitted to the travel and the reference (it started at 0), each move's transition shaded in all
-# four panels: one shaded polygon per panel for each MotionCommand the run sent.
+# five panels: one span per panel for each MotionCommand the run sent.
 rows = [line.split(",") for line in open(os.path.join(args.out, "signals.csv")).read().splitlines()]
 z, y_d = rows[0].index("z_m"), rows[0].index("y_d_m")
 positions = [float(r[z]) * 1e3 for r in rows[1:]] + [float(r[y_d]) * 1e3 for r in rows[1:] if float(r[y_d]) != 0]
-panels = re.findall(r'<g class="panel" data-x-from="[^"]*" data-x-to="[^"]*" data-y-from="([^"]*)" '
-                    r'data-y-to="([^"]*)" data-y-label="([^"]*)">(.*?)</g>', html)
-position_axis = [(float(low), float(high)) for low, high, label, _ in panels if label == "position [mm]"]
 span = max(positions) - min(positions)
-if len(position_axis) != 1 or not (min(positions) - 0.1 * span - 0.6 <= position_axis[0][0] <= min(positions)
-                                   <= max(positions) <= position_axis[0][1] <= max(positions) + 0.1 * span + 0.6):
-    fail(f"the position axis is not fitted to the data ({min(positions):.3f} to {max(positions):.3f} mm): "
-         f"{position_axis or 'no position panel'}")
+low, high = panels["position [mm]"]["y_range"]
+if not (min(positions) - 0.1 * span - 0.6 <= low <= min(positions) <= max(positions) <= high
+        <= max(positions) + 0.1 * span + 0.6):
+    fail(f"the position axis [{low}, {high}] mm is not fitted to the data ({min(positions):.3f} to "
+         f"{max(positions):.3f} mm)")
 moves = sum(1 for line in open(os.path.join(args.out, "frames.log")) if " 200#" in line)
-shaded = [body.count('<rect class="move"') for _, _, _, body in panels]
-if moves == 0 or len(panels) != 4 or shaded != [moves] * 4:
-    fail(f"{shaded} shaded move windows in the plots' panels for {moves} moves in 4 panels")
+shaded = [len(p["moves"]) for p in figures[0]["panels"]]
+if moves == 0 or shaded != [moves] * 5:
+    fail(f"{shaded} shaded move windows in the plots' panels for {moves} moves in 5 panels")
 # Every saturated span of signals.csv shaded red in the position panel, and nothing else: the plot keeps what the
-# full rate shows (spans closer than a fraction of a pixel are shaded as one).
+# full rate shows (spans closer than a 4096th of the run are shaded as one).
 saturated = [r[rows[0].index("saturated")] == "1" for r in rows[1:]]
 times = [float(r[0]) for r in rows[1:]]
 starts = [times[k] for k, s in enumerate(saturated) if s and (k == 0 or not saturated[k - 1])]
-runs = len(starts)
-x_from, x_to = [(float(a), float(b)) for a, b, label in re.findall(
-    r'<g class="panel" data-x-from="([^"]*)" data-x-to="([^"]*)" data-y-from="[^"]*" data-y-to="[^"]*" '
-    r'data-y-label="([^"]*)">', html) if label == "position [mm]"][0]
-body = [body for _, _, label, body in panels if label == "position [mm]"][0]
-alerts = [(float(x), float(x) + float(w)) for x, w in re.findall(r'<rect class="alert" x="([^"]*)" y="[^"]*" '
-                                                                    r'width="([^"]*)"', body)]
-left, width = 72.0, 1000.0 - 72.0 - 16.0  # harness/svg_plot.cpp's margins of a 1000 px figure
-
-
-def pixel(t):
-    return left + (t - x_from) / (x_to - x_from) * width
-
-
-unshaded = [t for t in starts if not any(a - 0.1 <= pixel(t) <= b + 0.1 for a, b in alerts)]
-idle = [(a, b) for a, b in alerts if not any(a - 0.1 <= pixel(t) <= b + 0.1 for t in starts)]
-# A saturated period lasts until the next row; the shading's width is theirs (a rect is at least 0.5 px wide).
-saturated_px = sum(pixel(times[min(k + 1, len(times) - 1)]) - pixel(times[k]) for k, s in enumerate(saturated) if s)
-shaded_px = sum(b - a for a, b in alerts)
-if unshaded or idle or len(alerts) > runs or not saturated_px - 0.1 <= shaded_px <= saturated_px + 0.6 * runs:
-    fail(f"{len(alerts)} saturated spans shaded in the position panel for {runs} in signals.csv, {shaded_px:.1f} px "
-         f"wide for {saturated_px:.1f} px saturated: not shaded at t = {unshaded[:5]} s; shaded without a saturated "
-         f"start at {idle[:5]} px")
+alerts = panels["position [mm]"]["alerts"]
+slice_s = times[-1] / 4096
+unshaded = [t for t in starts if not any(a - 1e-4 <= t <= b + 1e-4 for a, b, _ in alerts)]
+idle = [(a, b) for a, b, _ in alerts if not any(a - 1e-4 <= t <= b + 1e-4 for t in starts)]
+# A saturated period lasts until the next row; the shading's width is theirs.
+saturated_s = sum(times[min(k + 1, len(times) - 1)] - times[k] for k, s in enumerate(saturated) if s)
+shaded_s = sum(b - a for a, b, _ in alerts)
+if unshaded or idle or len(alerts) > len(starts) or \
+        not saturated_s - 1e-3 <= shaded_s <= saturated_s + slice_s * len(starts) + 1e-3:
+    fail(f"{len(alerts)} saturated spans shaded in the position panel for {len(starts)} in signals.csv, {shaded_s:.4f} s "
+         f"for {saturated_s:.4f} s saturated: not shaded at t = {unshaded[:5]} s; shaded without a saturated start at "
+         f"{idle[:5]}")
+# The tracking error against each check's limit, in the checks' unit (mm), each failure marked when it failed.
+error = panels["tracking error y_d - z [mm]"]
+for check in summary["checks"]:
+    if check["kind"] == "max_tracking_error" and not check["skipped"]:
+        bound = check["limit"]["below"] * 1e3
+        if not any(abs(value - bound) <= 1e-5 * bound for _, _, value, _ in error["limits"]):
+            fail(f"{check['name']}: its limit {bound} mm is not drawn on the tracking error: {error['limits']}")
+failures = [c for c in summary["checks"] if not c["passed"] and not c["skipped"] and not c["probe"]]
+marked = [label for p in figures[0]["panels"] for _, _, label in p["markers"]]
+if sorted(marked) != sorted(f"{c['name']} fails" for c in failures):
+    fail(f"the failures marked {marked} are not the checks that failed {[c['name'] for c in failures]}")
+for c in failures:
+    if c["at_s"] is not None and not re.search(r"at t = [0-9.]+ s, (before the first move|[0-9.]+ s into move \d+)",
+                                                c["message"]):
+        fail(f"{c['name']} failed at {c['at_s']} s but its message does not say when and in which move: {c['message']}")
 if os.path.getsize(report) > 400_000:
     fail(f"report.html is {os.path.getsize(report)} bytes, more than 400 kB")
-print(f"plots: position axis {position_axis[0][0]:.2f} to {position_axis[0][1]:.2f} mm, {moves} move windows and "
-      f"{runs} saturated spans shaded; report {os.path.getsize(report)} bytes")
-screenshot = os.path.join(args.out, "report.png")
-chromium = subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-                           "--window-size=1200,2400", f"--screenshot={screenshot}", "file://" + report],
-                          capture_output=True, text=True, timeout=120)
-if chromium.returncode != 0 or not os.path.exists(screenshot) or os.path.getsize(screenshot) < 20000:
-    fail(f"chromium could not render the report: {chromium.returncode}\n{chromium.stderr[-2000:]}")
-print(f"report rendered: {screenshot} ({os.path.getsize(screenshot)} bytes)")
+print(f"plots: position axis {low:.2f} to {high:.2f} mm, {moves} move windows and {len(starts)} saturated spans "
+      f"shaded, {len(failures)} failures marked; report {os.path.getsize(report)} bytes")
+with Browser() as browser:
+    problems, charts = check_figures(browser, report)
+if problems:
+    fail("in Chromium: " + "; ".join(problems))
+print(f"report in Chromium: {charts} charts drawn without a script error, a drag zooms all, a double-click resets")
 print("PASSED")

@@ -1,11 +1,13 @@
 // The reports' building blocks (harness/escape, harness/file_digest, harness/html_page,
-// harness/svg_plot): text from files escaped
+// harness/plot): text from files escaped
 // wherever it lands, names that become folders held to one rule, and plots that keep what the full-rate data shows.
 
 #include "harness/escape.hpp"
 #include "harness/file_digest.hpp"
 #include "harness/html_page.hpp"
-#include "harness/svg_plot.hpp"
+#include "harness/plot.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -15,15 +17,11 @@
 namespace pta::harness {
 namespace {
 
-/// The y pixel coordinates of every point of the series paths.
-std::vector<double> path_ys(const std::string& svg) {
-  std::vector<double> ys;
-  const std::regex point(R"([ML](-?[0-9.]+) (-?[0-9.]+))");
-  const size_t from = svg.find("class=\"series\"");
-  const std::string paths = svg.substr(from == std::string::npos ? svg.size() : from);
-  for (auto it = std::sregex_iterator(paths.begin(), paths.end(), point); it != std::sregex_iterator(); ++it)
-    ys.push_back(std::stod((*it)[2]));
-  return ys;
+/// The JSON a figure's <div> holds.
+nlohmann::json figure_json(const std::string& html) {
+  const std::string open = "<script type=\"application/json\">";
+  const size_t from = html.find(open) + open.size();
+  return nlohmann::json::parse(html.substr(from, html.find("</script>", from) - from));
 }
 
 TEST(Escape, MarkupAndCsvFieldsCarryTheirTextAndNothingElse) {
@@ -39,53 +37,56 @@ TEST(Escape, APlainNameIsOnePathComponent) {
     EXPECT_FALSE(is_plain_name(name)) << name;
 }
 
-TEST(SvgPlot, AOneSampleSpikeAmongAHundredThousandIsDrawn) {
+TEST(Plot, AOneSampleSpikeAmongAHundredThousandIsKept) {
   plot::Series s;
   for (int k = 0; k < 100000; ++k) {
     s.x.push_back(k * 1e-3);
     s.y.push_back(k == 61234 ? 1.0 : 0.0);
   }
   plot::Figure figure;
-  figure.panels.push_back({"t [s]", "y", {s}, std::pair{0.0, 1.0}, {}, {}});
-  const std::string svg = plot::svg(figure);
-  const std::vector<double> ys = path_ys(svg);
-  ASSERT_FALSE(ys.empty());
-  EXPECT_LT(ys.size(), 4000u) << "at most two points of each pixel column";
-  const double top = *std::min_element(ys.begin(), ys.end()), bottom = *std::max_element(ys.begin(), ys.end());
-  EXPECT_GT(bottom - top, 150.0) << "the spike reaches the top of the panel";
+  figure.panels.push_back({.x_label = "t [s]", .y_label = "y", .series = {s}, .y_range = std::pair{0.0, 1.0}});
+  const nlohmann::json line = figure_json(plot::html(figure))["panels"][0]["series"][0];
+  const std::vector<double> x = line["x"], y = line["y"];
+  EXPECT_LE(y.size(), 2 * plot::line_columns) << "at most two points of each column";
+  const auto spike = std::find(y.begin(), y.end(), 1.0);
+  ASSERT_NE(spike, y.end()) << "the spike is kept";
+  EXPECT_DOUBLE_EQ(x[static_cast<size_t>(spike - y.begin())], 61.234) << "at its time";
+  EXPECT_DOUBLE_EQ(x.back(), 99.999) << "the line ends where the data does";
 }
 
-TEST(SvgPlot, TextFromDataIsEscapedAndNaNBreaksTheLine) {
-  plot::Series s{"</svg><script>alert(1)</script>",
-                 {0.0, 1.0, 2.0, 3.0},
-                 {0.0, 1.0, NAN, 1.0},
-                 plot::Stroke::solid,
-                 plot::Mark::line,
-                 1.5,
-                 ""};
+TEST(Plot, TextFromDataStaysInsideItsJsonStringAndNaNBreaksTheLine) {
+  const std::string title = "</script><script>alert(1)</script><!--";
+  plot::Series s{title, {0.0, 1.0, 2.0, 3.0}, {0.0, 1.0, NAN, 1.0}, plot::Stroke::solid, plot::Mark::line, 1.5, ""};
   plot::Figure figure;
-  figure.panels.push_back({"x'\"", "y", {s}, std::nullopt, {{0.5, 1.5, "<b>"}}, {}});
-  const std::string svg = plot::svg(figure);
-  EXPECT_EQ(svg.find("<script>"), std::string::npos);
-  EXPECT_EQ(svg.find("<b>"), std::string::npos);
-  EXPECT_NE(svg.find("&lt;/svg&gt;&lt;script&gt;"), std::string::npos);
-  const size_t path = svg.find("class=\"series\"");
-  const std::string d = svg.substr(svg.find("d=\"", path), svg.find("\" fill", path) - svg.find("d=\"", path));
-  EXPECT_EQ(std::count(d.begin(), d.end(), 'M'), 2) << d;
+  figure.panels.push_back({.x_label = "x'\"", .y_label = "y", .series = {s}, .moves = {{0.5, 1.5, "<b>"}}});
+  const std::string html = plot::html(figure);
+  EXPECT_EQ(html.find('<', 1), html.find("<script type=")) << "no markup but the figure's own";
+  EXPECT_EQ(html.find("</script>"), html.rfind("</script>")) << html;
+  const nlohmann::json panel = figure_json(html)["panels"][0];
+  EXPECT_EQ(panel["series"][0]["title"], title) << "the title reads back as it was";
+  EXPECT_EQ(panel["x_label"], "x'\"");
+  EXPECT_EQ(panel["moves"][0][2], "<b>");
+  EXPECT_EQ(panel["series"][0]["y"], nlohmann::json::parse("[0, 1, null, 1]")) << "the NaN breaks the line once";
 }
 
-TEST(SvgPlot, TicksAreRoundNumbersInsideTheRange) {
-  EXPECT_EQ(plot::ticks(0.0, 10.0), (std::vector<double>{0, 2, 4, 6, 8, 10}));
-  EXPECT_EQ(plot::ticks(-1.1, 1.1), (std::vector<double>{-1.0, -0.5, 0.0, 0.5, 1.0}));
-  const std::vector<double> small = plot::ticks(15.43, 26.55);
-  EXPECT_EQ(small.front(), 16.0);
-  EXPECT_EQ(small.back(), 26.0);
+TEST(Plot, ValuesAreWrittenToFiveSignificantDigitsAndTheirXToTen) {
+  plot::Figure figure;
+  figure.panels.push_back(
+      {.series = {{"", {1.0 / 3.0}, {12345.678901}, plot::Stroke::solid, plot::Mark::line_and_points, 1.5, ""}},
+       .limits = {{0.0, 1.0, 2.0 / 3.0, "limit"}},
+       .markers = {{0.5, -1e-7 / 3.0, "fails"}}});
+  const nlohmann::json panel = figure_json(plot::html(figure))["panels"][0];
+  EXPECT_EQ(panel["series"][0]["x"][0].dump(), "0.3333333333") << "x to 10 digits: a millisecond of an hour";
+  EXPECT_EQ(panel["series"][0]["y"][0].dump(), "12346.0");
+  EXPECT_EQ(panel["limits"][0].dump(), "[0.0,1.0,0.66667,\"limit\"]");
+  EXPECT_EQ(panel["markers"][0].dump(), "[0.5,-3.3333e-08,\"fails\"]");
 }
 
 TEST(HtmlPage, EveryReportSharesOneHeadWithItsTitleEscaped) {
   const std::string page = html_page_start("run <script>\"x\"</script>");
   EXPECT_NE(page.find("<title>run &lt;script&gt;&quot;x&quot;&lt;/script&gt;</title>"), std::string::npos) << page;
-  EXPECT_EQ(page.find("<script>"), std::string::npos);
+  EXPECT_EQ(page.find("<script>\"x\""), std::string::npos);
+  EXPECT_NE(page.find("uPlot"), std::string::npos) << "the plotting library is inlined";
   EXPECT_NE(page.find(".fail{"), std::string::npos) << "the verdict classes are in the one style sheet";
   EXPECT_EQ(page.substr(page.size() - 7), "<body>\n");
 }
