@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -24,6 +25,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <set>
 #include <thread>
 
 namespace pta::harness {
@@ -48,7 +50,24 @@ struct Entry {
   bool passed = false;
   std::string outcome; ///< in words, for the index
   double seconds = 0.0;
+  std::string folder; ///< its output folder as the index links it; empty: the nightly's out/NAME
 };
+
+const CaseStatus case_statuses[] = {CaseStatus::passed, CaseStatus::failed, CaseStatus::error, CaseStatus::skipped};
+
+/// Testcases as summary.json and nightly.json write them.
+std::vector<JunitCase> testcases_of(const nlohmann::json& cases) {
+  std::vector<JunitCase> out;
+  for (const nlohmann::json& c : cases) {
+    const std::string status = c.at("status").get<std::string>();
+    const auto found = std::find_if(std::begin(case_statuses), std::end(case_statuses),
+                                    [&](CaseStatus s) { return status == to_string(s); });
+    if (found == std::end(case_statuses)) throw std::runtime_error("testcase status '" + status + "'");
+    out.push_back(
+        {c.at("name").get<std::string>(), *found, c.at("message").get<std::string>(), c.at("time_s").get<double>()});
+  }
+  return out;
+}
 
 /// The pta-harness command that runs the entry: the compensation loop for a scenario that names what it must find.
 std::string command_of(const Entry& e) { return e.loop ? "pta-harness compensate" : "pta-harness run"; }
@@ -84,15 +103,7 @@ void judge(Entry& e, const std::string& folder) {
     e.suite.host = summary.at("host").get<std::string>();
     for (const auto& [name, value] : summary.at("properties").items())
       e.suite.properties.emplace_back(name, value.get<std::string>());
-    for (const nlohmann::json& c : summary.at("testcases")) {
-      const std::string status = c.at("status").get<std::string>();
-      const CaseStatus statuses[] = {CaseStatus::passed, CaseStatus::failed, CaseStatus::error, CaseStatus::skipped};
-      const auto found =
-          std::find_if(std::begin(statuses), std::end(statuses), [&](CaseStatus s) { return status == to_string(s); });
-      if (found == std::end(statuses)) throw std::runtime_error("testcase status '" + status + "'");
-      e.suite.cases.push_back(
-          {c.at("name").get<std::string>(), *found, c.at("message").get<std::string>(), c.at("time_s").get<double>()});
-    }
+    e.suite.cases = testcases_of(summary.at("testcases"));
   } catch (const std::exception& error) {
     e.suite.cases = {{"run completes", CaseStatus::error,
                       command_of(e) + " " + e.process->how_it_ended() + " without a readable " + summary_path + " (" +
@@ -129,19 +140,20 @@ void judge(Entry& e, const std::string& folder) {
                              (failing.size() > 1 ? ", ..." : "");
 }
 
-void write_index(const std::string& path, const std::vector<Entry>& entries, int shard, int shards, double seconds,
+void write_index(const std::string& path, const std::vector<Entry>& entries, const std::string& shards, double seconds,
                  const std::string& history) {
   std::ostringstream out;
   size_t passed = 0;
   for (const Entry& e : entries) passed += e.passed ? 1 : 0;
   out << html_page_start("PTA nightly") << "<h1>PTA nightly: " << passed << " of " << entries.size()
-      << " scenarios pass</h1>\n<p>Shard " << shard << " of " << shards << "; " << fmt::format("{:.1f}", seconds)
+      << " scenarios pass</h1>\n<p>" << escape(shards) << "; " << fmt::format("{:.1f}", seconds)
       << " s wall; <a href=\"junit.xml\">junit.xml</a>.</p>\n"
       << "<table><tr><th>scenario</th><th>outcome</th><th>wall [s]</th><th>file</th></tr>\n";
   for (const Entry& e : entries) {
-    const bool has_report = fs::exists(fs::path(path).parent_path() / e.name / "report.html");
+    const std::string folder = e.folder.empty() ? e.name : e.folder;
+    const bool has_report = fs::exists(fs::path(path).parent_path() / folder / "report.html");
     out << "<tr><td>"
-        << (has_report ? "<a href=\"" + escape(e.name) + "/report.html\">" + escape(e.name) + "</a>" : escape(e.name))
+        << (has_report ? "<a href=\"" + escape(folder) + "/report.html\">" + escape(e.name) + "</a>" : escape(e.name))
         << "</td><td class=\"" << (e.passed ? "pass" : "fail") << "\">" << escape(e.outcome) << "</td><td>"
         << fmt::format("{:.1f}", e.seconds) << "</td><td><code>" << escape(e.file) << "</code></td></tr>\n";
   }
@@ -267,6 +279,53 @@ bool run_entries(std::vector<Entry>& entries, const NightlyOptions& options) {
   return interrupted;
 }
 
+nlohmann::ordered_json suite_json(const JunitSuite& s) {
+  nlohmann::ordered_json cases = nlohmann::ordered_json::array(), properties = nlohmann::ordered_json::object();
+  for (const JunitCase& c : s.cases)
+    cases.push_back({{"name", c.name}, {"status", to_string(c.status)}, {"message", c.message}, {"time_s", c.seconds}});
+  for (const auto& [name, value] : s.properties) properties[name] = value;
+  return {{"name", s.name}, {"seconds", s.seconds},     {"started_at", s.started_at},
+          {"host", s.host}, {"properties", properties}, {"testcases", cases}};
+}
+
+JunitSuite suite_of(const nlohmann::json& j) {
+  JunitSuite s{j.at("name").get<std::string>(), j.at("seconds").get<double>(),   j.at("started_at").get<double>(),
+               j.at("host").get<std::string>(), testcases_of(j.at("testcases")), {}};
+  for (const auto& [name, value] : j.at("properties").items())
+    s.properties.emplace_back(name, value.get<std::string>());
+  return s;
+}
+
+/// nightly.json: what a merge of the shards needs of this one.
+void write_shard_file(const std::string& out, const std::vector<Entry>& entries, const NightlyOptions& options,
+                      double started_at, double seconds) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const Entry& e : entries)
+    list.push_back({{"name", e.name},
+                    {"file", e.file},
+                    {"outcome", e.outcome},
+                    {"passed", e.passed},
+                    {"seconds", e.seconds},
+                    {"suite", suite_json(e.suite)}});
+  const nlohmann::ordered_json shard = {
+      {"program", "pta-harness nightly"}, {"shard", options.shard}, {"shards", options.shards},
+      {"started_at", started_at},         {"seconds", seconds},     {"entries", list}};
+  common::write_file(out + "/nightly.json", shard.dump(2) + "\n");
+}
+
+/// The history section of tonight's index, the drifts warned on the terminal.
+std::string keep_history(const std::string& dir, double started_at,
+                         const std::vector<std::pair<std::string, std::string>>& summaries) {
+  const std::vector<CheckHistory> checks = keep_night(dir, started_at, summaries);
+  for (const CheckHistory& h : checks)
+    if (!h.drift.empty()) spdlog::warn("nightly: {}: {}: drift: {}", h.scenario, h.check, h.drift);
+  return history_html(checks);
+}
+
+size_t passed_of(const std::vector<Entry>& entries) {
+  return static_cast<size_t>(std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return e.passed; }));
+}
+
 } // namespace
 
 NightlyOutcome run_nightly(const NightlyOptions& options) {
@@ -284,20 +343,74 @@ NightlyOutcome run_nightly(const NightlyOptions& options) {
   std::vector<JunitSuite> suites;
   for (const Entry& e : entries) suites.push_back(e.suite);
   write_junit(options.out + "/junit.xml", suites);
+  write_shard_file(options.out, entries, options, started_at, outcome.seconds);
   std::string history;
   if (!options.history.empty()) {
-    std::vector<std::string> names;
-    for (const Entry& e : entries) names.push_back(e.name);
-    const std::vector<CheckHistory> checks = keep_night(options.history, started_at, options.out, names);
-    for (const CheckHistory& h : checks)
-      if (!h.drift.empty()) spdlog::warn("nightly: {}: {}: drift: {}", h.scenario, h.check, h.drift);
-    history = history_html(checks);
+    std::vector<std::pair<std::string, std::string>> summaries;
+    for (const Entry& e : entries) summaries.emplace_back(e.name, options.out + "/" + e.name + "/summary.json");
+    history = keep_history(options.history, started_at, summaries);
   }
-  write_index(options.out + "/index.html", entries, options.shard, options.shards, outcome.seconds, history);
+  write_index(options.out + "/index.html", entries, fmt::format("Shard {} of {}", options.shard, options.shards),
+              outcome.seconds, history);
   outcome.scenarios = entries.size();
-  outcome.passed =
-      static_cast<size_t>(std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return e.passed; }));
+  outcome.passed = passed_of(entries);
   return outcome;
+}
+
+NightlyOutcome merge_nightlies(const MergeOptions& options) {
+  std::vector<std::string> inputs = options.shards;
+  inputs.push_back(options.history);
+  const OutputFolder folder(options.out, inputs);
+  std::vector<Entry> entries;
+  std::vector<std::pair<std::string, std::string>> summaries;
+  std::map<std::string, std::string> shard_of_name;
+  std::set<int> indexes;
+  int shards = 0;
+  double started_at = INFINITY, seconds = 0.0;
+  for (const std::string& shard : options.shards) {
+    const std::string path = shard + "/nightly.json";
+    try {
+      std::ifstream in(path);
+      if (!in) throw std::runtime_error("cannot be read (is it a nightly's output folder?)");
+      const nlohmann::json night = nlohmann::json::parse(in);
+      const int index = night.at("shard").get<int>(), total = night.at("shards").get<int>();
+      if (shards != 0 && total != shards)
+        throw std::runtime_error(
+            fmt::format("shard {} of {}, but {} is of {}", index, total, options.shards[0], shards));
+      if (!indexes.insert(index).second)
+        throw std::runtime_error(fmt::format("shard {} of {} is given twice", index, total));
+      shards = total;
+      started_at = std::min(started_at, night.at("started_at").get<double>());
+      seconds = std::max(seconds, night.at("seconds").get<double>());
+      for (const nlohmann::json& e : night.at("entries")) {
+        Entry& entry = entries.emplace_back();
+        entry.name = e.at("name").get<std::string>();
+        entry.file = e.at("file").get<std::string>();
+        entry.outcome = e.at("outcome").get<std::string>();
+        entry.passed = e.at("passed").get<bool>();
+        entry.seconds = e.at("seconds").get<double>();
+        entry.suite = suite_of(e.at("suite"));
+        if (!is_plain_name(entry.name)) throw std::runtime_error("scenario name " + plain_name_rule(entry.name));
+        if (const auto [seen, fresh] = shard_of_name.emplace(entry.name, shard); !fresh)
+          throw std::runtime_error("scenario '" + entry.name + "' is in " + seen->second + " too");
+        entry.folder = fs::relative(fs::absolute(shard) / entry.name, fs::absolute(options.out)).string();
+        summaries.emplace_back(entry.name, shard + "/" + entry.name + "/summary.json");
+      }
+    } catch (const std::exception& error) {
+      throw std::runtime_error("nightly --merge: " + path + ": " + error.what());
+    }
+  }
+  for (int k = 0; k < shards; ++k)
+    if (!indexes.contains(k))
+      throw std::runtime_error(
+          fmt::format("nightly --merge: shard {} of {} is missing: every shard's folder is needed", k, shards));
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.file < b.file; });
+  std::vector<JunitSuite> suites;
+  for (const Entry& e : entries) suites.push_back(e.suite);
+  write_junit(options.out + "/junit.xml", suites);
+  const std::string history = options.history.empty() ? "" : keep_history(options.history, started_at, summaries);
+  write_index(options.out + "/index.html", entries, fmt::format("{} shards merged", shards), seconds, history);
+  return {entries.size(), passed_of(entries), seconds, false};
 }
 
 } // namespace pta::harness

@@ -27,8 +27,20 @@ struct NightlyOutcome {
   bool interrupted = false;         ///< SIGINT or SIGTERM stopped it: the running scenarios reported, the rest not run
 };
 
-/// Runs this shard's scenarios and writes junit.xml and index.html into options.out. Throws std::runtime_error
-/// before anything runs on a folder without scenarios or two scenarios of one name (one output folder each).
+/// Runs this shard's scenarios and writes junit.xml, index.html and nightly.json (the shard, its start and each
+/// scenario's outcome and testcases, for merge_nightlies) into options.out. Throws std::runtime_error before anything
+/// runs on a folder without scenarios or two scenarios of one name (one output folder each).
 [[nodiscard]] NightlyOutcome run_nightly(const NightlyOptions& options);
+
+/// The shards of one night, each a nightly's output folder, merged into `out`: one junit.xml, one index.html linking
+/// each scenario's report in its shard's folder, and with `history` the night kept with every shard's summaries.
+/// Throws std::runtime_error naming the folder when a shard's nightly.json is missing or unreadable, when the shards
+/// are not one night's (their shard counts differ, an index repeats or one is missing) or a scenario is in two.
+struct MergeOptions {
+  std::vector<std::string> shards; ///< the shards' output folders
+  std::string out = "out/nightly"; ///< owned by this merge alone
+  std::string history;             ///< as NightlyOptions::history; empty: no history
+};
+[[nodiscard]] NightlyOutcome merge_nightlies(const MergeOptions& options);
 
 } // namespace pta::harness

@@ -50,23 +50,44 @@ void add_nightly_command(CLI::App& app) {
       "nightly", "run every scenario of a folder in parallel (sharded by GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX); "
                  "merged JUnit XML and an index page; exit 0 when every scenario passes");
   program::add_examples(
-      *command,
-      {"pta-harness nightly --scenarios scenarios scenarios/compensation --out out/nightly --history history"});
+      *command, {"pta-harness nightly --scenarios scenarios scenarios/compensation --out out/nightly --history history",
+                 "pta-harness nightly --merge out/shard-0 out/shard-1 --out out/nightly --history history"});
+  auto merge = std::make_shared<MergeOptions>();
+  CLI::Option* scenarios =
+      command
+          ->add_option(
+              "--scenarios", options->scenarios,
+              "folders of scenario files (*.yaml), each read flat; default: scenarios/ and scenarios/compensation/ "
+              "here, else the installed library's")
+          ->check(CLI::ExistingDirectory);
   command
-      ->add_option(
-          "--scenarios", options->scenarios,
-          "folders of scenario files (*.yaml), each read flat; default: scenarios/ and scenarios/compensation/ "
-          "here, else the installed library's")
-      ->check(CLI::ExistingDirectory);
-  command->add_option("--out", options->out, "output folder: one folder per scenario, junit.xml, index.html")
-      ->capture_default_str();
+      ->add_option("--merge", merge->shards,
+                   "merge the output folders of one night's shards (each a nightly's --out) into --out: one "
+                   "junit.xml and index.html, the night kept in --history; no scenario is run")
+      ->check(CLI::ExistingDirectory)
+      ->excludes(scenarios);
+  command
+      ->add_option("--out", options->out,
+                   "output folder: one folder per scenario, junit.xml, index.html, nightly.json (the last given wins: "
+                   "ci/nightly's default gives way to yours)")
+      ->capture_default_str()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   command->add_option("--history", options->history,
                       "keep each night's summaries in this folder (an artifact or cache of the CI job), plot every "
                       "check over the nights and warn of one that drifts beyond its own spread");
   command->add_option("--jobs", options->jobs, "lockstep scenarios at once (the real-time ones run beside them)")
       ->capture_default_str()
       ->check(program::within(1, 256, "scenarios"));
-  command->callback([options] {
+  command->callback([options, merge] {
+    if (!merge->shards.empty()) {
+      merge->out = options->out;
+      merge->history = options->history;
+      const NightlyOutcome outcome = merge_nightlies(*merge);
+      std::printf("nightly: %zu of %zu scenarios pass (%zu shards merged); index %s/index.html\n", outcome.passed,
+                  outcome.scenarios, merge->shards.size(), merge->out.c_str());
+      if (outcome.passed < outcome.scenarios) throw CLI::RuntimeError(exit_check_failed);
+      return;
+    }
     options->shards = shard_variable("GTEST_TOTAL_SHARDS", 1);
     options->shard = shard_variable("GTEST_SHARD_INDEX", 0);
     if (options->shards < 1 || options->shard >= options->shards)

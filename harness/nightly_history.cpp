@@ -74,8 +74,8 @@ std::string drift_of(const std::vector<double>& before, double tonight, const st
                      readable_value(allowed, unit, scale), before.size());
 }
 
-std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, const std::string& out,
-                                     const std::vector<std::string>& scenarios) {
+std::vector<CheckHistory> keep_night(const std::string& dir, double started_at,
+                                     const std::vector<std::pair<std::string, std::string>>& summaries) {
   // Tonight's folder is new, made at once (mkdirat): two nightlies keeping one history never share a night.
   const common::Descriptor kept = common::open_folder(dir, true);
   std::string night = night_name(started_at);
@@ -84,10 +84,9 @@ std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, 
     night = night_name(started_at) + "-" + std::to_string(k);
   }
   const fs::path tonight = fs::path(dir) / night;
-  for (const std::string& name : scenarios) {
-    const fs::path summary = fs::path(out) / name / "summary.json";
+  for (const auto& [name, summary] : summaries) {
     if (!fs::exists(summary)) continue; // a run that left none is an error testcase of tonight's JUnit already
-    common::write_file((tonight / (name + ".json")).string(), file::read_file_text(summary.string()));
+    common::write_file((tonight / (name + ".json")).string(), file::read_file_text(summary));
   }
   std::vector<std::string> nights;
   for (const auto& item : fs::directory_iterator(dir))

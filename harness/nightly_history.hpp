@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pta::harness {
@@ -28,11 +29,12 @@ inline constexpr size_t nights_for_drift = 2;
 [[nodiscard]] std::string drift_of(const std::vector<double>& before, double tonight, const std::string& unit,
                                    double scale);
 
-/// Copies tonight's summary.json of each scenario (OUT/NAME/summary.json) into DIR/NIGHT/NAME.json, NIGHT the UTC
-/// start time; then reads every night kept in DIR and returns each check's values over them, with its drift.
-/// Throws std::runtime_error naming the file when DIR or a kept summary cannot be read or written.
-[[nodiscard]] std::vector<CheckHistory> keep_night(const std::string& dir, double started_at, const std::string& out,
-                                                   const std::vector<std::string>& scenarios);
+/// Copies tonight's summary.json of each scenario (name and path; a path that does not exist is left out) into
+/// DIR/NIGHT/NAME.json, NIGHT the UTC start time; then reads every night kept in DIR and returns each check's values
+/// over them, with its drift. Throws std::runtime_error naming the file when DIR or a kept summary cannot be read or
+/// written.
+[[nodiscard]] std::vector<CheckHistory> keep_night(const std::string& dir, double started_at,
+                                                   const std::vector<std::pair<std::string, std::string>>& summaries);
 
 /// The index's history section: each check's value over the nights (dates on the axis, its limit drawn, values in the
 /// unit that suits its limit), the drifting ones first and flagged, the ones not run tonight marked.
