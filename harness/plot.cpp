@@ -45,46 +45,38 @@ struct Points {
   }
 };
 
-/// The rows of lines over one x that keep, of each column of x's range, each line's lowest and highest sample and its
-/// first break (a NaN), in their order: every peak and every gap shows as in full.
-std::vector<size_t> kept_rows(const std::vector<double>& x, const std::vector<const std::vector<double>*>& lines) {
+/// A line's points: of each column of its x range, its lowest and highest sample and its first break (a NaN), in
+/// their order: every peak and every gap shows as in full.
+Points line_points(const Series& s) {
   Range range;
-  for (const double value : x) range.add(value);
-  size_t n = x.size();
-  for (const std::vector<double>* y : lines) n = std::min(n, y->size());
+  for (const double value : s.x) range.add(value);
+  const size_t n = std::min(s.x.size(), s.y.size());
   std::vector<size_t> kept;
   for (size_t begin = 0, end = 0; begin < n; begin = end) {
     end = begin + 1;
-    if (!std::isfinite(x[begin])) { // a break of every line
+    if (!std::isfinite(s.x[begin])) { // a break
       kept.push_back(begin);
-      while (end < n && !std::isfinite(x[end])) ++end;
+      while (end < n && !std::isfinite(s.x[end])) ++end;
       continue;
     }
-    const long column = range.cell(x[begin], line_columns);
-    while (end < n && std::isfinite(x[end]) && range.cell(x[end], line_columns) == column) ++end;
-    for (const std::vector<double>* line : lines) {
-      const std::vector<double>& y = *line;
-      size_t low = n, high = n, gap = n;
-      for (size_t k = begin; k < end; ++k) {
-        if (!std::isfinite(y[k])) {
-          gap = std::min(gap, k);
-          continue;
-        }
-        if (low == n || y[k] < y[low]) low = k;
-        if (high == n || y[k] > y[high]) high = k;
+    const long column = range.cell(s.x[begin], line_columns);
+    while (end < n && std::isfinite(s.x[end]) && range.cell(s.x[end], line_columns) == column) ++end;
+    size_t low = n, high = n, gap = n;
+    for (size_t k = begin; k < end; ++k) {
+      if (!std::isfinite(s.y[k])) {
+        gap = std::min(gap, k);
+        continue;
       }
-      for (const size_t k : {low, high, gap})
-        if (k != n) kept.push_back(k);
+      if (low == n || s.y[k] < s.y[low]) low = k;
+      if (high == n || s.y[k] > s.y[high]) high = k;
     }
+    for (const size_t k : {low, high, gap})
+      if (k != n) kept.push_back(k);
   }
   std::sort(kept.begin(), kept.end());
   kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
-  return kept;
-}
-
-Points line_points(const Series& s) {
   Points out;
-  for (const size_t k : kept_rows(s.x, {&s.y})) out.add(s.x[k], s.y[k]);
+  for (const size_t k : kept) out.add(s.x[k], s.y[k]);
   return out;
 }
 
