@@ -11,6 +11,8 @@ add_dependencies(pta_program pta_version_header)
 target_include_directories(pta_program PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PTA_GENERATED})
 target_link_libraries(pta_program PUBLIC CLI11::CLI11 spdlog::spdlog PRIVATE pta_files)
 
-# Files written inside their folder, through no symbolic link, complete or not at all (file_output).
+# Files written inside their folder, through no symbolic link, complete or not at all, gzip-compressed on request, and
+# read back alike (file_output).
 add_library(pta_files file_output.cpp)
 target_include_directories(pta_files PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pta_files PRIVATE ZLIB::ZLIB)

@@ -8,7 +8,12 @@
 //   over NAME when complete; rename(2) replaces a link named NAME, it never writes through it.
 // - A stream cut short (the program killed) stays as NAME.partial: what was recorded is kept, under a name that says
 //   it is incomplete.
+// - On request a file is gzip-compressed as it is written (a run's --compress), each write flushed through to the file
+//   (Z_SYNC_FLUSH), so that a NAME.gz.partial left by a killed writer decompresses up to its last write.
 
+#include <cstdint>
+#include <istream>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -46,23 +51,28 @@ struct PathParts {
 };
 [[nodiscard]] PathParts split_path(const std::string& path);
 
+/// How a file's bytes are written: as given, or gzip-compressed (what gzip, zcat, python's gzip module, python-can's
+/// LogReader and pandas read).
+enum class Encoding { plain, gzip };
+
 /// A file being written: PATH.partial until commit() renames it to PATH.
 class FileOutput {
 public:
   /// Opens PATH.partial in PATH's folder (which must exist, reached without a link). Throws std::runtime_error
-  /// naming the path and the system's reason.
-  explicit FileOutput(const std::string& path);
+  /// naming the path and the system's reason. PATH names the file as it is stored: ".gz" is the caller's to add.
+  explicit FileOutput(const std::string& path, Encoding encoding = Encoding::plain);
   /// Stays PATH.partial unless committed: the data is kept, its name says it is incomplete.
   ~FileOutput();
   FileOutput(const FileOutput&) = delete;
   FileOutput& operator=(const FileOutput&) = delete;
-  /// The descriptor to hand a child process as its output.
+  /// The descriptor to hand a child process as its output (a plain file's).
   [[nodiscard]] int descriptor() const { return fd_; }
   [[nodiscard]] const std::string& path() const { return path_; }
-  /// Writes all of `text`, unbuffered: callers gather their own. Throws naming the path and why (a full disk).
+  /// Writes all of `text`, unbuffered: callers gather their own (compressed, each write is flushed through). Throws
+  /// naming the path and why (a full disk).
   void write(std::string_view text);
-  /// Closes the file and renames it to its name. Throws std::runtime_error naming the path and why, then leaving
-  /// PATH.partial. Once only.
+  /// Closes the file (a compressed one's stream ended first) and renames it to its name. Throws std::runtime_error
+  /// naming the path and why, then leaving PATH.partial. Once only.
   void commit();
   /// Closes and removes the partial file: what was written is not worth keeping.
   void discard();
@@ -75,9 +85,31 @@ public:
   [[nodiscard]] const std::string& error() const { return error_; }
 
 private:
+  class Deflater;
+  /// Writes `bytes` as they are.
+  void write_bytes(std::string_view bytes);
+
   std::string path_, name_, partial_, error_;
   Descriptor folder_;
   int fd_ = -1;
+  std::unique_ptr<Deflater> deflater_; ///< gzip only
+};
+
+/// A file read as it is or, when it is gzip-compressed (told by its first bytes, as `zcat -f` does), decompressed:
+/// whatever reads a run's frames.log reads frames.log.gz alike. Seeking is to a position of the decompressed text.
+/// A damaged or cut-off compressed stream, and one that decompresses to more than `max_bytes`, throws
+/// std::runtime_error naming the path from the read that meets it (the stream's exceptions include badbit).
+class FileInput : public std::istream {
+public:
+  /// Throws std::runtime_error naming the path and the system's reason when it cannot be opened.
+  FileInput(const std::string& path, std::uintmax_t max_bytes);
+  ~FileInput() override;
+  FileInput(const FileInput&) = delete;
+  FileInput& operator=(const FileInput&) = delete;
+
+private:
+  class Buffer;
+  std::unique_ptr<Buffer> buffer_;
 };
 
 /// Writes `text` to `path` whole or not at all (FileOutput, committed; on failure the partial file is removed).

@@ -9,6 +9,7 @@
 #include "harness/readable.hpp"
 #include "harness/report.hpp"
 #include "harness/scenario_run.hpp"
+#include "model/file/input_file.hpp"
 #include "protocol/frame_log.hpp"
 #include "pta_version.hpp"
 
@@ -122,12 +123,12 @@ std::map<std::string, fs::path> scenario_folders(const fs::path& folder) {
   return scenarios;
 }
 
-bool same_bytes(const fs::path& a, const fs::path& b) {
-  std::ifstream in_a(a, std::ios::binary), in_b(b, std::ios::binary);
-  if (!in_a || !in_b) return false;
-  if (fs::file_size(a) != fs::file_size(b)) return false;
-  return std::equal(std::istreambuf_iterator<char>(in_a), std::istreambuf_iterator<char>(),
-                    std::istreambuf_iterator<char>(in_b));
+/// Whether two files hold the same text, each read decompressed when it is gzip (one run may have compressed).
+bool same_text(const std::string& a, const std::string& b) {
+  if (!fs::exists(a) || !fs::exists(b)) return false;
+  common::FileInput in_a = file::open_input(a), in_b = file::open_input(b);
+  using Bytes = std::istreambuf_iterator<char>;
+  return std::equal(Bytes(in_a), Bytes(), Bytes(in_b), Bytes());
 }
 
 std::string frame_text(const std::optional<protocol::LogEntry>& entry, std::int64_t first_us) {
@@ -139,13 +140,13 @@ std::string frame_text(const std::optional<protocol::LogEntry>& entry, std::int6
 /// The first frame where the two logs differ in time from their first frame, id or data (not the interface's name:
 /// a rig's can0 and the emulator's vcan0 carry the same frames).
 void compare_frames(ScenarioComparison& s) {
-  const fs::path a = fs::path(s.folder_a) / "frames.log", b = fs::path(s.folder_b) / "frames.log";
+  const std::string a = recorded_path(s.folder_a, frames_log_name), b = recorded_path(s.folder_b, frames_log_name);
   if (!fs::exists(a) || !fs::exists(b)) {
     s.frames_note = fmt::format("not compared: no frames.log in {}", fs::exists(a) ? "B" : "A");
     return;
   }
-  std::ifstream in_a(a), in_b(b);
-  protocol::FrameLogReader log_a(in_a, a.string()), log_b(in_b, b.string());
+  common::FileInput in_a = file::open_input(a), in_b = file::open_input(b);
+  protocol::FrameLogReader log_a(in_a, a), log_b(in_b, b);
   std::int64_t first_a = 0, first_b = 0;
   for (size_t line = 1;; ++line) {
     const std::optional<protocol::LogEntry> fa = log_a.next(), fb = log_b.next();
@@ -193,7 +194,8 @@ ScenarioComparison compare_scenario(const std::string& name, const fs::path* a, 
     return s;
   }
   compare_frames(s);
-  s.signals_identical = same_bytes(*a / "signals.csv", *b / "signals.csv");
+  s.signals_identical =
+      same_text(recorded_path(a->string(), signals_csv_name), recorded_path(b->string(), signals_csv_name));
   return s;
 }
 
@@ -219,7 +221,8 @@ std::string overlay_plots(const ScenarioComparison& s) {
   const auto keep = [&wanted](const std::string& column) {
     return std::find(wanted.begin(), wanted.end(), column) != wanted.end();
   };
-  const CsvTable a = read_csv(s.folder_a + "/signals.csv", keep), b = read_csv(s.folder_b + "/signals.csv", keep);
+  const CsvTable a = read_csv(recorded_path(s.folder_a, signals_csv_name), keep),
+                 b = read_csv(recorded_path(s.folder_b, signals_csv_name), keep);
   plot::Figure figure;
   figure.panel_height = 200.0;
   figure.shared_x = true;
@@ -279,8 +282,8 @@ std::string html_report(const Comparison& comparison) {
     }
     out << "</table>\n";
     if (s.signals_identical) out << "<p>signals.csv identical.</p>\n";
-    else if (!s.folder_a.empty() && !s.folder_b.empty() && fs::exists(s.folder_a + "/signals.csv") &&
-             fs::exists(s.folder_b + "/signals.csv"))
+    else if (!s.folder_a.empty() && !s.folder_b.empty() && fs::exists(recorded_path(s.folder_a, signals_csv_name)) &&
+             fs::exists(recorded_path(s.folder_b, signals_csv_name)))
       out << "<p>Signals of A (solid) and B (dashed).</p>\n" << overlay_plots(s) << "\n";
   }
   out << html_page_end;

@@ -6,6 +6,7 @@
 #include "harness/compensation_loop.hpp"
 #include "harness/diagnosis_files.hpp"
 #include "harness/interrupt.hpp"
+#include "harness/run.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -24,6 +25,7 @@ void add_compensate_command(CLI::App& app) {
   command->add_option("--out", request->out, "output folder (default out/compensate-SCENARIO-NAME)");
   command->add_flag("--inproc", request->inproc, "both runs in this process (lockstep, the project's controller)");
   command->add_flag("--rig", request->rig, "allow a rig target: drive real hardware");
+  command->add_flag("--compress", request->compress, compress_help);
   command
       ->add_option("--candidates", request->candidates,
                    "effects the diagnosis tries (default all): " + diagnose::candidate_list())

@@ -265,6 +265,7 @@ CompensateOutcome compensate(const CompensateRequest& request) {
   run.bin_dir = request.bin_dir;
   run.inproc = request.inproc;
   run.rig = request.rig;
+  run.compress = request.compress;
   // Each run into its folder, whole: a run cut short judges nothing.
   const auto run_into = [&](const std::string& name, const std::string& what) {
     run.out = o.out_dir + "/" + name;
@@ -276,7 +277,7 @@ CompensateOutcome compensate(const CompensateRequest& request) {
   const JunitSuite before_suite = run_into("before", "before compensation").suite;
 
   DiagnoseRequest diagnosis;
-  diagnosis.recording = o.out_dir + "/before/signals.csv";
+  diagnosis.recording = recorded_path(o.out_dir + "/before", signals_csv_name);
   diagnosis.plant = controller.model_path;
   diagnosis.out = o.out_dir + "/diagnosis";
   diagnosis.fit.candidates = request.candidates;
@@ -295,15 +296,16 @@ CompensateOutcome compensate(const CompensateRequest& request) {
     if (c.effect == "position_offset" && compensated(c.effect)) sensor.offset = c.value;
     if (c.effect == "position_sensor_lag" && compensated(c.effect)) sensor.lag = c.value;
   }
-  o.before = move_tracking(s, o.out_dir + "/before/signals.csv", sensor);
+  o.before = move_tracking(s, recorded_path(o.out_dir + "/before", signals_csv_name), sensor);
   o.rms_before = rms_over(o.before);
   if (s.target != Target::rig && has_faults(s)) {
     run.without_faults = true;
     (void)run_into("clean", "without the hidden effects");
     run.without_faults = false;
-    o.clean = move_tracking(s, o.out_dir + "/clean/signals.csv", {});
+    o.clean = move_tracking(s, recorded_path(o.out_dir + "/clean", signals_csv_name), {});
   } else if (s.target != Target::rig) {
-    o.clean = move_tracking(s, o.out_dir + "/before/signals.csv", {}); // it hides nothing: the run was clean
+    o.clean = move_tracking(s, recorded_path(o.out_dir + "/before", signals_csv_name),
+                            {}); // it hides nothing: the run was clean
   }
   o.rms_clean = rms_over(o.clean);
 
@@ -330,7 +332,7 @@ CompensateOutcome compensate(const CompensateRequest& request) {
                                                  " compensating what diagnosis/ found (docs/compensation.md)"));
     run.controller_file = controller_path;
     const RunOutcome after = run_into("after", "with compensation");
-    o.after = move_tracking(s, o.out_dir + "/after/signals.csv", sensor);
+    o.after = move_tracking(s, recorded_path(o.out_dir + "/after", signals_csv_name), sensor);
     o.rms_after = rms_over(o.after);
     std::vector<size_t> raised;
     for (size_t k = 0; k < o.before.size(); ++k)

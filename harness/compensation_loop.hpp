@@ -19,6 +19,7 @@ struct CompensateRequest {
   std::string bin_dir;                 ///< where pta-emulator and pta-controller are
   bool inproc = false;                 ///< both runs in this process
   bool rig = false;                    ///< a rig target may drive real hardware
+  bool compress = false;               ///< each run's frames.log and signals.csv gzip-compressed
   std::vector<std::string> candidates; ///< for the diagnosis; empty: all
   /// Each compensated value's departure from nominal reversed: the wrong sign forced, which the loop's check must
   /// catch (docs/compensation.md).

@@ -4,7 +4,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -76,10 +75,7 @@ std::string quantity_names(const std::string& name, const std::string& unit) {
 }
 
 CsvTable read_csv(const std::string& path, const std::function<bool(const std::string&)>& keep) {
-  if (const std::string problem = file::input_file_problem(path); !problem.empty())
-    throw std::runtime_error(path + ": " + problem);
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot be opened");
+  common::FileInput in = file::open_input(path);
   CsvTable table{path, {}, {}, 0};
   std::vector<bool> kept;
   std::string line;

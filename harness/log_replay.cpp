@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
 
 namespace pta::harness {
@@ -14,10 +13,7 @@ namespace pta::harness {
 using namespace protocol;
 
 RecordedLog read_recorded_log(const std::string& path) {
-  if (const std::string problem = file::input_file_problem(path); !problem.empty())
-    throw std::runtime_error(path + ": " + problem);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot be read");
+  common::FileInput in = file::open_input(path);
   RecordedLog log;
   log.path = path;
   std::int64_t first_stamp = 0;      // us

@@ -261,10 +261,10 @@ bool run_entries(std::vector<Entry>& entries, const NightlyOptions& options) {
       }
       const std::string folder = options.out + "/" + e.name;
       // A nightly that dies stops each run in order (SIGTERM), as an interrupt does.
-      e.process = std::make_unique<ChildProcess>(
-          "scenario " + e.name,
-          std::vector<std::string>{options.harness_program, e.loop ? "compensate" : "run", e.file, "--out", folder},
-          folder + ".log", 0, SIGTERM);
+      std::vector<std::string> arguments{options.harness_program, e.loop ? "compensate" : "run", e.file, "--out",
+                                         folder};
+      if (options.compress) arguments.emplace_back("--compress");
+      e.process = std::make_unique<ChildProcess>("scenario " + e.name, arguments, folder + ".log", 0, SIGTERM);
       if (!e.real_time) ++running;
     }
     for (Entry& e : entries)

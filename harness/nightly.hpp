@@ -16,6 +16,7 @@ struct NightlyOptions {
   std::string history;             ///< folder keeping each night's summaries; empty: no history
   int jobs = 1;                    ///< lockstep scenarios at once; the real-time ones run beside them
   int shard = 0, shards = 1;       ///< scenario file k (sorted) runs on the shard k % shards
+  bool compress = false;           ///< each run's frames.log and signals.csv gzip-compressed
   /// pta-harness, started as `run FILE --out DIR` for each scenario (`compensate FILE --out DIR` for a scenario that
   /// names what the compensation loop must find, docs/compensation.md).
   std::string harness_program;

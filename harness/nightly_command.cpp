@@ -5,6 +5,7 @@
 #include "common/file_output.hpp"
 #include "harness/commands.hpp"
 #include "harness/nightly.hpp"
+#include "harness/run.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -60,12 +61,13 @@ void add_nightly_command(CLI::App& app) {
               "folders of scenario files (*.yaml), each read flat; default: scenarios/ and scenarios/compensation/ "
               "here, else the installed library's")
           ->check(CLI::ExistingDirectory);
-  command
-      ->add_option("--merge", merge->shards,
-                   "merge the output folders of one night's shards (each a nightly's --out) into --out: one "
-                   "junit.xml and index.html, the night kept in --history; no scenario is run")
-      ->check(CLI::ExistingDirectory)
-      ->excludes(scenarios);
+  CLI::Option* merging =
+      command
+          ->add_option("--merge", merge->shards,
+                       "merge the output folders of one night's shards (each a nightly's --out) into --out: one "
+                       "junit.xml and index.html, the night kept in --history; no scenario is run")
+          ->check(CLI::ExistingDirectory)
+          ->excludes(scenarios);
   command
       ->add_option("--out", options->out,
                    "output folder: one folder per scenario, junit.xml, index.html, nightly.json (the last given wins: "
@@ -75,6 +77,7 @@ void add_nightly_command(CLI::App& app) {
   command->add_option("--history", options->history,
                       "keep each night's summaries in this folder (an artifact or cache of the CI job), plot every "
                       "check over the nights and warn of one that drifts beyond its own spread");
+  command->add_flag("--compress", options->compress, compress_help)->excludes(merging);
   command->add_option("--jobs", options->jobs, "lockstep scenarios at once (the real-time ones run beside them)")
       ->capture_default_str()
       ->check(program::within(1, 256, "scenarios"));

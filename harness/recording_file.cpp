@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <regex>
 #include <set>
@@ -54,7 +53,7 @@ diagnose::Recording read_csv_recording(const std::string& path) {
 /// real-time log's stamps carry the host's jitter, and counts from the first Sensor frame: a log's stamps are epoch
 /// times (candump -l, frames.log). Error, remote and CAN FD frames and those of
 /// other interfaces are counted in `content` and skipped.
-diagnose::Recording read_frame_log_recording(const std::string& path, std::ifstream& in, const std::string& interface,
+diagnose::Recording read_frame_log_recording(const std::string& path, std::istream& in, const std::string& interface,
                                              FrameLogContent& content) {
   diagnose::Recording r;
   r.source = path;
@@ -184,10 +183,14 @@ bool looks_like_yaml(const std::string& line) {
 } // namespace
 
 RecordingFile read_recording(const std::string& path, const std::string& interface) {
-  if (const std::string problem = file::input_file_problem(path); !problem.empty())
-    throw RecordingError(path + ": " + problem);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RecordingError(path + ": cannot be opened");
+  const auto open = [&path] {
+    try {
+      return file::open_input(path);
+    } catch (const std::runtime_error& e) {
+      throw RecordingError(e.what());
+    }
+  };
+  common::FileInput in = open();
   std::string first, content; // the first line that is not blank, and the first that is not a comment either
   for (std::string line; content.empty() && std::getline(in, line);) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -203,7 +206,6 @@ RecordingFile read_recording(const std::string& path, const std::string& interfa
     diagnose::Recording recording = read_frame_log_recording(path, in, interface, content);
     return {std::move(recording), std::move(content)};
   }
-  in.close();
   if (!interface.empty())
     throw RecordingError(path + ": --interface " + interface + " is for frame logs; this is a CSV recording");
   return {read_csv_recording(path), std::nullopt};

@@ -237,8 +237,8 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
                               : "fail\">INTERRUPTED")
       << "</span></h1>\n<p>" << escape(s.description) << "</p>\n<p>Scenario <code>" << escape(s.file) << "</code>; "
       << fmt::format("{:.4g} s emulated in {:.3g} s", r.emulated, r.wall_seconds) << "; " << r.frames
-      << " frames recorded (<a href=\"frames.log\">frames.log</a>, "
-      << "<a href=\"signals.csv\">signals.csv</a>).</p>\n";
+      << " frames recorded (<a href=\"" << escape(r.frames_file) << "\">" << escape(r.frames_file) << "</a>, <a href=\""
+      << escape(r.signals_file) << "\">" << escape(r.signals_file) << "</a>).</p>\n";
   if (r.interrupted_by != 0)
     out << "<p class=\"fail\">Run interrupted by " << escape(strsignal(r.interrupted_by))
         << ": the controller was stopped first and the rig recorded for " << safe_state_tail
@@ -273,8 +273,8 @@ void write_html_report(const std::string& folder, const Scenario& s, const RunRe
         << " (t = " << p.at << " s)</td></tr>\n";
   out << "</table>\n<h2>Signals</h2>\n";
   out << "<p>Each move's transition shaded blue and numbered; saturated periods red in the position plot; the checks' "
-         "limits dashed red, each failure marked with a cross. Drag to zoom, double-click to reset; signals.csv has "
-         "every period.</p>\n"
+         "limits dashed red, each failure marked with a cross. Drag to zoom, double-click to reset; "
+      << escape(r.signals_file) << " has every period.</p>\n"
       << plots << "\n";
   out << html_page_end;
   common::write_file(folder + "/report.html", out.str());

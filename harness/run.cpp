@@ -92,8 +92,9 @@ RunSetup prepare(const Scenario& s) {
 
 /// Where each complete row of the trace goes as the run records it: signals.csv, the checks, the report's rows.
 struct TraceOutputs final : TraceSink {
-  TraceOutputs(const Scenario& s, const std::string& signals_path, const std::vector<DefaultCheck>& defaults)
-      : signals(signals_path), checks(s, defaults), report(s.duration) {}
+  TraceOutputs(const Scenario& s, const std::string& signals_path, common::Encoding encoding,
+               const std::vector<DefaultCheck>& defaults)
+      : signals(signals_path, encoding), checks(s, defaults), report(s.duration) {}
   void add(const TraceRow& row) override {
     signals.add(row);
     checks.add(row);
@@ -111,7 +112,10 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   const std::unique_ptr<RunTarget> target = make_target(s, setup, options);
   RunResult result;
   result.started_at = epoch_now();
-  protocol::LogWriter log(options.out_dir + "/frames.log", "vcan0", result.started_at);
+  const common::Encoding encoding = options.compress ? common::Encoding::gzip : common::Encoding::plain;
+  result.frames_file = recorded_name(frames_log_name, options.compress);
+  result.signals_file = recorded_name(signals_csv_name, options.compress);
+  protocol::LogWriter log(options.out_dir + "/" + result.frames_file, "vcan0", result.started_at, encoding);
   // The checks the run needs whatever the scenario lists, with their default limits unless it sets its own.
   std::vector<DefaultCheck> defaults;
   const auto default_check = [&defaults](std::string_view kind, double limit, bool only_if_cut_short) {
@@ -123,7 +127,7 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   default_check(SafeStateWithin::kind.name, safe_state_default_limit, true);
   if (s.clock == Clock::real_time) default_check(RigResponsive::kind.name, rig_responsive_default_limit, false);
   default_check(ControllerResponsive::kind.name, controller_responsive_default_limit, false);
-  TraceOutputs outputs(s, options.out_dir + "/signals.csv", defaults);
+  TraceOutputs outputs(s, options.out_dir + "/" + result.signals_file, encoding, defaults);
   bool killed = false;
   auto last_progress = wall_start;
   Recorder recorder(s, setup.rig.settings.period, setup.controller_model, target->bus(), log, result, outputs,
@@ -231,6 +235,14 @@ emulator::RigDescription describe_rig(const Scenario& s, const model::Plant& rig
                              " m: the plant " + s.plant_path + " rests there at no pressure of its maps' range");
   rig.initial_pressure = *rest;
   return rig;
+}
+
+std::string recorded_name(const std::string& name, bool compressed) { return compressed ? name + ".gz" : name; }
+
+std::string recorded_path(const std::string& folder, const std::string& name) {
+  const std::string plain = folder + "/" + name, compressed = plain + ".gz";
+  std::error_code error;
+  return !fs::exists(plain, error) && fs::exists(compressed, error) ? compressed : plain;
 }
 
 double epoch_now() {

@@ -20,7 +20,20 @@ struct RunOptions {
   bool rig_allowed = false; ///< --rig
   std::string bus;          ///< emulator target: a bus to share instead of serving one (socketcan:vcan0, ...)
   bool progress = true;     ///< progress lines on stderr for runs longer than a few seconds
+  bool compress = false;    ///< --compress: frames.log and signals.csv written gzip-compressed, as NAME.gz
 };
+
+/// The files a run records in its folder (under NAME.gz when compressed).
+inline constexpr const char* frames_log_name = "frames.log";
+inline constexpr const char* signals_csv_name = "signals.csv";
+/// --compress, as run, compensate and the nightly offer it.
+inline constexpr const char* compress_help =
+    "write frames.log and signals.csv gzip-compressed (frames.log.gz, signals.csv.gz, about a sixth of the size); "
+    "diagnose, compare, replay, zcat, python-can and pandas read them as they are";
+/// The name a run records `name` under: NAME, or NAME.gz when compressed.
+[[nodiscard]] std::string recorded_name(const std::string& name, bool compressed);
+/// The recorded file `name` of the run folder `folder`: FOLDER/NAME.gz when only that exists, else FOLDER/NAME.
+[[nodiscard]] std::string recorded_path(const std::string& folder, const std::string& name);
 
 /// The process name of the build under test in reports (ProcessReport::name), whatever its executable.
 inline constexpr const char* controller_process_name = "controller build";
@@ -62,6 +75,7 @@ struct RunResult {
   double overruns = 0.0;
   double wall_seconds = 0.0;
   double started_at = 0.0; ///< s since the epoch (UTC), whole microseconds: the run's start, frames.log's time origin
+  std::string frames_file = frames_log_name, signals_file = signals_csv_name; ///< their names in the run folder
   std::uint64_t frames = 0;
   std::uint64_t sensor_frames_lost = 0; ///< missing from the sensor counter's sequence
   bool cut_short = false;               ///< ended before its duration: interrupted, a process ended, an error

@@ -71,6 +71,7 @@ void add_run_command(CLI::App& app) {
   command->add_flag("--without-faults", options->without_faults,
                     "run the scenario with its faults and hidden effects removed (emulator.effects, injections, "
                     "kill_controller_at): a scenario that still passes tests nothing");
+  command->add_flag("--compress", options->compress, compress_help);
   command->callback([options] {
     options->bin_dir = std::filesystem::path(own_executable()).parent_path().string();
     catch_interrupts();

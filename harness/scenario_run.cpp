@@ -58,6 +58,7 @@ RunOutcome run_and_report(const RunRequest& request) {
     run.rig_allowed = request.rig;
     run.bus = request.bus;
     run.progress = request.progress;
+    run.compress = request.compress;
     spdlog::info("{}: {:.1f} s against the {} ({})", scenario.name, scenario.duration,
                  scenario.target == Target::rig      ? "rig"
                  : scenario.target == Target::inproc ? "emulator in this process"

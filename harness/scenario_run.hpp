@@ -21,6 +21,7 @@ struct RunRequest {
   bool inproc = false;          ///< in this process (lockstep, the project's controller)
   bool without_faults = false;  ///< faults and hidden effects removed
   bool progress = true;         ///< progress lines for long runs
+  bool compress = false;        ///< frames.log and signals.csv gzip-compressed (NAME.gz)
 };
 
 struct RunOutcome {

@@ -102,8 +102,8 @@ struct SignalsCsv::Columns {
   ColumnText<csv_decimals(&ControllerStatusB::integrator_pressure)> integrator;
 };
 
-SignalsCsv::SignalsCsv(const std::string& path)
-    : path_(path), file_(path), columns_(std::make_unique<Columns>()), buffer_(buffer_size) {
+SignalsCsv::SignalsCsv(const std::string& path, common::Encoding encoding)
+    : path_(path), file_(path, encoding), columns_(std::make_unique<Columns>()), buffer_(buffer_size) {
   used_ = static_cast<size_t>(std::copy(header.begin(), header.end(), buffer_.data()) - buffer_.data());
 }
 

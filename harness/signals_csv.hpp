@@ -13,8 +13,9 @@ namespace pta::harness {
 
 class SignalsCsv {
 public:
-  /// Creates `path` and writes the header; throws std::runtime_error naming the file when it cannot be opened.
-  explicit SignalsCsv(const std::string& path);
+  /// Creates `path` and writes the header; throws std::runtime_error naming the file when it cannot be opened. With
+  /// Encoding::gzip the file is compressed.
+  explicit SignalsCsv(const std::string& path, common::Encoding encoding = common::Encoding::plain);
   ~SignalsCsv();
   SignalsCsv(const SignalsCsv&) = delete;
   SignalsCsv& operator=(const SignalsCsv&) = delete;

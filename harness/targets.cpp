@@ -34,8 +34,8 @@ constexpr double silence_limit = 5.0; // s of wall time without a sensor frame b
 class InprocTarget final : public RunTarget {
 public:
   InprocTarget(const Scenario& s, const RunSetup& setup, const RunOptions& options)
-      : scenario_(s), out_(options.out_dir), rig_(setup.rig_plant, setup.rig.settings),
-        state_(rig_.start(setup.rig.initial_pressure)),
+      : scenario_(s), frames_path_(options.out_dir + "/" + recorded_name(frames_log_name, options.compress)),
+        rig_(setup.rig_plant, setup.rig.settings), state_(rig_.start(setup.rig.initial_pressure)),
         controller_(setup.controller_model, setup.controller_file.settings), bus_name_(unique_bus_name()),
         emulator_bus_(open_transport(bus_name_)), controller_bus_(open_transport(bus_name_)),
         harness_bus_(open_transport(bus_name_)), rig_node_(rig_, state_, *emulator_bus_, false),
@@ -65,7 +65,7 @@ public:
     controller_killed_ = true;
     result.controller_stopped_at = now;
     result.processes.push_back({controller_process_name, "killed mid-run by the scenario (in-process: stopped)", true,
-                                now, out_ + "/frames.log", true});
+                                now, frames_path_, true});
   }
 
   void stop_controller(double now, RunResult& result) override {
@@ -74,7 +74,7 @@ public:
     controller_killed_ = true;
     result.controller_stopped_at = now;
     result.processes.push_back(
-        {controller_process_name, "stopped: the run was cut short (valve closed)", false, now, out_ + "/frames.log"});
+        {controller_process_name, "stopped: the run was cut short (valve closed)", false, now, frames_path_});
   }
 
   void finish(Recorder& recorder, RunResult&) override {
@@ -88,7 +88,7 @@ private:
   }
 
   const Scenario& scenario_;
-  std::string out_;
+  std::string frames_path_; ///< the run's frame log, which a stopped controller's report points at
   emulator::Rig rig_;
   emulator::RigState state_;
   controller::Controller controller_;

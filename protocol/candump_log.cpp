@@ -170,8 +170,8 @@ std::optional<LogEntry> parse_log_line(std::string_view line, std::string* error
   return entry;
 }
 
-LogWriter::LogWriter(const std::string& path, std::string_view interface, double time_origin)
-    : file_(path), path_(path), interface_(interface), time_origin_(time_origin),
+LogWriter::LogWriter(const std::string& path, std::string_view interface, double time_origin, common::Encoding encoding)
+    : file_(path, encoding), path_(path), interface_(interface), time_origin_(time_origin),
       prefix_(std::max(prefix_copy, log_prefix_room + interface.size())) {
   // Room for the longest line, with a prefix copied whole.
   buffer_.resize(std::max(buffer_size, prefix_.size() + frame_text_room));

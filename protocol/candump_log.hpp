@@ -54,8 +54,9 @@ class LogWriter {
 public:
   /// Lines of the bus `interface` (a recording is of one bus), each stamped `time_origin` + the time written: with the
   /// run's start as epoch time (s) the stamps are absolute, as candump -l writes them and log2asc expects. Throws
-  /// std::runtime_error naming the path when it cannot be opened.
-  LogWriter(const std::string& path, std::string_view interface, double time_origin = 0.0);
+  /// std::runtime_error naming the path when it cannot be opened. With Encoding::gzip the file is compressed.
+  LogWriter(const std::string& path, std::string_view interface, double time_origin = 0.0,
+            common::Encoding encoding = common::Encoding::plain);
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;

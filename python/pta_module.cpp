@@ -187,7 +187,7 @@ PYBIND11_MODULE(pta, m) {
   m.def(
       "run",
       [](const Path& scenario, const Path& out, bool inproc, const Path& controller_build, bool without_faults,
-         const std::string& bus, bool rig) {
+         const std::string& bus, bool rig, bool compress) {
         harness::RunRequest request;
         request.scenario = input(scenario);
         request.out = out.string();
@@ -197,6 +197,7 @@ PYBIND11_MODULE(pta, m) {
         request.bus = bus;
         request.rig = rig;
         request.progress = false;
+        request.compress = compress;
         request.bin_dir = programs_folder();
         harness::RunOutcome outcome;
         {
@@ -208,11 +209,12 @@ PYBIND11_MODULE(pta, m) {
         py::dict result = from_json(text_of(outcome.out_dir + "/summary.json"));
         result["out"] = outcome.out_dir;
         result["passed"] = outcome.result.passed();
-        result["signals"] = columns(outcome.out_dir + "/signals.csv");
+        result["signals"] = columns(outcome.out_dir + "/" + outcome.result.signals_file);
         return result;
       },
       py::arg("scenario"), py::kw_only(), py::arg("out") = "", py::arg("inproc") = false,
       py::arg("controller_build") = "", py::arg("without_faults") = false, py::arg("bus") = "", py::arg("rig") = false,
+      py::arg("compress") = false,
       "runs a scenario as `pta-harness run` and returns summary.json as a dict (verdict, checks with value, unit and "
       "limit) with 'passed', 'out' and 'signals' (signals.csv's columns as numpy arrays)");
 

@@ -1,6 +1,7 @@
 #include "model/file/input_file.hpp"
 
 #include <filesystem>
+#include <stdexcept>
 
 namespace pta::file {
 
@@ -18,6 +19,12 @@ std::string input_file_problem(const std::string& path) {
     return "is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_input_bytes) +
            " an input may have";
   return {};
+}
+
+common::FileInput open_input(const std::string& path) {
+  if (const std::string problem = input_file_problem(path); !problem.empty())
+    throw std::runtime_error(path + ": " + problem);
+  return common::FileInput(path, max_input_bytes);
 }
 
 } // namespace pta::file

@@ -1,6 +1,9 @@
 #pragma once
 // What every reader of a text input checks before it opens the file: a FIFO would block the reader for ever and a
-// device such as /dev/zero never ends, so only regular files of a bounded size are read.
+// device such as /dev/zero never ends, so only regular files of a bounded size are read; a gzip-compressed file is
+// read decompressed, to a bounded size too.
+
+#include "common/file_output.hpp"
 
 #include <cstdint>
 #include <string>
@@ -12,5 +15,9 @@ constexpr std::uintmax_t max_input_bytes = std::uintmax_t{1} << 30; ///< bytes (
 
 /// Why `path` cannot be read as an input ("" when it can): missing, not a regular file, or beyond max_input_bytes.
 [[nodiscard]] std::string input_file_problem(const std::string& path);
+
+/// `path` opened for reading, decompressed when it is gzip (a run's frames.log.gz): throws std::runtime_error
+/// "PATH: PROBLEM" when input_file_problem names one or it cannot be opened.
+[[nodiscard]] common::FileInput open_input(const std::string& path);
 
 } // namespace pta::file

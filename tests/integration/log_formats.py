@@ -6,11 +6,18 @@ with `python3 -m can.logconvert`. `pta-harness diagnose` of each names the same 
 `pta-harness replay --inproc` of each matches the build; the run's signals.csv names it too, within the stated
 uncertainty. A BLF file itself is refused by name (exit 2).
 
+The same run with --compress writes frames.log.gz and signals.csv.gz: gzip -t accepts them, python's gzip module and
+python-can's LogReader read the plain run's frames and signals from them, the report links them, `pta-harness compare`
+finds both runs' frames and signals identical, and diagnose and replay read them as they read frames.log (a log2asc
+file gzipped by python's gzip too); signals.csv.gz gives signals.csv's diagnosis exactly. A compressed log cut off or
+with a wrong check sum is refused, exit 2, saying which.
+
 A log as a rig writes it: frames.log with error frames (CAN_ERR_FLAG ids), remote requests and CAN FD lines added
 gives the same cause and counts each kind skipped (terminal and diagnosis.json); with the rig's Sensor frames also
 on a second interface it is refused naming both, and read with --interface, the other interface's frames counted.
 
 usage: log_formats.py WORK_DIR"""
+import gzip
 import json
 import os
 import re
@@ -56,6 +63,37 @@ logs = {"frames.log": frames_log}
 subprocess.run(["log2asc", "-I", frames_log, "-O", os.path.join(folder, "log2asc.asc"), "vcan0"], check=True)
 logs["log2asc ASC"] = os.path.join(folder, "log2asc.asc")
 messages = list(can.LogReader(frames_log))
+
+# The same run, compressed.
+packed = os.path.join(folder, "run-compressed")
+run = harness("run", "--inproc", "--compress", os.path.join(folder, "hidden_leak.yaml"), "--out", packed)
+gz_log, gz_csv = os.path.join(packed, "frames.log.gz"), os.path.join(packed, "signals.csv.gz")
+check(run.returncode == 0 and os.path.exists(gz_log) and os.path.exists(gz_csv) and
+      not any(os.path.exists(os.path.join(packed, name)) for name in ("frames.log", "signals.csv")),
+      f"--compress writes frames.log.gz and signals.csv.gz only: exit {run.returncode}")
+if not os.path.exists(gz_log) or not os.path.exists(gz_csv):
+    sys.exit(f"FAILED: no compressed run to read: {run.stderr[-800:]}")
+plain_bytes = sum(os.path.getsize(os.path.join(folder, "run", n)) for n in ("frames.log", "signals.csv"))
+packed_bytes = os.path.getsize(gz_log) + os.path.getsize(gz_csv)
+print(f"frames.log + signals.csv: {plain_bytes} bytes plain, {packed_bytes} compressed")
+check(subprocess.run(["gzip", "-t", gz_log, gz_csv]).returncode == 0, "gzip -t accepts both")
+with gzip.open(gz_csv, "rt") as packed_csv:
+    check(packed_csv.read() == open(os.path.join(folder, "run", "signals.csv")).read(),
+          "python's gzip reads signals.csv.gz as the plain run's signals.csv")
+relative = lambda ms: [(round(m.timestamp - ms[0].timestamp, 6), m.arbitration_id, bytes(m.data)) for m in ms]
+check(relative(list(can.LogReader(gz_log))) == relative(messages),
+      "python-can's LogReader reads frames.log.gz as the plain run's frames.log")
+report = open(os.path.join(packed, "report.html")).read()
+check('href="frames.log.gz"' in report and 'href="signals.csv.gz"' in report, "the report links the compressed files")
+compared = harness("compare", os.path.join(folder, "run"), packed, "--out", os.path.join(folder, "compare"))
+summary = json.load(open(os.path.join(folder, "compare", "summary.json"))) if compared.returncode == 0 else {}
+same = [(s["frames"]["identical"], s["signals_identical"]) for s in summary.get("scenarios", [])]
+check(compared.returncode == 0 and same == [(True, True)],
+      f"compare of the plain and the compressed run: identical frames and signals: exit {compared.returncode}, {same}")
+logs["frames.log.gz (--compress)"] = gz_log
+with open(logs["log2asc ASC"], "rb") as asc, gzip.open(os.path.join(folder, "log2asc.asc.gz"), "wb") as out:
+    out.write(asc.read())
+logs["log2asc ASC, gzip"] = os.path.join(folder, "log2asc.asc.gz")
 for label, name, writer in (("python-can ASC", "python-can.asc", can.ASCWriter),
                             ("python-can TRC", "python-can.trc", can.TRCWriter),
                             ("python-can candump", "python-can.log", can.CanutilsLogWriter),
@@ -96,6 +134,19 @@ from_csv = re.findall(r"^cause: (\w+) = (\S+) \+- (\S+)", csv.stdout, re.M)
 check([n for n, *_ in from_csv] == [n for n, *_ in reference] and all(
     abs(float(a) - float(b)) <= max(float(u), float(w)) for (_, a, u), (_, b, w) in zip(from_csv, reference)),
     f"signals.csv gives the causes of frames.log within their uncertainty: {from_csv} against {reference}")
+packed = harness("diagnose", gz_csv, "--plant", PLANT, "--out", os.path.join(folder, "diagnose-csv-gz"))
+check(re.findall(r"^cause: (\w+) = (\S+) \+- (\S+)", packed.stdout, re.M) == from_csv,
+      f"signals.csv.gz gives signals.csv's diagnosis: exit {packed.returncode}")
+gz_bytes = open(gz_log, "rb").read()
+for label, name, data, says in (
+        ("cut off", "cut.log.gz", gz_bytes[:len(gz_bytes) // 2], "the compressed data ends early"),
+        ("with a wrong check sum", "damaged.log.gz", gz_bytes[:-8] + bytes(b ^ 0xFF for b in gz_bytes[-8:-4]) +
+         gz_bytes[-4:], "the compressed data is damaged: incorrect data check")):
+    open(os.path.join(folder, name), "wb").write(data)
+    refused = harness("diagnose", os.path.join(folder, name), "--plant", PLANT, "--out",
+                      os.path.join(folder, "diagnose-" + name))
+    check(refused.returncode == 2 and f"{name}: {says}" in refused.stderr,
+          f"a compressed log {label} is refused saying so: exit {refused.returncode}: {refused.stderr.strip()[-300:]}")
 check(re.search(r"period 0.001 s", open(os.path.join(folder, "diagnose-frames-log", "report.html")).read()) is not None,
       "frames.log of a 1 kHz run is read at a period of exactly 0.001 s")
 with Browser() as browser:

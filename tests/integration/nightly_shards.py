@@ -4,7 +4,8 @@ one that does not load, one that loads but cannot start): the verdict and exit c
 against tests/junit/junit.xsd by xmllint; failures and errors apart, as a CI server shows them; counts that add up;
 testcase times; timestamp and hostname), the index page's links, and GoogleTest's
 sharding (GTEST_TOTAL_SHARDS, GTEST_SHARD_INDEX, GTEST_SHARD_STATUS_FILE): the shards split the scenarios without
-overlap or gap, and a bad shard index is refused. Then the order of starting: a real-time scenario runs beside the
+overlap or gap, and a bad shard index is refused; the shards run with --compress, and each run they ran recorded
+frames.log.gz and signals.csv.gz (the whole nightly, without it, plain files). Then the order of starting: a real-time scenario runs beside the
 lockstep ones (it waits on the clock, not on a core), and the lockstep ones start longest first.
 
 usage: nightly_shards.py WORK_DIR"""
@@ -28,11 +29,11 @@ def check(condition, message):
     ok &= condition
 
 
-def nightly(out, **shards):
+def nightly(out, *options, **shards):
     env = {k: v for k, v in os.environ.items() if not k.startswith("GTEST_")}
     env.update({k: str(v) for k, v in shards.items()})
-    run = subprocess.run([f"{BUILD}/bin/pta-harness", "nightly", "--scenarios", SCENARIOS, "--out", out, "--jobs", "2"],
-                         capture_output=True, text=True, timeout=300, env=env)
+    run = subprocess.run([f"{BUILD}/bin/pta-harness", "nightly", "--scenarios", SCENARIOS, "--out", out, "--jobs", "2",
+                          *options], capture_output=True, text=True, timeout=300, env=env)
     return run
 
 
@@ -91,6 +92,7 @@ index = open(os.path.join(whole, "index.html")).read()
 links = set(re.findall(r'href="([^"]+)/report.html"', index))
 check(links == {"quick_pass", "quick_fail", "quick_expected_failure"}, f"the index links each run's report: {links}")
 check(all(os.path.exists(os.path.join(whole, link, "report.html")) for link in links), "the linked reports exist")
+check(all(os.path.exists(os.path.join(whole, link, "frames.log")) for link in links), "without --compress, frames.log")
 
 seen = []
 for index_ in range(3):
@@ -98,8 +100,12 @@ for index_ in range(3):
     status = os.path.join(WORK, f"nightly-shard-{index_}.status")
     if os.path.exists(status):
         os.remove(status)
-    run = nightly(out, GTEST_TOTAL_SHARDS=3, GTEST_SHARD_INDEX=index_, GTEST_SHARD_STATUS_FILE=status)
+    run = nightly(out, "--compress", GTEST_TOTAL_SHARDS=3, GTEST_SHARD_INDEX=index_, GTEST_SHARD_STATUS_FILE=status)
     shard = suites(out)
+    recorded = {name: sorted(f for f in os.listdir(os.path.join(out, name)) if f.startswith(("frames", "signals")))
+                for name in shard if os.path.exists(os.path.join(out, name, "report.html"))}
+    check(all(files == ["frames.log.gz", "signals.csv.gz"] for files in recorded.values()),
+          f"shard {index_}'s runs recorded compressed: {recorded}")
     check(os.path.exists(status), f"shard {index_} touched GTEST_SHARD_STATUS_FILE")
     expected_code = 1 if {"quick_fail", "quick_broken", "quick_cannot_start"} & set(shard) else 0
     check(run.returncode == expected_code, f"shard {index_}: {sorted(shard)}, exit {run.returncode}")

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """`import pta` as a Python user expects it (issue 36): path-like arguments, FileNotFoundError for a missing file and
-ValueError for a bad one, log levels checked, a repr, package metadata, and Ctrl-C stopping a run in order: the run's
-folder ends as an interrupted run's does (summary.json: verdict "interrupted", before the scenario's end) and the
-caller gets KeyboardInterrupt."""
+ValueError for a bad one, log levels checked, a repr, package metadata, compress=True giving the plain run's signals,
+and Ctrl-C stopping a run in order: the run's folder ends as an interrupted run's does (summary.json: verdict
+"interrupted", before the scenario's end) and the caller gets KeyboardInterrupt."""
 import importlib.metadata
 import json
 import os
@@ -47,9 +47,12 @@ if pta.load_controller(SOURCE / "scenarios/controllers/paper.yaml")["control_per
 if pta.load_scenario(fig7)["name"] != "paper_fig7":
     fail("load_scenario of a pathlib.Path")
 run_a = pta.run(fig7, inproc=True, out=work / "a")
-run_b = pta.run(str(fig7), inproc=True, out=str(work / "b"))
+run_b = pta.run(str(fig7), inproc=True, out=str(work / "b"), compress=True)
 if run_a["verdict"] != "pass" or pta.compare(work / "a", work / "b", out=work / "compare")["worse"]:
     fail("run and compare on pathlib.Path arguments")
+if not (work / "b/signals.csv.gz").exists() or any((run_a["signals"][k] != run_b["signals"][k]).any()
+                                                    for k in run_a["signals"]):
+    fail("pta.run(compress=True): no signals.csv.gz, or its signals differ from the plain run's")
 
 missing = work / "no-such.yaml"
 for call in (lambda: pta.load_plant(missing), lambda: pta.load_scenario(missing), lambda: pta.run(missing),

@@ -1,5 +1,6 @@
-// Files inside their folder, through no symbolic link, complete or not at all; an output folder holds only its
-// command's files (common/file_output, harness/output_folder; docs/security.md).
+// Files inside their folder, through no symbolic link, complete or not at all, gzip-compressed on request and read
+// back alike; an output folder holds only its command's files (common/file_output, harness/output_folder;
+// docs/security.md).
 #include "common/file_output.hpp"
 #include "harness/output_folder.hpp"
 
@@ -12,6 +13,8 @@
 namespace {
 
 namespace fs = std::filesystem;
+using pta::common::Encoding;
+using pta::common::FileInput;
 using pta::common::FileOutput;
 using pta::common::write_file;
 using pta::harness::OutputFolder;
@@ -101,6 +104,93 @@ TEST(FileOutput, AppendKeepsTheFirstFailureAndLeavesThePartialFile) {
   out.append("after the end\n");
   EXPECT_NE(out.error().find("signals.csv: writing failed"), std::string::npos) << out.error();
   EXPECT_EQ(text_of(place.folder / "signals.csv"), "a\n");
+}
+
+/// All of a file's text through FileInput (decompressed when it is gzip), or the first error's message after it.
+std::string read_back(const fs::path& path, std::uintmax_t max_bytes = 1 << 30) {
+  FileInput in(path.string(), max_bytes);
+  std::string text;
+  try {
+    for (std::string line; std::getline(in, line);) text += line + "\n";
+  } catch (const std::runtime_error& e) {
+    text += std::string("ERROR ") + e.what();
+  }
+  return text;
+}
+
+/// Lines enough to fill several of the compressor's output chunks.
+std::string many_lines() {
+  std::string text;
+  for (int k = 0; k < 40000; ++k) text += "(" + std::to_string(k * 977 % 100003) + ".000000) vcan0 100#0102\n";
+  return text;
+}
+
+TEST(FileOutput, GzipIsWhatGzipReadsAndReadsBackAsWritten) {
+  const Place place("gzip");
+  fs::create_directories(place.folder);
+  const fs::path file = place.folder / "frames.log.gz";
+  const std::string text = many_lines();
+  FileOutput out(file.string(), Encoding::gzip);
+  out.write(text.substr(0, 1000));
+  out.write(text.substr(1000));
+  out.commit();
+  const std::string bytes = text_of(file);
+  ASSERT_GE(bytes.size(), 2U);
+  EXPECT_EQ(bytes.substr(0, 2), "\x1f\x8b"); // gzip's magic
+  EXPECT_LT(bytes.size(), text.size() / 3);
+  EXPECT_EQ(read_back(file), text);
+}
+
+TEST(FileOutput, EachGzipWriteCanBeReadBackBeforeTheStreamEnds) {
+  const Place place("gzip_partial");
+  fs::create_directories(place.folder);
+  const fs::path file = place.folder / "signals.csv.gz";
+  {
+    FileOutput out(file.string(), Encoding::gzip);
+    out.write("t_s,z_m\n0,0.018\n");
+  } // a writer killed before its end: the partial file holds the write, flushed through, without gzip's trailer
+  EXPECT_EQ(read_back(place.folder / "signals.csv.gz.partial"),
+            "t_s,z_m\n0,0.018\nERROR " + file.string() +
+                ".partial: the compressed data ends early (a file cut off, or still being written); `zcat` "
+                "recovers what it holds");
+}
+
+TEST(FileInput, APlainFileIsReadAsItIsAndRereadFromTheStart) {
+  const Place place("plain");
+  fs::create_directories(place.folder);
+  for (const Encoding encoding : {Encoding::plain, Encoding::gzip}) {
+    const fs::path file = place.folder / (encoding == Encoding::gzip ? "a.csv.gz" : "a.csv");
+    FileOutput out(file.string(), encoding);
+    out.write("first\nsecond\n");
+    out.commit();
+    FileInput in(file.string(), 1 << 20);
+    std::string line;
+    ASSERT_TRUE(std::getline(in, line));
+    EXPECT_EQ(in.tellg(), 6);
+    in.seekg(0);
+    ASSERT_TRUE(std::getline(in, line));
+    EXPECT_EQ(line, "first") << file;
+  }
+}
+
+TEST(FileInput, DamagedOrOversizedCompressedDataIsRefusedNamingTheFile) {
+  const Place place("damaged");
+  fs::create_directories(place.folder);
+  const fs::path file = place.folder / "frames.log.gz";
+  FileOutput out(file.string(), Encoding::gzip);
+  out.write(many_lines());
+  out.commit();
+  EXPECT_NE(read_back(file, 100000)
+                .find(file.string() + ": decompresses to more than the 100000 bytes an input may "
+                                      "have"),
+            std::string::npos);
+  std::string bytes = text_of(file);
+  for (size_t k = bytes.size() / 2; k < bytes.size() / 2 + 16; ++k) bytes[k] = static_cast<char>(~bytes[k]);
+  write_file(file.string(), bytes);
+  const std::string damaged = read_back(file);
+  EXPECT_NE(damaged.find(file.string() + ": the compressed data is damaged: "), std::string::npos) << damaged;
+  EXPECT_EQ(damaged.find("<fd:"), std::string::npos) << damaged;
+  EXPECT_THROW(FileInput((place.folder / "none").string(), 1), std::runtime_error);
 }
 
 TEST(OutputFolder, AnEarlierRunsFilesAreRemovedAndLinksNotFollowed) {
