@@ -1,15 +1,11 @@
+add_subdirectory(report)
+
 add_library(pta_harness_lib csv.cpp open_loop.cpp closed_loop.cpp reference_moves.cpp scenario.cpp checks.cpp
-            child_process.cpp interrupt.cpp run.cpp targets.cpp recorder.cpp signals_csv.cpp escape.cpp readable.cpp plot.cpp report_trace.cpp output_folder.cpp html_page.cpp report.cpp qualify.cpp recording_file.cpp log_replay.cpp
+            child_process.cpp interrupt.cpp run.cpp targets.cpp recorder.cpp signals_csv.cpp report_trace.cpp output_folder.cpp report.cpp qualify.cpp recording_file.cpp log_replay.cpp
             diagnosis_files.cpp scenario_run.cpp nightly.cpp nightly_history.cpp file_digest.cpp replay_run.cpp
-            compensation_loop.cpp compare.cpp ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp)
-# What every report page inlines to draw its plots (html_page.cpp): uPlot and harness/plot.js.
-include(${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake)
-pta_embed_text(${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp NAMESPACE pta::harness::page_assets
-               uplot_js ${PROJECT_SOURCE_DIR}/third_party/uplot/uPlot.iife.min.js
-               uplot_css ${PROJECT_SOURCE_DIR}/third_party/uplot/uPlot.min.css
-               plot_js ${CMAKE_CURRENT_SOURCE_DIR}/plot.js)
+            compensation_loop.cpp compare.cpp)
 add_dependencies(pta_harness_lib pta_version_header) # report.cpp and compensation_loop.cpp write the version and commit
-target_link_libraries(pta_harness_lib PUBLIC pta_model pta_controller pta_controller_file pta_controller_node
+target_link_libraries(pta_harness_lib PUBLIC pta_report pta_model pta_controller pta_controller_file pta_controller_node
                       pta_plant_file pta_transport pta_rig pta_rig_node pta_emulator_command_line pta_plant_effects pta_diagnose spdlog::spdlog
                       nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 

@@ -7,11 +7,11 @@
 #include "diagnose/diagnose.hpp"
 #include "emulator/command_line.hpp"
 #include "emulator/plant_effects.hpp"
-#include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
-#include "harness/plot.hpp"
 #include "harness/recording_file.hpp"
 #include "harness/report.hpp"
+#include "harness/report/html_page.hpp"
+#include "harness/report/plot.hpp"
 #include "model/file/plant_file.hpp"
 
 #include <fmt/format.h>

@@ -2,12 +2,12 @@
 #include "common/file_output.hpp"
 
 #include "harness/child_process.hpp"
-#include "harness/escape.hpp"
-#include "harness/html_page.hpp"
 #include "harness/interrupt.hpp"
 #include "harness/nightly_history.hpp"
 #include "harness/output_folder.hpp"
 #include "harness/report.hpp"
+#include "harness/report/escape.hpp"
+#include "harness/report/html_page.hpp"
 #include "harness/run.hpp"
 #include "harness/scenario.hpp"
 

@@ -2,10 +2,10 @@
 
 #include "common/file_output.hpp"
 #include "common/text_digits.hpp"
-#include "harness/escape.hpp"
-#include "harness/plot.hpp"
-#include "harness/readable.hpp"
 #include "harness/report.hpp"
+#include "harness/report/escape.hpp"
+#include "harness/report/plot.hpp"
+#include "harness/report/readable.hpp"
 #include "model/file/strict_yaml.hpp"
 
 #include <fmt/format.h>

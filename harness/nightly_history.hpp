@@ -24,8 +24,8 @@ struct CheckHistory {
 inline constexpr size_t nights_for_drift = 2;
 
 /// Tonight's value against the nights before (oldest first): beyond their mean by more than 3 standard deviations
-/// (and a relative 1e-9, the text's rounding), in words with the values as people read them (harness/readable.hpp,
-/// at the scale `scale`); "" within it or with fewer than nights_for_drift before.
+/// (and a relative 1e-9, the text's rounding), in words with the values as people read them
+/// (harness/report/readable.hpp, at the scale `scale`); "" within it or with fewer than nights_for_drift before.
 [[nodiscard]] std::string drift_of(const std::vector<double>& before, double tonight, const std::string& unit,
                                    double scale);
 

@@ -4,11 +4,11 @@
 #include "common/file_output.hpp"
 #include "common/text_digits.hpp"
 #include "harness/commands.hpp"
-#include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
-#include "harness/plot.hpp"
 #include "harness/qualify.hpp"
 #include "harness/report.hpp"
+#include "harness/report/html_page.hpp"
+#include "harness/report/plot.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/file/strict_yaml.hpp"
 

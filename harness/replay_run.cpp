@@ -5,11 +5,11 @@
 #include "controller/file/controller_file.hpp"
 #include "controller/node.hpp"
 #include "harness/child_process.hpp"
-#include "harness/html_page.hpp"
 #include "harness/log_replay.hpp"
 #include "harness/output_folder.hpp"
-#include "harness/plot.hpp"
 #include "harness/report.hpp"
+#include "harness/report/html_page.hpp"
+#include "harness/report/plot.hpp"
 #include "harness/scenario.hpp"
 #include "model/file/plant_file.hpp"
 

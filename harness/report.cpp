@@ -2,8 +2,8 @@
 #include "common/file_output.hpp"
 #include "harness/check_kinds.hpp"
 #include "harness/checks.hpp"
-#include "harness/html_page.hpp"
 #include "harness/output_folder.hpp"
+#include "harness/report/html_page.hpp"
 
 #include "common/text_digits.hpp"
 #include "pta_version.hpp"

@@ -2,7 +2,7 @@
 // Reports of one run in its output folder: junit.xml (one testcase per check, classname = scenario), summary.json,
 // and report.html (plots like the paper's Fig. 7 as inline SVG, the check table, the processes).
 
-#include "harness/escape.hpp"
+#include "harness/report/escape.hpp"
 #include "harness/run.hpp"
 
 #include <nlohmann/json.hpp>

@@ -5,7 +5,7 @@
 // plot's pixel column spans about two slices, so every peak and saturation shows as in full, and an hour's run
 // holds as few rows as a minute's. The full-rate data is in signals.csv.
 
-#include "harness/plot.hpp"
+#include "harness/report/plot.hpp"
 #include "harness/scenario.hpp"
 #include "harness/trace.hpp"
 
@@ -24,8 +24,8 @@ public:
   explicit ReportTrace(double duration) : slice_(duration / slices) {}
   void add(const TraceRow& row) override;
   /// Plots like the paper's Fig. 7 (position, pressure, mass flow and valve over emulated time) and the tracking
-  /// error, as one figure (harness/plot.hpp): each check's limit drawn where it is a level of a plotted quantity, each
-  /// failed check marked where and when it failed.
+  /// error, as one figure (harness/report/plot.hpp): each check's limit drawn where it is a level of a plotted
+  /// quantity, each failed check marked where and when it failed.
   [[nodiscard]] std::string html(const Scenario& scenario, const std::vector<CheckResult>& checks) const;
   /// The kept rows, in time order (the slice being gathered included).
   [[nodiscard]] std::vector<TraceRow> rows() const;

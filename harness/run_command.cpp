@@ -8,6 +8,7 @@
 #include "harness/report.hpp"
 #include "harness/run.hpp"
 #include "harness/scenario_run.hpp"
+#include "protocol/transport.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -64,8 +65,8 @@ void add_run_command(CLI::App& app) {
                    "controller file to run the scenario with (overrides the scenario's controller)")
       ->check(CLI::ExistingFile);
   command->add_option("--bus", options->bus,
-                      "emulator target: run on this bus instead of the one the harness serves (socketcan:vcan0, "
-                      "socketcand://HOST:PORT/CHANNEL)");
+                      "emulator target: run on this bus instead of the one the harness serves (" +
+                          protocol::transport_syntax(true) + ")");
   command->add_flag("--inproc", options->inproc,
                     "run an emulator scenario in this process (lockstep, the project's controller): fast sweeps");
   command->add_flag("--without-faults", options->without_faults,

@@ -6,14 +6,15 @@
 
 #include "harness/check_kinds.hpp"
 
-#include "harness/escape.hpp"
 #include "harness/file_digest.hpp"
+#include "harness/report/escape.hpp"
 
 #include "emulator/plant_effects.hpp"
 
 #include "common/text_digits.hpp"
 #include "emulator/rig.hpp"
 #include "model/file/strict_yaml.hpp"
+#include "protocol/transport.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -223,7 +224,12 @@ Scenario load_scenario(const std::string& path) {
   const std::string target = root.text("target", "emulator");
   if (const auto named = named_value(target, {Target::emulator, Target::inproc, Target::rig})) s.target = *named;
   else root.fail("target", "must be emulator, inproc or rig (got '" + target + "')");
-  if (s.target == Target::rig) s.rig_transport = root.text("rig_transport");
+  if (s.target == Target::rig) {
+    s.rig_transport = root.text("rig_transport");
+    const protocol::TransportKind* kind = protocol::find_transport_kind(s.rig_transport);
+    if (kind == nullptr || !kind->between_processes)
+      root.fail("rig_transport", "must be " + protocol::transport_syntax(true) + " (got '" + s.rig_transport + "')");
+  }
   const std::string clock = root.text("clock", "lockstep");
   if (const auto named = named_value(clock, {Clock::lockstep, Clock::real_time})) s.clock = *named;
   else root.fail("clock", "must be lockstep or real_time (got '" + clock + "')");

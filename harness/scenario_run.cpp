@@ -1,7 +1,7 @@
 #include "harness/scenario_run.hpp"
 
-#include "harness/escape.hpp"
 #include "harness/output_folder.hpp"
+#include "harness/report/escape.hpp"
 
 #include <spdlog/spdlog.h>
 

@@ -277,26 +277,69 @@ private:
   size_t read_ = 0; ///< frames of inbox_ already received
 };
 
+/// HOST:PORT/CHANNEL, the port socketcand's own when left out.
+std::unique_ptr<Transport> open_socketcand(const std::string& address, const TransportOptions& options) {
+  const size_t slash = address.find('/');
+  const size_t colon = address.rfind(':', slash);
+  if (slash == std::string::npos || slash + 1 == address.size())
+    throw std::invalid_argument("needs a channel: socketcand://HOST:PORT/CHANNEL");
+  const std::string host = address.substr(0, colon == std::string::npos ? slash : colon);
+  const std::string port = colon == std::string::npos ? std::to_string(socketcand::default_port)
+                                                      : address.substr(colon + 1, slash - colon - 1);
+  return std::make_unique<SocketcandClient>(host, port, address.substr(slash + 1), options);
+}
+
+constexpr TransportKind kinds[] = {
+    {.scheme = "socketcan:",
+     .address = "IFACE",
+     .description = "a CAN_RAW socket on a kernel's CAN interface (the rig's can0, a vcan)",
+     .between_processes = true,
+     .open = [](const std::string& address, const TransportOptions&) -> std::unique_ptr<Transport> {
+       if (address.empty()) throw std::invalid_argument("needs an interface: socketcan:IFACE");
+       return std::make_unique<SocketCanTransport>(address);
+     }},
+    {.scheme = "socketcand://",
+     .address = "HOST:PORT/CHANNEL",
+     .description = "a client of a socketcand server (a rig's CAN on another host, or pta-bus)",
+     .between_processes = true,
+     .open = open_socketcand},
+    {.scheme = "inproc:",
+     .address = "NAME",
+     .description = "an in-process bus, every node in one thread (tests, lockstep runs in process)",
+     .between_processes = false,
+     .open = [](const std::string& address, const TransportOptions&) -> std::unique_ptr<Transport> {
+       return std::make_unique<InprocTransport>(address);
+     }},
+};
+
 } // namespace
 
+std::span<const TransportKind> transport_kinds() { return kinds; }
+
+std::string transport_syntax(bool between_processes_only) {
+  std::vector<std::string> specs;
+  for (const TransportKind& kind : kinds)
+    if (kind.between_processes || !between_processes_only)
+      specs.push_back(std::string(kind.scheme) + std::string(kind.address));
+  std::string text;
+  for (size_t k = 0; k < specs.size(); ++k) text += (k == 0 ? "" : k + 1 == specs.size() ? " or " : ", ") + specs[k];
+  return text;
+}
+
+const TransportKind* find_transport_kind(std::string_view spec) {
+  for (const TransportKind& kind : kinds)
+    if (spec.starts_with(kind.scheme)) return &kind;
+  return nullptr;
+}
+
 std::unique_ptr<Transport> open_transport(const std::string& spec, const TransportOptions& options) {
-  if (spec.rfind("socketcan:", 0) == 0 && spec.size() > 10)
-    return std::make_unique<SocketCanTransport>(spec.substr(10));
-  if (spec.rfind("inproc:", 0) == 0) return std::make_unique<InprocTransport>(spec.substr(7));
-  const std::string scheme = "socketcand://";
-  if (spec.rfind(scheme, 0) == 0) {
-    const std::string rest = spec.substr(scheme.size());
-    const size_t slash = rest.find('/');
-    const size_t colon = rest.rfind(':', slash);
-    if (slash == std::string::npos || slash + 1 == rest.size())
-      throw std::invalid_argument("transport '" + spec + "': needs a channel: socketcand://HOST:PORT/CHANNEL");
-    const std::string host = rest.substr(0, colon == std::string::npos ? slash : colon);
-    const std::string port = colon == std::string::npos ? std::to_string(socketcand::default_port)
-                                                        : rest.substr(colon + 1, slash - colon - 1);
-    return std::make_unique<SocketcandClient>(host, port, rest.substr(slash + 1), options);
+  const TransportKind* kind = find_transport_kind(spec);
+  if (kind == nullptr) throw std::invalid_argument("transport '" + spec + "': expected " + transport_syntax());
+  try {
+    return kind->open(spec.substr(kind->scheme.size()), options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("transport '" + spec + "': " + e.what());
   }
-  throw std::invalid_argument("transport '" + spec +
-                              "': expected socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME");
 }
 
 } // namespace pta::protocol

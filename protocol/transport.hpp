@@ -1,9 +1,6 @@
 #pragma once
-// One interface for every way onto the bus, chosen by a string:
-//
-//   socketcan:IFACE                 CAN_RAW socket (the rig, vcan)
-//   socketcand://HOST:PORT/CHANNEL  client of a socketcand server (a rig's CAN on another host, or pta-bus)
-//   inproc:NAME                     in-process bus, every node in one thread: for tests and lockstep runs
+// One interface for every way onto the bus, chosen by a string whose scheme names a row of transport_kinds():
+// socketcan:IFACE, socketcand://HOST:PORT/CHANNEL, inproc:NAME. Help texts, errors and docs are made from the rows.
 //
 // Like a CAN controller, a node does not receive its own frames; every other node on the bus does. A transport is
 // used from one thread.
@@ -15,7 +12,9 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 
 namespace pta::protocol {
 
@@ -52,6 +51,26 @@ bool busy_wait(std::chrono::duration<double> busy_poll, std::chrono::steady_cloc
     if (std::chrono::steady_clock::now() >= end) return ready();
   return true;
 }
+
+/// One way onto the bus: a spec is its scheme followed by its address. No member has a default, so that a row of the
+/// table that leaves one out does not compile (-Wmissing-field-initializers, -Werror).
+struct TransportKind {
+  std::string_view scheme;      ///< the spec's prefix: "socketcan:"
+  std::string_view address;     ///< what follows it, in words: "IFACE"
+  std::string_view description; ///< what it is, for help texts and docs
+  bool between_processes;       ///< can carry a bus shared by processes (inproc cannot)
+  /// Opens it at `address`; throws std::invalid_argument for a bad address, std::runtime_error when it cannot connect.
+  std::unique_ptr<Transport> (*open)(const std::string& address, const TransportOptions& options);
+};
+
+/// Every transport, in the order help texts name them.
+[[nodiscard]] std::span<const TransportKind> transport_kinds();
+/// The kind whose scheme begins `spec`; nullptr when none does.
+[[nodiscard]] const TransportKind* find_transport_kind(std::string_view spec);
+
+/// The specs the transports take, "socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME"; with
+/// `between_processes_only`, those that can carry a bus shared by processes.
+[[nodiscard]] std::string transport_syntax(bool between_processes_only = false);
 
 /// Opens a transport; throws std::invalid_argument for a bad spec and std::runtime_error when it cannot connect.
 [[nodiscard]] std::unique_ptr<Transport> open_transport(const std::string& spec, const TransportOptions& options = {});

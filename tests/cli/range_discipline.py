@@ -53,6 +53,10 @@ CASES = [
      "checks: []\n", r"checks: none: a scenario without a check would pass having judged nothing"),
     ("an expected failure without its cause", "checks:\n", "expect_failure: \"move 1: max_tracking_error\"\nchecks:\n",
      r"expect_failure: must be \{testcase: NAME, cause: check_failed or controller_killed\}"),
+    ("a rig on a transport no process shares", "target: inproc", "target: rig\nrig_transport: inproc:x",
+     r"rig_transport: must be socketcan:IFACE or socketcand://HOST:PORT/CHANNEL \(got 'inproc:x'\)"),
+    ("a rig on a transport of no kind", "target: inproc", "target: rig\nrig_transport: can0",
+     r"rig_transport: must be socketcan:IFACE or socketcand://HOST:PORT/CHANNEL \(got 'can0'\)"),
     ("a scenario without checks", "checks:\n  - {check: travel_within, range: [0.005, 0.065]}\n", "",
      r"checks: none: a scenario without a check would pass having judged nothing"),
 ]

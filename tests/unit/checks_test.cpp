@@ -6,6 +6,7 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -74,6 +75,22 @@ TEST(Checks, TheDocsTablesListEveryKindWithItsUnit) {
   }
   for (const CheckKind& kind : check_kinds)
     EXPECT_EQ(documented.contains(std::string(kind.name)), kind.written) << kind.name;
+}
+
+// tests/junit/summary.schema.json, which dashboards validate summary.json against, lists every kind and unit.
+TEST(Checks, TheSummarySchemaListsEveryKindAndUnit) {
+  const nlohmann::json schema = nlohmann::json::parse(test::source_text("tests/junit/summary.schema.json"));
+  const nlohmann::json& check = schema.at("properties").at("checks").at("items").at("properties");
+  std::vector<std::string> kinds, units;
+  for (const CheckKind& kind : check_kinds) {
+    kinds.emplace_back(kind.name);
+    if (std::find(units.begin(), units.end(), kind.unit) == units.end()) units.emplace_back(kind.unit);
+  }
+  EXPECT_EQ(check.at("kind").at("enum").get<std::vector<std::string>>(), kinds);
+  std::vector<std::string> schema_units = check.at("unit").at("enum").get<std::vector<std::string>>();
+  std::sort(schema_units.begin(), schema_units.end());
+  std::sort(units.begin(), units.end());
+  EXPECT_EQ(schema_units, units);
 }
 
 TEST(Checks, ChecksSoFarLookOnlyAtMovesThatHaveEnded) {

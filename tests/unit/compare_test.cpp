@@ -1,7 +1,7 @@
 // pta-harness compare's judgement of one testcase: what counts as worse in B.
 
 #include "harness/compare.hpp"
-#include "harness/readable.hpp"
+#include "harness/report/readable.hpp"
 
 #include <gtest/gtest.h>
 

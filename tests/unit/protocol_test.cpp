@@ -5,6 +5,7 @@
 #include "protocol/dbc.hpp"
 #include "protocol/frame_log.hpp"
 #include "protocol/socketcand.hpp"
+#include "protocol/transport.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -443,6 +444,46 @@ TEST(Timestamps, OutsideTheFormatsRangeAreRefusedByReadersAndBoundedByTheWriter)
   EXPECT_EQ(format_timestamp(1e21), "10000000000.000000");
   EXPECT_EQ(format_timestamp(-5.0), "0.000000");
   EXPECT_EQ(format_timestamp(std::nan("")), "0.000000");
+}
+
+TEST(Transport, ASpecOfNoKindIsRefusedNamingEveryKind) {
+  try {
+    (void)open_transport("can0");
+    FAIL() << "opened";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "transport 'can0': expected socketcan:IFACE, socketcand://HOST:PORT/CHANNEL or inproc:NAME");
+  }
+  EXPECT_EQ(transport_syntax(true), "socketcan:IFACE or socketcand://HOST:PORT/CHANNEL");
+}
+
+TEST(Transport, AKindRefusesABadAddressNamingTheSpec) {
+  for (const auto& [spec, message] :
+       {std::pair{"socketcan:", "transport 'socketcan:': needs an interface: socketcan:IFACE"},
+        std::pair{"socketcand://localhost", "transport 'socketcand://localhost': needs a channel: "
+                                            "socketcand://HOST:PORT/CHANNEL"}}) {
+    try {
+      (void)open_transport(spec);
+      ADD_FAILURE() << spec << " opened";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_STREQ(e.what(), message);
+    }
+  }
+}
+
+TEST(Transport, EachKindIsFoundByItsSchemeAndOpensThere) {
+  for (const TransportKind& kind : transport_kinds()) {
+    const std::string spec = std::string(kind.scheme) + std::string(kind.address);
+    EXPECT_EQ(find_transport_kind(spec), &kind) << spec;
+    EXPECT_NE(transport_syntax().find(spec), std::string::npos) << spec;
+  }
+  const auto a = open_transport("inproc:transport-test"), b = open_transport("inproc:transport-test");
+  Sensor sensor;
+  sensor.position = 0.02;
+  CanFrame frame;
+  ASSERT_TRUE(encode(sensor, frame));
+  ASSERT_TRUE(a->send(frame));
+  EXPECT_EQ(b->receive(std::chrono::nanoseconds(0)), frame);
+  EXPECT_EQ(b->describe(), "inproc:transport-test");
 }
 
 } // namespace

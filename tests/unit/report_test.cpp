@@ -1,11 +1,11 @@
-// The reports' building blocks (harness/escape, harness/file_digest, harness/html_page,
-// harness/plot): text from files escaped
+// The reports' building blocks (harness/report/escape, harness/file_digest, harness/report/html_page,
+// harness/report/plot): text from files escaped
 // wherever it lands, names that become folders held to one rule, and plots that keep what the full-rate data shows.
 
-#include "harness/escape.hpp"
 #include "harness/file_digest.hpp"
-#include "harness/html_page.hpp"
-#include "harness/plot.hpp"
+#include "harness/report/escape.hpp"
+#include "harness/report/html_page.hpp"
+#include "harness/report/plot.hpp"
 
 #include <nlohmann/json.hpp>
 

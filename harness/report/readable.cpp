@@ -1,4 +1,4 @@
-#include "harness/readable.hpp"
+#include "harness/report/readable.hpp"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Plots for the HTML reports: a figure is written as its data (JSON in the page) and drawn in the browser by uPlot
-// (third_party/uplot, inlined by html_page_start with harness/plot.js): drag to zoom the x axis (every panel of a
-// figure whose panels share it), double-click to reset, a cursor whose legend reads the values. A line keeps the
+// (third_party/uplot, inlined by html_page_start with harness/report/plot.js): drag to zoom the x axis (every panel of
+// a figure whose panels share it), double-click to reset, a cursor whose legend reads the values. A line keeps the
 // lowest and the highest sample and the first break of each of `line_columns` columns of its x range, in their order,
 // so a spike of one sample or a saturated span of one period shows as it would in full while a minute at 1 kHz stays
 // a few tens of kilobytes; values are written to 5 significant digits (what a cursor reads; x to 10),, the full-rate

@@ -1,7 +1,7 @@
 #pragma once
 // The one page every HTML report of the harness is written in (run, nightly index, qualify, diagnose, replay): its
-// head, style sheet and plotting script (uPlot and harness/plot.js, inlined: a report is one file that works offline)
-// once, so that the reports look alike and a change of style is one edit.
+// head, style sheet and plotting script (uPlot and harness/report/plot.js, inlined: a report is one file that works
+// offline) once, so that the reports look alike and a change of style is one edit.
 
 #include <string>
 #include <string_view>

@@ -1,4 +1,4 @@
-// Draws each figure of a harness report (harness/plot.hpp: a <div class="figure"> holding its JSON) with uPlot: drag
+// Draws each figure of a harness report (harness/report/plot.hpp: a <div class="figure"> holding its JSON) with uPlot: drag
 // to zoom the x axis, double-click to reset, the legend reads the values under the cursor; the panels of a figure
 // that share their x axis zoom and move their cursor together. Shaded spans, limit lines and markers are drawn by
 // hooks in data coordinates, so they follow a zoom. The charts of a figure are its element's `plots`.

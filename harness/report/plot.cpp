@@ -1,4 +1,4 @@
-#include "harness/plot.hpp"
+#include "harness/report/plot.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-#include "harness/escape.hpp"
+#include "harness/report/escape.hpp"
 
 #include <algorithm>
 #include <cctype>
