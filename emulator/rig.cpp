@@ -32,12 +32,12 @@ constexpr double& sensor(RigConditions& c) {
 constexpr double& valve_delay(RigConditions& c) { return c.valve_delay; }
 constexpr double& spool_lag(RigConditions& c) { return c.spool_lag; }
 
-/// The entry of a declared quantity: as a condition (`as_condition`) under its name, as an injection under
-/// `inject_name` (empty: none).
-constexpr Condition declared(const model::Quantity& q, bool as_condition, std::string_view inject_name, InjectKind kind,
+/// The entry of a declared quantity: as a condition (`as_condition`) under its name, and as an injection of TestInject
+/// kind `kind` (none: no injection) under the same name.
+constexpr Condition declared(const model::Quantity& q, bool as_condition, InjectKind kind,
                              double& (*field)(RigConditions&)) {
   return {as_condition ? q.name : std::string_view{},
-          inject_name,
+          kind == InjectKind::none ? std::string_view{} : q.name,
           kind,
           field,
           q.unit,
@@ -46,61 +46,51 @@ constexpr Condition declared(const model::Quantity& q, bool as_condition, std::s
           q.nominal,
           q.fault};
 }
-constexpr Condition declared(const model::Quantity& q, std::string_view inject_name, InjectKind kind,
-                             double& (*field)(RigConditions&)) {
-  return declared(q, true, inject_name, kind, field);
+constexpr Condition declared(const model::Quantity& q, InjectKind kind, double& (*field)(RigConditions&)) {
+  return declared(q, true, kind, field);
 }
 /// A condition that no TestInject kind sets.
 constexpr Condition declared(const model::Quantity& q, double& (*field)(RigConditions&)) {
-  return declared(q, true, "", InjectKind::none, field);
+  return declared(q, true, InjectKind::none, field);
 }
 
 using model::Effects;
 using model::Friction;
 using model::quantity;
 constexpr Condition condition_table[] = {
-    declared(quantity("coulomb_friction"), "coulomb_friction", InjectKind::coulomb_friction,
-             friction<&Friction::coulomb>),
-    declared(quantity("stribeck_friction"), "stribeck_friction", InjectKind::stribeck_friction,
-             friction<&Friction::stribeck>),
+    declared(quantity("coulomb_friction"), InjectKind::coulomb_friction, friction<&Friction::coulomb>),
+    declared(quantity("stribeck_friction"), InjectKind::stribeck_friction, friction<&Friction::stribeck>),
     declared(quantity("stribeck_velocity"), friction<&Friction::stribeck_velocity>),
     declared(quantity("mass_error"), effect<&Effects::mass_error>),
-    declared(quantity("stiffness_error"), "stiffness_error", InjectKind::stiffness_error,
-             effect<&Effects::stiffness_error>),
+    declared(quantity("stiffness_error"), InjectKind::stiffness_error, effect<&Effects::stiffness_error>),
     declared(quantity("damping_error"), effect<&Effects::damping_error>),
-    declared(quantity("force_gain"), "force_gain", InjectKind::force_gain, effect<&Effects::force_gain>),
+    declared(quantity("force_gain"), InjectKind::force_gain, effect<&Effects::force_gain>),
     declared(quantity("volume_error"), effect<&Effects::volume_error>),
     declared(quantity("dead_volume"), effect<&Effects::dead_volume>),
-    declared(quantity("polytropic_exponent"), "polytropic_exponent", InjectKind::polytropic_exponent,
-             effect<&Effects::polytropic_exponent>),
+    declared(quantity("polytropic_exponent"), InjectKind::polytropic_exponent, effect<&Effects::polytropic_exponent>),
     declared(quantity("temperature_offset"), effect<&Effects::temperature_offset>),
-    declared(quantity("heat_time_constant"), "heat_time_constant", InjectKind::heat_time_constant,
-             effect<&Effects::heat_time_constant>),
-    declared(quantity("leak_conductance"), "leak", InjectKind::leak, effect<&Effects::leak_conductance>),
+    declared(quantity("heat_time_constant"), InjectKind::heat_time_constant, effect<&Effects::heat_time_constant>),
+    declared(quantity("leak_conductance"), InjectKind::leak_conductance, effect<&Effects::leak_conductance>),
     declared(quantity("inflow_conductance_error"), effect<&Effects::inflow_conductance_error>),
-    declared(quantity("exhaust_conductance_error"), "exhaust_conductance_error", InjectKind::exhaust_conductance_error,
+    declared(quantity("exhaust_conductance_error"), InjectKind::exhaust_conductance_error,
              effect<&Effects::exhaust_conductance_error>),
-    declared(quantity("valve_dead_band"), "valve_dead_band", InjectKind::valve_dead_band,
-             effect<&Effects::valve_dead_band>),
-    declared(quantity("valve_delay"), "valve_delay", InjectKind::valve_delay, valve_delay),
+    declared(quantity("valve_dead_band"), InjectKind::valve_dead_band, effect<&Effects::valve_dead_band>),
+    declared(quantity("valve_delay"), InjectKind::valve_delay, valve_delay),
     declared(quantity("spool_lag"), spool_lag),
     declared(quantity("supply_pressure_offset"), effect<&Effects::supply_pressure_offset>),
-    declared(quantity("supply_droop"), "supply_droop", InjectKind::supply_droop, effect<&Effects::supply_droop>),
-    declared(quantity("supply_loss"), "supply_drop", InjectKind::supply_drop, effect<&Effects::supply_loss>),
-    declared(quantity("position_offset"), "position_offset", InjectKind::position_offset,
-             sensor<&SensorSettings::position_offset>),
-    declared(quantity("pressure_offset"), "pressure_offset", InjectKind::pressure_offset,
-             sensor<&SensorSettings::pressure_offset>),
+    declared(quantity("supply_droop"), InjectKind::supply_droop, effect<&Effects::supply_droop>),
+    declared(quantity("supply_loss"), InjectKind::supply_loss, effect<&Effects::supply_loss>),
+    declared(quantity("position_offset"), InjectKind::position_offset, sensor<&SensorSettings::position_offset>),
+    declared(quantity("pressure_offset"), InjectKind::pressure_offset, sensor<&SensorSettings::pressure_offset>),
     declared(quantity("position_sensor_lag"), sensor<&SensorSettings::position_lag>),
     declared(quantity("pressure_sensor_lag"), sensor<&SensorSettings::pressure_lag>),
     declared(quantity("position_sensor_backlash"), sensor<&SensorSettings::position_backlash>),
-    declared(quantity("drop_probability"), "drop", InjectKind::drop, fault<&Faults::drop_probability>),
-    declared(quantity("duplicate_probability"), "duplicate", InjectKind::duplicate,
+    declared(quantity("drop_probability"), InjectKind::drop_probability, fault<&Faults::drop_probability>),
+    declared(quantity("duplicate_probability"), InjectKind::duplicate_probability,
              fault<&Faults::duplicate_probability>),
-    declared(quantity("corrupt_probability"), "corrupt", InjectKind::corrupt, fault<&Faults::corrupt_probability>),
-    declared(quantity("sensor_dropout"), false, "sensor_dropout", InjectKind::sensor_dropout,
-             fault<&Faults::dropout_duration>),
-    declared(quantity("sensor_stuck"), false, "sensor_stuck", InjectKind::sensor_stuck, nullptr),
+    declared(quantity("corrupt_probability"), InjectKind::corrupt_probability, fault<&Faults::corrupt_probability>),
+    declared(quantity("sensor_dropout"), false, InjectKind::sensor_dropout, fault<&Faults::dropout_duration>),
+    declared(quantity("sensor_stuck"), false, InjectKind::sensor_stuck, nullptr),
 };
 
 } // namespace

@@ -16,12 +16,15 @@
 #include "model/file/strict_yaml.hpp"
 #include "protocol/transport.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
 #include <set>
+#include <utility>
 
 namespace pta::harness {
 
@@ -147,6 +150,21 @@ std::optional<Enum> named_value(const std::string& name, std::initializer_list<E
   for (const Enum value : values)
     if (name == to_string(value)) return value;
   return std::nullopt;
+}
+
+/// Why `kind` names no injection. The five once named apart from their quantity are told their one
+/// name: "supply_drop" is one letter from supply_droop, a different effect, so a guess would mislead.
+std::string unknown_injection(const std::string& kind) {
+  constexpr std::pair<std::string_view, std::string_view> renamed[] = {{"drop", "drop_probability"},
+                                                                       {"duplicate", "duplicate_probability"},
+                                                                       {"corrupt", "corrupt_probability"},
+                                                                       {"supply_drop", "supply_loss"},
+                                                                       {"leak", "leak_conductance"}};
+  for (const auto& [old_name, name] : renamed)
+    if (kind == old_name)
+      return fmt::format("'{}' is now named '{}', the name its quantity has in plant files and on the wire", kind,
+                         name);
+  return "unknown fault or effect '" + kind + "'";
 }
 
 } // namespace
@@ -277,7 +295,7 @@ Scenario load_scenario(const std::string& path) {
     i.at = injection.not_negative("at");
     i.kind = injection.text("kind");
     const emulator::Condition* condition = emulator::injection_named(i.kind);
-    if (condition == nullptr) injection.fail("kind", "unknown fault or effect '" + i.kind + "'");
+    if (condition == nullptr) injection.fail("kind", unknown_injection(i.kind));
     i.value = injection.number("value");
     if (!condition->allows(i.value))
       injection.fail("value",

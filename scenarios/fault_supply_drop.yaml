@@ -11,7 +11,7 @@ emulator:
 moves:
   - {at: 0.5, target: 0.026, duration: 2.0}
 injections:
-  - {at: 1.0, kind: supply_drop, value: 0.3}
+  - {at: 1.0, kind: supply_loss, value: 0.3}
 checks:
   - {check: integrator_mean, move: 1, range: [20, 100]}     # Pa; measured 45 (2.5-5 s)
   - {check: max_tracking_error, move: 1, below: 0.00025}    # m; measured 95 um

@@ -57,6 +57,9 @@ CASES = [
      r"rig_transport: must be socketcan:IFACE or socketcand://HOST:PORT/CHANNEL \(got 'inproc:x'\)"),
     ("a rig on a transport of no kind", "target: inproc", "target: rig\nrig_transport: can0",
      r"rig_transport: must be socketcan:IFACE or socketcand://HOST:PORT/CHANNEL \(got 'can0'\)"),
+    ("an injection under a name it had before it took its quantity's", "kind: coulomb_friction, value: 10",
+     "kind: supply_drop, value: 0.3", r"injections\[0\]\.kind: 'supply_drop' is now named 'supply_loss', the name its "
+     r"quantity has in plant files and on the wire"),
     ("a scenario without checks", "checks:\n  - {check: travel_within, range: [0.005, 0.065]}\n", "",
      r"checks: none: a scenario without a check would pass having judged nothing"),
 ]

@@ -5,6 +5,7 @@
 #include "harness/reference_moves.hpp"
 #include "model/effects.hpp"
 #include "model/integrate.hpp"
+#include "model/quantities.hpp"
 #include "protocol/transport.hpp"
 #include "test_support.hpp"
 
@@ -295,7 +296,7 @@ TEST(Rig, TestModeAcceptsInjectionsAndResets) {
   const Rig rig(plant, settings);
   RigState state = rig.start(2e4);
   protocol::TestInject inject;
-  inject.inject_kind = static_cast<double>(emulator::InjectKind::leak);
+  inject.inject_kind = static_cast<double>(emulator::InjectKind::leak_conductance);
   inject.inject_enable = 1;
   inject.inject_parameter = 1e-9;
   protocol::CanFrame frame;
@@ -361,7 +362,8 @@ TEST(Rig, PositionBacklashHoldsTheReadingHalfItsPlayBehindAMovingTravel) {
   for (size_t k = 0; k < truth.size(); ++k) EXPECT_LE(std::abs(readings[k] - truth[k]), 15.5e-6) << k;
 }
 
-// One vocabulary: an injection's name in a scenario is the name a CAN tool shows for its TestInject kind (pta.dbc).
+// One vocabulary: an injection's name in a scenario is its quantity's name, and the name a CAN tool shows for its
+// TestInject kind (pta.dbc).
 TEST(Conditions, InjectionNamesAreTheValueNamesOfInjectKind) {
   for (const emulator::Condition& c : emulator::conditions()) {
     if (c.kind == emulator::InjectKind::none) continue;
@@ -371,6 +373,7 @@ TEST(Conditions, InjectionNamesAreTheValueNamesOfInjectKind) {
     });
     ASSERT_NE(entry, std::end(table)) << c.inject_name;
     EXPECT_EQ(entry->name, c.inject_name);
+    EXPECT_NE(model::find_quantity(c.inject_name), nullptr) << c.inject_name;
   }
 }
 
