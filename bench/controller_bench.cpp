@@ -2,9 +2,9 @@
 // safety, on the samples of a closed-loop Fig. 7 run of pta200 (so saturated and free steps both occur).
 
 #include "controller/controller.hpp"
-#include "harness/closed_loop.hpp"
-#include "harness/reference_moves.hpp"
 #include "model/file/plant_file.hpp"
+#include "tests/support/closed_loop.hpp"
+#include "tests/support/reference_moves.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -21,13 +21,13 @@ const model::Plant& reference_rig() {
   return plant;
 }
 
-const std::vector<harness::ClosedLoopSample>& fig7_samples() {
-  static const std::vector<harness::ClosedLoopSample> trace = [] {
+const std::vector<test::ClosedLoopSample>& fig7_samples() {
+  static const std::vector<test::ClosedLoopSample> trace = [] {
     const controller::Controller controller(reference_rig(), controller::ControllerSettings{});
     const model::PlantState start =
         controller::feedforward(reference_rig(), controller::Reference{0.018, 0.0, 0.0, 0.0}).x_d;
-    return harness::simulate_closed_loop(reference_rig(), controller, harness::paper_fig7_plan(), start,
-                                         harness::paper_fig7_duration);
+    return test::simulate_closed_loop(reference_rig(), controller, test::paper_fig7_plan(), start,
+                                      test::paper_fig7_duration);
   }();
   return trace;
 }
@@ -36,14 +36,14 @@ void ControllerStep(benchmark::State& state) {
   controller::ControllerSettings settings;
   settings.anti_windup.mode = static_cast<controller::AntiWindupMode>(state.range(0));
   const controller::Controller controller(reference_rig(), settings);
-  const controller::MotionPlan plan = harness::paper_fig7_plan();
+  const controller::MotionPlan plan = test::paper_fig7_plan();
   const auto& samples = fig7_samples();
   std::vector<double> nanoseconds;
   nanoseconds.reserve(1 << 20);
   controller::ControllerState controller_state;
   size_t k = 0;
   for (auto _ : state) {
-    const harness::ClosedLoopSample& s = samples[k];
+    const test::ClosedLoopSample& s = samples[k];
     const auto begin = std::chrono::steady_clock::now();
     const controller::ControllerOutput out =
         controller.step(controller_state, s.t, plan, {s.state.z, s.state.p_rel, true}, false);

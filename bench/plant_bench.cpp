@@ -1,9 +1,9 @@
 // Plant speed: one derivative evaluation, and 10 s of rig time under the Fig. 7 feedforward valve profile at 1 kHz
 // with the RK4 step that keeps |dz| under 1 um against Dormand-Prince at tight tolerances.
 
-#include "harness/reference_moves.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/integrate.hpp"
+#include "tests/support/reference_moves.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -24,10 +24,10 @@ const model::Plant& reference_rig() {
 
 const std::vector<double>& fig7_valve() {
   static const std::vector<double> valve = [] {
-    const harness::ValveProfile profile = harness::feedforward_valve_profile(
-        reference_rig(), harness::paper_fig7_plan(), control_period, harness::paper_fig7_duration);
+    const harness::ValveProfile profile = test::feedforward_valve_profile(reference_rig(), test::paper_fig7_plan(),
+                                                                          control_period, test::paper_fig7_duration);
     std::vector<double> v;
-    for (int k = 0; k < std::lround(harness::paper_fig7_duration / control_period); ++k)
+    for (int k = 0; k < std::lround(test::paper_fig7_duration / control_period); ++k)
       v.push_back(profile.at(k * control_period));
     return v;
   }();
@@ -81,7 +81,7 @@ void Fig7TenSecondsAtOneKilohertz(benchmark::State& state) {
   state.counters["substeps"] = substeps;
   state.counters["max_dz_um"] = error * 1e6;
   state.counters["simulated_s_per_wall_s"] = benchmark::Counter(
-      harness::paper_fig7_duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+      test::paper_fig7_duration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(Fig7TenSecondsAtOneKilohertz)->Unit(benchmark::kMicrosecond);
 

@@ -1,6 +1,6 @@
 add_subdirectory(report)
 
-add_library(pta_harness_lib csv.cpp open_loop.cpp closed_loop.cpp reference_moves.cpp scenario.cpp checks.cpp
+add_library(pta_harness_lib csv.cpp open_loop.cpp scenario.cpp checks.cpp
             child_process.cpp interrupt.cpp run.cpp targets.cpp recorder.cpp signals_csv.cpp report_trace.cpp output_folder.cpp report.cpp qualify.cpp recording_file.cpp log_replay.cpp
             diagnosis_files.cpp scenario_run.cpp nightly.cpp nightly_history.cpp file_digest.cpp replay_run.cpp
             compensation_loop.cpp compare.cpp)

@@ -1,3 +1,4 @@
+add_subdirectory(support)
 add_subdirectory(unit)
 if(PTA_INTEGRATION_TESTS)
   add_subdirectory(protocol)

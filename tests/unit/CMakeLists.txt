@@ -2,7 +2,7 @@
 function(pta_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE pta_model pta_plant_file pta_controller pta_controller_file pta_harness_lib
-                        pta_protocol pta_dbc pta_rig pta_transport pta_emulator_command_line
+                        pta_protocol pta_dbc pta_rig pta_transport pta_emulator_command_line pta_test_support
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE PTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

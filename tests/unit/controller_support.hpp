@@ -2,9 +2,9 @@
 // Shared by the controller tests: closed loops on the reference rig.
 
 #include "controller/controller.hpp"
-#include "harness/closed_loop.hpp"
-#include "harness/reference_moves.hpp"
 #include "test_support.hpp"
+#include "tests/support/closed_loop.hpp"
+#include "tests/support/reference_moves.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,7 @@ inline model::PlantState rest_at(const model::Plant& plant, double z) {
 }
 
 /// Max |y_d - z| in m over samples with t in [from, to] s.
-inline double max_tracking_error(const std::vector<harness::ClosedLoopSample>& trace, double from, double to) {
+inline double max_tracking_error(const std::vector<test::ClosedLoopSample>& trace, double from, double to) {
   double worst = 0.0;
   for (const auto& s : trace)
     if (s.t >= from && s.t <= to) worst = std::max(worst, std::abs(s.control.reference.y - s.state.z));
@@ -26,8 +26,8 @@ inline double max_tracking_error(const std::vector<harness::ClosedLoopSample>& t
 }
 
 /// How far z went beyond `target` (m) in the direction of travel `direction` (+1 up, -1 down) in [from, to] s.
-inline double overshoot(const std::vector<harness::ClosedLoopSample>& trace, double target, double direction,
-                        double from, double to) {
+inline double overshoot(const std::vector<test::ClosedLoopSample>& trace, double target, double direction, double from,
+                        double to) {
   double worst = 0.0;
   for (const auto& s : trace)
     if (s.t >= from && s.t <= to) worst = std::max(worst, direction * (s.state.z - target));

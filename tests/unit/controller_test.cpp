@@ -19,7 +19,7 @@ using controller::AntiWindupMode;
 using controller::Controller;
 using controller::ControllerSettings;
 using controller::ControllerState;
-using harness::ClosedLoopSample;
+using test::ClosedLoopSample;
 
 /// pta200 with its spring k1 scaled by `factor`.
 model::Plant pta200_with_spring(double factor) {
@@ -32,8 +32,7 @@ std::vector<ClosedLoopSample> fig7_run(const model::Plant& truth, const model::P
                                        const ControllerSettings& settings) {
   const Controller controller(model, settings);
   const model::PlantState start = truth.rest_state(test::rest_at(model, 0.018).p_rel);
-  return harness::simulate_closed_loop(truth, controller, harness::paper_fig7_plan(), start,
-                                       harness::paper_fig7_duration);
+  return test::simulate_closed_loop(truth, controller, test::paper_fig7_plan(), start, test::paper_fig7_duration);
 }
 
 TEST(Controller, FlatInverseUndoesFlatCoordinatesOverTheOperatingRange) {
@@ -107,7 +106,7 @@ TEST(Controller, SaturationIsFlaggedExactlyWhenTheFlowLeavesTheValveLimits) {
 
 TEST(Controller, FeasibilityWarningFiresForTheFastMovesAndNotTheSlowOnes) {
   const model::Plant plant = test::pta200();
-  const controller::MotionPlan plan = harness::paper_fig7_plan();
+  const controller::MotionPlan plan = test::paper_fig7_plan();
   for (size_t k = 0; k < plan.moves().size(); ++k) {
     const controller::Move& move = plan.moves()[k];
     const controller::Feasibility f =
@@ -207,7 +206,7 @@ TEST(Controller, FeedbackRemovesTheSteadyErrorOfASofterSpringAndTheIntegratorHol
 }
 
 double move4_overshoot(const std::vector<ClosedLoopSample>& trace) {
-  return test::overshoot(trace, 0.018, -1.0, 8.5, harness::paper_fig7_duration);
+  return test::overshoot(trace, 0.018, -1.0, 8.5, test::paper_fig7_duration);
 }
 
 double max_integral(const std::vector<ClosedLoopSample>& trace) {
@@ -239,7 +238,7 @@ TEST(Controller, AntiWindupHalvesTheOvershootOfTheSaturatedDeflation) {
 
 TEST(Controller, NonFiniteOrImplausibleSamplesNeverGiveANonFiniteOrOutOfRangeCommand) {
   const model::Plant plant = test::pta200();
-  const controller::MotionPlan plan = harness::paper_fig7_plan();
+  const controller::MotionPlan plan = test::paper_fig7_plan();
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<double> bad = {nan, inf, -inf, 1e300, -1e300, 0.0, 0.02, 3e4, -2e5, 5e6};
   for (const AntiWindupMode mode :
@@ -267,7 +266,7 @@ TEST(Controller, TheFeedforwardKeptForARepeatedReferenceIsTheOneComputedAfresh) 
   const model::Plant plant = test::pta200();
   const Controller controller(plant, ControllerSettings{});
   ControllerState kept, fresh;
-  const controller::MotionPlan plan = harness::paper_fig7_plan();
+  const controller::MotionPlan plan = test::paper_fig7_plan();
   std::mt19937_64 random(11);
   std::normal_distribution<double> noise(0.0, 1.0);
   int repeated = 0;

@@ -2,12 +2,12 @@
 
 #include "emulator/latency.hpp"
 #include "emulator/rig.hpp"
-#include "harness/reference_moves.hpp"
 #include "model/effects.hpp"
 #include "model/integrate.hpp"
 #include "model/quantities.hpp"
 #include "protocol/transport.hpp"
 #include "test_support.hpp"
+#include "tests/support/reference_moves.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ TEST(RigPhysics, WithoutEffectsIsTheNominalPlant) {
   const model::Plant plant = test::pta200();
   const model::RigPhysics physics(plant, model::Effects{}, model::Relief{});
   const harness::ValveProfile valve =
-      harness::feedforward_valve_profile(plant, harness::paper_fig7_plan(), 1e-3, harness::paper_fig7_duration);
+      test::feedforward_valve_profile(plant, test::paper_fig7_plan(), 1e-3, test::paper_fig7_duration);
   model::PlantState nominal = plant.rest_state(1.8e4);
   model::RigPhysicsState rig = physics.at(nominal);
   const model::Rk4 rk4{1};

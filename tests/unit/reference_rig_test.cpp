@@ -2,9 +2,9 @@
 
 #include "controller/feasibility.hpp"
 #include "controller/feedforward.hpp"
-#include "harness/reference_moves.hpp"
 #include "model/geometry_map.hpp"
 #include "test_support.hpp"
+#include "tests/support/reference_moves.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@ controller::Feasibility peak_feedforward(const model::Plant& plant, const contro
 
 TEST(ReferenceRig, SlowMovesStayUnderEightyPercentAndFastMovesExceedItDeflationMost) {
   for (const model::Plant& plant : {test::pta200(), test::pta200_geometry()}) {
-    const controller::MotionPlan plan = harness::paper_fig7_plan();
+    const controller::MotionPlan plan = test::paper_fig7_plan();
     const auto slow_in = peak_feedforward(plant, plan, 0), slow_out = peak_feedforward(plant, plan, 1);
     const auto fast_in = peak_feedforward(plant, plan, 2), fast_out = peak_feedforward(plant, plan, 3);
     EXPECT_LT(slow_in.peak_inflow_fraction, 0.8);
@@ -43,8 +43,8 @@ TEST(ReferenceRig, TravelRangeAndForceMatchThePaper) {
 
 TEST(ReferenceRig, Fig7MovesStayInsideTheFittedMaps) {
   const model::Plant plant = test::pta200();
-  const controller::MotionPlan plan = harness::paper_fig7_plan();
-  for (double t = 0.0; t <= harness::paper_fig7_duration; t += 1e-3) {
+  const controller::MotionPlan plan = test::paper_fig7_plan();
+  for (double t = 0.0; t <= test::paper_fig7_duration; t += 1e-3) {
     const controller::FeedforwardPoint ff = controller::feedforward(plant, plan.at(t));
     EXPECT_TRUE(plant.maps().range().contains(ff.x_d.z, ff.x_d.p_rel)) << "t = " << t;
   }

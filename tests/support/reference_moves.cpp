@@ -1,11 +1,11 @@
-#include "harness/reference_moves.hpp"
+#include "tests/support/reference_moves.hpp"
 
 #include "controller/feedforward.hpp"
 #include "controller/valve_inversion.hpp"
 
 #include <cmath>
 
-namespace pta::harness {
+namespace pta::test {
 
 controller::MotionPlan paper_fig7_plan() {
   controller::MotionPlan plan(0.018);
@@ -16,8 +16,8 @@ controller::MotionPlan paper_fig7_plan() {
   return plan;
 }
 
-ValveProfile feedforward_valve_profile(const model::Plant& model, const controller::MotionPlan& plan, double period,
-                                       double duration) {
+harness::ValveProfile feedforward_valve_profile(const model::Plant& model, const controller::MotionPlan& plan,
+                                                double period, double duration) {
   std::vector<double> time, valve;
   const auto periods = std::lround(duration / period);
   for (long k = 0; k < periods; ++k) {
@@ -29,4 +29,4 @@ ValveProfile feedforward_valve_profile(const model::Plant& model, const controll
   return {time, valve};
 }
 
-} // namespace pta::harness
+} // namespace pta::test

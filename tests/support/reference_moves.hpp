@@ -5,7 +5,7 @@
 #include "harness/open_loop.hpp"
 #include "model/plant.hpp"
 
-namespace pta::harness {
+namespace pta::test {
 
 /// Rest at 18 mm, then 18 -> 26 mm (T = 2 s, from t = 0.5 s), 26 -> 18 (2 s, 3.5 s), 18 -> 26 (0.5 s, 6.5 s),
 /// 26 -> 18 (0.5 s, 8.5 s); ends at rest at 10 s.
@@ -14,7 +14,8 @@ inline constexpr double paper_fig7_duration = 10.0; ///< s
 
 /// The valve profile that feedforward alone (eq 19, inverted by eq 23) commands along the plan, sampled every
 /// `period` s on the model's desired states.
-[[nodiscard]] ValveProfile feedforward_valve_profile(const model::Plant& model, const controller::MotionPlan& plan,
-                                                     double period, double duration);
+[[nodiscard]] harness::ValveProfile feedforward_valve_profile(const model::Plant& model,
+                                                              const controller::MotionPlan& plan, double period,
+                                                              double duration);
 
-} // namespace pta::harness
+} // namespace pta::test

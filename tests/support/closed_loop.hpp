@@ -1,13 +1,13 @@
 #pragma once
 // Closed loop in one process, one thread: the plant integrated between sensor samples, the controller stepped once
-// per sample, the valve held over each period. Deterministic; used by the controller tests and in-process runs.
+// per sample, the valve held over each period. Deterministic; the controller tests and benchmarks use it.
 
 #include "controller/controller.hpp"
 #include "model/integrate.hpp"
 
 #include <vector>
 
-namespace pta::harness {
+namespace pta::test {
 
 struct ClosedLoopSample {
   double t = 0.0;                       ///< s
@@ -22,4 +22,4 @@ struct ClosedLoopSample {
                                                                  const model::PlantState& initial, double duration,
                                                                  int substeps = 1);
 
-} // namespace pta::harness
+} // namespace pta::test

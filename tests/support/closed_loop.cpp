@@ -1,8 +1,8 @@
-#include "harness/closed_loop.hpp"
+#include "tests/support/closed_loop.hpp"
 
 #include <cmath>
 
-namespace pta::harness {
+namespace pta::test {
 
 std::vector<ClosedLoopSample> simulate_closed_loop(const model::Plant& plant, const controller::Controller& controller,
                                                    const controller::MotionPlan& plan, const model::PlantState& initial,
@@ -23,4 +23,4 @@ std::vector<ClosedLoopSample> simulate_closed_loop(const model::Plant& plant, co
   return trace;
 }
 
-} // namespace pta::harness
+} // namespace pta::test
