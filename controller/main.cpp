@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   pta::program::set_up(app, "pta-controller");
   std::string controller_path, transport = "socketcand://127.0.0.1:29536/vcan0";
   app.add_option("controller", controller_path, "controller file (YAML)")->required()->check(CLI::ExistingFile);
-  app.add_option("--transport", transport, protocol::transport_syntax())->capture_default_str();
+  app.add_option("--transport", transport, protocol::transport_help())->capture_default_str();
   protocol::TransportOptions transport_options;
   app.add_option("--busy-poll", transport_options.busy_poll,
                  "s to poll the bus before blocking for a frame (socketcand or served bus): a faster lockstep where "

@@ -35,7 +35,7 @@ EmulatorOptions::EmulatorOptions(CLI::App& app) {
   RigDescription& rig = line_.rig;
   RigSettings& settings = rig.settings;
   app.add_option("plant", rig.plant_path, "plant file (YAML)")->required()->check(CLI::ExistingFile);
-  auto* transport = app.add_option("--transport", line_.transport, protocol::transport_syntax())->capture_default_str();
+  auto* transport = app.add_option("--transport", line_.transport, protocol::transport_help())->capture_default_str();
   app.add_option("--serve-bus", line_.serve_bus,
                  "ADDRESS:PORT: serve the bus here (socketcand protocol, channel vcan0, port 0: any free one) instead "
                  "of joining one: half the socket hops of a separate pta-bus")

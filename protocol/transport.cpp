@@ -289,6 +289,15 @@ std::unique_ptr<Transport> open_socketcand(const std::string& address, const Tra
   return std::make_unique<SocketcandClient>(host, port, address.substr(slash + 1), options);
 }
 
+std::string spec_of(const TransportKind& kind) { return std::string(kind.scheme) + std::string(kind.address); }
+
+/// "a, b or c".
+std::string listed(const std::vector<std::string>& items) {
+  std::string text;
+  for (size_t k = 0; k < items.size(); ++k) text += (k == 0 ? "" : k + 1 == items.size() ? " or " : ", ") + items[k];
+  return text;
+}
+
 constexpr TransportKind kinds[] = {
     {.scheme = "socketcan:",
      .address = "IFACE",
@@ -319,10 +328,14 @@ std::span<const TransportKind> transport_kinds() { return kinds; }
 std::string transport_syntax(bool between_processes_only) {
   std::vector<std::string> specs;
   for (const TransportKind& kind : kinds)
-    if (kind.between_processes || !between_processes_only)
-      specs.push_back(std::string(kind.scheme) + std::string(kind.address));
+    if (kind.between_processes || !between_processes_only) specs.push_back(spec_of(kind));
+  return listed(specs);
+}
+
+std::string transport_help() {
   std::string text;
-  for (size_t k = 0; k < specs.size(); ++k) text += (k == 0 ? "" : k + 1 == specs.size() ? " or " : ", ") + specs[k];
+  for (const TransportKind& kind : kinds)
+    text += (text.empty() ? "" : "; ") + spec_of(kind) + ": " + std::string(kind.description);
   return text;
 }
 

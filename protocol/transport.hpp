@@ -72,6 +72,9 @@ struct TransportKind {
 /// `between_processes_only`, those that can carry a bus shared by processes.
 [[nodiscard]] std::string transport_syntax(bool between_processes_only = false);
 
+/// Each spec with what it is, "socketcan:IFACE: a CAN_RAW socket ...; ...; inproc:NAME: ...": --transport's help.
+[[nodiscard]] std::string transport_help();
+
 /// Opens a transport; throws std::invalid_argument for a bad spec and std::runtime_error when it cannot connect.
 [[nodiscard]] std::unique_ptr<Transport> open_transport(const std::string& spec, const TransportOptions& options = {});
 

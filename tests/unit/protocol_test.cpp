@@ -475,6 +475,7 @@ TEST(Transport, EachKindIsFoundByItsSchemeAndOpensThere) {
     const std::string spec = std::string(kind.scheme) + std::string(kind.address);
     EXPECT_EQ(find_transport_kind(spec), &kind) << spec;
     EXPECT_NE(transport_syntax().find(spec), std::string::npos) << spec;
+    EXPECT_NE(transport_help().find(spec + ": " + std::string(kind.description)), std::string::npos) << spec;
   }
   const auto a = open_transport("inproc:transport-test"), b = open_transport("inproc:transport-test");
   Sensor sensor;
