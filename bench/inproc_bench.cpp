@@ -3,9 +3,9 @@
 // The counter `x_real_time` is emulated seconds per wall second. A run that fails ends the program with exit 1:
 // Google Benchmark itself exits 0 after SkipWithError, and a smoke test that cannot fail guards nothing.
 
-#include "harness/output_folder.hpp"
-#include "harness/run.hpp"
-#include "harness/scenario.hpp"
+#include "harness/io/output_folder.hpp"
+#include "harness/run/run.hpp"
+#include "harness/scenario/scenario.hpp"
 
 #include <benchmark/benchmark.h>
 

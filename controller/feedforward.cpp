@@ -1,6 +1,6 @@
 #include "controller/feedforward.hpp"
 
-#include "model/polynomial_map.hpp"
+#include "model/maps/polynomial_map.hpp"
 
 #include <algorithm>
 #include <cmath>

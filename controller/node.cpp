@@ -149,7 +149,7 @@ void ControllerNode::accept_move(const protocol::MotionCommand& command) {
   if (!started_ || !inside)
     return refuse_move(command, started_ ? "target outside limits.travel" : "no sensor frame yet");
   // The feedforward inverts the model's maps; beyond their data it would extrapolate (the harness refuses such a
-  // scenario before the run, harness/run.cpp).
+  // scenario before the run, harness/run/run.cpp).
   if (!controller_.model().rest_pressure(command.target_position))
     return refuse_move(command, "the model rests there at no pressure of its maps' range, where the feedforward "
                                 "extrapolates");

@@ -6,7 +6,7 @@
 #include "emulator/node.hpp"
 #include "emulator/rig.hpp"
 #include "model/file/plant_file.hpp"
-#include "protocol/bus_server.hpp"
+#include "protocol/bus/bus_server.hpp"
 #include "protocol/transport.hpp"
 
 #include "common/program.hpp"

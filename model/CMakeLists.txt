@@ -1,6 +1,6 @@
 # The physics, pure: no I/O, no clocks, no logging.
 add_library(pta_model
-  geometry_map.cpp polynomial_map.cpp valve.cpp plant.cpp integrate.cpp map_fit.cpp effects.cpp)
+  maps/geometry_map.cpp maps/polynomial_map.cpp valve.cpp plant.cpp integrate.cpp maps/map_fit.cpp effects.cpp)
 target_include_directories(pta_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pta_model PUBLIC Eigen3::Eigen Boost::headers)
 

@@ -2,8 +2,8 @@
 // The PTA rig in state space: eqs (2), (7), (12) of the paper, with the gravity sign of eq (2) (docs/background.md
 // section 1: eq (12a) misprints -g). State x = [z, z_dot, p - p_a], input u = mdot.
 
-#include "model/maps.hpp"
-#include "model/polynomial_map.hpp"
+#include "model/maps/maps.hpp"
+#include "model/maps/polynomial_map.hpp"
 #include "model/valve.hpp"
 
 #include <array>

@@ -17,14 +17,14 @@ add_custom_command(
   COMMENT "Generating pta_frames.hpp from pta.dbc")
 add_custom_target(pta_frames DEPENDS ${PTA_GENERATED}/protocol/pta_frames.hpp)
 
-add_library(pta_protocol codec.cpp candump_log.cpp frame_log.cpp socketcand.cpp ${PTA_GENERATED}/protocol/pta_frames.hpp)
+add_library(pta_protocol codec.cpp log/candump_log.cpp log/frame_log.cpp socketcand.cpp ${PTA_GENERATED}/protocol/pta_frames.hpp)
 target_include_directories(pta_protocol PUBLIC ${PROJECT_SOURCE_DIR} ${PTA_GENERATED})
 target_link_libraries(pta_protocol PUBLIC pta_files)
 
 # Transports (Boost.Asio) and the virtual bus server.
 find_package(Threads REQUIRED)
-add_library(pta_transport transport.cpp bus_server.cpp)
+add_library(pta_transport transport.cpp bus/bus_server.cpp)
 target_link_libraries(pta_transport PUBLIC pta_protocol Boost::headers Threads::Threads)
 
-add_executable(pta-bus bus_main.cpp)
+add_executable(pta-bus bus/bus_main.cpp)
 target_link_libraries(pta-bus PRIVATE pta_transport pta_program)

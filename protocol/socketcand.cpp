@@ -1,6 +1,6 @@
 #include "protocol/socketcand.hpp"
 
-#include "protocol/candump_log.hpp"
+#include "protocol/log/candump_log.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "protocol/transport.hpp"
 
-#include "protocol/frame_queue.hpp"
+#include "protocol/bus/frame_queue.hpp"
 #include "protocol/socketcand.hpp"
 
 #include "protocol/asio.hpp"

@@ -15,7 +15,9 @@ set(EXPECT_FAILURE ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure)
 set(PLANT ${PROJECT_SOURCE_DIR}/scenarios/plants/pta200.yaml)
 add_test(NAME cli.repository_stands_alone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stands_alone ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.source_is_formatted COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/formatted ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.repository_stands_alone cli.source_is_formatted PROPERTIES LABELS "unit;cli")
+add_test(NAME cli.layout_points_down COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/layout.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.repository_stands_alone cli.source_is_formatted cli.layout_points_down PROPERTIES
+                     LABELS "unit;cli")
 add_test(NAME cli.simulate_step COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_step ${PTA_HARNESS} ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.fit_maps_reports_regions
          COMMAND sh -c "out=$($0 fit-maps $1 --region 0.02,0.03,20000,50000) && printf '%s' \"$out\" | grep -q 'z \\[0.0200, 0.0300\\] m x p_rel \\[20000, 50000\\] Pa'"

@@ -1,7 +1,7 @@
 #include "model/file/plant_file.hpp"
 
-#include "model/geometry_map.hpp"
-#include "model/polynomial_map.hpp"
+#include "model/maps/geometry_map.hpp"
+#include "model/maps/polynomial_map.hpp"
 #include "model/quantities.hpp"
 
 #include <array>

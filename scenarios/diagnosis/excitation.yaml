@@ -1,5 +1,5 @@
 # A recording for diagnosis (docs/diagnosis.md): 30 s of closed-loop moves of several durations (0.6-3 s) and
-# amplitudes (2-14 mm), up and down, with holds between them, sensor noise on. tests/integration/diagnosis.py hides an
+# amplitudes (2-14 mm), up and down, with holds between them, sensor noise on. tests/integration/diagnosis/diagnosis.py hides an
 # effect in it (emulator.effects) and asks `pta-harness diagnose` to find it from signals.csv.
 name: diagnosis_excitation
 description: Closed-loop moves of several durations and amplitudes for diagnosis; no checks beyond the travel.

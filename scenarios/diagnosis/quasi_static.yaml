@@ -1,6 +1,6 @@
 # A quasi-static recording around one operating point (docs/diagnosis.md, confounded pairs): slow 1 mm moves about
 # 22 mm, 20 s. In such data stiffness_error and force_gain only shift the rest position alike;
-# tests/integration/diagnosis.py hides one and requires the verdict `ambiguous` naming both.
+# tests/integration/diagnosis/diagnosis.py hides one and requires the verdict `ambiguous` naming both.
 name: diagnosis_quasi_static
 description: Slow 1 mm moves about 22 mm for diagnosis; no checks beyond the travel.
 plant: ../plants/pta200.yaml

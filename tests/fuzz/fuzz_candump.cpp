@@ -1,7 +1,7 @@
 // The candump log reader (frames.log, canplayer files): each line parsed; a line that parses is formatted and parsed
 // back to the same time (to the microsecond), interface and frame.
 
-#include "protocol/candump_log.hpp"
+#include "protocol/log/candump_log.hpp"
 
 #include <cmath>
 #include <cstdlib>

@@ -3,7 +3,7 @@
 // scenario library's, so that the seeds (the library's files) load and mutations reach past their references.
 
 #include "controller/file/controller_file.hpp"
-#include "harness/scenario.hpp"
+#include "harness/scenario/scenario.hpp"
 #include "model/file/plant_file.hpp"
 #include "tests/fuzz/fuzz_input_file.hpp"
 

@@ -1,8 +1,8 @@
 // The CSV reader (valve profiles, map grids, recordings) and the recording reader (CSV or candump log, for diagnose):
 // any bytes as a file give a table, a recording, or an error that names the file; never a crash or a hang.
 
-#include "harness/csv.hpp"
-#include "harness/recording_file.hpp"
+#include "harness/diagnosis/recording_reader.hpp"
+#include "harness/io/csv.hpp"
 #include "tests/fuzz/fuzz_input_file.hpp"
 
 #include <cstdlib>

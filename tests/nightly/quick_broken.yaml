@@ -1,4 +1,4 @@
-# For tests/integration/nightly_shards.py: an unknown field, so the scenario does not load.
+# For tests/integration/commands/nightly_shards.py: an unknown field, so the scenario does not load.
 name: quick_broken
 plant: ../../scenarios/plants/pta200.yaml
 controller: ../../scenarios/controllers/paper.yaml

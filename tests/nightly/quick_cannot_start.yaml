@@ -1,4 +1,4 @@
-# For tests/integration/nightly_shards.py: loads, but cannot start: the plant rests at 150 mm at no pressure of its
+# For tests/integration/commands/nightly_shards.py: loads, but cannot start: the plant rests at 150 mm at no pressure of its
 # maps' range, which the run finds as it sets up the rig. An error (the run judged nothing), not a failure.
 name: quick_cannot_start
 plant: ../../scenarios/plants/pta200.yaml

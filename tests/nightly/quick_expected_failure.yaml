@@ -1,4 +1,4 @@
-# For tests/integration/nightly_shards.py: fails the check it expects to fail, and only that one.
+# For tests/integration/commands/nightly_shards.py: fails the check it expects to fail, and only that one.
 name: quick_expected_failure
 plant: ../../scenarios/plants/pta200.yaml
 controller: ../../scenarios/controllers/paper.yaml

@@ -1,4 +1,4 @@
-# For tests/integration/nightly_shards.py: a threshold no controller meets, so the scenario fails.
+# For tests/integration/commands/nightly_shards.py: a threshold no controller meets, so the scenario fails.
 name: quick_fail
 plant: ../../scenarios/plants/pta200.yaml
 controller: ../../scenarios/controllers/paper.yaml

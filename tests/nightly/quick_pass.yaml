@@ -1,4 +1,4 @@
-# For tests/integration/nightly_shards.py: a short move that passes.
+# For tests/integration/commands/nightly_shards.py: a short move that passes.
 name: quick_pass
 plant: ../../scenarios/plants/pta200.yaml
 controller: ../../scenarios/controllers/paper.yaml

@@ -7,6 +7,6 @@ add_test(NAME protocol.canmatrix_decodes_what_the_codec_wrote
                  ${CMAKE_CURRENT_SOURCE_DIR}/canmatrix_agrees.py ${PROJECT_SOURCE_DIR}/protocol/pta.dbc)
 set_tests_properties(protocol.canmatrix_decodes_what_the_codec_wrote PROPERTIES LABELS "integration")
 
-# Load on a live pta-bus (tests/integration/bus_load.py).
+# Load on a live pta-bus (tests/integration/bus/bus_load.py).
 add_executable(bus_load bus_load.cpp)
 target_link_libraries(bus_load PRIVATE pta_transport nlohmann_json::nlohmann_json)

@@ -1,7 +1,7 @@
 // bus_load: load on a running pta-bus. N clients each send a numbered frame at R Hz for S s and read every other
 // client's frames, one client floods frames as fast as the bus takes them, one opens raw mode and never reads.
 // Prints one JSON line: per client frames sent, received and lost (from the numbers), the latency from send to
-// receipt (p50, p99, max, s) and what the flooder sent. tests/integration/bus_load.py checks it (issue 15).
+// receipt (p50, p99, max, s) and what the flooder sent. tests/integration/bus/bus_load.py checks it (issue 15).
 // Usage: bus_load PORT [CLIENTS RATE_HZ SECONDS [FLOOD]]     FLOOD 0: no flooder and no never-reader
 
 #include "emulator/latency.hpp"

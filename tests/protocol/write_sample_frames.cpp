@@ -1,8 +1,8 @@
 // Writes random in-range frames of every DBC message as a candump log, and the values the codec encoded as CSV
 // (line, message, signal, value), for an independent decoder to compare.
 
-#include "protocol/candump_log.hpp"
 #include "protocol/codec.hpp"
+#include "protocol/log/candump_log.hpp"
 
 #include <cstdio>
 #include <random>

@@ -2,7 +2,7 @@
 // The paper's Fig. 7 experiment on the reference rig: four moves between 18 and 26 mm, T = 2, 2, 0.5, 0.5 s.
 
 #include "controller/trajectory.hpp"
-#include "harness/open_loop.hpp"
+#include "harness/simulate/open_loop.hpp"
 #include "model/plant.hpp"
 
 namespace pta::test {

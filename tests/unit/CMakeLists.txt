@@ -10,10 +10,11 @@ endfunction()
 
 include(GoogleTest)
 pta_unit_test(controller_test controller_test.cpp controller_file_test.cpp compensation_test.cpp)
-pta_unit_test(model_test map_partials_test.cpp geometry_map_test.cpp valve_test.cpp plant_test.cpp map_fit_test.cpp
-              plant_file_test.cpp strict_yaml_test.cpp reference_rig_test.cpp)
+pta_unit_test(model_test maps/map_partials_test.cpp maps/geometry_map_test.cpp valve_test.cpp plant_test.cpp
+              maps/map_fit_test.cpp plant_file_test.cpp strict_yaml_test.cpp reference_rig_test.cpp)
 pta_unit_test(protocol_test protocol_test.cpp)
 pta_unit_test(emulator_test emulator_test.cpp)
-pta_unit_test(harness_test qualify_test.cpp checks_test.cpp rig_description_test.cpp report_test.cpp
-              recorder_test.cpp report_trace_test.cpp output_folder_test.cpp csv_test.cpp compare_test.cpp)
+pta_unit_test(harness_test harness/qualify_test.cpp harness/checks_test.cpp harness/rig_description_test.cpp
+              harness/report_test.cpp harness/recorder_test.cpp harness/report_trace_test.cpp
+              harness/output_folder_test.cpp harness/csv_test.cpp harness/compare_test.cpp)
 pta_unit_test(diagnose_test diagnose_test.cpp)

@@ -5,7 +5,7 @@
 #include "controller/controller.hpp"
 #include "controller/trajectory.hpp"
 #include "model/effects.hpp"
-#include "test_support.hpp"
+#include "tests/unit/test_support.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The controller file: the reference files load, and every rule refuses a bad value naming the field.
 
 #include "controller/file/controller_file.hpp"
-#include "test_support.hpp"
+#include "tests/unit/test_support.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,10 +2,10 @@
 
 #include "controller/feasibility.hpp"
 #include "controller/node.hpp"
-#include "controller_support.hpp"
 #include "model/file/plant_file.hpp"
-#include "model/polynomial_map.hpp"
+#include "model/maps/polynomial_map.hpp"
 #include "protocol/transport.hpp"
+#include "tests/unit/controller_support.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// The diagnosis library's parts that the integration tests (tests/integration/diagnosis.py) see only through a
-// verdict: the smoothing that starts every segment, the replay against the rig's own physics, the recording rules.
+// The diagnosis library's parts that the integration tests (tests/integration/diagnosis/diagnosis.py) see only through
+// a verdict: the smoothing that starts every segment, the replay against the rig's own physics, the recording rules.
 
 #include "diagnose/candidates.hpp"
 #include "diagnose/diagnose.hpp"

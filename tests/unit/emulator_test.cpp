@@ -6,8 +6,8 @@
 #include "model/integrate.hpp"
 #include "model/quantities.hpp"
 #include "protocol/transport.hpp"
-#include "test_support.hpp"
 #include "tests/support/reference_moves.hpp"
+#include "tests/unit/test_support.hpp"
 
 #include <gtest/gtest.h>
 

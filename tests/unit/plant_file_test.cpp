@@ -2,8 +2,8 @@
 
 #include "emulator/plant_effects.hpp"
 #include "model/file/plant_file.hpp"
-#include "model/geometry_map.hpp"
-#include "test_support.hpp"
+#include "model/maps/geometry_map.hpp"
+#include "tests/unit/test_support.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The plant of eqs (2), (7), (12): conservation laws, equilibrium, integrator order, flat coordinates.
 
 #include "model/integrate.hpp"
-#include "test_support.hpp"
+#include "tests/unit/test_support.hpp"
 
 #include <boost/numeric/odeint.hpp>
 #include <gtest/gtest.h>

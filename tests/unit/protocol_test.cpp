@@ -1,12 +1,12 @@
 // The wire: DBC reader, codec with range and counter checks, candump log lines.
 
-#include "protocol/candump_log.hpp"
 #include "protocol/codec.hpp"
 #include "protocol/dbc.hpp"
-#include "protocol/frame_log.hpp"
+#include "protocol/log/candump_log.hpp"
+#include "protocol/log/frame_log.hpp"
 #include "protocol/socketcand.hpp"
 #include "protocol/transport.hpp"
-#include "test_support.hpp"
+#include "tests/unit/test_support.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,9 +2,9 @@
 
 #include "controller/feasibility.hpp"
 #include "controller/feedforward.hpp"
-#include "model/geometry_map.hpp"
-#include "test_support.hpp"
+#include "model/maps/geometry_map.hpp"
 #include "tests/support/reference_moves.hpp"
+#include "tests/unit/test_support.hpp"
 
 #include <gtest/gtest.h>
 
