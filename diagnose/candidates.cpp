@@ -1,7 +1,7 @@
 #include "diagnose/candidates.hpp"
 
 #include "common/text_digits.hpp"
-#include "model/quantities.hpp"
+#include "emulator/conditions.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,17 +17,21 @@ constexpr Candidate candidate_of(const model::Quantity& q) {
     throw "diagnose::candidates: the search range must lie inside the quantity's physical range";
   if (s.logarithmic && !(s.lower > 0.0)) throw "diagnose::candidates: a logarithmic search starts above 0";
   if (q.fault) throw "diagnose::candidates: a test-mode fault is not a property of a rig";
+  const model::Tested& t = s.tested;
+  if (!t.empty() &&
+      !(s.lower <= q.nominal + (t.either_sign ? -t.highest : t.lowest) && q.nominal + t.highest <= s.upper))
+    throw "diagnose::candidates: the tests must hide an effect at magnitudes its search covers";
   return {q.name, q.unit, s.lower, s.upper, s.logarithmic, s.refines, s.signature, s.excited_by, q.doc};
 }
 
-/// Every declared quantity with a search, in the declarations' order.
+/// Every declared effect with a search, in the declarations' order.
 constexpr auto candidate_table = [] {
-  constexpr auto count = static_cast<size_t>(
-      std::ranges::count_if(model::quantity_table, [](const model::Quantity& q) { return q.is_candidate(); }));
+  constexpr auto count = static_cast<size_t>(std::ranges::count_if(
+      emulator::declarations, [](const emulator::Declaration& d) { return d.quantity.is_candidate(); }));
   std::array<Candidate, count> out{};
   size_t i = 0;
-  for (const model::Quantity& q : model::quantity_table)
-    if (q.is_candidate()) out[i++] = candidate_of(q);
+  for (const emulator::Declaration& d : emulator::declarations)
+    if (d.quantity.is_candidate()) out[i++] = candidate_of(d.quantity);
   return out;
 }();
 
@@ -99,7 +103,7 @@ std::string candidates_markdown() {
   std::string out = "| effect | unit | physical range | off | acts on | range searched | signature | excited by | "
                     "confounded with |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const Candidate& c : candidate_table) {
-    const model::Quantity* q = model::find_quantity(c.effect);
+    const model::Quantity* q = emulator::condition_named(c.effect)->declaration;
     std::string partners;
     for (const ConfoundedPair& p : pair_table)
       if (p.first == c.effect || p.second == c.effect)

@@ -1,6 +1,6 @@
 #pragma once
-// The candidate extensions of the nominal model: effects declared in model/quantities.hpp that the emulator runs as
-// conditions (emulator::conditions), each with the range the fit searches and what shows it.
+// The candidate extensions of the nominal model: the effects declared in emulator/conditions.hpp with a search, each
+// with the range the fit searches and what shows it.
 
 #include <span>
 #include <string>

@@ -42,7 +42,7 @@ struct Evaluation {
     return residuals.empty() ? 0.0 : sum / static_cast<double>(residuals.size());
   }
   /// RMS of the z and p_rel residuals, unscaled (m, Pa).
-  [[nodiscard]] std::pair<double, double> channel_rms(const ReplayData& data) const {
+  [[nodiscard]] std::pair<double, double> channel_rms(const ShootingData& data) const {
     double z = 0.0, p = 0.0;
     for (size_t k = 0; k + 1 < residuals.size(); k += 2) {
       z += residuals[k] * residuals[k];
@@ -56,7 +56,7 @@ struct Evaluation {
 /// The nominal model with some candidates set: what one fit varies.
 struct Parametrised {
   const Model& base;
-  const ReplayData& data;
+  const ShootingData& data;
   std::vector<const Candidate*> parameters;
 
   [[nodiscard]] Model at(const Eigen::VectorXd& theta) const {
@@ -142,7 +142,7 @@ struct Screen {
   bool excited = true;
 };
 
-Screen screen_candidate(const Reference& ref, const ReplayData& data, const Candidate& candidate,
+Screen screen_candidate(const Reference& ref, const ShootingData& data, const Candidate& candidate,
                         const Options& options) {
   Parametrised problem{ref.model, data, ref.causes};
   problem.parameters.push_back(&candidate);
@@ -194,7 +194,7 @@ Screen screen_candidate(const Reference& ref, const ReplayData& data, const Cand
 
 /// The candidate fitted from its screen: with `full`, by Levenberg-Marquardt with its uncertainty; without, it stays
 /// at the scan's best and is judged there (screened out: it cannot count).
-CandidateFit fit_candidate(const Reference& ref, const ReplayData& data, const Candidate& candidate,
+CandidateFit fit_candidate(const Reference& ref, const ShootingData& data, const Candidate& candidate,
                            const Screen& screen, bool full, const Options& options) {
   Parametrised problem{ref.model, data, ref.causes};
   problem.parameters.push_back(&candidate);
@@ -275,7 +275,7 @@ void in_parallel(size_t count, int threads, const std::function<void(size_t)>& w
     });
 }
 
-Reference make_reference(const Model& nominal, const ReplayData& data, std::vector<const Candidate*> causes,
+Reference make_reference(const Model& nominal, const ShootingData& data, std::vector<const Candidate*> causes,
                          std::vector<double> values) {
   Reference ref{nominal, std::move(causes), std::move(values), 0.0, {}};
   for (size_t i = 0; i < ref.causes.size(); ++i) field_of(ref.model.conditions, ref.causes[i]->effect) = ref.values[i];
@@ -321,7 +321,7 @@ using Phase = std::pair<const char*, std::function<bool(size_t)>>;
 
 /// Filling and venting by the valve command, holding and moving by the smoothed travel's rate (1 mm/s apart); the
 /// predicates refer to `r` and `data`, which must outlive them.
-std::vector<Phase> phases_of(const Recording& r, const ReplayData& data) {
+std::vector<Phase> phases_of(const Recording& r, const ShootingData& data) {
   const auto& v = r.v;
   const auto& rate = data.z.rate;
   return {{"filling", [&v](size_t k) { return v[k] > 0.05; }},
@@ -342,7 +342,7 @@ struct Miss {
   double correlation = 0.0;
 };
 
-std::vector<Miss> misses_of(const Recording& r, const ReplayData& data, const Diagnosis& d, double multiple) {
+std::vector<Miss> misses_of(const Recording& r, const ShootingData& data, const Diagnosis& d, double multiple) {
   const std::vector<Phase> phases = phases_of(r, data);
   const auto& rate = data.z.rate;
   const struct {
@@ -397,7 +397,7 @@ struct Advice {
 constexpr Advice advice_table[] = {
     {"velocity",
      "a friction or damping law of another form (a breakaway of another shape, creep at the holds, viscous growing "
-     "with speed) or a sensor's lag: add a candidate of the friction family (model/quantities.hpp)",
+     "with speed) or a sensor's lag: add a candidate of the friction family (emulator/conditions.hpp)",
      "slow moves (1 to 5 mm/s) and fast ones over the whole travel, with holds of 2 s between them, 60 s or more"},
     {"travel",
      "an effect that changes along the travel (friction or stiffness that depend on z, an error of the maps): add a "
@@ -464,8 +464,8 @@ std::vector<const Candidate*> wanted_candidates(const Options& options) {
 
 /// Divides the residuals by the nominal model's misfit per channel (floored), so that travel and pressure weigh alike
 /// in every fit.
-void scale_by_nominal_misfit(const Model& nominal, ReplayData& data, const Options& options) {
-  Evaluation nominal_all, held_out; // prepare_replay leaves the scales at 1: these residuals are in m and Pa
+void scale_by_nominal_misfit(const Model& nominal, ShootingData& data, const Options& options) {
+  Evaluation nominal_all, held_out; // prepare_shooting leaves the scales at 1: these residuals are in m and Pa
   residuals(nominal, data, false, nominal_all.residuals, nominal_all.segment_ends);
   residuals(nominal, data, true, held_out.residuals, held_out.segment_ends);
   nominal_all.residuals.insert(nominal_all.residuals.end(), held_out.residuals.begin(), held_out.residuals.end());
@@ -477,7 +477,7 @@ void scale_by_nominal_misfit(const Model& nominal, ReplayData& data, const Optio
 /// One round from `ref`: every wanted candidate not yet a cause (and whose base is) screened, the most promising
 /// fitted in full with the causes, sorted by validation cost; `chosen` is the best that counts, if any.
 Round search_round(const Reference& ref, const std::vector<const Candidate*>& wanted, const Recording& recording,
-                   const ReplayData& data, const Options& options, int round, const std::string& left_out,
+                   const ShootingData& data, const Options& options, int round, const std::string& left_out,
                    const std::function<void(const std::string&)>& progress) {
   Round r;
   r.left_out = left_out;
@@ -548,7 +548,7 @@ struct Search {
   const Model& nominal;
   const std::vector<const Candidate*>& wanted;
   const Recording& recording;
-  const ReplayData& data;
+  const ShootingData& data;
   const Options& options;
   const std::function<void(const std::string&)>& progress;
   std::vector<Round>& rounds;
@@ -689,7 +689,7 @@ void note_alternatives(Diagnosis& d, const Search& search, const Reference& ref,
 
 /// The nominal and the extended model's replays, their agreement on the validation segments and the nominal's by
 /// phase, and the evidence of the nominal residuals.
-void compare_models(Diagnosis& d, const Model& nominal, const Recording& recording, const ReplayData& data) {
+void compare_models(Diagnosis& d, const Model& nominal, const Recording& recording, const ShootingData& data) {
   d.nominal_prediction = predict_all(nominal, data);
   d.extended_prediction = predict_all(d.extended, data);
   std::vector<bool> held_out(recording.size(), false);
@@ -711,8 +711,8 @@ constexpr std::string_view drift_prone[] = {"supply_pressure_offset", "leak_cond
                                             "pressure_offset", "position_offset"};
 
 /// The segments of the k-th of `parts` spans of equal length of the recording's samples.
-ReplayData part_of(const ReplayData& data, size_t k, size_t parts) {
-  ReplayData part = data;
+ShootingData part_of(const ShootingData& data, size_t k, size_t parts) {
+  ShootingData part = data;
   const size_t n = data.recording->size();
   std::erase_if(part.segments, [&](const Segment& s) { return s.begin * parts / n != k; });
   return part;
@@ -722,7 +722,7 @@ ReplayData part_of(const ReplayData& data, size_t k, size_t parts) {
 /// held at their values (a drift-prone cause freed from its). A drift is the candidate whose values move one way from
 /// part to part, first and last apart by `significance` standard errors, and whose parts together bring the validation
 /// RMS down by the margin from the final set's; the best of them.
-std::optional<Drift> find_drift(const ReplayData& data, const Reference& final_set,
+std::optional<Drift> find_drift(const ShootingData& data, const Reference& final_set,
                                 const std::vector<const Candidate*>& wanted, const Options& options,
                                 const std::function<void(const std::string&)>& progress) {
   std::vector<const Candidate*> tried;
@@ -730,13 +730,13 @@ std::optional<Drift> find_drift(const ReplayData& data, const Reference& final_s
     if (std::find(std::begin(drift_prone), std::end(drift_prone), c->effect) != std::end(drift_prone))
       tried.push_back(c);
   const auto parts = static_cast<size_t>(std::max(2, options.drift_parts));
-  std::vector<ReplayData> part_data;
+  std::vector<ShootingData> part_data;
   for (size_t k = 0; k < parts; ++k) part_data.push_back(part_of(data, k, parts));
   std::vector<CandidateFit> fits(tried.size() * parts);
   std::mutex report;
   in_parallel(fits.size(), options.threads, [&](size_t job) {
     const Candidate& candidate = *tried[job / parts];
-    const ReplayData& part = part_data[job % parts];
+    const ShootingData& part = part_data[job % parts];
     // The causes held at the whole recording's values: fitted again per part, they took up the drift themselves
     // wherever one is confounded with the candidate, and any candidate then seemed to fit the parts better.
     const Reference base = make_reference(final_set.model, part, {}, {});
@@ -790,7 +790,7 @@ std::string describe_drift(const Drift& drift) {
 }
 
 /// The verdict against each channel's noise floor (set), and where the misfit remains when the extended model misses.
-void conclude(Diagnosis& d, const Recording& recording, const ReplayData& data, const Options& options) {
+void conclude(Diagnosis& d, const Recording& recording, const ShootingData& data, const Options& options) {
   const bool fits =
       d.after.rms_z <= options.floor_multiple * d.floor_z && d.after.rms_p <= options.floor_multiple * d.floor_p;
   d.verdict = !fits                 ? Verdict::unexplained
@@ -828,7 +828,7 @@ Diagnosis diagnose(const Model& nominal, const Recording& whole, const Options& 
   }
   d.diagnosed = samples_of(whole, d.blocks);
   const Recording& recording = d.diagnosed;
-  ReplayData data = prepare_replay(recording, d.period, options.segment_duration);
+  ShootingData data = prepare_shooting(recording, d.period, options.segment_duration);
   if (data.segments.size() < 3)
     throw RecordingError(recording.source + ": too short for three segments of " +
                          std::to_string(options.segment_duration) + " s");

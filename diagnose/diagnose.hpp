@@ -5,7 +5,7 @@
 // candidate while that lowers the score (validation cost, charged per cause). docs/diagnosis.md says how it decides.
 
 #include "diagnose/evidence.hpp"
-#include "diagnose/replay.hpp"
+#include "diagnose/shooting.hpp"
 
 #include <functional>
 #include <optional>

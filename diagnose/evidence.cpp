@@ -47,7 +47,7 @@ double whiteness(const std::vector<double>& residual) {
 
 } // namespace
 
-Evidence gather_evidence(const Model& m, const ReplayData& data, const Prediction& prediction) {
+Evidence gather_evidence(const Model& m, const ShootingData& data, const Prediction& prediction) {
   const Recording& r = *data.recording;
   const model::Plant& plant = *m.plant;
   const model::RigPhysics physics(plant, m.conditions.effects, m.relief);

@@ -3,7 +3,7 @@
 // eq 9) from smoothed measurements, their correlation with each candidate's signature, and the whiteness of the
 // replay's residual.
 
-#include "diagnose/replay.hpp"
+#include "diagnose/shooting.hpp"
 
 #include <string>
 #include <vector>
@@ -32,6 +32,6 @@ struct Evidence {
 };
 
 /// The evidence for `model` against the recording; the prediction is the model's replay (predict_all).
-[[nodiscard]] Evidence gather_evidence(const Model& model, const ReplayData& data, const Prediction& prediction);
+[[nodiscard]] Evidence gather_evidence(const Model& model, const ShootingData& data, const Prediction& prediction);
 
 } // namespace pta::diagnose

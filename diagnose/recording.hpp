@@ -60,7 +60,7 @@ struct Block {
 /// included, so that the fits' cost stops growing with the recording while every part of it (and a drift across it)
 /// still shows; a shorter one as one block of the whole.
 [[nodiscard]] std::vector<Block> blocks_of(const Recording& recording, double longest, double length);
-/// The samples of the blocks, in order; a time step between two blocks is a gap to prepare_replay, never spanned.
+/// The samples of the blocks, in order; a time step between two blocks is a gap to prepare_shooting, never spanned.
 [[nodiscard]] Recording samples_of(const Recording& recording, const std::vector<Block>& blocks);
 
 /// Pa/s: the fastest the plant's valve can fill or vent its chamber (choked flow into the maps' smallest volume).

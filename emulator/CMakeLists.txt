@@ -1,5 +1,5 @@
 # The rig's nodes around the plant (pure), and pta-emulator, the process that puts them on a bus.
-add_library(pta_rig rig.cpp)
+add_library(pta_rig conditions.cpp rig.cpp)
 target_link_libraries(pta_rig PUBLIC pta_model pta_protocol)
 # The rig as a node on a bus: pta-emulator's loops and the harness's inproc target.
 add_library(pta_rig_node node.cpp)

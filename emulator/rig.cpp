@@ -1,7 +1,6 @@
 #include "emulator/rig.hpp"
 
 #include "common/text_digits.hpp"
-#include "model/quantities.hpp"
 
 #include <boost/random/normal_distribution.hpp>
 
@@ -10,119 +9,6 @@
 #include <stdexcept>
 
 namespace pta::emulator {
-
-namespace {
-
-template <auto member>
-constexpr double& effect(RigConditions& c) {
-  return c.effects.*member;
-}
-template <auto member>
-constexpr double& friction(RigConditions& c) {
-  return c.effects.friction.*member;
-}
-template <auto member>
-constexpr double& fault(RigConditions& c) {
-  return c.faults.*member;
-}
-template <auto member>
-constexpr double& sensor(RigConditions& c) {
-  return c.sensor.*member;
-}
-constexpr double& valve_delay(RigConditions& c) { return c.valve_delay; }
-constexpr double& spool_lag(RigConditions& c) { return c.spool_lag; }
-
-/// The entry of a declared quantity: as a condition (`as_condition`) under its name, and as an injection of TestInject
-/// kind `kind` (none: no injection) under the same name.
-constexpr Condition declared(const model::Quantity& q, bool as_condition, InjectKind kind,
-                             double& (*field)(RigConditions&)) {
-  return {as_condition ? q.name : std::string_view{},
-          kind == InjectKind::none ? std::string_view{} : q.name,
-          kind,
-          field,
-          q.unit,
-          q.lowest,
-          q.highest,
-          q.nominal,
-          q.fault};
-}
-constexpr Condition declared(const model::Quantity& q, InjectKind kind, double& (*field)(RigConditions&)) {
-  return declared(q, true, kind, field);
-}
-/// A condition that no TestInject kind sets.
-constexpr Condition declared(const model::Quantity& q, double& (*field)(RigConditions&)) {
-  return declared(q, true, InjectKind::none, field);
-}
-
-using model::Effects;
-using model::Friction;
-using model::quantity;
-constexpr Condition condition_table[] = {
-    declared(quantity("coulomb_friction"), InjectKind::coulomb_friction, friction<&Friction::coulomb>),
-    declared(quantity("stribeck_friction"), InjectKind::stribeck_friction, friction<&Friction::stribeck>),
-    declared(quantity("stribeck_velocity"), friction<&Friction::stribeck_velocity>),
-    declared(quantity("mass_error"), effect<&Effects::mass_error>),
-    declared(quantity("stiffness_error"), InjectKind::stiffness_error, effect<&Effects::stiffness_error>),
-    declared(quantity("damping_error"), effect<&Effects::damping_error>),
-    declared(quantity("force_gain"), InjectKind::force_gain, effect<&Effects::force_gain>),
-    declared(quantity("volume_error"), effect<&Effects::volume_error>),
-    declared(quantity("dead_volume"), effect<&Effects::dead_volume>),
-    declared(quantity("polytropic_exponent"), InjectKind::polytropic_exponent, effect<&Effects::polytropic_exponent>),
-    declared(quantity("temperature_offset"), effect<&Effects::temperature_offset>),
-    declared(quantity("heat_time_constant"), InjectKind::heat_time_constant, effect<&Effects::heat_time_constant>),
-    declared(quantity("leak_conductance"), InjectKind::leak_conductance, effect<&Effects::leak_conductance>),
-    declared(quantity("inflow_conductance_error"), effect<&Effects::inflow_conductance_error>),
-    declared(quantity("exhaust_conductance_error"), InjectKind::exhaust_conductance_error,
-             effect<&Effects::exhaust_conductance_error>),
-    declared(quantity("valve_dead_band"), InjectKind::valve_dead_band, effect<&Effects::valve_dead_band>),
-    declared(quantity("valve_delay"), InjectKind::valve_delay, valve_delay),
-    declared(quantity("spool_lag"), spool_lag),
-    declared(quantity("supply_pressure_offset"), effect<&Effects::supply_pressure_offset>),
-    declared(quantity("supply_droop"), InjectKind::supply_droop, effect<&Effects::supply_droop>),
-    declared(quantity("supply_loss"), InjectKind::supply_loss, effect<&Effects::supply_loss>),
-    declared(quantity("position_offset"), InjectKind::position_offset, sensor<&SensorSettings::position_offset>),
-    declared(quantity("pressure_offset"), InjectKind::pressure_offset, sensor<&SensorSettings::pressure_offset>),
-    declared(quantity("position_sensor_lag"), sensor<&SensorSettings::position_lag>),
-    declared(quantity("pressure_sensor_lag"), sensor<&SensorSettings::pressure_lag>),
-    declared(quantity("position_sensor_backlash"), sensor<&SensorSettings::position_backlash>),
-    declared(quantity("drop_probability"), InjectKind::drop_probability, fault<&Faults::drop_probability>),
-    declared(quantity("duplicate_probability"), InjectKind::duplicate_probability,
-             fault<&Faults::duplicate_probability>),
-    declared(quantity("corrupt_probability"), InjectKind::corrupt_probability, fault<&Faults::corrupt_probability>),
-    declared(quantity("sensor_dropout"), false, InjectKind::sensor_dropout, fault<&Faults::dropout_duration>),
-    declared(quantity("sensor_stuck"), false, InjectKind::sensor_stuck, nullptr),
-};
-
-} // namespace
-
-std::span<const Condition> conditions() { return condition_table; }
-
-std::string Condition::range_text() const {
-  return "[" + common::exact_text(lowest) + ", " + common::exact_text(highest) + "]" +
-         (unit.empty() ? "" : " " + std::string(unit));
-}
-
-const Condition* condition_named(std::string_view name) {
-  for (const Condition& c : condition_table)
-    if (!c.name.empty() && c.name == name) return &c;
-  return nullptr;
-}
-
-const Condition* injection_named(std::string_view name) {
-  for (const Condition& c : condition_table)
-    if (!c.inject_name.empty() && c.inject_name == name) return &c;
-  return nullptr;
-}
-
-std::string condition_list() {
-  std::string names;
-  for (const Condition& c : condition_table) {
-    if (c.name.empty()) continue;
-    if (!names.empty()) names.append(", ");
-    names.append(c.name);
-  }
-  return names;
-}
 
 Rig::Rig(const model::Plant& plant, const RigSettings& settings) : plant_(plant), settings_(settings) {
   if (!(settings_.period > 0.0) || settings_.substeps < 1) throw std::invalid_argument("rig: period and substeps");
@@ -211,9 +97,9 @@ void Rig::apply_test_control(RigState& state, const protocol::TestControl& contr
 
 void Rig::apply_injection(RigState& state, const protocol::TestInject& inject) const {
   const auto kind = static_cast<InjectKind>(inject.inject_kind);
-  const auto entry = std::find_if(std::begin(condition_table), std::end(condition_table),
+  const auto entry = std::find_if(condition_table.begin(), condition_table.end(),
                                   [kind](const Condition& c) { return c.kind == kind && kind != InjectKind::none; });
-  if (entry == std::end(condition_table)) {
+  if (entry == condition_table.end()) {
     ++state.bad_frames[static_cast<size_t>(BadFrame::out_of_range)];
     return;
   }

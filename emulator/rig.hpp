@@ -3,6 +3,7 @@
 // watchdog), the sensor node (noise, quantisation, offset, delay), the plant with its hidden effects, a relief valve,
 // and the test-mode faults. The process shell (emulator/main.cpp) moves frames and keeps time.
 
+#include "emulator/conditions.hpp"
 #include "model/effects.hpp"
 #include "protocol/codec.hpp"
 
@@ -14,39 +15,6 @@
 #include <string_view>
 
 namespace pta::emulator {
-
-struct SensorSettings {
-  double position_noise = 0.0;    ///< m, standard deviation
-  double pressure_noise = 0.0;    ///< Pa, standard deviation
-  double position_offset = 0.0;   ///< m
-  double pressure_offset = 0.0;   ///< Pa
-  double position_lag = 0.0;      ///< s: time constant of the position reading (first order, per period)
-  double pressure_lag = 0.0;      ///< s: time constant of the pressure reading
-  double position_backlash = 0.0; ///< m: backlash of the position reading after its lag (model::play_step)
-  int delay_periods = 0;          ///< samples the reading lags behind the plant (< 64)
-  bool operator==(const SensorSettings&) const = default;
-};
-
-/// Faults, test mode only. A supply pressure drop and a leak act on the physics (model::Effects).
-struct Faults {
-  double drop_probability = 0.0;      ///< of each sensor frame
-  double duplicate_probability = 0.0; ///< of each sensor frame
-  double corrupt_probability = 0.0;   ///< of each sensor frame: one data byte flipped
-  bool sensor_stuck = false;          ///< the sensor repeats its last reading
-  double dropout_start = -1.0;        ///< s: no sensor frames from then ...
-  double dropout_duration = 0.0;      ///< s: ... for this long
-  bool operator==(const Faults&) const = default;
-};
-
-/// What test frames may change while the emulator runs; starts from RigSettings, lives in RigState.
-struct RigConditions {
-  SensorSettings sensor;
-  model::Effects effects;
-  double valve_delay = 0.0; ///< s from command to spool (valve and tube); hidden effect; below 255 periods
-  double spool_lag = 0.0;   ///< s: time constant of the spool following the delayed command (first order, per period)
-  Faults faults;
-  bool operator==(const RigConditions&) const = default;
-};
 
 struct RigSettings {
   double period = 1e-3;           ///< s between sensor frames, and the plant's step
@@ -126,36 +94,5 @@ private:
   const model::Plant& plant_;
   RigSettings settings_;
 };
-
-/// TestInject kinds: which fault or effect the parameter sets (pta.dbc's value table of InjectKind).
-using protocol::InjectKind;
-
-/// One fault or effect: its name as a condition (a scenario's emulator.effects, `pta-emulator --effect NAME=VALUE`),
-/// its name and kind as an injection (a scenario's injections, TestInject), and where it lives in RigConditions.
-/// Name, unit, range and "off" value are its declaration's (model/quantities.hpp). conditions() is the one table.
-struct Condition {
-  std::string_view name;            ///< as a condition; empty: injection only
-  std::string_view inject_name;     ///< as an injection; empty: a condition only
-  InjectKind kind;                  ///< none: a condition only
-  double& (*field)(RigConditions&); ///< nullptr: sensor_stuck, a flag
-  std::string_view unit;            ///< SI; empty: relative or a pure number
-  /// The values with physical sense, [lowest, highest], besides `disabled`: plant files, scenarios and TestInject
-  /// frames outside it are refused (a stiffness error of -3e38 would break the physics, not emulate a rig).
-  double lowest, highest;
-  double disabled = 0.0; ///< what a TestInject with InjectEnable 0 sets
-  bool fault = false;    ///< a test-mode fault, never a property of the rig (not in a plant file's effects)
-  [[nodiscard]] bool allows(double value) const {
-    return value == disabled || (value >= lowest && value <= highest); // NaN: neither
-  }
-  /// "[lowest, highest] unit", for messages.
-  [[nodiscard]] std::string range_text() const;
-};
-[[nodiscard]] std::span<const Condition> conditions();
-/// The entry of that condition name, or nullptr.
-[[nodiscard]] const Condition* condition_named(std::string_view name);
-/// The entry of that injection name (a scenario's injections[].kind), or nullptr.
-[[nodiscard]] const Condition* injection_named(std::string_view name);
-/// The condition names, for messages.
-[[nodiscard]] std::string condition_list();
 
 } // namespace pta::emulator

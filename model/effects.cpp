@@ -70,10 +70,24 @@ RigPhysicsState operator+(const RigPhysicsState& a, const RigPhysicsState& b) {
 }
 RigPhysicsState operator*(double factor, const RigPhysicsState& x) { return {factor * x.plant, factor * x.gas_mass}; }
 
+namespace {
+/// Whether every effect that acts in the derivative is off. The effects that act only on the valve's opening and the
+/// supply behind it (RigPhysics::opening), and the Stribeck velocity without a Stribeck force, leave it nominal; any
+/// other field of Effects, a new one too, makes it the general derivative.
+bool acts_nominally_in_the_derivative(const Effects& effects) {
+  Effects acting = effects;
+  acting.valve_dead_band = acting.inflow_conductance_error = acting.exhaust_conductance_error = 0.0;
+  acting.supply_pressure_offset = acting.supply_droop = acting.supply_loss = 0.0;
+  acting.friction.stribeck_velocity = Friction{}.stribeck_velocity;
+  return acting == Effects{};
+}
+} // namespace
+
 RigPhysics::RigPhysics(const Plant& nominal, const Effects& effects, const Relief& relief)
     : nominal_(nominal), effects_(effects), relief_(relief),
       wall_temperature_(nominal.gas().temperature + effects.temperature_offset),
-      inverse_mass_(nominal.inverse_mass() / (1.0 + effects.mass_error)) {}
+      inverse_mass_(nominal.inverse_mass() / (1.0 + effects.mass_error)),
+      derivative_is_nominal_(acts_nominally_in_the_derivative(effects)) {}
 
 RigPhysicsState RigPhysics::at(const PlantState& x) const {
   const Gas& gas = nominal_.gas();
@@ -134,14 +148,6 @@ double RigPhysics::friction_level(double z_dot) const {
 }
 
 bool RigPhysics::has_friction() const { return effects_.friction.coulomb != 0.0 || effects_.friction.stribeck != 0.0; }
-
-bool RigPhysics::derivative_is_nominal() const {
-  const Effects& e = effects_;
-  return e.friction.coulomb == 0.0 && e.friction.stribeck == 0.0 && e.leak_conductance == 0.0 && e.mass_error == 0.0 &&
-         e.stiffness_error == 0.0 && e.damping_error == 0.0 && e.force_gain == 1.0 && e.volume_error == 0.0 &&
-         e.dead_volume == 0.0 && e.polytropic_exponent == 0.0 && e.temperature_offset == 0.0 &&
-         e.heat_time_constant == 0.0;
-}
 
 template <bool only_relief>
 RigPhysicsState RigPhysics::derivative(const RigPhysicsState& state, const Opening& opening,

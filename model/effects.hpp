@@ -18,7 +18,7 @@ struct Friction {
   bool operator==(const Friction&) const = default;
 };
 
-/// The rig's departures from the plant file, each declared in model/quantities.hpp under the name of its field.
+/// The rig's departures from the plant file, each declared with its field in emulator/conditions.hpp.
 struct Effects {
   Friction friction;
   double mass_error = 0.0;                ///< relative: the true m1 is m1 (1 + error)
@@ -139,9 +139,8 @@ public:
   /// hold instead of sticking, and a replay from a noisy start could not follow it.
   [[nodiscard]] RigPhysicsState advance(const RigPhysicsState& x, double valve, double dt, int substeps) const;
 
-  /// Whether every effect that acts in the derivative is off: friction, leak, load, force and volume errors, chi,
-  /// temperature, heat.
-  [[nodiscard]] bool derivative_is_nominal() const;
+  /// Whether every effect that acts in the derivative is off: all but those of the valve's opening and the supply.
+  [[nodiscard]] bool derivative_is_nominal() const { return derivative_is_nominal_; }
   [[nodiscard]] bool has_friction() const;
   [[nodiscard]] const Plant& nominal() const { return nominal_; }
   [[nodiscard]] const Effects& effects() const { return effects_; }
@@ -170,6 +169,7 @@ private:
   Relief relief_;
   double wall_temperature_; ///< K
   double inverse_mass_;     ///< 1/kg: of the true mass
+  bool derivative_is_nominal_;
 };
 
 } // namespace pta::model

@@ -6,14 +6,14 @@
 #include "controller/file/controller_file.hpp"
 #include "diagnose/recording.hpp"
 #include "harness/compare/compare.hpp"
-#include "harness/io/csv.hpp"
 #include "harness/diagnosis/diagnosis_files.hpp"
+#include "harness/io/csv.hpp"
 #include "harness/io/interrupt.hpp"
-#include "harness/simulate/open_loop.hpp"
 #include "harness/io/output_folder.hpp"
 #include "harness/run/run_report.hpp"
-#include "harness/scenario/scenario.hpp"
 #include "harness/run/scenario_run.hpp"
+#include "harness/scenario/scenario.hpp"
+#include "harness/simulate/open_loop.hpp"
 #include "model/file/plant_file.hpp"
 #include "model/file/strict_yaml.hpp"
 #include "pta_version.hpp"
@@ -164,21 +164,14 @@ PYBIND11_MODULE(pta, m) {
          int substeps) {
         const std::vector<harness::OpenLoopSample> samples =
             harness::simulate_valve_file({input(plant), input(valve), period, duration, initial_pressure, substeps});
-        std::vector<double> t, v, z, z_dot, p_rel, mdot, force, volume;
-        for (const harness::OpenLoopSample& s : samples) {
-          t.push_back(s.t);
-          v.push_back(s.valve);
-          z.push_back(s.state.z);
-          z_dot.push_back(s.state.z_dot);
-          p_rel.push_back(s.state.p_rel);
-          mdot.push_back(s.outputs.mass_flow);
-          force.push_back(s.outputs.force);
-          volume.push_back(s.outputs.volume);
+        py::dict simulated;
+        for (const harness::OpenLoopColumn& column : harness::open_loop_columns) {
+          std::vector<double> values;
+          values.reserve(samples.size());
+          for (const harness::OpenLoopSample& s : samples) values.push_back(column.value(s));
+          simulated[column.name] = array(values);
         }
-        return py::dict(py::arg("t_s") = array(t), py::arg("v") = array(v), py::arg("z_m") = array(z),
-                        py::arg("z_dot_m_per_s") = array(z_dot), py::arg("p_rel_Pa") = array(p_rel),
-                        py::arg("mdot_kg_per_s") = array(mdot), py::arg("F_N") = array(force),
-                        py::arg("V_m3") = array(volume));
+        return simulated;
       },
       py::arg("plant"), py::arg("valve"), py::kw_only(), py::arg("period") = 1e-3, py::arg("duration") = 0.0,
       py::arg("initial_pressure") = py::none(), py::arg("substeps") = 1,

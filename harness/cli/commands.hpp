@@ -18,6 +18,7 @@ void add_diagnose_command(CLI::App& app);
 void add_replay_command(CLI::App& app); // a recorded log against a controller build
 void add_compensate_command(CLI::App& app);
 void add_compare_command(CLI::App& app); // two runs, nightlies or builds side by side
+void add_schema_command(CLI::App& app);  // summary.json's JSON Schema
 
 /// The running pta-harness executable's path (/proc/self/exe): pta-emulator and pta-controller are beside it.
 [[nodiscard]] std::string own_executable();

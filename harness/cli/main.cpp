@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   pta::harness::add_replay_command(app);
   pta::harness::add_compensate_command(app);
   pta::harness::add_compare_command(app);
+  pta::harness::add_schema_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RequiredError& e) {

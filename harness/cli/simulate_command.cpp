@@ -17,6 +17,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace pta::harness {
 namespace {
@@ -27,12 +28,14 @@ struct SimulateOptions {
 };
 
 void write_samples(std::ostream& out, const std::vector<OpenLoopSample>& samples) {
-  out << "t_s,v,z_m,z_dot_m_per_s,p_rel_Pa,mdot_kg_per_s,F_N,V_m3\n";
-  for (const OpenLoopSample& s : samples) {
-    for (const double value : {s.t, s.valve, s.state.z, s.state.z_dot, s.state.p_rel, s.outputs.mass_flow})
-      out << common::exact_text(value) << ',';
-    out << common::exact_text(s.outputs.force) << ',' << common::exact_text(s.outputs.volume) << '\n';
-  }
+  const auto row = [&out](const auto& field) {
+    const char* separator = "";
+    for (const OpenLoopColumn& column : open_loop_columns) out << std::exchange(separator, ",") << field(column);
+    out << '\n';
+  };
+  row([](const OpenLoopColumn& column) { return column.name; });
+  for (const OpenLoopSample& s : samples)
+    row([&s](const OpenLoopColumn& column) { return common::exact_text(column.value(s)); });
 }
 
 void print_summary(std::FILE* out, const std::vector<OpenLoopSample>& samples) {

@@ -91,6 +91,22 @@ nlohmann::ordered_json limit_json(const Check& c) {
   return limit;
 }
 
+namespace run_assets {
+extern const std::string_view summary_schema;
+} // namespace run_assets
+
+nlohmann::ordered_json summary_schema() {
+  nlohmann::ordered_json schema = nlohmann::ordered_json::parse(run_assets::summary_schema);
+  nlohmann::ordered_json& check = schema.at("properties").at("checks").at("items").at("properties");
+  for (const CheckKind& kind : check_kinds) {
+    check.at("kind").at("enum").push_back(std::string(kind.name));
+    nlohmann::ordered_json& units = check.at("unit").at("enum");
+    const std::string unit(kind.unit);
+    if (std::find(units.begin(), units.end(), unit) == units.end()) units.push_back(unit);
+  }
+  return schema;
+}
+
 void write_summary_json(const std::string& path, const Scenario& s, const RunResult& r, const JunitSuite& suite,
                         const std::string& verdict) {
   using json = nlohmann::ordered_json;

@@ -26,6 +26,8 @@ void write_summary_json(const std::string& path, const Scenario& scenario, const
 /// A check's limit as numbers in the unit of its kind: {"below": X}, {"at_least": L, "at_most": H}, ... (summary.json
 /// and `pta.load_scenario` have it so).
 [[nodiscard]] nlohmann::ordered_json limit_json(const Check& check);
+/// summary.json's JSON Schema (`pta-harness schema`), with every check kind and unit of their declarations.
+[[nodiscard]] nlohmann::ordered_json summary_schema();
 /// report.html: the verdict, the checks, a sweep's steps, the processes and the plots (harness/report/plot).
 void write_html_report(const std::string& folder, const Scenario& scenario, const RunResult& result);
 

@@ -50,8 +50,9 @@ struct CheckKind {
   std::string_view name;
   CheckScope scope;
   CheckLimit limit;
-  std::string_view unit; ///< SI unit of the value and the limit; "1" for a count or a fraction
-  std::string_view what; ///< one line for the docs
+  std::string_view unit;         ///< SI unit of the value and the limit; "1" for a count or a fraction
+  std::string_view passes_when;  ///< for the docs' table: what is judged and when it passes (required)
+  std::string_view parameters{}; ///< for the docs' table: its own fields beside the limit, with unit and default
   CheckRows rows = CheckRows::none;
   bool written = true;           ///< a scenario may list it; false: the harness adds it (the sweep's verdict)
   bool judged_after_cut = false; ///< it judges what follows a run's cut, so a cut does not skip it
@@ -90,7 +91,7 @@ struct MaxTrackingError {
                                   .scope = CheckScope::move,
                                   .limit = CheckLimit::below,
                                   .unit = "m",
-                                  .what = "max |y_d - z| over the move's window",
+                                  .passes_when = "max |y_d - z| over the window's rows with a fresh reference is below",
                                   .rows = CheckRows::fresh_in_window};
   double worst = 0.0;    ///< m
   double worst_at = NAN; ///< s
@@ -108,7 +109,7 @@ struct RmsTrackingError {
                                   .scope = CheckScope::move,
                                   .limit = CheckLimit::below,
                                   .unit = "m",
-                                  .what = "RMS of y_d - z over the move's window",
+                                  .passes_when = "RMS of y_d - z over the same rows is below",
                                   .rows = CheckRows::fresh_in_window};
   double sum = 0.0; ///< m^2
   double rows = 0.0;
@@ -128,7 +129,8 @@ struct MaxPressureError {
                                   .scope = CheckScope::move,
                                   .limit = CheckLimit::below,
                                   .unit = "Pa",
-                                  .what = "max |x3_d + integral - p_rel| over the move's window",
+                                  .passes_when = "max |p_ref - p| over the same rows is below (p_ref = x3_d + k_I "
+                                                 "integral; the integrator is the last status B's, at most 1 ms old)",
                                   .rows = CheckRows::fresh_in_window};
   double worst = 0.0;    ///< Pa
   double worst_at = NAN; ///< s
@@ -146,7 +148,8 @@ struct Saturated {
                                   .scope = CheckScope::move,
                                   .limit = CheckLimit::expected,
                                   .unit = "1",
-                                  .what = "fraction of the transition with the valve saturated",
+                                  .passes_when = "the valve saturated in some of the transition's rows with a fresh "
+                                                 "status A (true) or in none (false); the fraction is reported",
                                   .rows = CheckRows::fresh_in_transition};
   double saturated = 0.0, rows = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
@@ -166,7 +169,9 @@ struct Overshoot {
                                   .scope = CheckScope::move,
                                   .limit = CheckLimit::below_or_above,
                                   .unit = "m",
-                                  .what = "beyond the target after the transition",
+                                  .passes_when =
+                                      "the largest travel beyond the target, in the direction of the move, after the "
+                                      "move is at most `below` / at least `above` (wind-up expected)",
                                   .rows = CheckRows::status_after_transition};
   double worst = 0.0;    ///< m beyond the target, in the move's direction
   double worst_at = NAN; ///< s
@@ -184,12 +189,14 @@ struct Overshoot {
 };
 
 struct SettleTime {
-  static constexpr CheckKind kind{.name = "settle_time",
-                                  .scope = CheckScope::move,
-                                  .limit = CheckLimit::below,
-                                  .unit = "s",
-                                  .what = "from the transition's end until z stays within `band` of the target",
-                                  .rows = CheckRows::status_after_transition};
+  static constexpr CheckKind kind{
+      .name = "settle_time",
+      .scope = CheckScope::move,
+      .limit = CheckLimit::below,
+      .unit = "s",
+      .passes_when = "the last reading outside the band around the target comes less than this after the transition",
+      .parameters = "`band` (m, default 20e-6)",
+      .rows = CheckRows::status_after_transition};
   static void read_parameters(file::YamlMap& map, Check& c) { c.band = map.within("band", 1e-7, 1e-2, 20e-6); }
   double last_outside = -1.0; ///< s: the last row outside the band, negative while none was
   void add(const Check& c, const CheckWindow& w, const TraceRow& row) {
@@ -205,12 +212,14 @@ struct SettleTime {
 };
 
 struct IntegratorMean {
-  static constexpr CheckKind kind{.name = "integrator_mean",
-                                  .scope = CheckScope::move,
-                                  .limit = CheckLimit::range,
-                                  .unit = "Pa",
-                                  .what = "mean of the integral term once the reference rests",
-                                  .rows = CheckRows::status_after_transition};
+  static constexpr CheckKind kind{
+      .name = "integrator_mean",
+      .scope = CheckScope::move,
+      .limit = CheckLimit::range,
+      .unit = "Pa",
+      .passes_when = "the mean of the integrator (k_I times the integral, from status B) after the move lies in the "
+                     "range: what the controller holds for what its model lacks (a leak, a weak supply)",
+      .rows = CheckRows::status_after_transition};
   // After the transition the reference rests: what the integrator holds then is what the model lacks.
   double sum = 0.0, rows = 0.0;
   void add(const Check&, const CheckWindow&, const TraceRow& row) {
@@ -226,12 +235,14 @@ struct IntegratorMean {
 };
 
 struct SteadyStateError {
-  static constexpr CheckKind kind{.name = "steady_state_error",
-                                  .scope = CheckScope::move,
-                                  .limit = CheckLimit::below,
-                                  .unit = "m",
-                                  .what = "|target - mean z| once the reference rests",
-                                  .rows = CheckRows::status_after_transition};
+  static constexpr CheckKind kind{
+      .name = "steady_state_error",
+      .scope = CheckScope::move,
+      .limit = CheckLimit::below,
+      .unit = "m",
+      .passes_when = "the mean of target - z after the transition, in magnitude, stays under this: the offset a "
+                     "controller without (or with a saturated) integral action leaves at rest",
+      .rows = CheckRows::status_after_transition};
   double sum = 0.0, rows = 0.0; ///< m
   void add(const Check&, const CheckWindow& w, const TraceRow& row) {
     sum += w.target - row.z;
@@ -250,7 +261,7 @@ struct TravelWithin {
                                   .scope = CheckScope::run,
                                   .limit = CheckLimit::range,
                                   .unit = "m",
-                                  .what = "lowest and highest z of the run",
+                                  .passes_when = "every sensor reading of z lies in the range",
                                   .rows = CheckRows::all};
   double lowest = INFINITY, highest = -INFINITY; ///< m
   double lowest_at = NAN, highest_at = NAN;      ///< s
@@ -271,7 +282,7 @@ struct PressureBelow {
                                   .scope = CheckScope::run,
                                   .limit = CheckLimit::below,
                                   .unit = "Pa",
-                                  .what = "highest p_rel of the run",
+                                  .passes_when = "every pressure reading is below",
                                   .rows = CheckRows::all};
   double highest = -INFINITY; ///< Pa
   double highest_at = NAN;    ///< s
@@ -285,13 +296,16 @@ struct PressureBelow {
 };
 
 struct SafeStateWithin {
-  static constexpr CheckKind kind{.name = "safe_state_within",
-                                  .scope = CheckScope::run,
-                                  .limit = CheckLimit::below,
-                                  .unit = "s",
-                                  .what = "from the controller's stop until a sensor frame shows the valve closed",
-                                  .rows = CheckRows::all,
-                                  .judged_after_cut = true};
+  static constexpr CheckKind kind{
+      .name = "safe_state_within",
+      .scope = CheckScope::run,
+      .limit = CheckLimit::below,
+      .unit = "s",
+      .passes_when = "the controller stopped mid-run (killed by the scenario, died, or stopped because the run was "
+                     "interrupted or failed) and a sensor frame shows the rig's valve watchdog closed within this time "
+                     "of it. Every run cut short gets this check with `below: 0.1` unless it lists its own",
+      .rows = CheckRows::all,
+      .judged_after_cut = true};
   /// s: the first and last row of each run of rows whose sensor frame shows the watchdog's closed valve. The stop is
   /// a row's time, so the first closed row at or after it is the stop itself inside a span, or the next span's start.
   std::vector<std::pair<double, double>> closed;
@@ -327,7 +341,8 @@ struct DeadlineMisses {
                                   .scope = CheckScope::run,
                                   .limit = CheckLimit::at_most,
                                   .unit = "1",
-                                  .what = "the emulator's missed real-time deadlines"};
+                                  .passes_when =
+                                      "the emulator's missed real-time deadlines (`emulator.json`) are at most this"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double misses = evidence.counts.overruns;
     return {misses, c.limits.hold(misses),
@@ -340,7 +355,8 @@ struct SensorFramesLost {
                                   .scope = CheckScope::run,
                                   .limit = CheckLimit::range,
                                   .unit = "1",
-                                  .what = "sensor frames the counter shows missing"};
+                                  .passes_when = "the number of sensor frames missing from the sensor counter's "
+                                                 "sequence (dropped, dropout) lies in the range"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double lost = evidence.counts.sensor_frames_lost;
     return {lost, c.limits.hold(lost),
@@ -350,11 +366,16 @@ struct SensorFramesLost {
 };
 
 struct RigResponsive {
-  static constexpr CheckKind kind{.name = "rig_responsive",
-                                  .scope = CheckScope::run,
-                                  .limit = CheckLimit::below,
-                                  .unit = "s",
-                                  .what = "longest wall time between two sensor frames (real time)"};
+  static constexpr CheckKind kind{
+      .name = "rig_responsive",
+      .scope = CheckScope::run,
+      .limit = CheckLimit::below,
+      .unit = "s",
+      .passes_when =
+          "in real time, no two successive sensor frames reach the harness further apart than this (s of wall time). "
+          "frames.log's stamps count sensor periods, so a rig (or emulator) stopped for a while leaves no gap there; "
+          "this check names the stall's length and the emulated time it ended. Every real-time run gets it with "
+          "`below: 0.25` (250 periods; a loaded 2-core host delays frames by tens of ms) unless it lists its own"};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {
     const double gap = evidence.counts.longest_sensor_gap;
     const bool passed = c.limits.hold(gap);
@@ -373,14 +394,18 @@ struct RigResponsive {
 /// watchdog keeps the rig safe and the tracking checks look elsewhere. Frames the rig never sent (a sensor dropout)
 /// are not the controller's to answer; the start, before its first answer, is its start-up.
 struct ControllerResponsive {
-  static constexpr CheckKind kind{.name = "controller_responsive",
-                                  .scope = CheckScope::run,
-                                  .limit = CheckLimit::below,
-                                  .unit = "s",
-                                  .what = "longest run of sensor frames the controller left without a valve command, "
-                                          "until it stopped",
-                                  .rows = CheckRows::all,
-                                  .judged_after_cut = true};
+  static constexpr CheckKind kind{
+      .name = "controller_responsive",
+      .scope = CheckScope::run,
+      .limit = CheckLimit::below,
+      .unit = "s",
+      .passes_when = "the longest run of sensor frames (in s of sensor frames) the controller left without a valve "
+                     "command, until it stopped (killed by the scenario, or the run cut short): a frozen or deadlocked "
+                     "build fails here even where the valve watchdog keeps the rig safe. Frames the rig never sent (a "
+                     "dropout) and the start-up before its first answer do not count. Every run, on both clocks, gets "
+                     "it with `below: 0.25` unless it lists its own",
+      .rows = CheckRows::all,
+      .judged_after_cut = true};
   struct Streak {
     double from = 0.0; ///< s: the first unanswered row
     double rows = 0.0;
@@ -432,7 +457,7 @@ struct SweepShortestDuration {
                                   .scope = CheckScope::run,
                                   .limit = CheckLimit::range,
                                   .unit = "s",
-                                  .what = "a sweep's verdict: the shortest T before the first failing one",
+                                  .passes_when = "a sweep's verdict: the shortest T before the first failing one",
                                   .rows = CheckRows::none,
                                   .written = false};
   [[nodiscard]] Judgement judge(const Check& c, const CheckWindow&, const CheckEvidence& evidence) const {

@@ -191,4 +191,36 @@ void skip_checks_during_stall(const Scenario& scenario, double stall_at, std::ve
   }
 }
 
+namespace {
+/// A limit as a scenario writes it, with the unit of its kind ("1": a count or a fraction, none shown).
+std::string limit_fields(const CheckKind& kind) {
+  const std::string unit = kind.unit == "1" ? "" : " (" + std::string(kind.unit) + ")";
+  switch (kind.limit) {
+  case CheckLimit::below:
+  case CheckLimit::at_most: return "`below`" + unit;
+  case CheckLimit::range: return "`range: [min, max]`" + unit;
+  case CheckLimit::expected: return "`expected: true/false`";
+  case CheckLimit::below_or_above: return "`below` or `above`" + unit;
+  }
+  return "?";
+}
+} // namespace
+
+std::string check_kinds_markdown() {
+  const auto table = [](CheckScope scope) {
+    std::string out = "| check | fields | passes when |\n|---|---|---|\n";
+    for (const CheckKind& kind : check_kinds) {
+      if (kind.scope != scope || !kind.written) continue;
+      std::string passes_when;
+      for (const char c : kind.passes_when) passes_when += c == '|' ? "\\|" : std::string(1, c);
+      out += "| `" + std::string(kind.name) + "` | " + limit_fields(kind) +
+             (kind.parameters.empty() ? "" : ", " + std::string(kind.parameters)) + " | " + passes_when + " |\n";
+    }
+    return out;
+  };
+  return "Per move (`move: K`, 1-based; the move's window runs from its start to the next move's start or the end; "
+         "\"after the move\" runs from the end of its transition to the end of the window):\n\n" +
+         table(CheckScope::move) + "\nWhole run:\n\n" + table(CheckScope::run);
+}
+
 } // namespace pta::harness

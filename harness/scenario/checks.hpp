@@ -65,4 +65,8 @@ void skip_checks_after(const Scenario& scenario, double cut_at, const std::strin
 /// skipped: they would judge a stalled rig, and the stall fails once, as rig_responsive.
 void skip_checks_during_stall(const Scenario& scenario, double stall_at, std::vector<CheckResult>& checks);
 
+/// docs/scenario-file.md's tables of the check kinds a scenario may list, per move and for the whole run, in
+/// Markdown from their declarations (tests/unit/harness/checks_test.cpp keeps the docs equal to it).
+[[nodiscard]] std::string check_kinds_markdown();
+
 } // namespace pta::harness

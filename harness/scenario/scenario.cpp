@@ -201,20 +201,10 @@ Scenario without_faults(Scenario scenario) {
   return scenario;
 }
 
-Scenario load_scenario(const std::string& path) {
-  const std::string text = file::read_file_text(path);
-  file::YamlMap root = file::YamlMap::load_text(text, path);
-  const std::string folder = std::filesystem::path(path).parent_path().string();
-  Scenario s;
-  s.file = path;
-  s.file_sha256 = sha256_hex(text);
-  s.name = root.text("name");
-  // The name is a folder of the output (out/NAME, a nightly's NAME/): one path component, nothing that climbs out.
-  if (!is_plain_name(s.name)) root.fail("name", plain_name_rule(s.name));
-  s.description = root.text("description", "");
-  s.plant_path = resolve(root, "plant", folder);
-  s.controller_path = resolve(root, "controller", folder);
-  s.controller_build = root.text("controller_build", "");
+namespace {
+
+/// expect_failure and compensation: what the scenario shows on purpose.
+void read_expectations(file::YamlMap& root, Scenario& s) {
   if (root.has("expect_failure")) {
     const auto expected_map = [&root] {
       try {
@@ -237,6 +227,10 @@ Scenario load_scenario(const std::string& path) {
       s.compensation = *named;
     else root.fail("compensation", "must be gain or refused (got '" + expected + "')");
   }
+}
+
+/// target, rig_transport and clock, and the clocks each target can run on.
+void read_target(file::YamlMap& root, Scenario& s) {
   const std::string target = root.text("target", "emulator");
   if (const auto named = named_value(target, {Target::emulator, Target::inproc, Target::rig})) s.target = *named;
   else root.fail("target", "must be emulator, inproc or rig (got '" + target + "')");
@@ -253,6 +247,10 @@ Scenario load_scenario(const std::string& path) {
     root.fail("clock", "a rig runs in real time only");
   if (s.target == Target::inproc && s.clock == Clock::real_time) root.fail("clock", "inproc runs in lockstep only");
   if (s.target == Target::rig) s.clock = Clock::real_time;
+}
+
+/// duration and initial_position, or the sweep that sets them.
+void read_duration(file::YamlMap& root, Scenario& s) {
   if (root.has("sweep")) {
     read_sweep(root, s);
   } else {
@@ -262,7 +260,10 @@ Scenario load_scenario(const std::string& path) {
   if (s.duration > max_duration)
     root.fail(root.has("sweep") ? "sweep" : "duration", "the run would last " + common::exact_text(s.duration) +
                                                             " s; at most " + common::exact_text(max_duration) + " s");
+}
 
+/// The emulator's sensor noise, seed, hidden effects and the controller's kill.
+void read_emulator(file::YamlMap& root, Scenario& s) {
   if (root.has("emulator")) {
     file::YamlMap emulator = root.map("emulator");
     s.position_noise = emulator.within("position_noise", 0.0, 1e-3, 0.0);
@@ -275,6 +276,10 @@ Scenario load_scenario(const std::string& path) {
     if (emulator.has("kill_controller_at")) s.kill_controller_at = emulator.not_negative("kill_controller_at");
     emulator.finish();
   }
+}
+
+/// The moves, each after the previous one and within the duration.
+void read_moves(file::YamlMap& root, Scenario& s) {
   for (int k = 0; root.has_item("moves", k); ++k) {
     file::YamlMap move = root.item("moves", k);
     ScenarioMove m;
@@ -287,6 +292,10 @@ Scenario load_scenario(const std::string& path) {
     if (m.at + m.duration > s.duration) move.fail("at", "the move ends after the scenario's duration");
     s.moves.push_back(m);
   }
+}
+
+/// The injections, each of a declared kind and within its range.
+void read_injections(file::YamlMap& root, Scenario& s) {
   for (int k = 0; root.has_item("injections", k); ++k) {
     file::YamlMap injection = root.item("injections", k);
     Injection i;
@@ -301,6 +310,10 @@ Scenario load_scenario(const std::string& path) {
     injection.finish();
     s.injections.push_back(i);
   }
+}
+
+/// The checks, or no_checks saying why there are none: PASS means the scenario was judged.
+void read_checks(file::YamlMap& root, Scenario& s) {
   for (int k = 0; root.has_item("checks", k); ++k) {
     file::YamlMap check = root.item("checks", k);
     s.checks.push_back(read_check(check, s.moves.size(), CheckList::checks));
@@ -311,7 +324,10 @@ Scenario load_scenario(const std::string& path) {
     root.fail("checks", "none: a scenario without a check would pass having judged nothing; list one, or say why "
                         "there is none in no_checks: REASON");
   if (!s.checks.empty() && !no_checks.empty()) root.fail("no_checks", "the scenario has checks");
-  root.finish();
+}
+
+/// What the fields allow only together.
+void check_consistency(file::YamlMap& root, Scenario& s) {
   if (!s.expect_failure.empty() && s.expect_cause == ExpectedCause::controller_killed &&
       (s.kill_controller_at < 0.0 || s.expect_failure != std::string("process ") + controller_process_name))
     root.fail("expect_failure", std::string("cause controller_killed: needs emulator.kill_controller_at and testcase "
@@ -321,6 +337,33 @@ Scenario load_scenario(const std::string& path) {
     root.fail("controller_build", "inproc links the project's controller in; a build of its own needs target emulator");
   if (s.target == Target::rig && (!s.effects.empty() || !s.injections.empty() || s.kill_controller_at >= 0.0))
     root.fail("target", "faults and hidden effects are for the emulator only, never a rig");
+}
+
+} // namespace
+
+Scenario load_scenario(const std::string& path) {
+  const std::string text = file::read_file_text(path);
+  file::YamlMap root = file::YamlMap::load_text(text, path);
+  const std::string folder = std::filesystem::path(path).parent_path().string();
+  Scenario s;
+  s.file = path;
+  s.file_sha256 = sha256_hex(text);
+  s.name = root.text("name");
+  // The name is a folder of the output (out/NAME, a nightly's NAME/): one path component, nothing that climbs out.
+  if (!is_plain_name(s.name)) root.fail("name", plain_name_rule(s.name));
+  s.description = root.text("description", "");
+  s.plant_path = resolve(root, "plant", folder);
+  s.controller_path = resolve(root, "controller", folder);
+  s.controller_build = root.text("controller_build", "");
+  read_expectations(root, s);
+  read_target(root, s);
+  read_duration(root, s);
+  read_emulator(root, s);
+  read_moves(root, s);
+  read_injections(root, s);
+  read_checks(root, s);
+  root.finish();
+  check_consistency(root, s);
   return s;
 }
 

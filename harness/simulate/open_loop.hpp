@@ -30,6 +30,22 @@ struct OpenLoopSample {
   model::PlantOutputs outputs;
 };
 
+/// A column of a simulation: its name with its unit (simulate.csv's header, pta.simulate's keys) and its value.
+struct OpenLoopColumn {
+  const char* name;
+  double (*value)(const OpenLoopSample&);
+};
+inline constexpr OpenLoopColumn open_loop_columns[] = {
+    {"t_s", [](const OpenLoopSample& s) { return s.t; }},
+    {"v", [](const OpenLoopSample& s) { return s.valve; }},
+    {"z_m", [](const OpenLoopSample& s) { return s.state.z; }},
+    {"z_dot_m_per_s", [](const OpenLoopSample& s) { return s.state.z_dot; }},
+    {"p_rel_Pa", [](const OpenLoopSample& s) { return s.state.p_rel; }},
+    {"mdot_kg_per_s", [](const OpenLoopSample& s) { return s.outputs.mass_flow; }},
+    {"F_N", [](const OpenLoopSample& s) { return s.outputs.force; }},
+    {"V_m3", [](const OpenLoopSample& s) { return s.outputs.volume; }},
+};
+
 struct OpenLoopSettings {
   double period = 1e-3;  ///< s between samples (and valve updates)
   double duration = 0.0; ///< s

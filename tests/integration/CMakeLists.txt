@@ -104,12 +104,18 @@ function(pta_diagnosis_test name)
   set_tests_properties(diagnosis.${name} PROPERTIES LABELS "integration;diagnosis" TIMEOUT 600
                        ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}")
 endfunction()
-foreach(effect coulomb_friction leak_conductance valve_dead_band valve_delay stiffness_error force_gain
-        polytropic_exponent exhaust_conductance_error supply_droop position_offset pressure_offset heat_time_constant
-        mass_error damping_error volume_error dead_volume temperature_offset inflow_conductance_error
-        supply_pressure_offset spool_lag position_sensor_lag pressure_sensor_lag position_sensor_backlash)
-  pta_diagnosis_test(finds_${effect} effect ${effect})
-endforeach()
+# diagnosis.finds_NAME, one for each candidate its declaration gives test magnitudes: listed from the declarations
+# when ctest starts (diagnosis/discover.cmake), so a new candidate needs no line here.
+set(PTA_DIAGNOSIS_DISCOVERY ${CMAKE_CURRENT_BINARY_DIR}/diagnosis_discovery.cmake)
+file(GENERATE OUTPUT ${PTA_DIAGNOSIS_DISCOVERY} CONTENT
+"set(CANDIDATES \"$<TARGET_FILE:pta-test-candidates>\")
+set(PYTHON /usr/bin/python3)
+set(SCRIPT \"${CMAKE_CURRENT_SOURCE_DIR}/diagnosis/diagnosis.py\")
+set(OUT \"${CMAKE_CURRENT_BINARY_DIR}\")
+set(ENVIRONMENT \"PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};PTA_BUILD=${PROJECT_BINARY_DIR};PTA_SOURCE=${PROJECT_SOURCE_DIR}\")
+include(\"${CMAKE_CURRENT_SOURCE_DIR}/diagnosis/discover.cmake\")
+")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${PTA_DIAGNOSIS_DISCOVERY})
 pta_diagnosis_test(names_coulomb_behind_stribeck_friction stribeck)
 pta_diagnosis_test(finds_nothing_in_9_of_10_clean_recordings none)
 pta_diagnosis_test(names_two_effects_at_once two)

@@ -36,6 +36,37 @@ TEST(RigPhysics, WithoutEffectsIsTheNominalPlant) {
   }
 }
 
+// Every effect of model::Effects that a row of emulator/conditions.hpp declares moves the rig when set alone: it is
+// bound to a field the physics reads, and no effect is lost to the nominal fast path (derivative_is_nominal), which
+// takes its list from what it leaves out.
+TEST(RigPhysics, EveryDeclaredEffectSetAloneChangesTheRigsMotion) {
+  const model::Plant plant = test::pta200();
+  const model::Relief relief{1.2e5, 2e-8};
+  const auto motion = [&](const model::Effects& effects) {
+    const model::RigPhysics physics(plant, effects, relief);
+    model::RigPhysicsState x = physics.at(plant.rest_state(*plant.rest_pressure(0.022)));
+    std::vector<double> path;
+    for (int k = 0; k < 400; ++k) { // a fill and a vent
+      x = physics.advance(x, k < 200 ? 0.6 : -0.6, 1e-3, 1);
+      path.push_back(x.plant.z);
+      path.push_back(x.plant.p_rel);
+    }
+    return path;
+  };
+  const std::vector<double> nominal = motion(model::Effects{});
+  int effects = 0;
+  for (const emulator::Condition& c : emulator::conditions()) {
+    if (c.field == nullptr || c.name == "stribeck_velocity") continue; // the shape of a law, no law alone
+    emulator::RigConditions conditions;
+    const model::Quantity& q = *c.declaration;
+    c.field(conditions) = q.is_candidate() ? q.search.upper : q.highest;
+    if (conditions.effects == model::Effects{}) continue; // the sensors', the valve's chain or a frame fault
+    ++effects;
+    EXPECT_NE(motion(conditions.effects), nominal) << c.name << " set alone leaves the rig's motion nominal";
+  }
+  EXPECT_GE(effects, 15);
+}
+
 // Effects that leave every number as it is (a stiffness error below rounding, a force gain of one and a friction of
 // zero set apart) take the general derivative; with none the terms are skipped: both give the same numbers to
 // rounding (fused multiply-adds may round the two differently).
@@ -362,19 +393,19 @@ TEST(Rig, PositionBacklashHoldsTheReadingHalfItsPlayBehindAMovingTravel) {
   for (size_t k = 0; k < truth.size(); ++k) EXPECT_LE(std::abs(readings[k] - truth[k]), 15.5e-6) << k;
 }
 
-// One vocabulary: an injection's name in a scenario is its quantity's name, and the name a CAN tool shows for its
-// TestInject kind (pta.dbc).
-TEST(Conditions, InjectionNamesAreTheValueNamesOfInjectKind) {
-  for (const emulator::Condition& c : emulator::conditions()) {
-    if (c.kind == emulator::InjectKind::none) continue;
-    const auto& table = protocol::inject_kind_values;
-    const auto entry = std::find_if(std::begin(table), std::end(table), [&](const protocol::ValueName& v) {
-      return v.raw == static_cast<std::int64_t>(c.kind);
-    });
-    ASSERT_NE(entry, std::end(table)) << c.inject_name;
-    EXPECT_EQ(entry->name, c.inject_name);
-    EXPECT_NE(model::find_quantity(c.inject_name), nullptr) << c.inject_name;
+// One vocabulary: an injection's name in a scenario is its declaration's name, and the name a CAN tool shows for its
+// TestInject kind (pta.dbc); every kind pta.dbc names sets a declared condition.
+TEST(Conditions, EveryInjectKindOfTheDbcSetsTheConditionOfItsName) {
+  for (const protocol::ValueName& v : protocol::inject_kind_values) {
+    if (v.raw == 0) continue;
+    const emulator::Condition* c = emulator::injection_named(v.name);
+    ASSERT_NE(c, nullptr) << v.name << " of pta.dbc is no declared condition";
+    EXPECT_EQ(static_cast<std::int64_t>(c->kind), v.raw) << v.name;
   }
+  for (const emulator::Condition& c : emulator::conditions())
+    if (c.kind != emulator::InjectKind::none) {
+      EXPECT_EQ(emulator::injection_named(c.inject_name), &c) << c.inject_name;
+    }
 }
 
 // bench/run-rt sets the loop beside cyclictest by these: the quantiles to the microsecond and the wake-ups later

@@ -46,10 +46,11 @@ if run.returncode != expected_code:
     fail(f"exit code {run.returncode}, expected {expected_code}\n{run.stderr}")
 
 summary = json.load(open(os.path.join(args.out, "summary.json")))
-try:  # the schema dashboards can rely on (tests/junit/summary.schema.json)
-    jsonschema.validate(summary, json.load(open(os.path.join(SOURCE, "tests", "junit", "summary.schema.json"))))
+try:  # the schema dashboards can rely on (pta-harness schema)
+    schema = json.loads(subprocess.run([f"{BUILD}/bin/pta-harness", "schema"], capture_output=True, text=True, check=True).stdout)
+    jsonschema.validate(summary, schema)
 except jsonschema.ValidationError as error:
-    fail(f"summary.json does not follow tests/junit/summary.schema.json: {error.message} at "
+    fail(f"summary.json does not follow `pta-harness schema`: {error.message} at "
          f"{'/'.join(map(str, error.absolute_path))}")
 suite_root = ElementTree.parse(os.path.join(args.out, "junit.xml")).getroot()
 if suite_root.tag != "testsuites" or len(suite_root) != 1 or suite_root[0].tag != "testsuite":

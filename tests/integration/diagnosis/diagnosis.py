@@ -34,32 +34,16 @@ HARNESS = f"{BUILD}/bin/pta-harness"
 PLANT = f"{SOURCE}/scenarios/plants/pta200.yaml"
 POSITION_NOISE, PRESSURE_NOISE = 1e-6, 20.0  # m, Pa: the excitation scenario's sensor
 
-# Magnitudes that matter in practice, in the units of emulator.effects (docs/scenario-file.md); signed ones either way.
-RANGES = {
-    "coulomb_friction": (20.0, 60.0, False),
-    "leak_conductance": (1e-10, 4e-10, False),
-    "valve_dead_band": (0.03, 0.10, False),
-    "valve_delay": (0.004, 0.020, False),
-    "stiffness_error": (0.05, 0.15, True),
-    "force_gain": (0.05, 0.12, True),  # the gain is 1 +- this
-    "polytropic_exponent": (1.30, 1.40, False),
-    "exhaust_conductance_error": (0.10, 0.30, True),
-    "supply_droop": (0.10, 0.30, False),
-    "position_offset": (2e-4, 1e-3, True),
-    "pressure_offset": (500.0, 2000.0, True),
-    "heat_time_constant": (0.5, 3.0, False),
-    "mass_error": (0.2, 0.6, True),
-    "damping_error": (0.4, 1.0, True),
-    "volume_error": (0.10, 0.30, True),
-    "dead_volume": (2e-4, 6e-4, False),
-    "temperature_offset": (15.0, 40.0, True),
-    "inflow_conductance_error": (0.10, 0.30, True),
-    "supply_pressure_offset": (1e4, 3e4, True),
-    "spool_lag": (0.005, 0.020, False),
-    "position_sensor_lag": (0.005, 0.020, False),
-    "position_sensor_backlash": (1e-5, 6e-5, False),
-    "pressure_sensor_lag": (0.005, 0.020, False),
-}
+
+
+def declared_magnitudes():
+    """Each candidate's off value and the magnitudes its declaration has the tests hide it at (emulator/conditions.hpp),
+    as pta-test-candidates prints them, in the units of emulator.effects (docs/scenario-file.md)."""
+    listed = subprocess.run([f"{BUILD}/bin/pta-test-candidates"], capture_output=True, text=True, check=True).stdout
+    return {c["name"]: c for c in map(json.loads, listed.splitlines())}
+
+
+MAGNITUDES = declared_magnitudes()
 
 
 def seed_for(name):
@@ -70,11 +54,13 @@ def seed_for(name):
 
 
 def draw(name, rng):
-    lo, hi, signed = RANGES[name]
+    """The off value plus a magnitude drawn from the declaration's, of a drawn sign where it may have either."""
+    declared = MAGNITUDES[name]
+    lo, hi = declared["lowest"], declared["highest"]
     value = lo + (hi - lo) * rng.random()
-    if signed and rng.random() < 0.5:
+    if declared["either_sign"] and rng.random() < 0.5:
         value = -value
-    return 1.0 + value if name == "force_gain" else value
+    return declared["nominal"] + value
 
 
 def record(out, effects, seed=11, plant=PLANT, scenario="excitation", inproc=True):

@@ -1,6 +1,7 @@
 // Checks on a recorded trace (harness/scenario/checks): the progress lines' "checks so far" (a sweep's T run so far)
 // look only at moves that have ended, and a sweep's verdict is the shortest T before the first failing one.
 
+#include "harness/run/run_report.hpp"
 #include "harness/scenario/check_kinds.hpp"
 #include "harness/scenario/checks.hpp"
 #include "tests/unit/test_support.hpp"
@@ -59,27 +60,14 @@ std::string checks_so_far(const Scenario& scenario, const std::vector<TraceRow>&
 }
 
 // docs/scenario-file.md's check tables list the kinds a scenario may write, each with the unit summary.json gives it.
-TEST(Checks, TheDocsTablesListEveryKindWithItsUnit) {
-  const std::string docs = test::source_text("docs/scenario-file.md");
-  const std::regex row(R"(\n\| `([a-z_]+)` \| ([^|]*) \|)");
-  std::set<std::string> documented;
-  for (auto it = std::sregex_iterator(docs.begin(), docs.end(), row); it != std::sregex_iterator(); ++it) {
-    const CheckKind* kind = check_kind((*it)[1].str());
-    if (kind == nullptr) continue; // another table's row (the scenario's fields)
-    documented.insert(std::string(kind->name));
-    const std::string fields = (*it)[2].str();
-    if (kind->unit != "1") {
-      EXPECT_NE(fields.find("(" + std::string(kind->unit)), std::string::npos)
-          << kind->name << ": its fields '" << fields << "' do not give its unit " << kind->unit;
-    }
-  }
-  for (const CheckKind& kind : check_kinds)
-    EXPECT_EQ(documented.contains(std::string(kind.name)), kind.written) << kind.name;
+TEST(Checks, TheDocsTablesOfCheckKindsAreTheGeneratedOnes) {
+  test::expect_generated_docs("docs/scenario-file.md", "harness::check_kinds_markdown()", check_kinds_markdown(),
+                              "harness_test");
 }
 
-// tests/junit/summary.schema.json, which dashboards validate summary.json against, lists every kind and unit.
+// The schema dashboards validate summary.json against (pta-harness schema) lists every kind and unit.
 TEST(Checks, TheSummarySchemaListsEveryKindAndUnit) {
-  const nlohmann::json schema = nlohmann::json::parse(test::source_text("tests/junit/summary.schema.json"));
+  const nlohmann::json schema = summary_schema();
   const nlohmann::json& check = schema.at("properties").at("checks").at("items").at("properties");
   std::vector<std::string> kinds, units;
   for (const CheckKind& kind : check_kinds) {

@@ -1,4 +1,4 @@
-#include "diagnose/replay.hpp"
+#include "diagnose/shooting.hpp"
 
 #include "model/effects.hpp"
 
@@ -20,7 +20,7 @@ struct Sensed {
 /// The replay's model of one recording: the measured state at a sample, and one period of the rig from a state.
 class Stepper {
 public:
-  Stepper(const Model& m, const model::RigPhysics& physics, const ReplayData& data)
+  Stepper(const Model& m, const model::RigPhysics& physics, const ShootingData& data)
       : m_(m), physics_(physics), data_(data), wall_(physics.wall_temperature()), spool_(data.recording->v) {
     // The valve and its tube delay the command by `lag` periods, a fraction of one included: over the first part of
     // a period the spool still holds the command before.
@@ -102,7 +102,7 @@ private:
   }
   const Model& m_;
   const model::RigPhysics& physics_;
-  const ReplayData& data_;
+  const ShootingData& data_;
   double wall_;               ///< K
   std::vector<double> spool_; ///< the spool at every sample, before the delay
   std::ptrdiff_t whole_ = 0;  ///< periods of valve delay
@@ -112,7 +112,7 @@ private:
 /// The replays of the segments of one part: calls emit(k, z, p_rel) for every predicted sample k, as the sensor
 /// reads it, and end_segment() after each segment.
 template <class Emit, class EndSegment>
-void replay_part(const Model& m, const ReplayData& data, bool validation, const Emit& emit,
+void replay_part(const Model& m, const ShootingData& data, bool validation, const Emit& emit,
                  const EndSegment& end_segment) {
   const model::RigPhysics physics(*m.plant, m.conditions.effects, m.relief);
   const Stepper stepper(m, physics, data);
@@ -171,8 +171,8 @@ Smoothed smooth(std::span<const double> signal, double period, int half_width) {
   return out;
 }
 
-ReplayData prepare_replay(const Recording& recording, double period, double segment_duration) {
-  ReplayData data;
+ShootingData prepare_shooting(const Recording& recording, double period, double segment_duration) {
+  ShootingData data;
   data.recording = &recording;
   data.period = period;
   // About 10 ms either side: the sensor noise averages out, a valve's step in pressure still shows.
@@ -202,7 +202,7 @@ ReplayData prepare_replay(const Recording& recording, double period, double segm
   return data;
 }
 
-void predict(const Model& m, const ReplayData& data, bool validation, Prediction& out) {
+void predict(const Model& m, const ShootingData& data, bool validation, Prediction& out) {
   const size_t n = data.recording->size();
   out.z.assign(n, std::numeric_limits<double>::quiet_NaN());
   out.p_rel.assign(n, std::numeric_limits<double>::quiet_NaN());
@@ -215,7 +215,7 @@ void predict(const Model& m, const ReplayData& data, bool validation, Prediction
       [] {});
 }
 
-Prediction predict_all(const Model& m, const ReplayData& data) {
+Prediction predict_all(const Model& m, const ShootingData& data) {
   Prediction all, held_out;
   predict(m, data, false, all);
   predict(m, data, true, held_out);
@@ -227,7 +227,7 @@ Prediction predict_all(const Model& m, const ReplayData& data) {
   return all;
 }
 
-void residuals(const Model& m, const ReplayData& data, bool validation, std::vector<double>& out,
+void residuals(const Model& m, const ShootingData& data, bool validation, std::vector<double>& out,
                std::vector<size_t>& segment_ends) {
   const Recording& r = *data.recording;
   out.clear();

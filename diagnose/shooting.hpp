@@ -1,5 +1,5 @@
 #pragma once
-// The recording replayed on a model by multiple shooting: the recording is cut into segments of a few hundred ms,
+// Multiple shooting of a model over a recording: the recording is cut into segments of a few hundred ms,
 // each started from the measured state (smoothed) and driven by the recorded valve commands, so that a slow drift
 // cannot pile up into an error that hides a fast effect. The model is the rig's own: model::RigPhysics under the
 // conditions of emulator::RigConditions (hidden effects, valve delay, sensor offsets), as the emulator runs it.
@@ -27,7 +27,7 @@ struct Segment {
 };
 
 /// What the replay needs of a recording, prepared once.
-struct ReplayData {
+struct ShootingData {
   const Recording* recording = nullptr;
   double period = 0.0; ///< s
   Smoothed z, p_rel;   ///< m, Pa and their derivatives
@@ -36,7 +36,7 @@ struct ReplayData {
 };
 /// Segments of segment_duration (s) within each stretch between gaps (gaps_of), each stretch smoothed alone; every
 /// third segment, counted from the second, is held out for validation.
-[[nodiscard]] ReplayData prepare_replay(const Recording& recording, double period, double segment_duration);
+[[nodiscard]] ShootingData prepare_shooting(const Recording& recording, double period, double segment_duration);
 
 /// Predicted z (m) and p_rel (Pa) as the sensor would read them, at every sample a segment predicts.
 struct Prediction {
@@ -51,13 +51,13 @@ struct Model {
 };
 
 /// Replays the segments of one part (validation or not) into `out` (sized to the recording).
-void predict(const Model& model, const ReplayData& data, bool validation, Prediction& out);
+void predict(const Model& model, const ShootingData& data, bool validation, Prediction& out);
 /// All segments.
-[[nodiscard]] Prediction predict_all(const Model& model, const ReplayData& data);
+[[nodiscard]] Prediction predict_all(const Model& model, const ShootingData& data);
 
 /// The residuals of one part, (z - z_measured) / scale_z and (p - p_measured) / scale_p per predicted sample, in
 /// segment order, written into `residuals` (resized); segment_ends[k] is the end of segment k's residuals.
-void residuals(const Model& model, const ReplayData& data, bool validation, std::vector<double>& residuals,
+void residuals(const Model& model, const ShootingData& data, bool validation, std::vector<double>& residuals,
                std::vector<size_t>& segment_ends);
 
 /// How well a prediction matches: fit% (docs/background.md section 4: 100 (1 - |y - yhat| / |y - mean y|)), RMS and max
