@@ -250,6 +250,68 @@ CompensationChoice choose_compensation(const diagnose::Diagnosis& d, bool revers
   return out;
 }
 
+namespace {
+
+/// What the diagnosis found of the position sensor and the loop compensates: every run is judged on the travel, the
+/// reading less that offset, that lag undone.
+PositionSensorFound position_sensor_found(const diagnose::Diagnosis& diagnosis, const CompensationChoice& choice) {
+  PositionSensorFound sensor;
+  const auto compensated = [&](const std::string& name) {
+    return std::ranges::any_of(choice.compensated, [&](const auto& e) { return e.first == name; });
+  };
+  for (const diagnose::Cause& c : diagnosis.causes) {
+    if (c.effect == "position_offset" && compensated(c.effect)) sensor.offset = c.value;
+    if (c.effect == "position_sensor_lag" && compensated(c.effect)) sensor.lag = c.value;
+  }
+  return sensor;
+}
+
+/// The controller's model with the compensated effects (OUT/plant.yaml) and its controller file naming them
+/// (OUT/controller.yaml, returned).
+std::string write_compensating_controller(const CompensateOutcome& o, const file::ControllerFile& controller,
+                                          bool reverse) {
+  std::map<std::string, double> effects = emulator::plant_effects(controller.model_path);
+  std::vector<std::string> names;
+  for (const auto& [effect, value] : o.choice.compensated) {
+    effects[effect] = value;
+    names.push_back(effect);
+  }
+  common::write_file(o.out_dir + "/plant.yaml",
+                     extended_plant_text(controller.model_path, effects,
+                                         std::string("Compensated by pta-harness compensate: the causes of "
+                                                     "diagnosis/ it takes") +
+                                             (reverse ? ", each reversed (--reverse)" : "")));
+  const std::string controller_path = o.out_dir + "/controller.yaml";
+  common::write_file(controller_path,
+                     file::controller_text(controller.settings, "plant.yaml", names,
+                                           "Written by pta-harness compensate: " + o.scenario.controller_path +
+                                               " compensating what diagnosis/ found (docs/compensation.md)"));
+  return controller_path;
+}
+
+/// Passed and gained, and the message saying why, from the tracking before and after (and without the effects).
+void judge_the_gain(CompensateOutcome& o, bool after_passed) {
+  std::vector<size_t> raised;
+  for (size_t k = 0; k < o.before.size(); ++k)
+    if (o.after[k].max_error >
+        o.before[k].max_error + std::max(rise_tolerance * o.before[k].max_error, max_error_tolerance))
+      raised.push_back(k + 1);
+  const bool worse = o.rms_after > (1.0 + rise_tolerance) * o.rms_before;
+  o.passed = !worse && raised.empty() && after_passed;
+  o.gained = !o.clean.empty() && (o.rms_after <= 0.5 * o.rms_before || o.rms_after <= 1.5 * o.rms_clean);
+  o.message =
+      fmt::format("RMS tracking error over the moves {:.2f} -> {:.2f} um", o.rms_before * 1e6, o.rms_after * 1e6);
+  if (!o.clean.empty())
+    o.message += fmt::format(" ({:.2f} um without the hidden effects: {})", o.rms_clean * 1e6,
+                             o.gained ? "halved or within 1.5 times it" : "neither halved nor within 1.5 times it");
+  if (worse) o.message += "; compensation made tracking worse";
+  if (!raised.empty())
+    o.message += fmt::format("; max error raised beyond the noise in move(s) {}", fmt::join(raised, ", "));
+  if (!after_passed) o.message += "; the scenario's checks fail with compensation (after/report.html)";
+}
+
+} // namespace
+
 CompensateOutcome compensate(const CompensateRequest& request) {
   const double started_at = epoch_now(); // s since the epoch
   const auto start = std::chrono::steady_clock::now();
@@ -288,14 +350,7 @@ CompensateOutcome compensate(const CompensateRequest& request) {
 
   // Every run is judged on the travel the diagnosis found: the reading less the offset it found, its lag undone, where
   // compensated.
-  PositionSensorFound sensor;
-  const auto compensated = [&](const std::string& name) {
-    return std::ranges::any_of(o.choice.compensated, [&](const auto& e) { return e.first == name; });
-  };
-  for (const diagnose::Cause& c : diagnosed.diagnosis.causes) {
-    if (c.effect == "position_offset" && compensated(c.effect)) sensor.offset = c.value;
-    if (c.effect == "position_sensor_lag" && compensated(c.effect)) sensor.lag = c.value;
-  }
+  const PositionSensorFound sensor = position_sensor_found(diagnosed.diagnosis, o.choice);
   o.before = move_tracking(s, recorded_path(o.out_dir + "/before", signals_csv_name), sensor);
   o.rms_before = rms_over(o.before);
   if (s.target != Target::rig && has_faults(s)) {
@@ -313,44 +368,11 @@ CompensateOutcome compensate(const CompensateRequest& request) {
     o.message = "nothing compensated: " +
                 (o.choice.refused.empty() ? std::string("the diagnosis found no cause") : "every cause refused");
   } else {
-    // The controller's model with the compensated effects, and its controller file naming them.
-    std::map<std::string, double> effects = emulator::plant_effects(controller.model_path);
-    std::vector<std::string> names;
-    for (const auto& [effect, value] : o.choice.compensated) {
-      effects[effect] = value;
-      names.push_back(effect);
-    }
-    common::write_file(o.out_dir + "/plant.yaml",
-                       extended_plant_text(controller.model_path, effects,
-                                           std::string("Compensated by pta-harness compensate: the causes of "
-                                                       "diagnosis/ it takes") +
-                                               (request.reverse ? ", each reversed (--reverse)" : "")));
-    const std::string controller_path = o.out_dir + "/controller.yaml";
-    common::write_file(controller_path,
-                       file::controller_text(controller.settings, "plant.yaml", names,
-                                             "Written by pta-harness compensate: " + s.controller_path +
-                                                 " compensating what diagnosis/ found (docs/compensation.md)"));
-    run.controller_file = controller_path;
+    run.controller_file = write_compensating_controller(o, controller, request.reverse);
     const RunOutcome after = run_into("after", "with compensation");
     o.after = move_tracking(s, recorded_path(o.out_dir + "/after", signals_csv_name), sensor);
     o.rms_after = rms_over(o.after);
-    std::vector<size_t> raised;
-    for (size_t k = 0; k < o.before.size(); ++k)
-      if (o.after[k].max_error >
-          o.before[k].max_error + std::max(rise_tolerance * o.before[k].max_error, max_error_tolerance))
-        raised.push_back(k + 1);
-    const bool worse = o.rms_after > (1.0 + rise_tolerance) * o.rms_before;
-    o.passed = !worse && raised.empty() && after.result.passed();
-    o.gained = !o.clean.empty() && (o.rms_after <= 0.5 * o.rms_before || o.rms_after <= 1.5 * o.rms_clean);
-    o.message =
-        fmt::format("RMS tracking error over the moves {:.2f} -> {:.2f} um", o.rms_before * 1e6, o.rms_after * 1e6);
-    if (!o.clean.empty())
-      o.message += fmt::format(" ({:.2f} um without the hidden effects: {})", o.rms_clean * 1e6,
-                               o.gained ? "halved or within 1.5 times it" : "neither halved nor within 1.5 times it");
-    if (worse) o.message += "; compensation made tracking worse";
-    if (!raised.empty())
-      o.message += fmt::format("; max error raised beyond the noise in move(s) {}", fmt::join(raised, ", "));
-    if (!after.result.passed()) o.message += "; the scenario's checks fail with compensation (after/report.html)";
+    judge_the_gain(o, after.result.passed());
   }
   o.suite = loop_suite(o, before_suite, started_at,
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

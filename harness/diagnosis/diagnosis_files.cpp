@@ -267,15 +267,11 @@ std::string signature_plots(const diagnose::Recording& r, const diagnose::Eviden
   return plot::html(figure);
 }
 
-void write_report(const std::string& folder, const std::string& recording, const diagnose::Recording& samples,
-                  const diagnose::Diagnosis& d, const diagnose::Options& options,
-                  const std::optional<FrameLogContent>& log) {
-  const std::string replays = replay_plots(samples, d);
-  const std::string signatures = signature_plots(samples, d.evidence);
-  std::ostringstream out;
-  out << html_page_start("diagnosis of " + recording) << "<h1>Diagnosis: " << escape(diagnose::to_string(d.verdict))
-      << "</h1>\n<p>Recording <code>" << escape(recording) << "</code>, period " << d.period
-      << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
+/// The verdict, the recording, the causes with their share, the noise floor and what remains.
+void write_verdict(std::ostream& out, const std::string& recording, const diagnose::Diagnosis& d,
+                   const diagnose::Options& options, const std::optional<FrameLogContent>& log) {
+  out << "<h1>Diagnosis: " << escape(diagnose::to_string(d.verdict)) << "</h1>\n<p>Recording <code>"
+      << escape(recording) << "</code>, period " << d.period << " s; <a href=\"diagnosis.json\">diagnosis.json</a>, "
       << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n";
   if (log) out << "<p>" << escape(describe(*log)) << ".</p>\n";
   if (!d.gaps.empty()) out << "<p>" << escape(describe_gaps(d.gaps)) << ".</p>\n";
@@ -291,6 +287,10 @@ void write_report(const std::string& folder, const std::string& recording, const
       << " Pa; a model fits when its validation RMS is within " << options.floor_multiple << " floors.</p>\n";
   if (!d.remains.empty()) out << "<p><b>Unexplained</b>: " << escape(d.remains) << "</p>\n";
   if (!d.next_step.empty()) out << "<p><b>Next step</b>: " << escape(d.next_step) << "</p>\n";
+}
+
+/// The sets the data cannot tell from the one named, and what would separate them.
+void write_alternatives(std::ostream& out, const diagnose::Diagnosis& d, const diagnose::Options& options) {
   if (!d.alternatives.empty()) {
     out << "<p>The data cannot tell these sets from the one named (one cause replaced by a candidate that counts in "
            "its place, the validation RMS within "
@@ -305,6 +305,10 @@ void write_report(const std::string& folder, const std::string& recording, const
     }
     out << "</table>\n";
   }
+}
+
+/// The gain on the validation segments, the replay's plots and the nominal model by phase.
+void write_gain_and_replay(std::ostream& out, const diagnose::Recording& samples, const diagnose::Diagnosis& d) {
   out << "<h2>Gain on the validation segments</h2>\n<table><tr><th>model</th><th>fit z</th><th>fit p_rel</th>"
          "<th>RMS z</th><th>RMS p_rel</th></tr>\n";
   for (const auto& [name, a] : {std::pair{"nominal", d.before}, std::pair{"extended", d.after}})
@@ -313,7 +317,7 @@ void write_report(const std::string& folder, const std::string& recording, const
   out << "</table>\n<h2>Replay</h2>\n<p>Multiple shooting: every "
       << "segment starts from the measured state; "
          "one in three is held out for validation.</p>\n";
-  out << replays << "\n";
+  out << replay_plots(samples, d) << "\n";
   out << "<h3>Nominal model by phase (all segments)</h3>\n<table><tr><th>phase</th><th>samples</th><th>fit z</th>"
          "<th>RMS z</th><th>max z</th><th>fit p_rel</th><th>RMS p_rel</th><th>max p_rel</th></tr>\n";
   for (const diagnose::PhaseAgreement& p : d.phases) {
@@ -322,20 +326,29 @@ void write_report(const std::string& folder, const std::string& recording, const
         << " um</td><td>" << a.max_z * 1e6 << " um</td><td>" << a.fit_p << " %</td><td>" << a.rms_p << " Pa</td><td>"
         << a.max_p << " Pa</td></tr>\n";
   }
-  out << "</table>\n<h2>Evidence: equation errors of the nominal model</h2>\n<p>Mechanical (eq 2) RMS "
+  out << "</table>\n";
+}
+
+/// The nominal model's equation errors, their plots and the signatures they correlate with.
+void write_evidence(std::ostream& out, const diagnose::Recording& samples, const diagnose::Diagnosis& d) {
+  out << "<h2>Evidence: equation errors of the nominal model</h2>\n<p>Mechanical (eq 2) RMS "
       << d.evidence.mechanical_rms << " N, pneumatic (eq 7 with eq 9) RMS " << d.evidence.pneumatic_rms
       << " Pa/s. Replay residual autocorrelations outside the 99 % band (lags 1-50): z " << 100 * d.evidence.whiteness_z
       << " %, p_rel " << 100 * d.evidence.whiteness_p
       << " %. Friction shows as a step of the mechanical error at zero "
          "velocity, a stiffness or force error as its slope over travel, a leak or a wrong exponent in the pneumatic "
          "error over pressure.</p>\n"
-      << signatures
+      << signature_plots(samples, d.evidence)
       << "\n<table><tr><th>signature</th><th>suggests</th>"
          "<th>correlation, mechanical</th><th>correlation, pneumatic</th></tr>\n";
   for (const diagnose::SignatureCorrelation& c : d.evidence.correlations)
     out << "<tr><td>" << escape(c.signature) << "</td><td>" << escape(c.suggests) << "</td><td>" << c.mechanical
         << "</td><td>" << c.pneumatic << "</td></tr>\n";
   out << "</table>\n";
+}
+
+/// Each round of the search: its reference and every candidate tried on it.
+void write_rounds(std::ostream& out, const diagnose::Diagnosis& d, const diagnose::Options& options) {
   for (size_t k = 0; k < d.rounds.size(); ++k) {
     const diagnose::Round& r = d.rounds[k];
     out << "<h2>Round " << k + 1 << ": candidates added to the "
@@ -361,6 +374,18 @@ void write_report(const std::string& folder, const std::string& recording, const
           << "</td></tr>\n";
     out << "</table>\n";
   }
+}
+
+void write_report(const std::string& folder, const std::string& recording, const diagnose::Recording& samples,
+                  const diagnose::Diagnosis& d, const diagnose::Options& options,
+                  const std::optional<FrameLogContent>& log) {
+  std::ostringstream out;
+  out << html_page_start("diagnosis of " + recording);
+  write_verdict(out, recording, d, options, log);
+  write_alternatives(out, d, options);
+  write_gain_and_replay(out, samples, d);
+  write_evidence(out, samples, d);
+  write_rounds(out, d, options);
   out << html_page_end;
   common::write_file(folder + "/report.html", out.str());
 }

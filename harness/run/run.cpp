@@ -107,16 +107,8 @@ struct TraceOutputs final : TraceSink {
 
 /// One run on a target: the recorder takes every frame it brings, sends the moves and injections at their times and
 /// kills the controller when the scenario says; then the checks and the files every run leaves.
-RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& options) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const std::unique_ptr<RunTarget> target = make_target(s, setup, options);
-  RunResult result;
-  result.started_at = epoch_now();
-  const common::Encoding encoding = options.compress ? common::Encoding::gzip : common::Encoding::plain;
-  result.frames_file = recorded_name(frames_log_name, options.compress);
-  result.signals_file = recorded_name(signals_csv_name, options.compress);
-  protocol::LogWriter log(options.out_dir + "/" + result.frames_file, "vcan0", result.started_at, encoding);
-  // The checks the run needs whatever the scenario lists, with their default limits unless it sets its own.
+/// The checks every run needs whatever the scenario lists, with their default limits unless it sets its own.
+std::vector<DefaultCheck> default_checks(const Scenario& s) {
   std::vector<DefaultCheck> defaults;
   const auto default_check = [&defaults](std::string_view kind, double limit, bool only_if_cut_short) {
     Check c;
@@ -127,7 +119,42 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   default_check(SafeStateWithin::kind.name, safe_state_default_limit, true);
   if (s.clock == Clock::real_time) default_check(RigResponsive::kind.name, rig_responsive_default_limit, false);
   default_check(ControllerResponsive::kind.name, controller_responsive_default_limit, false);
-  TraceOutputs outputs(s, options.out_dir + "/" + result.signals_file, encoding, defaults);
+  return defaults;
+}
+
+/// What the run did not reach is not judged: a run whose frames stopped before its end (`unfinished`: a process
+/// that ended, even with exit 0) or that was cut short fails, and says how much of it was judged; an interrupt says so
+/// itself.
+void note_what_was_not_reached(const Scenario& s, bool unfinished, double cut_at, RunResult& result) {
+  if ((!unfinished && !result.cut_short) || result.interrupted_by != 0) return;
+  result.cut_short = true;
+  const std::string cause = !result.error.empty() ? result.error : result.stop_cause();
+  result.error =
+      fmt::format("{}; the run ended at t = {:.3f} s of its {} s: {:.0f} % of the scenario judged",
+                  cause.empty() ? "no more frames came" : cause, cut_at, s.duration, 100.0 * cut_at / s.duration);
+}
+
+/// The checks judged on the rows recorded, those a cut or a stall made meaningless skipped, and a sweep's steps.
+void judge_checks(const Scenario& s, const CheckRunner& checks, double cut_at, RunResult& result) {
+  result.checks =
+      checks.results({result.overruns, static_cast<double>(result.sensor_frames_lost), result.controller_stopped_at,
+                      result.longest_sensor_gap, result.longest_sensor_gap_at},
+                     result.cut_short);
+  if (result.cut_short) skip_checks_after(s, cut_at, result.stop_cause(), result.checks);
+  skip_checks_during_stall(s, result.longest_sensor_gap_at, result.checks);
+  result.sweep = checks.sweep_steps(result.checks);
+}
+
+RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::unique_ptr<RunTarget> target = make_target(s, setup, options);
+  RunResult result;
+  result.started_at = epoch_now();
+  const common::Encoding encoding = options.compress ? common::Encoding::gzip : common::Encoding::plain;
+  result.frames_file = recorded_name(frames_log_name, options.compress);
+  result.signals_file = recorded_name(signals_csv_name, options.compress);
+  protocol::LogWriter log(options.out_dir + "/" + result.frames_file, "vcan0", result.started_at, encoding);
+  TraceOutputs outputs(s, options.out_dir + "/" + result.signals_file, encoding, default_checks(s));
   bool killed = false;
   auto last_progress = wall_start;
   Recorder recorder(s, setup.rig.settings.period, setup.controller_model, target->bus(), log, result, outputs,
@@ -187,16 +214,8 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     note_output_failure();
   }
   target->finish(recorder, result);
-  // What the run did not reach is not judged: a run whose frames stopped before its end (a process that ended, even
-  // with exit 0) fails, and says how much of it was judged.
-  if ((!recorder.finished() || result.cut_short) && result.interrupted_by == 0) {
-    if (!result.cut_short) cut_at = result.cut_at = recorder.now();
-    result.cut_short = true;
-    const std::string cause = !result.error.empty() ? result.error : result.stop_cause();
-    result.error =
-        fmt::format("{}; the run ended at t = {:.3f} s of its {} s: {:.0f} % of the scenario judged",
-                    cause.empty() ? "no more frames came" : cause, cut_at, s.duration, 100.0 * cut_at / s.duration);
-  }
+  if (!recorder.finished() && !result.cut_short) cut_at = result.cut_at = recorder.now();
+  note_what_was_not_reached(s, !recorder.finished(), cut_at, result);
   recorder.finish_rows();
   log.close();
   outputs.signals.close();
@@ -204,13 +223,7 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
   if (result.output_failed)
     spdlog::error("{}: {} (what was recorded before it is kept, named .partial); the run stopped", s.name,
                   result.error);
-  result.checks =
-      outputs.checks.results({result.overruns, static_cast<double>(result.sensor_frames_lost),
-                              result.controller_stopped_at, result.longest_sensor_gap, result.longest_sensor_gap_at},
-                             result.cut_short);
-  if (result.cut_short) skip_checks_after(s, cut_at, result.stop_cause(), result.checks);
-  skip_checks_during_stall(s, result.longest_sensor_gap_at, result.checks);
-  result.sweep = outputs.checks.sweep_steps(result.checks);
+  judge_checks(s, outputs.checks, cut_at, result);
   result.report_trace = std::move(outputs.report);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -71,8 +71,74 @@ size_t tree_size(const YamlNode& node) {
 }
 
 /// The one document of `text` as a tree; throws FileError naming `name` when it is not valid YAML.
-YamlNode parse_document(const std::string& text, const std::string& name) {
-  constexpr size_t max_depth = 64, max_nodes = 100'000;
+/// One document's tree built from libyaml's events, bounded against a hostile file: its depth, its values (aliases
+/// counted with their whole tree), one document.
+class TreeBuilder {
+public:
+  explicit TreeBuilder(const std::string& name) : name_(name) {}
+
+  /// Takes the next event; false once the stream has ended.
+  bool take(const yaml_event_t& event) {
+    const int line = static_cast<int>(event.start_mark.line) + 1;
+    if (event.type == YAML_SCALAR_EVENT || event.type == YAML_SEQUENCE_START_EVENT ||
+        event.type == YAML_MAPPING_START_EVENT)
+      count(1, line);
+    switch (event.type) {
+    case YAML_SCALAR_EVENT: {
+      YamlNode node;
+      node.line = line;
+      node.kind = is_null(event) ? Kind::null : Kind::scalar;
+      node.text.assign(reinterpret_cast<const char*>(event.data.scalar.value), event.data.scalar.length);
+      place(std::move(node), anchor_of(event.data.scalar.anchor));
+      break;
+    }
+    case YAML_SEQUENCE_START_EVENT:
+    case YAML_MAPPING_START_EVENT: {
+      const bool sequence = event.type == YAML_SEQUENCE_START_EVENT;
+      // No set-up file nests deeply; a bound keeps a hostile one from exhausting the stack when its tree is freed.
+      if (open_.size() == max_depth)
+        refuse("nested deeper than " + std::to_string(max_depth) + " levels at line " + std::to_string(line));
+      Open item;
+      item.node.kind = sequence ? Kind::sequence : Kind::mapping;
+      item.node.line = line;
+      item.anchor = anchor_of(sequence ? event.data.sequence_start.anchor : event.data.mapping_start.anchor);
+      open_.push_back(std::move(item));
+      break;
+    }
+    case YAML_SEQUENCE_END_EVENT:
+    case YAML_MAPPING_END_EVENT: {
+      Open closed = std::move(open_.back());
+      open_.pop_back();
+      place(std::move(closed.node), closed.anchor);
+      break;
+    }
+    case YAML_ALIAS_EVENT: {
+      const std::string anchor = anchor_of(event.data.alias.anchor);
+      const auto found = anchors_.find(anchor);
+      if (found == anchors_.end())
+        refuse("*" + anchor + " names no finished &" + anchor + ", at line " + std::to_string(line));
+      count(found->second.nodes, line);
+      place(found->second.node, "");
+      break;
+    }
+    case YAML_DOCUMENT_START_EVENT: // a file is one document: a second one would be ignored silently
+      if (++documents_ > 1) refuse("a second document (---) at line " + std::to_string(line) + ": a file holds one");
+      break;
+    case YAML_STREAM_END_EVENT: return false;
+    default: // the stream's start, a document's end
+      break;
+    }
+    return true;
+  }
+
+  [[nodiscard]] YamlNode root() && { return std::move(root_); }
+
+  [[noreturn]] void refuse(const std::string& problem) const {
+    throw FileError(name_, "", "not valid YAML: " + problem);
+  }
+
+private:
+  static constexpr size_t max_depth = 64, max_nodes = 100'000;
   struct Open { // a sequence or mapping being read, and the key whose value comes next
     YamlNode node;
     std::string anchor;
@@ -82,27 +148,22 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
     YamlNode node;
     size_t nodes; ///< in its tree, itself included
   };
-  std::vector<Open> open;
-  std::map<std::string, Anchored, std::less<>> anchors;
-  YamlNode root;
-  bool done = false;
-  int documents = 0;
-  size_t nodes = 0; // read so far, aliases counted with their whole tree
-  const auto refuse = [&](const std::string& problem) { throw FileError(name, "", "not valid YAML: " + problem); };
+
   // Aliases of aliases double a tree at each step ("billion laughs"); no set-up file comes near this.
-  const auto count = [&](size_t more, int line) {
-    nodes += more;
-    if (nodes > max_nodes)
+  void count(size_t more, int line) {
+    nodes_ += more;
+    if (nodes_ > max_nodes)
       refuse("more than " + std::to_string(max_nodes) + " values (aliases expanding?) at line " + std::to_string(line));
-  };
+  }
+
   // A finished node goes to the sequence or mapping around it, or is the document.
-  const auto place = [&](YamlNode node, const std::string& anchor) {
-    if (!anchor.empty()) anchors[anchor] = {node, tree_size(node)};
-    if (open.empty()) {
-      root = std::move(node);
+  void place(YamlNode node, const std::string& anchor) {
+    if (!anchor.empty()) anchors_[anchor] = {node, tree_size(node)};
+    if (open_.empty()) {
+      root_ = std::move(node);
       return;
     }
-    Open& parent = open.back();
+    Open& parent = open_.back();
     if (parent.node.kind == Kind::sequence) {
       parent.node.items.push_back(std::move(node));
     } else if (!parent.key) {
@@ -116,63 +177,25 @@ YamlNode parse_document(const std::string& text, const std::string& name) {
       parent.node.values.push_back(std::move(node));
       parent.key.reset();
     }
-  };
+  }
+
+  const std::string& name_;
+  std::vector<Open> open_;
+  std::map<std::string, Anchored, std::less<>> anchors_;
+  YamlNode root_;
+  int documents_ = 0;
+  size_t nodes_ = 0; ///< read so far, aliases counted with their whole tree
+};
+
+YamlNode parse_document(const std::string& text, const std::string& name) {
+  TreeBuilder tree(name);
   EventParser parser(text);
   std::string problem;
-  while (!done) {
+  for (;;) {
     const yaml_event_t* event = parser.next(problem);
-    if (event == nullptr) refuse(problem);
-    const int line = static_cast<int>(event->start_mark.line) + 1;
-    if (event->type == YAML_SCALAR_EVENT || event->type == YAML_SEQUENCE_START_EVENT ||
-        event->type == YAML_MAPPING_START_EVENT)
-      count(1, line);
-    switch (event->type) {
-    case YAML_SCALAR_EVENT: {
-      YamlNode node;
-      node.line = line;
-      node.kind = is_null(*event) ? Kind::null : Kind::scalar;
-      node.text.assign(reinterpret_cast<const char*>(event->data.scalar.value), event->data.scalar.length);
-      place(std::move(node), anchor_of(event->data.scalar.anchor));
-      break;
-    }
-    case YAML_SEQUENCE_START_EVENT:
-    case YAML_MAPPING_START_EVENT: {
-      const bool sequence = event->type == YAML_SEQUENCE_START_EVENT;
-      // No set-up file nests deeply; a bound keeps a hostile one from exhausting the stack when its tree is freed.
-      if (open.size() == max_depth)
-        refuse("nested deeper than " + std::to_string(max_depth) + " levels at line " + std::to_string(line));
-      Open item;
-      item.node.kind = sequence ? Kind::sequence : Kind::mapping;
-      item.node.line = line;
-      item.anchor = anchor_of(sequence ? event->data.sequence_start.anchor : event->data.mapping_start.anchor);
-      open.push_back(std::move(item));
-      break;
-    }
-    case YAML_SEQUENCE_END_EVENT:
-    case YAML_MAPPING_END_EVENT: {
-      Open closed = std::move(open.back());
-      open.pop_back();
-      place(std::move(closed.node), closed.anchor);
-      break;
-    }
-    case YAML_ALIAS_EVENT: {
-      const std::string anchor = anchor_of(event->data.alias.anchor);
-      const auto found = anchors.find(anchor);
-      if (found == anchors.end())
-        refuse("*" + anchor + " names no finished &" + anchor + ", at line " + std::to_string(line));
-      count(found->second.nodes, line);
-      place(found->second.node, "");
-      break;
-    }
-    case YAML_DOCUMENT_START_EVENT: // a file is one document: a second one would be ignored silently
-      if (++documents > 1) refuse("a second document (---) at line " + std::to_string(line) + ": a file holds one");
-      break;
-    case YAML_STREAM_END_EVENT: done = true; break;
-    default: // the stream's start, a document's end
-      break;
-    }
+    if (event == nullptr) tree.refuse(problem);
+    if (!tree.take(*event)) return std::move(tree).root();
   }
-  return root;
 }
 
 /// A scalar's number as YAML writes numbers: decimal, with an optional sign and exponent, or .inf and .nan.
