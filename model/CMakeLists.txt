@@ -6,4 +6,4 @@ target_link_libraries(pta_model PUBLIC Eigen3::Eigen Boost::headers)
 
 # The plant file (YAML) around the model: the one part of model/ that reads files.
 add_library(pta_plant_file file/input_file.cpp file/strict_yaml.cpp file/plant_file.cpp)
-target_link_libraries(pta_plant_file PUBLIC pta_model pta_files PRIVATE PkgConfig::LIBYAML)
+target_link_libraries(pta_plant_file PUBLIC pta_model pta_files PRIVATE PkgConfig::LIBYAML fmt::fmt)

@@ -87,16 +87,6 @@ model::MapRange parse_region(const std::string& text) {
   return r;
 }
 
-std::string format_coefficients(const model::PolynomialSurface& s) {
-  std::string text;
-  for (int i = 0; i <= s.degree_z; ++i) {
-    text += "      - [";
-    for (int j = 0; j <= s.degree_p; ++j) text += fmt::format("{}{}", j ? ", " : "", s.coefficient(i, j));
-    text += "]\n";
-  }
-  return text;
-}
-
 std::string describe_region(const model::MapRange& r) {
   return fmt::format("z [{:.4f}, {:.4f}] m x p_rel [{:.0f}, {:.0f}] Pa", r.z_min, r.z_max, r.p_min, r.p_max);
 }
@@ -126,10 +116,9 @@ void fit(const FitOptions& options) {
 
   std::string header = fmt::format("# Written by: pta-harness fit-maps {} --force-degrees {} --volume-degrees {}\n",
                                    options.grid, options.force_degrees, options.volume_degrees);
-  std::string body = "maps:\n  kind: polynomial\n";
+  model::PolynomialSurface surfaces[2]; // force, volume
   for (const bool volume : {false, true}) {
     const char* name = volume ? "volume" : "force";
-    const char* unit = volume ? "m^3" : "N";
     model::SurfaceFit result;
     try {
       result = model::fit_surface(grid, volume ? vz : fz, volume ? vp : fp, volume);
@@ -148,12 +137,9 @@ void fit(const FitOptions& options) {
     for (const model::RegionError& e : model::region_errors(grid, result, volume, all))
       header += fmt::format("#   {}: {:.4g} {} = {:.2f} % of full scale ({} points)\n", describe_region(e.region),
                             e.max_abs * scale, shown, e.max_percent_of_full_scale, e.points);
-    const model::MapRange& r = result.surface.range;
-    body += fmt::format("  {}:\n    # row i holds the coefficients of z^i; column j those of p_rel^j; {} / (m^i Pa^j)\n"
-                        "    coefficients:\n{}    z_range: [{}, {}]  # m\n"
-                        "    p_rel_range: [{}, {}]  # Pa\n",
-                        name, unit, format_coefficients(result.surface), r.z_min, r.z_max, r.p_min, r.p_max);
+    surfaces[volume ? 1 : 0] = result.surface;
   }
+  const std::string body = file::polynomial_maps_text(surfaces[0], surfaces[1]);
   // The fit's quality for the terminal, unless the YAML on stdout, which carries it, is shown there already.
   if (!options.out.empty() || ::isatty(STDOUT_FILENO) == 0) std::cerr << header;
   if (options.out.empty()) {

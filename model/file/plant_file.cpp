@@ -4,8 +4,11 @@
 #include "model/maps/polynomial_map.hpp"
 #include "model/quantities.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 namespace pta::file {
@@ -161,6 +164,24 @@ model::Plant load_plant(const std::string& path) {
   model::Plant plant = read_plant(root);
   root.finish();
   return plant;
+}
+
+std::string polynomial_maps_text(const model::PolynomialSurface& force, const model::PolynomialSurface& volume) {
+  std::string text = "maps:\n  kind: polynomial\n";
+  for (const auto& [name, unit, s] : {std::tuple{"force", "N", &force}, std::tuple{"volume", "m^3", &volume}}) {
+    std::string rows;
+    for (int i = 0; i <= s->degree_z; ++i) {
+      rows += "      - [";
+      for (int j = 0; j <= s->degree_p; ++j) rows += fmt::format("{}{}", j ? ", " : "", s->coefficient(i, j));
+      rows += "]\n";
+    }
+    const model::MapRange& r = s->range;
+    text += fmt::format("  {}:\n    # row i holds the coefficients of z^i; column j those of p_rel^j; {} / (m^i Pa^j)\n"
+                        "    coefficients:\n{}    z_range: [{}, {}]  # m\n"
+                        "    p_rel_range: [{}, {}]  # Pa\n",
+                        name, unit, rows, r.z_min, r.z_max, r.p_min, r.p_max);
+  }
+  return text;
 }
 
 } // namespace pta::file

@@ -41,6 +41,27 @@ TEST(PlantFile, ReferenceRigLoadsWithItsFigures) {
   EXPECT_NE(dynamic_cast<const model::GeometryMap*>(&geometry.maps()), nullptr);
 }
 
+// fit-maps writes the maps block the reader takes back to the same surfaces, bit for bit.
+TEST(PlantFile, PolynomialMapsWrittenReadBackToTheSameSurfaces) {
+  const model::Plant reference = test::pta200();
+  const auto& maps = dynamic_cast<const model::PolynomialMaps&>(reference.maps());
+  const std::string text = reference_text();
+  const size_t from = text.find("maps:\n"), to = text.find("\nload:", from);
+  ASSERT_TRUE(from != std::string::npos && to != std::string::npos);
+  const std::string written = polynomial_maps_text(maps.force(), maps.volume());
+  const model::Plant read = parse_plant(text.substr(0, from) + written + text.substr(to + 1), "written.yaml");
+  const auto& back = dynamic_cast<const model::PolynomialMaps&>(read.maps());
+  for (const auto& [a, b] : {std::pair{&maps.force(), &back.force()}, std::pair{&maps.volume(), &back.volume()}}) {
+    EXPECT_EQ(a->degree_z, b->degree_z);
+    EXPECT_EQ(a->degree_p, b->degree_p);
+    EXPECT_EQ(a->coefficients, b->coefficients);
+    EXPECT_EQ(a->range.z_min, b->range.z_min);
+    EXPECT_EQ(a->range.z_max, b->range.z_max);
+    EXPECT_EQ(a->range.p_min, b->range.p_min);
+    EXPECT_EQ(a->range.p_max, b->range.p_max);
+  }
+}
+
 TEST(PlantFile, MissingFieldIsRefused) {
   expect_refused(edited("  damping: 400", "  # no damping"), "load.damping", "missing");
 }
