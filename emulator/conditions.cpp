@@ -5,8 +5,8 @@
 namespace pta::emulator {
 
 std::string Condition::range_text() const {
-  return "[" + common::exact_text(lowest) + ", " + common::exact_text(highest) + "]" +
-         (unit.empty() ? "" : " " + std::string(unit));
+  return "[" + common::exact_text(declaration->lowest) + ", " + common::exact_text(declaration->highest) + "]" +
+         (unit().empty() ? "" : " " + std::string(unit()));
 }
 
 const Condition* condition_named(std::string_view name) {

@@ -436,14 +436,16 @@ struct Condition {
   InjectKind kind = InjectKind::none;         ///< none: a condition only
   double& (*field)(RigConditions&) = nullptr; ///< nullptr: sensor_stuck, a flag
   const model::Quantity* declaration = nullptr;
-  std::string_view unit; ///< SI; empty: relative or a pure number
-  /// The values with physical sense, [lowest, highest], besides `disabled`: plant files, scenarios and TestInject
+  /// SI; empty: relative or a pure number.
+  [[nodiscard]] std::string_view unit() const { return declaration->unit; }
+  /// What a TestInject with InjectEnable 0 sets: the declaration's "off" value.
+  [[nodiscard]] double disabled() const { return declaration->nominal; }
+  /// A test-mode fault, never a property of the rig (not in a plant file's effects).
+  [[nodiscard]] bool fault() const { return declaration->fault; }
+  /// The values with physical sense, [lowest, highest], besides the off value: plant files, scenarios and TestInject
   /// frames outside it are refused (a stiffness error of -3e38 would break the physics, not emulate a rig).
-  double lowest = 0.0, highest = 0.0;
-  double disabled = 0.0; ///< what a TestInject with InjectEnable 0 sets: the declaration's "off" value
-  bool fault = false;    ///< a test-mode fault, never a property of the rig (not in a plant file's effects)
   [[nodiscard]] bool allows(double value) const {
-    return value == disabled || (value >= lowest && value <= highest); // NaN: neither
+    return value == disabled() || (value >= declaration->lowest && value <= declaration->highest); // NaN: neither
   }
   /// "[lowest, highest] unit", for messages.
   [[nodiscard]] std::string range_text() const;
@@ -467,16 +469,8 @@ constexpr Condition condition_of(const Declaration& d) {
     if (d.field(defaults) != q.nominal) throw "emulator::declarations: the off value is not the field's default";
   }
   if (!(q.lowest <= q.highest)) throw "emulator::declarations: lowest above highest";
-  return {d.injection_only ? std::string_view{} : q.name,
-          kind == InjectKind::none ? std::string_view{} : q.name,
-          kind,
-          d.field,
-          &q,
-          q.unit,
-          q.lowest,
-          q.highest,
-          q.nominal,
-          q.fault};
+  return {d.injection_only ? std::string_view{} : q.name, kind == InjectKind::none ? std::string_view{} : q.name, kind,
+          d.field, &q};
 }
 } // namespace detail
 

@@ -9,7 +9,7 @@ std::map<std::string, double> read_effects(file::YamlMap& effects, bool faults_a
   for (const Condition& c : conditions()) {
     const std::string key(c.name);
     if (key.empty() || !effects.has(key)) continue;
-    if (c.fault && !faults_allowed)
+    if (c.fault() && !faults_allowed)
       effects.fail(key, "is a test-mode fault, not a property of the rig; it belongs in a scenario's emulator.effects");
     const double value = effects.number(key);
     if (!c.allows(value))

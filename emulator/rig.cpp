@@ -114,7 +114,7 @@ void Rig::apply_injection(RigState& state, const protocol::TestInject& inject) c
     return;
   }
   double& field = entry->field(state.conditions);
-  field = enable ? inject.inject_parameter : entry->disabled;
+  field = enable ? inject.inject_parameter : entry->disabled();
   // What the rig's nodes cannot do is limited to what they can: a spool that still opens, a delay line's length.
   if (kind == InjectKind::valve_dead_band) field = std::clamp(field, 0.0, 0.99);
   if (kind == InjectKind::valve_delay) field = std::clamp(field, 0.0, 254 * settings_.period);

@@ -242,7 +242,7 @@ CompensationChoice choose_compensation(const diagnose::Diagnosis& d, bool revers
     else if (!reverse) out.compensated.emplace_back(c.effect, c.value);
     else {
       const emulator::Condition& condition = *emulator::condition_named(c.effect);
-      const double reversed = 2.0 * condition.disabled - c.value;
+      const double reversed = 2.0 * condition.disabled() - c.value;
       if (condition.allows(reversed)) out.compensated.emplace_back(c.effect, reversed);
       else out.refused.emplace_back(c.effect, "reversed, " + common::exact_text(reversed) + " is out of its range");
     }

@@ -32,7 +32,7 @@ TEST(Declarations, EveryCandidateIsAConditionAndEveryEffectACandidate) {
   for (const Candidate& c : candidates()) {
     const emulator::Condition* condition = emulator::condition_named(c.effect);
     ASSERT_NE(condition, nullptr) << c.effect << " is a candidate the emulator cannot run";
-    EXPECT_EQ(c.unit, condition->unit) << c.effect;
+    EXPECT_EQ(c.unit, condition->unit()) << c.effect;
     EXPECT_TRUE(condition->allows(c.lower) && condition->allows(c.upper)) << c.effect;
     if (!c.refines.empty()) {
       EXPECT_NE(candidate_named(c.refines), nullptr) << c.effect;
@@ -42,7 +42,7 @@ TEST(Declarations, EveryCandidateIsAConditionAndEveryEffectACandidate) {
   // Every condition that is a property of a rig is a candidate, but for the shape of a candidate's law.
   const std::set<std::string_view> shapes = {"stribeck_velocity"};
   for (const emulator::Condition& c : emulator::conditions()) {
-    if (c.name.empty() || c.fault || shapes.contains(c.name)) continue;
+    if (c.name.empty() || c.fault() || shapes.contains(c.name)) continue;
     EXPECT_TRUE(candidate_names.contains(c.name)) << c.name << " is no candidate";
   }
   for (const ConfoundedPair& p : confounded_pairs())
