@@ -122,11 +122,12 @@ std::vector<DefaultCheck> default_checks(const Scenario& s) {
   return defaults;
 }
 
-/// What the run did not reach is not judged: a run whose frames stopped before its end (`unfinished`: a process
-/// that ended, even with exit 0) or that was cut short fails, and says how much of it was judged; an interrupt says so
-/// itself.
-void note_what_was_not_reached(const Scenario& s, bool unfinished, double cut_at, RunResult& result) {
-  if ((!unfinished && !result.cut_short) || result.interrupted_by != 0) return;
+/// What the run did not reach is not judged: a run whose frames stopped before its end (`reached_s`: a process that
+/// ended, even with exit 0) or that was cut short (at `cut_at`) fails, and says how much of it was judged; an
+/// interrupt says so itself.
+void note_what_was_not_reached(const Scenario& s, bool finished, double reached_s, double& cut_at, RunResult& result) {
+  if ((finished && !result.cut_short) || result.interrupted_by != 0) return;
+  if (!result.cut_short) cut_at = result.cut_at = reached_s;
   result.cut_short = true;
   const std::string cause = !result.error.empty() ? result.error : result.stop_cause();
   result.error =
@@ -214,8 +215,7 @@ RunResult run_on(const Scenario& s, const RunSetup& setup, const RunOptions& opt
     note_output_failure();
   }
   target->finish(recorder, result);
-  if (!recorder.finished() && !result.cut_short) cut_at = result.cut_at = recorder.now();
-  note_what_was_not_reached(s, !recorder.finished(), cut_at, result);
+  note_what_was_not_reached(s, recorder.finished(), recorder.now(), cut_at, result);
   recorder.finish_rows();
   log.close();
   outputs.signals.close();
