@@ -2,6 +2,8 @@
 
 #include "diagnose/candidates.hpp"
 
+#include "common/text_digits.hpp"
+
 #include <Eigen/Dense>
 #include <unsupported/Eigen/NonLinearOptimization>
 
@@ -828,10 +830,10 @@ Diagnosis diagnose(const Model& nominal, const Recording& whole, const Options& 
   }
   d.diagnosed = samples_of(whole, d.blocks);
   const Recording& recording = d.diagnosed;
-  ShootingData data = prepare_shooting(recording, d.period, options.segment_duration);
+  ShootingData data = prepare_shooting(recording, d.period, options.segment_duration, options.cut_breakaways);
   if (data.segments.size() < 3)
     throw RecordingError(recording.source + ": too short for three segments of " +
-                         std::to_string(options.segment_duration) + " s");
+                         common::exact_text(options.segment_duration) + " s");
   const std::vector<const Candidate*> wanted = wanted_candidates(options);
   scale_by_nominal_misfit(nominal, data, options);
   d.scale_z = data.scale_z;

@@ -18,6 +18,9 @@ namespace pta::diagnose {
 struct Options {
   std::vector<std::string> candidates; ///< names (candidates()); empty: all
   double segment_duration = 0.3;       ///< s of each multiple-shooting segment
+  /// No segment spans a stick-slip breakaway the measured travel shows (prepare_shooting): for a rig whose friction
+  /// has a breakaway above its Coulomb level.
+  bool cut_breakaways = false;
   /// A cause counts only when it brings the validation RMS (both channels, each divided by the nominal misfit)
   /// down by this fraction of the reference model's, and significantly (see `significance`).
   double margin = 0.2;

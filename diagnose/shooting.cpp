@@ -171,7 +171,46 @@ Smoothed smooth(std::span<const double> signal, double period, int half_width) {
   return out;
 }
 
-ShootingData prepare_shooting(const Recording& recording, double period, double segment_duration) {
+namespace {
+/// Samples [from, to) the replay leaves out.
+struct Cut {
+  size_t from = 0, to = 0;
+};
+/// The stick-slip breakaways of samples [first, last): where the smoothed rate leaves rest (below 0.3 mm/s for 3 ms
+/// or more) and reaches a slide (2 mm/s) within 10 ms, cut from there until the mass is at rest again for 10 ms, or
+/// for 60 ms. Whether a model breaks away in this period or the next is decided by a fraction of a newton (the jump
+/// feeds itself as the breakaway fades), so no replay from a segment's start times the jump; each piece after one
+/// starts again from the measured state, at rest after a short jump, sliding steadily in a move.
+std::vector<Cut> breakaways(const std::vector<double>& rate, size_t first, size_t last, double period) {
+  constexpr double still = 3e-4, sliding = 2e-3; // m/s
+  const auto periods = [&](double seconds) { return static_cast<size_t>(std::lround(seconds / period)); };
+  std::vector<Cut> cuts;
+  for (size_t k = first; k < last;) {
+    if (std::abs(rate[k]) >= still) {
+      ++k;
+      continue;
+    }
+    size_t left = k;
+    while (left < last && std::abs(rate[left]) < still) ++left;
+    const bool slides_off =
+        std::any_of(rate.begin() + static_cast<std::ptrdiff_t>(left),
+                    rate.begin() + static_cast<std::ptrdiff_t>(std::min(left + periods(0.01), last)),
+                    [&](double r) { return std::abs(r) >= sliding; });
+    if (left - k >= periods(0.003) && slides_off) {
+      size_t restart = left, at_rest = 0;
+      for (; restart < last && restart < left + periods(0.06) && at_rest < periods(0.01); ++restart)
+        at_rest = std::abs(rate[restart]) < still ? at_rest + 1 : 0;
+      cuts.push_back({left, restart});
+      k = restart;
+    } else {
+      k = left;
+    }
+  }
+  return cuts;
+}
+} // namespace
+
+ShootingData prepare_shooting(const Recording& recording, double period, double segment_duration, bool cut_breakaways) {
   ShootingData data;
   data.recording = &recording;
   data.period = period;
@@ -187,17 +226,31 @@ ShootingData prepare_shooting(const Recording& recording, double period, double 
     out->acceleration.reserve(recording.size());
   }
   const size_t length = std::max<size_t>(2, static_cast<size_t>(std::lround(segment_duration / period)));
+  // Between breakaways a piece shorter than a segment (holds between stick-slip jumps last tens of ms) is one
+  // segment of its own down to 20 ms.
+  const size_t shortest = std::max<size_t>(2, static_cast<size_t>(std::lround(0.02 / period)));
   size_t count = 0;
+  const auto add = [&](size_t begin, size_t end) { data.segments.push_back({begin, end, count++ % 3 == 1}); };
   for (size_t i = 0; i + 1 < stretch_begins.size(); ++i) {
-    const size_t first = stretch_begins[i], size = stretch_begins[i + 1] - first;
+    const size_t first = stretch_begins[i], last = stretch_begins[i + 1];
     for (const auto& [signal, out] : {std::pair{&recording.z, &data.z}, std::pair{&recording.p_rel, &data.p_rel}}) {
-      const Smoothed part = smooth(std::span(*signal).subspan(first, size), period, half_width);
+      const Smoothed part = smooth(std::span(*signal).subspan(first, last - first), period, half_width);
       out->value.insert(out->value.end(), part.value.begin(), part.value.end());
       out->rate.insert(out->rate.end(), part.rate.begin(), part.rate.end());
       out->acceleration.insert(out->acceleration.end(), part.acceleration.begin(), part.acceleration.end());
     }
-    for (size_t begin = first; begin + length < first + size; begin += length, ++count)
-      data.segments.push_back({begin, begin + length, count % 3 == 1});
+    if (!cut_breakaways) {
+      for (size_t begin = first; begin + length < last; begin += length) add(begin, begin + length);
+      continue;
+    }
+    size_t begin = first;
+    std::vector<Cut> cuts = breakaways(data.z.rate, first, last, period);
+    cuts.push_back({last, last});
+    for (const Cut& cut : cuts) {
+      for (; begin + length < cut.from; begin += length) add(begin, begin + length);
+      if (begin + shortest < cut.from) add(begin, cut.from - 1);
+      begin = cut.to;
+    }
   }
   return data;
 }

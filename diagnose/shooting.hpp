@@ -35,8 +35,10 @@ struct ShootingData {
   double scale_z = 1.0, scale_p = 1.0; ///< m, Pa: the residuals are divided by these (the nominal misfit)
 };
 /// Segments of segment_duration (s) within each stretch between gaps (gaps_of), each stretch smoothed alone; every
-/// third segment, counted from the second, is held out for validation.
-[[nodiscard]] ShootingData prepare_shooting(const Recording& recording, double period, double segment_duration);
+/// third segment, counted from the second, is held out for validation. With cut_breakaways, no segment spans a
+/// stick-slip breakaway the measured travel shows (docs/diagnosis.md, "Friction and backlash").
+[[nodiscard]] ShootingData prepare_shooting(const Recording& recording, double period, double segment_duration,
+                                            bool cut_breakaways = false);
 
 /// Predicted z (m) and p_rel (Pa) as the sensor would read them, at every sample a segment predicts.
 struct Prediction {

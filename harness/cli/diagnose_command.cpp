@@ -35,6 +35,8 @@ void add_diagnose_command(CLI::App& app) {
   command->add_option("--segment", request->fit.segment_duration, "s of each multiple-shooting segment")
       ->capture_default_str()
       ->check(program::within(0.02, 10.0, "s"));
+  command->add_flag("--cut-breakaways", request->fit.cut_breakaways,
+                    "no segment spans a stick-slip breakaway of the measured travel: for friction with a breakaway");
   command->add_option("--threads", request->fit.threads, "candidates fitted at once")
       ->capture_default_str()
       ->check(program::within(1, 64, "threads"));

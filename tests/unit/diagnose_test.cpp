@@ -200,6 +200,39 @@ TEST(CheckRecording, GapsUpToFiftyPeriodsAreTakenAndNoSegmentSpansOne) {
                           "0.001 s: time is irregular (not a whole number of periods)");
 }
 
+// A stick-slip jump (the travel at rest, then 300 um in 40 ms, then at rest again) is cut out of the segments with
+// cut_breakaways: the segments end where it leaves rest and start again once it is at rest; the holds between jumps,
+// shorter than a segment, are segments of their own. Without, the segments run through it.
+TEST(PrepareShooting, WithCutBreakawaysNoSegmentSpansAStickSlipJump) {
+  Recording r;
+  r.source = "stick-slip";
+  constexpr double period = 1e-3, jump = 3e-4; // s, m
+  const auto travel = [&](size_t k) {          // m: at rest but for a smooth jump at 400 ms and another at 600 ms
+    const double t = static_cast<double>(k) * period;
+    const auto jumped = [&](double at) { // of the jump at `at` (s), from 0 to 1
+      const double s = std::clamp((t - at) / 0.04, 0.0, 1.0);
+      return s * s * (3 - 2 * s);
+    };
+    return 0.02 + jump * (jumped(0.4) + jumped(0.6));
+  };
+  for (size_t k = 0; k < 1500; ++k) {
+    r.t.push_back(static_cast<double>(k) * period);
+    r.v.push_back(0.0);
+    r.z.push_back(travel(k));
+    r.p_rel.push_back(3e4);
+  }
+  const auto spans = [](const Segment& s, size_t k) { return s.begin < k && k <= s.end; };
+  const ShootingData cut = prepare_shooting(r, period, 0.3, true);
+  for (const Segment& s : cut.segments)
+    for (size_t k = 405; k < 435; ++k) EXPECT_FALSE(spans(s, k) || spans(s, k + 200)) << s.begin << "-" << s.end;
+  // The hold between the jumps (from about 450 to 600 ms) is a segment of its own.
+  EXPECT_TRUE(std::any_of(cut.segments.begin(), cut.segments.end(),
+                          [](const Segment& s) { return s.begin > 440 && s.end < 610 && s.end - s.begin >= 100; }));
+  const ShootingData whole = prepare_shooting(r, period, 0.3);
+  EXPECT_TRUE(
+      std::any_of(whole.segments.begin(), whole.segments.end(), [&](const Segment& s) { return spans(s, 420); }));
+}
+
 TEST(CheckRecording, ARecordingWithoutExcitationIsRefusedNotDiagnosed) {
   Recording r = simulated({}, 2.5);
   std::fill(r.v.begin(), r.v.end(), 0.0);

@@ -9,7 +9,7 @@ usage: diagnosis.py effect NAME OUT      the hidden effect is the one cause, ver
                                          other cause named, its value within 5 % (offsets: or 1 noise sigma; the docs
                                          report at most 2.3 %), validation RMS z down at least 50 %
        diagnosis.py stribeck OUT         Coulomb and Stribeck friction hidden: coulomb_friction named between the
-                                         two levels, unexplained
+                                         two levels, unexplained; with --cut-breakaways both named within 5 %, cause
        diagnosis.py none OUT             no effect, 10 noise seeds: verdict none in at least 9
        diagnosis.py two OUT              a leak and Coulomb friction at once: both named and nothing else, within
                                          5 %, from signals.csv and from the run's frames.log alike
@@ -79,9 +79,9 @@ def record(out, effects, seed=11, plant=PLANT, scenario="excitation", inproc=Tru
     return f"{out}/run/signals.csv"
 
 
-def diagnose(recording, out, plant=PLANT):
-    run = subprocess.run([HARNESS, "diagnose", recording, "--plant", plant, "--out", out], capture_output=True,
-                         text=True, timeout=600)
+def diagnose(recording, out, plant=PLANT, options=()):
+    run = subprocess.run([HARNESS, "diagnose", recording, "--plant", plant, "--out", out, *options],
+                         capture_output=True, text=True, timeout=600)
     print(run.stdout.strip())
     if run.returncode != 0:
         sys.exit(f"FAILED: diagnose exit {run.returncode}: {run.stderr[-2000:]}")
@@ -150,7 +150,8 @@ def stribeck(out):
     coulomb = draw("coulomb_friction", rng)
     breakaway = 0.5 * coulomb
     print(f"hidden: coulomb_friction = {coulomb!r}, stribeck_friction = {breakaway!r}")
-    d = diagnose(record(out, {"coulomb_friction": coulomb, "stribeck_friction": breakaway}), f"{out}/diagnosis")
+    recording = record(out, {"coulomb_friction": coulomb, "stribeck_friction": breakaway})
+    d = diagnose(recording, f"{out}/diagnosis")
     top = d["causes"][0]["effect"] if d["causes"] else None
     failures = [] if top == "coulomb_friction" else [f"top cause {top}, not coulomb_friction"]
     # The moves show the Coulomb level, the stick at every hold the breakaway force: one level fits between them. The
@@ -162,6 +163,15 @@ def stribeck(out):
         failures.append("coulomb_friction not between the hidden Coulomb level and the breakaway force")
     if d["verdict"] != "unexplained" or "misses by" not in d.get("remains", ""):
         failures.append(f"verdict {d['verdict']}: unexplained, saying what remains, expected")
+    # With the breakaways cut out of the segments, both levels are named and the extended model is at the floor.
+    cut = diagnose(recording, f"{out}/diagnosis-cut", options=["--cut-breakaways"])
+    found = {c["effect"]: c["value"] for c in cut["causes"]}
+    print(f"--cut-breakaways: verdict {cut['verdict']}, causes {found}")
+    if cut["verdict"] != "cause" or sorted(found) != ["coulomb_friction", "stribeck_friction"]:
+        failures.append(f"--cut-breakaways: verdict {cut['verdict']}, causes {sorted(found)}: both frictions expected")
+    for name, value in (("coulomb_friction", coulomb), ("stribeck_friction", breakaway)):
+        if name in found and not abs(found[name] - value) <= 0.05 * value:
+            failures.append(f"--cut-breakaways: {name} {found[name]:.6g}, hidden {value:.6g}: not within 5 %")
     return failures
 
 

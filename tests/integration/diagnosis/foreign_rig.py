@@ -237,6 +237,22 @@ def drift_problems(d):
     return [f"a drift named where none is hidden: {d['drift']}"] if d.get("drift") else []
 
 
+def cut_breakaway_problems(out, effects):
+    """With --cut-breakaways both levels are named: the Coulomb level within 5 %, the breakaway within 20 % (its law
+    fades exponentially here, as a Gaussian in the candidate: the verdict stays unexplained, docs/diagnosis.md)."""
+    d = diagnose_recording(out, "diagnosis-cut", ["--cut-breakaways"])
+    found = {c["effect"]: c["value"] for c in d["causes"]}
+    print(f"--cut-breakaways: verdict {d['verdict']}, causes {found}")
+    problems = []
+    for name, value, within in (("coulomb_friction", effects["friction"], 0.05),
+                                ("stribeck_friction", effects["breakaway"], 0.2)):
+        if not abs(found.get(name, 0.0) - value) <= within * value:
+            problems.append(f"--cut-breakaways: {name} {found.get(name)}, hidden {value:g}: not within {within:.0%}")
+    for p in problems:
+        print(f"FAILED: {p}")
+    return problems
+
+
 def documented_pair(a, b):
     return any(line.startswith("|") and f"`{a}`" in line and f"`{b}`" in line
                for line in open(f"{SOURCE}/docs/diagnosis.md"))
@@ -274,12 +290,17 @@ def diagnose_rows(rows, out):
         f.write("t,v,z,p_rel\n")
         for row in rows:
             f.write(",".join(repr(x) for x in row) + "\n")
+    return diagnose_recording(out, "diagnosis")
+
+
+def diagnose_recording(out, folder, options=()):
+    """Diagnoses OUT/recording.csv into OUT/FOLDER; its diagnosis.json."""
     run = subprocess.run([f"{BUILD}/bin/pta-harness", "diagnose", f"{out}/recording.csv", "--plant", PLANT, "--out",
-                          f"{out}/diagnosis"], capture_output=True, text=True, timeout=600)
+                          f"{out}/{folder}", *options], capture_output=True, text=True, timeout=600)
     print(run.stdout.strip())
     if run.returncode != 0:
         sys.exit(f"FAILED: diagnose exit {run.returncode}: {run.stderr[-2000:]}")
-    return json.load(open(f"{out}/diagnosis/diagnosis.json"))
+    return json.load(open(f"{out}/{folder}/diagnosis.json"))
 
 
 # A recorder that drops samples: a heavier load recorded at 1 kHz or 500 Hz, with gaps of 2 to 50 periods cut out
@@ -386,6 +407,8 @@ else:
         ok = effects["friction"] <= top["value"] <= effects["friction"] + effects["breakaway"]
         print(f"breakaway: coulomb_friction {top['value']:.6g}, between {effects['friction']:g} and "
               f"{effects['friction'] + effects['breakaway']:g} expected")
+    if ok and case == "breakaway":
+        ok = cut_breakaway_problems(out, effects) == []
     if ok and case == "delay":
         ok = abs(top["value"] - 0.0065) <= 0.05 * 0.0065
     if case in HIDDEN:
