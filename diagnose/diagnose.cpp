@@ -419,11 +419,13 @@ constexpr Advice advice_table[] = {
 /// The signal whose advice fits a channel's miss: what its residual follows where that is clear (|correlation| of
 /// 0.3 or more); else, and where friction is already named and z still misses, what its phase points at (moving or
 /// holding: friction or a lag; filling or venting: the valve or the gas).
+bool friction_named(const Diagnosis& d) {
+  return std::any_of(d.causes.begin(), d.causes.end(),
+                     [](const Cause& c) { return c.effect == "coulomb_friction" || c.effect == "stribeck_friction"; });
+}
+
 std::string_view advice_key(const Miss& m, const Diagnosis& d) {
-  const bool friction_named = std::any_of(d.causes.begin(), d.causes.end(), [](const Cause& c) {
-    return c.effect == "coulomb_friction" || c.effect == "stribeck_friction";
-  });
-  if (std::string_view(m.channel) == "z" && friction_named) return "velocity";
+  if (std::string_view(m.channel) == "z" && friction_named(d)) return "velocity";
   if (std::abs(m.correlation) >= 0.3) return m.follows;
   const std::string_view phase = m.worst_phase;
   return phase == "filling" || phase == "venting" ? "pressure" : "velocity";
@@ -433,8 +435,15 @@ std::string_view advice_key(const Miss& m, const Diagnosis& d) {
 /// its residual points at and what to record; for alternatives, the excitation that separates each pair.
 std::string next_step_for(const Diagnosis& d, const std::vector<Miss>& misses) {
   std::string out;
+  // Stick-slip whose jumps the replay mistimes (docs/diagnosis.md, "Friction and backlash"): 3 jumps or more.
+  const bool z_misses =
+      std::any_of(misses.begin(), misses.end(), [](const Miss& m) { return std::string_view(m.channel) == "z"; });
+  if (z_misses && friction_named(d) && d.breakaways >= 3 && !d.breakaways_cut)
+    out = "the travel shows " + std::to_string(d.breakaways) +
+          " stick-slip breakaways, whose instants no replay from a segment's start times: diagnose again with "
+          "--cut-breakaways; ";
   if (!misses.empty() && !d.causes.empty()) {
-    out = "the causes named (";
+    out += "the causes named (";
     for (size_t i = 0; i < d.causes.size(); ++i) out += (i > 0 ? ", " : "") + d.causes[i].effect;
     out += ") explain part of the misfit; the law of one may differ from its candidate's";
   }
@@ -831,6 +840,8 @@ Diagnosis diagnose(const Model& nominal, const Recording& whole, const Options& 
   d.diagnosed = samples_of(whole, d.blocks);
   const Recording& recording = d.diagnosed;
   ShootingData data = prepare_shooting(recording, d.period, options.segment_duration, options.cut_breakaways);
+  d.breakaways = data.breakaways.size();
+  d.breakaways_cut = options.cut_breakaways;
   if (data.segments.size() < 3)
     throw RecordingError(recording.source + ": too short for three segments of " +
                          common::exact_text(options.segment_duration) + " s");

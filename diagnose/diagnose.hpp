@@ -140,6 +140,8 @@ struct Diagnosis {
   double scale_z = 0.0, scale_p = 0.0; ///< m, Pa: the nominal misfit the residuals are divided by
   double period = 0.0;                 ///< s
   std::vector<Gap> gaps;               ///< of the recording: no segment spans one
+  size_t breakaways = 0;               ///< stick-slip breakaways the measured travel shows (prepare_shooting)
+  bool breakaways_cut = false;         ///< and whether they were cut out of the segments (Options::cut_breakaways)
   std::vector<Block> blocks;           ///< of the recording, diagnosed; one block: all of it
   Recording diagnosed;                 ///< the blocks' samples: what the predictions and the evidence are of
 };

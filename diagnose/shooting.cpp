@@ -172,19 +172,15 @@ Smoothed smooth(std::span<const double> signal, double period, int half_width) {
 }
 
 namespace {
-/// Samples [from, to) the replay leaves out.
-struct Cut {
-  size_t from = 0, to = 0;
-};
 /// The stick-slip breakaways of samples [first, last): where the smoothed rate leaves rest (below 0.3 mm/s for 3 ms
 /// or more) and reaches a slide (2 mm/s) within 10 ms, cut from there until the mass is at rest again for 10 ms, or
 /// for 60 ms. Whether a model breaks away in this period or the next is decided by a fraction of a newton (the jump
 /// feeds itself as the breakaway fades), so no replay from a segment's start times the jump; each piece after one
 /// starts again from the measured state, at rest after a short jump, sliding steadily in a move.
-std::vector<Cut> breakaways(const std::vector<double>& rate, size_t first, size_t last, double period) {
+std::vector<Breakaway> breakaways(const std::vector<double>& rate, size_t first, size_t last, double period) {
   constexpr double still = 3e-4, sliding = 2e-3; // m/s
   const auto periods = [&](double seconds) { return static_cast<size_t>(std::lround(seconds / period)); };
-  std::vector<Cut> cuts;
+  std::vector<Breakaway> cuts;
   for (size_t k = first; k < last;) {
     if (std::abs(rate[k]) >= still) {
       ++k;
@@ -239,14 +235,15 @@ ShootingData prepare_shooting(const Recording& recording, double period, double 
       out->rate.insert(out->rate.end(), part.rate.begin(), part.rate.end());
       out->acceleration.insert(out->acceleration.end(), part.acceleration.begin(), part.acceleration.end());
     }
+    std::vector<Breakaway> found = breakaways(data.z.rate, first, last, period);
+    data.breakaways.insert(data.breakaways.end(), found.begin(), found.end());
     if (!cut_breakaways) {
       for (size_t begin = first; begin + length < last; begin += length) add(begin, begin + length);
       continue;
     }
     size_t begin = first;
-    std::vector<Cut> cuts = breakaways(data.z.rate, first, last, period);
-    cuts.push_back({last, last});
-    for (const Cut& cut : cuts) {
+    found.push_back({last, last});
+    for (const Breakaway& cut : found) {
       for (; begin + length < cut.from; begin += length) add(begin, begin + length);
       if (begin + shortest < cut.from) add(begin, cut.from - 1);
       begin = cut.to;

@@ -26,17 +26,24 @@ struct Segment {
   bool validation = false; ///< held out: never fitted on
 };
 
+/// Samples [from, to) of a stick-slip breakaway the measured travel shows: from where it leaves rest until it is at
+/// rest again (prepare_shooting).
+struct Breakaway {
+  size_t from = 0, to = 0;
+};
+
 /// What the replay needs of a recording, prepared once.
 struct ShootingData {
   const Recording* recording = nullptr;
   double period = 0.0; ///< s
   Smoothed z, p_rel;   ///< m, Pa and their derivatives
   std::vector<Segment> segments;
+  std::vector<Breakaway> breakaways;   ///< of the measured travel; cut out of the segments where asked
   double scale_z = 1.0, scale_p = 1.0; ///< m, Pa: the residuals are divided by these (the nominal misfit)
 };
 /// Segments of segment_duration (s) within each stretch between gaps (gaps_of), each stretch smoothed alone; every
-/// third segment, counted from the second, is held out for validation. With cut_breakaways, no segment spans a
-/// stick-slip breakaway the measured travel shows (docs/diagnosis.md, "Friction and backlash").
+/// third segment, counted from the second, is held out for validation. The stick-slip breakaways the measured travel
+/// shows are listed; with cut_breakaways no segment spans one (docs/diagnosis.md, "Friction and backlash").
 [[nodiscard]] ShootingData prepare_shooting(const Recording& recording, double period, double segment_duration,
                                             bool cut_breakaways = false);
 

@@ -46,6 +46,7 @@ void add_diagnose_command(CLI::App& app) {
     const diagnose::Diagnosis& d = files.diagnosis;
     if (files.frame_log) std::printf("%s\n", describe(*files.frame_log).c_str());
     if (!d.gaps.empty()) std::printf("%s\n", describe_gaps(d.gaps).c_str());
+    if (d.breakaways > 0) std::printf("%s\n", describe_breakaways(d).c_str());
     if (d.blocks.size() > 1) std::printf("%s\n", describe_blocks(d.blocks).c_str());
     std::printf("verdict: %s\n", std::string(diagnose::to_string(d.verdict)).c_str());
     for (const diagnose::Cause& c : d.causes)

@@ -143,6 +143,7 @@ nlohmann::json diagnosis_json(const diagnose::Diagnosis& d, const diagnose::Opti
           {"plant", plant},
           {"frame_log", frame_log},
           {"gaps", gaps},
+          {"breakaways", {{"count", d.breakaways}, {"cut", d.breakaways_cut}}},
           {"blocks", blocks},
           {"period_s", d.period},
           {"verdict", diagnose::to_string(d.verdict)},
@@ -275,6 +276,7 @@ void write_verdict(std::ostream& out, const std::string& recording, const diagno
       << "<a href=\"plant.yaml\">plant.yaml</a>, <a href=\"replay.csv\">replay.csv</a>.</p>\n";
   if (log) out << "<p>" << escape(describe(*log)) << ".</p>\n";
   if (!d.gaps.empty()) out << "<p>" << escape(describe_gaps(d.gaps)) << ".</p>\n";
+  if (d.breakaways > 0) out << "<p>" << escape(describe_breakaways(d)) << ".</p>\n";
   if (d.blocks.size() > 1) out << "<p>" << escape(describe_blocks(d.blocks)) << ".</p>\n";
   out << "<ul>\n";
   for (const diagnose::Cause& c : d.causes)
@@ -433,6 +435,12 @@ std::string describe_gaps(const std::vector<diagnose::Gap>& gaps) {
     list += fmt::format("{}{} after t = {:.6g} s", list.empty() ? "" : ", ", g.missing, g.start);
   }
   return fmt::format("gaps: {} samples missing in {} gaps ({}); no segment spans one", missing, gaps.size(), list);
+}
+
+std::string describe_breakaways(const diagnose::Diagnosis& d) {
+  if (d.breakaways == 0) return "";
+  return fmt::format("stick-slip: {} breakaways in the travel, {}", d.breakaways,
+                     d.breakaways_cut ? "cut out of the segments" : "replayed (--cut-breakaways cuts them out)");
 }
 
 std::string describe_blocks(const std::vector<diagnose::Block>& blocks) {

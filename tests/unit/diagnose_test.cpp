@@ -223,12 +223,15 @@ TEST(PrepareShooting, WithCutBreakawaysNoSegmentSpansAStickSlipJump) {
   }
   const auto spans = [](const Segment& s, size_t k) { return s.begin < k && k <= s.end; };
   const ShootingData cut = prepare_shooting(r, period, 0.3, true);
+  ASSERT_EQ(cut.breakaways.size(), 2u);
+  EXPECT_TRUE(cut.breakaways[0].from > 380 && cut.breakaways[0].from <= 405) << cut.breakaways[0].from;
   for (const Segment& s : cut.segments)
     for (size_t k = 405; k < 435; ++k) EXPECT_FALSE(spans(s, k) || spans(s, k + 200)) << s.begin << "-" << s.end;
   // The hold between the jumps (from about 450 to 600 ms) is a segment of its own.
   EXPECT_TRUE(std::any_of(cut.segments.begin(), cut.segments.end(),
                           [](const Segment& s) { return s.begin > 440 && s.end < 610 && s.end - s.begin >= 100; }));
   const ShootingData whole = prepare_shooting(r, period, 0.3);
+  EXPECT_EQ(whole.breakaways.size(), 2u) << "found, not cut";
   EXPECT_TRUE(
       std::any_of(whole.segments.begin(), whole.segments.end(), [&](const Segment& s) { return spans(s, 420); }));
 }

@@ -163,6 +163,8 @@ def stribeck(out):
         failures.append("coulomb_friction not between the hidden Coulomb level and the breakaway force")
     if d["verdict"] != "unexplained" or "misses by" not in d.get("remains", ""):
         failures.append(f"verdict {d['verdict']}: unexplained, saying what remains, expected")
+    if "diagnose again with --cut-breakaways" not in d.get("next_step", ""):
+        failures.append(f"the next step does not name --cut-breakaways: {d.get('next_step')!r}")
     # With the breakaways cut out of the segments, both levels are named and the extended model is at the floor.
     cut = diagnose(recording, f"{out}/diagnosis-cut", options=["--cut-breakaways"])
     found = {c["effect"]: c["value"] for c in cut["causes"]}

@@ -12,8 +12,10 @@ smaller inflow conductance, hoses' dead volume, a pressure transducer's lag inte
 sensor's 30 um of backlash), must be named with their value within 5 % and the extended model at the noise floor.
 Every case has the one verdict it must give (VERDICT), and a cause case names its effect and no other. The leak is
 named with its value but stays above the floor, and friction with a breakaway is named with a level between its
-Coulomb level and its breakaway force (unexplained, saying where the misfit remains); the test holds them to that
-until the diagnosis explains them.
+Coulomb level and its breakaway force (unexplained, saying where the misfit remains, the next step naming
+--cut-breakaways); the test holds them to that until the diagnosis explains them. With --cut-breakaways both levels
+are named, the Coulomb level within 5 %, the breakaway within 20 %. Stick-slip breakaways are found only where
+friction is hidden.
 
 Mixtures (MIXTURES) hide two or three causes at once from different parts of the rig (load, valve, gas, sensors),
 each in this rig's form (a larger or smaller exhaust path, a position sensor's low-pass integrated in substeps), and
@@ -232,6 +234,19 @@ def next_step_problems(d):
     return problems
 
 
+def breakaway_problems(d, hidden):
+    """Stick-slip breakaways are found only where friction is hidden, and where the replay leaves them unexplained the
+    next step names --cut-breakaways."""
+    found = d["breakaways"]["count"]
+    if not any(hidden.get(k) for k in ("friction", "breakaway", "position_friction")):
+        return [f"{found} stick-slip breakaways found where no friction is hidden"] if found else []
+    step = d.get("next_step", "")
+    if d["verdict"] == "unexplained" and found >= 3 and not d["breakaways"]["cut"] \
+            and "diagnose again with --cut-breakaways" not in step:
+        return [f"{found} breakaways, unexplained, and the next step does not name --cut-breakaways: {step!r}"]
+    return []
+
+
 def drift_problems(d):
     """Only a drift case may name a drift: any other would be a drift read into a model-form difference."""
     return [f"a drift named where none is hidden: {d['drift']}"] if d.get("drift") else []
@@ -242,8 +257,9 @@ def cut_breakaway_problems(out, effects):
     fades exponentially here, as a Gaussian in the candidate: the verdict stays unexplained, docs/diagnosis.md)."""
     d = diagnose_recording(out, "diagnosis-cut", ["--cut-breakaways"])
     found = {c["effect"]: c["value"] for c in d["causes"]}
-    print(f"--cut-breakaways: verdict {d['verdict']}, causes {found}")
-    problems = []
+    print(f"--cut-breakaways: verdict {d['verdict']}, causes {found}, breakaways {d['breakaways']}")
+    problems = [] if d["breakaways"]["cut"] and d["breakaways"]["count"] >= 3 else [
+        f"--cut-breakaways: breakaways {d['breakaways']}: 3 or more, cut, expected"]
     for name, value, within in (("coulomb_friction", effects["friction"], 0.05),
                                 ("stribeck_friction", effects["breakaway"], 0.2)):
         if not abs(found.get(name, 0.0) - value) <= within * value:
@@ -279,7 +295,7 @@ def mixture(case, out):
             failures.append(f"{a['replaces']} replaced by {a['by']} fits as well: not a documented confounded pair")
     if verdict == "unexplained" and "misses by" not in d.get("remains", ""):
         failures.append(f"no account of what remains: {d.get('remains')!r}")
-    failures += next_step_problems(d) + drift_problems(d)
+    failures += next_step_problems(d) + drift_problems(d) + breakaway_problems(d, hidden)
     for f in failures:
         print(f"FAILED: {case}: {f}")
     sys.exit(1 if failures else 0)
@@ -418,7 +434,7 @@ else:
         fit = top if ok else next((f for f in d["ranking"] if f["effect"] == expected), {}) if ambiguous else {}
         ok = bool(fit) and abs(fit["value"] - HIDDEN[case]) <= 0.05 * abs(HIDDEN[case]) and d["verdict"] != "unexplained"
         print(f"{case}: {expected} hidden {HIDDEN[case]}, found {fit.get('value')}")
-for problem in next_step_problems(d) + drift_problems(d):
+for problem in next_step_problems(d) + drift_problems(d) + breakaway_problems(d, effects):
     print(f"FAILED: {case}: {problem}")
     ok = False
 print(f"{case}: verdict {d['verdict']}, causes {d['causes']}: {'ok' if ok else 'FAILED'}")
