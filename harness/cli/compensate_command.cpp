@@ -30,6 +30,8 @@ void add_compensate_command(CLI::App& app) {
       ->add_option("--candidates", request->candidates,
                    "effects the diagnosis tries (default all): " + diagnose::candidate_list())
       ->delimiter(',');
+  command->add_flag("--cut-breakaways", request->cut_breakaways,
+                    "the diagnosis cuts stick-slip breakaways out of its segments (pta-harness diagnose)");
   command->add_flag("--reverse", request->reverse,
                     "compensate each diagnosed value's departure from nominal reversed: the wrong sign, which the "
                     "loop's check must fail");

@@ -21,6 +21,7 @@ struct CompensateRequest {
   bool rig = false;                    ///< a rig target may drive real hardware
   bool compress = false;               ///< each run's frames.log and signals.csv gzip-compressed
   std::vector<std::string> candidates; ///< for the diagnosis; empty: all
+  bool cut_breakaways = false;         ///< for the diagnosis: no segment spans a stick-slip breakaway
   /// Each compensated value's departure from nominal reversed: the wrong sign forced, which the loop's check must
   /// catch (docs/compensation.md).
   bool reverse = false;

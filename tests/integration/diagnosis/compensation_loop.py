@@ -66,6 +66,14 @@ for name in sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith(".yaml"))
     if f"compensate: [{', '.join(names)}]" not in open(os.path.join(out, "controller.yaml")).read():
         failures.append(f"{name}: controller.yaml does not compensate {names}")
 
+# The diagnosis of the loop takes --cut-breakaways: friction_coulomb's stick-slip is cut out of its segments and the
+# loop still gains.
+run, summary, out = compensate("friction_coulomb", "--inproc", "--cut-breakaways")
+cut = json.load(open(os.path.join(out, "diagnosis", "diagnosis.json")))["breakaways"] if summary else {}
+if run.returncode != 0 or not summary.get("gained") or not cut.get("cut") or not cut.get("count"):
+    failures.append(f"friction_coulomb --cut-breakaways: exit {run.returncode}, gained {summary.get('gained')}, "
+                    f"breakaways {cut}")
+
 # The wrong sign forced: the loop's check must say so.
 run, summary, _ = compensate("load_mass", "--reverse")
 if run.returncode != 1 or "compensation made tracking worse" not in run.stdout or summary["checks"][0]["passed"]:
