@@ -416,14 +416,15 @@ constexpr Advice advice_table[] = {
      "the same moves at the start and at the end of a longer recording, 120 s or more"},
 };
 
-/// The signal whose advice fits a channel's miss: what its residual follows where that is clear (|correlation| of
-/// 0.3 or more); else, and where friction is already named and z still misses, what its phase points at (moving or
-/// holding: friction or a lag; filling or venting: the valve or the gas).
+/// Whether the causes hold friction.
 bool friction_named(const Diagnosis& d) {
   return std::any_of(d.causes.begin(), d.causes.end(),
                      [](const Cause& c) { return c.effect == "coulomb_friction" || c.effect == "stribeck_friction"; });
 }
 
+/// The signal whose advice fits a channel's miss: what its residual follows where that is clear (|correlation| of
+/// 0.3 or more); else, and where friction is already named and z still misses, what its phase points at (moving or
+/// holding: friction or a lag; filling or venting: the valve or the gas).
 std::string_view advice_key(const Miss& m, const Diagnosis& d) {
   if (std::string_view(m.channel) == "z" && friction_named(d)) return "velocity";
   if (std::abs(m.correlation) >= 0.3) return m.follows;

@@ -438,7 +438,6 @@ std::string describe_gaps(const std::vector<diagnose::Gap>& gaps) {
 }
 
 std::string describe_breakaways(const diagnose::Diagnosis& d) {
-  if (d.breakaways == 0) return "";
   return fmt::format("stick-slip: {} breakaways in the travel, {}", d.breakaways,
                      d.breakaways_cut ? "cut out of the segments" : "replayed (--cut-breakaways cuts them out)");
 }

@@ -29,7 +29,8 @@ struct DiagnosisFiles {
 [[nodiscard]] std::string describe(const FrameLogContent& log);
 /// "gaps: N samples missing in K gaps (M after t = T s, ...); no segment spans one".
 [[nodiscard]] std::string describe_gaps(const std::vector<diagnose::Gap>& gaps);
-/// "stick-slip: N breakaways in the travel, cut out of the segments" (or how to cut them); empty without any.
+/// "stick-slip: N breakaways in the travel, cut out of the segments" (or how to cut them), for the terminal and the
+/// report.
 [[nodiscard]] std::string describe_breakaways(const diagnose::Diagnosis& d);
 /// "diagnosed on 8 blocks, 240 s in all, spread over the recording (0-30 s, ...)": for the terminal and the report.
 [[nodiscard]] std::string describe_blocks(const std::vector<diagnose::Block>& blocks);
