@@ -159,25 +159,41 @@ Screen screen_candidate(const Reference& ref, const ShootingData& data, const Ca
   double best_theta = 0.0;
   screen.lowest = INFINITY;
   std::vector<double> best_residuals;
-  for (int s = 0; s < options.scan_points; ++s) {
-    screen.theta[k - 1] = static_cast<double>(s) / (options.scan_points - 1);
-    Evaluation e = problem.evaluate(screen.theta, false);
-    const double cost = e.cost();
-    screen.lowest = std::min(screen.lowest, cost);
-    screen.highest = std::max(screen.highest, cost);
-    if (cost < best_cost) {
-      best_cost = cost;
-      best_theta = screen.theta[k - 1];
-      best_residuals = std::move(e.residuals);
+  // A refinement (a breakaway beside the Coulomb level) splits what its base's value stands for alone: fitted without
+  // it, the Coulomb level lies between the sliding friction and the breakaway force, and from there the breakaway's
+  // fit stops at a few newtons, where stick-slip roughens the cost. So the refinement is scanned four times finer,
+  // with its base at 100, 90, 80 and 70 % of its value: with only the base's value, 4 of 6 seeds of
+  // diagnosis.names_coulomb_behind_stribeck_friction ended on the Coulomb level alone.
+  const auto base = std::find_if(ref.causes.begin(), ref.causes.end(),
+                                 [&](const Candidate* c) { return c->effect == candidate.refines; });
+  const bool refines = base != ref.causes.end();
+  const auto b = static_cast<Eigen::Index>(base - ref.causes.begin());
+  const int points = refines ? 4 * (options.scan_points - 1) + 1 : options.scan_points;
+  const std::vector<double> shares = refines ? std::vector{1.0, 0.9, 0.8, 0.7} : std::vector{1.0};
+  double best_base = 0.0;
+  for (const double share : shares)
+    for (int s = 0; s < points; ++s) {
+      if (refines) screen.theta[b] = theta_of(**base, ref.values[static_cast<size_t>(b)] * share);
+      screen.theta[k - 1] = static_cast<double>(s) / (points - 1);
+      Evaluation e = problem.evaluate(screen.theta, false);
+      const double cost = e.cost();
+      screen.lowest = std::min(screen.lowest, cost);
+      screen.highest = std::max(screen.highest, cost);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_theta = screen.theta[k - 1];
+        best_base = refines ? screen.theta[b] : 0.0;
+        best_residuals = std::move(e.residuals);
+      }
     }
-  }
+  if (refines) screen.theta[b] = best_base;
   screen.theta[k - 1] = best_theta;
   // Over its whole range the candidate moves the replay by less than 0.1 % of the misfit: nothing in the recording
   // shows it.
   screen.excited = screen.highest - screen.lowest > 1e-3 * screen.lowest;
   // The step a linearisation in the candidate takes from the scan's best: a small effect between two scan points (a
   // leak of a fifth of the first point) shows here though the scan's own points miss it.
-  const double step = 0.5 / (options.scan_points - 1);
+  const double step = 0.5 / (points - 1);
   Eigen::VectorXd high = screen.theta, low = screen.theta;
   high[k - 1] = std::min(best_theta + step, 1.0);
   low[k - 1] = std::max(best_theta - step, 0.0);

@@ -11,10 +11,10 @@ Coulomb friction and five quantities of the plant file and the sensors, hidden t
 smaller inflow conductance, hoses' dead volume, a pressure transducer's lag integrated in substeps, a position
 sensor's 30 um of backlash), must be named with their value within 5 % and the extended model at the noise floor.
 Every case has the one verdict it must give (VERDICT), and a cause case names its effect and no other. The leak is
-named with its value but stays above the floor, and friction with a breakaway is named with a level between its
-Coulomb level and its breakaway force (unexplained, saying where the misfit remains, the next step naming
---cut-breakaways); the test holds them to that until the diagnosis explains them. With --cut-breakaways both levels
-are named, the Coulomb level within 5 %, the breakaway within 20 %. Stick-slip breakaways are found only where
+named with its value but stays above the floor, and friction with a breakaway is named with both its levels, the
+Coulomb level within 5 %, the breakaway within 20 % (unexplained, saying where the misfit remains, the next step
+naming --cut-breakaways); the test holds them to that until the diagnosis explains them. With --cut-breakaways both
+levels are named, the Coulomb level within 5 %, the breakaway not 20 % low (only the holds bound it, from below). Stick-slip breakaways are found only where
 friction is hidden.
 
 Mixtures (MIXTURES) hide two or three causes at once from different parts of the rig (load, valve, gas, sensors),
@@ -252,18 +252,27 @@ def drift_problems(d):
     return [f"a drift named where none is hidden: {d['drift']}"] if d.get("drift") else []
 
 
-def cut_breakaway_problems(out, effects):
-    """With --cut-breakaways both levels are named: the Coulomb level within 5 %, the breakaway within 20 % (its law
-    fades exponentially here, as a Gaussian in the candidate: the verdict stays unexplained, docs/diagnosis.md)."""
-    d = diagnose_recording(out, "diagnosis-cut", ["--cut-breakaways"])
+def friction_level_problems(d, effects, label, bounded_above=True):
+    """Both levels named: the Coulomb level within 5 %, the breakaway within 20 % (its law fades exponentially here,
+    as a Gaussian in the candidate: the verdict stays unexplained, docs/diagnosis.md). With its jumps cut out of the
+    segments only the holds judge the breakaway, which bound it from below only: then it must not be 20 % low."""
     found = {c["effect"]: c["value"] for c in d["causes"]}
-    print(f"--cut-breakaways: verdict {d['verdict']}, causes {found}, breakaways {d['breakaways']}")
-    problems = [] if d["breakaways"]["cut"] and d["breakaways"]["count"] >= 3 else [
-        f"--cut-breakaways: breakaways {d['breakaways']}: 3 or more, cut, expected"]
+    print(f"{label}: verdict {d['verdict']}, causes {found}, breakaways {d['breakaways']}")
+    problems = []
     for name, value, within in (("coulomb_friction", effects["friction"], 0.05),
                                 ("stribeck_friction", effects["breakaway"], 0.2)):
-        if not abs(found.get(name, 0.0) - value) <= within * value:
-            problems.append(f"--cut-breakaways: {name} {found.get(name)}, hidden {value:g}: not within {within:.0%}")
+        low, high = value * (1.0 - within), value * (1.0 + within) if bounded_above or name != "stribeck_friction" else math.inf
+        if not low <= found.get(name, 0.0) <= high:
+            problems.append(f"{label}: {name} {found.get(name)}, hidden {value:g}: not within [{low:g}, {high:g}]")
+    return problems
+
+
+def cut_breakaway_problems(out, effects):
+    """With --cut-breakaways both levels are named, the breakaways cut."""
+    d = diagnose_recording(out, "diagnosis-cut", ["--cut-breakaways"])
+    problems = [] if d["breakaways"]["cut"] and d["breakaways"]["count"] >= 3 else [
+        f"--cut-breakaways: breakaways {d['breakaways']}: 3 or more, cut, expected"]
+    problems += friction_level_problems(d, effects, "--cut-breakaways", bounded_above=False)
     for p in problems:
         print(f"FAILED: {p}")
     return problems
@@ -397,7 +406,7 @@ HIDDEN = {"heavy_load": 0.2, "small_inflow": -0.23, "dead_volume": 4e-4, "pressu
 
 
 # The verdict each case gives, at the fixed seed. The leak is named with its value but leaves the extended model above
-# the floor (7 floors, most while holding), friction with a breakaway at 30 floors (its stick-slip jumps' timing is
+# the floor (7 floors, most while holding), friction with a breakaway at 14 floors (its stick-slip jumps' timing is
 # decided by each segment's noisy start, docs/diagnosis.md): the honest verdict is unexplained until the diagnosis
 # explains them (issue 34). A valve delay of a fraction of a period is told from a spool lag only as ambiguous.
 VERDICT = {"none": "none", "friction": "cause", "breakaway": "unexplained", "leak": "unexplained", "delay": "ambiguous",
@@ -406,8 +415,9 @@ VERDICT = {"none": "none", "friction": "cause", "breakaway": "unexplained", "lea
 if d["verdict"] != VERDICT[case]:
     print(f"FAILED: {case}: verdict {d['verdict']}, {VERDICT[case]} expected: {d.get('remains', '')}")
     sys.exit(1)
-if expected not in (None, "unexplained") and causes != [expected]:
-    print(f"FAILED: {case}: causes {causes}, only {expected} expected")
+expected_causes = {"breakaway": ["coulomb_friction", "stribeck_friction"]}.get(case, [expected])
+if expected not in (None, "unexplained") and causes != expected_causes:
+    print(f"FAILED: {case}: causes {causes}, only {' and '.join(expected_causes)} expected")
     sys.exit(1)
 if expected is None:
     ok = d["verdict"] == "none"
@@ -419,12 +429,11 @@ else:
     top = d["causes"][0] if causes else {}
     if ok and case == "friction":
         ok = abs(top["value"] - 40.0) <= 0.05 * 40.0
-    if ok and case == "breakaway":  # one level for the moves' Coulomb level and the holds' breakaway force
-        ok = effects["friction"] <= top["value"] <= effects["friction"] + effects["breakaway"]
-        print(f"breakaway: coulomb_friction {top['value']:.6g}, between {effects['friction']:g} and "
-              f"{effects['friction'] + effects['breakaway']:g} expected")
     if ok and case == "breakaway":
-        ok = cut_breakaway_problems(out, effects) == []
+        problems = friction_level_problems(d, effects, "breakaway")
+        for p in problems:
+            print(f"FAILED: {p}")
+        ok = not problems + cut_breakaway_problems(out, effects)
     if ok and case == "delay":
         ok = abs(top["value"] - 0.0065) <= 0.05 * 0.0065
     if case in HIDDEN:
