@@ -89,6 +89,19 @@ model::PlantState Controller::without_sensor_lags(ControllerState& state, double
   return x;
 }
 
+double Controller::friction_toward_target(const model::PlantState& x, const Reference& reference,
+                                          double position_error) const {
+  const model::Friction& friction = terms_.friction;
+  if (friction.coulomb == 0.0 && friction.stribeck == 0.0) return 0.0;
+  // s: of 5, 10, 20, 50, 100 and 200 ms, 20 ms tracked the three friction scenarios best together
+  // (docs/compensation.md); shorter, the error's noise steps the force asked for at every hold.
+  constexpr double closing = 0.02;
+  const double force = friction_force(friction, reference.y_dot + position_error / closing).value -
+                       friction_force(friction, reference.y_dot).value;
+  const double gain = model_.maps().evaluate(x.z, x.p_rel).force.d_dp; // N/Pa
+  return gain > 0.0 ? force / gain : 0.0;
+}
+
 ControllerOutput Controller::step(ControllerState& state, double t, const MotionPlan& plan, const SensorSample& sample,
                                   bool emergency_stop) const {
   const SafetyLimits& limits = settings_.limits;
@@ -135,7 +148,8 @@ ControllerOutput Controller::step(ControllerState& state, double t, const Motion
   }
 
   const double position_error = reference.y - x.z;
-  out.pressure_reference = out.x3_d + gains.integral * state.integral;
+  out.pressure_reference =
+      out.x3_d + gains.integral * state.integral + friction_toward_target(x, reference, position_error);
   out.u_fb = PTA_FEEDBACK_SIGN * gains.pressure * (out.pressure_reference - x.p_rel);
   out.u = out.u_ff + out.u_fb;
   out.valve = invert_valve(model_, x, out.u, droop_);

@@ -102,6 +102,12 @@ private:
   /// K: the estimate, or the model's temperature before the first step.
   [[nodiscard]] double gas_temperature(const ControllerState& state) const;
   void estimate_gas_temperature(ControllerState& state, const model::PlantState& x, double dt, double z_dot) const;
+  /// Pa beyond x3_d: the compensated friction met moving toward the target as well as along the reference. The
+  /// feedforward pushes along the desired velocity, which is zero at a hold, so a mass stuck short of its target
+  /// would wait for the slow integral and then jump past it; here it is pushed on as if asked to close its error
+  /// (m) in a fixed time, the force through the force map's slope in pressure.
+  [[nodiscard]] double friction_toward_target(const model::PlantState& x, const Reference& reference,
+                                              double position_error) const;
   [[nodiscard]] model::PlantState without_sensor_lags(ControllerState& state, double dt, const Reference& reference,
                                                       double x3_d) const;
 

@@ -117,6 +117,10 @@ set_tests_properties(cli.csv_headers_name_units PROPERTIES LABELS "cli")
 add_test(NAME cli.run_refuses_overlapping_moves
          COMMAND ${EXPECT_FAILURE} "overlapping-moves.yaml: moves\\[1\\].at: starts before the previous move ends"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/overlapping-moves.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-1)
+add_test(NAME cli.run_refuses_cut_breakaways_without_compensation
+         COMMAND ${EXPECT_FAILURE} "cut-breakaways-without-compensation.yaml: cut_breakaways: is for pta-harness compensate's diagnosis: it needs a compensation field"
+                 ${PTA_HARNESS} run ${CLI_SCENARIOS}/cut-breakaways-without-compensation.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-9)
 add_test(NAME cli.run_refuses_a_rig_without_the_rig_flag
          COMMAND ${EXPECT_FAILURE} "rig.yaml: target is a rig: run with --rig"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/rig.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-2)
@@ -143,7 +147,8 @@ add_test(NAME cli.run_without_faults_refuses_a_scenario_without_faults
          COMMAND ${EXPECT_FAILURE} "period-mismatch.yaml: --without-faults: the scenario has no fault or hidden effect"
                  ${PTA_HARNESS} run ${CLI_SCENARIOS}/period-mismatch.yaml --without-faults
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli-run-8)
-set_tests_properties(cli.run_refuses_overlapping_moves cli.run_refuses_a_rig_without_the_rig_flag
+set_tests_properties(cli.run_refuses_overlapping_moves cli.run_refuses_cut_breakaways_without_compensation
+                     cli.run_refuses_a_rig_without_the_rig_flag
                      cli.run_refuses_effects_on_a_rig cli.run_refuses_another_bus_for_a_rig
                      cli.run_refuses_a_sweep_that_does_not_shrink cli.run_refuses_a_whole_run_check_as_sweep_probe
                      cli.qualify_refuses_a_move_beyond_the_travel_limit

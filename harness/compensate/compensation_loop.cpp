@@ -343,7 +343,7 @@ CompensateOutcome compensate(const CompensateRequest& request) {
   diagnosis.plant = controller.model_path;
   diagnosis.out = o.out_dir + "/diagnosis";
   diagnosis.fit.candidates = request.candidates;
-  diagnosis.fit.cut_breakaways = request.cut_breakaways;
+  diagnosis.fit.cut_breakaways = request.cut_breakaways || s.cut_breakaways;
   const DiagnosisFiles diagnosed =
       diagnose_into_folder(diagnosis, [](const std::string& line) { spdlog::info("{}", line); });
   o.verdict = diagnosed.diagnosis.verdict;

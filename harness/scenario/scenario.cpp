@@ -227,6 +227,11 @@ void read_expectations(file::YamlMap& root, Scenario& s) {
       s.compensation = *named;
     else root.fail("compensation", "must be gain or refused (got '" + expected + "')");
   }
+  if (root.has("cut_breakaways")) {
+    if (s.compensation == ExpectedCompensation::none)
+      root.fail("cut_breakaways", "is for pta-harness compensate's diagnosis: it needs a compensation field");
+    s.cut_breakaways = root.boolean("cut_breakaways");
+  }
 }
 
 /// target, rig_transport and clock, and the clocks each target can run on.

@@ -110,7 +110,8 @@ struct Scenario {
   std::string expect_failure;
   ExpectedCause expect_cause = ExpectedCause::check_failed;
   ExpectedCompensation compensation = ExpectedCompensation::none;
-  double duration = 0.0; ///< s
+  bool cut_breakaways = false; ///< the loop's diagnosis cuts stick-slip breakaways out of its segments
+  double duration = 0.0;       ///< s
 };
 
 /// Whether the scenario hides effects, injects faults or kills the controller.

@@ -175,6 +175,30 @@ TEST(Compensation, FrictionFedForwardKeepsTheFlatOutputsDerivatives) {
   }
 }
 
+// A mass stuck short of its target at a hold, where the desired velocity is zero, is pushed on toward it: the
+// pressure reference rises by the friction it meets moving there, through the force map's slope, and falls past the
+// target; at the target nothing is added. Seen failing with friction_toward_target returning 0.
+TEST(Compensation, FrictionAtAHoldPushesTheMassTowardItsTarget) {
+  const model::Plant plant = test::pta200();
+  ControllerSettings settings;
+  settings.compensation.effects.friction = {30.0, 15.0, 2e-3}; // N, N, m/s
+  const controller::Controller controller(plant, settings);
+  const controller::MotionPlan hold(0.022);                    // m
+  const double p_rel = *plant.rest_pressure(0.022);            // Pa
+  for (const double error : {-2e-4, -2e-5, 0.0, 2e-5, 2e-4}) { // m: target less travel
+    controller::ControllerState state;
+    const double z = 0.022 - error; // m
+    const controller::ControllerOutput out = controller.step(state, 0.0, hold, {z, p_rel, true}, false);
+    const double push = (out.pressure_reference - out.x3_d) * plant.maps().evaluate(z, p_rel).force.d_dp; // N
+    if (error == 0.0) {
+      EXPECT_EQ(push, 0.0);
+      continue;
+    }
+    EXPECT_GT(push * std::copysign(1.0, error), 29.9) << "error " << error << " m"; // at least the Coulomb level
+    EXPECT_LT(std::abs(push), 45.0) << "error " << error << " m";                   // at most the breakaway force
+  }
+}
+
 // With nothing to compensate the controller is the paper's, to the bit.
 TEST(Compensation, NothingCompensatedIsThePapersController) {
   const ControllerSettings paper;
