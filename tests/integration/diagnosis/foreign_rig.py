@@ -236,7 +236,7 @@ def next_step_problems(d):
 
 def breakaway_problems(d, hidden):
     """Stick-slip breakaways are found only where friction is hidden, and where the replay leaves them unexplained the
-    next step names --cut-breakaways."""
+    next step names --cut-breakaways, warning that the cut bounds the breakaway force from below only."""
     found = d["breakaways"]["count"]
     if not any(hidden.get(k) for k in ("friction", "breakaway", "position_friction")):
         return [f"{found} stick-slip breakaways found where no friction is hidden"] if found else []
@@ -244,6 +244,8 @@ def breakaway_problems(d, hidden):
     if d["verdict"] == "unexplained" and found >= 3 and not d["breakaways"]["cut"] \
             and "diagnose again with --cut-breakaways" not in step:
         return [f"{found} breakaways, unexplained, and the next step does not name --cut-breakaways: {step!r}"]
+    if "--cut-breakaways" in step and "from below only" not in step:
+        return [f"the next step names --cut-breakaways without its warning: {step!r}"]
     return []
 
 
