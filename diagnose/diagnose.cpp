@@ -459,7 +459,7 @@ std::string next_step_for(const Diagnosis& d, const std::vector<Miss>& misses) {
     out = "the travel shows " + std::to_string(d.breakaways) +
           " stick-slip breakaways, whose instants no replay from a segment's start times: diagnose again with "
           "--cut-breakaways (it judges the breakaway force from below only: where the law differs from the "
-          "candidate's it can come out high, so keep this diagnosis's sum of the friction levels beside it); ";
+          "candidate's it can come out high); ";
   if (!misses.empty() && !d.causes.empty()) {
     out += "the causes named (";
     for (size_t i = 0; i < d.causes.size(); ++i) out += (i > 0 ? ", " : "") + d.causes[i].effect;
