@@ -9,7 +9,8 @@ usage: diagnosis.py effect NAME OUT      the hidden effect is the one cause, ver
                                          other cause named, its value within 5 % (offsets: or 1 noise sigma; the docs
                                          report at most 2.3 %), validation RMS z down at least 50 %
        diagnosis.py stribeck OUT         Coulomb and Stribeck friction hidden: coulomb_friction named between the
-                                         two levels, unexplained; with --cut-breakaways both named (Coulomb within 3 %, Stribeck 10 %), cause
+                                         two levels, unexplained; with --cut-breakaways both named (Coulomb
+                                         within 3 %, Stribeck 10 %), cause
        diagnosis.py none OUT             no effect, 10 noise seeds: verdict none in at least 9
        diagnosis.py two OUT              a leak and Coulomb friction at once: both named and nothing else, within
                                          5 %, from signals.csv and from the run's frames.log alike

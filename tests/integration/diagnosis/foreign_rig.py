@@ -14,8 +14,8 @@ Every case has the one verdict it must give (VERDICT), and a cause case names it
 named with its value but stays above the floor, and friction with a breakaway is named with both its levels, the
 Coulomb level within 5 %, the breakaway within 20 % (unexplained, saying where the misfit remains, the next step
 naming --cut-breakaways); the test holds them to that until the diagnosis explains them. With --cut-breakaways both
-levels are named, the Coulomb level within 5 %, the breakaway not 20 % low (only the holds bound it, from below). Stick-slip breakaways are found only where
-friction is hidden.
+levels are named, the Coulomb level within 5 %, the breakaway not 20 % low (only the holds bound it, from below).
+Stick-slip breakaways are found only where friction is hidden.
 
 Mixtures (MIXTURES) hide two or three causes at once from different parts of the rig (load, valve, gas, sensors),
 each in this rig's form (a larger or smaller exhaust path, a position sensor's low-pass integrated in substeps), and
@@ -263,7 +263,8 @@ def friction_level_problems(d, effects, label, bounded_above=True):
     problems = []
     for name, value, within in (("coulomb_friction", effects["friction"], 0.05),
                                 ("stribeck_friction", effects["breakaway"], 0.2)):
-        low, high = value * (1.0 - within), value * (1.0 + within) if bounded_above or name != "stribeck_friction" else math.inf
+        low = value * (1.0 - within)
+        high = value * (1.0 + within) if bounded_above or name != "stribeck_friction" else math.inf
         if not low <= found.get(name, 0.0) <= high:
             problems.append(f"{label}: {name} {found.get(name)}, hidden {value:g}: not within [{low:g}, {high:g}]")
     return problems
